@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.16)
+project(twintag VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TWINTAG_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TWINTAG_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# PCL's CMake config drags in VTK, which we never use.
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(apriltag REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/TwintagHelpers.cmake)
+
+add_subdirectory(common)
+add_subdirectory(mapping)
+add_subdirectory(tagdb)
+# localization/ gets its target with the runtime localizer (issue 5).
+add_subdirectory(sim)
+add_subdirectory(apps)
+
+if(TWINTAG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

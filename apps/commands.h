@@ -1,0 +1,11 @@
+#pragma once
+// One function per subcommand: parse argv, run the typed job, map errors to
+// exit codes (see guarded_run.h).
+
+#include "guarded_run.h"
+
+namespace twintag::apps {
+
+int RunSimulate(int argc, char** argv);
+
+}  // namespace twintag::apps

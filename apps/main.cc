@@ -1,0 +1,69 @@
+// twintag: one executable, one subcommand per job (COLMAP-style table).
+
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "commands.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  std::function<int(int, char**)> run;
+};
+
+const std::vector<Command>& Commands() {
+  static const std::vector<Command> commands = {
+      {"simulate", "simulate a world file into a dataset with its truth", &twintag::apps::RunSimulate},
+  };
+  return commands;
+}
+
+void PrintHelp() {
+  std::printf(
+      "twintag %s: LiDAR + dual-AprilTag localization toolkit\n\n"
+      "Usage: twintag <command> [options]   (twintag <command> --help for its options)\n\n"
+      "Commands:\n",
+      TWINTAG_VERSION);
+  for (const Command& c : Commands()) std::printf("  %-12s %s\n", c.name, c.summary);
+  std::printf(
+      "  %-12s %s\n  %-12s %s\n\nExit status: 0 success, 1 the job failed, 2 bad usage or bad input.\n", "help",
+      "show this help", "--version", "print the version");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    PrintHelp();
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "help" || name == "--help" || name == "-h") {
+    if (argc >= 3) {
+      for (const Command& c : Commands()) {
+        if (argv[2] == std::string(c.name)) {
+          char help_flag[] = "--help";
+          char* sub_argv[] = {argv[2], help_flag, nullptr};
+          return c.run(2, sub_argv);
+        }
+      }
+    }
+    PrintHelp();
+    return 0;
+  }
+  if (name == "--version" || name == "version") {
+    std::printf("twintag %s\n", TWINTAG_VERSION);
+    return 0;
+  }
+  for (const Command& c : Commands()) {
+    if (name == c.name) return c.run(argc - 1, argv + 1);
+  }
+  std::fprintf(stderr, "twintag: unknown command '%s' (see 'twintag help')\n", name.c_str());
+  return 2;
+}

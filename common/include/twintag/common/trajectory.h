@@ -1,0 +1,34 @@
+#pragma once
+// Timed poses and the TUM trajectory format ("t x y z qx qy qz qw").
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "twintag/common/pose2.h"
+
+namespace twintag {
+
+struct TimedPose2 {
+  double t = 0.0;
+  Pose2 pose;
+};
+
+struct TimedPose3 {
+  double t = 0.0;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+};
+
+// Reads a TUM file; '#' lines and blank lines are skipped. Timestamps must
+// not decrease. Throws InputError with the line.
+std::vector<TimedPose3> ReadTum(const std::string& path);
+void WriteTum(const std::string& path, const std::vector<TimedPose3>& poses);
+void WriteTum(const std::string& path, const std::vector<TimedPose2>& poses);
+
+// Pose at time t by interpolation between the two neighbours; nullopt
+// outside [front.t, back.t]. `poses` must be sorted by t.
+std::optional<Pose2> InterpolatePose(const std::vector<TimedPose2>& poses, double t);
+
+}  // namespace twintag

@@ -1,0 +1,7 @@
+# twintag_mapping: occupancy grids and the map folder (later: scan matching,
+# pose graph and OctoMap; PCL/OctoMap/Ceres stay PRIVATE to this target).
+twintag_add_library(twintag_mapping
+  SRCS
+    src/occupancy_grid.cc
+    src/map_io.cc
+  PUBLIC_LINK twintag::common)

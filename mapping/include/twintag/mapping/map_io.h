@@ -1,0 +1,30 @@
+#pragma once
+// ROS map_server / nav2 map files: a YAML description plus a PGM image.
+
+#include <string>
+
+#include "twintag/mapping/occupancy_grid.h"
+
+namespace twintag::mapping {
+
+enum class MapMode { kTrinary, kScale, kRaw };
+
+struct MapMetadata {
+  std::string image;  // As written in the YAML, relative to the YAML's folder.
+  double resolution_m = 0.05;
+  Pose2 origin;
+  bool negate = false;
+  double occupied_thresh = 0.65;
+  double free_thresh = 0.196;
+  MapMode mode = MapMode::kTrinary;
+};
+
+// Reads map.yaml and its PGM (P5 or P2, maxval <= 255). Throws InputError
+// naming the YAML key or the PGM problem.
+OccupancyGrid ReadMap(const std::string& yaml_path, MapMetadata* metadata = nullptr);
+
+// Writes `<stem>.yaml` and `<stem>.pgm` side by side, trinary (0 occupied,
+// 254 free, 205 unknown), atomically. `yaml_path` must end in ".yaml".
+void WriteMap(const std::string& yaml_path, const OccupancyGrid& grid);
+
+}  // namespace twintag::mapping

@@ -1,0 +1,49 @@
+#pragma once
+// AprilTag families and their printed bitmaps, without exposing the C
+// library's headers.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace twintag::tagdb {
+
+class TagFamily {
+ public:
+  // Known names: tag36h11, tag25h9, tag16h5, tagStandard41h12. Throws
+  // std::invalid_argument for others.
+  static std::unique_ptr<TagFamily> Create(const std::string& name);
+  static std::vector<std::string> KnownNames();
+  ~TagFamily();
+  TagFamily(const TagFamily&) = delete;
+  TagFamily& operator=(const TagFamily&) = delete;
+
+  const std::string& name() const { return name_; }
+  int num_codes() const;
+  int width_at_border() const;  // Cells across the outer black border.
+  int total_width() const;      // Cells across the bitmap, with the white ring.
+
+  // The library's own bitmap (apriltag_to_image), row 0 at the top,
+  // total_width x total_width values of 0 (black) or 255 (white).
+  std::vector<uint8_t> Bitmap(int id) const;
+
+  // Opaque handle for the detector (apriltag_family_t*).
+  void* native() const { return family_; }
+
+ private:
+  TagFamily(std::string name, void* family, void (*destroy)(void*));
+  std::string name_;
+  void* family_;
+  void (*destroy_)(void*);
+};
+
+// Corners of a tag of edge `size_m` in the tag frame (x right, y up, z out of
+// the face), in the detector's order: left-bottom, right-bottom, right-top,
+// left-top.
+std::array<Eigen::Vector3d, 4> TagCornersInTag(double size_m);
+
+}  // namespace twintag::tagdb

@@ -1,0 +1,80 @@
+#include "twintag/tagdb/tag_family.h"
+
+#include <apriltag/apriltag.h>
+#include <apriltag/tag16h5.h>
+#include <apriltag/tag25h9.h>
+#include <apriltag/tag36h11.h>
+#include <apriltag/tagStandard41h12.h>
+
+#include <stdexcept>
+
+namespace twintag::tagdb {
+
+namespace {
+
+struct FamilyEntry {
+  const char* name;
+  void* (*create)();
+  void (*destroy)(void*);
+};
+
+#define TWINTAG_FAMILY(NAME)                                                        \
+  FamilyEntry {                                                                     \
+    #NAME, []() -> void* { return NAME##_create(); },                               \
+        [](void* family) { NAME##_destroy(static_cast<apriltag_family_t*>(family)); } \
+  }
+
+const FamilyEntry kFamilies[] = {TWINTAG_FAMILY(tag36h11), TWINTAG_FAMILY(tag25h9), TWINTAG_FAMILY(tag16h5),
+                                 TWINTAG_FAMILY(tagStandard41h12)};
+#undef TWINTAG_FAMILY
+
+apriltag_family_t* Native(void* family) { return static_cast<apriltag_family_t*>(family); }
+
+}  // namespace
+
+std::unique_ptr<TagFamily> TagFamily::Create(const std::string& name) {
+  for (const FamilyEntry& entry : kFamilies) {
+    if (name == entry.name) {
+      return std::unique_ptr<TagFamily>(new TagFamily(name, entry.create(), entry.destroy));
+    }
+  }
+  throw std::invalid_argument("unknown tag family '" + name + "'");
+}
+
+std::vector<std::string> TagFamily::KnownNames() {
+  std::vector<std::string> names;
+  for (const FamilyEntry& entry : kFamilies) names.emplace_back(entry.name);
+  return names;
+}
+
+TagFamily::TagFamily(std::string name, void* family, void (*destroy)(void*))
+    : name_(std::move(name)), family_(family), destroy_(destroy) {}
+
+TagFamily::~TagFamily() { destroy_(family_); }
+
+int TagFamily::num_codes() const { return static_cast<int>(Native(family_)->ncodes); }
+int TagFamily::width_at_border() const { return Native(family_)->width_at_border; }
+int TagFamily::total_width() const { return Native(family_)->total_width; }
+
+std::vector<uint8_t> TagFamily::Bitmap(int id) const {
+  if (id < 0 || id >= num_codes()) {
+    throw std::out_of_range("tag id " + std::to_string(id) + " is not in " + name_ + " (0.." +
+                            std::to_string(num_codes() - 1) + ")");
+  }
+  image_u8_t* image = apriltag_to_image(Native(family_), id);
+  const int n = total_width();
+  std::vector<uint8_t> bitmap(static_cast<size_t>(n) * n);
+  for (int row = 0; row < n; ++row) {
+    for (int col = 0; col < n; ++col) bitmap[row * n + col] = image->buf[row * image->stride + col];
+  }
+  image_u8_destroy(image);
+  return bitmap;
+}
+
+std::array<Eigen::Vector3d, 4> TagCornersInTag(double size_m) {
+  const double h = 0.5 * size_m;
+  return {Eigen::Vector3d(-h, -h, 0.0), Eigen::Vector3d(h, -h, 0.0), Eigen::Vector3d(h, h, 0.0),
+          Eigen::Vector3d(-h, h, 0.0)};
+}
+
+}  // namespace twintag::tagdb

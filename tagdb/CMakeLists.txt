@@ -4,5 +4,6 @@ twintag_add_library(twintag_tagdb
   SRCS
     src/tag_family.cc
     src/tag_database.cc
+    src/detector.cc
   PUBLIC_LINK twintag::common
   PRIVATE_LINK apriltag::apriltag apriltag::apriltag-utils)

@@ -18,7 +18,7 @@ struct ConfigNode::State {
 namespace {
 
 std::string JoinPath(const std::string& parent, const std::string& key) {
-  if (parent.empty()) return key;
+  if (parent.empty() || key.empty()) return parent.empty() ? key : parent;
   if (!key.empty() && key[0] == '[') return parent + key;
   return parent + "." + key;
 }

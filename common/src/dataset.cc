@@ -81,6 +81,10 @@ DatasetInfo ReadDatasetInfo(const std::string& path) {
   info.laser.range_min_m = laser.GetDouble("range_min");
   info.laser.range_max_m = laser.GetDouble("range_max");
   laser.CheckAllKeysUsed();
+  if (info.laser.beams <= 0) laser.Fail("beams", "must be positive");
+  if (!(info.laser.angle_increment_rad > 0.0)) laser.Fail("angle_increment", "must be positive");
+  if (!(info.laser.range_min_m >= 0.0)) laser.Fail("range_min", "must be >= 0");
+  if (!(info.laser.range_max_m > info.laser.range_min_m)) laser.Fail("range_max", "must exceed range_min");
   if (const std::string why = info.laser.Validate(); !why.empty()) laser.Fail("", why);
 
   if (const auto camera = root.OptionalChild("camera")) {

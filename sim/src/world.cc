@@ -126,20 +126,6 @@ void ParseOdometry(const ConfigNode& node, OdometrySim* odometry) {
   node.CheckAllKeysUsed();
 }
 
-// Optical frame (x right, y down, z forward) mounted looking along base x,
-// turned by yaw (left positive) and pitch (up positive).
-Eigen::Isometry3d CameraMount(const Eigen::Vector3d& position, double yaw_rad, double pitch_rad) {
-  Eigen::Matrix3d base_from_optical;
-  base_from_optical << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() = (Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) *
-                  Eigen::AngleAxisd(-pitch_rad, Eigen::Vector3d::UnitY()))
-                     .toRotationMatrix() *
-                 base_from_optical;
-  out.translation() = position;
-  return out;
-}
-
 void ParseCamera(const ConfigNode& node, CameraSim* camera) {
   camera->enabled = node.GetBool("enabled", true);
   camera->rate_hz = Positive(node, "rate", 3.0);
@@ -150,14 +136,13 @@ void ParseCamera(const ConfigNode& node, CameraSim* camera) {
   if (height <= 0 || height > 8192) node.Fail("height", "must be in 1..8192");
   const double fov = Positive(node, "diagonal_fov_deg", 78.0);
   if (fov >= 170.0) node.Fail("diagonal_fov_deg", "must be below 170");
+  const CameraModel defaults = DefaultC920Model();
   camera->model = CameraFromDiagonalFov(width, height, fov * kDegToRad);
-  camera->model.name = node.GetString("name", "c920");
+  camera->model.name = node.GetString("name", defaults.name);
+  camera->model.distortion = defaults.distortion;
   if (node.Has("distortion")) {
     const std::vector<double> d = node.GetDoubles("distortion", 5);
     for (int i = 0; i < 5; ++i) camera->model.distortion[i] = d[i];
-  } else {
-    // Typical of a C920 calibration at 1280 x 720.
-    camera->model.distortion = {0.09, -0.20, 0.0008, -0.0005, 0.08};
   }
   // The radial model must be invertible over the whole image (and a little
   // beyond), or the renderer could not trace each pixel's ray.
@@ -173,7 +158,7 @@ void ParseCamera(const ConfigNode& node, CameraSim* camera) {
   }
   const std::vector<double> position = node.Has("position") ? node.GetDoubles("position", 3)
                                                             : std::vector<double>{0.15, 0.0, 0.45};
-  camera->base_from_camera = CameraMount({position[0], position[1], position[2]},
+  camera->base_from_camera = ForwardCameraMount({position[0], position[1], position[2]},
                                          node.GetDouble("yaw_deg", 0.0) * kDegToRad,
                                          node.GetDouble("pitch_deg", 0.0) * kDegToRad);
   camera->exposure_s = NonNegative(node, "exposure", 0.015);
@@ -252,6 +237,25 @@ void ParseRobot(const ConfigNode& node, RobotSpec* robot) {
 }
 
 }  // namespace
+
+CameraModel DefaultC920Model() {
+  CameraModel model = CameraFromDiagonalFov(1280, 720, 78.0 * kDegToRad);
+  model.name = "c920";
+  model.distortion = {0.09, -0.20, 0.0008, -0.0005, 0.08};
+  return model;
+}
+
+Eigen::Isometry3d ForwardCameraMount(const Eigen::Vector3d& position_in_base, double yaw_rad, double pitch_rad) {
+  Eigen::Matrix3d base_from_optical;
+  base_from_optical << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = (Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(-pitch_rad, Eigen::Vector3d::UnitY()))
+                     .toRotationMatrix() *
+                 base_from_optical;
+  out.translation() = position_in_base;
+  return out;
+}
 
 Eigen::Isometry3d MapFromTag(const Box& box, const TagGroup& group, size_t index) {
   // Outward normal and face half-depth in the box frame.

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "twintag/common/errors.h"
+
 namespace twintag {
 
 struct CameraModel {

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "twintag/common/camera_model.h"
+#include "twintag/common/errors.h"
 #include "twintag/common/pose2.h"
 #include "twintag/common/trajectory.h"
 

@@ -99,10 +99,18 @@ struct OdometrySim {
   OdometryNoise noise;
 };
 
+// The paper's Logitech C920 at 1280 x 720: 78 deg diagonal field of view and
+// plumb_bob coefficients typical of its calibrations.
+CameraModel DefaultC920Model();
+// Optical frame (x right, y down, z forward) at `position_in_base`, looking
+// along base x turned by yaw (left positive) and pitch (up positive).
+Eigen::Isometry3d ForwardCameraMount(const Eigen::Vector3d& position_in_base, double yaw_rad = 0.0,
+                                     double pitch_rad = 0.0);
+
 struct CameraSim {
   bool enabled = true;
-  CameraModel model;
-  Eigen::Isometry3d base_from_camera = Eigen::Isometry3d::Identity();
+  CameraModel model = DefaultC920Model();
+  Eigen::Isometry3d base_from_camera = ForwardCameraMount(Eigen::Vector3d(0.15, 0.0, 0.45));
   double rate_hz = 3.0;
   double time_offset_s = 0.05;  // First image after the start.
   double exposure_s = 0.015;    // For motion blur.

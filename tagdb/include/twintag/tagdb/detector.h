@@ -1,0 +1,52 @@
+#pragma once
+// AprilTag detection over the AprilTag library (Debian's 3.3), returning ids,
+// decision margins and corners in pixels. Corners follow the library order
+// (left-bottom, right-bottom, right-top, left-top of the printed tag) and the
+// pixel-centre convention of OpenCV (integer = centre of a pixel).
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace twintag::tagdb {
+
+struct DetectorOptions {
+  std::string family = "tag36h11";
+  double decimate = 1.0;       // quad_decimate: >1 is faster, less precise.
+  double blur_sigma = 0.0;     // quad_sigma: Gaussian blur before quads.
+  bool refine_edges = true;
+  int threads = 1;
+  int max_hamming = 0;         // Bits corrected; 0 keeps false positives rare.
+  double min_decision_margin = 20.0;
+
+  std::string Check() const;   // Empty if valid, else the reason.
+};
+
+struct TagDetection {
+  int id = 0;
+  int hamming = 0;
+  double decision_margin = 0.0;
+  std::array<Eigen::Vector2d, 4> corners_px;
+  Eigen::Vector2d center_px = Eigen::Vector2d::Zero();
+};
+
+class TagDetector {
+ public:
+  explicit TagDetector(const DetectorOptions& options);  // Throws std::invalid_argument.
+  ~TagDetector();
+  TagDetector(const TagDetector&) = delete;
+  TagDetector& operator=(const TagDetector&) = delete;
+
+  // `gray` is row-major 8-bit, `stride` bytes per row.
+  std::vector<TagDetection> Detect(const uint8_t* gray, int width, int height, int stride) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace twintag::tagdb

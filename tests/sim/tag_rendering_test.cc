@@ -1,0 +1,77 @@
+// Rendered tags must be what a real C920 would give the AprilTag library:
+// detected at 1-5 m, with corners close to the true projection.
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "sim/sim_test_world.h"
+#include "twintag/sim/camera_renderer.h"
+#include "twintag/sim/scene.h"
+#include "twintag/tagdb/detector.h"
+
+namespace twintag::sim {
+namespace {
+
+constexpr double kMaxCornerErrorPx = 0.5;  // The bound at <= 3 m.
+
+struct DistanceStats {
+  int rendered = 0;
+  int detected = 0;
+  double sum_sq = 0.0;
+  double max_error = 0.0;
+  int corners = 0;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+};
+
+TEST(TagRendering, DetectedAtOneToFiveMetresWithAccurateCorners) {
+  const World world = testing::TagPanelWorld({0, 1}, {-0.3, 0.3}, /*tag_height_m=*/0.6);
+  const Scene scene = Scene::Build(world);
+  CameraSim camera;  // C920 defaults.
+  const CameraRenderer renderer(scene, camera);
+  tagdb::TagDetector detector(tagdb::DetectorOptions{});
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> yaw_jitter(-0.25, 0.25), lateral(-0.4, 0.4);
+
+  for (int distance = 1; distance <= 5; ++distance) {
+    DistanceStats stats;
+    for (int view = 0; view < 8; ++view) {
+      // Robot facing the panel (-x) from `distance` m, camera 0.45 m high.
+      const Pose2 map_from_base(0.1 + distance + 0.15, lateral(rng), M_PI + yaw_jitter(rng));
+      const Eigen::Isometry3d map_from_camera = map_from_base.ToIsometry3() * camera.base_from_camera;
+      ImageEffects effects = renderer.DrawEffects(/*yaw_rate_radps=*/0.0, rng);
+      std::vector<TagProjection> truth;
+      const GrayImage image = renderer.Render(map_from_camera, effects, rng, &truth);
+      const auto detections = detector.Detect(image.pixels.data(), image.width, image.height, image.width);
+      for (const TagProjection& p : truth) {
+        if (!p.visible) continue;
+        ++stats.rendered;
+        for (const auto& d : detections) {
+          if (d.id != p.id) continue;
+          ++stats.detected;
+          for (int k = 0; k < 4; ++k) {
+            const Eigen::Vector2d error = d.corners_px[k] - p.corners_px[k];
+            stats.sum += error;
+            stats.sum_sq += error.squaredNorm();
+            stats.max_error = std::max(stats.max_error, error.norm());
+            ++stats.corners;
+          }
+        }
+      }
+    }
+    const double rms = std::sqrt(stats.sum_sq / std::max(1, stats.corners));
+    std::printf("distance %d m: detected %d/%d, corner RMS %.3f px, max %.3f px, mean (%.3f, %.3f) px\n", distance,
+                stats.detected, stats.rendered, rms, stats.max_error, stats.sum.x() / std::max(1, stats.corners),
+                stats.sum.y() / std::max(1, stats.corners));
+    EXPECT_GT(stats.rendered, 0);
+    EXPECT_EQ(stats.detected, stats.rendered) << "at " << distance << " m";
+    if (distance <= 3) {
+      EXPECT_LT(stats.max_error, kMaxCornerErrorPx) << "at " << distance << " m";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace twintag::sim

@@ -23,7 +23,8 @@ twintag_add_test(common_test
   LINK twintag::common)
 
 twintag_add_test(sim_test
-  SRCS sim/tag_rendering_test.cc
+  SRCS sim/world_test.cc sim/trajectory_test.cc sim/odometry_test.cc sim/lidar_test.cc
+       sim/tag_rendering_test.cc sim/simulator_test.cc
   LINK twintag::sim twintag::tagdb)
 
 twintag_add_test(mapping_test

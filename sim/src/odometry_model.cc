@@ -38,7 +38,8 @@ std::vector<OdomSample> SimulateOdometry(const TruthTrajectory& truth, const Odo
     if (!truth.samples[i].teleported) {
       increment = truth.samples[i - 1].map_from_base.inverse() * truth.samples[i].map_from_base;
     }
-    const bool moving = std::abs(increment.x) + std::abs(increment.y) + std::abs(increment.yaw) > 0.0;
+    // Rounding leaves ~1e-16 increments while standing; those are not motion.
+    const bool moving = std::abs(increment.x) + std::abs(increment.y) + std::abs(increment.yaw) > 1e-9;
     odom_from_base[i] = moving ? odom_from_base[i - 1] * model.Corrupt(increment, rng) : odom_from_base[i - 1];
   }
   std::vector<OdomSample> out;

@@ -34,3 +34,8 @@ twintag_add_test(mapping_test
 twintag_add_test(tagdb_test
   SRCS tagdb/tag_database_test.cc tagdb/detector_test.cc
   LINK twintag::tagdb opencv_core opencv_imgcodecs)
+
+twintag_add_test(e2e_test
+  SRCS e2e/cli_test.cc
+  LINK twintag::common twintag::mapping twintag::tagdb)
+add_dependencies(e2e_test twintag)

@@ -88,10 +88,10 @@ struct LaserSim {
 struct OdometryNoise {
   double trans_per_sqrt_m = 0.02;     // Std of translation error over 1 m.
   double trans_per_sqrt_rad = 0.005;  // Translation error per sqrt(rad) turned.
-  double rot_per_sqrt_rad = 0.02;     // Std of heading error over 1 rad turned.
-  double rot_per_sqrt_m = 0.01;       // Heading error per sqrt(m) travelled.
+  double rot_per_sqrt_rad = 0.01;     // Std of heading error over 1 rad turned.
+  double rot_per_sqrt_m = 0.005;      // Heading error per sqrt(m) travelled.
   double scale_bias = 0.01;           // Systematic: reported = (1 + b) * true distance.
-  double yaw_bias_per_m = 0.002;      // Systematic heading drift, rad per m.
+  double yaw_bias_per_m = 0.001;      // Systematic heading drift, rad per m.
 };
 
 struct OdometrySim {

@@ -1,0 +1,87 @@
+// The built `twintag` binary, end to end: exit codes, messages, and the
+// README's demo command producing a loadable dataset.
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "testing/temp_dir.h"
+#include "twintag/common/dataset.h"
+#include "twintag/mapping/map_io.h"
+#include "twintag/tagdb/tag_database.h"
+
+namespace twintag {
+namespace {
+
+namespace fs = std::filesystem;
+using twintag::testing::SourceDir;
+using twintag::testing::TempDir;
+using twintag::testing::TwintagBinary;
+using twintag::testing::WriteText;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together.
+};
+
+Result RunCommand(const std::string& command) {
+  Result result;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return result;
+  std::array<char, 4096> buffer;
+  size_t n = 0;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::string Twintag() { return "'" + TwintagBinary() + "'"; }
+
+TEST(Cli, HelpVersionAndUnknownCommands) {
+  EXPECT_EQ(RunCommand(Twintag() + " help").exit_code, 0);
+  EXPECT_NE(RunCommand(Twintag() + " help").output.find("simulate"), std::string::npos);
+  EXPECT_EQ(RunCommand(Twintag() + " --version").exit_code, 0);
+  EXPECT_EQ(RunCommand(Twintag() + " simulate --help").exit_code, 0);
+  EXPECT_EQ(RunCommand(Twintag() + " frobnicate").exit_code, 2);
+  EXPECT_EQ(RunCommand(Twintag()).exit_code, 2);
+  EXPECT_EQ(RunCommand(Twintag() + " simulate").exit_code, 2);  // Missing arguments.
+  EXPECT_EQ(RunCommand(Twintag() + " simulate w.yaml --out x --seed notanumber").exit_code, 2);
+}
+
+TEST(Cli, BadWorldExitsTwoNamingFileLineAndKeyAndWritesNothing) {
+  TempDir dir;
+  WriteText(dir / "w.yaml",
+            "format: twintag-world\nversion: 1\nname: w\nrobot: {start: [0, 0, 0], path: [[1, 0]]}\n"
+            "camera: {rate: 2, colour: true}\n");
+  const Result r = RunCommand(Twintag() + " simulate " + (dir / "w.yaml") + " --out " + (dir / "out"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(dir / "w.yaml:5: field 'camera.colour': unknown key"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  const Result missing = RunCommand(Twintag() + " simulate " + (dir / "nope.yaml") + " --out " + (dir / "out"));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("cannot open file"), std::string::npos) << missing.output;
+}
+
+// The README's first command ends in scripts/run-demo.sh; run exactly that.
+TEST(Cli, ReadmeDemoProducesTheFactoryDataset) {
+  TempDir dir;
+  const Result r = RunCommand("'" + SourceDir() + "/scripts/run-demo.sh' " + Twintag() + " " + (dir / "factory"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("wrote:"), std::string::npos);
+  const Dataset dataset = Dataset::Load(dir / "factory");
+  EXPECT_EQ(dataset.info.name, "factory");
+  EXPECT_GT(dataset.scans.size(), 1000u);
+  EXPECT_GT(dataset.images.size(), 300u);
+  EXPECT_EQ(dataset.scans.front().ranges_m.size(), 541u);
+  EXPECT_EQ(tagdb::ReadTagDatabase(dir / "factory/truth/tags.yaml").pairs.size(), 5u);
+  EXPECT_GT(mapping::ReadMap(dir / "factory/truth/map.yaml").width(), 600);
+}
+
+}  // namespace
+}  // namespace twintag

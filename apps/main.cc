@@ -32,8 +32,8 @@ void PrintHelp() {
       TWINTAG_VERSION);
   for (const Command& c : Commands()) std::printf("  %-12s %s\n", c.name, c.summary);
   std::printf(
-      "  %-12s %s\n  %-12s %s\n\nExit status: 0 success, 1 the job failed, 2 bad usage or bad input.\n", "help",
-      "show this help", "--version", "print the version");
+      "  %-12s %s\n  %-12s %s\n\nExit status: 0 success, 1 the job failed, 2 bad usage or bad input.\n",
+      "help", "show this help", "--version", "print the version");
 }
 
 }  // namespace

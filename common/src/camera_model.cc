@@ -1,9 +1,8 @@
 #include "twintag/common/camera_model.h"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <sstream>
-
-#include <Eigen/LU>
 
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/config.h"

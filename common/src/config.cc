@@ -40,8 +40,7 @@ ConfigNode ConfigNode::LoadFile(const std::string& path) {
   } catch (const YAML::BadFile&) {
     throw InputError({path, 0, ""}, "cannot open file");
   } catch (const YAML::Exception& e) {
-    throw InputError({path, e.mark.line >= 0 ? e.mark.line + 1 : 0, ""},
-                     "invalid YAML: " + e.msg);
+    throw InputError({path, e.mark.line >= 0 ? e.mark.line + 1 : 0, ""}, "invalid YAML: " + e.msg);
   }
   if (!state->node.IsMap()) throw InputError({path, 0, ""}, "expected a YAML mapping at the top level");
   return ConfigNode(state);
@@ -53,8 +52,7 @@ ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& so
   try {
     state->node = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError({source_name, e.mark.line >= 0 ? e.mark.line + 1 : 0, ""},
-                     "invalid YAML: " + e.msg);
+    throw InputError({source_name, e.mark.line >= 0 ? e.mark.line + 1 : 0, ""}, "invalid YAML: " + e.msg);
   }
   if (!state->node.IsMap()) {
     throw InputError({source_name, 0, ""}, "expected a YAML mapping at the top level");
@@ -222,8 +220,8 @@ std::vector<int> ConfigNode::GetInts(const std::string& key, size_t expected_siz
   const ConfigNode list = Make(child, key);
   if (!child.IsSequence()) list.Fail("", "expected a list of integers");
   if (expected_size != 0 && child.size() != expected_size) {
-    list.Fail("", "expected " + std::to_string(expected_size) + " integers, got " +
-                      std::to_string(child.size()));
+    list.Fail("",
+              "expected " + std::to_string(expected_size) + " integers, got " + std::to_string(child.size()));
   }
   std::vector<int> out;
   for (size_t i = 0; i < child.size(); ++i) {

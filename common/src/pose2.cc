@@ -56,8 +56,8 @@ Eigen::Isometry3d IsometryFromTranslationQuaternion(const Eigen::Vector3d& trans
   if (!(norm > 1e-9) || !std::isfinite(norm)) {
     throw std::invalid_argument("quaternion has zero or non-finite norm");
   }
-  const Eigen::Quaterniond q(quaternion_xyzw[3] / norm, quaternion_xyzw[0] / norm,
-                             quaternion_xyzw[1] / norm, quaternion_xyzw[2] / norm);
+  const Eigen::Quaterniond q(quaternion_xyzw[3] / norm, quaternion_xyzw[0] / norm, quaternion_xyzw[1] / norm,
+                             quaternion_xyzw[2] / norm);
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
   out.linear() = q.toRotationMatrix();
   out.translation() = translation;

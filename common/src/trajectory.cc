@@ -33,7 +33,8 @@ std::vector<TimedPose3> ReadTum(const std::string& path) {
     double v[8];
     for (int i = 0; i < 8; ++i) {
       if (!ParseDouble(fields[i], &v[i]) || !std::isfinite(v[i])) {
-        throw InputError({path, line_number, kFields[i]}, "expected a finite number, got '" + fields[i] + "'");
+        throw InputError({path, line_number, kFields[i]},
+                         "expected a finite number, got '" + fields[i] + "'");
       }
     }
     if (!poses.empty() && v[0] < poses.back().t) {
@@ -56,8 +57,8 @@ void WriteTumLine(std::ostream& out, double t, const Eigen::Isometry3d& pose) {
   const Eigen::Quaterniond q(pose.linear());
   char buffer[256];
   std::snprintf(buffer, sizeof(buffer), "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", t,
-                pose.translation().x(), pose.translation().y(), pose.translation().z(), q.x(), q.y(),
-                q.z(), q.w());
+                pose.translation().x(), pose.translation().y(), pose.translation().z(), q.x(), q.y(), q.z(),
+                q.w());
   out << buffer;
 }
 }  // namespace

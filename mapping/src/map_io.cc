@@ -67,7 +67,8 @@ PgmImage ReadPgm(const std::string& path) {
   image.width = ParseHeaderInt(path, data, &pos, "width");
   image.height = ParseHeaderInt(path, data, &pos, "height");
   const int maxval = ParseHeaderInt(path, data, &pos, "maxval");
-  if (image.width <= 0 || image.height <= 0) throw InputError({path, 0, "width"}, "PGM size must be positive");
+  if (image.width <= 0 || image.height <= 0)
+    throw InputError({path, 0, "width"}, "PGM size must be positive");
   if (maxval <= 0 || maxval > 255) {
     throw InputError({path, 0, "maxval"}, "PGM maxval must be 1..255, got " + std::to_string(maxval));
   }
@@ -79,9 +80,10 @@ PgmImage ReadPgm(const std::string& path) {
   if (binary) {
     ++pos;  // Exactly one whitespace byte separates the header from the data.
     if (data.size() - std::min(pos, data.size()) != count) {
-      throw InputError({path, 0, ""}, "PGM data has " + std::to_string(data.size() - std::min(pos, data.size())) +
-                                          " bytes but the header says " + std::to_string(image.width) + " x " +
-                                          std::to_string(image.height) + " = " + std::to_string(count));
+      throw InputError({path, 0, ""},
+                       "PGM data has " + std::to_string(data.size() - std::min(pos, data.size())) +
+                           " bytes but the header says " + std::to_string(image.width) + " x " +
+                           std::to_string(image.height) + " = " + std::to_string(count));
     }
     for (size_t i = 0; i < count; ++i) image.pixels[i] = static_cast<uint8_t>(data[pos + i]);
   } else {
@@ -93,10 +95,12 @@ PgmImage ReadPgm(const std::string& path) {
       }
       char* end = nullptr;
       const long v = std::strtol(token.c_str(), &end, 10);
-      if (*end != '\0' || v < 0 || v > maxval) throw InputError({path, 0, ""}, "bad PGM pixel '" + token + "'");
+      if (*end != '\0' || v < 0 || v > maxval)
+        throw InputError({path, 0, ""}, "bad PGM pixel '" + token + "'");
       image.pixels[i] = static_cast<uint8_t>(v);
     }
-    if (NextToken(data, &pos, &token)) throw InputError({path, 0, ""}, "PGM has more pixels than its header says");
+    if (NextToken(data, &pos, &token))
+      throw InputError({path, 0, ""}, "PGM has more pixels than its header says");
   }
   if (maxval != 255) {
     for (uint8_t& p : image.pixels) p = static_cast<uint8_t>(std::lround(p * 255.0 / maxval));
@@ -119,7 +123,8 @@ OccupancyGrid ReadMap(const std::string& yaml_path, MapMetadata* metadata_out) {
   m.negate = negate == 1;
   m.occupied_thresh = root.GetDouble("occupied_thresh", 0.65);
   m.free_thresh = root.GetDouble("free_thresh", 0.196);
-  if (!(m.occupied_thresh > 0.0 && m.occupied_thresh <= 1.0)) root.Fail("occupied_thresh", "must be in (0, 1]");
+  if (!(m.occupied_thresh > 0.0 && m.occupied_thresh <= 1.0))
+    root.Fail("occupied_thresh", "must be in (0, 1]");
   if (!(m.free_thresh >= 0.0 && m.free_thresh < m.occupied_thresh)) {
     root.Fail("free_thresh", "must be in [0, occupied_thresh)");
   }
@@ -137,7 +142,8 @@ OccupancyGrid ReadMap(const std::string& yaml_path, MapMetadata* metadata_out) {
 
   fs::path image_path(m.image);
   if (image_path.is_relative()) image_path = fs::path(yaml_path).parent_path() / image_path;
-  if (!fs::is_regular_file(image_path)) root.Fail("image", "image file '" + image_path.string() + "' does not exist");
+  if (!fs::is_regular_file(image_path))
+    root.Fail("image", "image file '" + image_path.string() + "' does not exist");
   const PgmImage image = ReadPgm(image_path.string());
 
   OccupancyGrid grid(image.width, image.height, m.resolution_m, m.origin);

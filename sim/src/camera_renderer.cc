@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -18,7 +17,8 @@ constexpr double kNoSurface = 0.25;     // Where a ray hits nothing.
 constexpr double kFullScaleDn = 240.0;  // DN of albedo 1 at gain 1.
 
 uint32_t Hash3(int32_t x, int32_t y, uint32_t seed) {
-  uint32_t h = static_cast<uint32_t>(x) * 0x8da6b343U ^ static_cast<uint32_t>(y) * 0xd8163841U ^ seed * 0xcb1ab31fU;
+  uint32_t h =
+      static_cast<uint32_t>(x) * 0x8da6b343U ^ static_cast<uint32_t>(y) * 0xd8163841U ^ seed * 0xcb1ab31fU;
   h ^= h >> 13;
   h *= 0x5bd1e995U;
   h ^= h >> 15;
@@ -58,18 +58,20 @@ double Fbm(double u, double v, uint32_t seed, double footprint_m) {
 double Seams(double coordinate, double period, double width, double footprint_m) {
   const double phase = coordinate / period - std::floor(coordinate / period);
   const double distance = std::min(phase, 1.0 - phase) * period;
-  const double coverage = std::clamp((0.5 * width + 0.5 * footprint_m - distance) / std::max(footprint_m, 1e-6),
-                                     0.0, 1.0) *
-                          std::min(1.0, width / std::max(footprint_m, 1e-6));
+  const double coverage =
+      std::clamp((0.5 * width + 0.5 * footprint_m - distance) / std::max(footprint_m, 1e-6), 0.0, 1.0) *
+      std::min(1.0, width / std::max(footprint_m, 1e-6));
   return 1.0 - 0.45 * coverage;
 }
 
 double Texture(const Surface& s, double u, double v, double footprint_m) {
   const double n = Fbm(u, v, s.texture_seed, footprint_m);
   switch (s.pattern) {
-    case Pattern::kNoise: return s.shade * (0.7 + 0.6 * n);
+    case Pattern::kNoise:
+      return s.shade * (0.7 + 0.6 * n);
     case Pattern::kPanels:
-      return s.shade * (0.8 + 0.4 * n) * Seams(u, 1.25, 0.015, footprint_m) * Seams(v, 2.0, 0.02, footprint_m);
+      return s.shade * (0.8 + 0.4 * n) * Seams(u, 1.25, 0.015, footprint_m) *
+             Seams(v, 2.0, 0.02, footprint_m);
     case Pattern::kFloor:
       return s.shade * (0.65 + 0.7 * n) * Seams(u, 1.0, 0.01, footprint_m) * Seams(v, 1.0, 0.01, footprint_m);
   }
@@ -99,9 +101,9 @@ std::vector<Eigen::Vector3d> Clip(const std::vector<Eigen::Vector3d>& polygon, c
 
 struct CameraRenderer::Buffers {
   int width = 0, height = 0;
-  std::vector<float> depth;       // Optical-axis depth of the nearest surface.
-  std::vector<int32_t> surface;   // Index into scene.surfaces, -1 for none.
-  std::vector<float> intensity;   // Linear albedo x light.
+  std::vector<float> depth;      // Optical-axis depth of the nearest surface.
+  std::vector<int32_t> surface;  // Index into scene.surfaces, -1 for none.
+  std::vector<float> intensity;  // Linear albedo x light.
 
   Buffers(int w, int h)
       : width(w),
@@ -129,13 +131,16 @@ CameraRenderer::CameraRenderer(const Scene& scene, const CameraSim& camera) : sc
   max_ray_y_ = 1.05 * max_y + 0.01;
 }
 
-bool CameraRenderer::PixelBounds(const std::vector<Eigen::Vector3d>& polygon_in_camera, int* x0, int* y0, int* x1,
-                                 int* y1) const {
+bool CameraRenderer::PixelBounds(const std::vector<Eigen::Vector3d>& polygon_in_camera, int* x0, int* y0,
+                                 int* x1, int* y1) const {
   // Clip to a frustum slightly wider than the image, where the distortion
   // model is monotonic, then project sampled edges.
   std::vector<Eigen::Vector3d> clipped = polygon_in_camera;
-  const ClipPlane planes[] = {{0, 0, 1, -kNear},       {-1, 0, max_ray_x_, 0}, {1, 0, max_ray_x_, 0},
-                              {0, -1, max_ray_y_, 0}, {0, 1, max_ray_y_, 0}};
+  const ClipPlane planes[] = {{0, 0, 1, -kNear},
+                              {-1, 0, max_ray_x_, 0},
+                              {1, 0, max_ray_x_, 0},
+                              {0, -1, max_ray_y_, 0},
+                              {0, 1, max_ray_y_, 0}};
   for (const ClipPlane& plane : planes) {
     clipped = Clip(clipped, plane);
     if (clipped.empty()) return false;
@@ -175,8 +180,8 @@ void CameraRenderer::RasterizeSurfaces(const Eigen::Isometry3d& camera_from_map,
     if (std::abs(plane_offset) < 1e-9) continue;  // Seen edge-on.
     int x0 = 0, y0 = 0, x1 = m.width - 1, y1 = m.height - 1;
     if (s.bounded()) {
-      const std::vector<Eigen::Vector3d> quad{o, o + s.extent_u * u_axis, o + s.extent_u * u_axis + s.extent_v * v_axis,
-                                              o + s.extent_v * v_axis};
+      const std::vector<Eigen::Vector3d> quad{
+          o, o + s.extent_u * u_axis, o + s.extent_u * u_axis + s.extent_v * v_axis, o + s.extent_v * v_axis};
       if (!PixelBounds(quad, &x0, &y0, &x1, &y1)) continue;
     }
     const double ou = o.dot(u_axis), ov = o.dot(v_axis);
@@ -212,7 +217,8 @@ void CameraRenderer::ShadeSurfaces(const Eigen::Isometry3d& camera_from_map, Buf
     const Eigen::Vector3d point = t * ray - o;
     const double cos_incidence = std::abs(u_axis.cross(v_axis).dot(ray)) / ray.norm();
     const double footprint = t * ray.norm() / m.fx / std::max(0.15, cos_incidence);
-    b->intensity[p] = static_cast<float>(s.light * Texture(s, point.dot(u_axis), point.dot(v_axis), footprint));
+    b->intensity[p] =
+        static_cast<float>(s.light * Texture(s, point.dot(u_axis), point.dot(v_axis), footprint));
   }
 }
 
@@ -293,7 +299,8 @@ void CameraRenderer::CompositeTags(const Eigen::Isometry3d& camera_from_map, Buf
 namespace {
 
 std::vector<TagProjection> ProjectWithDepth(const Scene& scene, const CameraModel& m,
-                                            const Eigen::Isometry3d& camera_from_map, const std::vector<float>& depth) {
+                                            const Eigen::Isometry3d& camera_from_map,
+                                            const std::vector<float>& depth) {
   std::vector<TagProjection> out;
   for (const SceneTag& tag : scene.tags) {
     const Eigen::Isometry3d camera_from_tag = camera_from_map * tag.map_from_tag;
@@ -391,7 +398,8 @@ GrayImage CameraRenderer::Render(const Eigen::Isometry3d& map_from_camera, const
     for (int x = 0; x < m.width; ++x) {
       double v = row[x];
       if (effects.sensor_noise) {
-        v += std::sqrt(camera_.read_noise_dn * camera_.read_noise_dn + camera_.shot_noise_gain * std::max(0.0, v)) *
+        v += std::sqrt(camera_.read_noise_dn * camera_.read_noise_dn +
+                       camera_.shot_noise_gain * std::max(0.0, v)) *
              unit(rng);
       }
       image.pixels[static_cast<size_t>(y) * m.width + x] =

@@ -28,8 +28,8 @@ Pose2 OdometryModel::Corrupt(const Pose2& true_increment, std::mt19937_64& rng) 
   return reported;
 }
 
-std::vector<OdomSample> SimulateOdometry(const TruthTrajectory& truth, const OdometrySim& spec, DriveType drive,
-                                         std::mt19937_64& rng) {
+std::vector<OdomSample> SimulateOdometry(const TruthTrajectory& truth, const OdometrySim& spec,
+                                         DriveType drive, std::mt19937_64& rng) {
   const OdometryModel model(spec.noise, drive);
   // Integrate at the truth rate, then sample.
   std::vector<Pose2> odom_from_base(truth.samples.size());
@@ -40,7 +40,8 @@ std::vector<OdomSample> SimulateOdometry(const TruthTrajectory& truth, const Odo
     }
     // Rounding leaves ~1e-16 increments while standing; those are not motion.
     const bool moving = std::abs(increment.x) + std::abs(increment.y) + std::abs(increment.yaw) > 1e-9;
-    odom_from_base[i] = moving ? odom_from_base[i - 1] * model.Corrupt(increment, rng) : odom_from_base[i - 1];
+    odom_from_base[i] =
+        moving ? odom_from_base[i - 1] * model.Corrupt(increment, rng) : odom_from_base[i - 1];
   }
   std::vector<OdomSample> out;
   const double period = 1.0 / spec.rate_hz;

@@ -29,8 +29,8 @@ uint32_t Hash(uint32_t x) {
 }
 
 // Vertical quad standing on segment a-b, seen from both sides.
-Surface WallQuad(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double height, double shade, Pattern pattern,
-                 uint32_t seed) {
+Surface WallQuad(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double height, double shade,
+                 Pattern pattern, uint32_t seed) {
   Surface s;
   const Eigen::Vector2d d = b - a;
   s.origin = Eigen::Vector3d(a.x(), a.y(), 0.0);

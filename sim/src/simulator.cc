@@ -8,12 +8,11 @@
 #include <exception>
 #include <filesystem>
 #include <mutex>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <sstream>
 #include <thread>
-
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/dataset.h"
@@ -133,7 +132,8 @@ SimulationSummary RunSimulation(const SimulateOptions& options) {
   for (size_t i = 1; i < truth.samples.size(); ++i) {
     if (!truth.samples[i].teleported) {
       summary.path_length_m +=
-          (truth.samples[i].map_from_base.translation() - truth.samples[i - 1].map_from_base.translation()).norm();
+          (truth.samples[i].map_from_base.translation() - truth.samples[i - 1].map_from_base.translation())
+              .norm();
     }
   }
 
@@ -144,7 +144,8 @@ SimulationSummary RunSimulation(const SimulateOptions& options) {
 
   // Odometry and ground truth.
   std::mt19937_64 odometry_rng(StreamSeed(seed, kOdometryStream));
-  const std::vector<OdomSample> odometry = SimulateOdometry(truth, world.odometry, world.robot.drive, odometry_rng);
+  const std::vector<OdomSample> odometry =
+      SimulateOdometry(truth, world.odometry, world.robot.drive, odometry_rng);
   WriteOdometry((staging / "odom.csv").string(), odometry);
   record("odom.csv");
   std::vector<TimedPose2> groundtruth;
@@ -193,15 +194,16 @@ SimulationSummary RunSimulation(const SimulateOptions& options) {
     std::exception_ptr failure;
     std::mutex failure_mutex;
     std::atomic<bool> failed{false};
-    const unsigned threads =
-        options.threads > 0 ? static_cast<unsigned>(options.threads) : std::max(1u, std::thread::hardware_concurrency());
+    const unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads)
+                                                 : std::max(1u, std::thread::hardware_concurrency());
     Progress progress("rendering", static_cast<long>(images.size()), options.progress);
     auto worker = [&]() {
       try {
         for (size_t k = next++; k < images.size(); k = next++) {
           const double t = images[k].t;
           const TruthSample& sample = truth.SampleAt(t);
-          const Eigen::Isometry3d map_from_camera = truth.PoseAt(t).ToIsometry3() * world.camera.base_from_camera;
+          const Eigen::Isometry3d map_from_camera =
+              truth.PoseAt(t).ToIsometry3() * world.camera.base_from_camera;
           std::mt19937_64 rng(StreamSeed(seed, kImageStreamBase + k));
           const ImageEffects effects = renderer.DrawEffects(sample.yaw_rate_radps, rng);
           const GrayImage image = renderer.Render(map_from_camera, effects, rng, &frames[k].projections);

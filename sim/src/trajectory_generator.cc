@@ -31,9 +31,15 @@ class Controller {
         const Waypoint& w = robot_.path[i];
         const bool last = round == robot_.repeat - 1 && i + 1 == robot_.path.size();
         switch (w.kind) {
-          case Waypoint::Kind::kKidnap: Kidnap(w); break;
-          case Waypoint::Kind::kStop: Drive(w, /*stop=*/true); break;
-          case Waypoint::Kind::kPass: Drive(w, /*stop=*/last); break;
+          case Waypoint::Kind::kKidnap:
+            Kidnap(w);
+            break;
+          case Waypoint::Kind::kStop:
+            Drive(w, /*stop=*/true);
+            break;
+          case Waypoint::Kind::kPass:
+            Drive(w, /*stop=*/last);
+            break;
         }
       }
     }
@@ -85,8 +91,7 @@ class Controller {
 
   void Drive(const Waypoint& w, bool stop) {
     const double start_t = state_.t;
-    const double budget =
-        TimeBudget((w.position - state_.map_from_base.translation()).norm());
+    const double budget = TimeBudget((w.position - state_.map_from_base.translation()).norm());
     const double a = robot_.max_accel_mps2 * dt_;
     const double alpha = robot_.max_yaw_accel_radps2 * dt_;
     constexpr double kArrival = 0.01;
@@ -139,7 +144,8 @@ class Controller {
         if (std::abs(error) < 0.002 && std::abs(w_) < 0.01) break;
         // Largest rate from which we can still brake before the target.
         const double braking = std::sqrt(2.0 * robot_.max_yaw_accel_radps2 * std::abs(error));
-        const double w_target = std::copysign(std::min({robot_.max_yaw_rate_radps, braking, 3.0 * std::abs(error)}), error);
+        const double w_target =
+            std::copysign(std::min({robot_.max_yaw_rate_radps, braking, 3.0 * std::abs(error)}), error);
         w_ = Approach(w_, w_target, alpha);
         Step(0.0, 0.0, w_);
       }

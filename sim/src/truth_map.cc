@@ -82,7 +82,8 @@ mapping::OccupancyGrid RasterizeTruthMap(const World& world, double resolution_m
   while (!queue.empty()) {
     const Eigen::Vector2i c = queue.front();
     queue.pop_front();
-    const Eigen::Vector2i neighbours[4] = {{c.x() + 1, c.y()}, {c.x() - 1, c.y()}, {c.x(), c.y() + 1}, {c.x(), c.y() - 1}};
+    const Eigen::Vector2i neighbours[4] = {
+        {c.x() + 1, c.y()}, {c.x() - 1, c.y()}, {c.x(), c.y() + 1}, {c.x(), c.y() - 1}};
     for (const Eigen::Vector2i& nb : neighbours) {
       if (grid.InBounds(nb.x(), nb.y()) && grid.at(nb.x(), nb.y()) == mapping::kUnknown) {
         grid.set(nb.x(), nb.y(), mapping::kFree);

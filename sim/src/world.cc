@@ -156,11 +156,11 @@ void ParseCamera(const ConfigNode& node, CameraSim* camera) {
     const double slope = 1.0 + r2 * (3.0 * k1 + r2 * (5.0 * k2 + 7.0 * r2 * k3));
     if (slope <= 0.0 || r > 10.0) node.Fail("distortion", "radial distortion folds over inside the image");
   }
-  const std::vector<double> position = node.Has("position") ? node.GetDoubles("position", 3)
-                                                            : std::vector<double>{0.15, 0.0, 0.45};
-  camera->base_from_camera = ForwardCameraMount({position[0], position[1], position[2]},
-                                         node.GetDouble("yaw_deg", 0.0) * kDegToRad,
-                                         node.GetDouble("pitch_deg", 0.0) * kDegToRad);
+  const std::vector<double> position =
+      node.Has("position") ? node.GetDoubles("position", 3) : std::vector<double>{0.15, 0.0, 0.45};
+  camera->base_from_camera =
+      ForwardCameraMount({position[0], position[1], position[2]}, node.GetDouble("yaw_deg", 0.0) * kDegToRad,
+                         node.GetDouble("pitch_deg", 0.0) * kDegToRad);
   camera->exposure_s = NonNegative(node, "exposure", 0.015);
   camera->blur_sigma_min_px = NonNegative(node, "blur_sigma_min", 0.5);
   camera->blur_sigma_max_px = NonNegative(node, "blur_sigma_max", 0.9);
@@ -245,7 +245,8 @@ CameraModel DefaultC920Model() {
   return model;
 }
 
-Eigen::Isometry3d ForwardCameraMount(const Eigen::Vector3d& position_in_base, double yaw_rad, double pitch_rad) {
+Eigen::Isometry3d ForwardCameraMount(const Eigen::Vector3d& position_in_base, double yaw_rad,
+                                     double pitch_rad) {
   Eigen::Matrix3d base_from_optical;
   base_from_optical << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
@@ -262,10 +263,20 @@ Eigen::Isometry3d MapFromTag(const Box& box, const TagGroup& group, size_t index
   Eigen::Vector2d normal_in_box(1.0, 0.0);
   double half_depth = 0.5 * box.size.x();
   switch (group.face) {
-    case BoxFace::kFront: break;
-    case BoxFace::kBack: normal_in_box = {-1, 0}; half_depth = 0.5 * box.size.x(); break;
-    case BoxFace::kLeft: normal_in_box = {0, 1}; half_depth = 0.5 * box.size.y(); break;
-    case BoxFace::kRight: normal_in_box = {0, -1}; half_depth = 0.5 * box.size.y(); break;
+    case BoxFace::kFront:
+      break;
+    case BoxFace::kBack:
+      normal_in_box = {-1, 0};
+      half_depth = 0.5 * box.size.x();
+      break;
+    case BoxFace::kLeft:
+      normal_in_box = {0, 1};
+      half_depth = 0.5 * box.size.y();
+      break;
+    case BoxFace::kRight:
+      normal_in_box = {0, -1};
+      half_depth = 0.5 * box.size.y();
+      break;
   }
   const Pose2 map_from_box(box.center.x(), box.center.y(), box.yaw_rad);
   const Eigen::Vector2d normal = map_from_box.rotation() * normal_in_box;
@@ -293,7 +304,8 @@ World ReadWorld(const std::string& path, const std::string& variant) {
   root.MarkUsed("variants");
   if (root.Has("variants")) {
     for (const std::string& name : root.Child("variants").Keys()) {
-      if (!root.Child("variants").Child(name).IsMap()) root.Child("variants").Fail(name, "expected a mapping");
+      if (!root.Child("variants").Child(name).IsMap())
+        root.Child("variants").Fail(name, "expected a mapping");
     }
   }
 
@@ -373,7 +385,8 @@ World ReadWorld(const std::string& path, const std::string& variant) {
                            "tag id " + std::to_string(id) + " is not in " + world.tags.family);
         }
         if (!ids.insert(id).second) {
-          throw InputError({path, 0, "boxes." + box.name + ".tags"}, "duplicate tag id " + std::to_string(id));
+          throw InputError({path, 0, "boxes." + box.name + ".tags"},
+                           "duplicate tag id " + std::to_string(id));
         }
       }
     }

@@ -62,7 +62,8 @@ std::vector<TagDetection> TagDetector::Detect(const uint8_t* gray, int width, in
     // The 3.3 library puts pixel centres at +0.5 (its corner origin is the
     // image's top-left edge); we use OpenCV's convention, centres at integers.
     for (int k = 0; k < 4; ++k) {
-      detection.corners_px[k] = Eigen::Vector2d(d->p[k][0] - kLibraryPixelOffset, d->p[k][1] - kLibraryPixelOffset);
+      detection.corners_px[k] =
+          Eigen::Vector2d(d->p[k][0] - kLibraryPixelOffset, d->p[k][1] - kLibraryPixelOffset);
     }
     detection.center_px = Eigen::Vector2d(d->c[0] - kLibraryPixelOffset, d->c[1] - kLibraryPixelOffset);
     out.push_back(detection);

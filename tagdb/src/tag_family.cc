@@ -18,9 +18,9 @@ struct FamilyEntry {
   void (*destroy)(void*);
 };
 
-#define TWINTAG_FAMILY(NAME)                                                        \
-  FamilyEntry {                                                                     \
-    #NAME, []() -> void* { return NAME##_create(); },                               \
+#define TWINTAG_FAMILY(NAME)                                                      \
+  FamilyEntry {                                                                   \
+#NAME, []() -> void* { return NAME##_create(); },                               \
         [](void* family) { NAME##_destroy(static_cast<apriltag_family_t*>(family)); } \
   }
 

@@ -1,9 +1,9 @@
 #include "twintag/common/atomic_output.h"
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <stdexcept>
-
-#include <gtest/gtest.h>
 
 #include "testing/temp_dir.h"
 #include "twintag/common/errors.h"

@@ -1,8 +1,8 @@
 #include "twintag/common/camera_model.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "testing/temp_dir.h"
 
@@ -54,10 +54,11 @@ TEST(CameraModel, YamlRoundTrip) {
 
 TEST(CameraModel, WrongMatrixSizeAndModelAreErrors) {
   TempDir dir;
-  WriteText(dir / "bad.yaml",
-            "image_width: 640\nimage_height: 480\ncamera_name: c\n"
-            "camera_matrix: {rows: 2, cols: 3, data: [1, 0, 1, 0, 1, 1]}\n"
-            "distortion_model: plumb_bob\ndistortion_coefficients: {rows: 1, cols: 5, data: [0, 0, 0, 0, 0]}\n");
+  WriteText(
+      dir / "bad.yaml",
+      "image_width: 640\nimage_height: 480\ncamera_name: c\n"
+      "camera_matrix: {rows: 2, cols: 3, data: [1, 0, 1, 0, 1, 1]}\n"
+      "distortion_model: plumb_bob\ndistortion_coefficients: {rows: 1, cols: 5, data: [0, 0, 0, 0, 0]}\n");
   try {
     ReadCameraYaml(dir / "bad.yaml");
     FAIL();
@@ -65,10 +66,11 @@ TEST(CameraModel, WrongMatrixSizeAndModelAreErrors) {
     EXPECT_EQ(e.location().field, "camera_matrix.rows");
     EXPECT_EQ(e.location().line, 4);
   }
-  WriteText(dir / "fisheye.yaml",
-            "image_width: 640\nimage_height: 480\ncamera_name: c\n"
-            "camera_matrix: {rows: 3, cols: 3, data: [500, 0, 320, 0, 500, 240, 0, 0, 1]}\n"
-            "distortion_model: equidistant\ndistortion_coefficients: {rows: 1, cols: 4, data: [0, 0, 0, 0]}\n");
+  WriteText(
+      dir / "fisheye.yaml",
+      "image_width: 640\nimage_height: 480\ncamera_name: c\n"
+      "camera_matrix: {rows: 3, cols: 3, data: [500, 0, 320, 0, 500, 240, 0, 0, 1]}\n"
+      "distortion_model: equidistant\ndistortion_coefficients: {rows: 1, cols: 4, data: [0, 0, 0, 0]}\n");
   EXPECT_THROW(ReadCameraYaml(dir / "fisheye.yaml"), InputError);
 }
 

@@ -6,7 +6,8 @@ namespace twintag {
 namespace {
 
 TEST(ConfigNode, ReadsTypedValues) {
-  const ConfigNode root = ConfigNode::LoadString("a: 1.5\nb: 3\nc: text\nd: true\ne: [1, 2, 3]\n", "test.yaml");
+  const ConfigNode root =
+      ConfigNode::LoadString("a: 1.5\nb: 3\nc: text\nd: true\ne: [1, 2, 3]\n", "test.yaml");
   EXPECT_DOUBLE_EQ(root.GetDouble("a"), 1.5);
   EXPECT_EQ(root.GetInt("b"), 3);
   EXPECT_EQ(root.GetString("c"), "text");

@@ -1,8 +1,8 @@
 #include "twintag/common/csv.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "testing/temp_dir.h"
 

@@ -1,9 +1,9 @@
 #include "twintag/common/dataset.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
-
-#include <gtest/gtest.h>
 
 #include "testing/temp_dir.h"
 

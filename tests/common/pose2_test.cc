@@ -1,8 +1,8 @@
 #include "twintag/common/pose2.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace twintag {
 namespace {

@@ -1,14 +1,13 @@
 // The built `twintag` binary, end to end: exit codes, messages, and the
 // README's demo command producing a loadable dataset.
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-
-#include <gtest/gtest.h>
 
 #include "testing/temp_dir.h"
 #include "twintag/common/dataset.h"
@@ -61,9 +60,11 @@ TEST(Cli, BadWorldExitsTwoNamingFileLineAndKeyAndWritesNothing) {
             "camera: {rate: 2, colour: true}\n");
   const Result r = RunCommand(Twintag() + " simulate " + (dir / "w.yaml") + " --out " + (dir / "out"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(dir / "w.yaml:5: field 'camera.colour': unknown key"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(dir / "w.yaml:5: field 'camera.colour': unknown key"), std::string::npos)
+      << r.output;
   EXPECT_FALSE(fs::exists(dir / "out"));
-  const Result missing = RunCommand(Twintag() + " simulate " + (dir / "nope.yaml") + " --out " + (dir / "out"));
+  const Result missing =
+      RunCommand(Twintag() + " simulate " + (dir / "nope.yaml") + " --out " + (dir / "out"));
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.output.find("cannot open file"), std::string::npos) << missing.output;
 }
@@ -71,7 +72,8 @@ TEST(Cli, BadWorldExitsTwoNamingFileLineAndKeyAndWritesNothing) {
 // The README's first command ends in scripts/run-demo.sh; run exactly that.
 TEST(Cli, ReadmeDemoProducesTheFactoryDataset) {
   TempDir dir;
-  const Result r = RunCommand("'" + SourceDir() + "/scripts/run-demo.sh' " + Twintag() + " " + (dir / "factory"));
+  const Result r =
+      RunCommand("'" + SourceDir() + "/scripts/run-demo.sh' " + Twintag() + " " + (dir / "factory"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("wrote:"), std::string::npos);
   const Dataset dataset = Dataset::Load(dir / "factory");

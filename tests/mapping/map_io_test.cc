@@ -1,8 +1,8 @@
 #include "twintag/mapping/map_io.h"
 
-#include <filesystem>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "testing/temp_dir.h"
 #include "twintag/common/errors.h"
@@ -48,8 +48,9 @@ TEST(MapIo, CellLookupUsesTheLowerLeftOrigin) {
 
 TEST(MapIo, PgmSizeDisagreeingWithHeaderIsAnError) {
   TempDir dir;
-  WriteText(dir / "map.yaml", "image: map.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
-                              "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  WriteText(dir / "map.yaml",
+            "image: map.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
+            "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   WriteText(dir / "map.pgm", std::string("P5\n4 3\n255\n") + std::string(10, '\xfe'));
   try {
     ReadMap(dir / "map.yaml");

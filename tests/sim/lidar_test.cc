@@ -1,10 +1,10 @@
 // A simulated scan must agree with the truth map: every return lands on an
 // occupied cell of the rasterised world.
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "testing/temp_dir.h"
 #include "twintag/sim/lidar_simulator.h"

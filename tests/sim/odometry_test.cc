@@ -2,18 +2,18 @@
 // proportional to distance and rotation, plus the systematic biases, at any
 // integration rate.
 
-#include "twintag/sim/odometry_model.h"
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include <gtest/gtest.h>
+#include "twintag/sim/odometry_model.h"
 
 namespace twintag::sim {
 namespace {
 
 constexpr int kTrials = 4000;
-constexpr double kStdRelTol = 0.06;   // ~3 sigma of a std estimate from 4000 samples.
+constexpr double kStdRelTol = 0.06;  // ~3 sigma of a std estimate from 4000 samples.
 constexpr double kMeanAbsTol = 0.002;
 
 struct Moments {

@@ -1,8 +1,8 @@
 #include "twintag/sim/simulator.h"
 
-#include <filesystem>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "testing/temp_dir.h"
 #include "twintag/common/dataset.h"

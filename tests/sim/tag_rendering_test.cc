@@ -1,11 +1,11 @@
 // Rendered tags must be what a real C920 would give the AprilTag library:
 // detected at 1-5 m, with corners close to the true projection.
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "sim/sim_test_world.h"
 #include "twintag/sim/camera_renderer.h"
@@ -62,9 +62,9 @@ TEST(TagRendering, DetectedAtOneToFiveMetresWithAccurateCorners) {
       }
     }
     const double rms = std::sqrt(stats.sum_sq / std::max(1, stats.corners));
-    std::printf("distance %d m: detected %d/%d, corner RMS %.3f px, max %.3f px, mean (%.3f, %.3f) px\n", distance,
-                stats.detected, stats.rendered, rms, stats.max_error, stats.sum.x() / std::max(1, stats.corners),
-                stats.sum.y() / std::max(1, stats.corners));
+    std::printf("distance %d m: detected %d/%d, corner RMS %.3f px, max %.3f px, mean (%.3f, %.3f) px\n",
+                distance, stats.detected, stats.rendered, rms, stats.max_error,
+                stats.sum.x() / std::max(1, stats.corners), stats.sum.y() / std::max(1, stats.corners));
     EXPECT_GT(stats.rendered, 0);
     EXPECT_EQ(stats.detected, stats.rendered) << "at " << distance << " m";
     if (distance <= 3) {

@@ -1,8 +1,8 @@
-#include "twintag/sim/trajectory_generator.h"
+#include <gtest/gtest.h>
 
 #include <cmath>
 
-#include <gtest/gtest.h>
+#include "twintag/sim/trajectory_generator.h"
 
 namespace twintag::sim {
 namespace {

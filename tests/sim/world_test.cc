@@ -1,8 +1,8 @@
 #include "twintag/sim/world.h"
 
-#include <filesystem>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "testing/temp_dir.h"
 #include "twintag/common/config.h"
@@ -38,7 +38,8 @@ TEST(World, BundledWorldsAndVariantsParse) {
 
 TEST(World, DefaultsAreThePapersSensors) {
   TempDir dir;
-  WriteText(dir / "w.yaml", "format: twintag-world\nversion: 1\nname: w\nrobot: {start: [0, 0, 0], path: [[1, 0]]}\n");
+  WriteText(dir / "w.yaml",
+            "format: twintag-world\nversion: 1\nname: w\nrobot: {start: [0, 0, 0], path: [[1, 0]]}\n");
   const World world = ReadWorld(dir / "w.yaml");
   EXPECT_EQ(world.laser.spec.beams, 541);  // SICK S300: 270 deg at 0.5 deg.
   EXPECT_NEAR(world.laser.spec.angle_min_rad, -135.0 * M_PI / 180.0, 1e-12);
@@ -52,7 +53,8 @@ TEST(World, ErrorsNameTheKeyAndLine) {
   TempDir dir;
   const std::string head = "format: twintag-world\nversion: 1\nname: w\n";
   const std::string robot = "robot: {start: [0, 0, 0], path: [[1, 0]]}\n";
-  auto expect_error = [&](const std::string& text, const std::string& field, const std::string& variant = "") {
+  auto expect_error = [&](const std::string& text, const std::string& field,
+                          const std::string& variant = "") {
     WriteText(dir / "w.yaml", text);
     try {
       ReadWorld(dir / "w.yaml", variant);
@@ -66,13 +68,21 @@ TEST(World, ErrorsNameTheKeyAndLine) {
   expect_error(head + robot + "laser: {fov_deg: 270, increment_dg: 0.5}\n", "laser.increment_dg");
   expect_error(head + "robot: {start: [0, 0, 0], path: []}\n", "robot.path");
   expect_error(head + "robot: {drive: tank, start: [0, 0, 0], path: [[1, 0]]}\n", "robot.drive");
-  expect_error(head + robot + "boxes:\n  - {center: [3, 0], size: [1, 1], tags: [{face: top, ids: [0], offsets: [0]}]}\n",
-               "boxes[0].tags[0].face");
-  expect_error(head + robot + "boxes:\n  - {center: [3, 0], size: [1, 1], tags: [{face: front, ids: [0, 1], offsets: [0]}]}\n",
-               "boxes[0].tags[0].offsets");
-  expect_error(head + robot + "boxes:\n  - {name: a, center: [3, 0], size: [1, 1], tags: [{face: front, ids: [0, 0], offsets: [0, 1]}]}\n",
+  expect_error(
+      head + robot +
+          "boxes:\n  - {center: [3, 0], size: [1, 1], tags: [{face: top, ids: [0], offsets: [0]}]}\n",
+      "boxes[0].tags[0].face");
+  expect_error(
+      head + robot +
+          "boxes:\n  - {center: [3, 0], size: [1, 1], tags: [{face: front, ids: [0, 1], offsets: [0]}]}\n",
+      "boxes[0].tags[0].offsets");
+  expect_error(head + robot +
+                   "boxes:\n  - {name: a, center: [3, 0], size: [1, 1], tags: [{face: front, ids: [0, 0], "
+                   "offsets: [0, 1]}]}\n",
                "boxes.a.tags");
-  expect_error(head + robot + "boxes:\n  - {name: a, center: [3, 0], size: [1, 1], tags: [{face: front, ids: [9999], offsets: [0]}]}\n",
+  expect_error(head + robot +
+                   "boxes:\n  - {name: a, center: [3, 0], size: [1, 1], tags: [{face: front, ids: [9999], "
+                   "offsets: [0]}]}\n",
                "boxes.a.tags");
   expect_error(head + robot + "camera: {distortion: [0, -2, 0, 0, 0]}\n", "camera.distortion");
   expect_error(head + robot, "variants.fast", "fast");
@@ -82,7 +92,8 @@ TEST(World, ErrorsNameTheKeyAndLine) {
 TEST(World, VariantsOverrideOnlyWhatTheyName) {
   TempDir dir;
   WriteText(dir / "w.yaml",
-            "format: twintag-world\nversion: 1\nname: w\nrobot: {start: [0, 0, 0], max_speed: 0.4, path: [[1, 0], [2, 0]]}\n"
+            "format: twintag-world\nversion: 1\nname: w\nrobot: {start: [0, 0, 0], max_speed: 0.4, path: "
+            "[[1, 0], [2, 0]]}\n"
             "camera: {rate: 4}\nvariants:\n  fast:\n    robot: {path: [[1, 0]]}\n    camera: {rate: 1}\n");
   const World full = ReadWorld(dir / "w.yaml");
   const World fast = ReadWorld(dir / "w.yaml", "fast");

@@ -3,15 +3,15 @@
 
 #include "twintag/tagdb/detector.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
-
-#include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <regex>
 
 #include "testing/temp_dir.h"
 
@@ -31,7 +31,8 @@ std::vector<ReferenceTag> ReadReference(const std::string& path) {
   const std::regex number(R"([-+]?[0-9]*\.?[0-9]+)");
   for (std::string line; std::getline(in, line);) {
     std::vector<double> values;
-    for (auto it = std::sregex_iterator(line.begin(), line.end(), number); it != std::sregex_iterator(); ++it) {
+    for (auto it = std::sregex_iterator(line.begin(), line.end(), number); it != std::sregex_iterator();
+         ++it) {
       values.push_back(std::stod(it->str()));
     }
     if (values.size() != 9) continue;

@@ -72,8 +72,9 @@ TEST(TagDatabase, ErrorsNameLineAndKey) {
                "tags[0].orientation", "zero norm");
   expect_error(head + "tags:\n  - {id: 3, size: 0.1, positon: [0, 0, 0], orientation: [0, 0, 0, 1]}\n",
                "tags[0].position", "missing");
-  expect_error(head + "tags:\n  - {id: 3, size: 0.1, position: [0, 0, 0], orientation: [0, 0, 0, 1], "
-                      "covariance: [1, 2]}\n",
+  expect_error(head +
+                   "tags:\n  - {id: 3, size: 0.1, position: [0, 0, 0], orientation: [0, 0, 0, 1], "
+                   "covariance: [1, 2]}\n",
                "tags[0].covariance", "36 numbers");
   expect_error("format: twintag-tagdb\nversion: 9\nframe: map\nfamily: tag36h11\ntags: []\n", "version",
                "unsupported version 9");
@@ -88,7 +89,7 @@ TEST(TagFamily, BitmapHasTheBlackBorderAndWhiteRing) {
   const std::vector<uint8_t> bitmap = family->Bitmap(0);
   ASSERT_EQ(bitmap.size(), 100u);
   for (int i = 0; i < 10; ++i) {
-    EXPECT_EQ(bitmap[i], 255);           // White ring, top row.
+    EXPECT_EQ(bitmap[i], 255);             // White ring, top row.
     EXPECT_EQ(bitmap[10 + 1 + i % 8], 0);  // Black border, second row.
   }
   EXPECT_THROW(family->Bitmap(587), std::out_of_range);

@@ -2,11 +2,10 @@
 // Pinhole camera with OpenCV/ROS plumb_bob distortion (k1, k2, p1, p2, k3).
 // Pixel convention: integer coordinates are pixel centres (OpenCV).
 
+#include <Eigen/Core>
 #include <array>
 #include <optional>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "twintag/common/errors.h"
 

@@ -12,8 +12,8 @@
 namespace twintag {
 
 enum class NonFinite {
-  kReject,        // Only finite numbers.
-  kAllowInfNan,   // "inf", "-inf" and "nan" accepted (scan ranges).
+  kReject,       // Only finite numbers.
+  kAllowInfNan,  // "inf", "-inf" and "nan" accepted (scan ranges).
 };
 
 class CsvReader {

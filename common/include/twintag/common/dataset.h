@@ -2,11 +2,10 @@
 // The twintag-dataset folder (version 1): dataset.yaml, odom.csv, scans.csv,
 // images.csv, camera.yaml and optionally groundtruth.tum. See docs/formats.md.
 
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "twintag/common/camera_model.h"
 #include "twintag/common/errors.h"
@@ -87,8 +86,8 @@ struct Dataset {
   DatasetInfo info;
   std::vector<OdomSample> odometry;
   std::vector<Scan> scans;
-  std::vector<ImageRecord> images;           // Empty without a camera.
-  std::optional<CameraModel> camera;         // Present with a camera block.
+  std::vector<ImageRecord> images;    // Empty without a camera.
+  std::optional<CameraModel> camera;  // Present with a camera block.
   std::optional<std::vector<TimedPose3>> groundtruth;
 
   static Dataset Load(const std::string& directory);

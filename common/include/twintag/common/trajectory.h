@@ -1,11 +1,10 @@
 #pragma once
 // Timed poses and the TUM trajectory format ("t x y z qx qy qz qw").
 
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "twintag/common/pose2.h"
 

@@ -2,10 +2,9 @@
 // A 2D occupancy grid in the map frame. Row 0 is the bottom row (lowest y),
 // as in nav2's OccupancyGrid message; the PGM file stores it flipped.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "twintag/common/pose2.h"
 

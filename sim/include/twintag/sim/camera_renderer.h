@@ -4,13 +4,12 @@
 // does), supersampled AprilTag plates, then exposure, motion and optical blur,
 // vignetting and sensor noise.
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "twintag/sim/scene.h"
 #include "twintag/sim/world.h"
@@ -25,9 +24,9 @@ struct GrayImage {
 
 // Per-image photometric effects, drawn by the simulator.
 struct ImageEffects {
-  double gain = 1.0;              // Exposure multiplier.
-  double blur_sigma_px = 0.0;     // Gaussian optical blur.
-  double motion_blur_px = 0.0;    // Horizontal smear length (signed).
+  double gain = 1.0;            // Exposure multiplier.
+  double blur_sigma_px = 0.0;   // Gaussian optical blur.
+  double motion_blur_px = 0.0;  // Horizontal smear length (signed).
   bool sensor_noise = true;
 };
 
@@ -35,7 +34,7 @@ struct TagProjection {
   int id = 0;
   std::array<Eigen::Vector2d, 4> corners_px;  // Detector order (see tag_family.h).
   double distance_m = 0.0;                    // Camera to tag centre.
-  bool visible = false;  // All corners in the image, unoccluded, facing the camera.
+  bool visible = false;                       // All corners in the image, unoccluded, facing the camera.
 };
 
 class CameraRenderer {
@@ -43,8 +42,8 @@ class CameraRenderer {
   CameraRenderer(const Scene& scene, const CameraSim& camera);
 
   // With `projections`, also the true tag corners seen in this image.
-  GrayImage Render(const Eigen::Isometry3d& map_from_camera, const ImageEffects& effects, std::mt19937_64& rng,
-                   std::vector<TagProjection>* projections = nullptr) const;
+  GrayImage Render(const Eigen::Isometry3d& map_from_camera, const ImageEffects& effects,
+                   std::mt19937_64& rng, std::vector<TagProjection>* projections = nullptr) const;
   // True tag corner pixels, with visibility from the scene's depth.
   std::vector<TagProjection> ProjectTags(const Eigen::Isometry3d& map_from_camera) const;
 
@@ -62,7 +61,7 @@ class CameraRenderer {
   const Scene& scene_;
   CameraSim camera_;
   std::vector<Eigen::Vector2f> rays_;  // Undistorted (x/z, y/z) of each pixel centre.
-  double max_ray_x_ = 1.0;  // Frustum half-widths (x/z, y/z) just beyond the image.
+  double max_ray_x_ = 1.0;             // Frustum half-widths (x/z, y/z) just beyond the image.
   double max_ray_y_ = 1.0;
 };
 

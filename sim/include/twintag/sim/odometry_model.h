@@ -24,7 +24,7 @@ class OdometryModel {
 
 // Integrates the corrupted increments along the truth (teleports are not
 // seen) and samples odom_from_base at `rate_hz`, starting at the identity.
-std::vector<OdomSample> SimulateOdometry(const TruthTrajectory& truth, const OdometrySim& spec, DriveType drive,
-                                         std::mt19937_64& rng);
+std::vector<OdomSample> SimulateOdometry(const TruthTrajectory& truth, const OdometrySim& spec,
+                                         DriveType drive, std::mt19937_64& rng);
 
 }  // namespace twintag::sim

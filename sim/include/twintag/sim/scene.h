@@ -2,12 +2,11 @@
 // Geometry derived from a World once: the 2D segments the LiDAR sees, the
 // textured planar surfaces and tag plates the camera sees.
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "twintag/sim/world.h"
 
@@ -48,10 +47,10 @@ struct SceneTag {
   int id = 0;
   double size_m = 0.16;
   Eigen::Isometry3d map_from_tag = Eigen::Isometry3d::Identity();
-  int total_width = 10;            // Bitmap cells across.
-  double cell_m = 0.02;            // Edge of one bitmap cell.
-  double margin_m = 0.01;          // White paper beyond the bitmap.
-  std::vector<uint8_t> bitmap;     // Row 0 at the top.
+  int total_width = 10;         // Bitmap cells across.
+  double cell_m = 0.02;         // Edge of one bitmap cell.
+  double margin_m = 0.01;       // White paper beyond the bitmap.
+  std::vector<uint8_t> bitmap;  // Row 0 at the top.
 
   double plate_half_width() const { return 0.5 * total_width * cell_m + margin_m; }
   // Albedo-free value in [0, 1] at a point of the tag plane (x right, y up).

@@ -9,12 +9,12 @@ namespace twintag::sim {
 
 struct SimulateOptions {
   std::string world_file;
-  std::string variant;   // Empty = the world as written.
+  std::string variant;  // Empty = the world as written.
   std::string out_dir;
   std::optional<int> seed;  // Default: the world's `seed`.
   bool overwrite = false;
   bool progress = true;
-  int threads = 0;           // Rendering threads; 0 = all cores.
+  int threads = 0;  // Rendering threads; 0 = all cores.
   double map_resolution_m = 0.05;
 
   std::string Check() const;  // Empty if valid, else the reason.
@@ -32,9 +32,9 @@ struct SimulationSummary {
   int tags = 0;
   int pairs = 0;
   int kidnaps = 0;
-  int tag_sightings = 0;  // Fully visible tags summed over images.
+  int tag_sightings = 0;                // Fully visible tags summed over images.
   double final_odometry_error_m = 0.0;  // |truth - odometry| at the end, frames aligned at the start.
-  std::vector<std::string> files;  // Relative to out_dir.
+  std::vector<std::string> files;       // Relative to out_dir.
   double wall_time_s = 0.0;
 };
 

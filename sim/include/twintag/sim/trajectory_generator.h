@@ -38,6 +38,7 @@ struct TruthTrajectory {
 };
 
 // Throws InputError (naming robot.path[i]) if a waypoint cannot be reached.
-TruthTrajectory GenerateTrajectory(const RobotSpec& robot, const std::string& world_file, double dt_s = 0.005);
+TruthTrajectory GenerateTrajectory(const RobotSpec& robot, const std::string& world_file,
+                                   double dt_s = 0.005);
 
 }  // namespace twintag::sim

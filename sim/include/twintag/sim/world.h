@@ -3,12 +3,11 @@
 // geometry, tags on equipment faces, the robot's path and sensor settings.
 // Documented in docs/worlds.md.
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "twintag/common/camera_model.h"
 #include "twintag/common/dataset.h"
@@ -78,7 +77,7 @@ struct RobotSpec {
 struct LaserSim {
   LaserSpec spec;
   double rate_hz = 12.5;
-  double range_noise_m = 0.01;  // Gaussian, per beam.
+  double range_noise_m = 0.01;           // Gaussian, per beam.
   double no_return_probability = 0.002;  // Written as inf.
   double invalid_probability = 0.001;    // Written as nan.
 };
@@ -120,7 +119,7 @@ struct CameraSim {
   double shot_noise_gain = 0.04;  // Variance (DN^2) per DN of signal.
   double exposure_jitter = 0.15;  // Log-normal sigma of the per-image gain.
   double vignetting = 0.25;
-  int antialias = 4;              // Supersamples per pixel side on tags.
+  int antialias = 4;                 // Supersamples per pixel side on tags.
   std::string image_format = "png";  // png or jpg.
   int jpeg_quality = 95;
 };
@@ -128,7 +127,7 @@ struct CameraSim {
 struct World {
   std::string name;
   std::string source_file;
-  TagSpec tags;           // Family and default size.
+  TagSpec tags;                // Family and default size.
   double tag_margin_m = 0.01;  // White paper beyond the bitmap's white ring.
   std::vector<Wall> walls;
   std::vector<Box> boxes;

@@ -4,26 +4,25 @@
 // (left-bottom, right-bottom, right-top, left-top of the printed tag) and the
 // pixel-centre convention of OpenCV (integer = centre of a pixel).
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 namespace twintag::tagdb {
 
 struct DetectorOptions {
   std::string family = "tag36h11";
-  double decimate = 1.0;       // quad_decimate: >1 is faster, less precise.
-  double blur_sigma = 0.0;     // quad_sigma: Gaussian blur before quads.
+  double decimate = 1.0;    // quad_decimate: >1 is faster, less precise.
+  double blur_sigma = 0.0;  // quad_sigma: Gaussian blur before quads.
   bool refine_edges = true;
   int threads = 1;
-  int max_hamming = 0;         // Bits corrected; 0 keeps false positives rare.
+  int max_hamming = 0;  // Bits corrected; 0 keeps false positives rare.
   double min_decision_margin = 20.0;
 
-  std::string Check() const;   // Empty if valid, else the reason.
+  std::string Check() const;  // Empty if valid, else the reason.
 };
 
 struct TagDetection {

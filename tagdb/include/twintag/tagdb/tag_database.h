@@ -2,13 +2,12 @@
 // The tag database (twintag-tagdb version 1): surveyed map_from_tag poses,
 // their uncertainty, and the pairs usable for dual-tag start-up.
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 namespace twintag::tagdb {
 

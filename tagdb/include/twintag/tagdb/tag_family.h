@@ -2,13 +2,12 @@
 // AprilTag families and their printed bitmaps, without exposing the C
 // library's headers.
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace twintag::tagdb {
 

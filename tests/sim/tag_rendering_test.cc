@@ -16,6 +16,13 @@ namespace twintag::sim {
 namespace {
 
 constexpr double kMaxCornerErrorPx = 0.5;  // The bound at <= 3 m.
+constexpr int kMaxDistance = 11;
+// A 16 cm tag36h11 on a 1280 x 720 C920 is 1.8 px per cell at 10 m: real
+// detectors find it reliably to about 8 m and rarely past 10 m. The renderer
+// must be neither harder nor easier than that.
+constexpr int kReliableUpToM = 8;
+constexpr double kReliableRate = 0.9;
+constexpr double kMaxRateAt11M = 0.5;
 
 struct DistanceStats {
   int rendered = 0;
@@ -26,7 +33,7 @@ struct DistanceStats {
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
 };
 
-TEST(TagRendering, DetectedAtOneToFiveMetresWithAccurateCorners) {
+TEST(TagRendering, DetectedAtTheRangesOfARealC920WithAccurateCorners) {
   const World world = testing::TagPanelWorld({0, 1}, {-0.3, 0.3}, /*tag_height_m=*/0.6);
   const Scene scene = Scene::Build(world);
   CameraSim camera;  // C920 defaults.
@@ -35,7 +42,7 @@ TEST(TagRendering, DetectedAtOneToFiveMetresWithAccurateCorners) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> yaw_jitter(-0.25, 0.25), lateral(-0.4, 0.4);
 
-  for (int distance = 1; distance <= 5; ++distance) {
+  for (int distance = 1; distance <= kMaxDistance; ++distance) {
     DistanceStats stats;
     for (int view = 0; view < 8; ++view) {
       // Robot facing the panel (-x) from `distance` m, camera 0.45 m high.
@@ -65,8 +72,17 @@ TEST(TagRendering, DetectedAtOneToFiveMetresWithAccurateCorners) {
     std::printf("distance %d m: detected %d/%d, corner RMS %.3f px, max %.3f px, mean (%.3f, %.3f) px\n",
                 distance, stats.detected, stats.rendered, rms, stats.max_error,
                 stats.sum.x() / std::max(1, stats.corners), stats.sum.y() / std::max(1, stats.corners));
-    EXPECT_GT(stats.rendered, 0);
-    EXPECT_EQ(stats.detected, stats.rendered) << "at " << distance << " m";
+    ASSERT_GT(stats.rendered, 0);
+    const double rate = static_cast<double>(stats.detected) / stats.rendered;
+    if (distance <= 5) {
+      EXPECT_EQ(stats.detected, stats.rendered) << "at " << distance << " m";
+    }
+    if (distance <= kReliableUpToM) {
+      EXPECT_GE(rate, kReliableRate) << "at " << distance << " m";
+    }
+    if (distance == 11) {
+      EXPECT_LE(rate, kMaxRateAt11M);
+    }
     if (distance <= 3) {
       EXPECT_LT(stats.max_error, kMaxCornerErrorPx) << "at " << distance << " m";
     }

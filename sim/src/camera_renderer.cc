@@ -100,7 +100,14 @@ std::vector<Eigen::Vector3d> Clip(const std::vector<Eigen::Vector3d>& polygon, c
 }  // namespace
 
 struct CameraRenderer::Buffers {
+  // A surface's plane in the camera frame, computed once per image.
+  struct SurfaceInCamera {
+    Eigen::Vector3d u_axis, v_axis, normal;
+    double plane_offset = 0.0;  // normal . origin
+    double origin_u = 0.0, origin_v = 0.0;
+  };
   int width = 0, height = 0;
+  std::vector<SurfaceInCamera> surfaces;
   std::vector<float> depth;      // Optical-axis depth of the nearest surface.
   std::vector<int32_t> surface;  // Index into scene.surfaces, -1 for none.
   std::vector<float> intensity;  // Linear albedo x light.
@@ -170,6 +177,7 @@ bool CameraRenderer::PixelBounds(const std::vector<Eigen::Vector3d>& polygon_in_
 
 void CameraRenderer::RasterizeSurfaces(const Eigen::Isometry3d& camera_from_map, Buffers* b) const {
   const CameraModel& m = camera_.model;
+  b->surfaces.resize(scene_.surfaces.size());
   for (size_t index = 0; index < scene_.surfaces.size(); ++index) {
     const Surface& s = scene_.surfaces[index];
     const Eigen::Vector3d o = camera_from_map * s.origin;
@@ -177,6 +185,7 @@ void CameraRenderer::RasterizeSurfaces(const Eigen::Isometry3d& camera_from_map,
     const Eigen::Vector3d v_axis = camera_from_map.linear() * s.axis_v;
     const Eigen::Vector3d n = u_axis.cross(v_axis);
     const double plane_offset = n.dot(o);
+    b->surfaces[index] = {u_axis, v_axis, n, plane_offset, o.dot(u_axis), o.dot(v_axis)};
     if (std::abs(plane_offset) < 1e-9) continue;  // Seen edge-on.
     int x0 = 0, y0 = 0, x1 = m.width - 1, y1 = m.height - 1;
     if (s.bounded()) {
@@ -203,22 +212,21 @@ void CameraRenderer::RasterizeSurfaces(const Eigen::Isometry3d& camera_from_map,
   }
 }
 
-void CameraRenderer::ShadeSurfaces(const Eigen::Isometry3d& camera_from_map, Buffers* b) const {
+void CameraRenderer::ShadeSurfaces(Buffers* b) const {
   const CameraModel& m = camera_.model;
   for (size_t p = 0; p < b->surface.size(); ++p) {
     const int32_t index = b->surface[p];
     if (index < 0) continue;
     const Surface& s = scene_.surfaces[index];
-    const Eigen::Vector3d o = camera_from_map * s.origin;
-    const Eigen::Vector3d u_axis = camera_from_map.linear() * s.axis_u;
-    const Eigen::Vector3d v_axis = camera_from_map.linear() * s.axis_v;
+    const Buffers::SurfaceInCamera& c = b->surfaces[index];
     const Eigen::Vector3d ray(rays_[p].x(), rays_[p].y(), 1.0);
     const double t = b->depth[p];
-    const Eigen::Vector3d point = t * ray - o;
-    const double cos_incidence = std::abs(u_axis.cross(v_axis).dot(ray)) / ray.norm();
-    const double footprint = t * ray.norm() / m.fx / std::max(0.15, cos_incidence);
-    b->intensity[p] =
-        static_cast<float>(s.light * Texture(s, point.dot(u_axis), point.dot(v_axis), footprint));
+    const Eigen::Vector3d point = t * ray;
+    const double ray_norm = ray.norm();
+    const double cos_incidence = std::abs(c.normal.dot(ray)) / ray_norm;
+    const double footprint = t * ray_norm / m.fx / std::max(0.15, cos_incidence);
+    b->intensity[p] = static_cast<float>(
+        s.light * Texture(s, point.dot(c.u_axis) - c.origin_u, point.dot(c.v_axis) - c.origin_v, footprint));
   }
 }
 
@@ -361,7 +369,7 @@ GrayImage CameraRenderer::Render(const Eigen::Isometry3d& map_from_camera, const
   const Eigen::Isometry3d camera_from_map = map_from_camera.inverse();
   RasterizeSurfaces(camera_from_map, &buffers);
   if (projections) *projections = ProjectWithDepth(scene_, m, camera_from_map, buffers.depth);
-  ShadeSurfaces(camera_from_map, &buffers);
+  ShadeSurfaces(&buffers);
   CompositeTags(camera_from_map, &buffers);
 
   cv::Mat linear(m.height, m.width, CV_32F, buffers.intensity.data());

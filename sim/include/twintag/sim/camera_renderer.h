@@ -53,7 +53,7 @@ class CameraRenderer {
  private:
   struct Buffers;
   void RasterizeSurfaces(const Eigen::Isometry3d& camera_from_map, Buffers* buffers) const;
-  void ShadeSurfaces(const Eigen::Isometry3d& camera_from_map, Buffers* buffers) const;
+  void ShadeSurfaces(Buffers* buffers) const;
   void CompositeTags(const Eigen::Isometry3d& camera_from_map, Buffers* buffers) const;
   bool PixelBounds(const std::vector<Eigen::Vector3d>& polygon_in_camera, int* x0, int* y0, int* x1,
                    int* y1) const;

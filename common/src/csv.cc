@@ -92,6 +92,13 @@ double CsvReader::Double(size_t column, NonFinite policy) const {
   return value;
 }
 
+double CsvReader::Timestamp(size_t column) {
+  const double t = Double(column);
+  if (t < previous_timestamp_) Fail(column, "timestamp goes backwards");
+  previous_timestamp_ = t;
+  return t;
+}
+
 std::string CsvReader::String(size_t column) const { return std::string(fields_.at(column)); }
 
 void CsvReader::Fail(size_t column, const std::string& message) const {

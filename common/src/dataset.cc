@@ -44,10 +44,6 @@ Eigen::Isometry3d ReadPose3(const ConfigNode& node, const std::string& key) {
   }
 }
 
-void CheckMonotonic(const CsvReader& reader, double previous, double t) {
-  if (t < previous) reader.Fail(0, "timestamp goes backwards");
-}
-
 }  // namespace
 
 DatasetInfo ReadDatasetInfo(const std::string& path) {
@@ -109,12 +105,9 @@ DatasetInfo ReadDatasetInfo(const std::string& path) {
 std::vector<OdomSample> ReadOdometry(const std::string& path) {
   CsvReader reader(path, {"t", "x", "y", "yaw"});
   std::vector<OdomSample> out;
-  double previous = -INFINITY;
   while (reader.Next()) {
     OdomSample s;
-    s.t = reader.Double(0);
-    CheckMonotonic(reader, previous, s.t);
-    previous = s.t;
+    s.t = reader.Timestamp(0);
     s.odom_from_base = {reader.Double(1), reader.Double(2), reader.Double(3)};
     out.push_back(s);
   }
@@ -126,12 +119,9 @@ std::vector<Scan> ReadScans(const std::string& path, int expected_beams) {
   for (int i = 0; i < expected_beams; ++i) header.push_back("r" + std::to_string(i));
   CsvReader reader(path, header);
   std::vector<Scan> out;
-  double previous = -INFINITY;
   while (reader.Next()) {
     Scan s;
-    s.t = reader.Double(0);
-    CheckMonotonic(reader, previous, s.t);
-    previous = s.t;
+    s.t = reader.Timestamp(0);
     s.ranges_m.resize(expected_beams);
     for (int i = 0; i < expected_beams; ++i) {
       const double r = reader.Double(i + 1, NonFinite::kAllowInfNan);
@@ -147,12 +137,9 @@ std::vector<ImageRecord> ReadImageIndex(const std::string& path, const std::stri
                                         bool check_files) {
   CsvReader reader(path, {"t", "file"});
   std::vector<ImageRecord> out;
-  double previous = -INFINITY;
   while (reader.Next()) {
     ImageRecord r;
-    r.t = reader.Double(0);
-    CheckMonotonic(reader, previous, r.t);
-    previous = r.t;
+    r.t = reader.Timestamp(0);
     r.file = reader.String(1);
     if (r.file.empty()) reader.Fail(1, "empty file name");
     if (fs::path(r.file).is_absolute()) reader.Fail(1, "file must be relative to the dataset folder");

@@ -128,6 +128,9 @@ SimulationSummary RunSimulation(const SimulateOptions& options) {
   const TruthTrajectory truth = GenerateTrajectory(world.robot, world.source_file);
   CheckClearance(world, truth);
   const Scene scene = Scene::Build(world);
+  // Before the long sensor work, so a world too large to rasterise fails fast.
+  const mapping::OccupancyGrid truth_map =
+      RasterizeTruthMap(world, options.map_resolution_m, FreeSeeds(world));
   summary.duration_s = truth.duration();
   for (size_t i = 1; i < truth.samples.size(); ++i) {
     if (!truth.samples[i].teleported) {
@@ -266,8 +269,7 @@ SimulationSummary RunSimulation(const SimulateOptions& options) {
   record("truth/tags.yaml");
   summary.tags = static_cast<int>(truth_tags.tags.size());
   summary.pairs = static_cast<int>(truth_tags.pairs.size());
-  mapping::WriteMap((staging / "truth" / "map.yaml").string(),
-                    RasterizeTruthMap(world, options.map_resolution_m, FreeSeeds(world)));
+  mapping::WriteMap((staging / "truth" / "map.yaml").string(), truth_map);
   record("truth/map.yaml");
   record("truth/map.pgm");
   WriteFileAtomically((staging / "truth" / "kidnaps.csv").string(), [&](std::ostream& stream) {

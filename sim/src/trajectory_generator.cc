@@ -9,6 +9,8 @@ namespace twintag::sim {
 
 namespace {
 
+constexpr double kMaxDurationS = 6.0 * 3600.0;
+
 double Clamp(double v, double limit) { return std::max(-limit, std::min(limit, v)); }
 
 // Moves `current` toward `target` by at most `step`.
@@ -50,6 +52,10 @@ class Controller {
 
  private:
   void Step(double forward, double lateral, double yaw_rate) {
+    if (static_cast<double>(out_.samples.size()) * dt_ > kMaxDurationS) {
+      throw InputError({world_file_, 0, "robot.path"},
+                       "the run would last more than 6 hours of simulated time");
+    }
     // Exact integration of a constant twist over dt.
     const Pose2& p = state_.map_from_base;
     const double dyaw = yaw_rate * dt_;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <deque>
 
+#include "twintag/common/errors.h"
 #include "twintag/sim/scene.h"
 
 namespace twintag::sim {
@@ -42,8 +43,16 @@ mapping::OccupancyGrid RasterizeTruthMap(const World& world, double resolution_m
   hi += Eigen::Vector2d::Constant(kMarginM);
   // Snap the origin to the resolution so maps of one world line up.
   lo = (lo / resolution_m).array().floor().matrix() * resolution_m;
-  const int width = static_cast<int>(std::ceil((hi.x() - lo.x()) / resolution_m));
-  const int height = static_cast<int>(std::ceil((hi.y() - lo.y()) / resolution_m));
+  const double cells_x = std::ceil((hi.x() - lo.x()) / resolution_m);
+  const double cells_y = std::ceil((hi.y() - lo.y()) / resolution_m);
+  constexpr double kMaxCells = 2e8;  // 200 MB of int8.
+  if (!(cells_x * cells_y <= kMaxCells)) {
+    throw InputError({world.source_file, 0, ""}, "the world spans " + std::to_string(hi.x() - lo.x()) +
+                                                     " x " + std::to_string(hi.y() - lo.y()) +
+                                                     " m: too large for a truth map at this resolution");
+  }
+  const int width = static_cast<int>(cells_x);
+  const int height = static_cast<int>(cells_y);
   mapping::OccupancyGrid grid(width, height, resolution_m, Pose2(lo.x(), lo.y(), 0.0));
 
   // Boundaries: dense samples along every segment mark each cell it crosses.

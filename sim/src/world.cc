@@ -39,6 +39,14 @@ double NonNegative(const ConfigNode& node, const std::string& key, double fallba
   return v;
 }
 
+// A positive value with a sanity ceiling, so a typo cannot ask for a
+// billion images or beams.
+double Bounded(const ConfigNode& node, const std::string& key, double fallback, double max) {
+  const double v = Positive(node, key, fallback);
+  if (v > max) node.Fail(key, "must be at most " + std::to_string(static_cast<long>(max)));
+  return v;
+}
+
 double Probability(const ConfigNode& node, const std::string& key, double fallback) {
   const double v = node.GetDouble(key, fallback);
   if (!(v >= 0.0 && v < 1.0)) node.Fail(key, "must be in [0, 1)");
@@ -92,7 +100,7 @@ Box ParseBox(const ConfigNode& node, const World& world) {
 
 void ParseLaser(const ConfigNode& node, LaserSim* laser) {
   LaserSpec& spec = laser->spec;
-  laser->rate_hz = Positive(node, "rate", 12.5);
+  laser->rate_hz = Bounded(node, "rate", 12.5, 100.0);
   if (node.Has("base_from_laser")) {
     const std::vector<double> v = node.GetDoubles("base_from_laser", 3);
     spec.base_from_laser = {v[0], v[1], v[2]};
@@ -100,6 +108,7 @@ void ParseLaser(const ConfigNode& node, LaserSim* laser) {
   spec.height_m = Positive(node, "height", 0.3);
   const double fov = Positive(node, "fov_deg", 270.0) * kDegToRad;
   spec.angle_increment_rad = Positive(node, "increment_deg", 0.5) * kDegToRad;
+  if (fov / spec.angle_increment_rad > 20000.0) node.Fail("increment_deg", "gives more than 20000 beams");
   spec.beams = static_cast<int>(std::lround(fov / spec.angle_increment_rad)) + 1;
   if (fov > 2.0 * M_PI + 1e-9) node.Fail("fov_deg", "must be at most 360");
   if (fov >= 2.0 * M_PI - 1e-9) spec.beams -= 1;  // A full circle does not repeat its first beam.
@@ -114,7 +123,7 @@ void ParseLaser(const ConfigNode& node, LaserSim* laser) {
 }
 
 void ParseOdometry(const ConfigNode& node, OdometrySim* odometry) {
-  odometry->rate_hz = Positive(node, "rate", 50.0);
+  odometry->rate_hz = Bounded(node, "rate", 50.0, 200.0);
   OdometryNoise& n = odometry->noise;
   n.trans_per_sqrt_m = NonNegative(node, "trans_per_sqrt_m", n.trans_per_sqrt_m);
   n.trans_per_sqrt_rad = NonNegative(node, "trans_per_sqrt_rad", n.trans_per_sqrt_rad);
@@ -128,7 +137,7 @@ void ParseOdometry(const ConfigNode& node, OdometrySim* odometry) {
 
 void ParseCamera(const ConfigNode& node, CameraSim* camera) {
   camera->enabled = node.GetBool("enabled", true);
-  camera->rate_hz = Positive(node, "rate", 3.0);
+  camera->rate_hz = Bounded(node, "rate", 3.0, 60.0);
   camera->time_offset_s = NonNegative(node, "time_offset", 0.05);
   const int width = node.GetInt("width", 1280);
   const int height = node.GetInt("height", 720);

@@ -88,6 +88,20 @@ TEST(Simulator, BadWorldLeavesNoOutput) {
   }
 }
 
+TEST(Simulator, WorldTooLargeToRasteriseFailsBeforeSimulating) {
+  TempDir dir;
+  WriteText(dir / "huge.yaml",
+            "format: twintag-world\nversion: 1\nname: huge\n"
+            "walls: [{points: [[0, 0], [100000, 0], [100000, 100000]], height: 3}]\n"
+            "robot: {start: [5, 5, 0], path: [[6, 5]]}\n");
+  SimulateOptions options;
+  options.world_file = dir / "huge.yaml";
+  options.out_dir = dir / "out";
+  options.progress = false;
+  EXPECT_THROW(RunSimulation(options), InputError);
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 TEST(Simulator, RefusesToOverwriteWithoutPermission) {
   TempDir dir;
   WriteText(dir / "tiny.yaml", kTinyWorld);

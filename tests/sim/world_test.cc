@@ -86,6 +86,8 @@ TEST(World, ErrorsNameTheKeyAndLine) {
                "boxes.a.tags");
   expect_error(head + robot + "camera: {distortion: [0, -2, 0, 0, 0]}\n", "camera.distortion");
   expect_error(head + robot, "variants.fast", "fast");
+  expect_error(head + robot + "camera: {rate: 1000}\n", "camera.rate");
+  expect_error(head + robot + "laser: {increment_deg: 0.0001}\n", "laser.increment_deg");
   expect_error("format: twintag-world\nversion: 2\nname: w\n" + robot, "version");
 }
 

@@ -29,6 +29,8 @@ class CsvReader {
   const std::string& path() const { return path_; }
 
   double Double(size_t column, NonFinite policy = NonFinite::kReject) const;
+  // A finite timestamp that must not be earlier than the previous row's.
+  double Timestamp(size_t column);
   std::string String(size_t column) const;
   [[noreturn]] void Fail(size_t column, const std::string& message) const;
   [[noreturn]] void FailLine(const std::string& message) const;
@@ -40,6 +42,7 @@ class CsvReader {
   std::string line_;
   std::vector<std::string_view> fields_;
   int line_number_ = 0;
+  double previous_timestamp_ = -1e300;
 };
 
 // Parses a whole token as a double; false if it is not one.

@@ -11,6 +11,12 @@ endif()
 
 option(TWINTAG_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TWINTAG_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
+option(TWINTAG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(TWINTAG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

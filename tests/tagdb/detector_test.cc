@@ -11,7 +11,7 @@
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <regex>
+#include <sstream>
 
 #include "testing/temp_dir.h"
 
@@ -28,13 +28,14 @@ struct ReferenceTag {
 std::vector<ReferenceTag> ReadReference(const std::string& path) {
   std::ifstream in(path);
   std::vector<ReferenceTag> out;
-  const std::regex number(R"([-+]?[0-9]*\.?[0-9]+)");
   for (std::string line; std::getline(in, line);) {
-    std::vector<double> values;
-    for (auto it = std::sregex_iterator(line.begin(), line.end(), number); it != std::sregex_iterator();
-         ++it) {
-      values.push_back(std::stod(it->str()));
+    // "id, (x y) x4": keep the numbers, drop the punctuation.
+    for (char& c : line) {
+      if (c == ',' || c == '(' || c == ')') c = ' ';
     }
+    std::istringstream tokens(line);
+    std::vector<double> values;
+    for (double v; tokens >> v;) values.push_back(v);
     if (values.size() != 9) continue;
     ReferenceTag tag;
     tag.id = static_cast<int>(values[0]);

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (any
+# report fails the run). Assumes the dependencies are installed (test.sh).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build_dir="${1:-build-sanitize}"
+jobs="$(nproc 2>/dev/null || echo 2)"
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTWINTAG_BUILD_TESTS=ON -DTWINTAG_SANITIZE=ON
+cmake --build "$build_dir" -j "$jobs"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+cd "$build_dir"
+ctest --output-on-failure -j "$jobs" --timeout 1800

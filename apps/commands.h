@@ -7,5 +7,7 @@
 namespace twintag::apps {
 
 int RunSimulate(int argc, char** argv);
+int RunImport(int argc, char** argv);
+int RunEval(int argc, char** argv);
 
 }  // namespace twintag::apps

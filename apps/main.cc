@@ -20,6 +20,8 @@ struct Command {
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"simulate", "simulate a world file into a dataset with its truth", &twintag::apps::RunSimulate},
+      {"import", "import a recording (CARMEN log) into a dataset", &twintag::apps::RunImport},
+      {"eval", "evaluate a trajectory (SLAM benchmark relations)", &twintag::apps::RunEval},
   };
   return commands;
 }

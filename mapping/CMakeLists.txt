@@ -4,4 +4,7 @@ twintag_add_library(twintag_mapping
   SRCS
     src/occupancy_grid.cc
     src/map_io.cc
-  PUBLIC_LINK twintag::common)
+    src/carmen_import.cc
+    src/relations.cc
+  PUBLIC_LINK twintag::common
+  PRIVATE_LINK ZLIB::ZLIB)

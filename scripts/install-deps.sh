@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config ccache git
   libeigen3-dev libceres-dev libpcl-dev liboctomap-dev libapriltag-dev
-  libopencv-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libopencv-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -28,8 +28,8 @@ twintag_add_test(sim_test
   LINK twintag::sim twintag::tagdb)
 
 twintag_add_test(mapping_test
-  SRCS mapping/map_io_test.cc
-  LINK twintag::mapping)
+  SRCS mapping/map_io_test.cc mapping/carmen_import_test.cc mapping/relations_test.cc
+  LINK twintag::mapping ZLIB::ZLIB)
 
 twintag_add_test(tagdb_test
   SRCS tagdb/tag_database_test.cc tagdb/detector_test.cc

@@ -153,7 +153,7 @@ std::vector<ImageRecord> ReadImageIndex(const std::string& path, const std::stri
 
 void WriteDatasetInfo(const std::string& path, const DatasetInfo& info) {
   std::ostringstream out;
-  out.precision(10);
+  out.precision(15);  // Bearings of hundreds of beams must round-trip.
   const LaserSpec& l = info.laser;
   out << "format: " << kDatasetFormat << "\n"
       << "version: " << kDatasetVersion << "\n"
@@ -247,6 +247,20 @@ Dataset Dataset::Load(const std::string& directory) {
     d.images = ReadImageIndex(d.PathOf("images.csv"), directory, /*check_files=*/true);
   }
   if (fs::exists(d.PathOf("groundtruth.tum"))) d.groundtruth = ReadTum(d.PathOf("groundtruth.tum"));
+  if (fs::exists(d.PathOf("scan_odom.csv"))) {
+    const std::string path = d.PathOf("scan_odom.csv");
+    d.scan_odometry = ReadOdometry(path);
+    if (d.scan_odometry->size() != d.scans.size()) {
+      throw InputError({path, 0, ""}, "has " + std::to_string(d.scan_odometry->size()) +
+                                          " rows but scans.csv has " + std::to_string(d.scans.size()));
+    }
+    for (size_t i = 0; i < d.scans.size(); ++i) {
+      if ((*d.scan_odometry)[i].t != d.scans[i].t) {
+        throw InputError({path, static_cast<int>(i) + 2, "t"},
+                         "does not match the timestamp of scan " + std::to_string(i) + " in scans.csv");
+      }
+    }
+  }
   return d;
 }
 

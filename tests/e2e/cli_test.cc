@@ -23,13 +23,13 @@ using twintag::testing::TempDir;
 using twintag::testing::TwintagBinary;
 using twintag::testing::WriteText;
 
-struct Result {
+struct RunResult {
   int exit_code = -1;
   std::string output;  // stdout and stderr together.
 };
 
-Result RunCommand(const std::string& command) {
-  Result result;
+RunResult RunCommand(const std::string& command) {
+  RunResult result;
   FILE* pipe = popen((command + " 2>&1").c_str(), "r");
   if (!pipe) return result;
   std::array<char, 4096> buffer;
@@ -58,21 +58,48 @@ TEST(Cli, BadWorldExitsTwoNamingFileLineAndKeyAndWritesNothing) {
   WriteText(dir / "w.yaml",
             "format: twintag-world\nversion: 1\nname: w\nrobot: {start: [0, 0, 0], path: [[1, 0]]}\n"
             "camera: {rate: 2, colour: true}\n");
-  const Result r = RunCommand(Twintag() + " simulate " + (dir / "w.yaml") + " --out " + (dir / "out"));
+  const RunResult r = RunCommand(Twintag() + " simulate " + (dir / "w.yaml") + " --out " + (dir / "out"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(dir / "w.yaml:5: field 'camera.colour': unknown key"), std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(dir / "out"));
-  const Result missing =
+  const RunResult missing =
       RunCommand(Twintag() + " simulate " + (dir / "nope.yaml") + " --out " + (dir / "out"));
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.output.find("cannot open file"), std::string::npos) << missing.output;
 }
 
+TEST(Cli, ImportAndEvalReportBadInputWithFileAndLine) {
+  TempDir dir;
+  WriteText(dir / "log.clf", "FLASER 2 1.0 2.0 0 0 0 0 0 0 5.0 host 5.0\nFLASER 2 1.0\n");
+  const RunResult bad =
+      RunCommand(Twintag() + " import carmen " + (dir / "log.clf") + " --out " + (dir / "d"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find(dir / "log.clf:2: field 'FLASER'"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "d"));
+  const RunResult skipped = RunCommand(Twintag() + " import carmen " + (dir / "log.clf") + " --out " +
+                                       (dir / "d") + " --skip-bad-lines");
+  EXPECT_EQ(skipped.exit_code, 0) << skipped.output;
+  EXPECT_NE(skipped.output.find("1 lines skipped"), std::string::npos) << skipped.output;
+
+  WriteText(dir / "p.tum", "5.0 0 0 0 0 0 0 1\n6.0 1 0 0 0 0 0 1\n");
+  WriteText(dir / "r.relations", "5.0 6.0 1 0 0 0 0 0\n");
+  const RunResult eval = RunCommand(Twintag() + " eval relations --poses " + (dir / "p.tum") +
+                                    " --relations " + (dir / "r.relations") + " --json " + (dir / "r.json"));
+  EXPECT_EQ(eval.exit_code, 0) << eval.output;
+  EXPECT_NE(eval.output.find("\"relations\": 1"), std::string::npos) << eval.output;
+  EXPECT_TRUE(fs::exists(dir / "r.json"));
+  WriteText(dir / "r.relations", "5.0 7.0 1 0 0 0 0 0\n");
+  EXPECT_EQ(RunCommand(Twintag() + " eval relations --poses " + (dir / "p.tum") + " --relations " +
+                       (dir / "r.relations"))
+                .exit_code,
+            2);
+}
+
 // The README's first command ends in scripts/run-demo.sh; run exactly that.
 TEST(Cli, ReadmeDemoProducesTheFactoryDataset) {
   TempDir dir;
-  const Result r =
+  const RunResult r =
       RunCommand("'" + SourceDir() + "/scripts/run-demo.sh' " + Twintag() + " " + (dir / "factory"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("wrote:"), std::string::npos);

@@ -1,0 +1,44 @@
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "commands.h"
+#include "twintag/common/atomic_output.h"
+#include "twintag/common/trajectory.h"
+#include "twintag/mapping/relations.h"
+
+namespace twintag::apps {
+
+int RunEval(int argc, char** argv) {
+  CLI::App app{"Evaluate a trajectory", "twintag eval"};
+  app.require_subcommand(1);
+  CLI::App* relations = app.add_subcommand(
+      "relations", "the SLAM benchmark metric (Kuemmerle et al. 2009) against a .relations file");
+  std::string poses_path, relations_path, json_path;
+  mapping::RelationsOptions options;
+  relations->add_option("--poses", poses_path, "estimated trajectory (TUM), one pose per scan")->required();
+  relations->add_option("--relations", relations_path, "reference relations (t1 t2 x y z roll pitch yaw)")
+      ->required();
+  relations->add_option("--json", json_path, "also write the result as JSON to this file");
+  relations->add_flag("--skip-missing", options.skip_missing, "evaluate the relations that have poses");
+  relations->add_option("--time-tolerance", options.time_tolerance_s, "timestamp matching tolerance, s");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  return GuardedRun("eval", [&]() {
+    std::vector<TimedPose2> poses;
+    for (const TimedPose3& p : ReadTum(poses_path)) poses.push_back({p.t, Pose2::FromIsometry3(p.pose)});
+    const auto reference = mapping::ReadRelations(relations_path);
+    const mapping::RelationsResult r = mapping::EvaluateRelations(poses, reference, options, poses_path);
+    std::printf("relations   %d evaluated, %d without poses\n", r.relations, r.missing);
+    std::printf("%-12s %10s %10s %10s\n", "error", "mean", "std", "max");
+    std::printf("%-12s %10.4f %10.4f %10.4f\n", "trans [m]", r.trans_mean_m, r.trans_std_m, r.trans_max_m);
+    std::printf("%-12s %10.4f %10.4f %10.4f\n", "rot [deg]", r.rot_mean_deg, r.rot_std_deg, r.rot_max_deg);
+    std::printf("%s\n", r.ToJson().c_str());
+    if (!json_path.empty()) WriteStringAtomically(json_path, r.ToJson() + "\n");
+    return kExitOk;
+  });
+}
+
+}  // namespace twintag::apps

@@ -1,0 +1,122 @@
+#include "twintag/mapping/relations.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "twintag/common/csv.h"
+#include "twintag/common/errors.h"
+
+namespace twintag::mapping {
+
+std::vector<Relation> ReadRelations(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError({path, 0, ""}, "cannot open file");
+  static const char* kFields[] = {"t1", "t2", "x", "y", "z", "roll", "pitch", "yaw"};
+  std::vector<Relation> out;
+  std::string line;
+  int line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream tokens(line);
+    std::vector<std::string> fields;
+    for (std::string token; tokens >> token;) fields.push_back(token);
+    if (fields.size() != 8) {
+      throw InputError({path, line_number, ""}, "expected 8 values 't1 t2 x y z roll pitch yaw', got " +
+                                                    std::to_string(fields.size()));
+    }
+    double v[8];
+    for (int i = 0; i < 8; ++i) {
+      if (!ParseDouble(fields[i], &v[i]) || !std::isfinite(v[i])) {
+        throw InputError({path, line_number, kFields[i]},
+                         "expected a finite number, got '" + fields[i] + "'");
+      }
+    }
+    Relation r;
+    r.t1 = v[0];
+    r.t2 = v[1];
+    r.t1_from_t2 = {v[2], v[3], v[7]};
+    r.line = line_number;
+    out.push_back(r);
+  }
+  if (out.empty()) throw InputError({path, 0, ""}, "no relations in file");
+  return out;
+}
+
+namespace {
+
+// Index of the pose at time t, or -1. `sorted` holds (t, index) by t.
+long Find(const std::vector<std::pair<double, size_t>>& sorted, double t, double tolerance) {
+  const auto it = std::lower_bound(sorted.begin(), sorted.end(), std::make_pair(t - tolerance, size_t{0}));
+  if (it == sorted.end() || it->first > t + tolerance) return -1;
+  return static_cast<long>(it->second);
+}
+
+void MeanStdMax(const std::vector<double>& values, double* mean, double* std_dev, double* max) {
+  double sum = 0.0, sum_sq = 0.0;
+  *max = 0.0;
+  for (double v : values) {
+    sum += v;
+    sum_sq += v * v;
+    *max = std::max(*max, v);
+  }
+  const double n = static_cast<double>(std::max<size_t>(1, values.size()));
+  *mean = sum / n;
+  *std_dev = std::sqrt(std::max(0.0, sum_sq / n - *mean * *mean));
+}
+
+}  // namespace
+
+RelationsResult EvaluateRelations(const std::vector<TimedPose2>& poses,
+                                  const std::vector<Relation>& relations, const RelationsOptions& options,
+                                  const std::string& poses_file) {
+  std::vector<std::pair<double, size_t>> sorted;
+  sorted.reserve(poses.size());
+  for (size_t i = 0; i < poses.size(); ++i) sorted.emplace_back(poses[i].t, i);
+  std::sort(sorted.begin(), sorted.end());
+
+  RelationsResult result;
+  std::vector<double> trans_errors, rot_errors;
+  for (const Relation& r : relations) {
+    const long a = Find(sorted, r.t1, options.time_tolerance_s);
+    const long b = Find(sorted, r.t2, options.time_tolerance_s);
+    if (a < 0 || b < 0) {
+      if (result.missing++ == 0) result.first_missing_t = a < 0 ? r.t1 : r.t2;
+      continue;
+    }
+    const Pose2 estimated = poses[a].pose.inverse() * poses[b].pose;
+    const Pose2 error = r.t1_from_t2.inverse() * estimated;
+    trans_errors.push_back(std::hypot(error.x, error.y));
+    rot_errors.push_back(std::abs(NormalizeAngle(error.yaw)) * 180.0 / M_PI);
+  }
+  if (result.missing > 0 && !options.skip_missing) {
+    char buffer[160];
+    std::snprintf(buffer, sizeof(buffer),
+                  "%d of %zu relations have no pose (first at t = %.6f); "
+                  "pass --skip-missing to evaluate the rest",
+                  result.missing, relations.size(), result.first_missing_t);
+    throw InputError({poses_file, 0, ""}, buffer);
+  }
+  result.relations = static_cast<int>(trans_errors.size());
+  if (result.relations == 0) throw InputError({poses_file, 0, ""}, "no relation could be evaluated");
+  MeanStdMax(trans_errors, &result.trans_mean_m, &result.trans_std_m, &result.trans_max_m);
+  MeanStdMax(rot_errors, &result.rot_mean_deg, &result.rot_std_deg, &result.rot_max_deg);
+  return result;
+}
+
+std::string RelationsResult::ToJson() const {
+  char buffer[512];
+  std::snprintf(buffer, sizeof(buffer),
+                "{\"relations\": %d, \"missing\": %d, \"translation_m\": {\"mean\": %.6f, \"std\": %.6f, "
+                "\"max\": %.6f}, "
+                "\"rotation_deg\": {\"mean\": %.6f, \"std\": %.6f, \"max\": %.6f}}",
+                relations, missing, trans_mean_m, trans_std_m, trans_max_m, rot_mean_deg, rot_std_deg,
+                rot_max_deg);
+  return buffer;
+}
+
+}  // namespace twintag::mapping

@@ -13,6 +13,17 @@ option(TWINTAG_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TWINTAG_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
 option(TWINTAG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+option(TWINTAG_BUILD_FUZZERS "Build libFuzzer targets (needs clang; implies TWINTAG_SANITIZE)" OFF)
+
+if(TWINTAG_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TWINTAG_BUILD_FUZZERS needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(TWINTAG_SANITIZE ON)
+  # Coverage feedback for all of our code; the fuzzer main is linked per target.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 if(TWINTAG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -41,7 +41,8 @@ bool ParseDouble(std::string_view token, double* value) {
   for (char c : token) {
     if (c == 'x' || c == 'X' || c == 'p' || c == 'P') return false;
   }
-  if (errno == ERANGE && std::isfinite(parsed) && parsed != 0.0) return false;
+  // Overflow ("1e400") is not a way to write inf; underflow rounds to ~0.
+  if (errno == ERANGE && std::isinf(parsed)) return false;
   *value = parsed;
   return true;
 }

@@ -24,6 +24,8 @@ TEST(ParseDouble, AcceptsNumbersAndRejectsJunk) {
   EXPECT_FALSE(ParseDouble("1.0x", &v));
   EXPECT_FALSE(ParseDouble("0x10", &v));
   EXPECT_FALSE(ParseDouble("abc", &v));
+  EXPECT_FALSE(ParseDouble("1e400", &v));  // Overflow is not inf.
+  EXPECT_TRUE(ParseDouble("1e-400", &v));
 }
 
 TEST(CsvReader, ReportsLineAndColumnOfBadValues) {

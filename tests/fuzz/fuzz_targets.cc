@@ -1,0 +1,146 @@
+#include "fuzz_targets.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "twintag/common/camera_model.h"
+#include "twintag/common/dataset.h"
+#include "twintag/common/errors.h"
+#include "twintag/common/trajectory.h"
+#include "twintag/mapping/carmen_import.h"
+#include "twintag/mapping/map_io.h"
+#include "twintag/mapping/relations.h"
+#include "twintag/sim/world.h"
+#include "twintag/tagdb/tag_database.h"
+
+namespace twintag::fuzz {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A private scratch folder per process, reused across inputs.
+const fs::path& Scratch() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("twintag-fuzz-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string WriteInput(const std::string& name, const uint8_t* data, size_t size) {
+  const fs::path path = Scratch() / name;
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  return path.string();
+}
+
+template <typename F>
+void ExpectOnlyInputErrors(F&& parse) {
+  try {
+    parse();
+  } catch (const InputError&) {
+    // Rejected with a message: the expected outcome for bad input.
+  }
+}
+
+void World(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("world.yaml", d, n);
+  ExpectOnlyInputErrors([&] { sim::ReadWorld(path); });
+  ExpectOnlyInputErrors([&] { sim::ReadWorld(path, "fast"); });
+}
+
+void DatasetYaml(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("dataset.yaml", d, n);
+  ExpectOnlyInputErrors([&] { ReadDatasetInfo(path); });
+}
+
+void OdomCsv(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("odom.csv", d, n);
+  ExpectOnlyInputErrors([&] { ReadOdometry(path); });
+}
+
+void ScansCsv(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("scans.csv", d, n);
+  ExpectOnlyInputErrors([&] { ReadScans(path, 3); });
+}
+
+void ImagesCsv(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("images.csv", d, n);
+  ExpectOnlyInputErrors([&] { ReadImageIndex(path, Scratch().string(), /*check_files=*/true); });
+}
+
+void CameraYaml(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("camera.yaml", d, n);
+  ExpectOnlyInputErrors([&] { ReadCameraYaml(path); });
+}
+
+void TagDb(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("tags.yaml", d, n);
+  ExpectOnlyInputErrors([&] { tagdb::ReadTagDatabase(path); });
+}
+
+// First byte picks which file is fuzzed; the other is a small valid one.
+void Map(const uint8_t* d, size_t n) {
+  if (n == 0) return;
+  static const std::string kYaml = "image: map.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n";
+  static const std::string kPgm = std::string("P5\n2 2\n255\n") + std::string(4, '\xfe');
+  const bool fuzz_pgm = d[0] & 1;
+  const std::string yaml = fuzz_pgm ? WriteInput("map.yaml", reinterpret_cast<const uint8_t*>(kYaml.data()), kYaml.size())
+                                    : WriteInput("map.yaml", d + 1, n - 1);
+  if (fuzz_pgm) {
+    WriteInput("map.pgm", d + 1, n - 1);
+  } else {
+    WriteInput("map.pgm", reinterpret_cast<const uint8_t*>(kPgm.data()), kPgm.size());
+  }
+  ExpectOnlyInputErrors([&] { mapping::ReadMap(yaml); });
+}
+
+void Carmen(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("log.clf", d, n);
+  mapping::CarmenImportOptions options;
+  options.overwrite = true;
+  ExpectOnlyInputErrors([&] { mapping::ImportCarmen(path, (Scratch() / "carmen-out").string(), options); });
+  options.skip_bad_lines = true;
+  ExpectOnlyInputErrors([&] { mapping::ImportCarmen(path, (Scratch() / "carmen-out").string(), options); });
+}
+
+void Tum(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("poses.tum", d, n);
+  ExpectOnlyInputErrors([&] { ReadTum(path); });
+}
+
+void Relations(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("r.relations", d, n);
+  ExpectOnlyInputErrors([&] {
+    const auto relations = mapping::ReadRelations(path);
+    mapping::RelationsOptions options;
+    options.skip_missing = true;
+    const std::vector<TimedPose2> poses{{relations.front().t1, {}}, {relations.front().t2, {1, 0, 0}}};
+    mapping::EvaluateRelations(poses, relations, options);
+  });
+}
+
+}  // namespace
+
+const std::vector<NamedTarget>& AllTargets() {
+  static const std::vector<NamedTarget> targets = {
+      {"world", &World},         {"dataset_yaml", &DatasetYaml}, {"odom_csv", &OdomCsv},
+      {"scans_csv", &ScansCsv},  {"images_csv", &ImagesCsv},     {"camera_yaml", &CameraYaml},
+      {"tagdb", &TagDb},         {"map", &Map},                  {"carmen", &Carmen},
+      {"tum", &Tum},             {"relations", &Relations},
+  };
+  return targets;
+}
+
+FuzzTarget FindTarget(const std::string& name) {
+  for (const NamedTarget& t : AllTargets()) {
+    if (name == t.name) return t.run;
+  }
+  return nullptr;
+}
+
+}  // namespace twintag::fuzz

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "testing/temp_dir.h"
@@ -74,6 +75,21 @@ TEST(Simulator, SameSeedSameDataDifferentSeedDifferentNoise) {
     EXPECT_NE(ReadText(dir / ("a/" + file)), ReadText(dir / ("c/" + file))) << file;
   }
   EXPECT_EQ(ReadText(dir / "a/groundtruth.tum"), ReadText(dir / "c/groundtruth.tum"));
+}
+
+TEST(Simulator, ImagesDoNotDependOnTheThreadCount) {
+  TempDir dir;
+  WriteText(dir / "tiny.yaml", kTinyWorld);
+  SimulateOptions one = Options(dir, "one", 5), two = Options(dir, "two", 5);
+  one.threads = 1;
+  two.threads = 2;
+  const int images = RunSimulation(one).images;
+  RunSimulation(two);
+  for (int k = 0; k < images; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "images/%06d.png", k);
+    EXPECT_EQ(ReadText(dir / ("one/" + std::string(name))), ReadText(dir / ("two/" + std::string(name)))) << name;
+  }
 }
 
 TEST(Simulator, BadWorldLeavesNoOutput) {

@@ -45,6 +45,8 @@ find_package(apriltag REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(PCL 1.10 REQUIRED COMPONENTS common filters)
+find_package(Ceres 2 REQUIRED)
 
 include(cmake/TwintagHelpers.cmake)
 

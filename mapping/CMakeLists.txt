@@ -6,5 +6,9 @@ twintag_add_library(twintag_mapping
     src/map_io.cc
     src/carmen_import.cc
     src/relations.cc
+    src/scan_preprocessing.cc
+    src/probability_grid.cc
+    src/correlative_scan_matcher.cc
+    src/ceres_scan_matcher.cc
   PUBLIC_LINK twintag::common
-  PRIVATE_LINK ZLIB::ZLIB)
+  PRIVATE_LINK ZLIB::ZLIB pcl_common pcl_filters Ceres::ceres)

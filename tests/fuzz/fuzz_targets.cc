@@ -89,8 +89,9 @@ void Map(const uint8_t* d, size_t n) {
   static const std::string kYaml = "image: map.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n";
   static const std::string kPgm = std::string("P5\n2 2\n255\n") + std::string(4, '\xfe');
   const bool fuzz_pgm = d[0] & 1;
-  const std::string yaml = fuzz_pgm ? WriteInput("map.yaml", reinterpret_cast<const uint8_t*>(kYaml.data()), kYaml.size())
-                                    : WriteInput("map.yaml", d + 1, n - 1);
+  const std::string yaml =
+      fuzz_pgm ? WriteInput("map.yaml", reinterpret_cast<const uint8_t*>(kYaml.data()), kYaml.size())
+               : WriteInput("map.yaml", d + 1, n - 1);
   if (fuzz_pgm) {
     WriteInput("map.pgm", d + 1, n - 1);
   } else {
@@ -128,10 +129,12 @@ void Relations(const uint8_t* d, size_t n) {
 
 const std::vector<NamedTarget>& AllTargets() {
   static const std::vector<NamedTarget> targets = {
-      {"world", &World},         {"dataset_yaml", &DatasetYaml}, {"odom_csv", &OdomCsv},
-      {"scans_csv", &ScansCsv},  {"images_csv", &ImagesCsv},     {"camera_yaml", &CameraYaml},
-      {"tagdb", &TagDb},         {"map", &Map},                  {"carmen", &Carmen},
-      {"tum", &Tum},             {"relations", &Relations},
+      {"world", &World},          {"dataset_yaml", &DatasetYaml},
+      {"odom_csv", &OdomCsv},     {"scans_csv", &ScansCsv},
+      {"images_csv", &ImagesCsv}, {"camera_yaml", &CameraYaml},
+      {"tagdb", &TagDb},          {"map", &Map},
+      {"carmen", &Carmen},        {"tum", &Tum},
+      {"relations", &Relations},
   };
   return targets;
 }

@@ -1,11 +1,11 @@
 // Replays every saved fuzzer input (crashes found and fixed, and hand-made
 // nasty cases) through its target in the normal test suite.
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-
-#include <gtest/gtest.h>
 
 #include "fuzz/fuzz_targets.h"
 #include "testing/temp_dir.h"

@@ -88,7 +88,8 @@ TEST(Simulator, ImagesDoNotDependOnTheThreadCount) {
   for (int k = 0; k < images; ++k) {
     char name[32];
     std::snprintf(name, sizeof(name), "images/%06d.png", k);
-    EXPECT_EQ(ReadText(dir / ("one/" + std::string(name))), ReadText(dir / ("two/" + std::string(name)))) << name;
+    EXPECT_EQ(ReadText(dir / ("one/" + std::string(name))), ReadText(dir / ("two/" + std::string(name))))
+        << name;
   }
 }
 

@@ -1,0 +1,65 @@
+#pragma once
+// A growable 2D occupancy probability grid (log-odds per cell) for SLAM
+// submaps: scans are inserted as hit cells at their returns and miss cells
+// along each beam, Bresenham-traced from the sensor.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "twintag/mapping/occupancy_grid.h"
+
+namespace twintag::mapping {
+
+struct ProbabilityGridOptions {
+  double resolution_m = 0.05;
+  double hit_probability = 0.55;   // Evidence of one return.
+  double miss_probability = 0.49;  // Evidence of one pass-through.
+  double min_probability = 0.12;   // Clamp, so cells can always change their mind.
+  double max_probability = 0.97;
+
+  std::string Check() const;
+};
+
+class ProbabilityGrid {
+ public:
+  explicit ProbabilityGrid(const ProbabilityGridOptions& options = {});
+
+  double resolution() const { return options_.resolution_m; }
+  // Cell containing a map-frame point; cells are indexed on an infinite lattice.
+  Eigen::Vector2i CellOf(const Eigen::Vector2f& point_in_map) const;
+  Eigen::Vector2f CenterOf(const Eigen::Vector2i& cell) const;
+
+  // Occupancy probability; min_probability for cells never observed.
+  float Probability(const Eigen::Vector2i& cell) const;
+  bool IsKnown(const Eigen::Vector2i& cell) const;
+
+  void InsertScan(const std::vector<Eigen::Vector2f>& hits_in_map,
+                  const std::vector<Eigen::Vector2f>& misses_in_map, const Eigen::Vector2f& sensor_in_map);
+
+  // Known extent as [min_cell, max_cell] (inclusive); empty grid: min > max.
+  Eigen::Vector2i min_cell() const { return min_known_; }
+  Eigen::Vector2i max_cell() const { return max_known_; }
+  int num_insertions() const { return insertions_; }
+
+  // Trinary export: p > occupied -> occupied, p < free -> free, unknown else.
+  OccupancyGrid ToOccupancyGrid(double occupied_threshold = 0.65, double free_threshold = 0.4) const;
+
+ private:
+  void GrowToInclude(const Eigen::Vector2i& cell);
+  size_t IndexOf(const Eigen::Vector2i& cell) const;
+  bool InStorage(const Eigen::Vector2i& cell) const;
+  void Update(const Eigen::Vector2i& cell, float log_odds_delta);
+
+  ProbabilityGridOptions options_;
+  float hit_log_odds_, miss_log_odds_, min_log_odds_, max_log_odds_;
+  Eigen::Vector2i offset_{0, 0};  // Lattice cell of storage (0, 0).
+  int width_ = 0, height_ = 0;
+  std::vector<float> log_odds_;  // NaN = unknown.
+  std::vector<uint32_t> stamp_;  // Last insertion that touched the cell (one update per scan).
+  uint32_t insertions_ = 0;
+  Eigen::Vector2i min_known_{1, 1}, max_known_{0, 0};
+};
+
+}  // namespace twintag::mapping

@@ -1,0 +1,30 @@
+#pragma once
+// Turns raw ranges into the points the SLAM front end matches: range limits,
+// inf/nan handling, and voxel downsampling (PCL's VoxelGrid).
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "twintag/common/dataset.h"
+
+namespace twintag::mapping {
+
+struct ScanFilterOptions {
+  double min_range_m = 0.15;    // Closer returns are the robot itself or noise.
+  double max_range_m = 30.0;    // Farther returns are kept as free-space rays only.
+  double voxel_size_m = 0.025;  // Downsampling cell; 0 disables.
+
+  std::string Check() const;  // Empty if valid.
+};
+
+struct FilteredScan {
+  double t = 0.0;
+  std::vector<Eigen::Vector2f> hits_in_base;    // Returns within range, downsampled.
+  std::vector<Eigen::Vector2f> misses_in_base;  // Ray ends at max range for no-return beams.
+  int invalid_beams = 0;                        // nan, or closer than min_range.
+};
+
+FilteredScan FilterScan(const Scan& scan, const LaserSpec& laser, const ScanFilterOptions& options);
+
+}  // namespace twintag::mapping

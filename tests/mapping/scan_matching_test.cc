@@ -1,0 +1,154 @@
+// The front end's pieces on synthetic scans of a known room: the grid, the
+// preprocessing, and both matchers recovering a known offset.
+
+#include "twintag/mapping/scan_matching.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "twintag/mapping/probability_grid.h"
+#include "twintag/mapping/scan_preprocessing.h"
+
+namespace twintag::mapping {
+namespace {
+
+// The correlative search moves in whole cells (0.05 m) and steps of one cell
+// of arc. The refinement is limited by the grid: walls on cell boundaries
+// (the worst case) bias the occupied band by up to half a cell.
+constexpr double kCoarseTranslationM = 0.05;
+constexpr double kCoarseRotationRad = 0.015;
+constexpr double kRefinedTranslationM = 0.02;
+constexpr double kRefinedTranslationOnBoundariesM = 0.03;
+constexpr double kRefinedRotationRad = 0.006;
+
+// A 10 x 6 m room with a 1 x 1 m pillar and a slanted panel, as segments,
+// shifted by `offset` (walls at arbitrary positions, or on cell boundaries).
+struct Segment {
+  Eigen::Vector2d a, b;
+};
+std::vector<Segment> Room(const Eigen::Vector2d& offset) {
+  std::vector<Segment> room = {{{0, 0}, {10, 0}}, {{10, 0}, {10, 6}}, {{10, 6}, {0, 6}},
+                               {{0, 6}, {0, 0}},  {{6, 2}, {7, 2}},   {{7, 2}, {7, 3}},
+                               {{7, 3}, {6, 3}},  {{6, 3}, {6, 2}},   {{2, 4}, {3.5, 5.2}}};
+  for (Segment& s : room) {
+    s.a += offset;
+    s.b += offset;
+  }
+  return room;
+}
+
+// A 360-beam scan of the room from map_from_base, with Gaussian range noise.
+Scan ScanRoom(const std::vector<Segment>& room, const Pose2& map_from_base, double noise_m,
+              std::mt19937_64& rng, LaserSpec* laser) {
+  laser->beams = 360;
+  laser->angle_min_rad = -M_PI;
+  laser->angle_increment_rad = 2.0 * M_PI / 360;
+  laser->range_min_m = 0.05;
+  laser->range_max_m = 30.0;
+  std::normal_distribution<double> noise(0.0, noise_m);
+  Scan scan;
+  for (int i = 0; i < laser->beams; ++i) {
+    const double bearing = map_from_base.yaw + laser->BearingOf(i);
+    const Eigen::Vector2d d(std::cos(bearing), std::sin(bearing)), o = map_from_base.translation();
+    double best = INFINITY;
+    for (const Segment& s : room) {
+      const Eigen::Vector2d e = s.b - s.a, w = s.a - o;
+      const double den = d.x() * e.y() - d.y() * e.x();
+      if (std::abs(den) < 1e-12) continue;
+      const double t = (w.x() * e.y() - w.y() * e.x()) / den, u = (w.x() * d.y() - w.y() * d.x()) / den;
+      if (t > 0 && u >= 0 && u <= 1) best = std::min(best, t);
+    }
+    scan.ranges_m.push_back(static_cast<float>(best + noise(rng)));
+  }
+  return scan;
+}
+
+TEST(ProbabilityGrid, HitsBecomeOccupiedAndRaysFree) {
+  ProbabilityGrid grid;
+  for (int i = 0; i < 10; ++i) grid.InsertScan({{2.0f, 0.02f}}, {}, {0.02f, 0.02f});
+  EXPECT_GT(grid.Probability(grid.CellOf({2.0f, 0.02f})), 0.6f);
+  EXPECT_LT(grid.Probability(grid.CellOf({1.0f, 0.02f})), 0.45f);
+  EXPECT_FALSE(grid.IsKnown(grid.CellOf({1.0f, 3.0f})));
+  const OccupancyGrid exported = grid.ToOccupancyGrid();
+  const Eigen::Vector2i cell = exported.CellOf({2.0, 0.02});
+  EXPECT_TRUE(exported.IsOccupied(cell.x(), cell.y()));
+}
+
+TEST(ScanPreprocessing, DropsInvalidKeepsMissesAndDownsamples) {
+  LaserSpec laser;
+  laser.beams = 5;
+  laser.angle_min_rad = 0.0;
+  laser.angle_increment_rad = 1e-4;  // Five returns within a millimetre of each other.
+  laser.range_max_m = 30.0;
+  Scan scan;
+  scan.ranges_m = {2.0f, 2.0f, NAN, INFINITY, 0.01f};
+  ScanFilterOptions options;
+  const FilteredScan filtered = FilterScan(scan, laser, options);
+  EXPECT_EQ(filtered.hits_in_base.size(), 1u);  // Two returns, one voxel.
+  EXPECT_EQ(filtered.misses_in_base.size(), 1u);
+  EXPECT_EQ(filtered.invalid_beams, 2);
+  EXPECT_NEAR(filtered.misses_in_base[0].norm(), 30.0, 1e-3);
+}
+
+class ScanMatchingTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(ScanMatchingTest, CorrelativeThenCeresRecoverAKnownOffset) {
+  const bool walls_on_cell_boundaries = GetParam();
+  const auto room = Room(walls_on_cell_boundaries ? Eigen::Vector2d(0, 0) : Eigen::Vector2d(0.0123, 0.0311));
+  std::mt19937_64 rng(21);
+  LaserSpec laser;
+  const Pose2 reference(3.0, 2.5, 0.3);
+  const ScanFilterOptions filter;
+  const FilteredScan reference_scan = FilterScan(ScanRoom(room, reference, 0.0, rng, &laser), laser, filter);
+  ProbabilityGrid grid;
+  std::vector<Eigen::Vector2f> hits, misses;
+  for (const auto& p : reference_scan.hits_in_base)
+    hits.push_back((reference * p.cast<double>()).cast<float>());
+  for (int i = 0; i < 5; ++i) grid.InsertScan(hits, misses, reference.translation().cast<float>());
+
+  const Pose2 truth(3.12, 2.43, 0.36);  // 0.14 m and 3.4 deg from the reference.
+  const FilteredScan scan = FilterScan(ScanRoom(room, truth, 0.01, rng, &laser), laser, filter);
+  const MatchResult coarse =
+      MatchCorrelative(grid, scan.hits_in_base, reference, CorrelativeMatcherOptions());
+  ASSERT_EQ(coarse.status, MatchStatus::kOk) << coarse.message;
+  EXPECT_LT((coarse.map_from_base.translation() - truth.translation()).norm(), kCoarseTranslationM);
+  EXPECT_LT(std::abs(NormalizeAngle(coarse.map_from_base.yaw - truth.yaw)), kCoarseRotationRad);
+
+  // As in the front end: start at the correlative result, held by the prediction.
+  const MatchResult fine =
+      RefineMatch(grid, scan.hits_in_base, coarse.map_from_base, reference, CeresMatcherOptions());
+  ASSERT_EQ(fine.status, MatchStatus::kOk) << fine.message;
+  const double error_m = (fine.map_from_base.translation() - truth.translation()).norm();
+  std::printf("walls on cell boundaries: %d; coarse error %.4f m, refined error %.4f m / %.5f rad\n",
+              walls_on_cell_boundaries, (coarse.map_from_base.translation() - truth.translation()).norm(),
+              error_m, std::abs(NormalizeAngle(fine.map_from_base.yaw - truth.yaw)));
+  EXPECT_LT(error_m, walls_on_cell_boundaries ? kRefinedTranslationOnBoundariesM : kRefinedTranslationM);
+  EXPECT_LT(std::abs(NormalizeAngle(fine.map_from_base.yaw - truth.yaw)), kRefinedRotationRad);
+  EXPECT_GT(fine.score, coarse.score - 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(WallPlacement, ScanMatchingTest, ::testing::Bool());
+
+TEST(ScanMatching, FeaturelessInputKeepsThePrior) {
+  ProbabilityGrid grid;
+  const Pose2 prior(1.0, 2.0, 0.5);
+  const MatchResult few = MatchCorrelative(grid, {{1.0f, 0.0f}}, prior, CorrelativeMatcherOptions());
+  EXPECT_EQ(few.status, MatchStatus::kTooFewPoints);
+  std::vector<Eigen::Vector2f> points(50, Eigen::Vector2f(1.0f, 0.0f));
+  const MatchResult empty_map = MatchCorrelative(grid, points, prior, CorrelativeMatcherOptions());
+  EXPECT_EQ(empty_map.status, MatchStatus::kLowScore);
+  EXPECT_DOUBLE_EQ(empty_map.map_from_base.x, prior.x);
+}
+
+TEST(ScanMatching, DefaultOptionsAreValid) {
+  EXPECT_EQ(CorrelativeMatcherOptions().Check(), "");
+  EXPECT_EQ(CeresMatcherOptions().Check(), "");
+  EXPECT_EQ(ProbabilityGridOptions().Check(), "");
+  EXPECT_EQ(ScanFilterOptions().Check(), "");
+}
+
+}  // namespace
+}  // namespace twintag::mapping

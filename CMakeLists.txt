@@ -47,6 +47,7 @@ find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PCL 1.10 REQUIRED COMPONENTS common filters)
 find_package(Ceres 2 REQUIRED)
+find_package(octomap REQUIRED)
 
 include(cmake/TwintagHelpers.cmake)
 

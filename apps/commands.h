@@ -9,5 +9,6 @@ namespace twintag::apps {
 int RunSimulate(int argc, char** argv);
 int RunImport(int argc, char** argv);
 int RunEval(int argc, char** argv);
+int RunMap(int argc, char** argv);
 
 }  // namespace twintag::apps

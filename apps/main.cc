@@ -21,6 +21,7 @@ const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"simulate", "simulate a world file into a dataset with its truth", &twintag::apps::RunSimulate},
       {"import", "import a recording (CARMEN log) into a dataset", &twintag::apps::RunImport},
+      {"map", "build the occupancy map of a dataset (2D graph SLAM)", &twintag::apps::RunMap},
       {"eval", "evaluate a trajectory (SLAM benchmark relations)", &twintag::apps::RunEval},
   };
   return commands;

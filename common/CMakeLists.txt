@@ -13,5 +13,6 @@ twintag_add_library(twintag_common
     src/dataset.cc
     src/trajectory.cc
     src/progress.cc
+    src/files.cc
   PUBLIC_LINK Eigen3::Eigen
   PRIVATE_LINK yaml-cpp)

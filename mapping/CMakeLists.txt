@@ -10,5 +10,12 @@ twintag_add_library(twintag_mapping
     src/probability_grid.cc
     src/correlative_scan_matcher.cc
     src/ceres_scan_matcher.cc
+    src/fast_correlative_matcher.cc
+    src/pose_graph.cc
+    src/map_builder.cc
+    src/map_builder_options.cc
+    src/map_export.cc
   PUBLIC_LINK twintag::common
-  PRIVATE_LINK ZLIB::ZLIB pcl_common pcl_filters Ceres::ceres)
+  PRIVATE_LINK ZLIB::ZLIB pcl_common pcl_filters Ceres::ceres ${OCTOMAP_LIBRARIES}
+               opencv_core opencv_imgproc opencv_imgcodecs)
+target_include_directories(twintag_mapping SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})

@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "twintag/common/errors.h"
+#include "twintag/common/files.h"
 
 namespace twintag {
 
@@ -60,7 +61,7 @@ AtomicDirectory::AtomicDirectory(std::string path, bool replace_existing)
   path_ = target.string();
   std::error_code ec;
   if (fs::exists(target, ec) && !replace_existing_) {
-    if (!fs::is_directory(target) || !fs::is_empty(target)) {
+    if (!IsEmptyDirectory(target.string())) {
       throw InputError({path_, 0, ""}, "output already exists (pass --overwrite to replace it)");
     }
   }

@@ -8,6 +8,7 @@
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/config.h"
 #include "twintag/common/csv.h"
+#include "twintag/common/files.h"
 
 namespace twintag {
 
@@ -143,7 +144,7 @@ std::vector<ImageRecord> ReadImageIndex(const std::string& path, const std::stri
     r.file = reader.String(1);
     if (r.file.empty()) reader.Fail(1, "empty file name");
     if (fs::path(r.file).is_absolute()) reader.Fail(1, "file must be relative to the dataset folder");
-    if (check_files && !fs::is_regular_file(fs::path(dataset_dir) / r.file)) {
+    if (check_files && !IsRegularFile((fs::path(dataset_dir) / r.file).string())) {
       reader.Fail(1, "image file '" + r.file + "' does not exist");
     }
     out.push_back(r);
@@ -238,7 +239,7 @@ std::string Dataset::PathOf(const std::string& relative) const {
 Dataset Dataset::Load(const std::string& directory) {
   Dataset d;
   d.directory = directory;
-  if (!fs::is_directory(directory)) throw InputError({directory, 0, ""}, "dataset folder does not exist");
+  if (!IsDirectory(directory)) throw InputError({directory, 0, ""}, "dataset folder does not exist");
   d.info = ReadDatasetInfo(d.PathOf("dataset.yaml"));
   d.odometry = ReadOdometry(d.PathOf("odom.csv"));
   d.scans = ReadScans(d.PathOf("scans.csv"), d.info.laser.beams);
@@ -246,8 +247,8 @@ Dataset Dataset::Load(const std::string& directory) {
     d.camera = ReadCameraYaml(d.PathOf(d.info.camera->intrinsics_file));
     d.images = ReadImageIndex(d.PathOf("images.csv"), directory, /*check_files=*/true);
   }
-  if (fs::exists(d.PathOf("groundtruth.tum"))) d.groundtruth = ReadTum(d.PathOf("groundtruth.tum"));
-  if (fs::exists(d.PathOf("scan_odom.csv"))) {
+  if (PathExists(d.PathOf("groundtruth.tum"))) d.groundtruth = ReadTum(d.PathOf("groundtruth.tum"));
+  if (PathExists(d.PathOf("scan_odom.csv"))) {
     const std::string path = d.PathOf("scan_odom.csv");
     d.scan_odometry = ReadOdometry(path);
     if (d.scan_odometry->size() != d.scans.size()) {

@@ -10,6 +10,7 @@
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/config.h"
 #include "twintag/common/errors.h"
+#include "twintag/common/files.h"
 
 namespace twintag::mapping {
 
@@ -142,7 +143,7 @@ OccupancyGrid ReadMap(const std::string& yaml_path, MapMetadata* metadata_out) {
 
   fs::path image_path(m.image);
   if (image_path.is_relative()) image_path = fs::path(yaml_path).parent_path() / image_path;
-  if (!fs::is_regular_file(image_path))
+  if (!IsRegularFile(image_path.string()))
     root.Fail("image", "image file '" + image_path.string() + "' does not exist");
   const PgmImage image = ReadPgm(image_path.string());
 

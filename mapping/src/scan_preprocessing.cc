@@ -12,6 +12,9 @@ std::string ScanFilterOptions::Check() const {
   if (!(min_range_m >= 0.0)) return "min_range must be >= 0";
   if (!(max_range_m > min_range_m) || !std::isfinite(max_range_m)) return "max_range must exceed min_range";
   if (!(voxel_size_m >= 0.0) || !std::isfinite(voxel_size_m)) return "voxel_size must be >= 0";
+  if (!(missing_data_ray_length_m >= 0.0) || !std::isfinite(missing_data_ray_length_m)) {
+    return "missing_data_ray_length must be >= 0";
+  }
   return "";
 }
 
@@ -31,9 +34,12 @@ FilteredScan FilterScan(const Scan& scan, const LaserSpec& laser, const ScanFilt
       continue;
     }
     if (std::isinf(r) || r > max_range) {
-      // Nothing within range along this beam: free space up to max_range.
-      const Eigen::Vector2d end = laser.base_from_laser * (direction_in_laser * max_range);
-      out.misses_in_base.push_back(end.cast<float>());
+      if (options.missing_data_ray_length_m > 0.0) {
+        const Eigen::Vector2d end =
+            laser.base_from_laser *
+            (direction_in_laser * std::min(max_range, options.missing_data_ray_length_m));
+        out.misses_in_base.push_back(end.cast<float>());
+      }
       continue;
     }
     const Eigen::Vector2d point_in_base =

@@ -90,7 +90,7 @@ TEST(ScanPreprocessing, DropsInvalidKeepsMissesAndDownsamples) {
   EXPECT_EQ(filtered.hits_in_base.size(), 1u);  // Two returns, one voxel.
   EXPECT_EQ(filtered.misses_in_base.size(), 1u);
   EXPECT_EQ(filtered.invalid_beams, 2);
-  EXPECT_NEAR(filtered.misses_in_base[0].norm(), 30.0, 1e-3);
+  EXPECT_NEAR(filtered.misses_in_base[0].norm(), options.missing_data_ray_length_m, 1e-3);
 }
 
 class ScanMatchingTest : public ::testing::TestWithParam<bool> {};

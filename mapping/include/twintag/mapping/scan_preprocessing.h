@@ -14,6 +14,9 @@ struct ScanFilterOptions {
   double min_range_m = 0.15;    // Closer returns are the robot itself or noise.
   double max_range_m = 30.0;    // Farther returns are kept as free-space rays only.
   double voxel_size_m = 0.025;  // Downsampling cell; 0 disables.
+  // No-return beams clear space only this far: beyond it the world is unseen
+  // (open doors, windows), not known to be empty.
+  double missing_data_ray_length_m = 5.0;
 
   std::string Check() const;  // Empty if valid.
 };

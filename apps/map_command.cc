@@ -1,0 +1,54 @@
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "commands.h"
+#include "twintag/common/dataset.h"
+#include "twintag/common/progress.h"
+#include "twintag/mapping/map_builder.h"
+#include "twintag/mapping/map_export.h"
+
+namespace twintag::apps {
+
+int RunMap(int argc, char** argv) {
+  CLI::App app{"Build the occupancy map (2D graph SLAM) of a dataset", "twintag map"};
+  std::string dataset_dir, out, options_file;
+  mapping::MapExportOptions export_options;
+  bool quiet = false;
+  app.add_option("dataset", dataset_dir, "dataset folder")->required();
+  app.add_option("--out", out, "map folder to write")->required();
+  app.add_option("--resolution", export_options.resolution_m, "map resolution, m (default 0.05)");
+  app.add_option("--options", options_file, "YAML file overriding the map builder's defaults");
+  app.add_flag("--overwrite", export_options.overwrite, "replace an existing output folder");
+  app.add_flag("--quiet", quiet, "no progress output");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  return GuardedRun("map", [&]() {
+    const mapping::MapBuilderOptions options =
+        options_file.empty() ? mapping::MapBuilderOptions() : mapping::ReadMapBuilderOptions(options_file);
+    const Dataset dataset = Dataset::Load(dataset_dir);
+    Progress progress("mapping", static_cast<long>(dataset.scans.size()), !quiet);
+    const mapping::MapBuildResult result =
+        mapping::BuildMap(dataset, options, [&](long done, long) { progress.Update(done); });
+    progress.Finish();
+    const mapping::MapExportSummary exported = mapping::WriteMapFolder(out, dataset, result, export_options);
+    const mapping::MapBuildSummary& s = result.summary;
+    std::printf("mapped %s into %s\n", dataset_dir.c_str(), out.c_str());
+    std::printf("  %d scans in %.1f s (%.0f scans/s), %d submaps\n", s.nodes, s.seconds, s.scans_per_second,
+                s.submaps);
+    std::printf("  local matches: %d ok, %d fell back to odometry\n", s.local_matches_ok,
+                s.local_matches_fallback);
+    std::printf("  loop closures: %d searches, %d found, %d rejected after optimisation; %d optimisations\n",
+                s.loop_searches, s.loops_found, s.loops_rejected, s.optimizations);
+    std::printf("  map %d x %d cells at %.3f m (%ld occupied, %ld free), octree %.1f MB, export %.1f s\n",
+                exported.width, exported.height, export_options.resolution_m, exported.occupied_cells,
+                exported.free_cells, exported.octree_memory_mb, exported.seconds);
+    std::printf("wrote:\n  %s/trajectory.tum\n  %s/map.yaml\n  %s/map.pgm\n  %s/map.bt\n  %s/map.png\n",
+                out.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str());
+    return kExitOk;
+  });
+}
+
+}  // namespace twintag::apps

@@ -1,0 +1,51 @@
+#pragma once
+// Branch-and-bound correlative matching of a scan against a finished submap
+// over a large window (Hess et al. 2016, "Real-time loop closure in 2D
+// LIDAR SLAM"): precomputed max-pooled grids give upper bounds for whole
+// blocks of translations, so most of the window is never scored.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "twintag/common/pose2.h"
+#include "twintag/mapping/probability_grid.h"
+#include "twintag/mapping/scan_matching.h"
+
+namespace twintag::mapping {
+
+struct FastMatcherOptions {
+  int branch_and_bound_depth = 7;    // Coarsest block: 2^(depth-1) cells.
+  double linear_window_m = 7.0;      // +-this around the initial guess.
+  double angular_window_rad = 0.52;  // +-30 deg.
+  double min_score = 0.55;           // Mean probability at the points.
+  int min_points = 20;
+
+  std::string Check() const;
+};
+
+class FastCorrelativeMatcher {
+ public:
+  FastCorrelativeMatcher(const ProbabilityGrid& grid, int depth);
+
+  MatchResult Match(const std::vector<Eigen::Vector2f>& hits_in_base, const Pose2& initial_grid_from_base,
+                    const FastMatcherOptions& options) const;
+  size_t MemoryBytes() const;
+
+ private:
+  struct Level {
+    int width = 0, height = 0;
+    std::vector<uint8_t> max_probability;  // 0..255
+    uint8_t at(int x, int y) const {
+      return (x < 0 || y < 0 || x >= width || y >= height)
+                 ? 0
+                 : max_probability[static_cast<size_t>(y) * width + x];
+    }
+  };
+  double resolution_;
+  Eigen::Vector2i origin_;     // Lattice cell of level storage (0, 0).
+  std::vector<Level> levels_;  // levels_[d]: max over the 2^d x 2^d block starting at each cell.
+};
+
+}  // namespace twintag::mapping

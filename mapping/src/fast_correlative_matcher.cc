@@ -1,0 +1,165 @@
+#include "twintag/mapping/fast_correlative_matcher.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace twintag::mapping {
+
+std::string FastMatcherOptions::Check() const {
+  if (branch_and_bound_depth < 1 || branch_and_bound_depth > 12)
+    return "branch_and_bound_depth must be in 1..12";
+  if (!(linear_window_m >= 0.0)) return "linear_window must be >= 0";
+  if (!(angular_window_rad >= 0.0 && angular_window_rad <= M_PI)) return "angular_window must be in [0, pi]";
+  if (!(min_score >= 0.0 && min_score <= 1.0)) return "min_score must be in [0, 1]";
+  if (min_points < 1) return "min_points must be >= 1";
+  return "";
+}
+
+FastCorrelativeMatcher::FastCorrelativeMatcher(const ProbabilityGrid& grid, int depth)
+    : resolution_(grid.resolution()) {
+  const Eigen::Vector2i lo = grid.min_cell(), hi = grid.max_cell();
+  const int pad = (1 << (depth - 1)) - 1;  // Blocks may start left of / below the grid.
+  origin_ = lo - Eigen::Vector2i::Constant(pad);
+  Level base;
+  base.width = std::max(1, hi.x() - origin_.x() + 1);
+  base.height = std::max(1, hi.y() - origin_.y() + 1);
+  base.max_probability.assign(static_cast<size_t>(base.width) * base.height, 0);
+  for (int y = 0; y < base.height; ++y) {
+    for (int x = 0; x < base.width; ++x) {
+      const Eigen::Vector2i cell = origin_ + Eigen::Vector2i(x, y);
+      if (grid.IsKnown(cell)) {
+        base.max_probability[static_cast<size_t>(y) * base.width + x] =
+            static_cast<uint8_t>(std::lround(255.0f * grid.Probability(cell)));
+      }
+    }
+  }
+  levels_.push_back(std::move(base));
+  for (int d = 1; d < depth; ++d) {
+    const Level& previous = levels_.back();
+    const int half = 1 << (d - 1);
+    Level level;
+    level.width = previous.width;
+    level.height = previous.height;
+    level.max_probability.resize(previous.max_probability.size());
+    for (int y = 0; y < level.height; ++y) {
+      for (int x = 0; x < level.width; ++x) {
+        level.max_probability[static_cast<size_t>(y) * level.width + x] =
+            std::max({previous.at(x, y), previous.at(x + half, y), previous.at(x, y + half),
+                      previous.at(x + half, y + half)});
+      }
+    }
+    levels_.push_back(std::move(level));
+  }
+}
+
+size_t FastCorrelativeMatcher::MemoryBytes() const {
+  size_t bytes = 0;
+  for (const Level& level : levels_) bytes += level.max_probability.size();
+  return bytes;
+}
+
+MatchResult FastCorrelativeMatcher::Match(const std::vector<Eigen::Vector2f>& hits_in_base,
+                                          const Pose2& initial, const FastMatcherOptions& options) const {
+  MatchResult result;
+  result.map_from_base = initial;
+  if (static_cast<int>(hits_in_base.size()) < options.min_points) {
+    result.status = MatchStatus::kTooFewPoints;
+    return result;
+  }
+  double max_range = 0.0;
+  for (const auto& p : hits_in_base) max_range = std::max(max_range, static_cast<double>(p.norm()));
+  const double angular_step = std::max(
+      1e-3,
+      std::acos(std::clamp(1.0 - resolution_ * resolution_ / (2.0 * max_range * max_range), -1.0, 1.0)));
+  const int angular_steps = static_cast<int>(std::ceil(options.angular_window_rad / angular_step));
+  const int linear_cells = static_cast<int>(std::ceil(options.linear_window_m / resolution_));
+  const int depth = static_cast<int>(levels_.size());
+  const int top_step = 1 << (depth - 1);
+  const double n = static_cast<double>(hits_in_base.size());
+  const int min_sum = static_cast<int>(std::ceil(options.min_score * 255.0 * n));
+
+  // The scan's cells for each rotation, relative to the initial translation.
+  struct Rotation {
+    double dyaw;
+    std::vector<Eigen::Vector2i> cells;  // In level storage coordinates.
+  };
+  std::vector<Rotation> rotations;
+  const double inv = 1.0 / resolution_;
+  for (int a = -angular_steps; a <= angular_steps; ++a) {
+    Rotation r;
+    r.dyaw = a * angular_step;
+    const Pose2 rotated(initial.x, initial.y, initial.yaw + r.dyaw);
+    r.cells.reserve(hits_in_base.size());
+    for (const auto& p : hits_in_base) {
+      const Eigen::Vector2d q = rotated * p.cast<double>();
+      r.cells.emplace_back(static_cast<int>(std::floor(q.x() * inv)) - origin_.x(),
+                           static_cast<int>(std::floor(q.y() * inv)) - origin_.y());
+    }
+    rotations.push_back(std::move(r));
+  }
+  auto score = [&](const Rotation& r, int level, int ox, int oy) {
+    int sum = 0;
+    const Level& l = levels_[level];
+    for (const auto& c : r.cells) sum += l.at(c.x() + ox, c.y() + oy);
+    return sum;
+  };
+
+  struct Candidate {
+    int rotation, ox, oy, level, score;
+  };
+  int best_score = min_sum - 1;
+  Candidate best{-1, 0, 0, 0, 0};
+  std::vector<Candidate> stack;
+  // Depth-first, children sorted best-first; prune blocks whose bound cannot beat the best.
+  std::vector<Candidate> top;
+  for (int r = 0; r < static_cast<int>(rotations.size()); ++r) {
+    for (int oy = -linear_cells; oy <= linear_cells; oy += top_step) {
+      for (int ox = -linear_cells; ox <= linear_cells; ox += top_step) {
+        top.push_back({r, ox, oy, depth - 1, score(rotations[r], depth - 1, ox, oy)});
+      }
+    }
+  }
+  std::sort(top.begin(), top.end(), [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
+  stack = std::move(top);  // Best on top.
+  while (!stack.empty()) {
+    const Candidate c = stack.back();
+    stack.pop_back();
+    if (c.score <= best_score) continue;
+    if (c.level == 0) {
+      best_score = c.score;
+      best = c;
+      continue;
+    }
+    const int half = 1 << (c.level - 1);
+    Candidate children[4];
+    int k = 0;
+    for (int dy = 0; dy <= half; dy += half) {
+      for (int dx = 0; dx <= half; dx += half) {
+        const int ox = c.ox + dx, oy = c.oy + dy;
+        if (ox > linear_cells || oy > linear_cells) {
+          children[k++] = {c.rotation, ox, oy, c.level - 1, -1};
+          continue;
+        }
+        children[k++] = {c.rotation, ox, oy, c.level - 1, score(rotations[c.rotation], c.level - 1, ox, oy)};
+      }
+    }
+    std::sort(children, children + 4,
+              [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
+    for (const Candidate& child : children) {
+      if (child.score > best_score) stack.push_back(child);
+    }
+  }
+  if (best.rotation < 0) {
+    result.status = MatchStatus::kLowScore;
+    result.message = "no candidate reached the minimum score";
+    return result;
+  }
+  const double dyaw = rotations[best.rotation].dyaw;
+  result.map_from_base = Pose2(initial.x + best.ox * resolution_, initial.y + best.oy * resolution_,
+                               NormalizeAngle(initial.yaw + dyaw));
+  result.score = best.score / (255.0 * n);
+  result.status = MatchStatus::kOk;
+  return result;
+}
+
+}  // namespace twintag::mapping

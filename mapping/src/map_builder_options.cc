@@ -1,0 +1,92 @@
+#include <cmath>
+
+#include "twintag/common/config.h"
+#include "twintag/mapping/map_builder.h"
+
+namespace twintag::mapping {
+
+namespace {
+
+void ReadDouble(const ConfigNode& node, const std::string& key, double* value) {
+  *value = node.GetDouble(key, *value);
+}
+void ReadInt(const ConfigNode& node, const std::string& key, int* value) {
+  *value = node.GetInt(key, *value);
+}
+
+template <typename F>
+void Section(const ConfigNode& root, const std::string& key, F&& read) {
+  if (const auto node = root.OptionalChild(key)) {
+    read(*node);
+    node->CheckAllKeysUsed();
+  }
+}
+
+}  // namespace
+
+MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
+  const ConfigNode root = ConfigNode::LoadFile(path);
+  MapBuilderOptions o;
+  Section(root, "filter", [&](const ConfigNode& n) {
+    ReadDouble(n, "min_range", &o.filter.min_range_m);
+    ReadDouble(n, "max_range", &o.filter.max_range_m);
+    ReadDouble(n, "voxel_size", &o.filter.voxel_size_m);
+    ReadDouble(n, "missing_data_ray_length", &o.filter.missing_data_ray_length_m);
+  });
+  Section(root, "grid", [&](const ConfigNode& n) {
+    ReadDouble(n, "resolution", &o.grid.resolution_m);
+    ReadDouble(n, "hit_probability", &o.grid.hit_probability);
+    ReadDouble(n, "miss_probability", &o.grid.miss_probability);
+    ReadDouble(n, "min_probability", &o.grid.min_probability);
+    ReadDouble(n, "max_probability", &o.grid.max_probability);
+  });
+  Section(root, "local_search", [&](const ConfigNode& n) {
+    ReadDouble(n, "linear_window", &o.local_search.linear_window_m);
+    ReadDouble(n, "angular_window", &o.local_search.angular_window_rad);
+    ReadDouble(n, "angular_step", &o.local_search.angular_step_rad);
+    ReadDouble(n, "translation_prior_sigma", &o.local_search.translation_prior_sigma_m);
+    ReadDouble(n, "rotation_prior_sigma", &o.local_search.rotation_prior_sigma_rad);
+    ReadDouble(n, "min_score", &o.local_search.min_score);
+    ReadInt(n, "min_points", &o.local_search.min_points);
+  });
+  Section(root, "refine", [&](const ConfigNode& n) {
+    ReadDouble(n, "occupied_weight", &o.refine.occupied_weight);
+    ReadDouble(n, "translation_weight", &o.refine.translation_weight);
+    ReadDouble(n, "rotation_weight", &o.refine.rotation_weight);
+    ReadInt(n, "max_iterations", &o.refine.max_iterations);
+  });
+  Section(root, "loop_search", [&](const ConfigNode& n) {
+    ReadInt(n, "branch_and_bound_depth", &o.loop_search.branch_and_bound_depth);
+    ReadDouble(n, "linear_window", &o.loop_search.linear_window_m);
+    ReadDouble(n, "angular_window", &o.loop_search.angular_window_rad);
+    ReadDouble(n, "min_score", &o.loop_search.min_score);
+    ReadInt(n, "min_points", &o.loop_search.min_points);
+    ReadInt(n, "every_n_nodes", &o.loop_closure_every_n_nodes);
+    ReadDouble(n, "max_distance", &o.loop_max_distance_m);
+    ReadInt(n, "min_node_gap", &o.loop_min_node_gap);
+    ReadDouble(n, "sigma_translation", &o.loop_sigma_translation_m);
+    ReadDouble(n, "sigma_rotation", &o.loop_sigma_rotation_rad);
+    ReadDouble(n, "reject_sigmas", &o.loop_reject_sigmas);
+    ReadInt(n, "matcher_cache_size", &o.matcher_cache_size);
+  });
+  Section(root, "submaps", [&](const ConfigNode& n) {
+    ReadInt(n, "scans_per_submap", &o.scans_per_submap);
+    ReadDouble(n, "insert_min_distance", &o.insert_min_distance_m);
+    ReadDouble(n, "insert_min_angle", &o.insert_min_angle_rad);
+  });
+  Section(root, "pose_graph", [&](const ConfigNode& n) {
+    ReadDouble(n, "loop_loss_scale", &o.pose_graph.loop_loss_scale);
+    ReadInt(n, "max_iterations", &o.pose_graph.max_iterations);
+    ReadInt(n, "threads", &o.pose_graph.threads);
+    ReadInt(n, "optimize_every_n_nodes", &o.optimize_every_n_nodes);
+    ReadDouble(n, "sequential_sigma_translation", &o.sequential_sigma_translation_m);
+    ReadDouble(n, "sequential_sigma_translation_per_m", &o.sequential_sigma_translation_per_m);
+    ReadDouble(n, "sequential_sigma_rotation", &o.sequential_sigma_rotation_rad);
+    ReadDouble(n, "sequential_sigma_rotation_per_rad", &o.sequential_sigma_rotation_per_rad);
+  });
+  root.CheckAllKeysUsed();
+  if (const std::string why = o.Check(); !why.empty()) throw InputError({path, 0, ""}, why);
+  return o;
+}
+
+}  // namespace twintag::mapping

@@ -51,6 +51,8 @@ MatchResult MatchCorrelative(const ProbabilityGrid& grid, const std::vector<Eige
   const double resolution = grid.resolution();
   double max_range = 0.0;
   for (const auto& p : hits_in_base) max_range = std::max(max_range, static_cast<double>(p.norm()));
+  // Far returns are few; stepping for them would multiply the angles for little.
+  max_range = std::min(max_range, 10.0);
   // One cell of arc at the farthest point (Olson's rule).
   double angular_step = options.angular_step_rad;
   if (angular_step <= 0.0) {

@@ -20,17 +20,18 @@ FastCorrelativeMatcher::FastCorrelativeMatcher(const ProbabilityGrid& grid, int 
   const Eigen::Vector2i lo = grid.min_cell(), hi = grid.max_cell();
   const int pad = (1 << (depth - 1)) - 1;  // Blocks may start left of / below the grid.
   origin_ = lo - Eigen::Vector2i::Constant(pad);
+  // Scores match ScoreMatch: unknown cells count as the grid's minimum probability.
+  auto quantize = [](float p) { return static_cast<uint8_t>(std::lround(255.0f * p)); };
   Level base;
   base.width = std::max(1, hi.x() - origin_.x() + 1);
   base.height = std::max(1, hi.y() - origin_.y() + 1);
-  base.max_probability.assign(static_cast<size_t>(base.width) * base.height, 0);
+  base.outside = quantize(grid.Probability(lo - Eigen::Vector2i::Constant(1 << 20)));
+  base.max_probability.assign(static_cast<size_t>(base.width) * base.height, base.outside);
   for (int y = 0; y < base.height; ++y) {
     for (int x = 0; x < base.width; ++x) {
       const Eigen::Vector2i cell = origin_ + Eigen::Vector2i(x, y);
-      if (grid.IsKnown(cell)) {
-        base.max_probability[static_cast<size_t>(y) * base.width + x] =
-            static_cast<uint8_t>(std::lround(255.0f * grid.Probability(cell)));
-      }
+      if (grid.IsKnown(cell))
+        base.max_probability[static_cast<size_t>(y) * base.width + x] = quantize(grid.Probability(cell));
     }
   }
   levels_.push_back(std::move(base));
@@ -38,6 +39,7 @@ FastCorrelativeMatcher::FastCorrelativeMatcher(const ProbabilityGrid& grid, int 
     const Level& previous = levels_.back();
     const int half = 1 << (d - 1);
     Level level;
+    level.outside = previous.outside;
     level.width = previous.width;
     level.height = previous.height;
     level.max_probability.resize(previous.max_probability.size());

@@ -52,8 +52,7 @@ bool ProbabilityGrid::IsKnown(const Eigen::Vector2i& cell) const {
 
 float ProbabilityGrid::Probability(const Eigen::Vector2i& cell) const {
   if (!InStorage(cell)) return static_cast<float>(options_.min_probability);
-  const float l = log_odds_[IndexOf(cell)];
-  return std::isnan(l) ? static_cast<float>(options_.min_probability) : FromLogOdds(l);
+  return probability_[IndexOf(cell)];
 }
 
 void ProbabilityGrid::GrowToInclude(const Eigen::Vector2i& cell) {
@@ -66,6 +65,7 @@ void ProbabilityGrid::GrowToInclude(const Eigen::Vector2i& cell) {
   const int new_width = hi.x() - lo.x() + 1, new_height = hi.y() - lo.y() + 1;
   std::vector<float> log_odds(static_cast<size_t>(new_width) * new_height,
                               std::numeric_limits<float>::quiet_NaN());
+  std::vector<float> probability(log_odds.size(), static_cast<float>(options_.min_probability));
   std::vector<uint32_t> stamp(log_odds.size(), 0);
   for (int row = 0; row < height_; ++row) {
     for (int col = 0; col < width_; ++col) {
@@ -73,10 +73,12 @@ void ProbabilityGrid::GrowToInclude(const Eigen::Vector2i& cell) {
       const size_t to =
           static_cast<size_t>(row + offset_.y() - lo.y()) * new_width + (col + offset_.x() - lo.x());
       log_odds[to] = log_odds_[from];
+      probability[to] = probability_[from];
       stamp[to] = stamp_[from];
     }
   }
   log_odds_.swap(log_odds);
+  probability_.swap(probability);
   stamp_.swap(stamp);
   offset_ = lo;
   width_ = new_width;
@@ -89,6 +91,7 @@ void ProbabilityGrid::Update(const Eigen::Vector2i& cell, float delta) {
   stamp_[i] = insertions_;
   const float current = std::isnan(log_odds_[i]) ? 0.0f : log_odds_[i];
   log_odds_[i] = std::clamp(current + delta, min_log_odds_, max_log_odds_);
+  probability_[i] = FromLogOdds(log_odds_[i]);
   if (min_known_.x() > max_known_.x()) {
     min_known_ = max_known_ = cell;
   } else {

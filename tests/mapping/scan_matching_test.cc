@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <random>
 
+#include "twintag/mapping/fast_correlative_matcher.h"
 #include "twintag/mapping/probability_grid.h"
 #include "twintag/mapping/scan_preprocessing.h"
 
@@ -131,6 +132,44 @@ TEST_P(ScanMatchingTest, CorrelativeThenCeresRecoverAKnownOffset) {
 }
 
 INSTANTIATE_TEST_SUITE_P(WallPlacement, ScanMatchingTest, ::testing::Bool());
+
+TEST(FastCorrelativeMatcher, BranchAndBoundFindsALargeOffset) {
+  const auto room = Room(Eigen::Vector2d(0.0123, 0.0311));
+  std::mt19937_64 rng(5);
+  LaserSpec laser;
+  const ScanFilterOptions filter;
+  ProbabilityGrid grid;
+  // A submap built from three viewpoints.
+  for (const Pose2& view : {Pose2(2.0, 2.0, 0.0), Pose2(5.0, 1.5, 1.0), Pose2(8.5, 4.5, 2.5)}) {
+    const FilteredScan s = FilterScan(ScanRoom(room, view, 0.005, rng, &laser), laser, filter);
+    std::vector<Eigen::Vector2f> hits;
+    for (const auto& p : s.hits_in_base) hits.push_back((view * p.cast<double>()).cast<float>());
+    for (int k = 0; k < 4; ++k) grid.InsertScan(hits, {}, view.translation().cast<float>());
+  }
+  const Pose2 truth(4.2, 3.9, -0.7);
+  const FilteredScan scan = FilterScan(ScanRoom(room, truth, 0.01, rng, &laser), laser, filter);
+  const Pose2 guess = truth * Pose2(1.3, -1.1, 0.25);  // 1.7 m and 14 deg off.
+  const FastCorrelativeMatcher matcher(grid, 7);
+  FastMatcherOptions options;
+  options.linear_window_m = 3.0;
+  options.angular_window_rad = 0.4;
+  options.min_score = 0.5;  // Four insertions per view: cells reach p = 0.69 at most.
+  const MatchResult found = matcher.Match(scan.hits_in_base, guess, options);
+  ASSERT_EQ(found.status, MatchStatus::kOk) << found.message;
+  EXPECT_LT((found.map_from_base.translation() - truth.translation()).norm(), kCoarseTranslationM);
+  EXPECT_LT(std::abs(NormalizeAngle(found.map_from_base.yaw - truth.yaw)), kCoarseRotationRad);
+  // Branch and bound returns the exhaustive search's optimum.
+  CorrelativeMatcherOptions exhaustive;
+  exhaustive.linear_window_m = 3.0;
+  exhaustive.angular_window_rad = 0.4;
+  exhaustive.translation_prior_sigma_m = 1e6;  // Flat prior: compare raw scores.
+  exhaustive.rotation_prior_sigma_rad = 1e6;
+  const MatchResult brute = MatchCorrelative(grid, scan.hits_in_base, guess, exhaustive);
+  EXPECT_NEAR(found.score, brute.score, 0.01);
+  // A scan from elsewhere does not reach the minimum score.
+  options.min_score = 0.9;
+  EXPECT_EQ(matcher.Match(scan.hits_in_base, guess, options).status, MatchStatus::kLowScore);
+}
 
 TEST(ScanMatching, FeaturelessInputKeepsThePrior) {
   ProbabilityGrid grid;

@@ -36,10 +36,11 @@ class FastCorrelativeMatcher {
  private:
   struct Level {
     int width = 0, height = 0;
+    uint8_t outside = 0;                   // Beyond the stored block: the grid's unknown value.
     std::vector<uint8_t> max_probability;  // 0..255
     uint8_t at(int x, int y) const {
       return (x < 0 || y < 0 || x >= width || y >= height)
-                 ? 0
+                 ? outside
                  : max_probability[static_cast<size_t>(y) * width + x];
     }
   };

@@ -56,8 +56,9 @@ class ProbabilityGrid {
   float hit_log_odds_, miss_log_odds_, min_log_odds_, max_log_odds_;
   Eigen::Vector2i offset_{0, 0};  // Lattice cell of storage (0, 0).
   int width_ = 0, height_ = 0;
-  std::vector<float> log_odds_;  // NaN = unknown.
-  std::vector<uint32_t> stamp_;  // Last insertion that touched the cell (one update per scan).
+  std::vector<float> log_odds_;     // NaN = unknown.
+  std::vector<float> probability_;  // Cached from log_odds_: matching reads cells millions of times.
+  std::vector<uint32_t> stamp_;     // Last insertion that touched the cell (one update per scan).
   uint32_t insertions_ = 0;
   Eigen::Vector2i min_known_{1, 1}, max_known_{0, 0};
 };

@@ -28,8 +28,8 @@ struct MatchResult {
 };
 
 struct CorrelativeMatcherOptions {
-  double linear_window_m = 0.2;  // Search +-this in x and y around the prior.
-  double angular_window_rad = 0.35;
+  double linear_window_m = 0.15;  // Search +-this in x and y around the prior.
+  double angular_window_rad = 0.2;
   double angular_step_rad = 0.0;  // 0: derived from the scan's extent (one cell at the farthest point).
   // Candidates are scored by mean probability times a Gaussian prior on the
   // distance to the initial pose, so flat or repetitive areas stay near it.

@@ -1,0 +1,98 @@
+#include "twintag/mapping/pose_graph.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace twintag::mapping {
+namespace {
+
+constexpr double kClosedLoopErrorM = 0.05;
+
+// A 40-node square loop; odometry edges carry a heading bias.
+std::vector<Pose2> SquareTruth() {
+  std::vector<Pose2> poses;
+  Pose2 p;
+  for (int side = 0; side < 4; ++side) {
+    for (int k = 0; k < 10; ++k) {
+      poses.push_back(p);
+      p = p * Pose2(1.0, 0.0, k == 9 ? M_PI / 2 : 0.0);
+    }
+  }
+  return poses;
+}
+
+std::vector<PoseGraphEdge> DriftingChain(const std::vector<Pose2>& truth, double yaw_bias_rad) {
+  std::vector<PoseGraphEdge> edges;
+  for (size_t i = 1; i < truth.size(); ++i) {
+    PoseGraphEdge e;
+    e.from = static_cast<int>(i - 1);
+    e.to = static_cast<int>(i);
+    e.from_T_to = truth[i - 1].inverse() * truth[i];
+    e.from_T_to.yaw += yaw_bias_rad;
+    e.sigma_translation_m = 0.05;
+    e.sigma_rotation_rad = 0.02;
+    edges.push_back(e);
+  }
+  return edges;
+}
+
+std::vector<Pose2> Integrate(const std::vector<PoseGraphEdge>& chain) {
+  std::vector<Pose2> poses{Pose2()};
+  for (const PoseGraphEdge& e : chain) poses.push_back(poses.back() * e.from_T_to);
+  return poses;
+}
+
+PoseGraphEdge Loop(const std::vector<Pose2>& truth, int from, int to) {
+  PoseGraphEdge e;
+  e.kind = PoseGraphEdge::Kind::kLoop;
+  e.from = from;
+  e.to = to;
+  e.from_T_to = truth[from].inverse() * truth[to];
+  e.sigma_translation_m = 0.05;
+  e.sigma_rotation_rad = 0.01;
+  return e;
+}
+
+TEST(PoseGraph, LoopClosureRemovesKnownDrift) {
+  const auto truth = SquareTruth();
+  auto edges = DriftingChain(truth, /*yaw_bias_rad=*/0.01);
+  std::vector<Pose2> poses = Integrate(edges);
+  const double drift = (poses.back().translation() - truth.back().translation()).norm();
+  EXPECT_GT(drift, 0.5);
+  edges.push_back(Loop(truth, 0, 39));
+  edges.push_back(Loop(truth, 5, 35));
+  const PoseGraphSummary summary = OptimizePoseGraph(&poses, edges, PoseGraphOptions());
+  ASSERT_NE(summary.status, SolveStatus::kFailed) << summary.message;
+  EXPECT_LT(summary.final_cost, summary.initial_cost);
+  double worst = 0.0;
+  for (size_t i = 0; i < truth.size(); ++i)
+    worst = std::max(worst, (poses[i].translation() - truth[i].translation()).norm());
+  std::printf("drift before %.3f m, worst node error after %.3f m\n", drift, worst);
+  EXPECT_LT(worst, kClosedLoopErrorM + 0.1 * drift);
+  EXPECT_LT((poses.back().translation() - truth.back().translation()).norm(), kClosedLoopErrorM);
+}
+
+TEST(PoseGraph, AWrongClosureIsOutvotedAndStandsOut) {
+  const auto truth = SquareTruth();
+  auto edges = DriftingChain(truth, 0.0);
+  std::vector<Pose2> poses = Integrate(edges);
+  edges.push_back(Loop(truth, 0, 39));
+  edges.push_back(Loop(truth, 10, 30));
+  PoseGraphEdge wrong = Loop(truth, 2, 22);
+  wrong.from_T_to = wrong.from_T_to * Pose2(2.0, -1.5, 0.8);  // A confident, wrong match.
+  edges.push_back(wrong);
+  OptimizePoseGraph(&poses, edges, PoseGraphOptions());
+  double worst = 0.0;
+  for (size_t i = 0; i < truth.size(); ++i)
+    worst = std::max(worst, (poses[i].translation() - truth[i].translation()).norm());
+  EXPECT_LT(worst, 0.3);                    // The map is not wrecked...
+  EXPECT_GT(EdgeError(poses, wrong), 6.0);  // ...and the bad closure is flagged for removal.
+  EXPECT_LT(EdgeError(poses, edges[edges.size() - 2]), 3.0);
+}
+
+TEST(PoseGraph, DefaultsAreValid) { EXPECT_EQ(PoseGraphOptions().Check(), ""); }
+
+}  // namespace
+}  // namespace twintag::mapping

@@ -18,6 +18,8 @@ int RunSimulate(int argc, char** argv) {
   app.add_option("--variant", options.variant, "a variant defined in the world file (e.g. fast)");
   app.add_flag("--overwrite", options.overwrite, "replace an existing output folder");
   app.add_option("--threads", options.threads, "rendering threads (0 = all cores)");
+  bool no_images = false;
+  app.add_flag("--no-images", no_images, "LiDAR and odometry only: skip the camera");
   bool quiet = false;
   app.add_flag("--quiet", quiet, "no progress output");
   try {
@@ -27,6 +29,7 @@ int RunSimulate(int argc, char** argv) {
   }
   if (seed_option->count() > 0) options.seed = seed;
   options.progress = !quiet;
+  options.render_images = !no_images;
   return GuardedRun("simulate", [&]() {
     const sim::SimulationSummary s = sim::RunSimulation(options);
     std::printf("simulated world '%s' (seed %d) into %s\n", s.world_name.c_str(), s.seed, s.out_dir.c_str());

@@ -27,6 +27,10 @@ twintag_add_test(sim_test
        sim/tag_rendering_test.cc sim/simulator_test.cc
   LINK twintag::sim twintag::tagdb)
 
+twintag_add_test(mapping_e2e_test
+  SRCS mapping/map_builder_test.cc
+  LINK twintag::mapping twintag::sim)
+
 twintag_add_test(mapping_test
   SRCS mapping/map_io_test.cc mapping/carmen_import_test.cc mapping/relations_test.cc
        mapping/scan_matching_test.cc mapping/pose_graph_test.cc

@@ -117,7 +117,8 @@ std::string SimulateOptions::Check() const {
 SimulationSummary RunSimulation(const SimulateOptions& options) {
   const auto start_time = std::chrono::steady_clock::now();
   if (const std::string why = options.Check(); !why.empty()) throw InputError({}, why);
-  const World world = ReadWorld(options.world_file, options.variant);
+  World world = ReadWorld(options.world_file, options.variant);
+  if (!options.render_images) world.camera.enabled = false;
   const int seed = options.seed.value_or(world.default_seed);
 
   SimulationSummary summary;

@@ -13,6 +13,7 @@ struct SimulateOptions {
   std::string out_dir;
   std::optional<int> seed;  // Default: the world's `seed`.
   bool overwrite = false;
+  bool render_images = true;  // false: LiDAR and odometry only (no camera block).
   bool progress = true;
   int threads = 0;  // Rendering threads; 0 = all cores.
   double map_resolution_m = 0.05;

@@ -9,5 +9,7 @@ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTWINTAG_BUILD_TES
 cmake --build "$build_dir" -j "$jobs"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# The fast variants only: real-log mapping runs in the Release suite.
+export TWINTAG_SKIP_SLOW_TESTS=1
 cd "$build_dir"
 ctest --output-on-failure -j "$jobs" --timeout 1800

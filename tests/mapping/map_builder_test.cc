@@ -7,12 +7,15 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "testing/temp_dir.h"
 #include "twintag/common/errors.h"
+#include "twintag/mapping/carmen_import.h"
 #include "twintag/mapping/map_export.h"
 #include "twintag/mapping/map_io.h"
+#include "twintag/mapping/relations.h"
 #include "twintag/sim/simulator.h"
 
 namespace twintag::mapping {
@@ -99,6 +102,27 @@ TEST(MapBuilder, MapsASimulatedFactoryRun) {
   const double precision = static_cast<double>(near_truth) / occupied;
   std::printf("occupied-cell precision %.3f (%ld cells)\n", precision, occupied);
   EXPECT_GE(precision, kMinOccupiedPrecision);
+}
+
+// The real MIT CSAIL log against the benchmark relations. Measured 0.036 m
+// mean translational error; GMapping scores 0.049 m, the bound sits between.
+constexpr double kCsailMaxMeanErrorM = 0.045;
+
+TEST(MapBuilder, RealCsailLogBeatsGMapping) {
+  const std::string shared = twintag::testing::SharedDataDir();
+  if (shared.empty()) GTEST_SKIP() << "../shared/data is absent; real-log mapping skipped";
+  if (std::getenv("TWINTAG_SKIP_SLOW_TESTS")) GTEST_SKIP() << "TWINTAG_SKIP_SLOW_TESTS is set";
+  TempDir dir;
+  ImportCarmen(shared + "/freiburg/mit-csail.clf", dir / "csail", CarmenImportOptions());
+  const Dataset dataset = Dataset::Load(dir / "csail");
+  const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
+  const RelationsResult r =
+      EvaluateRelations(result.trajectory, ReadRelations(shared + "/freiburg/mit-csail.relations"), {});
+  std::printf(
+      "CSAIL: %.4f +- %.4f m, %.3f +- %.3f deg over %d relations; %d loops (%d rejected), %.1f scans/s\n",
+      r.trans_mean_m, r.trans_std_m, r.rot_mean_deg, r.rot_std_deg, r.relations, result.summary.loops_found,
+      result.summary.loops_rejected, result.summary.scans_per_second);
+  EXPECT_LT(r.trans_mean_m, kCsailMaxMeanErrorM);
 }
 
 TEST(MapBuilder, RejectsDatasetsWithoutValidRanges) {

@@ -23,7 +23,7 @@ struct PoseGraphEdge {
 struct PoseGraphOptions {
   double loop_loss_scale = 1.0;  // Cauchy scale on the whitened loop residual (in sigmas).
   int max_iterations = 50;
-  int threads = 2;
+  int threads = 1;  // More threads change the summation order: results would vary run to run.
 
   std::string Check() const;
 };

@@ -22,6 +22,7 @@ std::string MapBuilderOptions::Check() const {
   if (loop_closure_every_n_nodes < 1) return "loop_closure_every_n_nodes must be >= 1";
   if (!(loop_max_distance_m > 0.0)) return "loop_max_distance must be > 0";
   if (loop_min_node_gap < 0) return "loop_min_node_gap must be >= 0";
+  if (loop_max_submaps_per_node < 1) return "loop_max_submaps_per_node must be >= 1";
   if (optimize_every_n_nodes < 1) return "optimize_every_n_nodes must be >= 1";
   if (!(sequential_sigma_translation_m > 0.0) || !(sequential_sigma_rotation_rad > 0.0) ||
       !(loop_sigma_translation_m > 0.0) || !(loop_sigma_rotation_rad > 0.0)) {
@@ -253,19 +254,31 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
 
     // Back end: search finished submaps for loop closures around the estimate.
     if (i % options.loop_closure_every_n_nodes == 0 && scan.hits_in_base.size() >= 20) {
+      // Candidates: finished submaps near the estimate, nearest first, at most
+      // loop_max_submaps_per_node of them (bounds the cost in dense areas).
+      std::vector<std::pair<double, size_t>> candidates;
       for (size_t s = 0; s < submaps.size(); ++s) {
         const Submap& submap = *submaps[s];
         if (!submap.finished || submap.last_node > i - options.loop_min_node_gap) continue;
         // The submap's grid frame (local at its time) placed in the map by its anchor.
         const Pose2 map_from_grid = global[submap.anchor_node] * local[submap.anchor_node].inverse();
+        const double distance = ((map_from_grid.inverse() * global[i]).translation() - submap.center_in_local).norm();
+        if (distance <= options.loop_max_distance_m) candidates.emplace_back(distance, s);
+      }
+      std::sort(candidates.begin(), candidates.end());
+      if (static_cast<int>(candidates.size()) > options.loop_max_submaps_per_node) {
+        candidates.resize(options.loop_max_submaps_per_node);
+      }
+      for (const auto& [distance, s] : candidates) {
+        const Submap& submap = *submaps[s];
+        const Pose2 map_from_grid = global[submap.anchor_node] * local[submap.anchor_node].inverse();
         const Pose2 initial = map_from_grid.inverse() * global[i];
-        if ((initial.translation() - submap.center_in_local).norm() > options.loop_max_distance_m) continue;
         ++result.summary.loop_searches;
-        const MatchResult found = cache.Get(static_cast<int>(s), submap.grid)
-                                      .Match(scan.hits_in_base, initial, options.loop_search);
+        const MatchResult found =
+            cache.Get(static_cast<int>(s), submap.grid).Match(scan.hits_in_base, initial, options.loop_search);
         if (found.status != MatchStatus::kOk) continue;
-        const MatchResult refined = RefineMatch(submap.grid, scan.hits_in_base, found.map_from_base,
-                                                found.map_from_base, options.refine);
+        const MatchResult refined =
+            RefineMatch(submap.grid, scan.hits_in_base, found.map_from_base, found.map_from_base, options.refine);
         if (refined.status != MatchStatus::kOk || refined.score < options.loop_search.min_score) continue;
         PoseGraphEdge edge;
         edge.kind = PoseGraphEdge::Kind::kLoop;

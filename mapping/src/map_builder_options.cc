@@ -64,6 +64,7 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadInt(n, "every_n_nodes", &o.loop_closure_every_n_nodes);
     ReadDouble(n, "max_distance", &o.loop_max_distance_m);
     ReadInt(n, "min_node_gap", &o.loop_min_node_gap);
+    ReadInt(n, "max_submaps_per_node", &o.loop_max_submaps_per_node);
     ReadDouble(n, "sigma_translation", &o.loop_sigma_translation_m);
     ReadDouble(n, "sigma_rotation", &o.loop_sigma_rotation_rad);
     ReadDouble(n, "reject_sigmas", &o.loop_reject_sigmas);

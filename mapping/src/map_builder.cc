@@ -262,7 +262,8 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
         if (!submap.finished || submap.last_node > i - options.loop_min_node_gap) continue;
         // The submap's grid frame (local at its time) placed in the map by its anchor.
         const Pose2 map_from_grid = global[submap.anchor_node] * local[submap.anchor_node].inverse();
-        const double distance = ((map_from_grid.inverse() * global[i]).translation() - submap.center_in_local).norm();
+        const double distance =
+            ((map_from_grid.inverse() * global[i]).translation() - submap.center_in_local).norm();
         if (distance <= options.loop_max_distance_m) candidates.emplace_back(distance, s);
       }
       std::sort(candidates.begin(), candidates.end());
@@ -274,11 +275,11 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
         const Pose2 map_from_grid = global[submap.anchor_node] * local[submap.anchor_node].inverse();
         const Pose2 initial = map_from_grid.inverse() * global[i];
         ++result.summary.loop_searches;
-        const MatchResult found =
-            cache.Get(static_cast<int>(s), submap.grid).Match(scan.hits_in_base, initial, options.loop_search);
+        const MatchResult found = cache.Get(static_cast<int>(s), submap.grid)
+                                      .Match(scan.hits_in_base, initial, options.loop_search);
         if (found.status != MatchStatus::kOk) continue;
-        const MatchResult refined =
-            RefineMatch(submap.grid, scan.hits_in_base, found.map_from_base, found.map_from_base, options.refine);
+        const MatchResult refined = RefineMatch(submap.grid, scan.hits_in_base, found.map_from_base,
+                                                found.map_from_base, options.refine);
         if (refined.status != MatchStatus::kOk || refined.score < options.loop_search.min_score) continue;
         PoseGraphEdge edge;
         edge.kind = PoseGraphEdge::Kind::kLoop;

@@ -35,7 +35,7 @@ struct MapBuilderOptions {
   int loop_closure_every_n_nodes = 5;
   double loop_max_distance_m = 12.0;  // Node estimate to submap centre.
   int loop_min_node_gap = 100;        // Only submaps finished this many nodes ago.
-  int loop_max_submaps_per_node = 6;    // Nearest candidates searched per node.
+  int loop_max_submaps_per_node = 6;  // Nearest candidates searched per node.
   int optimize_every_n_nodes = 150;
   // Sequential edges: sigma = base + per metre (or radian) of motion.
   double sequential_sigma_translation_m = 0.01;

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 
 namespace twintag {
 
@@ -45,6 +46,35 @@ bool ParseDouble(std::string_view token, double* value) {
   if (errno == ERANGE && std::isinf(parsed)) return false;
   *value = parsed;
   return true;
+}
+
+void ReadNumberRows(const std::string& path, const std::vector<std::string>& fields,
+                    const std::function<void(const std::vector<double>&, int)>& row) {
+  std::ifstream in(path);
+  if (!in) throw InputError({path, 0, ""}, "cannot open file");
+  std::string expected;
+  for (const std::string& f : fields) expected += (expected.empty() ? "" : " ") + f;
+  std::string line;
+  std::vector<double> values(fields.size());
+  int line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream tokens(line);
+    size_t count = 0;
+    for (std::string token; tokens >> token; ++count) {
+      if (count >= fields.size()) continue;
+      if (!ParseDouble(token, &values[count]) || !std::isfinite(values[count])) {
+        throw InputError({path, line_number, fields[count]}, "expected a finite number, got '" + token + "'");
+      }
+    }
+    if (count != fields.size()) {
+      throw InputError({path, line_number, ""}, "expected " + std::to_string(fields.size()) + " values '" +
+                                                    expected + "', got " + std::to_string(count));
+    }
+    row(values, line_number);
+  }
 }
 
 CsvReader::CsvReader(const std::string& path, const std::vector<std::string>& expected_header)

@@ -13,42 +13,20 @@
 namespace twintag {
 
 std::vector<TimedPose3> ReadTum(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path, 0, ""}, "cannot open file");
   std::vector<TimedPose3> poses;
-  std::string line;
-  int line_number = 0;
-  static const char* kFields[] = {"t", "x", "y", "z", "qx", "qy", "qz", "qw"};
-  while (std::getline(in, line)) {
-    ++line_number;
-    const size_t first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::istringstream tokens(line);
-    std::vector<std::string> fields;
-    for (std::string token; tokens >> token;) fields.push_back(token);
-    if (fields.size() != 8) {
-      throw InputError({path, line_number, ""},
-                       "expected 8 values 't x y z qx qy qz qw', got " + std::to_string(fields.size()));
-    }
-    double v[8];
-    for (int i = 0; i < 8; ++i) {
-      if (!ParseDouble(fields[i], &v[i]) || !std::isfinite(v[i])) {
-        throw InputError({path, line_number, kFields[i]},
-                         "expected a finite number, got '" + fields[i] + "'");
-      }
-    }
-    if (!poses.empty() && v[0] < poses.back().t) {
-      throw InputError({path, line_number, "t"}, "timestamp goes backwards");
-    }
-    TimedPose3 timed;
-    timed.t = v[0];
-    try {
-      timed.pose = IsometryFromTranslationQuaternion({v[1], v[2], v[3]}, {v[4], v[5], v[6], v[7]});
-    } catch (const std::invalid_argument&) {
-      throw InputError({path, line_number, "qw"}, "quaternion has zero norm");
-    }
-    poses.push_back(timed);
-  }
+  ReadNumberRows(
+      path, {"t", "x", "y", "z", "qx", "qy", "qz", "qw"}, [&](const std::vector<double>& v, int line) {
+        if (!poses.empty() && v[0] < poses.back().t)
+          throw InputError({path, line, "t"}, "timestamp goes backwards");
+        TimedPose3 timed;
+        timed.t = v[0];
+        try {
+          timed.pose = IsometryFromTranslationQuaternion({v[1], v[2], v[3]}, {v[4], v[5], v[6], v[7]});
+        } catch (const std::invalid_argument&) {
+          throw InputError({path, line, "qw"}, "quaternion has zero norm");
+        }
+        poses.push_back(timed);
+      });
   return poses;
 }
 

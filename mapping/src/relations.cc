@@ -12,37 +12,16 @@
 namespace twintag::mapping {
 
 std::vector<Relation> ReadRelations(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path, 0, ""}, "cannot open file");
-  static const char* kFields[] = {"t1", "t2", "x", "y", "z", "roll", "pitch", "yaw"};
   std::vector<Relation> out;
-  std::string line;
-  int line_number = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    const size_t first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::istringstream tokens(line);
-    std::vector<std::string> fields;
-    for (std::string token; tokens >> token;) fields.push_back(token);
-    if (fields.size() != 8) {
-      throw InputError({path, line_number, ""}, "expected 8 values 't1 t2 x y z roll pitch yaw', got " +
-                                                    std::to_string(fields.size()));
-    }
-    double v[8];
-    for (int i = 0; i < 8; ++i) {
-      if (!ParseDouble(fields[i], &v[i]) || !std::isfinite(v[i])) {
-        throw InputError({path, line_number, kFields[i]},
-                         "expected a finite number, got '" + fields[i] + "'");
-      }
-    }
-    Relation r;
-    r.t1 = v[0];
-    r.t2 = v[1];
-    r.t1_from_t2 = {v[2], v[3], v[7]};
-    r.line = line_number;
-    out.push_back(r);
-  }
+  ReadNumberRows(path, {"t1", "t2", "x", "y", "z", "roll", "pitch", "yaw"},
+                 [&](const std::vector<double>& v, int line) {
+                   Relation r;
+                   r.t1 = v[0];
+                   r.t2 = v[1];
+                   r.t1_from_t2 = {v[2], v[3], v[7]};
+                   r.line = line;
+                   out.push_back(r);
+                 });
   if (out.empty()) throw InputError({path, 0, ""}, "no relations in file");
   return out;
 }

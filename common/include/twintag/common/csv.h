@@ -3,6 +3,7 @@
 // error names the file, the 1-based line and the column.
 
 #include <fstream>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -47,6 +48,13 @@ class CsvReader {
 
 // Parses a whole token as a double; false if it is not one.
 bool ParseDouble(std::string_view token, double* value);
+
+// Reads whitespace-separated rows of finite numbers (TUM trajectories,
+// benchmark relations): blank lines and '#' comments are skipped, every row
+// must have exactly fields.size() numbers. Calls row(values, line) per row;
+// errors name the file, line and field.
+void ReadNumberRows(const std::string& path, const std::vector<std::string>& fields,
+                    const std::function<void(const std::vector<double>& values, int line)>& row);
 
 // Splits on ',' and trims spaces around each field.
 std::vector<std::string_view> SplitCsvLine(std::string_view line);

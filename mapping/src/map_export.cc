@@ -6,9 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/errors.h"
@@ -134,7 +136,12 @@ MapExportSummary WriteMapFolder(const std::string& out_dir, const Dataset& datas
   WriteMap((staging / "map.yaml").string(), grid);
   {
     AtomicFile bt((staging / "map.bt").string(), std::ios::binary);
-    if (!tree.writeBinary(bt.stream())) throw JobError("cannot write the OctoMap");
+    // OctoMap chats on std::cerr while writing; keep the command's output clean.
+    std::ostringstream chatter;
+    std::streambuf* const cerr_buffer = std::cerr.rdbuf(chatter.rdbuf());
+    const bool written = tree.writeBinary(bt.stream());
+    std::cerr.rdbuf(cerr_buffer);
+    if (!written) throw JobError("cannot write the OctoMap");
     bt.Commit();
   }
   WritePreview((staging / "map.png").string(), grid, result);

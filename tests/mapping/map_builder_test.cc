@@ -104,8 +104,9 @@ TEST(MapBuilder, MapsASimulatedFactoryRun) {
   EXPECT_GE(precision, kMinOccupiedPrecision);
 }
 
-// The real MIT CSAIL log against the benchmark relations. Measured 0.036 m
-// mean translational error; GMapping scores 0.049 m, the bound sits between.
+// The real MIT CSAIL log against the benchmark relations. Measured 0.0384 m
+// mean translational error (bench/mapping); GMapping scores 0.049 m, the
+// bound sits between.
 constexpr double kCsailMaxMeanErrorM = 0.045;
 
 TEST(MapBuilder, RealCsailLogBeatsGMapping) {

@@ -256,7 +256,13 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
     if (i % options.loop_closure_every_n_nodes == 0 && scan.hits_in_base.size() >= 20) {
       // Candidates: finished submaps near the estimate, nearest first, at most
       // loop_max_submaps_per_node of them (bounds the cost in dense areas).
-      std::vector<std::pair<double, size_t>> candidates;
+      struct Candidate {
+        double distance;
+        size_t submap;
+        Pose2 map_from_grid;
+        bool operator<(const Candidate& other) const { return distance < other.distance; }
+      };
+      std::vector<Candidate> candidates;
       for (size_t s = 0; s < submaps.size(); ++s) {
         const Submap& submap = *submaps[s];
         if (!submap.finished || submap.last_node > i - options.loop_min_node_gap) continue;
@@ -264,16 +270,16 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
         const Pose2 map_from_grid = global[submap.anchor_node] * local[submap.anchor_node].inverse();
         const double distance =
             ((map_from_grid.inverse() * global[i]).translation() - submap.center_in_local).norm();
-        if (distance <= options.loop_max_distance_m) candidates.emplace_back(distance, s);
+        if (distance <= options.loop_max_distance_m) candidates.push_back({distance, s, map_from_grid});
       }
       std::sort(candidates.begin(), candidates.end());
       if (static_cast<int>(candidates.size()) > options.loop_max_submaps_per_node) {
         candidates.resize(options.loop_max_submaps_per_node);
       }
-      for (const auto& [distance, s] : candidates) {
+      for (const Candidate& candidate : candidates) {
+        const size_t s = candidate.submap;
         const Submap& submap = *submaps[s];
-        const Pose2 map_from_grid = global[submap.anchor_node] * local[submap.anchor_node].inverse();
-        const Pose2 initial = map_from_grid.inverse() * global[i];
+        const Pose2 initial = candidate.map_from_grid.inverse() * global[i];
         ++result.summary.loop_searches;
         const MatchResult found = cache.Get(static_cast<int>(s), submap.grid)
                                       .Match(scan.hits_in_base, initial, options.loop_search);

@@ -6,6 +6,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "twintag/tagdb/tag_family.h"
+
 namespace twintag::sim {
 
 namespace {
@@ -317,8 +319,7 @@ std::vector<TagProjection> ProjectWithDepth(const Scene& scene, const CameraMode
     projection.distance_m = camera_from_tag.translation().norm();
     const bool facing = camera_from_tag.linear().col(2).dot(camera_from_tag.translation()) < 0.0;
     bool visible = facing;
-    const double h = 0.5 * tag.size_m;
-    const Eigen::Vector3d corners_in_tag[4] = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
+    const auto corners_in_tag = tagdb::TagCornersInTag(tag.size_m);
     for (int i = 0; i < 4; ++i) {
       const Eigen::Vector3d corner = camera_from_tag * corners_in_tag[i];
       const auto px = m.Project(corner);

@@ -66,6 +66,8 @@ Surface TopFace(const std::vector<Eigen::Vector2d>& outline, double height, doub
   return s;
 }
 
+}  // namespace
+
 bool PointInPolygon(const std::vector<Eigen::Vector2d>& polygon, double x, double y) {
   bool inside = false;
   for (size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
@@ -77,8 +79,6 @@ bool PointInPolygon(const std::vector<Eigen::Vector2d>& polygon, double x, doubl
   }
   return inside;
 }
-
-}  // namespace
 
 bool Surface::Contains(double u, double v) const {
   if (!bounded()) return true;

@@ -8,23 +8,6 @@
 
 namespace twintag::sim {
 
-namespace {
-
-bool Inside(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
-  bool inside = false;
-  for (size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
-    const Eigen::Vector2d& a = polygon[i];
-    const Eigen::Vector2d& b = polygon[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      inside = !inside;
-    }
-  }
-  return inside;
-}
-
-}  // namespace
-
 mapping::OccupancyGrid RasterizeTruthMap(const World& world, double resolution_m,
                                          const std::vector<Eigen::Vector2d>& free_seeds_in_map) {
   const double laser_height = world.laser.spec.height_m;
@@ -75,7 +58,8 @@ mapping::OccupancyGrid RasterizeTruthMap(const World& world, double resolution_m
     const Eigen::Vector2i c0 = grid.CellOf(olo), c1 = grid.CellOf(ohi);
     for (int row = std::max(0, c0.y()); row <= std::min(height - 1, c1.y()); ++row) {
       for (int col = std::max(0, c0.x()); col <= std::min(width - 1, c1.x()); ++col) {
-        if (Inside(outline, grid.CenterOf(col, row))) grid.set(col, row, mapping::kOccupied);
+        const Eigen::Vector2d center = grid.CenterOf(col, row);
+        if (PointInPolygon(outline, center.x(), center.y())) grid.set(col, row, mapping::kOccupied);
       }
     }
   }

@@ -22,6 +22,9 @@ std::vector<Segment2> ObstacleSegments(const World& world, double min_height_m);
 // Closed outlines of solid obstacles (boxes, polygons) above `min_height_m`.
 std::vector<std::vector<Eigen::Vector2d>> ObstacleFootprints(const World& world, double min_height_m);
 
+// Even-odd rule; either winding.
+bool PointInPolygon(const std::vector<Eigen::Vector2d>& polygon, double x, double y);
+
 enum class Pattern { kNoise, kPanels, kFloor };
 
 struct Surface {

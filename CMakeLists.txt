@@ -54,7 +54,7 @@ include(cmake/TwintagHelpers.cmake)
 add_subdirectory(common)
 add_subdirectory(mapping)
 add_subdirectory(tagdb)
-# localization/ gets its target with the runtime localizer (issue 5).
+add_subdirectory(localization)
 add_subdirectory(sim)
 add_subdirectory(apps)
 

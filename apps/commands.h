@@ -10,5 +10,6 @@ int RunSimulate(int argc, char** argv);
 int RunImport(int argc, char** argv);
 int RunEval(int argc, char** argv);
 int RunMap(int argc, char** argv);
+int RunLocalize(int argc, char** argv);
 
 }  // namespace twintag::apps

@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/trajectory.h"
+#include "twintag/localization/ate.h"
 #include "twintag/mapping/relations.h"
 
 namespace twintag::apps {
@@ -21,10 +22,44 @@ int RunEval(int argc, char** argv) {
   relations->add_option("--json", json_path, "also write the result as JSON to this file");
   relations->add_flag("--skip-missing", options.skip_missing, "evaluate the relations that have poses");
   relations->add_option("--time-tolerance", options.time_tolerance_s, "timestamp matching tolerance, s");
+  CLI::App* ate = app.add_subcommand("ate", "absolute trajectory error against ground truth (both TUM)");
+  std::string truth_path, estimate_path, align = "none", ate_json;
+  ate->add_option("truth", truth_path, "ground truth trajectory (TUM)")->required();
+  ate->add_option("estimate", estimate_path, "estimated trajectory (TUM)")->required();
+  ate->add_option("--align", align, "none (default) or se2: rigid 2D alignment first")
+      ->check(CLI::IsMember({"none", "se2"}));
+  ate->add_option("--json", ate_json, "also write the result as JSON to this file");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  if (ate->parsed()) {
+    return GuardedRun("eval ate", [&]() {
+      const auto truth = localization::ToPose2(ReadTum(truth_path));
+      const auto estimate = localization::ToPose2(ReadTum(estimate_path));
+      localization::AteResult r;
+      try {
+        r = localization::ComputeAte(
+            truth, estimate,
+            align == "se2" ? localization::AteAlignment::kSe2 : localization::AteAlignment::kNone);
+      } catch (const std::invalid_argument& e) {
+        throw InputError({estimate_path, 0, ""}, e.what());
+      }
+      std::printf("ate   %d poses matched, %d outside the truth's time span, align %s\n", r.matched,
+                  r.unmatched, align.c_str());
+      std::printf("%-12s %10s %10s %10s\n", "error", "rmse", "median", "max");
+      std::printf("%-12s %10.4f %10.4f %10.4f\n", "trans [m]", r.rmse_m, r.median_m, r.max_m);
+      std::printf("%-12s %10.4f\n", "yaw [deg]", r.yaw_rmse_deg);
+      char json[512];
+      std::snprintf(json, sizeof(json),
+                    "{\"matched\": %d, \"unmatched\": %d, \"align\": \"%s\", \"rmse_m\": %.6f, "
+                    "\"median_m\": %.6f, \"max_m\": %.6f, \"yaw_rmse_deg\": %.6f}",
+                    r.matched, r.unmatched, align.c_str(), r.rmse_m, r.median_m, r.max_m, r.yaw_rmse_deg);
+      std::printf("%s\n", json);
+      if (!ate_json.empty()) WriteStringAtomically(ate_json, std::string(json) + "\n");
+      return kExitOk;
+    });
   }
   return GuardedRun("eval", [&]() {
     std::vector<TimedPose2> poses;

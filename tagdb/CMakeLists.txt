@@ -5,5 +5,7 @@ twintag_add_library(twintag_tagdb
     src/tag_family.cc
     src/tag_database.cc
     src/detector.cc
+    src/tag_pose.cc
   PUBLIC_LINK twintag::common
-  PRIVATE_LINK apriltag::apriltag apriltag::apriltag-utils)
+  PRIVATE_LINK apriltag::apriltag apriltag::apriltag-utils opencv_core opencv_calib3d)
+target_include_directories(twintag_tagdb SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

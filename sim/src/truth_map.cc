@@ -39,13 +39,28 @@ mapping::OccupancyGrid RasterizeTruthMap(const World& world, double resolution_m
   mapping::OccupancyGrid grid(width, height, resolution_m, Pose2(lo.x(), lo.y(), 0.0));
 
   // Boundaries: dense samples along every segment mark each cell it crosses.
+  // A surface lying exactly on a cell edge belongs to both cells: marking
+  // only one (the floor) would shift every such wall by half a cell toward
+  // +x/+y, and a localizer scoring against this map would inherit the bias.
   const double step = 0.2 * resolution_m;
+  constexpr double kEdgeEpsilon = 1e-6;  // In cells.
+  const auto mark = [&](int col, int row) {
+    if (grid.InBounds(col, row)) grid.set(col, row, mapping::kOccupied);
+  };
   for (const Segment2& s : segments) {
     const double length = (s.b - s.a).norm();
     const int n = std::max(1, static_cast<int>(std::ceil(length / step)));
     for (int k = 0; k <= n; ++k) {
-      const Eigen::Vector2i cell = grid.CellOf(s.a + (s.b - s.a) * (static_cast<double>(k) / n));
-      if (grid.InBounds(cell.x(), cell.y())) grid.set(cell.x(), cell.y(), mapping::kOccupied);
+      const Eigen::Vector2d p = s.a + (s.b - s.a) * (static_cast<double>(k) / n);
+      const Eigen::Vector2d g = (p - lo) / resolution_m;
+      // Cells on both sides of an edge the point sits on (within epsilon).
+      const int col_lo = static_cast<int>(std::floor(g.x() - kEdgeEpsilon));
+      const int col_hi = static_cast<int>(std::floor(g.x() + kEdgeEpsilon));
+      const int row_lo = static_cast<int>(std::floor(g.y() - kEdgeEpsilon));
+      const int row_hi = static_cast<int>(std::floor(g.y() + kEdgeEpsilon));
+      for (int col = col_lo; col <= col_hi; ++col) {
+        for (int row = row_lo; row <= row_hi; ++row) mark(col, row);
+      }
     }
   }
   // Solid interiors.

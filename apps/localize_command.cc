@@ -1,0 +1,86 @@
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "commands.h"
+#include "twintag/localization/localize_job.h"
+
+namespace twintag::apps {
+
+int RunLocalize(int argc, char** argv) {
+  CLI::App app{"Localize a dataset on a map: dual-tag start-up, AMCL tracking, kidnap recovery",
+               "twintag localize"};
+  localization::LocalizeOptions options;
+  std::string init = "tags", snapshots;
+  bool quiet = false;
+  app.add_option("dataset", options.dataset_dir, "dataset folder")->required();
+  app.add_option("--map", options.map_yaml, "map.yaml (nav2 map_server format)")->required();
+  app.add_option("--tagdb", options.tagdb_path, "tag database (twintag-tagdb); needed for --init tags");
+  app.add_option("--out", options.out_dir, "run folder to write")->required();
+  app.add_option("--init", init, "tags (default) | global | pose:X,Y,YAW (radians)");
+  app.add_option("--params", options.params_path, "AMCL parameters (nav2 amcl.yaml names)");
+  app.add_option("--seed", options.seed, "random seed (default 1)");
+  app.add_option("--snapshots", snapshots, "every:N writes the particles every N filter updates");
+  app.add_option("--threads", options.threads, "tag detection threads (default: all cores)");
+  app.add_option("--decimate", options.detector.decimate, "AprilTag quad_decimate (default 1)");
+  app.add_flag("--overwrite", options.overwrite, "replace an existing run folder");
+  app.add_flag("--quiet", quiet, "no progress output");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  return GuardedRun("localize", [&]() {
+    const std::optional<localization::InitMode> mode = localization::ParseInitMode(init);
+    if (!mode) throw InputError({"", 0, "--init"}, "'" + init + "' is not tags, global or pose:X,Y,YAW");
+    options.init = *mode;
+    if (!snapshots.empty()) {
+      int every = 0;
+      char tail = 0;
+      if (std::sscanf(snapshots.c_str(), "every:%d%c", &every, &tail) != 1 || every < 1) {
+        throw InputError({"", 0, "--snapshots"}, "'" + snapshots + "' is not every:N with N >= 1");
+      }
+      options.snapshot_every = every;
+    }
+    options.progress = !quiet;
+    const localization::LocalizeSummary s = localization::RunLocalization(options);
+    for (const std::string& w : s.warnings)
+      std::fprintf(stderr, "twintag localize: warning: %s\n", w.c_str());
+    std::printf("localized %s on %s into %s\n", options.dataset_dir.c_str(), options.map_yaml.c_str(),
+                options.out_dir.c_str());
+    std::printf("  %d scans, %d filter updates (%.3f ms median, %.3f ms max), peak %.0f particles\n", s.scans,
+                s.updates, s.update_ms_median, s.update_ms_max, s.peak_particles);
+    std::printf(
+        "  %d images, %d detections; tag fixes: %d ok (%d confirmed, %d gate-rejected, %d conflicts "
+        "rejected), %d not usable\n",
+        s.images, s.detections, s.fixes_ok, s.confirmations, s.gate_rejections, s.conflict_rejections,
+        s.fixes_not_ok);
+    std::printf("  initializations %d, re-localizations %d, lost %d times\n", s.initializations,
+                s.relocalizations, s.lost_events);
+    if (s.time_to_first_fix_s)
+      std::printf("  first fix %.2f s after the first scan\n", *s.time_to_first_fix_s);
+    if (s.has_truth) {
+      if (s.first_fix_error_m) {
+        std::printf("  truth: first-fix error %.3f m %.2f deg\n", *s.first_fix_error_m,
+                    *s.first_fix_error_deg);
+      }
+      if (s.ate_rmse_m) {
+        std::printf(
+            "  truth: ATE rmse %.3f m (max %.3f m), yaw rmse %.2f deg; confidently wrong %.1f s of %.1f s "
+            "tracking\n",
+            *s.ate_rmse_m, *s.ate_max_m, *s.yaw_rmse_deg, s.confidently_wrong_s, s.tracking_s);
+      }
+      for (const localization::KidnapOutcome& k : s.kidnaps) {
+        std::printf("  kidnap %.1f-%.1f s: detected %s, next tag fix %s, recovered %s\n", k.t_start, k.t_end,
+                    k.detected_t ? std::to_string(*k.detected_t).c_str() : "never",
+                    k.next_fix_t ? std::to_string(*k.next_fix_t).c_str() : "none",
+                    k.recovered_t ? std::to_string(*k.recovered_t).c_str() : "never");
+      }
+    }
+    std::printf("wrote:\n  %s/poses.tum\n  %s/diagnostics.csv\n  %s/tag_fixes.csv\n  %s/summary.json\n",
+                options.out_dir.c_str(), options.out_dir.c_str(), options.out_dir.c_str(),
+                options.out_dir.c_str());
+    return kExitOk;
+  });
+}
+
+}  // namespace twintag::apps

@@ -1,0 +1,18 @@
+# twintag_localization: the runtime localizer. The only module that joins
+# mapping (map files) and tagdb (tag database, detector); OpenCV stays PRIVATE.
+twintag_add_library(twintag_localization
+  SRCS
+    src/likelihood_field.cc
+    src/amcl_params.cc
+    src/particle.cc
+    src/motion_model.cc
+    src/sensor_model.cc
+    src/particle_filter.cc
+    src/tag_fix.cc
+    src/tag_measurement.cc
+    src/localizer.cc
+    src/ate.cc
+    src/localize_job.cc
+  PUBLIC_LINK twintag::mapping twintag::tagdb twintag::common
+  PRIVATE_LINK opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json Threads::Threads)
+target_include_directories(twintag_localization SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

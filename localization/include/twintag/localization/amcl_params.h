@@ -1,0 +1,89 @@
+#pragma once
+// AMCL parameters under nav2's names, so a nav2 amcl.yaml can be brought as it
+// is, plus twintag's own keys (tag start-up, lost detection, the LiDAR gate).
+// docs/localization.md lists every key with its default.
+
+#include <string>
+
+namespace twintag::localization {
+
+enum class LaserModelType { kLikelihoodField, kBeam };
+enum class RobotModelType { kDifferential, kOmni };
+
+struct AmclParams {
+  // --- nav2 amcl keys (nav2 defaults unless noted) ---
+  int min_particles = 500;
+  int max_particles = 2000;
+  double pf_err = 0.05;  // KLD bound on the error.
+  double pf_z = 0.99;    // Used as the normal quantile itself, as nav2 does.
+  double alpha1 = 0.2;   // Rotation noise from rotation.
+  double alpha2 = 0.2;   // Rotation noise from translation.
+  double alpha3 = 0.2;   // Translation noise from translation.
+  double alpha4 = 0.2;   // Translation noise from rotation.
+  double alpha5 = 0.2;   // Strafe noise (omni only).
+  LaserModelType laser_model_type = LaserModelType::kLikelihoodField;
+  double z_hit = 0.5;
+  double z_short = 0.05;
+  double z_max = 0.05;
+  double z_rand = 0.5;
+  double sigma_hit = 0.2;
+  double lambda_short = 0.1;
+  double laser_likelihood_max_dist = 2.0;
+  double laser_max_range = -1.0;  // -1: the sensor's range_max.
+  double laser_min_range = -1.0;  // -1: the sensor's range_min.
+  int max_beams = 60;
+  double update_min_d = 0.25;
+  double update_min_a = 0.2;
+  int resample_interval = 1;
+  // twintag default 0.001 / 0.1 (nav2: 0 / 0, no recovery): injection is what
+  // lets the spread grow after a kidnap, which the lost detector watches.
+  double recovery_alpha_slow = 0.001;
+  double recovery_alpha_fast = 0.1;
+  RobotModelType robot_model_type = RobotModelType::kDifferential;
+  bool robot_model_type_given = false;  // Else the dataset's drive decides.
+  // Initial cloud for --init pose (nav2 initial_cov_xx / yy / aa).
+  double initial_cov_xx = 0.25;
+  double initial_cov_yy = 0.25;
+  double initial_cov_aa = 0.0685;
+
+  // --- twintag keys ---
+  // Selective resampling: resample only when the effective sample size falls
+  // below this fraction of the particle count (1.0 = always, like nav2).
+  double resample_ess_fraction = 0.5;
+  // Tag start-up: particles drawn from the tag pose covariance, with floors.
+  int tag_init_particles = 300;
+  double tag_init_min_sigma_xy = 0.03;
+  double tag_init_min_sigma_yaw = 0.01;
+  // LiDAR agreement gate: share of valid beams whose end point lies within
+  // gate_hit_distance of an occupied cell at the candidate pose.
+  double gate_hit_distance = 0.15;
+  double gate_min_fit = 0.6;
+  // A tag fix differing from a tracked estimate by more than this is a
+  // conflict: it wins (re-localization) only if the scan fits it at least as
+  // well, minus gate_fit_margin.
+  double tag_conflict_distance = 0.5;
+  double tag_conflict_yaw = 0.35;
+  double gate_fit_margin = 0.05;
+  // Lost detection (the paper's Fig. 2c): the particle spread, or the scan
+  // fit at the estimate staying low for lost_fit_updates updates.
+  double lost_var_xy = 0.25;         // m^2, var_x + var_y.
+  double lost_var_yaw = 0.25;        // rad^2.
+  double lost_cluster_weight = 0.5;  // Best cluster's share of the weight.
+  double lost_fit = 0.35;
+  int lost_fit_updates = 3;
+  // Global start: tracking once the spread falls below these.
+  double converged_var_xy = 0.05;
+  double converged_var_yaw = 0.03;
+  double converged_cluster_weight = 0.8;
+  // Without a camera there are no tags to wait for: let LiDAR leave `lost`.
+  bool lidar_relocalization = false;
+
+  std::string Check() const;  // Empty if valid, else the first bad key.
+};
+
+// Reads a nav2 parameter file (`amcl: {ros__parameters: {...}}`) or a flat
+// map of the same keys. ROS plumbing keys (frames, topics, tf) are accepted
+// and ignored; any other unknown key is an InputError with its line.
+AmclParams ReadAmclParams(const std::string& path);
+
+}  // namespace twintag::localization

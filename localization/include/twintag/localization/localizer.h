@@ -1,0 +1,114 @@
+#pragma once
+// The runtime localizer: AMCL tracking, started and re-started from AprilTag
+// fixes that pass the LiDAR agreement gate, with lost / kidnap detection from
+// the particle spread and the scan fit (the paper's Fig. 2c). Feed it scans
+// and tag sightings in time order with the odometry at their times.
+
+#include <Eigen/Core>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "twintag/common/dataset.h"
+#include "twintag/localization/amcl_params.h"
+#include "twintag/localization/likelihood_field.h"
+#include "twintag/localization/particle_filter.h"
+#include "twintag/localization/tag_fix.h"
+#include "twintag/tagdb/tag_database.h"
+
+namespace twintag::localization {
+
+enum class LocalizerState { kUninitialized, kTracking, kLost };
+enum class InitSource { kNone, kTags, kGlobal, kPose };
+const char* LocalizerStateName(LocalizerState state);
+const char* InitSourceName(InitSource source);
+
+struct InitMode {
+  enum class Kind { kTags, kGlobal, kPose } kind = Kind::kTags;
+  Pose2 pose;  // kPose only.
+};
+// "tags", "global" or "pose:X,Y,YAW" (YAW in radians); nullopt if malformed.
+std::optional<InitMode> ParseInitMode(const std::string& text);
+
+// What the localizer did with one tag sighting.
+enum class TagDecision {
+  kNoFix,             // The fix itself was not ok (too few tags, ambiguous, rejected).
+  kNoScanYet,         // Nothing to gate against.
+  kGateRejected,      // The scan does not fit the map at the tag pose.
+  kInitialized,       // Started (or re-started from lost) at the tag pose.
+  kRelocalized,       // Tracking disagreed, the tags won: a kidnap.
+  kConfirmed,         // Agreed with the tracked pose (and was fused).
+  kConflictRejected,  // Disagreed, and the scan fits the tracked pose better.
+};
+const char* TagDecisionName(TagDecision decision);
+
+struct TagSightingResult {
+  TagDecision decision = TagDecision::kNoFix;
+  TagFix fix;
+  double fit_at_fix = 0.0;
+  double fit_at_estimate = 0.0;
+};
+
+struct ScanResult {
+  bool updated = false;  // The filter ran a correction on this scan.
+  double update_time_ms = 0.0;
+  double fit_at_estimate = 0.0;
+  bool became_lost = false;
+};
+
+class Localizer {
+ public:
+  // grid and field must outlive the localizer; database may be null (no tags).
+  Localizer(const AmclParams& params, RobotModelType robot, const mapping::OccupancyGrid* grid,
+            const DistanceField* field, const LaserSpec& laser, const tagdb::TagDatabase* database,
+            const InitMode& init, const TagFixOptions& fix_options, uint64_t seed);
+
+  ScanResult ProcessScan(double t, const Pose2& odom_from_base, const Scan& scan);
+  TagSightingResult ProcessTags(double t, const Pose2& odom_from_base,
+                                const std::vector<TagObservation>& tags);
+
+  LocalizerState state() const { return state_; }
+  InitSource init_source() const { return init_source_; }
+  bool has_estimate() const { return !filter_.empty(); }
+  // Pose at the last processed scan: the best cluster at the last filter
+  // update moved by the odometry since.
+  Pose2 estimate() const;
+  Eigen::Matrix3d estimate_covariance() const { return cluster_covariance_; }
+  // The whole set (the paper's spread, with injected particles) and the
+  // best cluster's share of the weight; lost detection reads the cluster.
+  const ParticleSpread& spread() const { return spread_; }
+  double best_cluster_weight() const { return cluster_weight_; }
+  const ParticleFilter& filter() const { return filter_; }
+  int particle_count() const { return static_cast<int>(filter_.particles().size()); }
+
+ private:
+  void StartFromPose(const Pose2& map_from_base_at_update, const Eigen::Matrix3d& covariance, int count,
+                     InitSource source);
+  void RefreshEstimate();
+
+  AmclParams params_;
+  const DistanceField* field_;
+  LaserSpec laser_;
+  const tagdb::TagDatabase* database_;
+  InitMode init_;
+  TagFixOptions fix_options_;
+  std::mt19937_64 rng_;
+  ParticleFilter filter_;
+  LocalizerState state_ = LocalizerState::kUninitialized;
+  InitSource init_source_ = InitSource::kNone;
+  bool started_ = false;
+  bool have_scan_ = false;
+  bool force_update_ = true;
+  Pose2 odom_at_update_;  // odom_from_base when the particles were last moved.
+  Pose2 odom_at_scan_;
+  ScanBeams last_scan_all_;  // Every valid beam of the last scan, for the gate.
+  Pose2 cluster_mean_;
+  Eigen::Matrix3d cluster_covariance_ = Eigen::Matrix3d::Identity();
+  double cluster_weight_ = 0.0;
+  double cluster_var_yaw_ = 0.0;
+  ParticleSpread spread_;
+  int low_fit_updates_ = 0;
+};
+
+}  // namespace twintag::localization

@@ -1,0 +1,239 @@
+#include "twintag/localization/localizer.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace twintag::localization {
+
+const char* LocalizerStateName(LocalizerState state) {
+  switch (state) {
+    case LocalizerState::kUninitialized:
+      return "uninitialized";
+    case LocalizerState::kTracking:
+      return "tracking";
+    case LocalizerState::kLost:
+      return "lost";
+  }
+  return "?";
+}
+
+const char* InitSourceName(InitSource source) {
+  switch (source) {
+    case InitSource::kNone:
+      return "none";
+    case InitSource::kTags:
+      return "tags";
+    case InitSource::kGlobal:
+      return "global";
+    case InitSource::kPose:
+      return "pose";
+  }
+  return "?";
+}
+
+const char* TagDecisionName(TagDecision decision) {
+  switch (decision) {
+    case TagDecision::kNoFix:
+      return "no_fix";
+    case TagDecision::kNoScanYet:
+      return "no_scan_yet";
+    case TagDecision::kGateRejected:
+      return "gate_rejected";
+    case TagDecision::kInitialized:
+      return "initialized";
+    case TagDecision::kRelocalized:
+      return "relocalized";
+    case TagDecision::kConfirmed:
+      return "confirmed";
+    case TagDecision::kConflictRejected:
+      return "conflict_rejected";
+  }
+  return "?";
+}
+
+std::optional<InitMode> ParseInitMode(const std::string& text) {
+  InitMode mode;
+  if (text == "tags") return mode;
+  if (text == "global") {
+    mode.kind = InitMode::Kind::kGlobal;
+    return mode;
+  }
+  if (text.rfind("pose:", 0) == 0) {
+    std::istringstream in(text.substr(5));
+    double x = 0, y = 0, yaw = 0;
+    char c1 = 0, c2 = 0;
+    if (in >> x >> c1 >> y >> c2 >> yaw && c1 == ',' && c2 == ',' && in.peek() == EOF && std::isfinite(x) &&
+        std::isfinite(y) && std::isfinite(yaw)) {
+      mode.kind = InitMode::Kind::kPose;
+      mode.pose = Pose2(x, y, NormalizeAngle(yaw));
+      return mode;
+    }
+  }
+  return std::nullopt;
+}
+
+Localizer::Localizer(const AmclParams& params, RobotModelType robot, const mapping::OccupancyGrid* grid,
+                     const DistanceField* field, const LaserSpec& laser, const tagdb::TagDatabase* database,
+                     const InitMode& init, const TagFixOptions& fix_options, uint64_t seed)
+    : params_(params),
+      field_(field),
+      laser_(laser),
+      database_(database),
+      init_(init),
+      fix_options_(fix_options),
+      rng_(seed),
+      filter_(params, robot, grid, field,
+              params.laser_max_range > 0.0 ? params.laser_max_range : laser.range_max_m) {}
+
+Pose2 Localizer::estimate() const { return cluster_mean_ * (odom_at_update_.inverse() * odom_at_scan_); }
+
+void Localizer::RefreshEstimate() {
+  spread_ = filter_.Spread();
+  const std::vector<Cluster> clusters = filter_.Clusters();
+  if (!clusters.empty()) {
+    cluster_mean_ = clusters.front().spread.mean;
+    cluster_covariance_ = clusters.front().spread.covariance;
+    cluster_weight_ = clusters.front().weight;
+    cluster_var_yaw_ = clusters.front().spread.var_yaw;
+  }
+}
+
+void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covariance, int count,
+                              InitSource source) {
+  filter_.InitGaussian(pose, covariance, count, &rng_);
+  filter_.set_min_particles(source == InitSource::kTags ? std::min(params_.min_particles, count)
+                                                        : params_.min_particles);
+  odom_at_update_ = odom_at_scan_;
+  init_source_ = source;
+  state_ = LocalizerState::kTracking;
+  low_fit_updates_ = 0;
+  force_update_ = true;
+  RefreshEstimate();
+}
+
+ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const Scan& scan) {
+  (void)t;
+  ScanResult result;
+  const double range_min = params_.laser_min_range > 0.0 ? params_.laser_min_range : laser_.range_min_m;
+  const double range_max = params_.laser_max_range > 0.0 ? params_.laser_max_range : laser_.range_max_m;
+  const ScanBeams beams = SelectBeams(scan, laser_, {params_.max_beams, range_min, range_max});
+  last_scan_all_ = SelectBeams(scan, laser_, {0, range_min, range_max});
+  odom_at_scan_ = odom_from_base;
+  have_scan_ = true;
+  if (!started_) {
+    started_ = true;
+    odom_at_update_ = odom_from_base;
+    if (init_.kind == InitMode::Kind::kGlobal) {
+      filter_.InitUniform(params_.max_particles, &rng_);
+      filter_.set_min_particles(params_.min_particles);
+      init_source_ = InitSource::kGlobal;
+      RefreshEstimate();
+    } else if (init_.kind == InitMode::Kind::kPose) {
+      StartFromPose(init_.pose,
+                    Eigen::Vector3d(params_.initial_cov_xx, params_.initial_cov_yy, params_.initial_cov_aa)
+                        .asDiagonal(),
+                    params_.max_particles, InitSource::kPose);
+    }
+  }
+  if (filter_.empty()) return result;
+  const Pose2 delta = odom_at_update_.inverse() * odom_from_base;
+  const bool moved = std::hypot(delta.x, delta.y) >= params_.update_min_d ||
+                     std::abs(NormalizeAngle(delta.yaw)) >= params_.update_min_a;
+  // Too few beams to say anything (an outage, a blinded sensor): odometry only.
+  const bool usable = beams.end_in_base.size() >= 5;
+  if (!(moved || force_update_) || !usable) return result;
+  const auto start = std::chrono::steady_clock::now();
+  filter_.Predict(odom_at_update_, odom_from_base, &rng_);
+  odom_at_update_ = odom_from_base;
+  filter_.Correct(beams, &rng_);
+  RefreshEstimate();
+  result.update_time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  result.updated = true;
+  force_update_ = false;
+  result.fit_at_estimate = ScanFit(*field_, beams, cluster_mean_, params_.gate_hit_distance);
+  low_fit_updates_ = result.fit_at_estimate < params_.lost_fit ? low_fit_updates_ + 1 : 0;
+  // The best cluster, not the whole set: a handful of injected particles
+  // across the map would otherwise read as a lost robot.
+  const double cluster_var_xy = cluster_covariance_(0, 0) + cluster_covariance_(1, 1);
+  const bool spread_wide = cluster_var_xy > params_.lost_var_xy || cluster_var_yaw_ > params_.lost_var_yaw ||
+                           cluster_weight_ < params_.lost_cluster_weight;
+  const bool spread_tight = cluster_var_xy < params_.converged_var_xy &&
+                            cluster_var_yaw_ < params_.converged_var_yaw &&
+                            cluster_weight_ >= params_.converged_cluster_weight;
+  switch (state_) {
+    case LocalizerState::kUninitialized:
+      if (init_source_ == InitSource::kGlobal && spread_tight &&
+          result.fit_at_estimate >= params_.gate_min_fit) {
+        state_ = LocalizerState::kTracking;
+      }
+      break;
+    case LocalizerState::kTracking:
+      if (spread_wide || low_fit_updates_ >= params_.lost_fit_updates) {
+        state_ = LocalizerState::kLost;
+        result.became_lost = true;
+      }
+      break;
+    case LocalizerState::kLost:
+      if ((params_.lidar_relocalization || database_ == nullptr) && spread_tight &&
+          result.fit_at_estimate >= params_.gate_min_fit) {
+        state_ = LocalizerState::kTracking;
+        low_fit_updates_ = 0;
+      }
+      break;
+  }
+  return result;
+}
+
+TagSightingResult Localizer::ProcessTags(double t, const Pose2& odom_from_base,
+                                         const std::vector<TagObservation>& tags) {
+  (void)t;
+  TagSightingResult result;
+  if (database_ == nullptr) return result;
+  result.fix = BestTagFix(tags, *database_, fix_options_);
+  if (!result.fix.ok()) return result;
+  if (!have_scan_) {
+    result.decision = TagDecision::kNoScanYet;
+    return result;
+  }
+  // The fix at the last scan's time, by the odometry between the two.
+  const Pose2 fix_at_scan = result.fix.map_from_base * (odom_from_base.inverse() * odom_at_scan_);
+  result.fit_at_fix = ScanFit(*field_, last_scan_all_, fix_at_scan, params_.gate_hit_distance);
+  if (result.fit_at_fix < params_.gate_min_fit) {
+    result.decision = TagDecision::kGateRejected;
+    return result;
+  }
+  Eigen::Matrix3d covariance = result.fix.covariance;
+  covariance(0, 0) += params_.tag_init_min_sigma_xy * params_.tag_init_min_sigma_xy;
+  covariance(1, 1) += params_.tag_init_min_sigma_xy * params_.tag_init_min_sigma_xy;
+  covariance(2, 2) += params_.tag_init_min_sigma_yaw * params_.tag_init_min_sigma_yaw;
+  if (filter_.empty() || state_ != LocalizerState::kTracking) {
+    StartFromPose(fix_at_scan, covariance, params_.tag_init_particles, InitSource::kTags);
+    result.decision = TagDecision::kInitialized;
+    return result;
+  }
+  const Pose2 current = estimate();
+  result.fit_at_estimate = ScanFit(*field_, last_scan_all_, current, params_.gate_hit_distance);
+  const Pose2 difference = current.inverse() * fix_at_scan;
+  const bool agrees = std::hypot(difference.x, difference.y) < params_.tag_conflict_distance &&
+                      std::abs(difference.yaw) < params_.tag_conflict_yaw;
+  if (agrees) {
+    // Fuse at the particles' own time (the last filter update).
+    const Pose2 fix_at_update = result.fix.map_from_base * (odom_from_base.inverse() * odom_at_update_);
+    filter_.FusePose(fix_at_update, covariance, &rng_);
+    RefreshEstimate();
+    result.decision = TagDecision::kConfirmed;
+    return result;
+  }
+  if (result.fit_at_fix >= result.fit_at_estimate - params_.gate_fit_margin) {
+    StartFromPose(fix_at_scan, covariance, params_.tag_init_particles, InitSource::kTags);
+    result.decision = TagDecision::kRelocalized;
+    return result;
+  }
+  result.decision = TagDecision::kConflictRejected;
+  return result;
+}
+
+}  // namespace twintag::localization

@@ -56,6 +56,8 @@ std::string AmclParams::Check() const {
   if (!Fraction(lost_cluster_weight) || !Fraction(converged_cluster_weight)) {
     return "lost_cluster_weight and converged_cluster_weight must be in [0, 1]";
   }
+  if (!Positive(refine_sigma)) return "refine_sigma must be > 0";
+  if (refine_max_beams < 3) return "refine_max_beams must be >= 3";
   if (lost_fit_updates < 1) return "lost_fit_updates must be >= 1";
   if (!Positive(converged_var_xy) || !Positive(converged_var_yaw)) return "converged_var_* must be > 0";
   return "";
@@ -147,6 +149,9 @@ AmclParams ReadAmclParams(const std::string& path) {
     p.lost_fit_updates = ours->GetInt("lost_fit_updates", p.lost_fit_updates);
     p.converged_var_xy = ours->GetDouble("converged_var_xy", p.converged_var_xy);
     p.converged_var_yaw = ours->GetDouble("converged_var_yaw", p.converged_var_yaw);
+    p.refine_estimate = ours->GetBool("refine_estimate", p.refine_estimate);
+    p.refine_sigma = ours->GetDouble("refine_sigma", p.refine_sigma);
+    p.refine_max_beams = ours->GetInt("refine_max_beams", p.refine_max_beams);
     p.lidar_relocalization = ours->GetBool("lidar_relocalization", p.lidar_relocalization);
     ours->CheckAllKeysUsed();
   }

@@ -85,9 +85,18 @@ Localizer::Localizer(const AmclParams& params, RobotModelType robot, const mappi
       fix_options_(fix_options),
       rng_(seed),
       filter_(params, robot, grid, field,
-              params.laser_max_range > 0.0 ? params.laser_max_range : laser.range_max_m) {}
+              params.laser_max_range > 0.0 ? params.laser_max_range : laser.range_max_m),
+      refiner_(field, [&] {
+        ScanRefinerOptions o;
+        o.sigma_m = params.refine_sigma;
+        return o;
+      }()) {}
 
-Pose2 Localizer::estimate() const { return cluster_mean_ * (odom_at_update_.inverse() * odom_at_scan_); }
+Pose2 Localizer::filter_estimate() const {
+  return cluster_mean_ * (odom_at_update_.inverse() * odom_at_scan_);
+}
+
+Pose2 Localizer::estimate() const { return refined_ ? *refined_ : filter_estimate(); }
 
 void Localizer::RefreshEstimate() {
   spread_ = filter_.Spread();
@@ -98,6 +107,14 @@ void Localizer::RefreshEstimate() {
     cluster_weight_ = clusters.front().weight;
     cluster_var_yaw_ = clusters.front().spread.var_yaw;
   }
+}
+
+void Localizer::RefineEstimate() {
+  refined_.reset();
+  if (!params_.refine_estimate || filter_.empty() || state_ == LocalizerState::kUninitialized) return;
+  const RefineSummary r = refiner_.Refine(refine_beams_, filter_estimate());
+  refine_status_ = r.status;
+  if (r.status == RefineStatus::kOk) refined_ = r.map_from_base;
 }
 
 void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covariance, int count,
@@ -111,6 +128,7 @@ void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covarian
   low_fit_updates_ = 0;
   force_update_ = true;
   RefreshEstimate();
+  RefineEstimate();
 }
 
 ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const Scan& scan) {
@@ -122,6 +140,10 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
   last_scan_all_ = SelectBeams(scan, laser_, {0, range_min, range_max});
   odom_at_scan_ = odom_from_base;
   have_scan_ = true;
+  refined_.reset();
+  if (params_.refine_estimate) {
+    refine_beams_ = SelectBeams(scan, laser_, {params_.refine_max_beams, range_min, range_max});
+  }
   if (!started_) {
     started_ = true;
     odom_at_update_ = odom_from_base;
@@ -143,7 +165,10 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
                      std::abs(NormalizeAngle(delta.yaw)) >= params_.update_min_a;
   // Too few beams to say anything (an outage, a blinded sensor): odometry only.
   const bool usable = beams.end_in_base.size() >= 5;
-  if (!(moved || force_update_) || !usable) return result;
+  if (!(moved || force_update_) || !usable) {
+    RefineEstimate();
+    return result;
+  }
   const auto start = std::chrono::steady_clock::now();
   filter_.Predict(odom_at_update_, odom_from_base, &rng_);
   odom_at_update_ = odom_from_base;
@@ -163,6 +188,7 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
   const bool spread_tight = cluster_var_xy < params_.converged_var_xy &&
                             cluster_var_yaw_ < params_.converged_var_yaw &&
                             cluster_weight_ >= params_.converged_cluster_weight;
+  RefineEstimate();
   switch (state_) {
     case LocalizerState::kUninitialized:
       if (init_source_ == InitSource::kGlobal && spread_tight &&
@@ -205,12 +231,19 @@ TagSightingResult Localizer::ProcessTags(double t, const Pose2& odom_from_base,
     result.decision = TagDecision::kGateRejected;
     return result;
   }
+  // Polish the tag pose on the same scan: the tags place the robot, the
+  // LiDAR removes the depth error of far tags.
+  Pose2 start = fix_at_scan;
+  if (params_.refine_estimate) {
+    const RefineSummary polished = refiner_.Refine(refine_beams_, fix_at_scan);
+    if (polished.status == RefineStatus::kOk) start = polished.map_from_base;
+  }
   Eigen::Matrix3d covariance = result.fix.covariance;
   covariance(0, 0) += params_.tag_init_min_sigma_xy * params_.tag_init_min_sigma_xy;
   covariance(1, 1) += params_.tag_init_min_sigma_xy * params_.tag_init_min_sigma_xy;
   covariance(2, 2) += params_.tag_init_min_sigma_yaw * params_.tag_init_min_sigma_yaw;
   if (filter_.empty() || state_ != LocalizerState::kTracking) {
-    StartFromPose(fix_at_scan, covariance, params_.tag_init_particles, InitSource::kTags);
+    StartFromPose(start, covariance, params_.tag_init_particles, InitSource::kTags);
     result.decision = TagDecision::kInitialized;
     return result;
   }
@@ -228,7 +261,7 @@ TagSightingResult Localizer::ProcessTags(double t, const Pose2& odom_from_base,
     return result;
   }
   if (result.fit_at_fix >= result.fit_at_estimate - params_.gate_fit_margin) {
-    StartFromPose(fix_at_scan, covariance, params_.tag_init_particles, InitSource::kTags);
+    StartFromPose(start, covariance, params_.tag_init_particles, InitSource::kTags);
     result.decision = TagDecision::kRelocalized;
     return result;
   }

@@ -75,6 +75,10 @@ struct AmclParams {
   double converged_var_xy = 0.05;
   double converged_var_yaw = 0.03;
   double converged_cluster_weight = 0.8;
+  // Sub-cell refinement of the estimate on every scan (scan_refiner.h).
+  bool refine_estimate = true;
+  double refine_sigma = 0.05;
+  int refine_max_beams = 180;
   // Without a camera there are no tags to wait for: let LiDAR leave `lost`.
   bool lidar_relocalization = false;
 

@@ -14,6 +14,7 @@
 #include "twintag/localization/amcl_params.h"
 #include "twintag/localization/likelihood_field.h"
 #include "twintag/localization/particle_filter.h"
+#include "twintag/localization/scan_refiner.h"
 #include "twintag/localization/tag_fix.h"
 #include "twintag/tagdb/tag_database.h"
 
@@ -72,8 +73,11 @@ class Localizer {
   InitSource init_source() const { return init_source_; }
   bool has_estimate() const { return !filter_.empty(); }
   // Pose at the last processed scan: the best cluster at the last filter
-  // update moved by the odometry since.
+  // update moved by the odometry since, refined on that scan when enabled.
   Pose2 estimate() const;
+  // The same without the refinement.
+  Pose2 filter_estimate() const;
+  RefineStatus last_refine_status() const { return refine_status_; }
   Eigen::Matrix3d estimate_covariance() const { return cluster_covariance_; }
   // The whole set (the paper's spread, with injected particles) and the
   // best cluster's share of the weight; lost detection reads the cluster.
@@ -86,6 +90,7 @@ class Localizer {
   void StartFromPose(const Pose2& map_from_base_at_update, const Eigen::Matrix3d& covariance, int count,
                      InitSource source);
   void RefreshEstimate();
+  void RefineEstimate();
 
   AmclParams params_;
   const DistanceField* field_;
@@ -109,6 +114,10 @@ class Localizer {
   double cluster_var_yaw_ = 0.0;
   ParticleSpread spread_;
   int low_fit_updates_ = 0;
+  ScanRefiner refiner_;
+  ScanBeams refine_beams_;
+  std::optional<Pose2> refined_;  // For the last scan.
+  RefineStatus refine_status_ = RefineStatus::kTooFewPoints;
 };
 
 }  // namespace twintag::localization

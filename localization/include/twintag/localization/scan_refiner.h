@@ -1,0 +1,52 @@
+#pragma once
+// Sub-cell refinement of a pose estimate against the map: the scan's end
+// points are fitted (Ceres, autodiff) to the bicubically interpolated
+// closeness exp(-d^2 / 2 sigma^2) of the distance field, with a weak prior
+// on the starting pose. A particle cloud cannot be sharper than its
+// likelihood, and the likelihood of a 5 cm grid is flat within a cell; the
+// interpolated closeness peaks at the middle of a wall's occupied band.
+
+#include <string>
+
+#include "twintag/localization/likelihood_field.h"
+#include "twintag/localization/sensor_model.h"
+
+namespace twintag::localization {
+
+struct ScanRefinerOptions {
+  double sigma_m = 0.05;          // Closeness width; about one cell.
+  double max_correction_m = 0.3;  // Larger moves are refused (a different minimum).
+  double max_correction_rad = 0.15;
+  double translation_weight = 0.0;  // Prior pull, per metre.
+  double rotation_weight = 0.0;     // Prior pull, per radian.
+  int min_points = 20;
+  int max_iterations = 15;
+  std::string Check() const;
+};
+
+enum class RefineStatus { kOk, kTooFewPoints, kNoImprovement, kTooFar };
+const char* RefineStatusName(RefineStatus status);
+
+struct RefineSummary {
+  RefineStatus status = RefineStatus::kTooFewPoints;
+  Pose2 map_from_base;            // The refined pose when ok, else the input.
+  double closeness_before = 0.0;  // Mean closeness of the end points, in [0, 1].
+  double closeness_after = 0.0;
+};
+
+class ScanRefiner {
+ public:
+  // The field must outlive the refiner.
+  ScanRefiner(const DistanceField* field, const ScanRefinerOptions& options);
+  RefineSummary Refine(const ScanBeams& beams, const Pose2& initial_map_from_base) const;
+  double MeanCloseness(const ScanBeams& beams, const Pose2& map_from_base) const;
+
+ private:
+  const DistanceField* field_;
+  ScanRefinerOptions options_;
+  std::vector<float> closeness_by_code_;  // By code >> kShift.
+  static constexpr int kShift = 4;
+  friend class ClosenessGrid;
+};
+
+}  // namespace twintag::localization

@@ -1,0 +1,189 @@
+// The only file of the localizer that includes Ceres.
+#include "twintag/localization/scan_refiner.h"
+
+#include <ceres/ceres.h>
+#include <ceres/cubic_interpolation.h>
+
+#include <cmath>
+
+namespace twintag::localization {
+namespace {
+// Cell closeness peaks below 1 so the bicubic overshoot between two obstacle
+// cells (a wall on a cell edge) stays below 1 too: the residual 1 - c then
+// keeps its sign and the optimum is the interpolant's peak, the band's
+// middle, not the two places where the overshoot crosses 1.
+constexpr double kPeak = 0.8;
+}  // namespace
+
+std::string ScanRefinerOptions::Check() const {
+  if (!(sigma_m > 0.0)) return "refine sigma must be > 0";
+  if (!(max_correction_m > 0.0) || !(max_correction_rad > 0.0)) return "refine max correction must be > 0";
+  if (!(translation_weight >= 0.0) || !(rotation_weight >= 0.0)) return "refine prior weights must be >= 0";
+  if (min_points < 3) return "refine min_points must be >= 3";
+  if (max_iterations < 1) return "refine max_iterations must be >= 1";
+  return "";
+}
+
+const char* RefineStatusName(RefineStatus status) {
+  switch (status) {
+    case RefineStatus::kOk:
+      return "ok";
+    case RefineStatus::kTooFewPoints:
+      return "too_few_points";
+    case RefineStatus::kNoImprovement:
+      return "no_improvement";
+    case RefineStatus::kTooFar:
+      return "too_far";
+  }
+  return "?";
+}
+
+// 1 - closeness per cell (0 on obstacles), for ceres::BiCubicInterpolator;
+// outside the map the cost is 1.
+class ClosenessGrid {
+ public:
+  enum { DATA_DIMENSION = 1 };
+  explicit ClosenessGrid(const ScanRefiner& refiner) : refiner_(refiner) {}
+  void GetValue(int row, int col, double* value) const {
+    const DistanceField& f = *refiner_.field_;
+    if (row < 0 || col < 0 || row >= f.height() || col >= f.width()) {
+      *value = 1.0;
+      return;
+    }
+    *value = 1.0 - refiner_.closeness_by_code_[f.code(col, row) >> ScanRefiner::kShift];
+  }
+
+ private:
+  const ScanRefiner& refiner_;
+};
+
+namespace {
+
+// Residual per end point: 1 - closeness where the pose puts it. Parameters:
+// grid_from_base as (x, y, yaw) in grid metres.
+class ClosenessCost {
+ public:
+  ClosenessCost(const ceres::BiCubicInterpolator<ClosenessGrid>& interpolator, double resolution,
+                const std::vector<Eigen::Vector2f>& points)
+      : interpolator_(interpolator), inv_resolution_(1.0 / resolution), points_(points) {}
+
+  template <typename T>
+  bool operator()(const T* const pose, T* residuals) const {
+    const T c = ceres::cos(pose[2]), s = ceres::sin(pose[2]);
+    for (size_t i = 0; i < points_.size(); ++i) {
+      const T px(static_cast<double>(points_[i].x())), py(static_cast<double>(points_[i].y()));
+      const T x = c * px - s * py + pose[0];
+      const T y = s * px + c * py + pose[1];
+      // Cell (col, row) has its centre at ((col + 0.5) r, (row + 0.5) r).
+      interpolator_.Evaluate(y * inv_resolution_ - 0.5, x * inv_resolution_ - 0.5, &residuals[i]);
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const ceres::BiCubicInterpolator<ClosenessGrid>& interpolator,
+                                     double resolution, const std::vector<Eigen::Vector2f>& points) {
+    return new ceres::AutoDiffCostFunction<ClosenessCost, ceres::DYNAMIC, 3>(
+        new ClosenessCost(interpolator, resolution, points), static_cast<int>(points.size()));
+  }
+
+ private:
+  const ceres::BiCubicInterpolator<ClosenessGrid>& interpolator_;
+  double inv_resolution_;
+  const std::vector<Eigen::Vector2f>& points_;
+};
+
+struct PriorCost {
+  template <typename T>
+  bool operator()(const T* const pose, T* residuals) const {
+    residuals[0] = T(translation_weight) * (pose[0] - T(prior[0]));
+    residuals[1] = T(translation_weight) * (pose[1] - T(prior[1]));
+    residuals[2] = T(rotation_weight) * (pose[2] - T(prior[2]));  // Unwrapped: the start is the prior.
+    return true;
+  }
+  static ceres::CostFunction* Create(const double* prior, double translation_weight, double rotation_weight) {
+    return new ceres::AutoDiffCostFunction<PriorCost, 3, 3>(
+        new PriorCost{{prior[0], prior[1], prior[2]}, translation_weight, rotation_weight});
+  }
+  double prior[3];
+  double translation_weight;
+  double rotation_weight;
+};
+
+}  // namespace
+
+ScanRefiner::ScanRefiner(const DistanceField* field, const ScanRefinerOptions& options)
+    : field_(field), options_(options) {
+  const int entries = (DistanceField::kMaxCode >> kShift) + 1;
+  closeness_by_code_.resize(entries);
+  for (int i = 0; i < entries; ++i) {
+    const double d =
+        field->CodeToMetres(static_cast<uint16_t>(std::min<int>(DistanceField::kMaxCode, i << kShift)));
+    closeness_by_code_[i] =
+        static_cast<float>(kPeak * std::exp(-d * d / (2.0 * options.sigma_m * options.sigma_m)));
+  }
+}
+
+double ScanRefiner::MeanCloseness(const ScanBeams& beams, const Pose2& map_from_base) const {
+  if (beams.end_in_base.empty()) return 0.0;
+  const ClosenessGrid grid(*this);
+  const ceres::BiCubicInterpolator<ClosenessGrid> interpolator(grid);
+  const Pose2 grid_from_base = field_->grid_from_map() * map_from_base;
+  const double inv = 1.0 / field_->resolution();
+  double sum = 0.0;
+  for (const Eigen::Vector2f& e : beams.end_in_base) {
+    const Eigen::Vector2d p = grid_from_base * e.cast<double>();
+    double cost = 1.0;
+    interpolator.Evaluate(p.y() * inv - 0.5, p.x() * inv - 0.5, &cost);
+    sum += 1.0 - cost;
+  }
+  return sum / beams.end_in_base.size();
+}
+
+RefineSummary ScanRefiner::Refine(const ScanBeams& beams, const Pose2& initial) const {
+  RefineSummary summary;
+  summary.map_from_base = initial;
+  if (static_cast<int>(beams.end_in_base.size()) < options_.min_points) return summary;
+  summary.closeness_before = MeanCloseness(beams, initial);
+  const ClosenessGrid grid(*this);
+  const ceres::BiCubicInterpolator<ClosenessGrid> interpolator(grid);
+  const Pose2 start = field_->grid_from_map() * initial;
+  double pose[3] = {start.x, start.y, start.yaw};
+  const double prior[3] = {start.x, start.y, start.yaw};
+  ceres::Problem problem;
+  const double n = static_cast<double>(beams.end_in_base.size());
+  problem.AddResidualBlock(ClosenessCost::Create(interpolator, field_->resolution(), beams.end_in_base),
+                           nullptr, pose);
+  // Prior weights are per point so their pull does not fade with more beams.
+  problem.AddResidualBlock(PriorCost::Create(prior, options_.translation_weight * std::sqrt(n),
+                                             options_.rotation_weight * std::sqrt(n)),
+                           nullptr, pose);
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = options_.max_iterations;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+  // 1 - closeness is quartic in the distance near the optimum: the default
+  // tolerances stop while a few centimetres remain.
+  solver.function_tolerance = 1e-12;
+  solver.gradient_tolerance = 1e-14;
+  solver.parameter_tolerance = 1e-10;
+  ceres::Solver::Summary ceres_summary;
+  ceres::Solve(solver, &problem, &ceres_summary);
+  const Pose2 refined = field_->grid_from_map().inverse() * Pose2(pose[0], pose[1], NormalizeAngle(pose[2]));
+  const Pose2 correction = initial.inverse() * refined;
+  if (std::hypot(correction.x, correction.y) > options_.max_correction_m ||
+      std::abs(correction.yaw) > options_.max_correction_rad) {
+    summary.status = RefineStatus::kTooFar;
+    return summary;
+  }
+  summary.closeness_after = MeanCloseness(beams, refined);
+  if (!(summary.closeness_after >= summary.closeness_before)) {
+    summary.status = RefineStatus::kNoImprovement;
+    return summary;
+  }
+  summary.status = RefineStatus::kOk;
+  summary.map_from_base = refined;
+  return summary;
+}
+
+}  // namespace twintag::localization

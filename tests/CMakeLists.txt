@@ -40,6 +40,11 @@ twintag_add_test(tagdb_test
   SRCS tagdb/tag_database_test.cc tagdb/detector_test.cc
   LINK twintag::tagdb opencv_core opencv_imgcodecs)
 
+twintag_add_test(localization_test
+  SRCS localization/tag_fix_test.cc localization/likelihood_field_test.cc localization/particle_test.cc
+       localization/amcl_params_test.cc
+  LINK twintag::localization)
+
 twintag_add_test(e2e_test
   SRCS e2e/cli_test.cc
   LINK twintag::common twintag::mapping twintag::tagdb)

@@ -58,7 +58,7 @@ std::string AmclParams::Check() const {
   }
   if (!Positive(refine_sigma)) return "refine_sigma must be > 0";
   if (refine_max_beams < 3) return "refine_max_beams must be >= 3";
-  if (lost_fit_updates < 1) return "lost_fit_updates must be >= 1";
+  if (lost_fit_scans < 1) return "lost_fit_scans must be >= 1";
   if (!Positive(converged_var_xy) || !Positive(converged_var_yaw)) return "converged_var_* must be > 0";
   return "";
 }
@@ -146,7 +146,7 @@ AmclParams ReadAmclParams(const std::string& path) {
     p.lost_fit = ours->GetDouble("lost_fit", p.lost_fit);
     p.lost_cluster_weight = ours->GetDouble("lost_cluster_weight", p.lost_cluster_weight);
     p.converged_cluster_weight = ours->GetDouble("converged_cluster_weight", p.converged_cluster_weight);
-    p.lost_fit_updates = ours->GetInt("lost_fit_updates", p.lost_fit_updates);
+    p.lost_fit_scans = ours->GetInt("lost_fit_scans", p.lost_fit_scans);
     p.converged_var_xy = ours->GetDouble("converged_var_xy", p.converged_var_xy);
     p.converged_var_yaw = ours->GetDouble("converged_var_yaw", p.converged_var_yaw);
     p.refine_estimate = ours->GetBool("refine_estimate", p.refine_estimate);

@@ -169,6 +169,7 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
   AtomicFile fixes((staging / "tag_fixes.csv").string());
   fixes.stream() << "t,method,status,decision,x,y,yaw,tags,fit,reason\n";
   std::vector<TimedPose2> poses;
+  std::vector<TimedPose2> tracked_poses;  // State tracking: what ATE scores.
   std::vector<double> update_ms;
   std::set<int> unknown_ids;
 
@@ -242,6 +243,7 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
       if (has_pose) {
         const Pose2 e = localizer.estimate();
         poses.push_back({scan.t, e});
+        if (state == LocalizerState::kTracking) tracked_poses.push_back({scan.t, e});
         const double dt = si + 1 < n_scans ? dataset.scans[si + 1].t - scan.t : scan.t - last_scan_t;
         if (truth) {
           if (const std::optional<Pose2> gt = InterpolatePose(*truth, scan.t)) {
@@ -348,12 +350,24 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
     summary.update_ms_median = sorted[sorted.size() / 2];
     summary.update_ms_max = sorted.back();
   }
-  if (truth && !poses.empty()) {
+  if (truth && !tracked_poses.empty()) {
     try {
-      const AteResult ate = ComputeAte(*truth, poses, AteAlignment::kNone);
+      const AteResult ate = ComputeAte(*truth, tracked_poses, AteAlignment::kNone);
       summary.ate_rmse_m = ate.rmse_m;
       summary.ate_max_m = ate.max_m;
       summary.yaw_rmse_deg = ate.yaw_rmse_deg;
+      // The same outside kidnaps (from the pick-up until recovered), so one
+      // kidnap's few wrong scans do not hide the tracking accuracy.
+      std::vector<TimedPose2> outside;
+      for (const TimedPose2& p : tracked_poses) {
+        bool inside = false;
+        for (const KidnapOutcome& k : summary.kidnaps) {
+          inside = inside || (p.t >= k.t_start && p.t <= (k.recovered_t ? *k.recovered_t : 1e300));
+        }
+        if (!inside) outside.push_back(p);
+      }
+      if (!outside.empty())
+        summary.ate_rmse_outside_kidnaps_m = ComputeAte(*truth, outside, AteAlignment::kNone).rmse_m;
     } catch (const std::invalid_argument&) {
       summary.warnings.push_back("no pose inside the ground truth's time span");
     }
@@ -401,6 +415,7 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
     t["first_fix_error_deg"] = opt(summary.first_fix_error_deg);
     t["ate_rmse_m"] = opt(summary.ate_rmse_m);
     t["ate_max_m"] = opt(summary.ate_max_m);
+    t["ate_rmse_outside_kidnaps_m"] = opt(summary.ate_rmse_outside_kidnaps_m);
     t["yaw_rmse_deg"] = opt(summary.yaw_rmse_deg);
     t["tracking_s"] = summary.tracking_s;
     t["confidently_wrong_s"] = summary.confidently_wrong_s;

@@ -125,7 +125,7 @@ void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covarian
   odom_at_update_ = odom_at_scan_;
   init_source_ = source;
   state_ = LocalizerState::kTracking;
-  low_fit_updates_ = 0;
+  low_fit_scans_ = 0;
   force_update_ = true;
   RefreshEstimate();
   RefineEstimate();
@@ -165,48 +165,50 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
                      std::abs(NormalizeAngle(delta.yaw)) >= params_.update_min_a;
   // Too few beams to say anything (an outage, a blinded sensor): odometry only.
   const bool usable = beams.end_in_base.size() >= 5;
-  if (!(moved || force_update_) || !usable) {
-    RefineEstimate();
-    return result;
+  bool spread_wide = false, spread_tight = false;
+  if ((moved || force_update_) && usable) {
+    const auto start = std::chrono::steady_clock::now();
+    filter_.Predict(odom_at_update_, odom_from_base, &rng_);
+    odom_at_update_ = odom_from_base;
+    filter_.Correct(beams, &rng_);
+    RefreshEstimate();
+    result.update_time_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    result.updated = true;
+    force_update_ = false;
+    // The best cluster, not the whole set: a handful of injected particles
+    // across the map would otherwise read as a lost robot.
+    const double cluster_var_xy = cluster_covariance_(0, 0) + cluster_covariance_(1, 1);
+    spread_wide = cluster_var_xy > params_.lost_var_xy || cluster_var_yaw_ > params_.lost_var_yaw ||
+                  cluster_weight_ < params_.lost_cluster_weight;
+    spread_tight = cluster_var_xy < params_.converged_var_xy &&
+                   cluster_var_yaw_ < params_.converged_var_yaw &&
+                   cluster_weight_ >= params_.converged_cluster_weight;
   }
-  const auto start = std::chrono::steady_clock::now();
-  filter_.Predict(odom_at_update_, odom_from_base, &rng_);
-  odom_at_update_ = odom_from_base;
-  filter_.Correct(beams, &rng_);
-  RefreshEstimate();
-  result.update_time_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  result.updated = true;
-  force_update_ = false;
-  result.fit_at_estimate = ScanFit(*field_, beams, cluster_mean_, params_.gate_hit_distance);
-  low_fit_updates_ = result.fit_at_estimate < params_.lost_fit ? low_fit_updates_ + 1 : 0;
-  // The best cluster, not the whole set: a handful of injected particles
-  // across the map would otherwise read as a lost robot.
-  const double cluster_var_xy = cluster_covariance_(0, 0) + cluster_covariance_(1, 1);
-  const bool spread_wide = cluster_var_xy > params_.lost_var_xy || cluster_var_yaw_ > params_.lost_var_yaw ||
-                           cluster_weight_ < params_.lost_cluster_weight;
-  const bool spread_tight = cluster_var_xy < params_.converged_var_xy &&
-                            cluster_var_yaw_ < params_.converged_var_yaw &&
-                            cluster_weight_ >= params_.converged_cluster_weight;
   RefineEstimate();
+  if (!usable) return result;  // An outage says nothing about being lost.
+  // The scan fit is watched on every scan, moving or not: a robot picked up
+  // and put down while standing still gives no odometry to trigger an update.
+  result.fit_at_estimate = ScanFit(*field_, beams, estimate(), params_.gate_hit_distance);
+  low_fit_scans_ = result.fit_at_estimate < params_.lost_fit ? low_fit_scans_ + 1 : 0;
   switch (state_) {
     case LocalizerState::kUninitialized:
-      if (init_source_ == InitSource::kGlobal && spread_tight &&
+      if (result.updated && init_source_ == InitSource::kGlobal && spread_tight &&
           result.fit_at_estimate >= params_.gate_min_fit) {
         state_ = LocalizerState::kTracking;
       }
       break;
     case LocalizerState::kTracking:
-      if (spread_wide || low_fit_updates_ >= params_.lost_fit_updates) {
+      if (spread_wide || low_fit_scans_ >= params_.lost_fit_scans) {
         state_ = LocalizerState::kLost;
         result.became_lost = true;
       }
       break;
     case LocalizerState::kLost:
-      if ((params_.lidar_relocalization || database_ == nullptr) && spread_tight &&
+      if (result.updated && (params_.lidar_relocalization || database_ == nullptr) && spread_tight &&
           result.fit_at_estimate >= params_.gate_min_fit) {
         state_ = LocalizerState::kTracking;
-        low_fit_updates_ = 0;
+        low_fit_scans_ = 0;
       }
       break;
   }

@@ -110,6 +110,21 @@ std::vector<Cluster> FindClusters(const std::vector<Particle>& particles, const 
   return out;
 }
 
+std::vector<size_t> SystematicResample(const std::vector<Particle>& particles, int count, double u) {
+  std::vector<size_t> out;
+  if (particles.empty() || count <= 0) return out;
+  out.reserve(count);
+  const double step = 1.0 / count;
+  double pointer = std::clamp(u, 0.0, std::nextafter(1.0, 0.0)) * step;
+  double cumulative = particles[0].weight;
+  size_t i = 0;
+  for (int j = 0; j < count; ++j, pointer += step) {
+    while (pointer >= cumulative && i + 1 < particles.size()) cumulative += particles[++i].weight;
+    out.push_back(i);
+  }
+  return out;
+}
+
 int KldSampleCount(int occupied_bins, double pf_err, double pf_z) {
   if (occupied_bins <= 1) return 1;
   const double k = occupied_bins - 1;

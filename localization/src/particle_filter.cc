@@ -130,15 +130,8 @@ void ParticleFilter::Resample(double inject_probability, CorrectionSummary* summ
   // give KLD's k; pass 2 draws the new size. Both are O(N).
   std::unordered_set<long long> bins;
   bins.reserve(n * 2);
-  {
-    const double step = 1.0 / n;
-    double u = unit(*rng) * step;
-    double cumulative = particles_[0].weight;
-    size_t i = 0;
-    for (size_t j = 0; j < n; ++j, u += step) {
-      while (u > cumulative && i + 1 < n) cumulative += particles_[++i].weight;
-      bins.insert(BinKey(particles_[i].map_from_base, bins_));
-    }
+  for (size_t i : SystematicResample(particles_, static_cast<int>(n), unit(*rng))) {
+    bins.insert(BinKey(particles_[i].map_from_base, bins_));
   }
   summary->occupied_bins = static_cast<int>(bins.size());
   const int target = std::clamp(KldSampleCount(summary->occupied_bins, params_.pf_err, params_.pf_z),
@@ -150,15 +143,8 @@ void ParticleFilter::Resample(double inject_probability, CorrectionSummary* summ
   const int drawn = target - injected;
   scratch_.clear();
   scratch_.reserve(target);
-  if (drawn > 0) {
-    const double step = 1.0 / drawn;
-    double u = unit(*rng) * step;
-    double cumulative = particles_[0].weight;
-    size_t i = 0;
-    for (int j = 0; j < drawn; ++j, u += step) {
-      while (u > cumulative && i + 1 < n) cumulative += particles_[++i].weight;
-      scratch_.push_back({particles_[i].map_from_base, 1.0 / target});
-    }
+  for (size_t i : SystematicResample(particles_, drawn, unit(*rng))) {
+    scratch_.push_back({particles_[i].map_from_base, 1.0 / target});
   }
   for (int j = 0; j < injected; ++j) scratch_.push_back({RandomFreePose(rng), 1.0 / target});
   particles_.swap(scratch_);

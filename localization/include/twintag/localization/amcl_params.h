@@ -65,12 +65,12 @@ struct AmclParams {
   double tag_conflict_yaw = 0.35;
   double gate_fit_margin = 0.05;
   // Lost detection (the paper's Fig. 2c): the particle spread, or the scan
-  // fit at the estimate staying low for lost_fit_updates updates.
+  // fit at the estimate staying low for lost_fit_scans scans in a row.
   double lost_var_xy = 0.25;         // m^2, var_x + var_y.
   double lost_var_yaw = 0.25;        // rad^2.
   double lost_cluster_weight = 0.5;  // Best cluster's share of the weight.
-  double lost_fit = 0.35;
-  int lost_fit_updates = 3;
+  double lost_fit = 0.5;
+  int lost_fit_scans = 5;
   // Global start: tracking once the spread falls below these.
   double converged_var_xy = 0.05;
   double converged_var_yaw = 0.03;

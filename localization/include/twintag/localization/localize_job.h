@@ -68,8 +68,9 @@ struct LocalizeSummary {
   bool has_truth = false;
   std::optional<double> first_fix_error_m;
   std::optional<double> first_fix_error_deg;
-  std::optional<double> ate_rmse_m;
+  std::optional<double> ate_rmse_m;  // Over the poses with state tracking.
   std::optional<double> ate_max_m;
+  std::optional<double> ate_rmse_outside_kidnaps_m;
   std::optional<double> yaw_rmse_deg;
   double confidently_wrong_s = 0.0;  // State tracking, error > 0.5 m.
   double tracking_s = 0.0;

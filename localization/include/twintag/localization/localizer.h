@@ -113,7 +113,7 @@ class Localizer {
   double cluster_weight_ = 0.0;
   double cluster_var_yaw_ = 0.0;
   ParticleSpread spread_;
-  int low_fit_updates_ = 0;
+  int low_fit_scans_ = 0;
   ScanRefiner refiner_;
   ScanBeams refine_beams_;
   std::optional<Pose2> refined_;  // For the last scan.

@@ -41,6 +41,11 @@ struct Cluster {
 // by weight, heaviest first.
 std::vector<Cluster> FindClusters(const std::vector<Particle>& particles, const BinSize& bins);
 
+// Low-variance (systematic) resampling: `count` indices from one offset
+// u in [0, 1); weights must sum to 1. O(N + count). Particle i is drawn
+// floor or ceil of count * w_i times, and exactly that many on average over u.
+std::vector<size_t> SystematicResample(const std::vector<Particle>& particles, int count, double u);
+
 // KLD-sampling bound (Fox 2003) on the sample count for k occupied bins,
 // with nav2's convention of using pf_z directly as the normal quantile.
 int KldSampleCount(int occupied_bins, double pf_err, double pf_z);

@@ -68,6 +68,9 @@ int RunLocalize(int argc, char** argv) {
             "  truth: ATE rmse %.3f m (max %.3f m), yaw rmse %.2f deg; confidently wrong %.1f s of %.1f s "
             "tracking\n",
             *s.ate_rmse_m, *s.ate_max_m, *s.yaw_rmse_deg, s.confidently_wrong_s, s.tracking_s);
+        if (!s.kidnaps.empty() && s.ate_rmse_outside_kidnaps_m) {
+          std::printf("  truth: ATE rmse outside kidnaps %.3f m\n", *s.ate_rmse_outside_kidnaps_m);
+        }
       }
       for (const localization::KidnapOutcome& k : s.kidnaps) {
         std::printf("  kidnap %.1f-%.1f s: detected %s, next tag fix %s, recovered %s\n", k.t_start, k.t_end,

@@ -45,6 +45,10 @@ twintag_add_test(localization_test
        localization/amcl_params_test.cc
   LINK twintag::localization)
 
+twintag_add_test(localization_e2e_test
+  SRCS localization/localize_job_test.cc
+  LINK twintag::localization twintag::sim)
+
 twintag_add_test(e2e_test
   SRCS e2e/cli_test.cc
   LINK twintag::common twintag::mapping twintag::tagdb)

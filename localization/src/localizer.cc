@@ -111,7 +111,7 @@ void Localizer::RefreshEstimate() {
 
 void Localizer::RefineEstimate() {
   refined_.reset();
-  if (!params_.refine_estimate || filter_.empty() || state_ == LocalizerState::kUninitialized) return;
+  if (!params_.refine_estimate || filter_.empty()) return;
   const RefineSummary r = refiner_.Refine(refine_beams_, filter_estimate());
   refine_status_ = r.status;
   if (r.status == RefineStatus::kOk) refined_ = r.map_from_base;
@@ -124,7 +124,8 @@ void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covarian
                                                         : params_.min_particles);
   odom_at_update_ = odom_at_scan_;
   init_source_ = source;
-  state_ = LocalizerState::kTracking;
+  // A tag fix is a fix; a user's pose is a guess that must converge first.
+  state_ = source == InitSource::kPose ? LocalizerState::kUninitialized : LocalizerState::kTracking;
   low_fit_scans_ = 0;
   force_update_ = true;
   RefreshEstimate();
@@ -193,7 +194,7 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
   low_fit_scans_ = result.fit_at_estimate < params_.lost_fit ? low_fit_scans_ + 1 : 0;
   switch (state_) {
     case LocalizerState::kUninitialized:
-      if (result.updated && init_source_ == InitSource::kGlobal && spread_tight &&
+      if (result.updated && init_source_ != InitSource::kTags && spread_tight &&
           result.fit_at_estimate >= params_.gate_min_fit) {
         state_ = LocalizerState::kTracking;
       }

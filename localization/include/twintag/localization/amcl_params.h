@@ -72,8 +72,8 @@ struct AmclParams {
   double lost_fit = 0.5;
   int lost_fit_scans = 5;
   // Global start: tracking once the spread falls below these.
-  double converged_var_xy = 0.05;
-  double converged_var_yaw = 0.03;
+  double converged_var_xy = 0.1;
+  double converged_var_yaw = 0.05;
   double converged_cluster_weight = 0.8;
   // Sub-cell refinement of the estimate on every scan (scan_refiner.h).
   bool refine_estimate = true;

@@ -1,0 +1,163 @@
+// End-to-end localization on simulated recordings: dual-tag start-up,
+// tracking accuracy, kidnap detection and recovery, the LiDAR gate against a
+// moved tag pair, and the LiDAR-only modes.
+#include "twintag/localization/localize_job.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "testing/temp_dir.h"
+#include "twintag/common/errors.h"
+#include "twintag/sim/simulator.h"
+#include "twintag/tagdb/tag_database.h"
+
+namespace twintag::localization {
+namespace {
+
+namespace fs = std::filesystem;
+using twintag::testing::TempDir;
+using twintag::testing::WriteText;
+
+// An L-shaped room (no symmetry), a tag pair seen from the start, a kidnap to
+// the other end of the room and a second pair seen after it.
+const char* kKidnapWorld = R"(format: twintag-world
+version: 1
+name: kidnap
+tags: {family: tag36h11, size: 0.16}
+walls: [{points: [[0, 0], [10, 0], [10, 6], [5, 6], [5, 9], [0, 9]], closed: true, height: 3}]
+boxes:
+  - {name: a, center: [4, 3], size: [0.4, 1.6], height: 1.5,
+     tags: [{face: back, ids: [1, 2], offsets: [-0.3, 0.3], height: 0.6}]}
+  - {name: b, center: [8, 4.5], size: [1.0, 0.4], height: 1.5,
+     tags: [{face: right, ids: [3, 4], offsets: [-0.3, 0.3], height: 0.6}]}
+  - {name: clutter, center: [2, 7], size: [1, 1], height: 1}
+  - {name: pillar, center: [7, 1.5], size: [0.3, 0.3], height: 3}
+robot:
+  drive: diff
+  start: [1.5, 3.0, 0.0]
+  max_speed: 0.5
+  path:
+    - {to: [2.5, 3.0], yaw_deg: 0, stop: 2}
+    - [2.5, 1.2]
+    - [1.2, 1.2]
+    - {kidnap_to: [8.5, 1.2, 1.5708], carried: 1}
+    - {to: [8.5, 2.4], yaw_deg: 90, stop: 3}
+laser: {rate: 12.5}
+camera: {rate: 3}
+)";
+
+// Named tolerances (the targets of the localizer issue).
+constexpr double kFirstFixMaxM = 0.03;
+constexpr double kFirstFixMaxDeg = 0.5;
+constexpr double kTrackingAteMaxM = 0.02;
+constexpr double kRecoveryMaxS = 1.0;
+constexpr double kConfidentlyWrongMaxS = 1.0;
+
+class LocalizeJob : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    WriteText(*dir_ / "kidnap.yaml", kKidnapWorld);
+    sim::SimulateOptions options;
+    options.world_file = *dir_ / "kidnap.yaml";
+    options.out_dir = *dir_ / "dataset";
+    options.seed = 3;
+    options.progress = false;
+    sim::RunSimulation(options);
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::string Dataset() { return *dir_ / "dataset"; }
+  LocalizeOptions Options(const std::string& run) const {
+    LocalizeOptions o;
+    o.dataset_dir = Dataset();
+    o.map_yaml = Dataset() + "/truth/map.yaml";
+    o.tagdb_path = Dataset() + "/truth/tags.yaml";
+    o.out_dir = run_dir_ / run;
+    o.progress = false;
+    o.threads = 2;
+    return o;
+  }
+  static TempDir* dir_;
+  TempDir run_dir_;
+};
+TempDir* LocalizeJob::dir_ = nullptr;
+
+TEST_F(LocalizeJob, TagStartUpTracksAndRecoversFromAKidnap) {
+  const LocalizeSummary s = RunLocalization(Options("run"));
+  ASSERT_TRUE(s.first_fix_t.has_value());
+  ASSERT_TRUE(s.first_fix_error_m.has_value());
+  EXPECT_LT(*s.first_fix_error_m, kFirstFixMaxM);
+  EXPECT_LT(*s.first_fix_error_deg, kFirstFixMaxDeg);
+  ASSERT_TRUE(s.ate_rmse_outside_kidnaps_m.has_value());
+  EXPECT_LT(*s.ate_rmse_outside_kidnaps_m, kTrackingAteMaxM);
+  ASSERT_EQ(s.kidnaps.size(), 1u);
+  const KidnapOutcome& k = s.kidnaps[0];
+  ASSERT_TRUE(k.detected_t.has_value());
+  EXPECT_LT(*k.detected_t - k.t_start, 1.5);
+  ASSERT_TRUE(k.next_fix_t && k.recovered_t);
+  EXPECT_LT(*k.recovered_t - *k.next_fix_t, kRecoveryMaxS);
+  EXPECT_LT(s.confidently_wrong_s, kConfidentlyWrongMaxS);
+  EXPECT_LE(s.peak_particles, 2000);
+  for (const char* f : {"poses.tum", "diagnostics.csv", "tag_fixes.csv", "summary.json"}) {
+    EXPECT_TRUE(fs::exists(run_dir_ / (std::string("run/") + f))) << f;
+  }
+}
+
+TEST_F(LocalizeJob, SameSeedSameRun) {
+  RunLocalization(Options("a"));
+  LocalizeOptions b = Options("b");
+  b.threads = 1;
+  RunLocalization(b);
+  EXPECT_EQ(twintag::testing::ReadText(run_dir_ / "a/poses.tum"),
+            twintag::testing::ReadText(run_dir_ / "b/poses.tum"));
+}
+
+// Tags 1 and 2 moved 1 m along their face after the survey: their fix must
+// not place the robot; the filter starts at the other pair instead.
+TEST_F(LocalizeJob, LidarGateRejectsAMovedTagPair) {
+  tagdb::TagDatabase db = tagdb::ReadTagDatabase(Dataset() + "/truth/tags.yaml");
+  for (tagdb::TagRecord& t : db.tags) {
+    if (t.id == 1 || t.id == 2) t.map_from_tag.translation().y() += 1.0;
+  }
+  LocalizeOptions o = Options("moved");
+  o.tagdb_path = run_dir_ / "moved.yaml";
+  tagdb::WriteTagDatabase(o.tagdb_path, db);
+  const LocalizeSummary s = RunLocalization(o);
+  EXPECT_GT(s.gate_rejections, 0);
+  EXPECT_LT(s.confidently_wrong_s, kConfidentlyWrongMaxS);
+  ASSERT_TRUE(s.first_fix_t.has_value());
+  EXPECT_GT(*s.first_fix_t, s.kidnaps.at(0).t_start);  // Started from tags 3 and 4.
+  EXPECT_LT(*s.first_fix_error_m, kFirstFixMaxM);
+}
+
+// LiDAR only, started from a given pose: the kidnap is detected as lost.
+TEST_F(LocalizeJob, LidarOnlyDetectsTheKidnap) {
+  LocalizeOptions o = Options("pose");
+  o.tagdb_path.clear();
+  o.init = *ParseInitMode("pose:1.5,3.0,0.0");
+  const LocalizeSummary s = RunLocalization(o);
+  ASSERT_EQ(s.kidnaps.size(), 1u);
+  ASSERT_TRUE(s.kidnaps[0].detected_t.has_value());
+  EXPECT_LT(*s.kidnaps[0].detected_t - s.kidnaps[0].t_start, 1.5);
+  EXPECT_GE(s.lost_events, 1);
+}
+
+TEST_F(LocalizeJob, BadInputsAreNamed) {
+  LocalizeOptions o = Options("bad");
+  o.tagdb_path.clear();
+  EXPECT_THROW(RunLocalization(o), InputError);  // --init tags without a tag database.
+  o = Options("bad2");
+  o.map_yaml = run_dir_ / "missing.yaml";
+  EXPECT_THROW(RunLocalization(o), InputError);
+  EXPECT_FALSE(fs::exists(run_dir_ / "bad2"));
+  EXPECT_FALSE(ParseInitMode("pose:1,2").has_value());
+  EXPECT_FALSE(ParseInitMode("pose:1,2,x").has_value());
+  EXPECT_FALSE(ParseInitMode("everywhere").has_value());
+}
+
+}  // namespace
+}  // namespace twintag::localization

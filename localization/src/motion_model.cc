@@ -14,10 +14,17 @@ double RotationForNoise(double rotation) {
   return std::min(std::abs(NormalizeAngle(rotation)), std::abs(NormalizeAngle(rotation - kPi)));
 }
 
-double Gaussian(double stddev, std::mt19937_64* rng) {
-  if (!(stddev > 0.0)) return 0.0;
-  return std::normal_distribution<double>(0.0, stddev)(*rng);
-}
+// One standard normal stream per call of Sample, scaled per draw: the
+// polar method makes pairs, and a fresh distribution per draw wastes one.
+class Normal {
+ public:
+  explicit Normal(std::mt19937_64* rng) : rng_(rng) {}
+  double operator()(double stddev) { return stddev > 0.0 ? stddev * unit_(*rng_) : 0.0; }
+
+ private:
+  std::mt19937_64* rng_;
+  std::normal_distribution<double> unit_{0.0, 1.0};
+};
 
 }  // namespace
 
@@ -35,10 +42,11 @@ void DiffDriveMotionModel::Sample(const Pose2& before, const Pose2& after, std::
   const double sd_trans = std::sqrt(noise_.alpha3 * trans * trans + noise_.alpha4 * rot1_noise * rot1_noise +
                                     noise_.alpha4 * rot2_noise * rot2_noise);
   const double sd_rot2 = std::sqrt(noise_.alpha1 * rot2_noise * rot2_noise + noise_.alpha2 * trans * trans);
+  Normal gaussian(rng);
   for (Particle& p : *particles) {
-    const double r1 = rot1 - Gaussian(sd_rot1, rng);
-    const double t = trans - Gaussian(sd_trans, rng);
-    const double r2 = rot2 - Gaussian(sd_rot2, rng);
+    const double r1 = rot1 - gaussian(sd_rot1);
+    const double t = trans - gaussian(sd_trans);
+    const double r2 = rot2 - gaussian(sd_rot2);
     Pose2& pose = p.map_from_base;
     pose.x += t * std::cos(pose.yaw + r1);
     pose.y += t * std::sin(pose.yaw + r1);
@@ -57,15 +65,16 @@ void OmniMotionModel::Sample(const Pose2& before, const Pose2& after, std::vecto
   const double sd_trans = std::sqrt(noise_.alpha3 * trans * trans + noise_.alpha1 * rot * rot);
   const double sd_rot = std::sqrt(noise_.alpha4 * rot * rot + noise_.alpha2 * trans * trans);
   const double sd_strafe = std::sqrt(noise_.alpha1 * rot * rot + noise_.alpha5 * trans * trans);
+  Normal gaussian(rng);
   for (Particle& p : *particles) {
     Pose2& pose = p.map_from_base;
     const double heading = pose.yaw + bearing;
     const double c = std::cos(heading), s = std::sin(heading);
-    const double t = trans + Gaussian(sd_trans, rng);
-    const double strafe = Gaussian(sd_strafe, rng);
+    const double t = trans + gaussian(sd_trans);
+    const double strafe = gaussian(sd_strafe);
     pose.x += t * c - strafe * s;
     pose.y += t * s + strafe * c;
-    pose.yaw = NormalizeAngle(pose.yaw + rot + Gaussian(sd_rot, rng));
+    pose.yaw = NormalizeAngle(pose.yaw + rot + gaussian(sd_rot));
   }
 }
 

@@ -15,6 +15,8 @@ std::string DetectorOptions::Check() const {
   if (threads < 1) return "threads must be >= 1";
   if (max_hamming < 0 || max_hamming > 2) return "max_hamming must be 0, 1 or 2";
   if (!std::isfinite(min_decision_margin)) return "min_decision_margin must be finite";
+  if (min_white_black_diff < 0 || min_white_black_diff > 255)
+    return "min_white_black_diff must be in [0, 255]";
   return "";
 }
 
@@ -39,6 +41,7 @@ TagDetector::TagDetector(const DetectorOptions& options) : impl_(std::make_uniqu
   impl_->detector->quad_sigma = static_cast<float>(options.blur_sigma);
   impl_->detector->refine_edges = options.refine_edges;
   impl_->detector->nthreads = options.threads;
+  impl_->detector->qtp.min_white_black_diff = options.min_white_black_diff;
 }
 
 TagDetector::~TagDetector() {

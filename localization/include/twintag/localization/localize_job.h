@@ -26,8 +26,8 @@ struct LocalizeOptions {
   int snapshot_every = 0;  // Particle snapshot every N filter updates; 0 = none.
   bool overwrite = false;
   bool progress = true;
-  int threads = 0;  // Tag detection threads; 0 = all cores.
-  tagdb::DetectorOptions detector;
+  int threads = 0;                  // Tag detection threads; 0 = all cores.
+  tagdb::DetectorOptions detector;  // Full resolution; see bench/localization.
   TagMeasurementModel measurement;
   TagFixOptions fix;
 

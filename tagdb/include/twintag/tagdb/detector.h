@@ -21,6 +21,10 @@ struct DetectorOptions {
   int threads = 1;
   int max_hamming = 0;  // Bits corrected; 0 keeps false positives rare.
   double min_decision_margin = 20.0;
+  // Quads whose black/white contrast is below this (gray levels) are dropped
+  // before decoding. The library's 5 lets texture and noise through as
+  // thousands of candidates; printed tags have contrast far above 20.
+  int min_white_black_diff = 20;
 
   std::string Check() const;  // Empty if valid, else the reason.
 };

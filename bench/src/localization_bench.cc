@@ -1,0 +1,200 @@
+// Google Benchmark for the localizer's hot paths (issue 5 targets):
+// one AMCL update (motion + likelihood field + resampling) at 1k..100k
+// particles and 60 beams, the likelihood-field build on a 4000 x 4000 map
+// and on the real Willow Garage map, and tag detection + dual-tag fix on a
+// rendered 1280 x 720 image. Run through bench/localization.
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+
+#include "twintag/common/dataset.h"
+#include "twintag/localization/likelihood_field.h"
+#include "twintag/localization/particle_filter.h"
+#include "twintag/localization/tag_fix.h"
+#include "twintag/localization/tag_measurement.h"
+#include "twintag/mapping/map_io.h"
+#include "twintag/sim/simulator.h"
+#include "twintag/tagdb/detector.h"
+#include "twintag/tagdb/tag_database.h"
+
+namespace twintag::localization {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A warehouse-like map: outer walls and random rectangular racks.
+mapping::OccupancyGrid SyntheticMap(int width, int height, uint64_t seed) {
+  mapping::OccupancyGrid grid(width, height, 0.05, Pose2(0.0, 0.0, 0.0));
+  std::fill(grid.mutable_cells().begin(), grid.mutable_cells().end(), mapping::kFree);
+  for (int c = 0; c < width; ++c)
+    grid.set(c, 0, mapping::kOccupied), grid.set(c, height - 1, mapping::kOccupied);
+  for (int r = 0; r < height; ++r)
+    grid.set(0, r, mapping::kOccupied), grid.set(width - 1, r, mapping::kOccupied);
+  std::mt19937_64 rng(seed);
+  const int racks = width * height / 4000;
+  std::uniform_int_distribution<int> col(1, width - 40), row(1, height - 40), size(4, 38);
+  for (int k = 0; k < racks; ++k) {
+    const int c0 = col(rng), r0 = row(rng), w = size(rng), h = size(rng);
+    for (int c = c0; c < c0 + w; ++c)
+      grid.set(c, r0, mapping::kOccupied), grid.set(c, r0 + h, mapping::kOccupied);
+    for (int r = r0; r < r0 + h; ++r)
+      grid.set(c0, r, mapping::kOccupied), grid.set(c0 + w, r, mapping::kOccupied);
+  }
+  return grid;
+}
+
+LaserSpec Laser() {
+  LaserSpec laser;
+  laser.angle_min_rad = -2.35619449;
+  laser.angle_increment_rad = 0.00872664626;
+  laser.beams = 541;
+  laser.range_min_m = 0.05;
+  laser.range_max_m = 30.0;
+  return laser;
+}
+
+// A scan from a pose by ray casting the grid (the beam model's caster).
+Scan CastScan(const mapping::OccupancyGrid& grid, const Pose2& map_from_base) {
+  const BeamModel caster(&grid, {});
+  const LaserSpec laser = Laser();
+  Scan scan;
+  for (int i = 0; i < laser.beams; ++i) {
+    const double r =
+        caster.CastRay(map_from_base.translation(), map_from_base.yaw + laser.BearingOf(i), 30.0);
+    scan.ranges_m.push_back(r >= 30.0 ? std::numeric_limits<float>::infinity() : static_cast<float>(r));
+  }
+  return scan;
+}
+
+void BM_AmclUpdate(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const mapping::OccupancyGrid grid = SyntheticMap(800, 600, 1);
+  const DistanceField field = DistanceField::Build(grid, 2.0);
+  AmclParams params;
+  params.min_particles = params.max_particles = n;  // Fixed size: time per particle.
+  params.resample_ess_fraction = 1.0;               // Resample every update.
+  params.max_beams = 60;
+  ParticleFilter filter(params, RobotModelType::kDifferential, &grid, &field, 30.0);
+  std::mt19937_64 rng(2);
+  const Pose2 truth(20.0, 15.0, 0.3);
+  filter.InitGaussian(truth, Eigen::Vector3d(0.1, 0.1, 0.02).asDiagonal(), n, &rng);
+  const Scan scan = CastScan(grid, truth);
+  const ScanBeams beams = SelectBeams(scan, Laser(), {60, 0.05, 30.0});
+  Pose2 odom;
+  for (auto _ : state) {
+    const Pose2 next = odom * Pose2(0.05, 0.0, 0.01);
+    filter.Predict(odom, next, &rng);
+    odom = next;
+    const CorrectionSummary s = filter.Correct(beams, &rng);
+    benchmark::DoNotOptimize(s);
+  }
+  state.counters["particles"] = n;
+  state.counters["beams"] = static_cast<double>(beams.end_in_base.size());
+  state.SetItemsProcessed(state.iterations() * n);
+}
+BENCHMARK(BM_AmclUpdate)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+void BM_LikelihoodFieldBuild4000(benchmark::State& state) {
+  const mapping::OccupancyGrid grid = SyntheticMap(4000, 4000, 3);
+  size_t bytes = 0;
+  for (auto _ : state) {
+    const DistanceField field = DistanceField::Build(grid, 2.0);
+    bytes = field.MemoryBytes();
+    benchmark::DoNotOptimize(bytes);
+  }
+  state.counters["bytes_per_cell"] = static_cast<double>(bytes) / (4000.0 * 4000.0);
+}
+BENCHMARK(BM_LikelihoodFieldBuild4000)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_LikelihoodFieldBuildWillow(benchmark::State& state) {
+  const char* data = std::getenv("TWINTAG_SHARED_DATA");
+  const std::string path =
+      std::string(data ? data : "../shared/data") + "/maps/willow-garage/willow-full-0.05.yaml";
+  if (!fs::exists(path)) {
+    state.SkipWithError(("no " + path).c_str());
+    return;
+  }
+  const mapping::OccupancyGrid grid = mapping::ReadMap(path);
+  size_t bytes = 0;
+  for (auto _ : state) {
+    const DistanceField field = DistanceField::Build(grid, 2.0);
+    bytes = field.MemoryBytes();
+    benchmark::DoNotOptimize(bytes);
+  }
+  state.counters["cells"] = static_cast<double>(grid.width()) * grid.height();
+  state.counters["bytes_per_cell"] =
+      static_cast<double>(bytes) / (static_cast<double>(grid.width()) * grid.height());
+}
+BENCHMARK(BM_LikelihoodFieldBuildWillow)->Unit(benchmark::kMillisecond);
+
+// A rendered 1280 x 720 frame with the distance world's tag pair 2 m ahead.
+struct TagFrame {
+  cv::Mat gray;
+  Dataset dataset;
+  tagdb::TagDatabase database;
+};
+
+const TagFrame& Frame() {
+  static const TagFrame frame = [] {
+    TagFrame f;
+    const fs::path dir = fs::temp_directory_path() / ("twintag_bench_" + std::to_string(::getpid()));
+    sim::SimulateOptions options;
+    options.world_file = std::string(TWINTAG_SOURCE_DIR) + "/data/worlds/distance.yaml";
+    options.variant = "fast";
+    options.out_dir = (dir / "distance").string();
+    options.progress = false;
+    options.overwrite = true;
+    sim::RunSimulation(options);
+    f.dataset = Dataset::Load(options.out_dir);
+    f.database = tagdb::ReadTagDatabase(options.out_dir + "/truth/tags.yaml");
+    tagdb::TagDetector detector({});
+    for (const ImageRecord& image : f.dataset.images) {
+      cv::Mat gray = cv::imread(f.dataset.PathOf(image.file), cv::IMREAD_GRAYSCALE);
+      const auto detections = detector.Detect(gray.data, gray.cols, gray.rows, static_cast<int>(gray.step));
+      if (detections.size() == 2) {
+        const auto o = MeasureTags(detections, *f.dataset.camera, f.dataset.info.camera->base_from_camera,
+                                   f.database, 0.16, {});
+        if (o.size() == 2 && o[0].distance_m > 1.8 && o[0].distance_m < 2.2) {
+          f.gray = gray;
+          break;
+        }
+      }
+    }
+    fs::remove_all(dir);
+    return f;
+  }();
+  return frame;
+}
+
+void BM_TagDetectAndDualFix(benchmark::State& state) {
+  const TagFrame& f = Frame();
+  if (f.gray.empty()) {
+    state.SkipWithError("no frame with the pair at 2 m");
+    return;
+  }
+  tagdb::DetectorOptions options;
+  options.decimate = static_cast<double>(state.range(0));
+  const tagdb::TagDetector detector(options);
+  for (auto _ : state) {
+    const auto detections =
+        detector.Detect(f.gray.data, f.gray.cols, f.gray.rows, static_cast<int>(f.gray.step));
+    const auto observations = MeasureTags(detections, *f.dataset.camera,
+                                          f.dataset.info.camera->base_from_camera, f.database, 0.16, {});
+    const TagFix fix = BestTagFix(observations, f.database, {});
+    benchmark::DoNotOptimize(fix);
+    if (!fix.ok()) state.SkipWithError("no dual-tag fix");
+  }
+  state.counters["width"] = f.gray.cols;
+  state.counters["height"] = f.gray.rows;
+}
+BENCHMARK(BM_TagDetectAndDualFix)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace twintag::localization
+
+BENCHMARK_MAIN();

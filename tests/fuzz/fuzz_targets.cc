@@ -9,6 +9,7 @@
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
 #include "twintag/common/trajectory.h"
+#include "twintag/localization/amcl_params.h"
 #include "twintag/mapping/carmen_import.h"
 #include "twintag/mapping/map_io.h"
 #include "twintag/mapping/relations.h"
@@ -125,6 +126,11 @@ void Relations(const uint8_t* d, size_t n) {
   });
 }
 
+void AmclParamsFile(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("amcl.yaml", d, n);
+  ExpectOnlyInputErrors([&] { localization::ReadAmclParams(path); });
+}
+
 }  // namespace
 
 const std::vector<NamedTarget>& AllTargets() {
@@ -134,7 +140,7 @@ const std::vector<NamedTarget>& AllTargets() {
       {"images_csv", &ImagesCsv}, {"camera_yaml", &CameraYaml},
       {"tagdb", &TagDb},          {"map", &Map},
       {"carmen", &Carmen},        {"tum", &Tum},
-      {"relations", &Relations},
+      {"relations", &Relations},  {"amcl_params", &AmclParamsFile},
   };
   return targets;
 }

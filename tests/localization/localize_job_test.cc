@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "testing/temp_dir.h"
+#include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
 #include "twintag/sim/simulator.h"
 #include "twintag/tagdb/tag_database.h"
@@ -70,12 +72,12 @@ class LocalizeJob : public ::testing::Test {
     delete dir_;
     dir_ = nullptr;
   }
-  static std::string Dataset() { return *dir_ / "dataset"; }
+  static std::string DatasetDir() { return *dir_ / "dataset"; }
   LocalizeOptions Options(const std::string& run) const {
     LocalizeOptions o;
-    o.dataset_dir = Dataset();
-    o.map_yaml = Dataset() + "/truth/map.yaml";
-    o.tagdb_path = Dataset() + "/truth/tags.yaml";
+    o.dataset_dir = DatasetDir();
+    o.map_yaml = DatasetDir() + "/truth/map.yaml";
+    o.tagdb_path = DatasetDir() + "/truth/tags.yaml";
     o.out_dir = run_dir_ / run;
     o.progress = false;
     o.threads = 2;
@@ -119,7 +121,7 @@ TEST_F(LocalizeJob, SameSeedSameRun) {
 // Tags 1 and 2 moved 1 m along their face after the survey: their fix must
 // not place the robot; the filter starts at the other pair instead.
 TEST_F(LocalizeJob, LidarGateRejectsAMovedTagPair) {
-  tagdb::TagDatabase db = tagdb::ReadTagDatabase(Dataset() + "/truth/tags.yaml");
+  tagdb::TagDatabase db = tagdb::ReadTagDatabase(DatasetDir() + "/truth/tags.yaml");
   for (tagdb::TagRecord& t : db.tags) {
     if (t.id == 1 || t.id == 2) t.map_from_tag.translation().y() += 1.0;
   }
@@ -146,6 +148,59 @@ TEST_F(LocalizeJob, LidarOnlyDetectsTheKidnap) {
   EXPECT_GE(s.lost_events, 1);
 }
 
+// A copy of the dataset with 5 s of all-NaN scans (a LiDAR outage), one image
+// that does not decode, and a tag database that lacks tag 3.
+TEST_F(LocalizeJob, SurvivesOutagesAndUnknownTags) {
+  const fs::path copy = run_dir_ / "faulty";
+  fs::copy(DatasetDir(), copy, fs::copy_options::recursive);
+  {
+    const std::string scans = twintag::testing::ReadText((copy / "scans.csv").string());
+    std::string out;
+    size_t start = 0;
+    bool header = true;
+    while (start < scans.size()) {
+      const size_t end = scans.find('\n', start);
+      std::string line = scans.substr(start, end - start);
+      start = end == std::string::npos ? scans.size() : end + 1;
+      if (!header) {
+        const double t = std::stod(line.substr(0, line.find(',')));
+        if (t >= 4.0 && t < 9.0) {
+          const size_t commas = static_cast<size_t>(std::count(line.begin(), line.end(), ','));
+          line = line.substr(0, line.find(','));
+          for (size_t i = 0; i < commas; ++i) line += ",nan";
+        }
+      }
+      header = false;
+      out += line + "\n";
+    }
+    WriteText((copy / "scans.csv").string(), out);
+  }
+  const twintag::Dataset dataset = twintag::Dataset::Load(copy.string());
+  WriteText(dataset.PathOf(dataset.images.at(3).file), "not a png");
+  tagdb::TagDatabase db = tagdb::ReadTagDatabase(DatasetDir() + "/truth/tags.yaml");
+  db.tags.erase(
+      std::remove_if(db.tags.begin(), db.tags.end(), [](const tagdb::TagRecord& t) { return t.id == 3; }),
+      db.tags.end());
+  db.pairs.clear();
+  LocalizeOptions o = Options("faulty-run");
+  o.dataset_dir = copy.string();
+  o.tagdb_path = run_dir_ / "no3.yaml";
+  tagdb::WriteTagDatabase(o.tagdb_path, db);
+  const LocalizeSummary s = RunLocalization(o);
+  EXPECT_EQ(s.images_unreadable, 1);
+  EXPECT_GT(s.unknown_tag_sightings, 0);
+  bool named_image = false, named_tag = false;
+  for (const std::string& w : s.warnings) {
+    named_image = named_image || w.find(dataset.images.at(3).file) != std::string::npos;
+    named_tag = named_tag || w.find("tag 3 is not in the tag database") != std::string::npos;
+  }
+  EXPECT_TRUE(named_image);
+  EXPECT_TRUE(named_tag);
+  EXPECT_LT(s.confidently_wrong_s, kConfidentlyWrongMaxS);
+  ASSERT_TRUE(s.ate_rmse_outside_kidnaps_m.has_value());
+  EXPECT_LT(*s.ate_rmse_outside_kidnaps_m, 0.05);  // Odometry alone through the outage.
+}
+
 TEST_F(LocalizeJob, BadInputsAreNamed) {
   LocalizeOptions o = Options("bad");
   o.tagdb_path.clear();
@@ -154,6 +209,18 @@ TEST_F(LocalizeJob, BadInputsAreNamed) {
   o.map_yaml = run_dir_ / "missing.yaml";
   EXPECT_THROW(RunLocalization(o), InputError);
   EXPECT_FALSE(fs::exists(run_dir_ / "bad2"));
+  tagdb::TagDatabase db = tagdb::ReadTagDatabase(DatasetDir() + "/truth/tags.yaml");
+  db.family = "tag25h9";
+  o = Options("bad3");
+  o.tagdb_path = run_dir_ / "family.yaml";
+  tagdb::WriteTagDatabase(o.tagdb_path, db);
+  try {
+    RunLocalization(o);
+    ADD_FAILURE() << "accepted a tag25h9 database";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("family"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(run_dir_ / "bad3"));
   EXPECT_FALSE(ParseInitMode("pose:1,2").has_value());
   EXPECT_FALSE(ParseInitMode("pose:1,2,x").has_value());
   EXPECT_FALSE(ParseInitMode("everywhere").has_value());

@@ -1,0 +1,2 @@
+amcl:
+  ros__parameters: 5

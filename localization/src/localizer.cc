@@ -200,7 +200,11 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
       }
       break;
     case LocalizerState::kTracking:
-      if (spread_wide || low_fit_scans_ >= params_.lost_fit_scans) {
+      // A wide cloud alone is not lost while the scan still fits the refined
+      // estimate: nav2's likelihood is flat enough for the cloud to diffuse
+      // over a long straight run without the pose being wrong.
+      if ((spread_wide && result.fit_at_estimate < params_.gate_min_fit) ||
+          low_fit_scans_ >= params_.lost_fit_scans) {
         state_ = LocalizerState::kLost;
         result.became_lost = true;
       }

@@ -11,6 +11,7 @@
 
 #include "testing/temp_dir.h"
 #include "twintag/common/dataset.h"
+#include "twintag/common/trajectory.h"
 #include "twintag/mapping/map_io.h"
 #include "twintag/tagdb/tag_database.h"
 
@@ -18,6 +19,7 @@ namespace twintag {
 namespace {
 
 namespace fs = std::filesystem;
+using twintag::testing::ReadText;
 using twintag::testing::SourceDir;
 using twintag::testing::TempDir;
 using twintag::testing::TwintagBinary;
@@ -97,19 +99,23 @@ TEST(Cli, ImportAndEvalReportBadInputWithFileAndLine) {
 }
 
 // The README's first command ends in scripts/run-demo.sh; run exactly that.
-TEST(Cli, ReadmeDemoProducesTheFactoryDataset) {
+TEST(Cli, ReadmeDemoSimulatesAndLocalizesTheFactory) {
   TempDir dir;
   const RunResult r =
       RunCommand("'" + SourceDir() + "/scripts/run-demo.sh' " + Twintag() + " " + (dir / "factory"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("wrote:"), std::string::npos);
-  const Dataset dataset = Dataset::Load(dir / "factory");
+  EXPECT_NE(r.output.find("first-fix error"), std::string::npos) << r.output;
+  const Dataset dataset = Dataset::Load(dir / "factory/dataset");
   EXPECT_EQ(dataset.info.name, "factory");
   EXPECT_GT(dataset.scans.size(), 1000u);
   EXPECT_GT(dataset.images.size(), 300u);
   EXPECT_EQ(dataset.scans.front().ranges_m.size(), 541u);
-  EXPECT_EQ(tagdb::ReadTagDatabase(dir / "factory/truth/tags.yaml").pairs.size(), 5u);
-  EXPECT_GT(mapping::ReadMap(dir / "factory/truth/map.yaml").width(), 600);
+  EXPECT_EQ(tagdb::ReadTagDatabase(dir / "factory/dataset/truth/tags.yaml").pairs.size(), 5u);
+  EXPECT_GT(mapping::ReadMap(dir / "factory/dataset/truth/map.yaml").width(), 600);
+  const std::string summary = ReadText(dir / "factory/run/summary.json");
+  EXPECT_NE(summary.find("\"first_fix_error_m\""), std::string::npos);
+  EXPECT_EQ(ReadTum(dir / "factory/run/poses.tum").size() > 1000u, true);
 }
 
 }  // namespace

@@ -232,10 +232,7 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
       }
       summary.peak_particles = std::max<double>(summary.peak_particles, localizer.particle_count());
       const ParticleSpread& spread = localizer.spread();
-      // A user's pose is output from the start (nav2 does), a global cloud only
-      // once it has converged.
-      const bool has_pose = localizer.has_estimate() && (state != LocalizerState::kUninitialized ||
-                                                         localizer.init_source() == InitSource::kPose);
+      const bool has_pose = localizer.has_estimate() && state != LocalizerState::kUninitialized;
       diagnostics.stream() << Fixed(scan.t, 6) << ','
                            << (localizer.has_estimate() ? localizer.particle_count() : 0) << ','
                            << Fixed(has_pose || localizer.has_estimate() ? spread.var_x : 0.0, 6) << ','

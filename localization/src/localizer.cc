@@ -124,8 +124,9 @@ void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covarian
                                                         : params_.min_particles);
   odom_at_update_ = odom_at_scan_;
   init_source_ = source;
-  // A tag fix is a fix; a user's pose is a guess that must converge first.
-  state_ = source == InitSource::kPose ? LocalizerState::kUninitialized : LocalizerState::kTracking;
+  // Tags and a user's pose both start tracking (nav2 trusts an initial pose
+  // too); a wide cloud is then not lost while the scan fits.
+  state_ = LocalizerState::kTracking;
   low_fit_scans_ = 0;
   force_update_ = true;
   RefreshEstimate();

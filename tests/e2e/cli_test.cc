@@ -99,6 +99,44 @@ TEST(Cli, ImportAndEvalReportBadInputWithFileAndLine) {
 }
 
 // The README's first command ends in scripts/run-demo.sh; run exactly that.
+// localize, its snapshots and eval ate through the binary, LiDAR only on the
+// trap world without images (fast); bad usage exits 2 and writes nothing.
+TEST(Cli, LocalizeSnapshotsAndEvalAte) {
+  TempDir dir;
+  const std::string data = dir / "trap";
+  ASSERT_EQ(RunCommand(Twintag() + " simulate '" + SourceDir() +
+                       "/data/worlds/trap.yaml' --variant fast --no-images --out " + data + " --quiet")
+                .exit_code,
+            0);
+  const RunResult run = RunCommand(
+      Twintag() + " localize " + data + " --map " + data +
+      "/truth/map.yaml --init pose:4.0,4.0,0.0 --snapshots every:5 --quiet --out " + (dir / "run"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("ATE rmse"), std::string::npos) << run.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "run/snapshots/update_000005.csv"));
+  const RunResult ate = RunCommand(Twintag() + " eval ate " + data + "/groundtruth.tum " +
+                                   (dir / "run/poses.tum") + " --align se2 --json " + (dir / "ate.json"));
+  ASSERT_EQ(ate.exit_code, 0) << ate.output;
+  EXPECT_NE(ReadText(dir / "ate.json").find("\"rmse_m\""), std::string::npos);
+  EXPECT_EQ(RunCommand(Twintag() + " localize " + data + " --map " + data + "/truth/map.yaml --out " +
+                       (dir / "bad") + " --init pose:1,2")
+                .exit_code,
+            2);
+  EXPECT_EQ(RunCommand(Twintag() + " localize " + data + " --map " + data + "/truth/map.yaml --out " +
+                       (dir / "bad") + " --snapshots every:0 --init global")
+                .exit_code,
+            2);
+  const RunResult no_tags =
+      RunCommand(Twintag() + " localize " + data + " --map " + data + "/truth/map.yaml --out " +
+                 (dir / "bad"));  // --init tags by default, no tag database.
+  EXPECT_EQ(no_tags.exit_code, 2);
+  EXPECT_NE(no_tags.output.find("--tagdb"), std::string::npos) << no_tags.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
+  EXPECT_EQ(
+      RunCommand(Twintag() + " eval ate " + (dir / "missing.tum") + " " + (dir / "run/poses.tum")).exit_code,
+      2);
+}
+
 TEST(Cli, ReadmeDemoSimulatesAndLocalizesTheFactory) {
   TempDir dir;
   const RunResult r =

@@ -84,5 +84,33 @@ TEST(ScanFit, CountsEndPointsNearObstacles) {
   EXPECT_GT(model.Likelihood(beams, Pose2()), model.Likelihood(beams, Pose2(-0.3, 0.0, 0.0)));
 }
 
+TEST(BeamModel, CastsRaysAndPrefersTheTruePose) {
+  mapping::OccupancyGrid grid(200, 200, 0.05, Pose2(-5.0, -5.0, 0.0));
+  std::fill(grid.mutable_cells().begin(), grid.mutable_cells().end(), mapping::kFree);
+  for (int i = 0; i < 200; ++i) {
+    grid.set(i, 0, mapping::kOccupied), grid.set(i, 199, mapping::kOccupied);
+    grid.set(0, i, mapping::kOccupied), grid.set(199, i, mapping::kOccupied);
+  }
+  for (int i = 120; i < 140; ++i) grid.set(i, 130, mapping::kOccupied);  // A shelf breaks the symmetry.
+  const BeamModel model(&grid, {});
+  EXPECT_NEAR(model.CastRay({0.0, 0.0}, 0.0, 30.0), 4.95, 0.05);  // The wall cell at x = 4.95..5.0.
+  LaserSpec laser;
+  laser.angle_min_rad = -3.1;
+  laser.angle_increment_rad = 0.1;
+  laser.beams = 62;
+  laser.range_max_m = 30.0;
+  const Pose2 truth(0.3, -0.2, 0.4);
+  Scan scan;
+  for (int i = 0; i < laser.beams; ++i) {
+    scan.ranges_m.push_back(
+        static_cast<float>(model.CastRay(truth.translation(), truth.yaw + laser.BearingOf(i), 30.0)));
+  }
+  const ScanBeams beams = SelectBeams(scan, laser, {0, 0.05, 30.0});
+  const double at_truth = model.Likelihood(beams, truth);
+  for (const Pose2 off : {Pose2(0.5, -0.2, 0.4), Pose2(0.3, 0.2, 0.4), Pose2(0.3, -0.2, 0.6)}) {
+    EXPECT_GT(at_truth, model.Likelihood(beams, off));
+  }
+}
+
 }  // namespace
 }  // namespace twintag::localization

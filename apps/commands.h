@@ -11,5 +11,6 @@ int RunImport(int argc, char** argv);
 int RunEval(int argc, char** argv);
 int RunMap(int argc, char** argv);
 int RunLocalize(int argc, char** argv);
+int RunSurvey(int argc, char** argv);
 
 }  // namespace twintag::apps

@@ -22,6 +22,7 @@ const std::vector<Command>& Commands() {
       {"simulate", "simulate a world file into a dataset with its truth", &twintag::apps::RunSimulate},
       {"import", "import a recording (CARMEN log) into a dataset", &twintag::apps::RunImport},
       {"map", "build the occupancy map of a dataset (2D graph SLAM)", &twintag::apps::RunMap},
+      {"survey", "survey the AprilTags of a recording into a tag database", &twintag::apps::RunSurvey},
       {"localize", "localize a dataset on a map (dual-tag start-up + AMCL)", &twintag::apps::RunLocalize},
       {"eval", "evaluate a trajectory (SLAM relations, ATE against ground truth)", &twintag::apps::RunEval},
   };

@@ -15,5 +15,4 @@ twintag_add_library(twintag_localization
     src/scan_refiner.cc
     src/localize_job.cc
   PUBLIC_LINK twintag::mapping twintag::tagdb twintag::common
-  PRIVATE_LINK Ceres::ceres opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json Threads::Threads)
-target_include_directories(twintag_localization SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  PRIVATE_LINK Ceres::ceres nlohmann_json::nlohmann_json)

@@ -49,6 +49,10 @@ twintag_add_test(localization_e2e_test
   SRCS localization/localize_job_test.cc
   LINK twintag::localization twintag::sim)
 
+twintag_add_test(survey_test
+  SRCS tagdb/survey_test.cc
+  LINK twintag::tagdb twintag::sim Ceres::ceres)
+
 twintag_add_test(e2e_test
   SRCS e2e/cli_test.cc
   LINK twintag::common twintag::mapping twintag::tagdb)

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
@@ -19,8 +20,10 @@
 #include "twintag/localization/tag_measurement.h"
 #include "twintag/mapping/map_io.h"
 #include "twintag/sim/simulator.h"
+#include "twintag/tagdb/bundle_adjustment.h"
 #include "twintag/tagdb/detector.h"
 #include "twintag/tagdb/tag_database.h"
+#include "twintag/tagdb/tag_family.h"
 
 namespace twintag::localization {
 namespace {
@@ -193,6 +196,74 @@ void BM_TagDetectAndDualFix(benchmark::State& state) {
   state.counters["height"] = f.gray.rows;
 }
 BENCHMARK(BM_TagDetectAndDualFix)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
+// The survey's bundle adjustment: 100 tags on the walls of a 20 x 20 m hall,
+// 2000 detections from cameras along a loop, 0.3 px corner noise, every
+// tag started 5 cm / 3 deg off.
+void BM_BundleAdjust100Tags(benchmark::State& state) {
+  CameraModel camera = CameraFromDiagonalFov(1280, 720, 78.0 * 3.14159265358979323846 / 180.0);
+  camera.distortion = {0.09, -0.2, 0.0008, -0.0005, 0.08};
+  std::mt19937_64 rng(5);
+  std::map<int, Eigen::Isometry3d> truth, initial;
+  std::map<int, double> sizes;
+  for (int id = 0; id < 100; ++id) {
+    const double along = -9.0 + 18.0 * (id % 25) / 24.0;
+    const int wall = id / 25;
+    const double yaw = wall * 3.14159265358979323846 / 2;  // Walls facing the centre.
+    Eigen::Matrix3d face;                                  // Tag z toward the centre, y up.
+    face << 0, 0, -1, -1, 0, 0, 0, 1, 0;
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix() * face;
+    t.translation() =
+        Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix() * Eigen::Vector3d(10.0, along, 0.6);
+    truth[id] = t;
+    Eigen::Isometry3d p = t;
+    p.translation() += Eigen::Vector3d(0.03, -0.03, 0.03);
+    p.linear() = Eigen::AngleAxisd(0.05, Eigen::Vector3d(1, 1, 1).normalized()).matrix() * p.linear();
+    initial[id] = p;
+    sizes[id] = 0.16;
+  }
+  std::vector<tagdb::CornerObservation> observations;
+  std::normal_distribution<double> noise(0.0, 0.3);
+  const auto corners = tagdb::TagCornersInTag(0.16);
+  for (int v = 0; observations.size() < 2000 && v < 100000; ++v) {
+    const int id = v % 100;
+    const Eigen::Isometry3d& tag = truth[id];
+    // A camera 2-4 m in front of the tag, looking at it from up to 30 deg aside.
+    const double distance = 2.0 + 2.0 * ((v * 7) % 10) / 10.0;
+    const double aside = (((v * 13) % 11) - 5) * 0.1;
+    const Eigen::Vector3d normal = tag.linear().col(2);
+    Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(normal).normalized();
+    Eigen::Vector3d position =
+        tag.translation() + distance * (std::cos(aside) * normal + std::sin(aside) * side);
+    position.z() = 0.45;
+    const Eigen::Vector3d forward = (tag.translation() - position).normalized();
+    const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
+    Eigen::Isometry3d map_from_camera = Eigen::Isometry3d::Identity();
+    map_from_camera.linear().col(0) = right;
+    map_from_camera.linear().col(1) = forward.cross(right);
+    map_from_camera.linear().col(2) = forward;
+    map_from_camera.translation() = position;
+    tagdb::CornerObservation o;
+    o.tag_id = id;
+    o.map_from_camera = map_from_camera;
+    bool visible = true;
+    for (int k = 0; k < 4; ++k) {
+      const auto px = camera.Project(map_from_camera.inverse() * tag * corners[k]);
+      if (!px || !camera.Contains(*px)) visible = false;
+      if (px) o.corners_px[k] = *px + Eigen::Vector2d(noise(rng), noise(rng));
+    }
+    if (visible) observations.push_back(o);
+  }
+  for (auto _ : state) {
+    const tagdb::BundleAdjustmentSummary s = tagdb::AdjustTags(observations, initial, sizes, camera, {});
+    benchmark::DoNotOptimize(s);
+    if (s.status != tagdb::BundleStatus::kOk || s.tags.size() != 100)
+      state.SkipWithError("bundle adjustment failed");
+  }
+  state.counters["detections"] = static_cast<double>(observations.size());
+}
+BENCHMARK(BM_BundleAdjust100Tags)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace twintag::localization

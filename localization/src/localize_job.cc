@@ -1,16 +1,13 @@
 #include "twintag/localization/localize_job.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <set>
-#include <thread>
 
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/csv.h"
@@ -21,6 +18,7 @@
 #include "twintag/localization/likelihood_field.h"
 #include "twintag/localization/tag_measurement.h"
 #include "twintag/mapping/map_io.h"
+#include "twintag/tagdb/image_detection.h"
 #include "twintag/tagdb/tag_database.h"
 
 namespace twintag::localization {
@@ -45,42 +43,19 @@ struct ImageTags {
   std::vector<TagObservation> observations;
 };
 
-// Detection is independent of the filter, so all images are processed first,
-// in parallel; results are per image, so the run is the same for any thread count.
 std::vector<ImageTags> DetectAll(const Dataset& dataset, const tagdb::TagDatabase& database,
                                  const LocalizeOptions& options) {
-  std::vector<ImageTags> out(dataset.images.size());
-  if (dataset.images.empty()) return out;
-  const int threads =
-      std::max(1, std::min<int>(options.threads > 0 ? options.threads
-                                                    : static_cast<int>(std::thread::hardware_concurrency()),
-                                static_cast<int>(dataset.images.size())));
+  const std::vector<tagdb::ImageDetections> found =
+      tagdb::DetectInImages(dataset, options.detector, options.threads, options.progress);
   const double default_size = dataset.info.tags ? dataset.info.tags->size_m : 0.16;
-  std::atomic<size_t> next{0};
-  std::atomic<long> done{0};
-  Progress progress("detecting tags", static_cast<long>(dataset.images.size()), options.progress);
-  auto work = [&]() {
-    tagdb::TagDetector detector(options.detector);
-    for (size_t i = next++; i < dataset.images.size(); i = next++) {
-      const cv::Mat gray = cv::imread(dataset.PathOf(dataset.images[i].file), cv::IMREAD_GRAYSCALE);
-      if (gray.empty()) {
-        out[i].readable = false;
-      } else {
-        const std::vector<tagdb::TagDetection> detections =
-            detector.Detect(gray.data, gray.cols, gray.rows, static_cast<int>(gray.step));
-        out[i].detections = static_cast<int>(detections.size());
-        out[i].observations = MeasureTags(detections, *dataset.camera, dataset.info.camera->base_from_camera,
-                                          database, default_size, options.measurement);
-      }
-      ++done;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  progress.Update(done);
-  progress.Finish();
+  std::vector<ImageTags> out(found.size());
+  for (size_t i = 0; i < found.size(); ++i) {
+    out[i].readable = found[i].readable;
+    out[i].detections = static_cast<int>(found[i].detections.size());
+    out[i].observations =
+        MeasureTags(found[i].detections, *dataset.camera, dataset.info.camera->base_from_camera, database,
+                    default_size, options.measurement);
+  }
   return out;
 }
 

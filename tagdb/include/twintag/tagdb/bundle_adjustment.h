@@ -1,0 +1,78 @@
+#pragma once
+// Bundle adjustment of surveyed tags (Ceres): unknowns map_from_tag for every
+// tag, residuals the reprojection of the four corners of every detection
+// through the full camera model (plumb_bob distortion), a Huber loss, and
+// rounds that reject detections whose RMS stays above a threshold and
+// re-solve. Camera poses are known (the map builder's trajectory).
+// Covariances come from ceres::Covariance in the tag database's convention:
+// (x, y, z) added in the map frame, (rx, ry, rz) a rotation vector applied on
+// the left, map_from_tag_true = Exp(r) * map_from_tag.
+
+#include <Eigen/Geometry>
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "twintag/common/camera_model.h"
+#include "twintag/tagdb/tag_database.h"
+
+namespace twintag::tagdb {
+
+struct CornerObservation {
+  int tag_id = 0;
+  int image = 0;                              // Index into the dataset's images (for reports).
+  std::array<Eigen::Vector2d, 4> corners_px;  // Detector order.
+  Eigen::Isometry3d map_from_camera = Eigen::Isometry3d::Identity();
+};
+
+struct BundleAdjustmentOptions {
+  double huber_px = 1.0;
+  double outlier_rms_px = 2.0;  // A detection above this after a solve is rejected...
+  double outlier_factor = 4.0;  // ...when it is also this many times the median RMS.
+  int max_rounds = 3;
+  int max_iterations = 100;
+  bool compute_covariance = true;
+  std::string Check() const;
+};
+
+enum class BundleStatus { kOk, kNoObservations, kSolverFailed };
+const char* BundleStatusName(BundleStatus status);
+
+struct TagEstimate {
+  int id = 0;
+  double size_m = 0.16;
+  Eigen::Isometry3d map_from_tag = Eigen::Isometry3d::Identity();
+  bool has_covariance = false;
+  Matrix6d covariance = Matrix6d::Zero();
+  int detections_used = 0;
+  int detections_rejected = 0;
+  double rms_px = 0.0;
+};
+
+struct BundleAdjustmentSummary {
+  BundleStatus status = BundleStatus::kNoObservations;
+  std::string message;
+  std::vector<TagEstimate> tags;  // Sorted by id.
+  std::vector<bool> rejected;     // Per observation.
+  int detections_used = 0;
+  int detections_rejected = 0;
+  double rms_px = 0.0;  // Over the used detections' corners.
+  int rounds = 0;
+  double seconds = 0.0;
+};
+
+// `initial_map_from_tag` and `size_m` must have an entry for every tag id in
+// `observations`; observations of other ids are ignored.
+BundleAdjustmentSummary AdjustTags(const std::vector<CornerObservation>& observations,
+                                   const std::map<int, Eigen::Isometry3d>& initial_map_from_tag,
+                                   const std::map<int, double>& size_m, const CameraModel& camera,
+                                   const BundleAdjustmentOptions& options);
+
+// The cost of one detection for tests (gradient check): 8 residuals over a
+// 6-vector (translation delta, left rotation vector) around `map_from_tag`.
+// The caller owns the returned ceres::CostFunction (opaque here).
+void* CreateCornerCostForTest(const CornerObservation& observation, const Eigen::Isometry3d& map_from_tag,
+                              double size_m, const CameraModel& camera);
+
+}  // namespace twintag::tagdb

@@ -1,0 +1,72 @@
+#pragma once
+// `twintag survey`: every AprilTag detection of a recording, placed with the
+// camera poses of the map builder's trajectory, bundle-adjusted into a tag
+// database with covariances, observation counts, reprojection RMS and the
+// pairs usable for dual-tag start-up.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "twintag/common/dataset.h"
+#include "twintag/common/trajectory.h"
+#include "twintag/tagdb/bundle_adjustment.h"
+#include "twintag/tagdb/detector.h"
+#include "twintag/tagdb/tag_database.h"
+
+namespace twintag::tagdb {
+
+// Two tags are a pair when on the same planar face: normals within
+// max_angle_deg, each centre within max_offset_m of the other's plane, and
+// centres at most max_distance_m apart. Each tag pairs with its nearest
+// such neighbour; pairs are listed once, smaller id first.
+struct PairOptions {
+  double max_distance_m = 1.0;
+  double max_angle_deg = 10.0;
+  double max_offset_m = 0.05;
+  double min_distance_m = 0.15;  // Closer than this is useless for the dual-tag method.
+  std::string Check() const;
+};
+std::vector<std::pair<int, int>> FindPairs(const std::vector<TagRecord>& tags, const PairOptions& options);
+
+struct SurveyOptions {
+  DetectorOptions detector;
+  BundleAdjustmentOptions bundle;
+  PairOptions pairs;
+  int min_detections = 2;       // A tag seen fewer times is left out, with a named warning.
+  double ambiguity_deg = 15.0;  // IPPE solutions within this agree (resolving the mirror ambiguity).
+  int threads = 0;              // Detection threads; 0 = all cores.
+  bool progress = true;
+  std::string Check() const;
+};
+
+struct SurveySummary {
+  int images = 0;
+  int images_unreadable = 0;
+  int images_outside_trajectory = 0;
+  int detections = 0;
+  int detections_used = 0;
+  int detections_rejected = 0;
+  int tags = 0;
+  int tags_left_out = 0;
+  int pairs = 0;
+  double rms_px = 0.0;
+  int worst_tag = -1;
+  double worst_tag_rms_px = 0.0;
+  double bundle_seconds = 0.0;
+  double seconds = 0.0;
+  std::vector<std::string> warnings;
+};
+
+struct SurveyResult {
+  TagDatabase database;
+  SurveySummary summary;
+};
+
+// `map_from_base` is the map builder's trajectory (one pose per scan).
+// Throws InputError (no camera or tags block, unknown family, a trajectory
+// covering no image) or JobError (no tag could be surveyed).
+SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& map_from_base,
+                       const SurveyOptions& options);
+
+}  // namespace twintag::tagdb

@@ -1,0 +1,238 @@
+#include "twintag/tagdb/survey.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "twintag/tagdb/image_detection.h"
+#include "twintag/tagdb/tag_family.h"
+#include "twintag/tagdb/tag_pose.h"
+
+namespace twintag::tagdb {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// One IPPE solution of a detection, placed in the map.
+struct MapFromTagCandidate {
+  Eigen::Isometry3d map_from_tag;
+  double reprojection_rms_px;
+};
+
+double RotationAngleDeg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return Eigen::AngleAxisd(a.transpose() * b).angle() * 180.0 / kPi;
+}
+
+}  // namespace
+
+std::string PairOptions::Check() const {
+  if (!(max_distance_m > 0.0) || !(max_angle_deg > 0.0) || !(max_offset_m > 0.0)) {
+    return "pair limits must be > 0";
+  }
+  if (!(min_distance_m >= 0.0) || min_distance_m >= max_distance_m)
+    return "pair min_distance must be below max";
+  return "";
+}
+
+std::string SurveyOptions::Check() const {
+  if (const std::string why = detector.Check(); !why.empty()) return "detector: " + why;
+  if (const std::string why = bundle.Check(); !why.empty()) return "bundle adjustment: " + why;
+  if (const std::string why = pairs.Check(); !why.empty()) return why;
+  if (min_detections < 1) return "min_detections must be >= 1";
+  if (!(ambiguity_deg > 0.0)) return "ambiguity_deg must be > 0";
+  if (threads < 0) return "threads must be >= 0";
+  return "";
+}
+
+std::vector<std::pair<int, int>> FindPairs(const std::vector<TagRecord>& tags, const PairOptions& options) {
+  std::vector<std::pair<int, int>> pairs;
+  for (size_t i = 0; i < tags.size(); ++i) {
+    const Eigen::Vector3d ni = tags[i].map_from_tag.linear().col(2);
+    const Eigen::Vector3d ci = tags[i].map_from_tag.translation();
+    int best = -1;
+    double best_distance = 1e18;
+    for (size_t j = 0; j < tags.size(); ++j) {
+      if (j == i) continue;
+      const Eigen::Vector3d nj = tags[j].map_from_tag.linear().col(2);
+      const Eigen::Vector3d cj = tags[j].map_from_tag.translation();
+      const double distance = (cj - ci).norm();
+      const double angle = std::acos(std::clamp(ni.dot(nj), -1.0, 1.0)) * 180.0 / kPi;
+      const bool coplanar = std::abs(ni.dot(cj - ci)) <= options.max_offset_m &&
+                            std::abs(nj.dot(ci - cj)) <= options.max_offset_m;
+      if (distance >= options.min_distance_m && distance <= options.max_distance_m &&
+          angle <= options.max_angle_deg && coplanar && distance < best_distance) {
+        best = static_cast<int>(j);
+        best_distance = distance;
+      }
+    }
+    if (best < 0) continue;
+    const std::pair<int, int> p(std::min(tags[i].id, tags[best].id), std::max(tags[i].id, tags[best].id));
+    if (std::find(pairs.begin(), pairs.end(), p) == pairs.end()) pairs.push_back(p);
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& map_from_base,
+                       const SurveyOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (const std::string why = options.Check(); !why.empty()) throw InputError({}, why);
+  const std::string info_path = dataset.PathOf("dataset.yaml");
+  if (!dataset.camera || !dataset.info.camera) {
+    throw InputError({info_path, 0, "camera"}, "the dataset has no camera: there is nothing to survey");
+  }
+  if (!dataset.info.tags)
+    throw InputError({info_path, 0, "tags"}, "the dataset has no tags block (family and size)");
+  DetectorOptions detector = options.detector;
+  detector.family = dataset.info.tags->family;
+  try {
+    TagFamily::Create(detector.family);
+  } catch (const std::invalid_argument&) {
+    throw InputError({info_path, 0, "tags.family"}, "unknown tag family '" + detector.family + "'");
+  }
+  SurveyResult result;
+  SurveySummary& s = result.summary;
+  std::vector<TimedPose2> trajectory;
+  for (const TimedPose3& p : map_from_base) trajectory.push_back({p.t, Pose2::FromIsometry3(p.pose)});
+  const std::vector<ImageDetections> found =
+      DetectInImages(dataset, detector, options.threads, options.progress);
+  const Eigen::Isometry3d base_from_camera = dataset.info.camera->base_from_camera;
+  const double size = dataset.info.tags->size_m;
+  // Detections placed in the map, with both IPPE solutions as map_from_tag.
+  std::vector<CornerObservation> observations;
+  std::vector<std::vector<MapFromTagCandidate>> candidates;
+  for (size_t i = 0; i < found.size(); ++i) {
+    ++s.images;
+    if (!found[i].readable) {
+      ++s.images_unreadable;
+      if (s.images_unreadable <= 5) s.warnings.push_back("image does not decode: " + dataset.images[i].file);
+      continue;
+    }
+    const std::optional<Pose2> map_from_base_at = InterpolatePose(trajectory, dataset.images[i].t);
+    if (!map_from_base_at) {
+      ++s.images_outside_trajectory;
+      continue;
+    }
+    const Eigen::Isometry3d map_from_camera = map_from_base_at->ToIsometry3() * base_from_camera;
+    for (const TagDetection& d : found[i].detections) {
+      ++s.detections;
+      const std::vector<CameraFromTagCandidate> c =
+          EstimateCameraFromTag(d.corners_px, *dataset.camera, size);
+      if (c.empty()) continue;
+      CornerObservation o;
+      o.tag_id = d.id;
+      o.image = static_cast<int>(i);
+      o.corners_px = d.corners_px;
+      o.map_from_camera = map_from_camera;
+      observations.push_back(o);
+      std::vector<MapFromTagCandidate> placed;
+      for (const CameraFromTagCandidate& k : c) {
+        placed.push_back({map_from_camera * k.camera_from_tag, k.reprojection_rms_px});
+      }
+      candidates.push_back(std::move(placed));
+    }
+  }
+  if (s.images_outside_trajectory > 0) {
+    s.warnings.push_back(std::to_string(s.images_outside_trajectory) +
+                         " image(s) outside the trajectory's time span were not used");
+  }
+  if (s.images_outside_trajectory == s.images - s.images_unreadable && s.images > 0) {
+    throw InputError({}, "the trajectory (" + std::to_string(trajectory.size()) +
+                             " poses) does not cover any image time of the dataset");
+  }
+  // Resolve IPPE's two-fold ambiguity per tag: the candidate rotation most
+  // other detections agree with wins; each detection then takes its nearer one.
+  std::map<int, std::vector<size_t>> by_tag;
+  for (size_t i = 0; i < observations.size(); ++i) by_tag[observations[i].tag_id].push_back(i);
+  std::map<int, Eigen::Isometry3d> initial;
+  std::map<int, double> sizes;
+  std::vector<CornerObservation> kept;
+  for (const auto& [id, indices] : by_tag) {
+    if (static_cast<int>(indices.size()) < options.min_detections) {
+      ++s.tags_left_out;
+      s.warnings.push_back("tag " + std::to_string(id) + " seen in " + std::to_string(indices.size()) +
+                           " image(s), fewer than min_detections " + std::to_string(options.min_detections) +
+                           ": left out");
+      continue;
+    }
+    const Eigen::Isometry3d* best = nullptr;
+    int best_support = -1;
+    double best_error = 1e18;
+    for (size_t i : indices) {
+      for (const MapFromTagCandidate& c : candidates[i]) {
+        int support = 0;
+        for (size_t j : indices) {
+          for (const MapFromTagCandidate& other : candidates[j]) {
+            if (RotationAngleDeg(c.map_from_tag.linear(), other.map_from_tag.linear()) <
+                options.ambiguity_deg) {
+              ++support;
+              break;
+            }
+          }
+        }
+        if (support > best_support || (support == best_support && c.reprojection_rms_px < best_error)) {
+          best = &c.map_from_tag;
+          best_support = support;
+          best_error = c.reprojection_rms_px;
+        }
+      }
+    }
+    // Start: the winning rotation, the mean position of the agreeing solutions.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (size_t i : indices) {
+      const MapFromTagCandidate* nearest = nullptr;
+      double nearest_angle = 1e18;
+      for (const MapFromTagCandidate& c : candidates[i]) {
+        const double a = RotationAngleDeg(c.map_from_tag.linear(), best->linear());
+        if (a < nearest_angle) nearest = &c, nearest_angle = a;
+      }
+      if (nearest_angle < options.ambiguity_deg) {
+        mean += nearest->map_from_tag.translation();
+        ++n;
+      }
+      kept.push_back(observations[i]);
+    }
+    Eigen::Isometry3d start_pose = *best;
+    if (n > 0) start_pose.translation() = mean / n;
+    initial[id] = start_pose;
+    sizes[id] = size;
+  }
+  const BundleAdjustmentSummary bundle = AdjustTags(kept, initial, sizes, *dataset.camera, options.bundle);
+  if (bundle.status != BundleStatus::kOk && !initial.empty()) {
+    throw JobError("bundle adjustment failed: " + bundle.message);
+  }
+  s.bundle_seconds = bundle.seconds;
+  s.detections_used = bundle.detections_used;
+  s.detections_rejected = bundle.detections_rejected;
+  s.rms_px = bundle.rms_px;
+  TagDatabase& db = result.database;
+  db.family = detector.family;
+  for (const TagEstimate& e : bundle.tags) {
+    TagRecord r;
+    r.id = e.id;
+    r.size_m = e.size_m;
+    r.map_from_tag = e.map_from_tag;
+    if (e.has_covariance) r.covariance = e.covariance;
+    r.observations = e.detections_used;
+    r.reprojection_rms_px = e.rms_px;
+    db.tags.push_back(r);
+    if (e.rms_px > s.worst_tag_rms_px) {
+      s.worst_tag_rms_px = e.rms_px;
+      s.worst_tag = e.id;
+    }
+    if (!e.has_covariance)
+      s.warnings.push_back("tag " + std::to_string(e.id) + ": no covariance (degenerate views)");
+  }
+  if (db.tags.empty())
+    throw JobError("no tag could be surveyed (" + std::to_string(s.detections) + " detections)");
+  db.pairs = FindPairs(db.tags, options.pairs);
+  s.tags = static_cast<int>(db.tags.size());
+  s.pairs = static_cast<int>(db.pairs.size());
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace twintag::tagdb

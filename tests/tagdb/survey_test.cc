@@ -1,0 +1,208 @@
+#include "twintag/tagdb/survey.h"
+
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "testing/temp_dir.h"
+#include "twintag/common/errors.h"
+#include "twintag/sim/simulator.h"
+#include "twintag/tagdb/bundle_adjustment.h"
+#include "twintag/tagdb/tag_family.h"
+
+namespace twintag::tagdb {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+CameraModel C920() {
+  CameraModel c;
+  c.width = 1280;
+  c.height = 720;
+  c.fx = c.fy = 906.0;
+  c.cx = 639.5;
+  c.cy = 359.5;
+  c.distortion = {0.09, -0.2, 0.0008, -0.0005, 0.08};
+  return c;
+}
+
+// A tag on a wall facing -x (its z axis), centre at (x, y, z).
+Eigen::Isometry3d WallTag(double x, double y, double z) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d r;
+  r << 0, 0, -1, -1, 0, 0, 0, 1, 0;
+  t.linear() = r;
+  t.translation() = Eigen::Vector3d(x, y, z);
+  return t;
+}
+
+// A camera at (x, y, 0.45) looking along +x, turned by yaw.
+Eigen::Isometry3d MapFromCamera(double x, double y, double yaw) {
+  Eigen::Matrix3d optical;
+  optical << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // Columns: optical x, y, z in base.
+  Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
+  m.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix() * optical;
+  m.translation() = Eigen::Vector3d(x, y, 0.45);
+  return m;
+}
+
+CornerObservation Observe(int id, const Eigen::Isometry3d& map_from_tag,
+                          const Eigen::Isometry3d& map_from_camera, const CameraModel& camera,
+                          double noise_px, std::mt19937_64* rng) {
+  CornerObservation o;
+  o.tag_id = id;
+  o.map_from_camera = map_from_camera;
+  const auto corners = TagCornersInTag(0.16);
+  std::normal_distribution<double> n(0.0, noise_px);
+  for (int k = 0; k < 4; ++k) {
+    o.corners_px[k] = *camera.Project(map_from_camera.inverse() * map_from_tag * corners[k]);
+    if (noise_px > 0.0) o.corners_px[k] += Eigen::Vector2d(n(*rng), n(*rng));
+  }
+  return o;
+}
+
+Eigen::Isometry3d Perturb(const Eigen::Isometry3d& pose, double metres, double radians) {
+  Eigen::Isometry3d p = pose;
+  p.translation() += Eigen::Vector3d(metres, -metres, 0.5 * metres);
+  p.linear() = Eigen::AngleAxisd(radians, Eigen::Vector3d(1, 2, 3).normalized()).matrix() * p.linear();
+  return p;
+}
+
+TEST(BundleAdjustment, GradientCheckOfTheCornerCost) {
+  const CameraModel camera = C920();
+  const Eigen::Isometry3d tag = WallTag(3.0, 0.2, 0.6);
+  std::mt19937_64 rng(1);
+  const CornerObservation o = Observe(0, tag, MapFromCamera(0.5, 0.0, 0.1), camera, 0.5, &rng);
+  std::unique_ptr<ceres::CostFunction> cost(
+      static_cast<ceres::CostFunction*>(CreateCornerCostForTest(o, Perturb(tag, 0.02, 0.03), 0.16, camera)));
+  const double delta[6] = {0.001, -0.002, 0.003, 0.01, -0.02, 0.005};
+  const double* parameters[] = {delta};
+  ceres::NumericDiffOptions numeric;
+  const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
+  ceres::GradientChecker checker(cost.get(), no_manifolds, numeric);
+  ceres::GradientChecker::ProbeResults results;
+  EXPECT_TRUE(checker.Probe(parameters, 1e-7, &results)) << results.error_log;
+}
+
+// Perturbed tags come back to the truth; an outlier detection is rejected;
+// more views shrink the covariance.
+TEST(BundleAdjustment, RecoversPerturbedTagsAndRejectsOutliers) {
+  const CameraModel camera = C920();
+  std::mt19937_64 rng(7);
+  const std::map<int, Eigen::Isometry3d> truth = {
+      {0, WallTag(4.0, -0.4, 0.6)}, {1, WallTag(4.0, 0.4, 0.6)}, {2, WallTag(4.0, 1.5, 1.0)}};
+  std::vector<CornerObservation> observations;
+  for (int v = 0; v < 30; ++v) {
+    const Eigen::Isometry3d camera_pose = MapFromCamera(0.5 + 0.08 * v, -0.6 + 0.05 * v, -0.25 + 0.02 * v);
+    for (const auto& [id, pose] : truth) {
+      const int views_of_two = 6;  // Tag 2 is seen less: its covariance must be larger.
+      if (id == 2 && v >= views_of_two) continue;
+      observations.push_back(Observe(id, pose, camera_pose, camera, 0.2, &rng));
+    }
+  }
+  observations[5].corners_px[2] += Eigen::Vector2d(25.0, -10.0);  // A bad detection of tag 1 or 2.
+  const int outlier_id = observations[5].tag_id;
+  std::map<int, Eigen::Isometry3d> initial;
+  std::map<int, double> sizes;
+  for (const auto& [id, pose] : truth) {
+    initial[id] = Perturb(pose, 0.05, 0.08);
+    sizes[id] = 0.16;
+  }
+  const BundleAdjustmentSummary s = AdjustTags(observations, initial, sizes, camera, {});
+  ASSERT_EQ(s.status, BundleStatus::kOk) << s.message;
+  ASSERT_EQ(s.tags.size(), 3u);
+  EXPECT_TRUE(s.rejected[5]);
+  EXPECT_EQ(s.detections_rejected, 1);
+  constexpr double kPositionTolerance = 0.003;  // m: tags 0 and 1, 30 views with 0.2 px noise at 1-4 m.
+  constexpr double kRotationTolerance = 0.01;   // rad.
+  constexpr double kChi2Dof6 = 22.5;            // 99.9% quantile: the error is within its covariance.
+  for (const TagEstimate& e : s.tags) {
+    const Eigen::Isometry3d& t = truth.at(e.id);
+    const Eigen::Vector3d dt = t.translation() - e.map_from_tag.translation();  // truth = est + dt
+    const Eigen::AngleAxisd dr(t.linear() *
+                               e.map_from_tag.linear().transpose());  // Left error: truth = Exp(r) est.
+    if (e.id != 2) {
+      EXPECT_LT(dt.norm(), kPositionTolerance) << e.id;
+      EXPECT_LT(dr.angle(), kRotationTolerance) << e.id;
+    }
+    ASSERT_TRUE(e.has_covariance);
+    Eigen::Matrix<double, 6, 1> error;
+    error << dt, dr.angle() * dr.axis();
+    EXPECT_LT(error.dot(e.covariance.inverse() * error), kChi2Dof6)
+        << e.id << " error " << error.transpose() << " sigma "
+        << e.covariance.diagonal().cwiseSqrt().transpose();
+    EXPECT_LT(e.rms_px, 0.4);
+  }
+  EXPECT_EQ(s.tags[outlier_id].detections_rejected, 1);
+  EXPECT_GT(s.tags[2].covariance.trace(), 2.0 * s.tags[0].covariance.trace());
+}
+
+TEST(Pairs, CoplanarNeighboursOnly) {
+  std::vector<TagRecord> tags(5);
+  const std::vector<Eigen::Isometry3d> poses = {WallTag(4.0, -0.4, 0.6), WallTag(4.0, 0.4, 0.6),
+                                                WallTag(4.0, 3.0, 0.6),    // Same wall, too far.
+                                                WallTag(4.3, 3.6, 0.6),    // Parallel, another plane.
+                                                WallTag(4.0, 0.45, 0.6)};  // Too close to tag 1.
+  for (int i = 0; i < 5; ++i) {
+    tags[i].id = 10 + i;
+    tags[i].map_from_tag = poses[i];
+  }
+  const std::vector<std::pair<int, int>> pairs = FindPairs(tags, {});
+  ASSERT_EQ(pairs.size(), 2u);
+  EXPECT_EQ(pairs[0], std::make_pair(10, 11));
+  EXPECT_EQ(pairs[1], std::make_pair(10, 14));
+  // A tag at 90 degrees on the same corner is not a pair.
+  tags.resize(2);
+  tags[1].map_from_tag.linear() =
+      Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()).matrix() * tags[0].map_from_tag.linear();
+  EXPECT_TRUE(FindPairs(tags, {}).empty());
+}
+
+// A short simulated recording, surveyed with the true trajectory as the
+// camera path: every tag seen within millimetres, pairs as in the world.
+TEST(Survey, SimulatedFactoryRecording) {
+  twintag::testing::TempDir dir;
+  sim::SimulateOptions sim_options;
+  sim_options.world_file = twintag::testing::SourceDir() + "/data/worlds/factory.yaml";
+  sim_options.variant = "fast";
+  sim_options.out_dir = dir / "factory";
+  sim_options.progress = false;
+  sim::RunSimulation(sim_options);
+  const Dataset dataset = Dataset::Load(dir / "factory");
+  SurveyOptions options;
+  options.progress = false;
+  const SurveyResult r = RunSurvey(dataset, *dataset.groundtruth, options);
+  const TagDatabase truth = ReadTagDatabase(dir / "factory/truth/tags.yaml");
+  ASSERT_GE(r.database.tags.size(), 8u);
+  double sum_sq = 0.0, worst = 0.0;
+  for (const TagRecord& t : r.database.tags) {
+    const TagRecord* g = truth.Find(t.id);
+    ASSERT_NE(g, nullptr) << t.id;
+    const double e = (t.map_from_tag.translation() - g->map_from_tag.translation()).norm();
+    sum_sq += e * e;
+    worst = std::max(worst, e);
+    EXPECT_TRUE(t.covariance.has_value());
+  }
+  const double rms = std::sqrt(sum_sq / r.database.tags.size());
+  constexpr double kRmsTarget = 0.005, kMaxTarget = 0.015;  // The survey issue's targets.
+  EXPECT_LT(rms, kRmsTarget);
+  EXPECT_LT(worst, kMaxTarget);
+  for (const auto& p : r.database.pairs) {
+    EXPECT_NE(std::find(truth.pairs.begin(), truth.pairs.end(), p), truth.pairs.end())
+        << p.first << "," << p.second;
+  }
+  EXPECT_GE(r.database.pairs.size(), 4u);
+  // A trajectory that covers no image is an error, not a silent guess.
+  std::vector<TimedPose3> late = {{1e6, Eigen::Isometry3d::Identity()},
+                                  {1e6 + 1, Eigen::Isometry3d::Identity()}};
+  EXPECT_THROW(RunSurvey(dataset, late, options), InputError);
+  // With min_detections above every count, every tag is left out, each named.
+  options.min_detections = 1000;
+  EXPECT_THROW(RunSurvey(dataset, *dataset.groundtruth, options), JobError);
+}
+
+}  // namespace
+}  // namespace twintag::tagdb

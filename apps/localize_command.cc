@@ -22,6 +22,9 @@ int RunLocalize(int argc, char** argv) {
   app.add_option("--snapshots", snapshots, "every:N writes the particles every N filter updates");
   app.add_option("--threads", options.threads, "tag detection threads (default: all cores)");
   app.add_option("--decimate", options.detector.decimate, "AprilTag quad_decimate (default 1)");
+  app.add_flag("--align-truth", options.align_truth_to_map,
+               "score against ground truth moved into the map's frame (a SLAM map; uses the map folder's "
+               "trajectory.tum)");
   app.add_flag("--overwrite", options.overwrite, "replace an existing run folder");
   app.add_flag("--quiet", quiet, "no progress output");
   try {

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# The main job on the bundled example: simulate the factory world, then start
-# the localizer from the tags and track the whole recording, printing where
-# everything is and the key figures. Until the tag survey lands (issue 4) the
-# localizer uses the simulator's truth map and truth tag database.
+# The main job on the bundled example, the whole commissioning-to-runtime
+# pipeline on the simulated factory: simulate a recording, build the map
+# (2D graph SLAM), survey the tags into a tag database, then replay the
+# recording through the localizer (dual-tag start-up, AMCL tracking) on that
+# map and database, scoring it against the simulator's ground truth moved
+# into the map's frame. Prints where everything is and the key figures.
 # Usage: scripts/run-demo.sh [TWINTAG_BINARY] [OUT_DIR]
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -10,6 +12,20 @@ twintag="${1:-$root/build/apps/twintag}"
 out="${2:-$root/out/factory}"
 mkdir -p "$out"
 "$twintag" simulate "$root/data/worlds/factory.yaml" --out "$out/dataset" --overwrite
-"$twintag" localize "$out/dataset" --map "$out/dataset/truth/map.yaml" --tagdb "$out/dataset/truth/tags.yaml" \
-  --out "$out/run" --overwrite
-echo "demo outputs: dataset $out/dataset, localization run $out/run (summary.json, poses.tum, diagnostics.csv)"
+"$twintag" map "$out/dataset" --out "$out/map" --overwrite --quiet
+"$twintag" survey "$out/dataset" --map "$out/map" --out "$out/tagdb.yaml" --quiet
+"$twintag" localize "$out/dataset" --map "$out/map/map.yaml" --tagdb "$out/tagdb.yaml" --out "$out/run" \
+  --overwrite --align-truth --quiet | tee "$out/localize.txt"
+figure() { grep -o "\"$1\": [^,}]*" "$out/run/summary.json" | head -1 | sed 's/.*: //'; }
+echo
+echo "demo outputs in $out:"
+echo "  dataset/      the simulated recording and its truth"
+echo "  map/          map.yaml + map.pgm (nav2), map.bt (OctoMap), trajectory.tum, map.png"
+echo "  tagdb.yaml    the surveyed tag database"
+echo "  run/          the localization run: poses.tum, diagnostics.csv, tag_fixes.csv, summary.json"
+printf '\n%-36s %s\n' "figure" "value"
+printf '%-36s %s\n' "time to first fix (s)" "$(figure time_to_first_fix_s)"
+printf '%-36s %s\n' "first-fix error vs truth (m)" "$(figure first_fix_error_m)"
+printf '%-36s %s\n' "tracking ATE RMSE vs truth (m)" "$(figure ate_rmse_m)"
+printf '%-36s %s\n' "confidently wrong (s)" "$(figure confidently_wrong_s)"
+printf '%-36s %s\n' "AMCL update, median (ms)" "$(grep -o '"median": [^,}]*' "$out/run/summary.json" | head -1 | sed 's/.*: //')"

@@ -129,6 +129,16 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
   for (const OdomSample& s : dataset.odometry) odometry.push_back({s.t, s.odom_from_base});
   std::optional<std::vector<TimedPose2>> truth;
   if (dataset.groundtruth) truth = ToPose2(*dataset.groundtruth);
+  if (truth && options.align_truth_to_map) {
+    const std::string trajectory_path = (fs::path(options.map_yaml).parent_path() / "trajectory.tum").string();
+    if (!IsRegularFile(trajectory_path)) {
+      throw InputError({trajectory_path, 0, ""}, "--align-truth needs the map folder's trajectory.tum");
+    }
+    const AteResult fit = ComputeAte(*truth, ToPose2(ReadTum(trajectory_path)), AteAlignment::kSe2);
+    const Pose2 map_from_truth = fit.truth_from_estimate.inverse();
+    for (TimedPose2& p : *truth) p.pose = map_from_truth * p.pose;
+    summary.map_from_truth = map_from_truth;
+  }
   summary.has_truth = truth.has_value();
   std::vector<std::pair<double, double>> kidnap_times = ReadKidnaps(dataset.PathOf("truth/kidnaps.csv"));
   for (const auto& [a, b] : kidnap_times) summary.kidnaps.push_back({a, b, {}, {}, {}});
@@ -407,6 +417,9 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
     t["kidnaps"] = ks;
     j["kidnaps_detected"] = detected;
     j["truth"] = t;
+  }
+  if (summary.map_from_truth) {
+    j["map_from_truth"] = {summary.map_from_truth->x, summary.map_from_truth->y, summary.map_from_truth->yaw};
   }
   j["warnings"] = summary.warnings;
   WriteStringAtomically((staging / "summary.json").string(), j.dump(2) + "\n");

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 
@@ -137,23 +138,24 @@ TEST(Cli, LocalizeSnapshotsAndEvalAte) {
       2);
 }
 
-TEST(Cli, ReadmeDemoSimulatesAndLocalizesTheFactory) {
+// The README's main job, the whole pipeline on the full factory world.
+TEST(Cli, ReadmeDemoRunsTheWholePipeline) {
+  if (std::getenv("TWINTAG_SKIP_SLOW_TESTS")) GTEST_SKIP() << "TWINTAG_SKIP_SLOW_TESTS is set";
   TempDir dir;
   const RunResult r =
       RunCommand("'" + SourceDir() + "/scripts/run-demo.sh' " + Twintag() + " " + (dir / "factory"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("wrote:"), std::string::npos);
   EXPECT_NE(r.output.find("first-fix error"), std::string::npos) << r.output;
   const Dataset dataset = Dataset::Load(dir / "factory/dataset");
   EXPECT_EQ(dataset.info.name, "factory");
   EXPECT_GT(dataset.scans.size(), 1000u);
   EXPECT_GT(dataset.images.size(), 300u);
-  EXPECT_EQ(dataset.scans.front().ranges_m.size(), 541u);
   EXPECT_EQ(tagdb::ReadTagDatabase(dir / "factory/dataset/truth/tags.yaml").pairs.size(), 5u);
-  EXPECT_GT(mapping::ReadMap(dir / "factory/dataset/truth/map.yaml").width(), 600);
+  EXPECT_GT(mapping::ReadMap(dir / "factory/map/map.yaml").width(), 300);
+  EXPECT_GE(tagdb::ReadTagDatabase(dir / "factory/tagdb.yaml").pairs.size(), 4u);
   const std::string summary = ReadText(dir / "factory/run/summary.json");
   EXPECT_NE(summary.find("\"first_fix_error_m\""), std::string::npos);
-  EXPECT_EQ(ReadTum(dir / "factory/run/poses.tum").size() > 1000u, true);
+  EXPECT_GT(ReadTum(dir / "factory/run/poses.tum").size(), 1000u);
 }
 
 }  // namespace

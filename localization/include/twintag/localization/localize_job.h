@@ -27,6 +27,10 @@ struct LocalizeOptions {
   bool overwrite = false;
   bool progress = true;
   int threads = 0;                  // Tag detection threads; 0 = all cores.
+  // Score against ground truth in the map's own frame: a map built by SLAM
+  // starts wherever the robot did, so the truth is moved into it by the best
+  // rigid 2D fit of the map folder's trajectory.tum to the ground truth.
+  bool align_truth_to_map = false;
   tagdb::DetectorOptions detector;  // Full resolution; see bench/localization.
   TagMeasurementModel measurement;
   TagFixOptions fix;
@@ -66,6 +70,7 @@ struct LocalizeSummary {
   double wall_time_s = 0.0;
   // With ground truth.
   bool has_truth = false;
+  std::optional<Pose2> map_from_truth;  // With align_truth_to_map.
   std::optional<double> first_fix_error_m;
   std::optional<double> first_fix_error_deg;
   std::optional<double> ate_rmse_m;  // Over the poses with state tracking.

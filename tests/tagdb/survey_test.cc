@@ -199,6 +199,26 @@ TEST(Survey, SimulatedFactoryRecording) {
   std::vector<TimedPose3> late = {{1e6, Eigen::Isometry3d::Identity()},
                                   {1e6 + 1, Eigen::Isometry3d::Identity()}};
   EXPECT_THROW(RunSurvey(dataset, late, options), InputError);
+  // No camera, an unknown family: errors naming dataset.yaml's key.
+  Dataset no_camera = dataset;
+  no_camera.camera.reset();
+  no_camera.info.camera.reset();
+  EXPECT_THROW(RunSurvey(no_camera, *dataset.groundtruth, options), InputError);
+  Dataset odd_family = dataset;
+  odd_family.info.tags->family = "tag99h99";
+  try {
+    RunSurvey(odd_family, *dataset.groundtruth, options);
+    ADD_FAILURE() << "accepted an unknown family";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("tags.family"), std::string::npos) << e.what();
+  }
+  // Tags seen too rarely are left out with a named warning.
+  options.min_detections = 12;
+  const SurveyResult strict = RunSurvey(dataset, *dataset.groundtruth, options);
+  EXPECT_GT(strict.summary.tags_left_out, 0);
+  bool named = false;
+  for (const std::string& w : strict.summary.warnings) named = named || w.find("left out") != std::string::npos;
+  EXPECT_TRUE(named);
   // With min_detections above every count, every tag is left out, each named.
   options.min_detections = 1000;
   EXPECT_THROW(RunSurvey(dataset, *dataset.groundtruth, options), JobError);

@@ -4,6 +4,22 @@
 #include <cmath>
 
 namespace twintag::localization {
+namespace {
+
+// Multiplies each weight by the model's likelihood; returns the sum of prior
+// weight x likelihood (the expected likelihood when the weights sum to one).
+template <typename Model>
+double WeighParticles(const Model& model, const ScanBeams& beams, std::vector<Particle>* particles) {
+  double total = 0.0;
+  for (Particle& particle : *particles) {
+    const double likelihood = model.Likelihood(beams, particle.map_from_base);
+    total += particle.weight * likelihood;
+    particle.weight *= likelihood;
+  }
+  return total;
+}
+
+}  // namespace
 
 ScanBeams SelectBeams(const Scan& scan, const LaserSpec& laser, const BeamSelection& selection) {
   ScanBeams out;
@@ -64,13 +80,7 @@ double LikelihoodFieldModel::Likelihood(const ScanBeams& beams, const Pose2& map
 }
 
 double LikelihoodFieldModel::Weigh(const ScanBeams& beams, std::vector<Particle>* particles) const {
-  double total = 0.0;
-  for (Particle& particle : *particles) {
-    const double likelihood = Likelihood(beams, particle.map_from_base);
-    total += particle.weight * likelihood;
-    particle.weight *= likelihood;
-  }
-  return total;
+  return WeighParticles(*this, beams, particles);
 }
 
 BeamModel::BeamModel(const mapping::OccupancyGrid* grid, const BeamModelParams& params)
@@ -110,13 +120,7 @@ double BeamModel::Likelihood(const ScanBeams& beams, const Pose2& map_from_base)
 }
 
 double BeamModel::Weigh(const ScanBeams& beams, std::vector<Particle>* particles) const {
-  double total = 0.0;
-  for (Particle& particle : *particles) {
-    const double likelihood = Likelihood(beams, particle.map_from_base);
-    total += particle.weight * likelihood;
-    particle.weight *= likelihood;
-  }
-  return total;
+  return WeighParticles(*this, beams, particles);
 }
 
 double ScanFit(const DistanceField& field, const ScanBeams& beams, const Pose2& map_from_base,

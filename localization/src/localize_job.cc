@@ -130,7 +130,8 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
   std::optional<std::vector<TimedPose2>> truth;
   if (dataset.groundtruth) truth = ToPose2(*dataset.groundtruth);
   if (truth && options.align_truth_to_map) {
-    const std::string trajectory_path = (fs::path(options.map_yaml).parent_path() / "trajectory.tum").string();
+    const std::string trajectory_path =
+        (fs::path(options.map_yaml).parent_path() / "trajectory.tum").string();
     if (!IsRegularFile(trajectory_path)) {
       throw InputError({trajectory_path, 0, ""}, "--align-truth needs the map folder's trajectory.tum");
     }

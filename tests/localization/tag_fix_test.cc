@@ -9,7 +9,6 @@ namespace twintag::localization {
 namespace {
 
 constexpr double kExact = 1e-9;
-constexpr double kPi = 3.14159265358979323846;
 
 // A camera 0.15 m ahead of base_link at 0.45 m, optical axis forward.
 Eigen::Isometry3d BaseFromCamera() {
@@ -221,7 +220,6 @@ TEST(BestTagFix, NeedsTwoTags) {
   EXPECT_EQ(BestTagFix({}, db, {}).status, TagFixStatus::kTooFewTags);
   EXPECT_EQ(BestTagFix({Observe(db.tags[0], Pose2(), {})}, db, {}).status, TagFixStatus::kTooFewTags);
   EXPECT_TRUE(BestTagFix({Observe(db.tags[0], Pose2(), {}), Observe(db.tags[1], Pose2(), {})}, db, {}).ok());
-  (void)kPi;
 }
 
 }  // namespace

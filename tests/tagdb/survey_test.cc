@@ -217,7 +217,8 @@ TEST(Survey, SimulatedFactoryRecording) {
   const SurveyResult strict = RunSurvey(dataset, *dataset.groundtruth, options);
   EXPECT_GT(strict.summary.tags_left_out, 0);
   bool named = false;
-  for (const std::string& w : strict.summary.warnings) named = named || w.find("left out") != std::string::npos;
+  for (const std::string& w : strict.summary.warnings)
+    named = named || w.find("left out") != std::string::npos;
   EXPECT_TRUE(named);
   // With min_detections above every count, every tag is left out, each named.
   options.min_detections = 1000;

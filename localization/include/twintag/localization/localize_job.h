@@ -26,7 +26,7 @@ struct LocalizeOptions {
   int snapshot_every = 0;  // Particle snapshot every N filter updates; 0 = none.
   bool overwrite = false;
   bool progress = true;
-  int threads = 0;                  // Tag detection threads; 0 = all cores.
+  int threads = 0;  // Tag detection threads; 0 = all cores.
   // Score against ground truth in the map's own frame: a map built by SLAM
   // starts wherever the robot did, so the truth is moved into it by the best
   // rigid 2D fit of the map folder's trajectory.tum to the ground truth.

@@ -83,8 +83,10 @@ TEST(BundleAdjustment, GradientCheckOfTheCornerCost) {
   ceres::NumericDiffOptions numeric;
   const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
   ceres::GradientChecker checker(cost.get(), no_manifolds, numeric);
-  ceres::GradientChecker::ProbeResults results;
-  EXPECT_TRUE(checker.Probe(parameters, 1e-7, &results)) << results.error_log;
+  // No ProbeResults out here: its Eigen matrices are allocated inside the
+  // prebuilt Ceres library and would be freed by this (sanitized) binary,
+  // whose Eigen allocator expects its own aligned headers.
+  EXPECT_TRUE(checker.Probe(parameters, 1e-7, nullptr));
 }
 
 // Perturbed tags come back to the truth; an outlier detection is rejected;

@@ -144,7 +144,11 @@ BundleAdjustmentSummary AdjustTags(const std::vector<CornerObservation>& observa
   }
   double sum_sq = 0.0;
   int corners = 0;
-  for (const auto& [id, indices] : by_tag) {
+  for (const auto& entry : by_tag) {
+    // Named copies, not structured bindings: lambdas below capture them
+    // (C++17 does not allow capturing a binding; clang rejects it).
+    const int id = entry.first;
+    const std::vector<size_t>& indices = entry.second;
     const double size = size_m.at(id);
     Eigen::Isometry3d pose = initial_map_from_tag.at(id);
     const auto build = [&](ceres::Problem* problem, double* delta, bool robust) {

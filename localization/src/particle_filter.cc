@@ -11,7 +11,7 @@ namespace twintag::localization {
 ParticleFilter::ParticleFilter(const AmclParams& params, RobotModelType robot,
                                const mapping::OccupancyGrid* grid, const DistanceField* field,
                                double laser_range_max_m)
-    : params_(params), grid_(grid), field_(field), min_particles_(params.min_particles) {
+    : params_(params), grid_(grid), min_particles_(params.min_particles) {
   const MotionNoise noise{params.alpha1, params.alpha2, params.alpha3, params.alpha4, params.alpha5};
   if (robot == RobotModelType::kOmni) {
     motion_ = std::make_unique<OmniMotionModel>(noise);

@@ -64,7 +64,6 @@ class ParticleFilter {
 
   AmclParams params_;
   const mapping::OccupancyGrid* grid_;
-  const DistanceField* field_;
   std::unique_ptr<MotionModel> motion_;
   std::unique_ptr<LikelihoodFieldModel> likelihood_field_;
   std::unique_ptr<BeamModel> beam_model_;

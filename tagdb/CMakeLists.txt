@@ -4,6 +4,7 @@ twintag_add_library(twintag_tagdb
   SRCS
     src/tag_family.cc
     src/tag_database.cc
+    src/corner_refinement.cc
     src/detector.cc
     src/tag_pose.cc
     src/image_detection.cc

@@ -37,7 +37,7 @@ twintag_add_test(mapping_test
   LINK twintag::mapping ZLIB::ZLIB)
 
 twintag_add_test(tagdb_test
-  SRCS tagdb/tag_database_test.cc tagdb/detector_test.cc
+  SRCS tagdb/tag_database_test.cc tagdb/detector_test.cc tagdb/corner_refinement_test.cc
   LINK twintag::tagdb opencv_core opencv_imgcodecs)
 
 twintag_add_test(localization_test

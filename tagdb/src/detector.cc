@@ -17,6 +17,9 @@ std::string DetectorOptions::Check() const {
   if (!std::isfinite(min_decision_margin)) return "min_decision_margin must be finite";
   if (min_white_black_diff < 0 || min_white_black_diff > 255)
     return "min_white_black_diff must be in [0, 255]";
+  if (refine_corners) {
+    if (const std::string why = corner_refinement.Check(); !why.empty()) return "corner_refinement: " + why;
+  }
   return "";
 }
 
@@ -28,12 +31,18 @@ struct TagDetector::Impl {
   DetectorOptions options;
   std::unique_ptr<TagFamily> family;
   apriltag_detector_t* detector = nullptr;
+  CameraModel camera;
+  CornerRefinementOptions refinement;
 };
 
-TagDetector::TagDetector(const DetectorOptions& options) : impl_(std::make_unique<Impl>()) {
+TagDetector::TagDetector(const DetectorOptions& options, const CameraModel& camera)
+    : impl_(std::make_unique<Impl>()) {
   if (const std::string why = options.Check(); !why.empty()) throw std::invalid_argument(why);
   impl_->options = options;
   impl_->family = TagFamily::Create(options.family);
+  impl_->camera = camera;
+  impl_->refinement = options.corner_refinement;
+  impl_->refinement.bits_across = impl_->family->width_at_border();
   impl_->detector = apriltag_detector_create();
   apriltag_detector_add_family_bits(impl_->detector, static_cast<apriltag_family_t*>(impl_->family->native()),
                                     options.max_hamming);
@@ -69,6 +78,11 @@ std::vector<TagDetection> TagDetector::Detect(const uint8_t* gray, int width, in
           Eigen::Vector2d(d->p[k][0] - kLibraryPixelOffset, d->p[k][1] - kLibraryPixelOffset);
     }
     detection.center_px = Eigen::Vector2d(d->c[0] - kLibraryPixelOffset, d->c[1] - kLibraryPixelOffset);
+    if (impl_->options.refine_corners) {
+      const CornerRefinementSummary refined =
+          RefineTagCorners(gray, width, height, stride, impl_->camera, impl_->refinement, &detection.corners_px);
+      detection.corners_refined = refined.status == CornerRefinementStatus::kRefined;
+    }
     out.push_back(detection);
   }
   apriltag_detections_destroy(found);

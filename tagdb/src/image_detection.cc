@@ -21,7 +21,7 @@ std::vector<ImageDetections> DetectInImages(const Dataset& dataset, const Detect
   std::atomic<long> done{0};
   Progress bar("detecting tags", static_cast<long>(dataset.images.size()), progress);
   auto work = [&]() {
-    const TagDetector detector(options);
+    const TagDetector detector(options, dataset.camera.value_or(CameraModel()));
     for (size_t i = next++; i < dataset.images.size(); i = next++) {
       const cv::Mat gray = cv::imread(dataset.PathOf(dataset.images[i].file), cv::IMREAD_GRAYSCALE);
       if (gray.empty()) {

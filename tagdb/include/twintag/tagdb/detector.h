@@ -11,6 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "twintag/common/camera_model.h"
+#include "twintag/tagdb/corner_refinement.h"
+
 namespace twintag::tagdb {
 
 struct DetectorOptions {
@@ -25,6 +28,9 @@ struct DetectorOptions {
   // before decoding. The library's 5 lets texture and noise through as
   // thousands of candidates; printed tags have contrast far above 20.
   int min_white_black_diff = 20;
+  // Our own sub-pixel corners (corner_refinement.h) on top of the library's.
+  bool refine_corners = true;
+  CornerRefinementOptions corner_refinement;
 
   std::string Check() const;  // Empty if valid, else the reason.
 };
@@ -35,11 +41,15 @@ struct TagDetection {
   double decision_margin = 0.0;
   std::array<Eigen::Vector2d, 4> corners_px;
   Eigen::Vector2d center_px = Eigen::Vector2d::Zero();
+  bool corners_refined = false;  // False: the library's corners, as detected.
 };
 
 class TagDetector {
  public:
-  explicit TagDetector(const DetectorOptions& options);  // Throws std::invalid_argument.
+  // `camera` lets the corner refinement fit straight edges in undistorted
+  // pixels; without it edges are fitted in the image. Throws
+  // std::invalid_argument for bad options.
+  explicit TagDetector(const DetectorOptions& options, const CameraModel& camera = CameraModel());
   ~TagDetector();
   TagDetector(const TagDetector&) = delete;
   TagDetector& operator=(const TagDetector&) = delete;

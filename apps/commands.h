@@ -12,5 +12,6 @@ int RunEval(int argc, char** argv);
 int RunMap(int argc, char** argv);
 int RunLocalize(int argc, char** argv);
 int RunSurvey(int argc, char** argv);
+int RunValidate(int argc, char** argv);
 
 }  // namespace twintag::apps

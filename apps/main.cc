@@ -23,6 +23,7 @@ const std::vector<Command>& Commands() {
       {"import", "import a recording (CARMEN log) into a dataset", &twintag::apps::RunImport},
       {"map", "build the occupancy map of a dataset (2D graph SLAM)", &twintag::apps::RunMap},
       {"survey", "survey the AprilTags of a recording into a tag database", &twintag::apps::RunSurvey},
+      {"validate", "check a map and a tag database against each other (QA)", &twintag::apps::RunValidate},
       {"localize", "localize a dataset on a map (dual-tag start-up + AMCL)", &twintag::apps::RunLocalize},
       {"eval", "evaluate a trajectory (SLAM relations, ATE against ground truth)", &twintag::apps::RunEval},
   };

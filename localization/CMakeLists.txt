@@ -14,5 +14,6 @@ twintag_add_library(twintag_localization
     src/ate.cc
     src/scan_refiner.cc
     src/localize_job.cc
+    src/validation.cc
   PUBLIC_LINK twintag::mapping twintag::tagdb twintag::common
   PRIVATE_LINK Ceres::ceres nlohmann_json::nlohmann_json)

@@ -46,7 +46,7 @@ twintag_add_test(localization_test
   LINK twintag::localization)
 
 twintag_add_test(localization_e2e_test
-  SRCS localization/localize_job_test.cc
+  SRCS localization/localize_job_test.cc localization/validation_test.cc
   LINK twintag::localization twintag::sim)
 
 twintag_add_test(survey_test

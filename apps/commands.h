@@ -13,5 +13,6 @@ int RunMap(int argc, char** argv);
 int RunLocalize(int argc, char** argv);
 int RunSurvey(int argc, char** argv);
 int RunValidate(int argc, char** argv);
+int RunCoverage(int argc, char** argv);
 
 }  // namespace twintag::apps

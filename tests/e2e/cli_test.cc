@@ -138,6 +138,68 @@ TEST(Cli, LocalizeSnapshotsAndEvalAte) {
       2);
 }
 
+// QA after commissioning: survey (on the true trajectory), validate with and
+// without the recording, coverage; and the exit codes of each failure kind.
+TEST(Cli, SurveyValidateAndCoverage) {
+  TempDir dir;
+  const std::string data = dir / "trap";
+  ASSERT_EQ(RunCommand(Twintag() + " simulate '" + SourceDir() + "/data/worlds/trap.yaml' --variant fast --out " +
+                       data + " --quiet")
+                .exit_code,
+            0);
+  fs::create_directories(dir / "truemap");
+  fs::copy_file(data + "/groundtruth.tum", dir / "truemap/trajectory.tum");
+  fs::copy_file(data + "/truth/map.yaml", dir / "truemap/map.yaml");
+  fs::copy_file(data + "/truth/map.pgm", dir / "truemap/map.pgm");
+  const std::string map = dir / "truemap/map.yaml";
+  const RunResult survey =
+      RunCommand(Twintag() + " survey " + data + " --map " + (dir / "truemap") + " --out " + (dir / "tags.yaml") +
+                 " --quiet");
+  ASSERT_EQ(survey.exit_code, 0) << survey.output;
+
+  const RunResult good = RunCommand(Twintag() + " validate --map " + map + " --tagdb " + (dir / "tags.yaml") +
+                                    " --dataset " + data + " --quiet --json " + (dir / "v.json"));
+  EXPECT_EQ(good.exit_code, 0) << good.output;
+  EXPECT_NE(good.output.find("pass    dataset_reprojection"), std::string::npos) << good.output;
+  EXPECT_NE(ReadText(dir / "v.json").find("\"passed\": true"), std::string::npos);
+
+  // The simulator's truth has no covariances: a named failure, exit 1.
+  const RunResult truth = RunCommand(Twintag() + " validate --map " + map + " --tagdb " + data +
+                                     "/truth/tags.yaml --json " + (dir / "t.json"));
+  EXPECT_EQ(truth.exit_code, 1) << truth.output;
+  EXPECT_NE(truth.output.find("FAIL    covariances"), std::string::npos) << truth.output;
+  EXPECT_NE(ReadText(dir / "t.json").find("\"passed\": false"), std::string::npos);
+
+  // A duplicated tag entry: the database does not read, the schema check fails.
+  std::string text = ReadText(dir / "tags.yaml");
+  const size_t first = text.find("  - id:");
+  const size_t second = text.find("  - id:", first + 1);
+  ASSERT_NE(second, std::string::npos);
+  text.insert(second, text.substr(first, second - first));
+  WriteText(dir / "dup.yaml", text);
+  const RunResult dup = RunCommand(Twintag() + " validate --map " + map + " --tagdb " + (dir / "dup.yaml"));
+  EXPECT_EQ(dup.exit_code, 1) << dup.output;
+  EXPECT_NE(dup.output.find("FAIL    schema"), std::string::npos) << dup.output;
+  EXPECT_NE(dup.output.find("dup.yaml"), std::string::npos) << dup.output;
+
+  // Inputs that are not there: exit 2 with the path.
+  const RunResult no_map =
+      RunCommand(Twintag() + " validate --map " + (dir / "nomap.yaml") + " --tagdb " + (dir / "tags.yaml"));
+  EXPECT_EQ(no_map.exit_code, 2);
+  EXPECT_NE(no_map.output.find("nomap.yaml"), std::string::npos) << no_map.output;
+
+  const RunResult coverage = RunCommand(Twintag() + " coverage --map " + map + " --tagdb " + (dir / "tags.yaml") +
+                                        " --dataset " + data + " --out " + (dir / "cov"));
+  ASSERT_EQ(coverage.exit_code, 0) << coverage.output;
+  EXPECT_TRUE(fs::file_size(dir / "cov/coverage.png") > 1000);
+  EXPECT_NE(ReadText(dir / "cov/coverage.json").find("\"covered_share\""), std::string::npos);
+  const RunResult bad_coverage = RunCommand(Twintag() + " coverage --map " + map + " --tagdb " +
+                                            (dir / "tags.yaml") + " --dataset " + data + " --out " +
+                                            (dir / "cov2") + " --headings 0");
+  EXPECT_EQ(bad_coverage.exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir / "cov2"));
+}
+
 // The README's main job, the whole pipeline on the full factory world.
 TEST(Cli, ReadmeDemoRunsTheWholePipeline) {
   if (std::getenv("TWINTAG_SKIP_SLOW_TESTS")) GTEST_SKIP() << "TWINTAG_SKIP_SLOW_TESTS is set";

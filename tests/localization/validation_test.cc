@@ -4,6 +4,8 @@
 // moved along its wall since the survey, caught only by a recording).
 #include "twintag/localization/validation.h"
 
+#include "twintag/localization/coverage.h"
+
 #include <gtest/gtest.h>
 
 #include "testing/temp_dir.h"
@@ -150,6 +152,43 @@ TEST_F(Validation, RecordingCatchesATagMovedAlongItsFace) {
   EXPECT_EQ(bad.status, CheckStatus::kFail) << bad.summary;
   ASSERT_FALSE(bad.problems.empty());
   EXPECT_NE(bad.problems[0].find("tag " + std::to_string(moved.tags[0].id)), std::string::npos);
+}
+
+// Coverage of the same room: start-up works in front of the pair's face, not
+// behind its box, and never without pairs.
+TEST_F(Validation, CoverageIsInFrontOfThePairOnly) {
+  const twintag::Dataset dataset = twintag::Dataset::Load(Dataset());
+  const mapping::OccupancyGrid map = Map();
+  const tagdb::TagDatabase db = Truth();
+  ASSERT_EQ(db.pairs.size(), 1u);
+  CoverageOptions options;
+  options.cell_stride = 1;
+  const CoverageResult result =
+      ComputeCoverage(map, db, *dataset.camera, dataset.info.camera->base_from_camera, options);
+  auto share_at = [&](double x, double y) {
+    const Eigen::Vector2i cell = map.CellOf({x, y});
+    return result.share[static_cast<size_t>(cell.y()) * map.width() + cell.x()];
+  };
+  // The box face with the tags looks along -x from x = 4.8.
+  const float in_front = share_at(2.8, 2.5);
+  EXPECT_GT(in_front, 0.0f);
+  // Only headings that put both tags in the ~70 deg field of view count.
+  EXPECT_LT(in_front, 0.3f);
+  EXPECT_EQ(share_at(7.0, 2.5), 0.0f);  // Behind the box.
+  EXPECT_EQ(share_at(4.6, 0.4), 0.0f);  // Beside the face, seeing it edge-on.
+  EXPECT_GT(result.covered_area_m2, 2.0);
+  EXPECT_LT(result.covered_area_m2, 0.6 * result.free_area_m2);  // The face sees about half the room.
+  ASSERT_EQ(result.pairs.size(), 1u);
+  EXPECT_DOUBLE_EQ(result.pairs[0].area_m2, result.covered_area_m2);
+  std::printf("pair room: start-up from %.1f of %.1f m2, %.0f%% of headings 2 m in front of the pair\n",
+              result.covered_area_m2, result.free_area_m2, 100.0 * in_front);
+
+  tagdb::TagDatabase no_pairs = db;
+  no_pairs.pairs.clear();
+  const CoverageResult none =
+      ComputeCoverage(map, no_pairs, *dataset.camera, dataset.info.camera->base_from_camera, options);
+  EXPECT_EQ(none.covered_area_m2, 0.0);
+  EXPECT_FALSE(none.warnings.empty());
 }
 
 TEST(ValidationOptions, DefaultsAreValidAndBadOnesNamed) {

@@ -25,6 +25,11 @@ int RunSurvey(int argc, char** argv) {
   app.add_option("--pair-distance", options.pairs.max_distance_m, "largest pair baseline, m (default 1.0)");
   app.add_option("--threads", options.threads, "detection threads (default: all cores)");
   app.add_option("--decimate", options.detector.decimate, "AprilTag quad_decimate (default 1)");
+  bool library_corners = false, no_face_prior = false;
+  app.add_flag("--no-face-prior", no_face_prior,
+               "solve every tag alone (no coplanar-face prior for the tags of a pair)");
+  app.add_flag("--library-corners", library_corners,
+               "use the AprilTag library's corners as detected (no sub-pixel refinement of our own)");
   app.add_flag("--quiet", quiet, "no progress output");
   try {
     app.parse(argc, argv);
@@ -33,6 +38,8 @@ int RunSurvey(int argc, char** argv) {
   }
   return GuardedRun("survey", [&]() {
     options.progress = !quiet;
+    options.detector.refine_corners = !library_corners;
+    options.face_prior = !no_face_prior;
     const std::string trajectory_path = map_dir + "/trajectory.tum";
     if (!IsRegularFile(trajectory_path)) {
       throw InputError({trajectory_path, 0, ""},
@@ -48,9 +55,9 @@ int RunSurvey(int argc, char** argv) {
     std::printf("  %d images (%d unreadable, %d outside the trajectory), %d detections\n", s.images,
                 s.images_unreadable, s.images_outside_trajectory, s.detections);
     std::printf(
-        "  %d tags (%d left out), %d pairs; detections used %d, rejected %d; RMS %.3f px; worst tag %d "
-        "(%.3f px); bundle adjustment %.2f s, total %.1f s\n",
-        s.tags, s.tags_left_out, s.pairs, s.detections_used, s.detections_rejected, s.rms_px, s.worst_tag,
+        "  %d tags (%d left out), %d pairs (%d of %d faces adjusted as planes); detections used %d, rejected %d; "
+        "RMS %.3f px; worst tag %d (%.3f px); bundle adjustment %.2f s, total %.1f s\n",
+        s.tags, s.tags_left_out, s.pairs, s.faces_adjusted, s.faces, s.detections_used, s.detections_rejected, s.rms_px, s.worst_tag,
         s.worst_tag_rms_px, s.bundle_seconds, s.seconds);
     std::printf("  %4s %6s %8s %9s %9s %9s\n", "id", "views", "rms_px", "sigma_xy", "sigma_z", "sigma_rot");
     for (const tagdb::TagRecord& t : result.database.tags) {

@@ -14,6 +14,10 @@ mkdir -p "$out"
 "$twintag" simulate "$root/data/worlds/factory.yaml" --out "$out/dataset" --overwrite
 "$twintag" map "$out/dataset" --out "$out/map" --overwrite --quiet
 "$twintag" survey "$out/dataset" --map "$out/map" --out "$out/tagdb.yaml" --quiet
+"$twintag" validate --map "$out/map/map.yaml" --tagdb "$out/tagdb.yaml" --dataset "$out/dataset" \
+  --json "$out/validate.json" --quiet | tee "$out/validate.txt"
+"$twintag" coverage --map "$out/map/map.yaml" --tagdb "$out/tagdb.yaml" --dataset "$out/dataset" \
+  --out "$out/coverage" | tee "$out/coverage.txt"
 "$twintag" localize "$out/dataset" --map "$out/map/map.yaml" --tagdb "$out/tagdb.yaml" --out "$out/run" \
   --overwrite --align-truth --quiet | tee "$out/localize.txt"
 figure() { grep -o "\"$1\": [^,}]*" "$out/run/summary.json" | head -1 | sed 's/.*: //'; }
@@ -22,8 +26,12 @@ echo "demo outputs in $out:"
 echo "  dataset/      the simulated recording and its truth"
 echo "  map/          map.yaml + map.pgm (nav2), map.bt (OctoMap), trajectory.tum, map.png"
 echo "  tagdb.yaml    the surveyed tag database"
+echo "  validate.json the QA checks of map and tag database (validate.txt: the table)"
+echo "  coverage/     coverage.png + coverage.json: where a dual-tag start-up is possible"
 echo "  run/          the localization run: poses.tum, diagnostics.csv, tag_fixes.csv, summary.json"
 printf '\n%-36s %s\n' "figure" "value"
+printf '%-36s %s\n' "validation" "$(grep -o '^[A-Z]*: [0-9]* of [0-9]* checks failed' "$out/validate.txt")"
+printf '%-36s %s\n' "dual-tag start-up area (share)" "$(grep -o '"covered_share": [^,}]*' "$out/coverage/coverage.json" | sed 's/.*: //')"
 printf '%-36s %s\n' "time to first fix (s)" "$(figure time_to_first_fix_s)"
 printf '%-36s %s\n' "first-fix error vs truth (m)" "$(figure first_fix_error_m)"
 printf '%-36s %s\n' "tracking ATE RMSE vs truth (m)" "$(figure ate_rmse_m)"

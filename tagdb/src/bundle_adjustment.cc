@@ -6,11 +6,19 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 
 #include "twintag/tagdb/tag_family.h"
 
 namespace twintag::tagdb {
+
+std::string FaceAdjustmentOptions::Check() const {
+  if (!(face_flatness_m > 0.0)) return "face_flatness_m must be > 0";
+  if (!(face_parallel_deg > 0.0)) return "face_parallel_deg must be > 0";
+  if (!(max_rms_increase >= 1.0)) return "max_rms_increase must be >= 1";
+  return "";
+}
 
 std::string BundleAdjustmentOptions::Check() const {
   if (!(huber_px > 0.0)) return "huber_px must be > 0";
@@ -93,6 +101,47 @@ class CornerReprojectionCost {
   Eigen::Vector3d camera_from_map_t_;
   std::array<Eigen::Vector3d, 4> corner_offset_in_map_;
   Eigen::Vector3d tag_origin_in_map_;
+};
+
+// Two tags on one planar face: each centre on the other's plane, normals
+// parallel. Parameters: the two tags' deltas (as in CornerReprojectionCost).
+class FaceCoplanarityCost {
+ public:
+  FaceCoplanarityCost(const Eigen::Isometry3d& map_from_a, const Eigen::Isometry3d& map_from_b, double sigma_m,
+                      double sigma_rad)
+      : normal_a_(map_from_a.linear().col(2)),
+        normal_b_(map_from_b.linear().col(2)),
+        centre_a_(map_from_a.translation()),
+        centre_b_(map_from_b.translation()),
+        inv_sigma_m_(1.0 / sigma_m),
+        inv_sigma_rad_(1.0 / sigma_rad) {}
+
+  template <typename T>
+  bool operator()(const T* const delta_a, const T* const delta_b, T* residuals) const {
+    const T n0a[3] = {T(normal_a_.x()), T(normal_a_.y()), T(normal_a_.z())};
+    const T n0b[3] = {T(normal_b_.x()), T(normal_b_.y()), T(normal_b_.z())};
+    T na[3], nb[3];
+    ceres::AngleAxisRotatePoint(delta_a + 3, n0a, na);
+    ceres::AngleAxisRotatePoint(delta_b + 3, n0b, nb);
+    T a_to_b[3];
+    for (int i = 0; i < 3; ++i) a_to_b[i] = T(centre_b_[i]) + delta_b[i] - T(centre_a_[i]) - delta_a[i];
+    residuals[0] = (na[0] * a_to_b[0] + na[1] * a_to_b[1] + na[2] * a_to_b[2]) * T(inv_sigma_m_);
+    residuals[1] = (nb[0] * a_to_b[0] + nb[1] * a_to_b[1] + nb[2] * a_to_b[2]) * T(inv_sigma_m_);
+    residuals[2] = (na[1] * nb[2] - na[2] * nb[1]) * T(inv_sigma_rad_);
+    residuals[3] = (na[2] * nb[0] - na[0] * nb[2]) * T(inv_sigma_rad_);
+    residuals[4] = (na[0] * nb[1] - na[1] * nb[0]) * T(inv_sigma_rad_);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Isometry3d& map_from_a, const Eigen::Isometry3d& map_from_b,
+                                     double sigma_m, double sigma_rad) {
+    return new ceres::AutoDiffCostFunction<FaceCoplanarityCost, 5, 6, 6>(
+        new FaceCoplanarityCost(map_from_a, map_from_b, sigma_m, sigma_rad));
+  }
+
+ private:
+  Eigen::Vector3d normal_a_, normal_b_, centre_a_, centre_b_;
+  double inv_sigma_m_, inv_sigma_rad_;
 };
 
 Eigen::Isometry3d Apply(const Eigen::Isometry3d& map_from_tag, const double* delta) {
@@ -244,6 +293,124 @@ BundleAdjustmentSummary AdjustTags(const std::vector<CornerObservation>& observa
   summary.status = BundleStatus::kOk;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
+}
+
+FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observations,
+                                  const std::vector<std::pair<int, int>>& pairs, const CameraModel& camera,
+                                  const BundleAdjustmentOptions& bundle, const FaceAdjustmentOptions& options,
+                                  BundleAdjustmentSummary* summary) {
+  FaceAdjustmentSummary out;
+  std::map<int, size_t> index;
+  for (size_t k = 0; k < summary->tags.size(); ++k) index[summary->tags[k].id] = k;
+  // Connected groups of the pair graph (a face with three tags is one group).
+  std::map<int, int> group;
+  std::function<int(int)> root = [&](int id) { return group[id] == id ? id : group[id] = root(group[id]); };
+  for (const auto& [a, b] : pairs) {
+    if (!index.count(a) || !index.count(b)) continue;
+    if (!group.count(a)) group[a] = a;
+    if (!group.count(b)) group[b] = b;
+    group[root(a)] = root(b);
+  }
+  std::map<int, std::vector<int>> members;
+  for (const auto& entry : group) members[root(entry.first)].push_back(entry.first);
+  for (const auto& entry : members) {
+    const std::vector<int>& ids = entry.second;
+    ++out.faces;
+    std::map<int, std::array<double, 6>> delta;
+    for (int id : ids) delta[id] = {0, 0, 0, 0, 0, 0};
+    const auto build = [&](ceres::Problem* problem, bool robust) {
+      for (size_t i = 0; i < observations.size(); ++i) {
+        const auto d = delta.find(observations[i].tag_id);
+        if (d == delta.end() || summary->rejected[i]) continue;
+        const TagEstimate& t = summary->tags[index.at(observations[i].tag_id)];
+        problem->AddResidualBlock(CornerReprojectionCost::Create(observations[i], t.map_from_tag, t.size_m, camera),
+                                  robust ? new ceres::HuberLoss(bundle.huber_px) : nullptr, d->second.data());
+      }
+      for (const auto& [a, b] : pairs) {
+        if (!delta.count(a) || !delta.count(b)) continue;
+        problem->AddResidualBlock(
+            FaceCoplanarityCost::Create(summary->tags[index.at(a)].map_from_tag,
+                                        summary->tags[index.at(b)].map_from_tag, options.face_flatness_m,
+                                        options.face_parallel_deg * 3.14159265358979323846 / 180.0),
+            nullptr, delta[a].data(), delta[b].data());
+      }
+    };
+    ceres::Problem problem;
+    build(&problem, true);
+    ceres::Solver::Options solver;
+    solver.linear_solver_type = ceres::DENSE_QR;
+    solver.max_num_iterations = bundle.max_iterations;
+    solver.num_threads = 1;
+    solver.logging_type = ceres::SILENT;
+    ceres::Solver::Summary ceres_summary;
+    ceres::Solve(solver, &problem, &ceres_summary);
+    if (!ceres_summary.IsSolutionUsable()) {
+      out.notes.push_back("face of tag " + std::to_string(ids[0]) + ": solver failed, kept the per-tag solution");
+      continue;
+    }
+    // The face must explain the corners about as well as the tags alone.
+    std::map<int, Eigen::Isometry3d> adjusted;
+    std::map<int, double> rms;
+    std::string disagreement;
+    for (int id : ids) {
+      const TagEstimate& t = summary->tags[index.at(id)];
+      adjusted[id] = Apply(t.map_from_tag, delta[id].data());
+      double sum_sq = 0.0;
+      int n = 0;
+      for (size_t i = 0; i < observations.size(); ++i) {
+        if (observations[i].tag_id != id || summary->rejected[i]) continue;
+        const double r = DetectionRms(observations[i], adjusted[id], t.size_m, camera);
+        sum_sq += r * r;
+        ++n;
+      }
+      rms[id] = n > 0 ? std::sqrt(sum_sq / n) : 0.0;
+      if (rms[id] > options.max_rms_increase * t.rms_px + 0.01) {
+        char buffer[160];
+        std::snprintf(buffer, sizeof(buffer), "tag %d %.3f -> %.3f px", id, t.rms_px, rms[id]);
+        disagreement += (disagreement.empty() ? "" : ", ") + std::string(buffer);
+      }
+    }
+    if (!disagreement.empty()) {
+      ++out.faces_disagreeing;
+      out.notes.push_back("face of tags " + std::to_string(ids.front()) + "..." + std::to_string(ids.back()) +
+                          " is not flat to the data (" + disagreement + "): kept the per-tag solution");
+      continue;
+    }
+    ++out.faces_adjusted;
+    for (int id : ids) {
+      TagEstimate& t = summary->tags[index.at(id)];
+      t.map_from_tag = adjusted[id];
+      t.rms_px = rms[id];
+    }
+    if (!bundle.compute_covariance) continue;
+    for (auto& d : delta) d.second = {0, 0, 0, 0, 0, 0};
+    ceres::Problem linear;
+    build(&linear, false);
+    ceres::Covariance::Options covariance_options;
+    covariance_options.num_threads = 1;
+    ceres::Covariance covariance(covariance_options);
+    std::vector<std::pair<const double*, const double*>> blocks;
+    for (int id : ids) blocks.emplace_back(delta[id].data(), delta[id].data());
+    if (!covariance.Compute(blocks, &linear)) continue;
+    for (int id : ids) {
+      TagEstimate& t = summary->tags[index.at(id)];
+      double c[36];
+      covariance.GetCovarianceBlock(delta[id].data(), delta[id].data(), c);
+      const double sigma2 = std::pow(std::max(0.1, t.rms_px), 2);
+      for (int r = 0; r < 6; ++r) {
+        for (int q = 0; q < 6; ++q) t.covariance(r, q) = sigma2 * c[6 * r + q];
+      }
+      t.has_covariance = true;
+    }
+  }
+  double sum_sq = 0.0;
+  int used = 0;
+  for (const TagEstimate& t : summary->tags) {
+    sum_sq += t.rms_px * t.rms_px * t.detections_used;
+    used += t.detections_used;
+  }
+  summary->rms_px = used > 0 ? std::sqrt(sum_sq / used) : 0.0;
+  return out;
 }
 
 }  // namespace twintag::tagdb

@@ -40,6 +40,7 @@ std::string SurveyOptions::Check() const {
   if (const std::string why = detector.Check(); !why.empty()) return "detector: " + why;
   if (const std::string why = bundle.Check(); !why.empty()) return "bundle adjustment: " + why;
   if (const std::string why = pairs.Check(); !why.empty()) return why;
+  if (const std::string why = faces.Check(); !why.empty()) return "faces: " + why;
   if (min_detections < 1) return "min_detections must be >= 1";
   if (!(ambiguity_deg > 0.0)) return "ambiguity_deg must be > 0";
   if (threads < 0) return "threads must be >= 0";
@@ -200,9 +201,23 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
     initial[id] = start_pose;
     sizes[id] = size;
   }
-  const BundleAdjustmentSummary bundle = AdjustTags(kept, initial, sizes, *dataset.camera, options.bundle);
+  BundleAdjustmentSummary bundle = AdjustTags(kept, initial, sizes, *dataset.camera, options.bundle);
   if (bundle.status != BundleStatus::kOk && !initial.empty()) {
     throw JobError("bundle adjustment failed: " + bundle.message);
+  }
+  if (options.face_prior && bundle.status == BundleStatus::kOk) {
+    std::vector<TagRecord> preliminary;
+    for (const TagEstimate& e : bundle.tags) {
+      TagRecord r;
+      r.id = e.id;
+      r.map_from_tag = e.map_from_tag;
+      preliminary.push_back(r);
+    }
+    const FaceAdjustmentSummary faces = AdjustFaces(kept, FindPairs(preliminary, options.pairs), *dataset.camera,
+                                                    options.bundle, options.faces, &bundle);
+    s.faces = faces.faces;
+    s.faces_adjusted = faces.faces_adjusted;
+    for (const std::string& note : faces.notes) s.warnings.push_back(note);
   }
   s.bundle_seconds = bundle.seconds;
   s.detections_used = bundle.detections_used;

@@ -91,6 +91,61 @@ TEST(BundleAdjustment, GradientCheckOfTheCornerCost) {
 
 // Perturbed tags come back to the truth; an outlier detection is rejected;
 // more views shrink the covariance.
+// Two tags 0.6 m apart on one face, seen from one side only at 3-5 m: alone
+// each tag's yaw is loose; the coplanar-face prior fixes it. A face with a
+// 3 cm step between its tags, seen from both sides (so each tag's normal is
+// known well enough to tell), is not flat: the prior is dropped for it. Seen
+// from one side only, such a step is indistinguishable from a yaw error.
+TEST(BundleAdjustment, FacePriorTightensTheNormalsOfAFlatFaceOnly) {
+  const CameraModel camera = C920();
+  constexpr double kNoisePx = 0.3;
+  for (const double step_m : {0.0, 0.03}) {
+    std::mt19937_64 rng(21);
+    std::map<int, Eigen::Isometry3d> truth = {{0, WallTag(5.0, -0.3, 0.6)}, {1, WallTag(5.0 + step_m, 0.3, 0.6)}};
+    std::vector<CornerObservation> observations;
+    for (int v = 0; v < 12; ++v) {
+      // Flat: one side only. Step: views from -1.5 to +1.5 m across the face.
+      const double y = step_m == 0.0 ? -0.5 + 0.02 * v : -1.5 + 0.27 * v;
+      const Eigen::Isometry3d camera_pose = MapFromCamera(2.0 + 0.1 * v, y, std::atan2(-y, 5.0 - 2.0 - 0.1 * v));
+      for (const auto& [id, pose] : truth) observations.push_back(Observe(id, pose, camera_pose, camera, kNoisePx, &rng));
+    }
+    std::map<int, Eigen::Isometry3d> initial;
+    std::map<int, double> sizes;
+    for (const auto& [id, pose] : truth) {
+      initial[id] = Perturb(pose, 0.02, 0.03);
+      sizes[id] = 0.16;
+    }
+    BundleAdjustmentSummary s = AdjustTags(observations, initial, sizes, camera, {});
+    ASSERT_EQ(s.status, BundleStatus::kOk);
+    auto normal_error_deg = [&](const BundleAdjustmentSummary& summary) {
+      double worst = 0.0;
+      for (const TagEstimate& e : summary.tags) {
+        const double c = e.map_from_tag.linear().col(2).dot(truth.at(e.id).linear().col(2));
+        worst = std::max(worst, std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / kPi);
+      }
+      return worst;
+    };
+    const double alone = normal_error_deg(s);
+    const double sigma_alone = std::sqrt(s.tags[0].covariance(5, 5));
+    const FaceAdjustmentSummary faces = AdjustFaces(observations, {{0, 1}}, camera, {}, {}, &s);
+    EXPECT_EQ(faces.faces, 1);
+    const double joint = normal_error_deg(s);
+    std::printf("step %.2f m: worst normal error alone %.3f deg, with the face prior %.3f deg (%d of %d kept)\n",
+                step_m, alone, joint, faces.faces_adjusted, faces.faces);
+    if (step_m == 0.0) {
+      EXPECT_EQ(faces.faces_adjusted, 1);
+      EXPECT_LT(joint, 0.25 * alone);
+      EXPECT_LT(joint, 1.0);  // What is left is the tilt about the baseline.
+      EXPECT_LT(std::sqrt(s.tags[0].covariance(5, 5)), sigma_alone);  // Yaw about the vertical shrinks.
+    } else {
+      EXPECT_EQ(faces.faces_disagreeing, 1);
+      ASSERT_EQ(faces.notes.size(), 1u);
+      EXPECT_NE(faces.notes[0].find("not flat"), std::string::npos);
+      EXPECT_EQ(joint, alone);  // The per-tag solution is kept.
+    }
+  }
+}
+
 TEST(BundleAdjustment, RecoversPerturbedTagsAndRejectsOutliers) {
   const CameraModel camera = C920();
   std::mt19937_64 rng(7);

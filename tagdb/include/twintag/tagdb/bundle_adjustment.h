@@ -62,6 +62,36 @@ struct BundleAdjustmentSummary {
   double seconds = 0.0;
 };
 
+struct FaceAdjustmentOptions {
+  // Tags of a pair share a planar face (a machine side, a wall): each centre
+  // lies on the other's plane within this (1 sigma), and the normals agree
+  // within face_parallel_deg. A single small tag's yaw is weakly seen; the
+  // pair's 0.2-1 m baseline fixes its face's yaw to a fraction of a degree.
+  double face_flatness_m = 0.002;
+  double face_parallel_deg = 0.5;
+  // The prior is dropped for a face when it raises a tag's corner RMS by more
+  // than this factor: the data say the face is not flat.
+  double max_rms_increase = 1.2;
+  std::string Check() const;
+};
+
+enum class FaceStatus { kAdjusted, kDisagrees, kSolverFailed };
+
+struct FaceAdjustmentSummary {
+  int faces = 0;            // Connected groups of paired tags.
+  int faces_adjusted = 0;   // With the prior kept.
+  int faces_disagreeing = 0;
+  std::vector<std::string> notes;  // One per face dropped, with its numbers.
+};
+
+// Re-solves the tags of each connected group of `pairs` jointly with the
+// coplanarity prior, using the detections `summary` kept; replaces their
+// poses, covariances (joint marginals) and RMS in `summary->tags`.
+FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observations,
+                                  const std::vector<std::pair<int, int>>& pairs, const CameraModel& camera,
+                                  const BundleAdjustmentOptions& bundle, const FaceAdjustmentOptions& options,
+                                  BundleAdjustmentSummary* summary);
+
 // `initial_map_from_tag` and `size_m` must have an entry for every tag id in
 // `observations`; observations of other ids are ignored.
 BundleAdjustmentSummary AdjustTags(const std::vector<CornerObservation>& observations,

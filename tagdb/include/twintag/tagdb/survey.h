@@ -33,6 +33,9 @@ struct SurveyOptions {
   DetectorOptions detector;
   BundleAdjustmentOptions bundle;
   PairOptions pairs;
+  // Re-solve the tags of each pair jointly with a coplanar-face prior.
+  bool face_prior = true;
+  FaceAdjustmentOptions faces;
   int min_detections = 2;       // A tag seen fewer times is left out, with a named warning.
   double ambiguity_deg = 15.0;  // IPPE solutions within this agree (resolving the mirror ambiguity).
   int threads = 0;              // Detection threads; 0 = all cores.
@@ -50,6 +53,8 @@ struct SurveySummary {
   int tags = 0;
   int tags_left_out = 0;
   int pairs = 0;
+  int faces = 0;           // Groups of paired tags given the face prior...
+  int faces_adjusted = 0;  // ...and those that kept it (the rest are named in warnings).
   double rms_px = 0.0;
   int worst_tag = -1;
   double worst_tag_rms_px = 0.0;

@@ -22,6 +22,7 @@ int RunSurvey(int argc, char** argv) {
   app.add_option("--out", out, "tag database to write (YAML)")->required();
   app.add_option("--min-detections", options.min_detections,
                  "a tag seen fewer times is left out (default 2)");
+  app.add_option("--pairs", options.pairs_file, "pairs file (twintag-pairs) replacing the discovered pairs");
   app.add_option("--pair-distance", options.pairs.max_distance_m, "largest pair baseline, m (default 1.0)");
   app.add_option("--threads", options.threads, "detection threads (default: all cores)");
   app.add_option("--decimate", options.detector.decimate, "AprilTag quad_decimate (default 1)");

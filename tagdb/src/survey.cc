@@ -205,6 +205,14 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
   if (bundle.status != BundleStatus::kOk && !initial.empty()) {
     throw JobError("bundle adjustment failed: " + bundle.message);
   }
+  // The user's pairs when given (checked against the surveyed tags), else
+  // the discovered ones.
+  const auto PairsFor = [&](const std::vector<TagRecord>& tags) {
+    if (options.pairs_file.empty()) return FindPairs(tags, options.pairs);
+    TagDatabase surveyed;
+    surveyed.tags = tags;
+    return ReadPairsFile(options.pairs_file, surveyed);
+  };
   if (options.face_prior && bundle.status == BundleStatus::kOk) {
     std::vector<TagRecord> preliminary;
     for (const TagEstimate& e : bundle.tags) {
@@ -213,7 +221,7 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
       r.map_from_tag = e.map_from_tag;
       preliminary.push_back(r);
     }
-    const FaceAdjustmentSummary faces = AdjustFaces(kept, FindPairs(preliminary, options.pairs), *dataset.camera,
+    const FaceAdjustmentSummary faces = AdjustFaces(kept, PairsFor(preliminary), *dataset.camera,
                                                     options.bundle, options.faces, &bundle);
     s.faces = faces.faces;
     s.faces_adjusted = faces.faces_adjusted;
@@ -243,7 +251,16 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
   }
   if (db.tags.empty())
     throw JobError("no tag could be surveyed (" + std::to_string(s.detections) + " detections)");
-  db.pairs = FindPairs(db.tags, options.pairs);
+  db.pairs = PairsFor(db.tags);
+  if (!options.pairs_file.empty()) {
+    for (const auto& p : FindPairs(db.tags, options.pairs)) {
+      if (std::find(db.pairs.begin(), db.pairs.end(), p) == db.pairs.end() &&
+          std::find(db.pairs.begin(), db.pairs.end(), std::make_pair(p.second, p.first)) == db.pairs.end()) {
+        s.warnings.push_back("pair " + std::to_string(p.first) + "-" + std::to_string(p.second) +
+                             " would be discovered but is not in " + options.pairs_file);
+      }
+    }
+  }
   s.tags = static_cast<int>(db.tags.size());
   s.pairs = static_cast<int>(db.pairs.size());
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -61,6 +61,45 @@ TagRecord ReadTag(const ConfigNode& node) {
 
 }  // namespace
 
+namespace {
+
+// `pairs: [[a, b], ...]` naming tags of `ids`, each pair once.
+std::vector<std::pair<int, int>> ReadPairList(const ConfigNode& root, const std::set<int>& ids) {
+  std::vector<std::pair<int, int>> pairs;
+  std::set<std::pair<int, int>> seen;
+  for (const ConfigNode& node : root.Sequence("pairs")) {
+    if (!node.IsSequence()) node.Fail("", "expected [id_a, id_b]");
+    const std::vector<double> ab = node.AsDoubles(2);
+    if (!(std::abs(ab[0]) < 1e9 && std::abs(ab[1]) < 1e9)) node.Fail("", "tag ids out of range");
+    const int a = static_cast<int>(ab[0]), b = static_cast<int>(ab[1]);
+    if (a != ab[0] || b != ab[1]) node.Fail("", "tag ids must be integers");
+    if (!ids.count(a)) node.Fail("", "pair names unknown tag " + std::to_string(a));
+    if (!ids.count(b)) node.Fail("", "pair names unknown tag " + std::to_string(b));
+    if (a == b) node.Fail("", "pair names tag " + std::to_string(a) + " twice");
+    if (!seen.insert({std::min(a, b), std::max(a, b)}).second) node.Fail("", "duplicate pair");
+    pairs.emplace_back(a, b);
+  }
+  return pairs;
+}
+
+}  // namespace
+
+std::vector<std::pair<int, int>> ReadPairsFile(const std::string& path, const TagDatabase& database) {
+  const ConfigNode root = ConfigNode::LoadFile(path);
+  if (!root.IsMap()) root.Fail("", "expected a mapping with format, version and pairs");
+  if (root.GetString("format") != kPairsFileFormat) {
+    root.Fail("format", std::string("expected '") + kPairsFileFormat + "'");
+  }
+  if (root.GetInt("version") != kPairsFileVersion) {
+    root.Fail("version", "unsupported version (this build reads " + std::to_string(kPairsFileVersion) + ")");
+  }
+  std::set<int> ids;
+  for (const TagRecord& t : database.tags) ids.insert(t.id);
+  std::vector<std::pair<int, int>> pairs = ReadPairList(root, ids);
+  root.CheckAllKeysUsed();
+  return pairs;
+}
+
 TagDatabase ReadTagDatabase(const std::string& path) {
   const ConfigNode root = ConfigNode::LoadFile(path);
   const std::string format = root.GetString("format");
@@ -80,20 +119,7 @@ TagDatabase ReadTagDatabase(const std::string& path) {
     if (!ids.insert(tag.id).second) node.Fail("id", "duplicate tag id " + std::to_string(tag.id));
     db.tags.push_back(std::move(tag));
   }
-  if (root.Has("pairs")) {
-    std::set<std::pair<int, int>> seen;
-    for (const ConfigNode& node : root.Sequence("pairs")) {
-      if (!node.IsSequence()) node.Fail("", "expected [id_a, id_b]");
-      const std::vector<double> ab = node.AsDoubles(2);
-      const int a = static_cast<int>(ab[0]), b = static_cast<int>(ab[1]);
-      if (a != ab[0] || b != ab[1]) node.Fail("", "tag ids must be integers");
-      if (!ids.count(a)) node.Fail("", "pair names unknown tag " + std::to_string(a));
-      if (!ids.count(b)) node.Fail("", "pair names unknown tag " + std::to_string(b));
-      if (a == b) node.Fail("", "pair names tag " + std::to_string(a) + " twice");
-      if (!seen.insert({std::min(a, b), std::max(a, b)}).second) node.Fail("", "duplicate pair");
-      db.pairs.emplace_back(a, b);
-    }
-  }
+  if (root.Has("pairs")) db.pairs = ReadPairList(root, ids);
   root.CheckAllKeysUsed();
   return db;
 }

@@ -10,6 +10,7 @@
 #include "twintag/common/errors.h"
 #include "twintag/common/trajectory.h"
 #include "twintag/localization/amcl_params.h"
+#include "twintag/localization/validation.h"
 #include "twintag/mapping/carmen_import.h"
 #include "twintag/mapping/map_io.h"
 #include "twintag/mapping/relations.h"
@@ -126,6 +127,22 @@ void Relations(const uint8_t* d, size_t n) {
   });
 }
 
+void PairsFile(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("pairs.yaml", d, n);
+  tagdb::TagDatabase db;
+  for (int id = 0; id < 10; ++id) {
+    tagdb::TagRecord t;
+    t.id = id;
+    db.tags.push_back(t);
+  }
+  ExpectOnlyInputErrors([&] { tagdb::ReadPairsFile(path, db); });
+}
+
+void ValidateOptionsFile(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("validate.yaml", d, n);
+  ExpectOnlyInputErrors([&] { localization::ReadValidationOptions(path); });
+}
+
 void AmclParamsFile(const uint8_t* d, size_t n) {
   const std::string path = WriteInput("amcl.yaml", d, n);
   ExpectOnlyInputErrors([&] { localization::ReadAmclParams(path); });
@@ -141,6 +158,7 @@ const std::vector<NamedTarget>& AllTargets() {
       {"tagdb", &TagDb},          {"map", &Map},
       {"carmen", &Carmen},        {"tum", &Tum},
       {"relations", &Relations},  {"amcl_params", &AmclParamsFile},
+      {"pairs", &PairsFile},      {"validate_options", &ValidateOptionsFile},
   };
   return targets;
 }

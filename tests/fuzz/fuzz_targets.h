@@ -22,7 +22,8 @@ struct NamedTarget {
 };
 
 // All targets: world, dataset_yaml, odom_csv, scans_csv, images_csv,
-// camera_yaml, tagdb, map, carmen, tum, relations.
+// camera_yaml, tagdb, map, carmen, tum, relations, amcl_params, pairs,
+// validate_options.
 const std::vector<NamedTarget>& AllTargets();
 FuzzTarget FindTarget(const std::string& name);
 

@@ -81,6 +81,37 @@ TEST(TagDatabase, ErrorsNameLineAndKey) {
   expect_error(head + "tags: []\ncolour: red\n", "colour", "unknown key");
 }
 
+TEST(PairsFile, ReadsUserPairsAndNamesBadOnes) {
+  TempDir dir;
+  TagDatabase db;
+  for (int id : {1, 2, 3, 4}) {
+    TagRecord t;
+    t.id = id;
+    db.tags.push_back(t);
+  }
+  WriteText(dir / "p.yaml", "format: twintag-pairs\nversion: 1\npairs:\n  - [1, 2]\n  - [4, 3]\n");
+  const auto pairs = ReadPairsFile(dir / "p.yaml", db);
+  ASSERT_EQ(pairs.size(), 2u);
+  EXPECT_EQ(pairs[1], std::make_pair(4, 3));
+  const auto expect_error = [&](const std::string& text, const std::string& needle) {
+    WriteText(dir / "bad.yaml", text);
+    try {
+      ReadPairsFile(dir / "bad.yaml", db);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
+    }
+  };
+  expect_error("format: twintag-pairs\nversion: 1\npairs:\n  - [1, 2]\n  - [1, 9]\n", "unknown tag 9");
+  expect_error("format: twintag-pairs\nversion: 1\npairs:\n  - [1, 2]\n  - [1, 9]\n", ":5");
+  expect_error("format: twintag-pairs\nversion: 2\npairs: []\n", "version");
+  expect_error("format: twintag-tagdb\nversion: 1\npairs: []\n", "format");
+  expect_error("format: twintag-pairs\nversion: 1\npairs: [[1, 2]]\nextra: 1\n", "extra");
+  expect_error("format: twintag-pairs\nversion: 1\npairs: [[1, 2], [2, 1]]\n", "duplicate pair");
+  expect_error("format: twintag-pairs\nversion: 1\npairs: [[1, 1.5]]\n", "integers");
+}
+
 TEST(TagFamily, BitmapHasTheBlackBorderAndWhiteRing) {
   const auto family = TagFamily::Create("tag36h11");
   EXPECT_EQ(family->width_at_border(), 8);

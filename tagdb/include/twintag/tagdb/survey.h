@@ -33,6 +33,9 @@ struct SurveyOptions {
   DetectorOptions detector;
   BundleAdjustmentOptions bundle;
   PairOptions pairs;
+  // A user's pairs file (twintag-pairs) replacing the discovered pairs, for
+  // the face prior and the output; empty = discover them.
+  std::string pairs_file;
   // Re-solve the tags of each pair jointly with a coplanar-face prior.
   bool face_prior = true;
   FaceAdjustmentOptions faces;

@@ -40,4 +40,11 @@ struct TagDatabase {
 TagDatabase ReadTagDatabase(const std::string& path);
 void WriteTagDatabase(const std::string& path, const TagDatabase& database);
 
+// A user's pairs (format twintag-pairs, version 1, `pairs: [[a, b], ...]`),
+// replacing the survey's discovered ones. Throws InputError naming the file,
+// line and key; a pair naming a tag not in `database` is an error.
+inline constexpr const char* kPairsFileFormat = "twintag-pairs";
+inline constexpr int kPairsFileVersion = 1;
+std::vector<std::pair<int, int>> ReadPairsFile(const std::string& path, const TagDatabase& database);
+
 }  // namespace twintag::tagdb

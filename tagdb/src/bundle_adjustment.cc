@@ -42,6 +42,8 @@ const char* BundleStatusName(BundleStatus status) {
 
 namespace {
 
+constexpr double kBehindCamera = 1e9;  // DetectionRms of a corner behind the camera.
+
 // Reprojection of a detection's four corners. Parameter: delta (6) =
 // (translation added in the map frame, rotation vector on the left) around
 // the fixed map_from_tag; so the covariance of delta is the database's.
@@ -160,7 +162,7 @@ double DetectionRms(const CornerObservation& o, const Eigen::Isometry3d& map_fro
   double sum = 0.0;
   for (int k = 0; k < 4; ++k) {
     const std::optional<Eigen::Vector2d> p = camera.Project(camera_from_tag * in_tag[k]);
-    if (!p) return 1e9;
+    if (!p) return kBehindCamera;
     sum += (*p - o.corners_px[k]).squaredNorm();
   }
   return std::sqrt(sum / 4.0);
@@ -200,6 +202,21 @@ BundleAdjustmentSummary AdjustTags(const std::vector<CornerObservation>& observa
     const std::vector<size_t>& indices = entry.second;
     const double size = size_m.at(id);
     Eigen::Isometry3d pose = initial_map_from_tag.at(id);
+    // A detection the start puts behind its camera cannot be evaluated (and
+    // is a wrong association or a bad camera pose): rejected up front.
+    int usable = 0;
+    for (size_t i : indices) {
+      if (DetectionRms(observations[i], pose, size, camera) >= kBehindCamera) {
+        summary.rejected[i] = true;
+      } else {
+        ++usable;
+      }
+    }
+    if (usable == 0) {
+      summary.status = BundleStatus::kSolverFailed;
+      summary.message = "tag " + std::to_string(id) + ": its start pose is behind every camera that saw it";
+      return summary;
+    }
     const auto build = [&](ceres::Problem* problem, double* delta, bool robust) {
       for (size_t i : indices) {
         if (summary.rejected[i]) continue;

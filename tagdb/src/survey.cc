@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <stdexcept>
 
@@ -42,6 +43,7 @@ std::string SurveyOptions::Check() const {
   if (const std::string why = pairs.Check(); !why.empty()) return why;
   if (const std::string why = faces.Check(); !why.empty()) return "faces: " + why;
   if (min_detections < 1) return "min_detections must be >= 1";
+  if (!(warn_rms_px > 0.0)) return "warn_rms_px must be > 0";
   if (!(ambiguity_deg > 0.0)) return "ambiguity_deg must be > 0";
   if (threads < 0) return "threads must be >= 0";
   return "";
@@ -248,6 +250,14 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
     }
     if (!e.has_covariance)
       s.warnings.push_back("tag " + std::to_string(e.id) + ": no covariance (degenerate views)");
+    if (e.rms_px > options.warn_rms_px) {
+      char buffer[200];
+      std::snprintf(buffer, sizeof(buffer),
+                    "tag %d: %.1f px RMS over %d detections: the trajectory does not agree with the images "
+                    "(a kidnap or a broken map in the recording?); `twintag validate` will fail it",
+                    e.id, e.rms_px, e.detections_used);
+      s.warnings.push_back(buffer);
+    }
   }
   if (db.tags.empty())
     throw JobError("no tag could be surveyed (" + std::to_string(s.detections) + " detections)");

@@ -39,6 +39,7 @@ struct SurveyOptions {
   // Re-solve the tags of each pair jointly with a coplanar-face prior.
   bool face_prior = true;
   FaceAdjustmentOptions faces;
+  double warn_rms_px = 3.0;     // A tag fitted worse than this is named in a warning.
   int min_detections = 2;       // A tag seen fewer times is left out, with a named warning.
   double ambiguity_deg = 15.0;  // IPPE solutions within this agree (resolving the mirror ambiguity).
   int threads = 0;              // Detection threads; 0 = all cores.

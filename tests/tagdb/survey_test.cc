@@ -234,15 +234,22 @@ TEST(Survey, SimulatedFactoryRecording) {
   const SurveyResult r = RunSurvey(dataset, *dataset.groundtruth, options);
   const TagDatabase truth = ReadTagDatabase(dir / "factory/truth/tags.yaml");
   ASSERT_GE(r.database.tags.size(), 8u);
-  double sum_sq = 0.0, worst = 0.0;
+  double sum_sq = 0.0, worst = 0.0, worst_normal_deg = 0.0;
   for (const TagRecord& t : r.database.tags) {
     const TagRecord* g = truth.Find(t.id);
     ASSERT_NE(g, nullptr) << t.id;
     const double e = (t.map_from_tag.translation() - g->map_from_tag.translation()).norm();
     sum_sq += e * e;
     worst = std::max(worst, e);
+    const double c = t.map_from_tag.linear().col(2).dot(g->map_from_tag.linear().col(2));
+    worst_normal_deg = std::max(worst_normal_deg, std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / kPi);
     EXPECT_TRUE(t.covariance.has_value());
   }
+  std::printf("factory fast, true trajectory: %zu tags, centre RMS %.1f mm, max %.1f mm, worst normal %.2f deg\n",
+              r.database.tags.size(), 1e3 * std::sqrt(sum_sq / r.database.tags.size()), 1e3 * worst,
+              worst_normal_deg);
+  constexpr double kNormalTargetDeg = 0.5;  // The survey issue's target.
+  EXPECT_LT(worst_normal_deg, kNormalTargetDeg);
   const double rms = std::sqrt(sum_sq / r.database.tags.size());
   constexpr double kRmsTarget = 0.005, kMaxTarget = 0.015;  // The survey issue's targets.
   EXPECT_LT(rms, kRmsTarget);

@@ -31,6 +31,10 @@ int RunSurvey(int argc, char** argv) {
                "solve every tag alone (no coplanar-face prior for the tags of a pair)");
   app.add_flag("--library-corners", library_corners,
                "use the AprilTag library's corners as detected (no sub-pixel refinement of our own)");
+  app.add_flag("--refine-poses", options.cameras.refine_poses,
+               "refine each image's robot pose too, held by the trajectory (prior 2 cm, 0.3 deg)");
+  app.add_flag("--refine-extrinsics", options.cameras.refine_extrinsics,
+               "refine the camera mounting (base_from_camera) too; the refined mounting is printed");
   app.add_flag("--quiet", quiet, "no progress output");
   try {
     app.parse(argc, argv);
@@ -60,6 +64,18 @@ int RunSurvey(int argc, char** argv) {
         "RMS %.3f px; worst tag %d (%.3f px); bundle adjustment %.2f s, total %.1f s\n",
         s.tags, s.tags_left_out, s.pairs, s.faces_adjusted, s.faces, s.detections_used, s.detections_rejected, s.rms_px, s.worst_tag,
         s.worst_tag_rms_px, s.bundle_seconds, s.seconds);
+    if (s.cameras.ran) {
+      const Eigen::Vector3d t = s.cameras.base_from_camera.translation();
+      const Eigen::Quaterniond q(s.cameras.base_from_camera.linear());
+      std::printf("  cameras refined over %d images: RMS %.3f -> %.3f px; mounting moved %.1f mm, %.2f deg; "
+                  "robot poses moved up to %.1f mm, %.2f deg\n",
+                  s.cameras.images, s.cameras.rms_before_px, s.cameras.rms_after_px, 1e3 * s.cameras.extrinsic_shift_m,
+                  s.cameras.extrinsic_rotation_deg, 1e3 * s.cameras.max_pose_shift_m, s.cameras.max_pose_yaw_deg);
+      if (options.cameras.refine_extrinsics) {
+        std::printf("  refined base_from_camera: translation [%.4f, %.4f, %.4f], quaternion xyzw [%.5f, %.5f, %.5f, %.5f]\n",
+                    t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+      }
+    }
     std::printf("  %4s %6s %8s %9s %9s %9s\n", "id", "views", "rms_px", "sigma_xy", "sigma_z", "sigma_rot");
     for (const tagdb::TagRecord& t : result.database.tags) {
       const double sxy = t.covariance ? std::sqrt((*t.covariance)(0, 0) + (*t.covariance)(1, 1)) : -1.0;

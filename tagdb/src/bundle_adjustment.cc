@@ -13,6 +13,12 @@
 
 namespace twintag::tagdb {
 
+std::string CameraRefinementOptions::Check() const {
+  if (!(pose_sigma_m > 0.0) || !(pose_sigma_deg > 0.0)) return "pose sigmas must be > 0";
+  if (!(extrinsic_sigma_m > 0.0) || !(extrinsic_sigma_deg > 0.0)) return "extrinsic sigmas must be > 0";
+  return "";
+}
+
 std::string FaceAdjustmentOptions::Check() const {
   if (!(face_flatness_m > 0.0)) return "face_flatness_m must be > 0";
   if (!(face_parallel_deg > 0.0)) return "face_parallel_deg must be > 0";
@@ -103,6 +109,102 @@ class CornerReprojectionCost {
   Eigen::Vector3d camera_from_map_t_;
   std::array<Eigen::Vector3d, 4> corner_offset_in_map_;
   Eigen::Vector3d tag_origin_in_map_;
+};
+
+// A detection's corners with the robot pose and the mounting as unknowns too.
+// Parameters: the tag's delta (6), the image's robot pose delta (dx, dy in the
+// base frame, dyaw: map_from_base' = map_from_base * Exp(d)) and the
+// mounting's delta (translation, rotation vector: base_from_camera' =
+// base_from_camera * Exp(e)).
+class CameraCornerCost {
+ public:
+  CameraCornerCost(const CornerObservation& o, const Eigen::Isometry3d& map_from_tag,
+                   const Eigen::Isometry3d& base_from_camera, double size_m, const CameraModel& camera)
+      : camera_(camera), observed_(o.corners_px) {
+    const Eigen::Isometry3d base_from_map = o.map_from_base.inverse();
+    base_from_map_r_ = base_from_map.linear();
+    base_from_map_t_ = base_from_map.translation();
+    const Eigen::Isometry3d camera_from_base = base_from_camera.inverse();
+    camera_from_base_r_ = camera_from_base.linear();
+    camera_from_base_t_ = camera_from_base.translation();
+    const std::array<Eigen::Vector3d, 4> in_tag = TagCornersInTag(size_m);
+    for (int k = 0; k < 4; ++k) corner_offset_in_map_[k] = map_from_tag.linear() * in_tag[k];
+    tag_origin_in_map_ = map_from_tag.translation();
+  }
+
+  template <typename T>
+  bool operator()(const T* const tag, const T* const pose, const T* const mount, T* residuals) const {
+    const T cos_yaw = cos(pose[2]), sin_yaw = sin(pose[2]);
+    const T minus_w[3] = {-mount[3], -mount[4], -mount[5]};
+    for (int k = 0; k < 4; ++k) {
+      const T offset[3] = {T(corner_offset_in_map_[k].x()), T(corner_offset_in_map_[k].y()),
+                           T(corner_offset_in_map_[k].z())};
+      T rotated[3];
+      ceres::AngleAxisRotatePoint(tag + 3, offset, rotated);
+      T p_map[3];
+      for (int i = 0; i < 3; ++i) p_map[i] = rotated[i] + T(tag_origin_in_map_[i]) + tag[i];
+      T p_base[3];
+      for (int i = 0; i < 3; ++i) {
+        p_base[i] = T(base_from_map_t_[i]);
+        for (int j = 0; j < 3; ++j) p_base[i] += T(base_from_map_r_(i, j)) * p_map[j];
+      }
+      // Undo the pose correction: Exp(d)^-1 * p.
+      const T dx = p_base[0] - pose[0], dy = p_base[1] - pose[1];
+      const T corrected[3] = {cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy, p_base[2]};
+      T p_cam0[3];
+      for (int i = 0; i < 3; ++i) {
+        p_cam0[i] = T(camera_from_base_t_[i]);
+        for (int j = 0; j < 3; ++j) p_cam0[i] += T(camera_from_base_r_(i, j)) * corrected[j];
+      }
+      // Undo the mounting correction: Exp(e)^-1 * p = R(w)^T (p - t).
+      const T shifted[3] = {p_cam0[0] - mount[0], p_cam0[1] - mount[1], p_cam0[2] - mount[2]};
+      T p_cam[3];
+      ceres::AngleAxisRotatePoint(minus_w, shifted, p_cam);
+      if (p_cam[2] <= T(1e-6)) return false;
+      const T x = p_cam[0] / p_cam[2], y = p_cam[1] / p_cam[2];
+      const T r2 = x * x + y * y;
+      const auto& d = camera_.distortion;
+      const T radial = T(1.0) + T(d[0]) * r2 + T(d[1]) * r2 * r2 + T(d[4]) * r2 * r2 * r2;
+      const T xd = x * radial + T(2.0 * d[2]) * x * y + T(d[3]) * (r2 + T(2.0) * x * x);
+      const T yd = y * radial + T(d[2]) * (r2 + T(2.0) * y * y) + T(2.0 * d[3]) * x * y;
+      residuals[2 * k] = T(camera_.fx) * xd + T(camera_.cx) - T(observed_[k].x());
+      residuals[2 * k + 1] = T(camera_.fy) * yd + T(camera_.cy) - T(observed_[k].y());
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const CornerObservation& o, const Eigen::Isometry3d& map_from_tag,
+                                     const Eigen::Isometry3d& base_from_camera, double size_m,
+                                     const CameraModel& camera) {
+    return new ceres::AutoDiffCostFunction<CameraCornerCost, 8, 6, 3, 6>(
+        new CameraCornerCost(o, map_from_tag, base_from_camera, size_m, camera));
+  }
+
+ private:
+  CameraModel camera_;
+  std::array<Eigen::Vector2d, 4> observed_;
+  Eigen::Matrix3d base_from_map_r_, camera_from_base_r_;
+  Eigen::Vector3d base_from_map_t_, camera_from_base_t_;
+  std::array<Eigen::Vector3d, 4> corner_offset_in_map_;
+  Eigen::Vector3d tag_origin_in_map_;
+};
+
+// A diagonal prior holding a parameter block at zero.
+template <int N>
+class ZeroPriorCost {
+ public:
+  explicit ZeroPriorCost(const std::array<double, N>& inverse_sigma) : inverse_sigma_(inverse_sigma) {}
+  template <typename T>
+  bool operator()(const T* const x, T* residuals) const {
+    for (int i = 0; i < N; ++i) residuals[i] = x[i] * T(inverse_sigma_[i]);
+    return true;
+  }
+  static ceres::CostFunction* Create(const std::array<double, N>& inverse_sigma) {
+    return new ceres::AutoDiffCostFunction<ZeroPriorCost, N, N>(new ZeroPriorCost(inverse_sigma));
+  }
+
+ private:
+  std::array<double, N> inverse_sigma_;
 };
 
 // Two tags on one planar face: each centre on the other's plane, normals
@@ -427,6 +529,139 @@ FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observat
     used += t.detections_used;
   }
   summary->rms_px = used > 0 ? std::sqrt(sum_sq / used) : 0.0;
+  return out;
+}
+
+CameraRefinementSummary RefineCameras(const std::vector<CornerObservation>& observations,
+                                      const Eigen::Isometry3d& base_from_camera, const CameraModel& camera,
+                                      const BundleAdjustmentOptions& bundle,
+                                      const CameraRefinementOptions& options, BundleAdjustmentSummary* summary) {
+  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+  CameraRefinementSummary out;
+  out.base_from_camera = base_from_camera;
+  out.rms_before_px = summary->rms_px;
+  if (!options.Any()) {
+    out.message = "nothing to refine";
+    return out;
+  }
+  std::map<int, size_t> index;
+  for (size_t k = 0; k < summary->tags.size(); ++k) index[summary->tags[k].id] = k;
+  std::map<int, std::array<double, 6>> tag_delta;
+  std::map<int, std::array<double, 3>> pose_delta;
+  std::array<double, 6> mount{0, 0, 0, 0, 0, 0};
+  for (size_t i = 0; i < observations.size(); ++i) {
+    if (summary->rejected[i] || !index.count(observations[i].tag_id)) continue;
+    tag_delta[observations[i].tag_id] = {0, 0, 0, 0, 0, 0};
+    pose_delta[observations[i].image] = {0, 0, 0};
+  }
+  if (tag_delta.empty()) {
+    out.message = "no detections kept";
+    return out;
+  }
+  const auto build = [&](ceres::Problem* problem, bool robust) {
+    for (size_t i = 0; i < observations.size(); ++i) {
+      const CornerObservation& o = observations[i];
+      if (summary->rejected[i] || !index.count(o.tag_id)) continue;
+      const TagEstimate& t = summary->tags[index.at(o.tag_id)];
+      problem->AddResidualBlock(CameraCornerCost::Create(o, t.map_from_tag, base_from_camera, t.size_m, camera),
+                                robust ? new ceres::HuberLoss(bundle.huber_px) : nullptr,
+                                tag_delta[o.tag_id].data(), pose_delta[o.image].data(), mount.data());
+    }
+    for (auto& [image, delta] : pose_delta) {
+      if (options.refine_poses) {
+        problem->AddResidualBlock(ZeroPriorCost<3>::Create({1.0 / options.pose_sigma_m, 1.0 / options.pose_sigma_m,
+                                                            1.0 / (options.pose_sigma_deg * kDegToRad)}),
+                                  nullptr, delta.data());
+      } else {
+        problem->SetParameterBlockConstant(delta.data());
+      }
+    }
+    if (options.refine_extrinsics) {
+      const double m = 1.0 / options.extrinsic_sigma_m, r = 1.0 / (options.extrinsic_sigma_deg * kDegToRad);
+      problem->AddResidualBlock(ZeroPriorCost<6>::Create({m, m, m, r, r, r}), nullptr, mount.data());
+    } else {
+      problem->SetParameterBlockConstant(mount.data());
+    }
+  };
+  ceres::Problem problem;
+  build(&problem, true);
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver.max_num_iterations = bundle.max_iterations;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary ceres_summary;
+  ceres::Solve(solver, &problem, &ceres_summary);
+  if (!ceres_summary.IsSolutionUsable()) {
+    out.message = "solver failed: " + ceres_summary.BriefReport();
+    return out;
+  }
+  out.ran = true;
+  out.images = static_cast<int>(pose_delta.size());
+  Eigen::Isometry3d mount_correction = Eigen::Isometry3d::Identity();
+  mount_correction.translation() = Eigen::Vector3d(mount[0], mount[1], mount[2]);
+  const Eigen::Vector3d w(mount[3], mount[4], mount[5]);
+  if (w.norm() > 0.0) mount_correction.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).matrix();
+  out.base_from_camera = base_from_camera * mount_correction;
+  out.extrinsic_shift_m = Eigen::Vector3d(mount[0], mount[1], mount[2]).norm();
+  out.extrinsic_rotation_deg = w.norm() / kDegToRad;
+  for (const auto& [image, delta] : pose_delta) {
+    out.max_pose_shift_m = std::max(out.max_pose_shift_m, std::hypot(delta[0], delta[1]));
+    out.max_pose_yaw_deg = std::max(out.max_pose_yaw_deg, std::abs(delta[2]) / kDegToRad);
+  }
+  // Tags and their RMS with the refined cameras.
+  double sum_sq = 0.0;
+  int used = 0;
+  for (auto& [id, delta] : tag_delta) {
+    TagEstimate& t = summary->tags[index.at(id)];
+    t.map_from_tag = Apply(t.map_from_tag, delta.data());
+    double tag_sum = 0.0;
+    int n = 0;
+    for (size_t i = 0; i < observations.size(); ++i) {
+      const CornerObservation& o = observations[i];
+      if (o.tag_id != id || summary->rejected[i]) continue;
+      const auto& p = pose_delta.at(o.image);
+      Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
+      correction.linear() = Eigen::AngleAxisd(p[2], Eigen::Vector3d::UnitZ()).matrix();
+      correction.translation() = Eigen::Vector3d(p[0], p[1], 0.0);
+      CornerObservation refined = o;
+      refined.map_from_camera = o.map_from_base * correction * out.base_from_camera;
+      out.map_from_base[o.image] = o.map_from_base * correction;
+      const double r = DetectionRms(refined, t.map_from_tag, t.size_m, camera);
+      tag_sum += r * r;
+      ++n;
+    }
+    t.rms_px = n > 0 ? std::sqrt(tag_sum / n) : 0.0;
+    sum_sq += tag_sum;
+    used += n;
+  }
+  summary->rms_px = used > 0 ? std::sqrt(sum_sq / used) : 0.0;
+  out.rms_after_px = summary->rms_px;
+  if (bundle.compute_covariance) {
+    // Marginals at the solution: re-linearise there (deltas back to zero
+    // around the updated tags; cameras keep their solved corrections).
+    for (auto& entry : tag_delta) entry.second = {0, 0, 0, 0, 0, 0};
+    ceres::Problem linear;
+    build(&linear, false);
+    ceres::Covariance::Options covariance_options;
+    covariance_options.num_threads = 1;
+    covariance_options.algorithm_type = ceres::SPARSE_QR;
+    ceres::Covariance covariance(covariance_options);
+    std::vector<std::pair<const double*, const double*>> blocks;
+    for (auto& entry : tag_delta) blocks.emplace_back(entry.second.data(), entry.second.data());
+    if (covariance.Compute(blocks, &linear)) {
+      for (auto& [id, delta] : tag_delta) {
+        TagEstimate& t = summary->tags[index.at(id)];
+        double c[36];
+        covariance.GetCovarianceBlock(delta.data(), delta.data(), c);
+        const double sigma2 = std::pow(std::max(0.1, t.rms_px), 2);
+        for (int r = 0; r < 6; ++r) {
+          for (int q = 0; q < 6; ++q) t.covariance(r, q) = sigma2 * c[6 * r + q];
+        }
+        t.has_covariance = true;
+      }
+    }
+  }
   return out;
 }
 

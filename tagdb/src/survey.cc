@@ -42,6 +42,7 @@ std::string SurveyOptions::Check() const {
   if (const std::string why = bundle.Check(); !why.empty()) return "bundle adjustment: " + why;
   if (const std::string why = pairs.Check(); !why.empty()) return why;
   if (const std::string why = faces.Check(); !why.empty()) return "faces: " + why;
+  if (const std::string why = cameras.Check(); !why.empty()) return "cameras: " + why;
   if (min_detections < 1) return "min_detections must be >= 1";
   if (!(warn_rms_px > 0.0)) return "warn_rms_px must be > 0";
   if (!(ambiguity_deg > 0.0)) return "ambiguity_deg must be > 0";
@@ -129,6 +130,7 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
       o.image = static_cast<int>(i);
       o.corners_px = d.corners_px;
       o.map_from_camera = map_from_camera;
+      o.map_from_base = map_from_base_at->ToIsometry3();
       observations.push_back(o);
       std::vector<MapFromTagCandidate> placed;
       for (const CameraFromTagCandidate& k : c) {
@@ -215,6 +217,17 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
     surveyed.tags = tags;
     return ReadPairsFile(options.pairs_file, surveyed);
   };
+  if (options.cameras.Any() && bundle.status == BundleStatus::kOk) {
+    s.cameras = RefineCameras(kept, base_from_camera, *dataset.camera, options.bundle, options.cameras, &bundle);
+    if (!s.cameras.ran) {
+      s.warnings.push_back("camera refinement did not run: " + s.cameras.message);
+    } else {
+      for (CornerObservation& o : kept) {
+        const auto refined = s.cameras.map_from_base.find(o.image);
+        if (refined != s.cameras.map_from_base.end()) o.map_from_camera = refined->second * s.cameras.base_from_camera;
+      }
+    }
+  }
   if (options.face_prior && bundle.status == BundleStatus::kOk) {
     std::vector<TagRecord> preliminary;
     for (const TagEstimate& e : bundle.tags) {

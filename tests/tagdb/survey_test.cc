@@ -146,6 +146,80 @@ TEST(BundleAdjustment, FacePriorTightensTheNormalsOfAFlatFaceOnly) {
   }
 }
 
+// A camera mounted 2 cm forward and 1 cm left of where the dataset says:
+// refining the mounting with the tags brings it back and the tags with it.
+TEST(BundleAdjustment, RefinesAWrongCameraMounting) {
+  const CameraModel camera = C920();
+  std::mt19937_64 rng(4);
+  Eigen::Isometry3d nominal = Eigen::Isometry3d::Identity();
+  nominal.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // Optical axes in base.
+  nominal.translation() = Eigen::Vector3d(0.15, 0.0, 0.45);
+  Eigen::Isometry3d actual = nominal;
+  actual.translation() += Eigen::Vector3d(0.02, 0.01, 0.0);
+  // Tags on the four walls of a 10 x 8 m room, the robot driving a loop.
+  std::map<int, Eigen::Isometry3d> truth;
+  int id = 0;
+  for (double y : {2.0, 4.0, 6.0}) {
+    truth[id++] = WallTag(10.0, y, 0.6);  // Faces -x.
+    Eigen::Isometry3d west = WallTag(0.0, y, 0.6);
+    west.linear() = Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()).matrix() * west.linear();  // Faces +x.
+    truth[id++] = west;
+  }
+  std::vector<CornerObservation> observations;
+  int image = 0;
+  for (int v = 0; v < 80; ++v) {
+    const double a = 2.0 * kPi * v / 80.0;
+    Eigen::Isometry3d map_from_base = Eigen::Isometry3d::Identity();
+    const double yaw = a + kPi / 2.0;  // Driving counter-clockwise round (5, 4).
+    map_from_base.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix();
+    map_from_base.translation() = Eigen::Vector3d(5.0 + 3.0 * std::cos(a), 4.0 + 2.0 * std::sin(a), 0.0);
+    for (const double look : {-0.9, 0.0, 0.9}) {  // The robot turns its camera toward both walls.
+      Eigen::Isometry3d turned = map_from_base;
+      turned.linear() = Eigen::AngleAxisd(yaw + look, Eigen::Vector3d::UnitZ()).matrix();
+      ++image;
+      for (const auto& [tag_id, pose] : truth) {
+        const Eigen::Isometry3d camera_from_tag = (turned * actual).inverse() * pose;
+        if (camera_from_tag.translation().z() < 0.5 || camera_from_tag.linear()(2, 2) > -0.3) continue;
+        CornerObservation o = Observe(tag_id, pose, turned * actual, camera, 0.2, &rng);
+        if (!camera.Contains(o.corners_px[0]) || !camera.Contains(o.corners_px[2])) continue;
+        o.image = image;
+        o.map_from_base = turned;
+        o.map_from_camera = turned * nominal;  // What the dataset says.
+        observations.push_back(o);
+      }
+    }
+  }
+  ASSERT_GT(observations.size(), 100u);
+  std::map<int, Eigen::Isometry3d> initial(truth.begin(), truth.end());
+  std::map<int, double> sizes;
+  for (const auto& entry : truth) sizes[entry.first] = 0.16;
+  BundleAdjustmentOptions bundle;
+  bundle.outlier_rms_px = 50.0;  // The wrong mounting is not an outlier.
+  BundleAdjustmentSummary s = AdjustTags(observations, initial, sizes, camera, bundle);
+  ASSERT_EQ(s.status, BundleStatus::kOk);
+  auto worst_error = [&]() {
+    double worst = 0.0;
+    for (const TagEstimate& e : s.tags) {
+      worst = std::max(worst, (e.map_from_tag.translation() - truth.at(e.id).translation()).norm());
+    }
+    return worst;
+  };
+  const double before = worst_error();
+  CameraRefinementOptions options;
+  options.refine_extrinsics = true;
+  const CameraRefinementSummary refined = RefineCameras(observations, nominal, camera, bundle, options, &s);
+  ASSERT_TRUE(refined.ran) << refined.message;
+  const Eigen::Vector3d mount_error = refined.base_from_camera.translation() - actual.translation();
+  std::printf("%zu detections: worst tag error %.1f mm before, %.1f mm after; mounting error (%.1f, %.1f, %.1f) mm; "
+              "RMS %.3f -> %.3f px\n",
+              observations.size(), 1e3 * before, 1e3 * worst_error(), 1e3 * mount_error.x(), 1e3 * mount_error.y(),
+              1e3 * mount_error.z(), refined.rms_before_px, refined.rms_after_px);
+  constexpr double kMountTolerance = 0.003;  // m, in the floor plane.
+  EXPECT_LT(mount_error.head<2>().norm(), kMountTolerance);
+  EXPECT_LT(worst_error(), 0.3 * before);
+  EXPECT_LT(refined.rms_after_px, refined.rms_before_px);
+}
+
 TEST(BundleAdjustment, RecoversPerturbedTagsAndRejectsOutliers) {
   const CameraModel camera = C920();
   std::mt19937_64 rng(7);

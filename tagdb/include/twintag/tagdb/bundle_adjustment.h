@@ -24,6 +24,9 @@ struct CornerObservation {
   int image = 0;                              // Index into the dataset's images (for reports).
   std::array<Eigen::Vector2d, 4> corners_px;  // Detector order.
   Eigen::Isometry3d map_from_camera = Eigen::Isometry3d::Identity();
+  // The robot pose the camera pose came from (map_from_camera =
+  // map_from_base * base_from_camera); used when cameras are refined.
+  Eigen::Isometry3d map_from_base = Eigen::Isometry3d::Identity();
 };
 
 struct BundleAdjustmentOptions {
@@ -91,6 +94,41 @@ FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observat
                                   const std::vector<std::pair<int, int>>& pairs, const CameraModel& camera,
                                   const BundleAdjustmentOptions& bundle, const FaceAdjustmentOptions& options,
                                   BundleAdjustmentSummary* summary);
+
+struct CameraRefinementOptions {
+  // Each image's robot pose (x, y, yaw in the base frame), held by a prior
+  // from the trajectory it came from.
+  bool refine_poses = false;
+  double pose_sigma_m = 0.02;
+  double pose_sigma_deg = 0.3;
+  // The camera mounting (base_from_camera), shared by all images, held by a
+  // weak prior: the camera's height and the tags' heights cannot be told
+  // apart from a robot on a floor, so the prior keeps the height as mounted.
+  bool refine_extrinsics = false;
+  double extrinsic_sigma_m = 0.05;
+  double extrinsic_sigma_deg = 3.0;
+  std::string Check() const;
+  bool Any() const { return refine_poses || refine_extrinsics; }
+};
+
+struct CameraRefinementSummary {
+  bool ran = false;
+  std::string message;  // Why it did not run, if it did not.
+  Eigen::Isometry3d base_from_camera = Eigen::Isometry3d::Identity();  // Refined (or as given).
+  double extrinsic_shift_m = 0.0, extrinsic_rotation_deg = 0.0;
+  int images = 0;
+  double max_pose_shift_m = 0.0, max_pose_yaw_deg = 0.0;
+  double rms_before_px = 0.0, rms_after_px = 0.0;
+  std::map<int, Eigen::Isometry3d> map_from_base;  // Refined, by observation image index.
+};
+
+// One joint problem over every tag of `summary`, the robot pose of each image
+// and/or the mounting, on the detections `summary` kept; replaces the tags'
+// poses, RMS and covariances (marginals of the joint problem).
+CameraRefinementSummary RefineCameras(const std::vector<CornerObservation>& observations,
+                                      const Eigen::Isometry3d& base_from_camera, const CameraModel& camera,
+                                      const BundleAdjustmentOptions& bundle,
+                                      const CameraRefinementOptions& options, BundleAdjustmentSummary* summary);
 
 // `initial_map_from_tag` and `size_m` must have an entry for every tag id in
 // `observations`; observations of other ids are ignored.

@@ -36,6 +36,9 @@ struct SurveyOptions {
   // A user's pairs file (twintag-pairs) replacing the discovered pairs, for
   // the face prior and the output; empty = discover them.
   std::string pairs_file;
+  // Refine the robot poses and/or the camera mounting with the tags (before
+  // the face prior, which then uses the refined cameras).
+  CameraRefinementOptions cameras;
   // Re-solve the tags of each pair jointly with a coplanar-face prior.
   bool face_prior = true;
   FaceAdjustmentOptions faces;
@@ -60,6 +63,7 @@ struct SurveySummary {
   int faces = 0;           // Groups of paired tags given the face prior...
   int faces_adjusted = 0;  // ...and those that kept it (the rest are named in warnings).
   double rms_px = 0.0;
+  CameraRefinementSummary cameras;  // ran = false unless asked for.
   int worst_tag = -1;
   double worst_tag_rms_px = 0.0;
   double bundle_seconds = 0.0;

@@ -333,6 +333,7 @@ CheckResult CheckDatasetReprojection(const Dataset& dataset, const std::vector<T
     throw InputError({info_path, 0, "camera"}, "the dataset has no camera: its images cannot be checked");
   }
   std::vector<TimedPose2> map_from_base;
+  map_from_base.reserve(trajectory.size());
   for (const TimedPose3& p : trajectory) map_from_base.push_back({p.t, Pose2::FromIsometry3(p.pose)});
   tagdb::DetectorOptions detector = options.detector;
   detector.family = database.family;

@@ -123,6 +123,7 @@ std::optional<Line> FitLine(std::vector<Eigen::Vector2d> points, double* rms) {
     const Line line{mean, solver.eigenvectors().col(1)};
     const Eigen::Vector2d normal(-line.direction.y(), line.direction.x());
     std::vector<double> residuals;
+    residuals.reserve(points.size());
     for (const auto& p : points) residuals.push_back(std::abs(normal.dot(p - mean)));
     std::vector<double> sorted = residuals;
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());

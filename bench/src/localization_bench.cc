@@ -197,6 +197,25 @@ void BM_TagDetectAndDualFix(benchmark::State& state) {
 }
 BENCHMARK(BM_TagDetectAndDualFix)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
+// Detection alone at full resolution, without (0) and with (1) our sub-pixel
+// corner refinement: what the survey pays per image.
+void BM_TagDetectCorners(benchmark::State& state) {
+  const TagFrame& f = Frame();
+  if (f.gray.empty()) {
+    state.SkipWithError("no frame with the pair at 2 m");
+    return;
+  }
+  tagdb::DetectorOptions options;
+  options.refine_corners = state.range(0) != 0;
+  const tagdb::TagDetector detector(options, *f.dataset.camera);
+  for (auto _ : state) {
+    const auto detections =
+        detector.Detect(f.gray.data, f.gray.cols, f.gray.rows, static_cast<int>(f.gray.step));
+    benchmark::DoNotOptimize(detections);
+  }
+}
+BENCHMARK(BM_TagDetectCorners)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // The survey's bundle adjustment: 100 tags on the walls of a 20 x 20 m hall,
 // 2000 detections from cameras along a loop, 0.3 px corner noise, every
 // tag started 5 cm / 3 deg off.

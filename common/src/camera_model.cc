@@ -82,7 +82,7 @@ std::vector<double> ReadMatrix(const ConfigNode& root, const std::string& key, i
     m.Fail("rows", "expected a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix, got " +
                        std::to_string(got_rows) + "x" + std::to_string(got_cols));
   }
-  std::vector<double> data = m.GetDoubles("data", static_cast<size_t>(rows * cols));
+  std::vector<double> data = m.GetDoubles("data", static_cast<size_t>(rows) * static_cast<size_t>(cols));
   m.CheckAllKeysUsed();
   return data;
 }

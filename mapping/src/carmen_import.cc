@@ -224,8 +224,9 @@ CarmenImportSummary ImportCarmen(const std::string& log_path, const std::string&
       }
       ++summary.skipped_lines;
       if (summary.warnings.size() < 10) {
-        summary.warnings.push_back(log_path + ":" + std::to_string(reader.line_number()) + ": " + type +
-                                   ": " + bad.message);
+        std::string warning = log_path;
+        warning += ":" + std::to_string(reader.line_number()) + ": " + type + ": " + bad.message;
+        summary.warnings.push_back(std::move(warning));
       }
     }
   }

@@ -153,6 +153,7 @@ SimulationSummary RunSimulation(const SimulateOptions& options) {
   WriteOdometry((staging / "odom.csv").string(), odometry);
   record("odom.csv");
   std::vector<TimedPose2> groundtruth;
+  groundtruth.reserve(odometry.size());
   for (const OdomSample& s : odometry) groundtruth.push_back({s.t, truth.PoseAt(s.t)});
   WriteTum((staging / "groundtruth.tum").string(), groundtruth);
   record("groundtruth.tum");

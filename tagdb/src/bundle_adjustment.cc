@@ -509,6 +509,7 @@ FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observat
     covariance_options.num_threads = 1;
     ceres::Covariance covariance(covariance_options);
     std::vector<std::pair<const double*, const double*>> blocks;
+    blocks.reserve(ids.size());
     for (int id : ids) blocks.emplace_back(delta[id].data(), delta[id].data());
     if (!covariance.Compute(blocks, &linear)) continue;
     for (int id : ids) {
@@ -648,6 +649,7 @@ CameraRefinementSummary RefineCameras(const std::vector<CornerObservation>& obse
     covariance_options.algorithm_type = ceres::SPARSE_QR;
     ceres::Covariance covariance(covariance_options);
     std::vector<std::pair<const double*, const double*>> blocks;
+    blocks.reserve(tag_delta.size());
     for (auto& entry : tag_delta) blocks.emplace_back(entry.second.data(), entry.second.data());
     if (covariance.Compute(blocks, &linear)) {
       for (auto& [id, delta] : tag_delta) {

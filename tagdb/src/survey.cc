@@ -99,6 +99,7 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
   SurveyResult result;
   SurveySummary& s = result.summary;
   std::vector<TimedPose2> trajectory;
+  trajectory.reserve(map_from_base.size());
   for (const TimedPose3& p : map_from_base) trajectory.push_back({p.t, Pose2::FromIsometry3(p.pose)});
   const std::vector<ImageDetections> found =
       DetectInImages(dataset, detector, options.threads, options.progress);
@@ -133,6 +134,7 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
       o.map_from_base = map_from_base_at->ToIsometry3();
       observations.push_back(o);
       std::vector<MapFromTagCandidate> placed;
+      placed.reserve(c.size());
       for (const CameraFromTagCandidate& k : c) {
         placed.push_back({map_from_camera * k.camera_from_tag, k.reprojection_rms_px});
       }

@@ -50,6 +50,31 @@ namespace {
 
 constexpr double kBehindCamera = 1e9;  // DetectionRms of a corner behind the camera.
 
+// A tag corner in the map: its offset from the tag origin (map frame) turned
+// by the delta's left rotation vector, plus the origin and the delta's shift.
+template <typename T>
+void CornerInMap(const Eigen::Vector3d& offset_in_map, const Eigen::Vector3d& origin_in_map, const T* delta,
+                 T* p_map) {
+  const T offset[3] = {T(offset_in_map.x()), T(offset_in_map.y()), T(offset_in_map.z())};
+  T rotated[3];
+  ceres::AngleAxisRotatePoint(delta + 3, offset, rotated);
+  for (int i = 0; i < 3; ++i) p_map[i] = rotated[i] + T(origin_in_map[i]) + delta[i];
+}
+
+// Pinhole + plumb_bob projection of a point in front of the camera, minus the
+// observed pixel.
+template <typename T>
+void PlumbBobResidual(const CameraModel& camera, const T* p_cam, const Eigen::Vector2d& observed, T* residual) {
+  const T x = p_cam[0] / p_cam[2], y = p_cam[1] / p_cam[2];
+  const T r2 = x * x + y * y;
+  const auto& d = camera.distortion;  // k1, k2, p1, p2, k3
+  const T radial = T(1.0) + T(d[0]) * r2 + T(d[1]) * r2 * r2 + T(d[4]) * r2 * r2 * r2;
+  const T xd = x * radial + T(2.0 * d[2]) * x * y + T(d[3]) * (r2 + T(2.0) * x * x);
+  const T yd = y * radial + T(d[2]) * (r2 + T(2.0) * y * y) + T(2.0 * d[3]) * x * y;
+  residual[0] = T(camera.fx) * xd + T(camera.cx) - T(observed.x());
+  residual[1] = T(camera.fy) * yd + T(camera.cy) - T(observed.y());
+}
+
 // Reprojection of a detection's four corners. Parameter: delta (6) =
 // (translation added in the map frame, rotation vector on the left) around
 // the fixed map_from_tag; so the covariance of delta is the database's.
@@ -72,26 +97,15 @@ class CornerReprojectionCost {
   template <typename T>
   bool operator()(const T* const delta, T* residuals) const {
     for (int k = 0; k < 4; ++k) {
-      const T offset[3] = {T(corner_offset_in_map_[k].x()), T(corner_offset_in_map_[k].y()),
-                           T(corner_offset_in_map_[k].z())};
-      T rotated[3];
-      ceres::AngleAxisRotatePoint(delta + 3, offset, rotated);
       T p_map[3];
-      for (int i = 0; i < 3; ++i) p_map[i] = rotated[i] + T(tag_origin_in_map_[i]) + delta[i];
+      CornerInMap(corner_offset_in_map_[k], tag_origin_in_map_, delta, p_map);
       T p_cam[3];
       for (int i = 0; i < 3; ++i) {
         p_cam[i] = T(camera_from_map_t_[i]);
         for (int j = 0; j < 3; ++j) p_cam[i] += T(camera_from_map_r_(i, j)) * p_map[j];
       }
       if (p_cam[2] <= T(1e-6)) return false;  // Behind the camera: reject this step.
-      const T x = p_cam[0] / p_cam[2], y = p_cam[1] / p_cam[2];
-      const T r2 = x * x + y * y;
-      const auto& d = camera_.distortion;  // k1, k2, p1, p2, k3
-      const T radial = T(1.0) + T(d[0]) * r2 + T(d[1]) * r2 * r2 + T(d[4]) * r2 * r2 * r2;
-      const T xd = x * radial + T(2.0 * d[2]) * x * y + T(d[3]) * (r2 + T(2.0) * x * x);
-      const T yd = y * radial + T(d[2]) * (r2 + T(2.0) * y * y) + T(2.0 * d[3]) * x * y;
-      residuals[2 * k] = T(camera_.fx) * xd + T(camera_.cx) - T(observed_[k].x());
-      residuals[2 * k + 1] = T(camera_.fy) * yd + T(camera_.cy) - T(observed_[k].y());
+      PlumbBobResidual(camera_, p_cam, observed_[k], residuals + 2 * k);
     }
     return true;
   }
@@ -137,12 +151,8 @@ class CameraCornerCost {
     const T cos_yaw = cos(pose[2]), sin_yaw = sin(pose[2]);
     const T minus_w[3] = {-mount[3], -mount[4], -mount[5]};
     for (int k = 0; k < 4; ++k) {
-      const T offset[3] = {T(corner_offset_in_map_[k].x()), T(corner_offset_in_map_[k].y()),
-                           T(corner_offset_in_map_[k].z())};
-      T rotated[3];
-      ceres::AngleAxisRotatePoint(tag + 3, offset, rotated);
       T p_map[3];
-      for (int i = 0; i < 3; ++i) p_map[i] = rotated[i] + T(tag_origin_in_map_[i]) + tag[i];
+      CornerInMap(corner_offset_in_map_[k], tag_origin_in_map_, tag, p_map);
       T p_base[3];
       for (int i = 0; i < 3; ++i) {
         p_base[i] = T(base_from_map_t_[i]);
@@ -161,14 +171,7 @@ class CameraCornerCost {
       T p_cam[3];
       ceres::AngleAxisRotatePoint(minus_w, shifted, p_cam);
       if (p_cam[2] <= T(1e-6)) return false;
-      const T x = p_cam[0] / p_cam[2], y = p_cam[1] / p_cam[2];
-      const T r2 = x * x + y * y;
-      const auto& d = camera_.distortion;
-      const T radial = T(1.0) + T(d[0]) * r2 + T(d[1]) * r2 * r2 + T(d[4]) * r2 * r2 * r2;
-      const T xd = x * radial + T(2.0 * d[2]) * x * y + T(d[3]) * (r2 + T(2.0) * x * x);
-      const T yd = y * radial + T(d[2]) * (r2 + T(2.0) * y * y) + T(2.0 * d[3]) * x * y;
-      residuals[2 * k] = T(camera_.fx) * xd + T(camera_.cx) - T(observed_[k].x());
-      residuals[2 * k + 1] = T(camera_.fy) * yd + T(camera_.cy) - T(observed_[k].y());
+      PlumbBobResidual(camera_, p_cam, observed_[k], residuals + 2 * k);
     }
     return true;
   }

@@ -40,12 +40,14 @@ int RunCoverage(int argc, char** argv) {
     const localization::CoverageResult result = localization::ComputeCoverage(
         map, database, *dataset.camera, dataset.info.camera->base_from_camera, options);
     localization::WriteCoverage(out_dir, map, database, options, result);
-    for (const std::string& w : result.warnings) std::fprintf(stderr, "twintag coverage: warning: %s\n", w.c_str());
+    for (const std::string& w : result.warnings)
+      std::fprintf(stderr, "twintag coverage: warning: %s\n", w.c_str());
     const double share = result.free_area_m2 > 0.0 ? result.covered_area_m2 / result.free_area_m2 : 0.0;
-    std::printf("dual-tag start-up possible from %.1f of %.1f m2 of free space (%.1f%%), %d headings per cell, "
-                "detection range up to %.1f m; %.1f s\n",
-                result.covered_area_m2, result.free_area_m2, 100.0 * share, options.headings, result.max_range_m,
-                result.seconds);
+    std::printf(
+        "dual-tag start-up possible from %.1f of %.1f m2 of free space (%.1f%%), %d headings per cell, "
+        "detection range up to %.1f m; %.1f s\n",
+        result.covered_area_m2, result.free_area_m2, 100.0 * share, options.headings, result.max_range_m,
+        result.seconds);
     for (const localization::PairCoverage& p : result.pairs) {
       std::printf("  pair %d-%d: %.1f m2\n", p.ids.first, p.ids.second, p.area_m2);
     }

@@ -24,7 +24,8 @@ const std::vector<Command>& Commands() {
       {"map", "build the occupancy map of a dataset (2D graph SLAM)", &twintag::apps::RunMap},
       {"survey", "survey the AprilTags of a recording into a tag database", &twintag::apps::RunSurvey},
       {"validate", "check a map and a tag database against each other (QA)", &twintag::apps::RunValidate},
-      {"coverage", "show where a dual-tag start-up is possible (coverage.png/json)", &twintag::apps::RunCoverage},
+      {"coverage", "show where a dual-tag start-up is possible (coverage.png/json)",
+       &twintag::apps::RunCoverage},
       {"localize", "localize a dataset on a map (dual-tag start-up + AMCL)", &twintag::apps::RunLocalize},
       {"eval", "evaluate a trajectory (SLAM relations, ATE against ground truth)", &twintag::apps::RunEval},
   };

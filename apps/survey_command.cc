@@ -60,20 +60,25 @@ int RunSurvey(int argc, char** argv) {
     std::printf("  %d images (%d unreadable, %d outside the trajectory), %d detections\n", s.images,
                 s.images_unreadable, s.images_outside_trajectory, s.detections);
     std::printf(
-        "  %d tags (%d left out), %d pairs (%d of %d faces adjusted as planes); detections used %d, rejected %d; "
+        "  %d tags (%d left out), %d pairs (%d of %d faces adjusted as planes); detections used %d, rejected "
+        "%d; "
         "RMS %.3f px; worst tag %d (%.3f px); bundle adjustment %.2f s, total %.1f s\n",
-        s.tags, s.tags_left_out, s.pairs, s.faces_adjusted, s.faces, s.detections_used, s.detections_rejected, s.rms_px, s.worst_tag,
-        s.worst_tag_rms_px, s.bundle_seconds, s.seconds);
+        s.tags, s.tags_left_out, s.pairs, s.faces_adjusted, s.faces, s.detections_used, s.detections_rejected,
+        s.rms_px, s.worst_tag, s.worst_tag_rms_px, s.bundle_seconds, s.seconds);
     if (s.cameras.ran) {
       const Eigen::Vector3d t = s.cameras.base_from_camera.translation();
       const Eigen::Quaterniond q(s.cameras.base_from_camera.linear());
-      std::printf("  cameras refined over %d images: RMS %.3f -> %.3f px; mounting moved %.1f mm, %.2f deg; "
-                  "robot poses moved up to %.1f mm, %.2f deg\n",
-                  s.cameras.images, s.cameras.rms_before_px, s.cameras.rms_after_px, 1e3 * s.cameras.extrinsic_shift_m,
-                  s.cameras.extrinsic_rotation_deg, 1e3 * s.cameras.max_pose_shift_m, s.cameras.max_pose_yaw_deg);
+      std::printf(
+          "  cameras refined over %d images: RMS %.3f -> %.3f px; mounting moved %.1f mm, %.2f deg; "
+          "robot poses moved up to %.1f mm, %.2f deg\n",
+          s.cameras.images, s.cameras.rms_before_px, s.cameras.rms_after_px,
+          1e3 * s.cameras.extrinsic_shift_m, s.cameras.extrinsic_rotation_deg,
+          1e3 * s.cameras.max_pose_shift_m, s.cameras.max_pose_yaw_deg);
       if (options.cameras.refine_extrinsics) {
-        std::printf("  refined base_from_camera: translation [%.4f, %.4f, %.4f], quaternion xyzw [%.5f, %.5f, %.5f, %.5f]\n",
-                    t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+        std::printf(
+            "  refined base_from_camera: translation [%.4f, %.4f, %.4f], quaternion xyzw [%.5f, %.5f, %.5f, "
+            "%.5f]\n",
+            t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
       }
     }
     std::printf("  %4s %6s %8s %9s %9s %9s\n", "id", "views", "rms_px", "sigma_xy", "sigma_z", "sigma_rot");

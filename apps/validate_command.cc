@@ -13,7 +13,8 @@ namespace twintag::apps {
 namespace {
 
 void Print(const localization::CheckResult& c) {
-  std::printf("  %-7s %-22s %s\n", localization::CheckStatusName(c.status), c.name.c_str(), c.summary.c_str());
+  std::printf("  %-7s %-22s %s\n", localization::CheckStatusName(c.status), c.name.c_str(),
+              c.summary.c_str());
   for (const std::string& p : c.problems) std::printf("          - %s\n", p.c_str());
 }
 
@@ -67,13 +68,14 @@ int RunValidate(int argc, char** argv) {
         }
         const Dataset dataset = Dataset::Load(dataset_dir);
         report.checks.push_back(localization::CheckDatasetReprojection(dataset, ReadTum(trajectory_path),
-                                                                      *database, options, &report.warnings));
+                                                                       *database, options, &report.warnings));
       }
     }
     std::printf("validating %s against %s%s%s\n", tagdb_path.c_str(), map_yaml.c_str(),
                 dataset_dir.empty() ? "" : " and ", dataset_dir.c_str());
     for (const localization::CheckResult& c : report.checks) Print(c);
-    for (const std::string& w : report.warnings) std::fprintf(stderr, "twintag validate: warning: %s\n", w.c_str());
+    for (const std::string& w : report.warnings)
+      std::fprintf(stderr, "twintag validate: warning: %s\n", w.c_str());
     if (!json_path.empty()) WriteStringAtomically(json_path, localization::ValidationReportJson(report));
     const int failed = report.Failed();
     std::printf("%s: %d of %zu checks failed\n", failed == 0 ? "PASSED" : "FAILED", failed,

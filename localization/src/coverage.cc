@@ -1,12 +1,11 @@
 #include "twintag/localization/coverage.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -42,8 +41,9 @@ bool LineOfSight(const mapping::OccupancyGrid& map, const Eigen::Vector2d& from,
   return true;
 }
 
-bool SeenFrom(const UsableTag& tag, const Eigen::Isometry3d& camera_from_map, const Eigen::Vector3d& camera_in_map,
-              const CameraModel& camera, const CoverageOptions& options) {
+bool SeenFrom(const UsableTag& tag, const Eigen::Isometry3d& camera_from_map,
+              const Eigen::Vector3d& camera_in_map, const CameraModel& camera,
+              const CoverageOptions& options) {
   const Eigen::Vector3d to_camera = camera_in_map - tag.centre;
   const double distance = to_camera.norm();
   if (distance > tag.range_m) return false;
@@ -62,7 +62,8 @@ std::string CoverageOptions::Check() const {
   if (cell_stride < 1 || cell_stride > 100) return "cell_stride must be in [1, 100]";
   if (!(min_pixels_per_cell > 0.0)) return "min_pixels_per_cell must be > 0";
   if (!(max_range_m >= 0.0)) return "max_range_m must be >= 0 (0 = from the image)";
-  if (!(max_view_angle_deg > 0.0 && max_view_angle_deg < 90.0)) return "max_view_angle_deg must be in (0, 90)";
+  if (!(max_view_angle_deg > 0.0 && max_view_angle_deg < 90.0))
+    return "max_view_angle_deg must be in (0, 90)";
   if (!(image_margin_px >= 0.0)) return "image_margin_px must be >= 0";
   return "";
 }
@@ -100,7 +101,8 @@ CoverageResult ComputeCoverage(const mapping::OccupancyGrid& map, const tagdb::T
   std::vector<std::pair<const UsableTag*, const UsableTag*>> pairs;
   for (const auto& [a, b] : database.pairs) {
     if (!tags.count(a) || !tags.count(b)) {
-      result.warnings.push_back("pair " + std::to_string(a) + "-" + std::to_string(b) + " names a missing tag");
+      result.warnings.push_back("pair " + std::to_string(a) + "-" + std::to_string(b) +
+                                " names a missing tag");
       continue;
     }
     pairs.emplace_back(&tags[a], &tags[b]);
@@ -235,7 +237,8 @@ void WriteCoverage(const std::string& out_dir, const mapping::OccupancyGrid& map
   j["free_area_m2"] = result.free_area_m2;
   j["covered_area_m2"] = result.covered_area_m2;
   j["covered_share"] = covered;
-  j["heading_weighted_share"] = result.free_area_m2 > 0.0 ? result.heading_weighted_m2 / result.free_area_m2 : 0.0;
+  j["heading_weighted_share"] =
+      result.free_area_m2 > 0.0 ? result.heading_weighted_m2 / result.free_area_m2 : 0.0;
   j["max_range_m"] = result.max_range_m;
   j["headings"] = options.headings;
   j["cell_stride"] = options.cell_stride;

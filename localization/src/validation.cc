@@ -1,11 +1,10 @@
 #include "twintag/localization/validation.h"
 
-#include <nlohmann/json.hpp>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
@@ -104,16 +103,17 @@ CheckResult CheckOnBoundary(const mapping::OccupancyGrid& map, const tagdb::TagD
     }
     const auto d = DistanceToOccupied(map, c, options.max_wall_distance_m);
     if (!d) {
-      r.problems.push_back(tag + Format(" at (%.2f, %.2f): no occupied cell within %.2f m (a tag in free space?)",
-                                        c.x(), c.y(), options.max_wall_distance_m));
+      r.problems.push_back(tag +
+                           Format(" at (%.2f, %.2f): no occupied cell within %.2f m (a tag in free space?)",
+                                  c.x(), c.y(), options.max_wall_distance_m));
       worst = std::max(worst, options.max_wall_distance_m);  // At least; the search stops there.
     } else {
       worst = std::max(worst, *d);
     }
   }
   r.worst = worst;
-  return Finish(r, Format("worst tag %.3f m from an occupied cell (limit %.3f m)", worst,
-                          options.max_wall_distance_m));
+  return Finish(
+      r, Format("worst tag %.3f m from an occupied cell (limit %.3f m)", worst, options.max_wall_distance_m));
 }
 
 CheckResult CheckFacesFreeSpace(const mapping::OccupancyGrid& map, const tagdb::TagDatabase& database,
@@ -142,11 +142,11 @@ CheckResult CheckFacesFreeSpace(const mapping::OccupancyGrid& map, const tagdb::
       const Eigen::Vector2d p = c + s * facing;
       const Eigen::Vector2i cell = map.CellOf(p);
       if (!map.InBounds(cell.x(), cell.y()) || !map.IsFree(cell.x(), cell.y())) {
-        const char* what = !map.InBounds(cell.x(), cell.y()) ? "outside the map"
+        const char* what = !map.InBounds(cell.x(), cell.y())    ? "outside the map"
                            : map.IsOccupied(cell.x(), cell.y()) ? "occupied"
-                                                                 : "unknown";
-        r.problems.push_back(tag + Format(": %.2f m in front of it (%.2f, %.2f) is ", s, p.x(), p.y()) + what +
-                             " (facing a wall, or the normal is flipped?)");
+                                                                : "unknown";
+        r.problems.push_back(tag + Format(": %.2f m in front of it (%.2f, %.2f) is ", s, p.x(), p.y()) +
+                             what + " (facing a wall, or the normal is flipped?)");
         break;
       }
     }
@@ -180,23 +180,25 @@ CheckResult CheckPairs(const tagdb::TagDatabase& database, const ValidationOptio
     worst_angle = std::max(worst_angle, angle);
     worst_offset = std::max(worst_offset, offset);
     if (baseline < p.min_distance_m || baseline > p.max_distance_m) {
-      r.problems.push_back(pair + Format(": baseline %.3f m in the floor plane, outside [%.2f, %.2f] m", baseline,
-                                         p.min_distance_m, p.max_distance_m));
+      r.problems.push_back(pair + Format(": baseline %.3f m in the floor plane, outside [%.2f, %.2f] m",
+                                         baseline, p.min_distance_m, p.max_distance_m));
     }
     if (angle > p.max_angle_deg) {
-      r.problems.push_back(pair + Format(": normals %.1f deg apart (limit %.1f): not on one face", angle,
-                                         p.max_angle_deg));
+      r.problems.push_back(
+          pair + Format(": normals %.1f deg apart (limit %.1f): not on one face", angle, p.max_angle_deg));
     }
     if (offset > p.max_offset_m) {
-      r.problems.push_back(pair + Format(": %.3f m off each other's plane (limit %.3f)", offset, p.max_offset_m));
+      r.problems.push_back(pair +
+                           Format(": %.3f m off each other's plane (limit %.3f)", offset, p.max_offset_m));
     }
   }
   if (!std::isfinite(shortest)) shortest = 0.0;
   r.worst = shortest;
-  return Finish(r, std::to_string(database.pairs.size()) +
-                       Format(" pairs; shortest baseline %.3f m, worst normal angle %.2f deg, worst plane offset "
-                              "%.3f m",
-                              shortest, worst_angle, worst_offset));
+  return Finish(
+      r, std::to_string(database.pairs.size()) +
+             Format(" pairs; shortest baseline %.3f m, worst normal angle %.2f deg, worst plane offset "
+                    "%.3f m",
+                    shortest, worst_angle, worst_offset));
 }
 
 double LargestSigma(const Eigen::Matrix3d& block) {
@@ -221,12 +223,12 @@ CheckResult CheckCovariances(const tagdb::TagDatabase& database, const Validatio
     worst_position = std::max(worst_position, position);
     worst_rotation = std::max(worst_rotation, rotation);
     if (position > options.max_position_sigma_m) {
-      r.problems.push_back(tag + Format(": position 1-sigma %.4f m (limit %.4f)", position,
-                                        options.max_position_sigma_m));
+      r.problems.push_back(
+          tag + Format(": position 1-sigma %.4f m (limit %.4f)", position, options.max_position_sigma_m));
     }
     if (rotation > options.max_rotation_sigma_deg) {
-      r.problems.push_back(tag + Format(": rotation 1-sigma %.2f deg (limit %.2f)", rotation,
-                                        options.max_rotation_sigma_deg));
+      r.problems.push_back(
+          tag + Format(": rotation 1-sigma %.2f deg (limit %.2f)", rotation, options.max_rotation_sigma_deg));
     }
   }
   r.worst = worst_position;
@@ -314,7 +316,8 @@ int ValidationReport::Failed() const {
 
 ValidationReport ValidateMapAndTags(const mapping::OccupancyGrid& map, const tagdb::TagDatabase& database,
                                     const ValidationOptions& options) {
-  if (const std::string why = options.Check(); !why.empty()) throw InputError({}, "validation options: " + why);
+  if (const std::string why = options.Check(); !why.empty())
+    throw InputError({}, "validation options: " + why);
   ValidationReport report;
   report.checks.push_back(CheckSchema(database));
   report.checks.push_back(CheckOnBoundary(map, database, options));
@@ -397,21 +400,23 @@ CheckResult CheckDatasetReprojection(const Dataset& dataset, const std::vector<T
     }
     if (rms > options.max_reprojection_rms_px) {
       r.problems.push_back("tag " + std::to_string(id) +
-                           Format(": %.2f px RMS over %.0f detections (limit %.2f): moved since the survey?", rms,
-                                  sum.detections / 4.0, options.max_reprojection_rms_px));
+                           Format(": %.2f px RMS over %.0f detections (limit %.2f): moved since the survey?",
+                                  rms, sum.detections / 4.0, options.max_reprojection_rms_px));
     }
   }
   for (const tagdb::TagRecord& t : database.tags) {
-    if (!per_tag.count(t.id)) warnings->push_back("tag " + std::to_string(t.id) + " is not seen in the dataset");
+    if (!per_tag.count(t.id))
+      warnings->push_back("tag " + std::to_string(t.id) + " is not seen in the dataset");
   }
   for (const auto& [id, count] : unknown) {
     warnings->push_back("tag " + std::to_string(id) + " is seen " + std::to_string(count) +
                         " time(s) but is not in the database");
   }
   r.worst = worst;
-  CheckResult done = Finish(r, std::to_string(per_tag.size()) + " tags seen in " + std::to_string(covered) +
-                                   " images; worst tag " + std::to_string(worst_id) +
-                                   Format(" at %.3f px RMS (limit %.2f)", worst, options.max_reprojection_rms_px));
+  CheckResult done =
+      Finish(r, std::to_string(per_tag.size()) + " tags seen in " + std::to_string(covered) +
+                    " images; worst tag " + std::to_string(worst_id) +
+                    Format(" at %.3f px RMS (limit %.2f)", worst, options.max_reprojection_rms_px));
   if (per_tag.empty()) {
     done.status = CheckStatus::kFail;
     done.problems.push_back("no database tag is seen in the dataset's images");
@@ -427,7 +432,9 @@ std::string ValidationReportJson(const ValidationReport& report) {
   for (const CheckResult& c : report.checks) {
     nlohmann::json k;
     k["name"] = c.name;
-    k["status"] = c.status == CheckStatus::kPass ? "pass" : c.status == CheckStatus::kFail ? "fail" : "skipped";
+    k["status"] = c.status == CheckStatus::kPass   ? "pass"
+                  : c.status == CheckStatus::kFail ? "fail"
+                                                   : "skipped";
     k["summary"] = c.summary;
     k["problems"] = c.problems;
     k["worst"] = c.worst ? nlohmann::json(*c.worst) : nlohmann::json();

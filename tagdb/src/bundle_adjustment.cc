@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <functional>
 #include <cmath>
+#include <functional>
 
 #include "twintag/tagdb/tag_family.h"
 
@@ -64,7 +64,8 @@ void CornerInMap(const Eigen::Vector3d& offset_in_map, const Eigen::Vector3d& or
 // Pinhole + plumb_bob projection of a point in front of the camera, minus the
 // observed pixel.
 template <typename T>
-void PlumbBobResidual(const CameraModel& camera, const T* p_cam, const Eigen::Vector2d& observed, T* residual) {
+void PlumbBobResidual(const CameraModel& camera, const T* p_cam, const Eigen::Vector2d& observed,
+                      T* residual) {
   const T x = p_cam[0] / p_cam[2], y = p_cam[1] / p_cam[2];
   const T r2 = x * x + y * y;
   const auto& d = camera.distortion;  // k1, k2, p1, p2, k3
@@ -214,8 +215,8 @@ class ZeroPriorCost {
 // parallel. Parameters: the two tags' deltas (as in CornerReprojectionCost).
 class FaceCoplanarityCost {
  public:
-  FaceCoplanarityCost(const Eigen::Isometry3d& map_from_a, const Eigen::Isometry3d& map_from_b, double sigma_m,
-                      double sigma_rad)
+  FaceCoplanarityCost(const Eigen::Isometry3d& map_from_a, const Eigen::Isometry3d& map_from_b,
+                      double sigma_m, double sigma_rad)
       : normal_a_(map_from_a.linear().col(2)),
         normal_b_(map_from_b.linear().col(2)),
         centre_a_(map_from_a.translation()),
@@ -250,6 +251,27 @@ class FaceCoplanarityCost {
   Eigen::Vector3d normal_a_, normal_b_, centre_a_, centre_b_;
   double inv_sigma_m_, inv_sigma_rad_;
 };
+
+// One thread, silent: the problems are small and runs must be reproducible.
+ceres::Solver::Options QuietSolver(ceres::LinearSolverType linear_solver, int max_iterations) {
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = linear_solver;
+  solver.max_num_iterations = max_iterations;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+  return solver;
+}
+
+// A unit-weight covariance block (row-major 6 x 6) scaled by the corner noise
+// actually seen: the a-posteriori variance factor, floored at 0.1 px so a
+// perfect fit does not claim a perfect tag.
+void StoreCovariance(const double* unit_covariance, TagEstimate* tag) {
+  const double sigma2 = std::pow(std::max(0.1, tag->rms_px), 2);
+  for (int r = 0; r < 6; ++r) {
+    for (int q = 0; q < 6; ++q) tag->covariance(r, q) = sigma2 * unit_covariance[6 * r + q];
+  }
+  tag->has_covariance = true;
+}
 
 Eigen::Isometry3d Apply(const Eigen::Isometry3d& map_from_tag, const double* delta) {
   Eigen::Isometry3d out = map_from_tag;
@@ -335,11 +357,7 @@ BundleAdjustmentSummary AdjustTags(const std::vector<CornerObservation>& observa
       std::array<double, 6> delta{0, 0, 0, 0, 0, 0};
       ceres::Problem problem;
       build(&problem, delta.data(), true);
-      ceres::Solver::Options solver;
-      solver.linear_solver_type = ceres::DENSE_QR;
-      solver.max_num_iterations = options.max_iterations;
-      solver.num_threads = 1;
-      solver.logging_type = ceres::SILENT;
+      const ceres::Solver::Options solver = QuietSolver(ceres::DENSE_QR, options.max_iterations);
       ceres::Solver::Summary ceres_summary;
       ceres::Solve(solver, &problem, &ceres_summary);
       if (!ceres_summary.IsSolutionUsable()) {
@@ -399,14 +417,7 @@ BundleAdjustmentSummary AdjustTags(const std::vector<CornerObservation>& observa
       if (covariance.Compute(blocks, &problem)) {
         double c[36];
         covariance.GetCovarianceBlock(zero.data(), zero.data(), c);
-        // Unit-weight residuals: scale by the corner noise actually seen
-        // (the a-posteriori variance factor, floored at 0.1 px so a perfect
-        // fit does not claim a perfect tag).
-        const double sigma2 = std::pow(std::max(0.1, e.rms_px), 2);
-        for (int r = 0; r < 6; ++r) {
-          for (int q = 0; q < 6; ++q) e.covariance(r, q) = sigma2 * c[6 * r + q];
-        }
-        e.has_covariance = true;
+        StoreCovariance(c, &e);
       }
     }
     summary.tags.push_back(e);
@@ -445,8 +456,9 @@ FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observat
         const auto d = delta.find(observations[i].tag_id);
         if (d == delta.end() || summary->rejected[i]) continue;
         const TagEstimate& t = summary->tags[index.at(observations[i].tag_id)];
-        problem->AddResidualBlock(CornerReprojectionCost::Create(observations[i], t.map_from_tag, t.size_m, camera),
-                                  robust ? new ceres::HuberLoss(bundle.huber_px) : nullptr, d->second.data());
+        problem->AddResidualBlock(
+            CornerReprojectionCost::Create(observations[i], t.map_from_tag, t.size_m, camera),
+            robust ? new ceres::HuberLoss(bundle.huber_px) : nullptr, d->second.data());
       }
       for (const auto& [a, b] : pairs) {
         if (!delta.count(a) || !delta.count(b)) continue;
@@ -459,15 +471,12 @@ FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observat
     };
     ceres::Problem problem;
     build(&problem, true);
-    ceres::Solver::Options solver;
-    solver.linear_solver_type = ceres::DENSE_QR;
-    solver.max_num_iterations = bundle.max_iterations;
-    solver.num_threads = 1;
-    solver.logging_type = ceres::SILENT;
+    const ceres::Solver::Options solver = QuietSolver(ceres::DENSE_QR, bundle.max_iterations);
     ceres::Solver::Summary ceres_summary;
     ceres::Solve(solver, &problem, &ceres_summary);
     if (!ceres_summary.IsSolutionUsable()) {
-      out.notes.push_back("face of tag " + std::to_string(ids[0]) + ": solver failed, kept the per-tag solution");
+      out.notes.push_back("face of tag " + std::to_string(ids[0]) +
+                          ": solver failed, kept the per-tag solution");
       continue;
     }
     // The face must explain the corners about as well as the tags alone.
@@ -519,11 +528,7 @@ FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observat
       TagEstimate& t = summary->tags[index.at(id)];
       double c[36];
       covariance.GetCovarianceBlock(delta[id].data(), delta[id].data(), c);
-      const double sigma2 = std::pow(std::max(0.1, t.rms_px), 2);
-      for (int r = 0; r < 6; ++r) {
-        for (int q = 0; q < 6; ++q) t.covariance(r, q) = sigma2 * c[6 * r + q];
-      }
-      t.has_covariance = true;
+      StoreCovariance(c, &t);
     }
   }
   double sum_sq = 0.0;
@@ -539,7 +544,8 @@ FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observat
 CameraRefinementSummary RefineCameras(const std::vector<CornerObservation>& observations,
                                       const Eigen::Isometry3d& base_from_camera, const CameraModel& camera,
                                       const BundleAdjustmentOptions& bundle,
-                                      const CameraRefinementOptions& options, BundleAdjustmentSummary* summary) {
+                                      const CameraRefinementOptions& options,
+                                      BundleAdjustmentSummary* summary) {
   constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
   CameraRefinementSummary out;
   out.base_from_camera = base_from_camera;
@@ -567,15 +573,17 @@ CameraRefinementSummary RefineCameras(const std::vector<CornerObservation>& obse
       const CornerObservation& o = observations[i];
       if (summary->rejected[i] || !index.count(o.tag_id)) continue;
       const TagEstimate& t = summary->tags[index.at(o.tag_id)];
-      problem->AddResidualBlock(CameraCornerCost::Create(o, t.map_from_tag, base_from_camera, t.size_m, camera),
-                                robust ? new ceres::HuberLoss(bundle.huber_px) : nullptr,
-                                tag_delta[o.tag_id].data(), pose_delta[o.image].data(), mount.data());
+      problem->AddResidualBlock(
+          CameraCornerCost::Create(o, t.map_from_tag, base_from_camera, t.size_m, camera),
+          robust ? new ceres::HuberLoss(bundle.huber_px) : nullptr, tag_delta[o.tag_id].data(),
+          pose_delta[o.image].data(), mount.data());
     }
     for (auto& [image, delta] : pose_delta) {
       if (options.refine_poses) {
-        problem->AddResidualBlock(ZeroPriorCost<3>::Create({1.0 / options.pose_sigma_m, 1.0 / options.pose_sigma_m,
-                                                            1.0 / (options.pose_sigma_deg * kDegToRad)}),
-                                  nullptr, delta.data());
+        problem->AddResidualBlock(
+            ZeroPriorCost<3>::Create({1.0 / options.pose_sigma_m, 1.0 / options.pose_sigma_m,
+                                      1.0 / (options.pose_sigma_deg * kDegToRad)}),
+            nullptr, delta.data());
       } else {
         problem->SetParameterBlockConstant(delta.data());
       }
@@ -589,11 +597,7 @@ CameraRefinementSummary RefineCameras(const std::vector<CornerObservation>& obse
   };
   ceres::Problem problem;
   build(&problem, true);
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  solver.max_num_iterations = bundle.max_iterations;
-  solver.num_threads = 1;
-  solver.logging_type = ceres::SILENT;
+  const ceres::Solver::Options solver = QuietSolver(ceres::SPARSE_NORMAL_CHOLESKY, bundle.max_iterations);
   ceres::Solver::Summary ceres_summary;
   ceres::Solve(solver, &problem, &ceres_summary);
   if (!ceres_summary.IsSolutionUsable()) {
@@ -659,11 +663,7 @@ CameraRefinementSummary RefineCameras(const std::vector<CornerObservation>& obse
         TagEstimate& t = summary->tags[index.at(id)];
         double c[36];
         covariance.GetCovarianceBlock(delta.data(), delta.data(), c);
-        const double sigma2 = std::pow(std::max(0.1, t.rms_px), 2);
-        for (int r = 0; r < 6; ++r) {
-          for (int q = 0; q < 6; ++q) t.covariance(r, q) = sigma2 * c[6 * r + q];
-        }
-        t.has_covariance = true;
+        StoreCovariance(c, &t);
       }
     }
   }

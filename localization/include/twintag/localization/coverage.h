@@ -15,7 +15,7 @@
 namespace twintag::localization {
 
 struct CoverageOptions {
-  int headings = 36;  // Robot headings per cell (every 10 deg).
+  int headings = 36;    // Robot headings per cell (every 10 deg).
   int cell_stride = 2;  // Evaluate every n-th map cell in x and y (n x n blocks).
   // Detection range from the image: a tag is usable while one bit cell spans
   // at least this many pixels (tag36h11 decodes to about 1.8 px per cell; 3 px

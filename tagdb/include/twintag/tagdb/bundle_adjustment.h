@@ -81,8 +81,8 @@ struct FaceAdjustmentOptions {
 enum class FaceStatus { kAdjusted, kDisagrees, kSolverFailed };
 
 struct FaceAdjustmentSummary {
-  int faces = 0;            // Connected groups of paired tags.
-  int faces_adjusted = 0;   // With the prior kept.
+  int faces = 0;           // Connected groups of paired tags.
+  int faces_adjusted = 0;  // With the prior kept.
   int faces_disagreeing = 0;
   std::vector<std::string> notes;  // One per face dropped, with its numbers.
 };
@@ -113,7 +113,7 @@ struct CameraRefinementOptions {
 
 struct CameraRefinementSummary {
   bool ran = false;
-  std::string message;  // Why it did not run, if it did not.
+  std::string message;                                                 // Why it did not run, if it did not.
   Eigen::Isometry3d base_from_camera = Eigen::Isometry3d::Identity();  // Refined (or as given).
   double extrinsic_shift_m = 0.0, extrinsic_rotation_deg = 0.0;
   int images = 0;
@@ -128,7 +128,8 @@ struct CameraRefinementSummary {
 CameraRefinementSummary RefineCameras(const std::vector<CornerObservation>& observations,
                                       const Eigen::Isometry3d& base_from_camera, const CameraModel& camera,
                                       const BundleAdjustmentOptions& bundle,
-                                      const CameraRefinementOptions& options, BundleAdjustmentSummary* summary);
+                                      const CameraRefinementOptions& options,
+                                      BundleAdjustmentSummary* summary);
 
 // `initial_map_from_tag` and `size_m` must have an entry for every tag id in
 // `observations`; observations of other ids are ignored.

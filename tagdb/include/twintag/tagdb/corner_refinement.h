@@ -32,9 +32,9 @@ enum class CornerRefinementStatus { kRefined, kTooSmall, kTooFewEdgePoints, kRej
 
 struct CornerRefinementSummary {
   CornerRefinementStatus status = CornerRefinementStatus::kTooSmall;
-  int edge_points = 0;       // Used, over the four edges.
+  int edge_points = 0;        // Used, over the four edges.
   double max_shift_px = 0.0;  // Largest corner move from the start.
-  double line_rms_px = 0.0;  // Edge points about their fitted lines.
+  double line_rms_px = 0.0;   // Edge points about their fitted lines.
 };
 
 // `corners_px` in the detector's order, OpenCV pixel convention; replaced by

@@ -14,5 +14,6 @@ int RunLocalize(int argc, char** argv);
 int RunSurvey(int argc, char** argv);
 int RunValidate(int argc, char** argv);
 int RunCoverage(int argc, char** argv);
+int RunReport(int argc, char** argv);
 
 }  // namespace twintag::apps

@@ -149,7 +149,10 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
 
   AtomicDirectory out(options.out_dir, options.overwrite);
   const fs::path staging = out.staging_path();
-  if (options.snapshot_every > 0) fs::create_directories(staging / "snapshots");
+  std::vector<double> snapshot_times = options.snapshot_times;
+  std::sort(snapshot_times.begin(), snapshot_times.end());
+  size_t next_snapshot = 0;
+  if (options.snapshot_every > 0 || !snapshot_times.empty()) fs::create_directories(staging / "snapshots");
   AtomicFile diagnostics((staging / "diagnostics.csv").string());
   diagnostics.stream() << "t,particles,var_x,var_y,var_yaw,state,init_source\n";
   AtomicFile fixes((staging / "tag_fixes.csv").string());
@@ -192,7 +195,12 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
       if (r.updated) {
         ++summary.updates;
         update_ms.push_back(r.update_time_ms);
-        if (options.snapshot_every > 0 && summary.updates % options.snapshot_every == 0) {
+        bool snapshot = options.snapshot_every > 0 && summary.updates % options.snapshot_every == 0;
+        while (next_snapshot < snapshot_times.size() && snapshot_times[next_snapshot] <= scan.t) {
+          snapshot = true;
+          ++next_snapshot;
+        }
+        if (snapshot) {
           char name[64];
           std::snprintf(name, sizeof(name), "update_%06d.csv", summary.updates);
           WriteFileAtomically((staging / "snapshots" / name).string(), [&](std::ostream& s) {
@@ -279,6 +287,20 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
         fixes.stream() << Fixed(image.t, 6) << ",single,ok,baseline," << Fixed(single.map_from_base.x, 5)
                        << ',' << Fixed(single.map_from_base.y, 5) << ',' << Fixed(single.map_from_base.yaw, 6)
                        << ',' << o.id << ",,\n";
+      }
+      // With three or more known tags, every pair alone too: the multi-tag
+      // experiment compares the least-squares fit with each of them.
+      std::vector<const TagObservation*> known;
+      for (const TagObservation& o : tags.observations)
+        if (database->Find(o.id)) known.push_back(&o);
+      for (size_t a = 0; known.size() >= 3 && a < known.size(); ++a) {
+        for (size_t b = a + 1; b < known.size(); ++b) {
+          const TagFix pair = DualTagFix(*known[a], *known[b], *database, options.fix);
+          if (!pair.ok()) continue;
+          fixes.stream() << Fixed(image.t, 6) << ",dual,ok,baseline," << Fixed(pair.map_from_base.x, 5) << ','
+                         << Fixed(pair.map_from_base.y, 5) << ',' << Fixed(pair.map_from_base.yaw, 6) << ','
+                         << known[a]->id << ' ' << known[b]->id << ",,\n";
+        }
       }
       if (r.fix.method == TagFixMethod::kNone) continue;
       std::string ids;

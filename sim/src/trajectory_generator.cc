@@ -32,6 +32,7 @@ class Controller {
       for (size_t i = 0; i < robot_.path.size(); ++i) {
         const Waypoint& w = robot_.path[i];
         const bool last = round == robot_.repeat - 1 && i + 1 == robot_.path.size();
+        waypoint_ = static_cast<int>(i);
         switch (w.kind) {
           case Waypoint::Kind::kKidnap:
             Kidnap(w);
@@ -157,7 +158,9 @@ class Controller {
       }
       w_ = 0.0;
     }
+    const double t_arrive = state_.t;
     Hold(w.stop_s);
+    if (w.stop_s > 0.0) out_.stops.push_back({waypoint_, t_arrive, state_.t, state_.map_from_base});
   }
 
   void Kidnap(const Waypoint& w) {
@@ -184,6 +187,7 @@ class Controller {
   double dt_;
   TruthSample state_;
   double v_ = 0.0, vy_ = 0.0, w_ = 0.0;
+  int waypoint_ = 0;
   TruthTrajectory out_;
 };
 

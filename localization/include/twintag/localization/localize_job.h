@@ -24,6 +24,9 @@ struct LocalizeOptions {
   InitMode init;
   uint64_t seed = 1;
   int snapshot_every = 0;  // Particle snapshot every N filter updates; 0 = none.
+  // Also a snapshot at the first filter update at or after each of these
+  // times (the experiments' path points); sorted on use.
+  std::vector<double> snapshot_times;
   bool overwrite = false;
   bool progress = true;
   int threads = 0;  // Tag detection threads; 0 = all cores.

@@ -26,10 +26,20 @@ struct Kidnap {
   Pose2 to;
 };
 
+// A waypoint with `stop`: the paper's path points, where the experiments
+// take their particle snapshots.
+struct PathStop {
+  int waypoint = 0;      // Index into robot.path.
+  double t_arrive = 0.0;  // At rest at the requested heading.
+  double t_leave = 0.0;
+  Pose2 map_from_base;
+};
+
 struct TruthTrajectory {
   double dt_s = 0.005;
   std::vector<TruthSample> samples;
   std::vector<Kidnap> kidnaps;
+  std::vector<PathStop> stops;
 
   double duration() const { return samples.empty() ? 0.0 : samples.back().t; }
   // Pose at time t, interpolated, never across a teleport.

@@ -22,7 +22,7 @@ int RunLocalize(int argc, char** argv) {
   app.add_option("--init", init, "tags (default) | global | pose:X,Y,YAW (radians)");
   app.add_option("--params", options.params_path, "AMCL parameters (nav2 amcl.yaml names)");
   app.add_option("--seed", options.seed, "random seed (default 1)");
-  app.add_option("--snapshots", snapshots, "every:N writes the particles every N filter updates; at:T1,T2,... at the first update at or after each time (dataset seconds)");
+  app.add_option("--snapshots", snapshots, "every:N writes the particles every N filter updates; at:T1,T2,... after the first scan at or after each time (dataset seconds)");
   app.add_option("--threads", options.threads, "tag detection threads (default: all cores)");
   app.add_option("--decimate", options.detector.decimate, "AprilTag quad_decimate (default 1)");
   app.add_flag("--align-truth", options.align_truth_to_map,

@@ -27,6 +27,8 @@ const std::vector<Command>& Commands() {
       {"coverage", "show where a dual-tag start-up is possible (coverage.png/json)",
        &twintag::apps::RunCoverage},
       {"localize", "localize a dataset on a map (dual-tag start-up + AMCL)", &twintag::apps::RunLocalize},
+      {"experiment", "reproduce a paper experiment: factory, trap, distance, multitag",
+       &twintag::apps::RunExperimentCommand},
       {"report", "an HTML report and a video of a localize run", &twintag::apps::RunReport},
       {"eval", "evaluate a trajectory (SLAM relations, ATE against ground truth)", &twintag::apps::RunEval},
   };

@@ -75,3 +75,13 @@ if(TWINTAG_BUILD_FUZZERS)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   endforeach()
 endif()
+
+twintag_add_test(report_test
+  SRCS report/report_test.cc report/chromium.cc report/gif_writer_test.cc
+  LINK twintag::report twintag::localization twintag::sim)
+# The GIF encoder is private to the module; its test reaches in.
+target_include_directories(report_test PRIVATE ${PROJECT_SOURCE_DIR}/report/src)
+
+twintag_add_test(experiments_test
+  SRCS experiments/experiment_test.cc
+  LINK twintag::experiments twintag::report)

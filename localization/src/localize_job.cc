@@ -182,6 +182,15 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
       }
     }
   };
+  const auto write_snapshot = [&](const char* name, double t) {
+    WriteFileAtomically((staging / "snapshots" / name).string(), [&](std::ostream& s) {
+      s << "# t=" << Fixed(t, 6) << "\nx,y,yaw,weight\n";
+      for (const Particle& p : localizer.filter().particles()) {
+        s << Fixed(p.map_from_base.x, 4) << ',' << Fixed(p.map_from_base.y, 4) << ',' << Fixed(p.map_from_base.yaw, 4)
+          << ',' << p.weight << '\n';
+      }
+    });
+  };
   double last_scan_t = dataset.scans.front().t;
   while (si < n_scans || ii < n_images) {
     const bool take_scan = ii >= n_images || (si < n_scans && dataset.scans[si].t <= dataset.images[ii].t);
@@ -195,22 +204,23 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
       if (r.updated) {
         ++summary.updates;
         update_ms.push_back(r.update_time_ms);
-        bool snapshot = options.snapshot_every > 0 && summary.updates % options.snapshot_every == 0;
-        while (next_snapshot < snapshot_times.size() && snapshot_times[next_snapshot] <= scan.t) {
-          snapshot = true;
-          ++next_snapshot;
-        }
-        if (snapshot) {
+        if (options.snapshot_every > 0 && summary.updates % options.snapshot_every == 0) {
           char name[64];
           std::snprintf(name, sizeof(name), "update_%06d.csv", summary.updates);
-          WriteFileAtomically((staging / "snapshots" / name).string(), [&](std::ostream& s) {
-            s << "# t=" << Fixed(scan.t, 6) << "\nx,y,yaw,weight\n";
-            for (const Particle& p : localizer.filter().particles()) {
-              s << Fixed(p.map_from_base.x, 4) << ',' << Fixed(p.map_from_base.y, 4) << ','
-                << Fixed(p.map_from_base.yaw, 4) << ',' << p.weight << '\n';
-            }
-          });
+          write_snapshot(name, scan.t);
         }
+      }
+      // Time snapshots come after this scan whether or not the filter moved
+      // (a robot standing at a path point does not update).
+      bool at_time = false;
+      while (next_snapshot < snapshot_times.size() && snapshot_times[next_snapshot] <= scan.t) {
+        at_time = true;
+        ++next_snapshot;
+      }
+      if (at_time) {
+        char name[64];
+        std::snprintf(name, sizeof(name), "at_%06zu.csv", si);
+        write_snapshot(name, scan.t);
       }
       if (r.became_lost) {
         ++summary.lost_events;

@@ -70,7 +70,7 @@ void WriteScript(const PlotSpec& spec, const fs::path& scratch, std::ostream& gp
      << "set xlabel " << Quote(spec.x_label) << " noenhanced\n"
      << "set ylabel " << Quote(spec.y_label) << " noenhanced\n"
      << "set grid\nset key outside right top noenhanced\nset datafile missing 'nan'\n";
-  if (spec.log_y) gp << "set logscale y\n";
+  if (spec.log_y) gp << "set logscale y\nset format y '%g'\n";
   if (spec.y_range) gp << "set yrange [" << spec.y_range->first << ":" << spec.y_range->second << "]\n";
   if (!spec.x_categories.empty()) {
     gp << "set xtics (";

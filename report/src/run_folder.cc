@@ -126,7 +126,10 @@ RunFolder ReadRunFolder(const std::string& dir) {
       const std::string name = entry.path().filename().string();
       int update = 0;
       char tail = 0;
-      if (std::sscanf(name.c_str(), "update_%d.cs%c", &update, &tail) != 2 || tail != 'v') continue;
+      const bool by_update = std::sscanf(name.c_str(), "update_%d.cs%c", &update, &tail) == 2 && tail == 'v';
+      const bool by_time = !by_update && std::sscanf(name.c_str(), "at_%d.cs%c", &update, &tail) == 2 && tail == 'v';
+      if (!by_update && !by_time) continue;
+      if (by_time) update = -1;  // Not a filter update; ordered by time below.
       std::ifstream in(entry.path());
       std::string first;
       std::getline(in, first);
@@ -136,7 +139,7 @@ RunFolder ReadRunFolder(const std::string& dir) {
       run.snapshots.push_back({entry.path().string(), update, t});
     }
     std::sort(run.snapshots.begin(), run.snapshots.end(),
-              [](const SnapshotFile& a, const SnapshotFile& b) { return a.update < b.update; });
+              [](const SnapshotFile& a, const SnapshotFile& b) { return a.t < b.t; });
   }
   return run;
 }

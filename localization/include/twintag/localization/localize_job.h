@@ -24,8 +24,8 @@ struct LocalizeOptions {
   InitMode init;
   uint64_t seed = 1;
   int snapshot_every = 0;  // Particle snapshot every N filter updates; 0 = none.
-  // Also a snapshot at the first filter update at or after each of these
-  // times (the experiments' path points); sorted on use.
+  // Also a snapshot after the first scan at or after each of these times
+  // (the experiments' path points), updated or not; sorted on use.
   std::vector<double> snapshot_times;
   bool overwrite = false;
   bool progress = true;

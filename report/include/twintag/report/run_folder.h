@@ -44,7 +44,7 @@ struct RunFigures {
 
 struct SnapshotFile {
   std::string path;
-  int update = 0;
+  int update = 0;  // Filter update (update_N.csv); -1 for a time snapshot (at_N.csv).
   double t = 0.0;
 };
 
@@ -57,7 +57,7 @@ struct RunFolder {
   std::vector<TimedPose2> poses;
   std::vector<DiagnosticsRow> diagnostics;
   std::vector<FixRow> fixes;
-  std::vector<SnapshotFile> snapshots;  // Sorted by update; contents read on demand.
+  std::vector<SnapshotFile> snapshots;  // Sorted by time; contents read on demand.
 };
 
 // Throws InputError naming the file and line of anything malformed.

@@ -1,0 +1,65 @@
+#pragma once
+// What every experiment does: simulate a seed, localize it, read the run
+// back, score against the truth, plot and tabulate.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "twintag/common/trajectory.h"
+#include "twintag/experiments/experiment.h"
+#include "twintag/localization/localizer.h"
+#include "twintag/report/gnuplot.h"
+#include "twintag/report/run_folder.h"
+
+namespace twintag::experiments {
+
+struct PathStop {
+  int waypoint = 0;
+  double t_arrive = 0.0;
+  double t_leave = 0.0;
+  Pose2 map_from_base;
+};
+
+struct Recording {
+  std::string dataset_dir;
+  std::vector<TimedPose2> truth;
+  std::vector<PathStop> stops;
+  std::vector<std::pair<double, double>> kidnaps;
+  double t0 = 0.0;  // First scan.
+};
+
+// The world file of an experiment: the user's, or the bundled one.
+std::string WorldFile(const ExperimentOptions& options, const std::string& bundled_name);
+
+Recording Simulate(const ExperimentOptions& options, const std::string& world_file, int seed,
+                   const std::string& dataset_dir);
+
+struct LocalizeRequest {
+  std::string dataset_dir;
+  std::string map_yaml;
+  std::string tagdb_path;  // Empty: LiDAR only.
+  localization::InitMode init;
+  std::vector<double> snapshot_times;
+  int snapshot_every = 0;
+  std::string out_dir;
+  uint64_t seed = 1;
+  int threads = 0;
+};
+report::RunFolder Localize(const LocalizeRequest& request);
+
+// Error of the run's estimate at t (the last pose at or before t, within
+// 0.5 s); nullopt when the run had no estimate then.
+std::optional<double> PositionErrorAt(const report::RunFolder& run, const std::vector<TimedPose2>& truth,
+                                      double t);
+
+// PNG + SVG named `name` in dir; both file names appended to files.
+void PlotInto(const report::PlotSpec& spec, const std::string& dir, const std::string& name,
+              std::vector<std::string>* files);
+
+std::string Fixed(double v, int digits);
+double Rms(const std::vector<double>& v);
+double Mean(const std::vector<double>& v);
+double Median(std::vector<double> v);
+
+}  // namespace twintag::experiments

@@ -1,0 +1,142 @@
+// The paper's Fig. 10 case: three or more tags in view. On every image with
+// a multi-tag fix, the least-squares fit over all tags is compared with each
+// pair's dual fix alone (the localizer logs both, tag_fixes.csv).
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "experiment_support.h"
+#include "experiments_impl.h"
+#include "twintag/common/atomic_output.h"
+#include "twintag/common/errors.h"
+
+namespace twintag::experiments {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+struct Errors {
+  std::vector<double> position_m, yaw_deg;
+};
+
+}  // namespace
+
+void RunMultitagExperiment(const ExperimentOptions& options, const std::string& staging_dir,
+                           ExperimentSummary* summary) {
+  const std::string world = WorldFile(options, "multitag");
+  const fs::path out(staging_dir);
+  std::map<std::string, Errors> by_method;
+  std::vector<double> multi_minus_best_pair;  // Per image: position error difference.
+  for (int seed = 1; seed <= options.seeds; ++seed) {
+    const fs::path seed_dir = out / ("seed_" + std::to_string(seed));
+    fs::create_directories(seed_dir);
+    if (options.progress) std::fprintf(stderr, "experiment multitag: seed %d of %d\n", seed, options.seeds);
+    const Recording rec = Simulate(options, world, seed, (seed_dir / "dataset").string());
+    LocalizeRequest request;
+    request.dataset_dir = rec.dataset_dir;
+    request.map_yaml = (fs::path(rec.dataset_dir) / "truth" / "map.yaml").string();
+    request.tagdb_path = (fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string();
+    request.init = *localization::ParseInitMode("tags");
+    request.out_dir = (seed_dir / "run").string();
+    request.seed = static_cast<uint64_t>(seed);
+    request.threads = options.threads;
+    const report::RunFolder run = Localize(request);
+    // Rows of one image share its timestamp; the fix the localizer used is
+    // written after the pair baselines.
+    std::map<double, std::vector<const report::FixRow*>> by_image;
+    for (const report::FixRow& f : run.fixes) {
+      if (f.status == "ok" && f.method != "single") by_image[f.t].push_back(&f);
+    }
+    for (const auto& [t, rows] : by_image) {
+      const report::FixRow* multi = nullptr;
+      for (const report::FixRow* f : rows)
+        if (f->method == "multi" && f->decision != "baseline") multi = f;
+      if (!multi) continue;
+      const std::optional<Pose2> gt = InterpolatePose(rec.truth, t);
+      if (!gt) continue;
+      const auto error = [&](const report::FixRow& f) { return std::hypot(f.x - gt->x, f.y - gt->y); };
+      const auto yaw_error = [&](const report::FixRow& f) { return NormalizeAngle(f.yaw - gt->yaw) * kRadToDeg; };
+      Errors& m = by_method["least squares (all tags in view)"];
+      m.position_m.push_back(error(*multi));
+      m.yaw_deg.push_back(yaw_error(*multi));
+      double best_pair = 1e9;
+      for (const report::FixRow* f : rows) {
+        if (f->method != "dual" || f->decision != "baseline" || f->tags.size() != 2) continue;
+        Errors& p = by_method["pair " + std::to_string(f->tags[0]) + "-" + std::to_string(f->tags[1])];
+        p.position_m.push_back(error(*f));
+        p.yaw_deg.push_back(yaw_error(*f));
+        best_pair = std::min(best_pair, error(*f));
+      }
+      if (best_pair < 1e9) multi_minus_best_pair.push_back(error(*multi) - best_pair);
+    }
+  }
+  if (by_method.empty()) throw JobError("multitag experiment: no image gave a multi-tag fix");
+
+  double best_pair_rms = 1e9, multi_rms = 1e9;
+  std::vector<double> pair_rms;
+  for (const auto& [name, e] : by_method) {
+    MultitagRow row{name, static_cast<int>(e.position_m.size()), Rms(e.position_m), Rms(e.yaw_deg)};
+    summary->multitag.push_back(row);
+    if (name.rfind("pair", 0) == 0) {
+      best_pair_rms = std::min(best_pair_rms, row.rms_position_m);
+      pair_rms.push_back(row.rms_position_m);
+    } else {
+      multi_rms = std::min(multi_rms, row.rms_position_m);
+    }
+  }
+
+  report::PlotSpec position, yaw;
+  position.title = "Fig. 10 case: RMS position error, least squares over all tags vs each pair alone";
+  position.y_label = "RMS position error (mm)";
+  yaw.title = "RMS heading error, least squares vs each pair alone";
+  yaw.y_label = "RMS heading error (deg)";
+  report::PlotSeries p{"fixes on the same images", {}, {}, {}, report::PlotStyle::kBars, "#2060c0"};
+  report::PlotSeries y = p;
+  for (size_t i = 0; i < summary->multitag.size(); ++i) {
+    const MultitagRow& r = summary->multitag[i];
+    position.x_categories.push_back(r.method);
+    yaw.x_categories.push_back(r.method);
+    p.x.push_back(static_cast<double>(i));
+    p.y.push_back(r.rms_position_m * 1e3);
+    y.x.push_back(static_cast<double>(i));
+    y.y.push_back(r.rms_yaw_deg);
+  }
+  position.series = {p};
+  yaw.series = {y};
+  position.x_label = yaw.x_label = "method";
+  PlotInto(position, staging_dir, "fig10_position", &summary->files);
+  PlotInto(yaw, staging_dir, "fig10_heading", &summary->files);
+
+  const double median_pair = Median(pair_rms);
+  const bool holds = multi_rms < best_pair_rms;
+  std::ostringstream finding;
+  finding << "least squares over all tags in view beats every pair alone: RMS " << Fixed(multi_rms * 1e3, 1)
+          << " mm vs best pair " << Fixed(best_pair_rms * 1e3, 1) << " mm (median pair " << Fixed(median_pair * 1e3, 1)
+          << " mm; per image, least squares minus the best pair of that image: median "
+          << Fixed(Median(multi_minus_best_pair) * 1e3, 1) << " mm)";
+  summary->findings.push_back((holds ? "holds: " : "DOES NOT HOLD: ") + finding.str());
+  if (!holds) summary->status = ExperimentStatus::kNotReproduced;
+
+  std::ostringstream md;
+  md << "# Experiment multitag" << (options.fast ? " (fast)" : "") << ": least squares over 3+ tags vs each pair\n\n"
+     << "Command: `twintag experiment multitag --seeds " << options.seeds << (options.fast ? " --fast" : "")
+     << "`. Every image with a multi-tag fix; on the same images, the dual fix of every pair of the tags in view "
+     << "alone. Errors against the true pose.\n\n| method | fixes | RMS position (mm) | RMS heading (deg) |\n"
+     << "|---|---|---|---|\n";
+  for (const MultitagRow& r : summary->multitag) {
+    md << "| " << r.method << " | " << r.fixes << " | " << Fixed(r.rms_position_m * 1e3, 1) << " | "
+       << Fixed(r.rms_yaw_deg, 3) << " |\n";
+  }
+  md << "\n## Findings\n\n";
+  for (const std::string& f : summary->findings) md << "- " << f << "\n";
+  md << "\n## Figures\n\n![position](fig10_position.png)\n\n![heading](fig10_heading.png)\n";
+  WriteStringAtomically((out / "results.md").string(), md.str());
+  summary->files.push_back("results.md");
+}
+
+}  // namespace twintag::experiments

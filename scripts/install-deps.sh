@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libceres-dev libpcl-dev liboctomap-dev libapriltag-dev
   libopencv-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox chromium
+  gnuplot-nox chromium python3
 )
 
 missing=()

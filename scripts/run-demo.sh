@@ -4,7 +4,8 @@
 # (2D graph SLAM), survey the tags into a tag database, then replay the
 # recording through the localizer (dual-tag start-up, AMCL tracking) on that
 # map and database, scoring it against the simulator's ground truth moved
-# into the map's frame. Prints where everything is and the key figures.
+# into the map's frame, and writes the run's HTML report and video. Prints
+# where everything is and the key figures.
 # Usage: scripts/run-demo.sh [TWINTAG_BINARY] [OUT_DIR]
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -19,7 +20,11 @@ mkdir -p "$out"
 "$twintag" coverage --map "$out/map/map.yaml" --tagdb "$out/tagdb.yaml" --dataset "$out/dataset" \
   --out "$out/coverage" | tee "$out/coverage.txt"
 "$twintag" localize "$out/dataset" --map "$out/map/map.yaml" --tagdb "$out/tagdb.yaml" --out "$out/run" \
-  --overwrite --align-truth --quiet | tee "$out/localize.txt"
+  --overwrite --align-truth --snapshots every:4 --quiet | tee "$out/localize.txt"
+"$twintag" report "$out/run" --out "$out/report.html" --video "$out/run.mp4"
+"$twintag" eval ate "$out/dataset/groundtruth.tum" "$out/map/trajectory.tum" --align se2 \
+  --json "$out/map_ate.json" > "$out/map_ate.txt"
+python3 "$root/bench/survey-accuracy" "$out/tagdb.yaml" "$out/dataset" "$out/run" > "$out/survey_accuracy.txt"
 figure() { grep -o "\"$1\": [^,}]*" "$out/run/summary.json" | head -1 | sed 's/.*: //'; }
 echo
 echo "demo outputs in $out:"
@@ -28,8 +33,11 @@ echo "  map/          map.yaml + map.pgm (nav2), map.bt (OctoMap), trajectory.tu
 echo "  tagdb.yaml    the surveyed tag database"
 echo "  validate.json the QA checks of map and tag database (validate.txt: the table)"
 echo "  coverage/     coverage.png + coverage.json: where a dual-tag start-up is possible"
-echo "  run/          the localization run: poses.tum, diagnostics.csv, tag_fixes.csv, summary.json"
+echo "  run/          the localization run: poses.tum, diagnostics.csv, tag_fixes.csv, summary.json, snapshots/"
+echo "  report.html   the run's report (open it in a browser); run.mp4: the particle cloud over the map"
 printf '\n%-36s %s\n' "figure" "value"
+printf '%-36s %s\n' "map trajectory ATE vs truth (m)" "$(grep -o '"rmse_m": [^,}]*' "$out/map_ate.json" | sed 's/.*: //')"
+printf '%-36s %s\n' "tag centres vs truth" "$(grep '^tags' "$out/survey_accuracy.txt" | sed 's/^tags [0-9]*: //')"
 printf '%-36s %s\n' "validation" "$(grep -o '^[A-Z]*: [0-9]* of [0-9]* checks failed' "$out/validate.txt")"
 printf '%-36s %s\n' "dual-tag start-up area (share)" "$(grep -o '"covered_share": [^,}]*' "$out/coverage/coverage.json" | sed 's/.*: //')"
 printf '%-36s %s\n' "time to first fix (s)" "$(figure time_to_first_fix_s)"

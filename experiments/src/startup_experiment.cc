@@ -29,24 +29,43 @@ constexpr double kCorrectM = 0.2;  // "Right": tracking within this of the truth
 struct MethodRun {
   report::RunFolder run;
   std::optional<double> convergence_s;
+  double max_error_after_m = 0.0;
   std::optional<double> first_sighting_s;
 };
 
-// First time from which the run tracks within kCorrectM of the truth until
-// the segment ends (the first kidnap, or the end of the recording).
-std::optional<double> ConvergenceTime(const report::RunFolder& run, const Recording& rec) {
-  const double segment_end = rec.kidnaps.empty() ? std::numeric_limits<double>::infinity() : rec.kidnaps.front().first;
-  std::optional<double> since;
+constexpr double kHoldS = 5.0;  // Converged: right for this long without a break.
+
+struct Convergence {
+  std::optional<double> t;  // Since the first scan.
+  double max_error_after_m = 0.0;  // Worst error from then to the end of the segment.
+};
+
+// First time from which the run tracks within kCorrectM of the truth for
+// kHoldS (or to the end of the segment: the first kidnap, or the end of the
+// recording); later excursions are kept as max_error_after_m, not hidden.
+Convergence ConvergenceOf(const report::RunFolder& run, const Recording& rec) {
+  const double segment_end =
+      rec.kidnaps.empty() ? std::numeric_limits<double>::infinity() : rec.kidnaps.front().first;
+  std::vector<std::pair<double, double>> errors;  // (t, error), inf when not tracking.
   for (const TimedPose2& p : run.poses) {
     if (p.t >= segment_end) break;
     const report::DiagnosticsRow* d = report::DiagnosticsAt(run.diagnostics, p.t);
     const std::optional<Pose2> gt = InterpolatePose(rec.truth, p.t);
-    const bool ok = d && d->state == "tracking" && gt && std::hypot(p.pose.x - gt->x, p.pose.y - gt->y) < kCorrectM;
-    if (ok && !since) since = p.t;
-    if (!ok) since.reset();
+    const bool tracking = d && d->state == "tracking" && gt;
+    errors.emplace_back(p.t, tracking ? std::hypot(p.pose.x - gt->x, p.pose.y - gt->y)
+                                      : std::numeric_limits<double>::infinity());
   }
-  if (!since) return std::nullopt;
-  return *since - rec.t0;
+  Convergence c;
+  for (size_t i = 0; i < errors.size() && !c.t; ++i) {
+    if (!(errors[i].second < kCorrectM)) continue;
+    bool holds = true;
+    for (size_t j = i; j < errors.size() && errors[j].first <= errors[i].first + kHoldS; ++j)
+      holds = holds && errors[j].second < kCorrectM;
+    if (!holds) continue;
+    c.t = errors[i].first - rec.t0;
+    for (size_t j = i; j < errors.size(); ++j) c.max_error_after_m = std::max(c.max_error_after_m, errors[j].second);
+  }
+  return c;
 }
 
 std::optional<double> FirstSighting(const report::RunFolder& run, const Recording& rec) {
@@ -64,6 +83,7 @@ void Accumulate(const MethodRun& m, const Recording& rec, StartupMethodResult* o
   if (m.convergence_s) {
     ++out->converged;
     out->convergence_s.push_back(*m.convergence_s);
+    out->max_error_after_m.push_back(m.max_error_after_m);
   }
   if (m.first_sighting_s) out->first_sighting_s.push_back(*m.first_sighting_s);
   out->peak_particles_mean += m.run.figures.peak_particles;
@@ -162,7 +182,10 @@ std::vector<unsigned char> SnapshotPanel(const report::RunFolder& run, const Rec
 std::string Summary(const StartupMethodResult& r) {
   std::ostringstream out;
   out << "| " << r.method << " | " << r.converged << "/" << r.runs << " | " << Fixed(Median(r.convergence_s), 1)
-      << " | " << Fixed(Median(r.first_sighting_s), 1) << " | " << Fixed(r.peak_particles_mean, 0) << " |";
+      << " | " << Fixed(Median(r.first_sighting_s), 1) << " | "
+      << (r.max_error_after_m.empty() ? std::string("-")
+                                      : Fixed(*std::max_element(r.max_error_after_m.begin(), r.max_error_after_m.end()), 3))
+      << " | " << Fixed(r.peak_particles_mean, 0) << " |";
   if (r.kidnaps > 0) out << " " << r.kidnaps_recovered << "/" << r.kidnaps << " |";
   return out.str();
 }
@@ -196,8 +219,10 @@ void RunStartupExperiment(const ExperimentOptions& options, const std::string& s
       request.tagdb_path = tags ? (fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string() : "";
       request.init = *localization::ParseInitMode(tags ? "tags" : "global");
       request.out_dir = (seed_dir / method->method).string();
-      MethodRun m{Localize(request), {}, {}};
-      m.convergence_s = ConvergenceTime(m.run, rec);
+      MethodRun m{Localize(request), {}, 0.0, {}};
+      const Convergence c = ConvergenceOf(m.run, rec);
+      m.convergence_s = c.t;
+      m.max_error_after_m = c.max_error_after_m;
       m.first_sighting_s = FirstSighting(m.run, rec);
       Accumulate(m, rec, method);
       // A kidnap is recovered when the run is right again after the put-down.
@@ -283,8 +308,10 @@ void RunStartupExperiment(const ExperimentOptions& options, const std::string& s
      << "(uniform cloud, 500-2000 particles, KLD), proposed = `--init tags` (dual-tag fix, small cloud). "
      << "Path points are the waypoints where the robot stops (truth/stops.csv), scored just before it leaves. "
      << "Right = tracking within " << kCorrectM << " m of the truth.\n\n"
-     << "| method | converged | median convergence (s) | median first tag-pair sighting (s) | mean peak particles |"
-     << (classic.kidnaps > 0 ? " kidnaps recovered |" : "") << "\n|---|---|---|---|---|" << (classic.kidnaps > 0 ? "---|" : "")
+     << "Converged = right for " << kHoldS << " s without a break (before the first kidnap); the worst error after "
+     << "convergence is shown, not hidden.\n\n"
+     << "| method | converged | median convergence (s) | median first tag-pair sighting (s) | worst error after convergence (m) | mean peak particles |"
+     << (classic.kidnaps > 0 ? " kidnaps recovered |" : "") << "\n|---|---|---|---|---|---|" << (classic.kidnaps > 0 ? "---|" : "")
      << "\n"
      << Summary(classic) << "\n"
      << Summary(proposed) << "\n\n"

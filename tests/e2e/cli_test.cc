@@ -136,6 +136,24 @@ TEST(Cli, LocalizeSnapshotsAndEvalAte) {
   EXPECT_EQ(
       RunCommand(Twintag() + " eval ate " + (dir / "missing.tum") + " " + (dir / "run/poses.tum")).exit_code,
       2);
+
+  // The report of that run: a GIF of the cloud; bad options exit 2, no output.
+  const RunResult gif = RunCommand(Twintag() + " report " + (dir / "run") + " --video " + (dir / "run.gif"));
+  ASSERT_EQ(gif.exit_code, 0) << gif.output;
+  EXPECT_EQ(ReadText(dir / "run.gif").substr(0, 6), "GIF89a");
+  EXPECT_EQ(RunCommand(Twintag() + " report " + (dir / "run")).exit_code, 2);  // Nothing to write.
+  EXPECT_EQ(RunCommand(Twintag() + " report " + (dir / "run") + " --video " + (dir / "x.mkv")).exit_code, 2);
+  EXPECT_EQ(RunCommand(Twintag() + " report " + (dir / "run") + " --out " + (dir / "r.html") +
+                       " --clouds-at 1,abc")
+                .exit_code,
+            2);
+  const RunResult missing = RunCommand(Twintag() + " report " + (dir / "nope") + " --out " + (dir / "r.html"));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("nope"), std::string::npos) << missing.output;
+  EXPECT_FALSE(fs::exists(dir / "r.html"));
+  EXPECT_EQ(RunCommand(Twintag() + " experiment kitchen --out " + (dir / "ex")).exit_code, 2);
+  EXPECT_EQ(RunCommand(Twintag() + " experiment trap --seeds 0 --out " + (dir / "ex")).exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir / "ex"));
 }
 
 // QA after commissioning: survey (on the true trajectory), validate with and
@@ -218,6 +236,11 @@ TEST(Cli, ReadmeDemoRunsTheWholePipeline) {
   const std::string summary = ReadText(dir / "factory/run/summary.json");
   EXPECT_NE(summary.find("\"first_fix_error_m\""), std::string::npos);
   EXPECT_GT(ReadTum(dir / "factory/run/poses.tum").size(), 1000u);
+  // The run's report and video, and the figures table's map and tag rows.
+  EXPECT_NE(ReadText(dir / "factory/report.html").find("data:image/png;base64,"), std::string::npos);
+  EXPECT_GT(fs::file_size(dir / "factory/run.mp4"), 1000u);
+  EXPECT_NE(r.output.find("map trajectory ATE"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("centre RMS"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -48,8 +48,9 @@ struct PathPointResult {
 struct StartupMethodResult {
   std::string method;  // classic | proposed
   int runs = 0;
-  int converged = 0;                             // Before the first kidnap (or the end).
+  int converged = 0;  // Right (tracking, < 0.2 m) for 5 s without a break, before the first kidnap.
   std::vector<double> convergence_s;             // Per converged run, since the first scan.
+  std::vector<double> max_error_after_m;         // Per converged run: worst error after converging.
   std::vector<double> first_sighting_s;          // First dual/multi-tag fix, per run that had one.
   std::vector<PathPointResult> path_points;
   double peak_particles_mean = 0.0;

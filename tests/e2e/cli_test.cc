@@ -127,6 +127,10 @@ TEST(Cli, LocalizeSnapshotsAndEvalAte) {
                        (dir / "bad") + " --snapshots every:0 --init global")
                 .exit_code,
             2);
+  EXPECT_EQ(RunCommand(Twintag() + " localize " + data + " --map " + data + "/truth/map.yaml --out " +
+                       (dir / "bad") + " --snapshots at:1,abc --init global")
+                .exit_code,
+            2);
   const RunResult no_tags =
       RunCommand(Twintag() + " localize " + data + " --map " + data + "/truth/map.yaml --out " +
                  (dir / "bad"));  // --init tags by default, no tag database.

@@ -42,6 +42,10 @@ int RunMap(int argc, char** argv) {
                 s.local_matches_fallback);
     std::printf("  loop closures: %d searches, %d found, %d rejected after optimisation; %d optimisations\n",
                 s.loop_searches, s.loops_found, s.loops_rejected, s.optimizations);
+    if (s.injected_wrong > 0) {
+      std::printf("  robustness study: %d wrong closures injected, %d of them rejected\n", s.injected_wrong,
+                  s.injected_wrong_rejected);
+    }
     std::printf("  map %d x %d cells at %.3f m (%ld occupied, %ld free), octree %.1f MB, export %.1f s\n",
                 exported.width, exported.height, export_options.resolution_m, exported.occupied_cells,
                 exported.free_cells, exported.octree_memory_mb, exported.seconds);

@@ -1,6 +1,7 @@
 #include "twintag/mapping/map_builder.h"
 
 #include <algorithm>
+#include <random>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -30,6 +31,8 @@ std::string MapBuilderOptions::Check() const {
   }
   if (!(loop_reject_sigmas > 0.0)) return "loop_reject_sigmas must be > 0";
   if (matcher_cache_size < 1) return "matcher_cache_size must be >= 1";
+  if (wrong_closures.count < 0) return "wrong_closures.count must be >= 0";
+  if (!(wrong_closures.offset_m >= 0.0)) return "wrong_closures.offset must be >= 0";
   return "";
 }
 
@@ -179,6 +182,16 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
     global_from_local = global[last_node] * local[last_node].inverse();
   };
 
+  // Robustness studies: the nodes that get a wrong closure, chosen up front.
+  std::mt19937_64 wrong_rng(options.wrong_closures.seed);
+  std::vector<int> wrong_at;
+  if (options.wrong_closures.count > 0 && n > options.loop_min_node_gap + 1) {
+    std::uniform_int_distribution<int> node(options.loop_min_node_gap, n - 1);
+    for (int k = 0; k < options.wrong_closures.count; ++k) wrong_at.push_back(node(wrong_rng));
+    std::sort(wrong_at.begin(), wrong_at.end());
+  }
+  size_t next_wrong = 0;
+
   for (int i = 0; i < n; ++i) {
     const FilteredScan& scan = result.scans[i];
     // Front end: predict with odometry, match against the older active submap.
@@ -300,6 +313,26 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
         ++loops_since_optimization;
       }
     }
+    while (next_wrong < wrong_at.size() && wrong_at[next_wrong] == i) {
+      ++next_wrong;
+      std::uniform_int_distribution<int> older(0, i - options.loop_min_node_gap);
+      std::uniform_real_distribution<double> unit(-1.0, 1.0);
+      const int j = older(wrong_rng);
+      const double direction = 3.14159265358979323846 * unit(wrong_rng);
+      PoseGraphEdge edge;
+      edge.kind = PoseGraphEdge::Kind::kLoop;
+      edge.from = j;
+      edge.to = i;
+      edge.from_T_to = global[j].inverse() * global[i] *
+                       Pose2(options.wrong_closures.offset_m * std::cos(direction),
+                             options.wrong_closures.offset_m * std::sin(direction), 0.3 * unit(wrong_rng));
+      edge.sigma_translation_m = options.loop_sigma_translation_m;
+      edge.sigma_rotation_rad = options.loop_sigma_rotation_rad;
+      add_edge(edge, static_cast<int>(result.loop_closures.size()));
+      result.loop_closures.push_back({i, j, 1.0, false, true});
+      ++result.summary.injected_wrong;
+      ++loops_since_optimization;
+    }
     if (loops_since_optimization > 0 && (i + 1) % options.optimize_every_n_nodes == 0) {
       optimize(i, options.pose_graph.max_iterations);
       loops_since_optimization = 0;
@@ -308,6 +341,8 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
   }
   optimize(n - 1, 4 * options.pose_graph.max_iterations);
 
+  for (const LoopClosure& lc : result.loop_closures)
+    result.summary.injected_wrong_rejected += lc.injected && lc.rejected;
   result.trajectory.reserve(n);
   for (int i = 0; i < n; ++i) result.trajectory.push_back({dataset.scans[i].t, global[i]});
   result.summary.nodes = n;

@@ -13,6 +13,7 @@
 #include "testing/temp_dir.h"
 #include "twintag/common/errors.h"
 #include "twintag/mapping/carmen_import.h"
+#include "twintag/mapping/map_comparison.h"
 #include "twintag/mapping/map_export.h"
 #include "twintag/mapping/map_io.h"
 #include "twintag/mapping/relations.h"
@@ -31,6 +32,7 @@ using twintag::testing::TempDir;
 constexpr double kMaxRelativeErrorM = 0.07;
 constexpr double kMaxAbsoluteErrorM = 0.10;     // Anywhere on the run, map frame aligned at the start.
 constexpr double kMinOccupiedPrecision = 0.95;  // Occupied cells within 0.10 m of a true wall.
+constexpr double kMinOccupiedRecall = 0.95;     // Seen true walls within 0.10 m of an occupied cell.
 
 TEST(MapBuilder, MapsASimulatedFactoryRun) {
   TempDir dir;
@@ -82,26 +84,76 @@ TEST(MapBuilder, MapsASimulatedFactoryRun) {
   const OccupancyGrid map = ReadMap(dir / "map/map.yaml");
   EXPECT_EQ(map.width(), exported.width);
   const OccupancyGrid truth_map = ReadMap(dir / "dataset/truth/map.yaml");
-  long occupied = 0, near_truth = 0;
-  for (int row = 0; row < map.height(); ++row) {
-    for (int col = 0; col < map.width(); ++col) {
-      if (!map.IsOccupied(col, row)) continue;
-      ++occupied;
-      const Eigen::Vector2d in_world = world_from_map * map.CenterOf(col, row);
-      bool found = false;
-      for (int dy = -2; dy <= 2 && !found; ++dy) {
-        for (int dx = -2; dx <= 2 && !found; ++dx) {
-          const Eigen::Vector2i c = truth_map.CellOf(in_world + Eigen::Vector2d(dx, dy) * 0.05);
-          found = truth_map.InBounds(c.x(), c.y()) && truth_map.IsOccupied(c.x(), c.y());
-        }
-      }
-      near_truth += found;
-    }
-  }
-  ASSERT_GT(occupied, 500);
-  const double precision = static_cast<double>(near_truth) / occupied;
-  std::printf("occupied-cell precision %.3f (%ld cells)\n", precision, occupied);
-  EXPECT_GE(precision, kMinOccupiedPrecision);
+  const MapComparison c = CompareMaps(map, truth_map, world_from_map, dataset.info.laser, dataset.scans, truth,
+                                      MapComparisonOptions());
+  std::printf("occupied-cell precision %.3f (%ld cells), recall %.3f (%ld observed true cells)\n", c.precision,
+              c.map_occupied, c.recall, c.truth_observed);
+  ASSERT_GT(c.map_occupied, 500);
+  EXPECT_GE(c.precision, kMinOccupiedPrecision);
+  EXPECT_GE(c.recall, kMinOccupiedRecall);
+  // The comparison can fail: the same map 0.3 m off in x and y matches little of the truth.
+  const MapComparison shifted = CompareMaps(map, truth_map, world_from_map * Pose2(0.3, 0.3, 0.0),
+                                            dataset.info.laser, dataset.scans, truth, MapComparisonOptions());
+  std::printf("shifted 0.3 m: precision %.3f, recall %.3f\n", shifted.precision, shifted.recall);
+  EXPECT_LT(shifted.precision, 0.6);
+  EXPECT_LT(shifted.recall, 0.6);
+}
+
+// The omni robot of the trap world (fast variant): same targets. Measured
+// precision 0.986, recall 0.986, trajectory ATE 4 mm (`twintag eval map`).
+TEST(MapBuilder, MapsASimulatedOmniTrapRun) {
+  TempDir dir;
+  sim::SimulateOptions simulate;
+  simulate.world_file = SourceDir() + "/data/worlds/trap.yaml";
+  simulate.variant = "fast";
+  simulate.out_dir = dir / "dataset";
+  simulate.render_images = false;
+  simulate.progress = false;
+  sim::RunSimulation(simulate);
+  const Dataset dataset = Dataset::Load(dir / "dataset");
+  ASSERT_EQ(dataset.info.drive, DriveType::kOmni);
+  const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
+  WriteMapFolder(dir / "map", dataset, result, MapExportOptions());
+  std::vector<TimedPose2> truth;
+  for (const TimedPose3& p : *dataset.groundtruth) truth.push_back({p.t, Pose2::FromIsometry3(p.pose)});
+  const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
+  double worst = 0.0;
+  for (const TimedPose2& p : result.trajectory)
+    worst = std::max(worst, (InterpolatePose(truth, p.t)->translation() - (world_from_map * p.pose).translation()).norm());
+  const MapComparison c = CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"),
+                                      world_from_map, dataset.info.laser, dataset.scans, truth,
+                                      MapComparisonOptions());
+  std::printf("omni trap: worst absolute error %.3f m, precision %.3f, recall %.3f\n", worst, c.precision, c.recall);
+  EXPECT_LT(worst, kMaxAbsoluteErrorM);
+  EXPECT_GE(c.precision, kMinOccupiedPrecision);
+  EXPECT_GE(c.recall, kMinOccupiedRecall);
+}
+
+// Confident wrong closures (1 m off, up to 0.3 rad) between random nodes: the
+// back end must drop them and keep the map. Measured on this run: 50 of 50
+// rejected, map identical to the run without them (bench/wrong-closures).
+TEST(MapBuilder, WrongClosuresAreRejectedAndLeaveTheMap) {
+  TempDir dir;
+  sim::SimulateOptions simulate;
+  simulate.world_file = SourceDir() + "/data/worlds/factory.yaml";
+  simulate.variant = "fast";
+  simulate.out_dir = dir / "dataset";
+  simulate.render_images = false;
+  simulate.progress = false;
+  sim::RunSimulation(simulate);
+  const Dataset dataset = Dataset::Load(dir / "dataset");
+  MapBuilderOptions options;
+  options.wrong_closures.count = 50;
+  const MapBuildResult result = BuildMap(dataset, options);
+  EXPECT_EQ(result.summary.injected_wrong, 50);
+  EXPECT_EQ(result.summary.injected_wrong_rejected, 50);
+  std::vector<TimedPose2> truth;
+  for (const TimedPose3& p : *dataset.groundtruth) truth.push_back({p.t, Pose2::FromIsometry3(p.pose)});
+  const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
+  double worst = 0.0;
+  for (const TimedPose2& p : result.trajectory)
+    worst = std::max(worst, (InterpolatePose(truth, p.t)->translation() - (world_from_map * p.pose).translation()).norm());
+  EXPECT_LT(worst, kMaxAbsoluteErrorM);
 }
 
 // The real MIT CSAIL log against the benchmark relations. Measured 0.0384 m

@@ -1,0 +1,38 @@
+#pragma once
+// A built map against a reference map of the same place (the simulator's
+// truth/map.pgm): occupied-cell precision (map walls near a true wall) and
+// recall (true walls the recording saw that are in the map), at a distance
+// tolerance, after moving the map into the reference frame.
+
+#include <vector>
+
+#include "twintag/common/dataset.h"
+#include "twintag/common/trajectory.h"
+#include "twintag/mapping/occupancy_grid.h"
+
+namespace twintag::mapping {
+
+struct MapComparisonOptions {
+  double tolerance_m = 0.10;
+  std::string Check() const;
+};
+
+struct MapComparison {
+  long map_occupied = 0;       // Occupied cells of the built map.
+  long map_near_truth = 0;     // ...within tolerance of an occupied reference cell.
+  long truth_observed = 0;     // Reference cells hit by the recording's beams, from the true poses.
+  long truth_in_map = 0;       // ...within tolerance of an occupied cell of the built map.
+  double precision = 0.0;
+  double recall = 0.0;
+};
+
+// `truth_from_map` moves map-frame points into the reference frame (a SLAM
+// map starts wherever the robot did). Recall counts only the reference walls
+// the scans actually hit: every beam endpoint of `scans`, placed with the
+// ground-truth pose at the scan's time, marks the reference cell it lands in
+// (a wall the laser never saw cannot be in any map).
+MapComparison CompareMaps(const OccupancyGrid& map, const OccupancyGrid& truth, const Pose2& truth_from_map,
+                          const LaserSpec& laser, const std::vector<Scan>& scans,
+                          const std::vector<TimedPose2>& ground_truth, const MapComparisonOptions& options);
+
+}  // namespace twintag::mapping

@@ -1,6 +1,7 @@
 #include "twintag/report/run_folder.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -73,7 +74,8 @@ std::vector<int> ParseIds(const CsvReader& csv, size_t column) {
   std::string token;
   while (in >> token) {
     double v = 0.0;
-    if (!ParseDouble(token, &v) || v != static_cast<int>(v)) csv.Fail(column, "'" + token + "' is not a tag id");
+    if (!ParseDouble(token, &v) || !(v >= 0 && v <= 1e6) || v != std::floor(v))
+      csv.Fail(column, "'" + token + "' is not a tag id");
     ids.push_back(static_cast<int>(v));
   }
   return ids;
@@ -94,7 +96,10 @@ RunFolder ReadRunFolder(const std::string& dir) {
   while (diagnostics.Next()) {
     DiagnosticsRow r;
     r.t = diagnostics.Timestamp(0);
-    r.particles = static_cast<int>(diagnostics.Double(1));
+    const double particles = diagnostics.Double(1);
+    if (!(particles >= 0 && particles <= 1e8) || particles != std::floor(particles))
+      diagnostics.Fail(1, "particle count must be a whole number >= 0");
+    r.particles = static_cast<int>(particles);
     r.var_x = diagnostics.Double(2);
     r.var_y = diagnostics.Double(3);
     r.var_yaw = diagnostics.Double(4);

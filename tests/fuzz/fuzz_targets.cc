@@ -14,6 +14,7 @@
 #include "twintag/mapping/carmen_import.h"
 #include "twintag/mapping/map_io.h"
 #include "twintag/mapping/relations.h"
+#include "twintag/report/run_folder.h"
 #include "twintag/sim/world.h"
 #include "twintag/tagdb/tag_database.h"
 
@@ -148,6 +149,30 @@ void AmclParamsFile(const uint8_t* d, size_t n) {
   ExpectOnlyInputErrors([&] { localization::ReadAmclParams(path); });
 }
 
+// A localize run folder read back by the report: the first byte picks the
+// file that gets the fuzzed bytes, the others stay valid.
+void RunFolderFiles(const uint8_t* d, size_t n) {
+  if (n == 0) return;
+  const fs::path dir = Scratch() / "run";
+  fs::create_directories(dir / "snapshots");
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+  };
+  write("summary.json",
+        "{\"format\": \"twintag-run\", \"version\": 1, \"tag_fixes\": {\"ok\": 1}, \"update_ms\": {\"median\": 1}}");
+  write("poses.tum", "0.5 1 2 0 0 0 0 1\n");
+  write("diagnostics.csv", "t,particles,var_x,var_y,var_yaw,state,init_source\n0.5,10,0.1,0.1,0.01,tracking,tags\n");
+  write("tag_fixes.csv", "t,method,status,decision,x,y,yaw,tags,fit,reason\n0.5,dual,ok,initialized,1,2,0,1 2,0.9,\n");
+  write("snapshots/update_000001.csv", "# t=0.5\nx,y,yaw,weight\n1,2,0,0.1\n");
+  static const char* kFiles[] = {"summary.json", "diagnostics.csv", "tag_fixes.csv", "poses.tum",
+                                 "snapshots/update_000001.csv"};
+  write(kFiles[d[0] % 5], std::string(reinterpret_cast<const char*>(d + 1), n - 1));
+  ExpectOnlyInputErrors([&] {
+    const report::RunFolder run = report::ReadRunFolder(dir.string());
+    for (const report::SnapshotFile& f : run.snapshots) report::ReadSnapshot(f.path);
+  });
+}
+
 }  // namespace
 
 const std::vector<NamedTarget>& AllTargets() {
@@ -159,6 +184,7 @@ const std::vector<NamedTarget>& AllTargets() {
       {"carmen", &Carmen},        {"tum", &Tum},
       {"relations", &Relations},  {"amcl_params", &AmclParamsFile},
       {"pairs", &PairsFile},      {"validate_options", &ValidateOptionsFile},
+      {"run_folder", &RunFolderFiles},
   };
   return targets;
 }

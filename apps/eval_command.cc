@@ -3,12 +3,12 @@
 
 #include "commands.h"
 #include "twintag/common/atomic_output.h"
+#include "twintag/common/dataset.h"
 #include "twintag/common/trajectory.h"
 #include "twintag/localization/ate.h"
 #include "twintag/mapping/map_comparison.h"
 #include "twintag/mapping/map_io.h"
 #include "twintag/mapping/relations.h"
-#include "twintag/common/dataset.h"
 
 namespace twintag::apps {
 
@@ -36,8 +36,10 @@ int RunEval(int argc, char** argv) {
       "map", "a built map against the simulator's truth map: occupied-cell precision and recall");
   std::string map_dir, dataset_dir, map_json;
   mapping::MapComparisonOptions map_options;
-  map->add_option("mapdir", map_dir, "map folder written by twintag map (map.yaml, trajectory.tum)")->required();
-  map->add_option("--dataset", dataset_dir, "the simulated dataset it was built from (groundtruth.tum, truth/map.yaml)")
+  map->add_option("mapdir", map_dir, "map folder written by twintag map (map.yaml, trajectory.tum)")
+      ->required();
+  map->add_option("--dataset", dataset_dir,
+                  "the simulated dataset it was built from (groundtruth.tum, truth/map.yaml)")
       ->required();
   map->add_option("--tolerance", map_options.tolerance_m, "distance tolerance in m (default 0.10)");
   map->add_option("--json", map_json, "also write the result as JSON to this file");
@@ -76,7 +78,8 @@ int RunEval(int argc, char** argv) {
   if (map->parsed()) {
     return GuardedRun("eval map", [&]() {
       const Dataset dataset = Dataset::Load(dataset_dir);
-      if (!dataset.groundtruth) throw InputError({dataset_dir, 0, "groundtruth.tum"}, "the dataset has no ground truth");
+      if (!dataset.groundtruth)
+        throw InputError({dataset_dir, 0, "groundtruth.tum"}, "the dataset has no ground truth");
       const auto truth = localization::ToPose2(*dataset.groundtruth);
       const std::string trajectory_path = map_dir + "/trajectory.tum";
       // The map frame is wherever the robot started: the trajectory's rigid
@@ -90,10 +93,11 @@ int RunEval(int argc, char** argv) {
       }
       const mapping::OccupancyGrid built = mapping::ReadMap(map_dir + "/map.yaml");
       const mapping::OccupancyGrid reference = mapping::ReadMap(dataset.PathOf("truth/map.yaml"));
-      const mapping::MapComparison c = mapping::CompareMaps(built, reference, fit.truth_from_estimate,
-                                                            dataset.info.laser, dataset.scans, truth, map_options);
+      const mapping::MapComparison c = mapping::CompareMaps(
+          built, reference, fit.truth_from_estimate, dataset.info.laser, dataset.scans, truth, map_options);
       std::printf("map   %s against %s, tolerance %.2f m (trajectory ATE after alignment %.4f m)\n",
-                  map_dir.c_str(), dataset.PathOf("truth/map.yaml").c_str(), map_options.tolerance_m, fit.rmse_m);
+                  map_dir.c_str(), dataset.PathOf("truth/map.yaml").c_str(), map_options.tolerance_m,
+                  fit.rmse_m);
       std::printf("precision %.4f (%ld of %ld occupied map cells near a true wall)\n", c.precision,
                   c.map_near_truth, c.map_occupied);
       std::printf("recall    %.4f (%ld of %ld true wall cells the scans hit are in the map)\n", c.recall,
@@ -102,7 +106,8 @@ int RunEval(int argc, char** argv) {
       std::snprintf(json, sizeof(json),
                     "{\"tolerance_m\": %.3f, \"precision\": %.6f, \"recall\": %.6f, \"map_occupied\": %ld, "
                     "\"truth_observed\": %ld, \"trajectory_ate_m\": %.6f}",
-                    map_options.tolerance_m, c.precision, c.recall, c.map_occupied, c.truth_observed, fit.rmse_m);
+                    map_options.tolerance_m, c.precision, c.recall, c.map_occupied, c.truth_observed,
+                    fit.rmse_m);
       std::printf("%s\n", json);
       if (!map_json.empty()) WriteStringAtomically(map_json, std::string(json) + "\n");
       return kExitOk;

@@ -7,9 +7,10 @@
 namespace twintag::apps {
 
 int RunExperimentCommand(int argc, char** argv) {
-  CLI::App app{"Reproduce one of the paper's experiments on the bundled worlds: factory, trap (Section 4.3), "
-               "distance (4.4), multitag (Fig. 10)",
-               "twintag experiment"};
+  CLI::App app{
+      "Reproduce one of the paper's experiments on the bundled worlds: factory, trap (Section 4.3), "
+      "distance (4.4), multitag (Fig. 10)",
+      "twintag experiment"};
   experiments::ExperimentOptions options;
   bool quiet = false;
   app.add_option("name", options.name, "factory | trap | distance | multitag")->required();
@@ -29,8 +30,9 @@ int RunExperimentCommand(int argc, char** argv) {
     options.progress = !quiet;
     const experiments::ExperimentSummary s = experiments::RunExperiment(options);
     std::printf("experiment %s: %s in %.0f s\n", options.name.c_str(),
-                s.status == experiments::ExperimentStatus::kReproduced ? "the paper's result is reproduced"
-                                                                        : "the paper's result is NOT reproduced",
+                s.status == experiments::ExperimentStatus::kReproduced
+                    ? "the paper's result is reproduced"
+                    : "the paper's result is NOT reproduced",
                 s.wall_time_s);
     for (const std::string& f : s.findings) std::printf("  %s\n", f.c_str());
     std::printf("wrote %s/results.md and %zu files\n", options.out_dir.c_str(), s.files.size());

@@ -1,10 +1,8 @@
 #include <CLI/CLI.hpp>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <sstream>
 
 #include "commands.h"
+#include "time_list.h"
 #include "twintag/localization/localize_job.h"
 
 namespace twintag::apps {
@@ -22,7 +20,9 @@ int RunLocalize(int argc, char** argv) {
   app.add_option("--init", init, "tags (default) | global | pose:X,Y,YAW (radians)");
   app.add_option("--params", options.params_path, "AMCL parameters (nav2 amcl.yaml names)");
   app.add_option("--seed", options.seed, "random seed (default 1)");
-  app.add_option("--snapshots", snapshots, "every:N writes the particles every N filter updates; at:T1,T2,... after the first scan at or after each time (dataset seconds)");
+  app.add_option("--snapshots", snapshots,
+                 "every:N writes the particles every N filter updates; at:T1,T2,... after the first scan at "
+                 "or after each time (dataset seconds)");
   app.add_option("--threads", options.threads, "tag detection threads (default: all cores)");
   app.add_option("--decimate", options.detector.decimate, "AprilTag quad_decimate (default 1)");
   app.add_flag("--align-truth", options.align_truth_to_map,
@@ -40,22 +40,15 @@ int RunLocalize(int argc, char** argv) {
     if (!mode) throw InputError({"", 0, "--init"}, "'" + init + "' is not tags, global or pose:X,Y,YAW");
     options.init = *mode;
     if (snapshots.rfind("at:", 0) == 0) {
-      std::stringstream list(snapshots.substr(3));
-      std::string item;
-      while (std::getline(list, item, ',')) {
-        char* end = nullptr;
-        const double t = std::strtod(item.c_str(), &end);
-        if (item.empty() || *end != '\0' || !std::isfinite(t)) {
-          throw InputError({"", 0, "--snapshots"}, "'" + item + "' in '" + snapshots + "' is not a time in seconds");
-        }
-        options.snapshot_times.push_back(t);
-      }
-      if (options.snapshot_times.empty()) throw InputError({"", 0, "--snapshots"}, "at: needs at least one time");
+      options.snapshot_times = ParseTimeList(snapshots.substr(3), "--snapshots");
+      if (options.snapshot_times.empty())
+        throw InputError({"", 0, "--snapshots"}, "at: needs at least one time");
     } else if (!snapshots.empty()) {
       int every = 0;
       char tail = 0;
       if (std::sscanf(snapshots.c_str(), "every:%d%c", &every, &tail) != 1 || every < 1) {
-        throw InputError({"", 0, "--snapshots"}, "'" + snapshots + "' is not every:N with N >= 1 or at:T1,T2,...");
+        throw InputError({"", 0, "--snapshots"},
+                         "'" + snapshots + "' is not every:N with N >= 1 or at:T1,T2,...");
       }
       options.snapshot_every = every;
     }

@@ -1,10 +1,8 @@
 #include <CLI/CLI.hpp>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <sstream>
 
 #include "commands.h"
+#include "time_list.h"
 #include "twintag/report/run_report.h"
 
 namespace twintag::apps {
@@ -22,7 +20,8 @@ int RunReport(int argc, char** argv) {
   app.add_option("--map", options.map_yaml, "map.yaml (default: the run's)");
   app.add_option("--tagdb", options.tagdb_path, "tag database (default: the run's)");
   app.add_option("--clouds-at", at, "T1,T2,...: show the particle snapshots nearest these times (dataset s)");
-  app.add_option("--clouds", options.max_clouds, "how many particle clouds when --clouds-at is not given (6)");
+  app.add_option("--clouds", options.max_clouds,
+                 "how many particle clouds when --clouds-at is not given (6)");
   app.add_option("--fps", options.video_fps, "video frames per second (8)");
   app.add_flag("--quiet", quiet, "no summary output");
   try {
@@ -31,23 +30,14 @@ int RunReport(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
   return GuardedRun("report", [&]() {
-    std::stringstream list(at);
-    std::string item;
-    while (std::getline(list, item, ',')) {
-      char* end = nullptr;
-      const double t = std::strtod(item.c_str(), &end);
-      if (item.empty() || *end != '\0' || !std::isfinite(t))
-        throw InputError({"", 0, "--clouds-at"}, "'" + item + "' is not a time in seconds");
-      options.cloud_times.push_back(t);
-    }
-    if (const std::string problem = options.Check(); !problem.empty())
-      throw InputError({"", 0, ""}, problem);
+    options.cloud_times = ParseTimeList(at, "--clouds-at");
+    if (const std::string problem = options.Check(); !problem.empty()) throw InputError({"", 0, ""}, problem);
     const report::ReportSummary s = report::WriteRunReport(options);
     for (const std::string& w : s.warnings) std::fprintf(stderr, "twintag report: warning: %s\n", w.c_str());
     if (!quiet) {
       if (!options.html_path.empty()) {
-        std::printf("wrote %s: %d plots, %d pictures (%d particle clouds)\n", options.html_path.c_str(), s.plots,
-                    s.pictures, s.clouds);
+        std::printf("wrote %s: %d plots, %d pictures (%d particle clouds)\n", options.html_path.c_str(),
+                    s.plots, s.pictures, s.clouds);
       }
       if (!options.video_path.empty())
         std::printf("wrote %s: %d frames\n", options.video_path.c_str(), s.video_frames);

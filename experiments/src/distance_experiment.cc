@@ -32,8 +32,9 @@ const PathStop* StopAt(const Recording& rec, double t) {
   return nullptr;
 }
 
-report::PlotSpec DistancePlot(const std::map<std::pair<std::string, int>, Errors>& cells, const std::string& title,
-                              const std::string& y_label, std::vector<double> Errors::*field, double scale,
+report::PlotSpec DistancePlot(const std::map<std::pair<std::string, int>, Errors>& cells,
+                              const std::string& title, const std::string& y_label,
+                              std::vector<double> Errors::*field, double scale,
                               const std::vector<std::string>& methods) {
   report::PlotSpec spec;
   spec.title = title;
@@ -71,15 +72,8 @@ void RunDistanceExperiment(const ExperimentOptions& options, const std::string& 
     const Eigen::Vector3d camera_in_base = info.camera->base_from_camera.translation();
     const std::string tags_path = (fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string();
     const tagdb::TagDatabase truth_tags = tagdb::ReadTagDatabase(tags_path);
-    LocalizeRequest request;
-    request.dataset_dir = rec.dataset_dir;
-    request.map_yaml = (fs::path(rec.dataset_dir) / "truth" / "map.yaml").string();
-    request.tagdb_path = tags_path;
-    request.init = *localization::ParseInitMode("tags");
-    request.out_dir = (seed_dir / "run").string();
-    request.seed = static_cast<uint64_t>(seed);
-    request.threads = options.threads;
-    const report::RunFolder run = Localize(request);
+    const report::RunFolder run =
+        Localize(TruthRequest(rec, "tags", (seed_dir / "run").string(), seed, options.threads));
     for (const report::FixRow& f : run.fixes) {
       const bool single = f.method == "single" && f.decision == "baseline";
       const bool dual = f.method == "dual" && f.decision != "baseline";
@@ -113,19 +107,23 @@ void RunDistanceExperiment(const ExperimentOptions& options, const std::string& 
     summary->distance.push_back(row);
   }
   const std::vector<std::string> both = {"single", "dual"};
-  PlotInto(DistancePlot(cells, "Fig. 19a: RMS error in x against distance", "RMS x error (mm)", &Errors::x, 1e3, both),
+  PlotInto(DistancePlot(cells, "Fig. 19a: RMS error in x against distance", "RMS x error (mm)", &Errors::x,
+                        1e3, both),
            staging_dir, "fig19a_x", &summary->files);
-  PlotInto(DistancePlot(cells, "Fig. 19b: RMS error in y against distance", "RMS y error (mm)", &Errors::y, 1e3, both),
+  PlotInto(DistancePlot(cells, "Fig. 19b: RMS error in y against distance", "RMS y error (mm)", &Errors::y,
+                        1e3, both),
            staging_dir, "fig19b_y", &summary->files);
-  PlotInto(DistancePlot(cells, "Fig. 19c: RMS robot heading error against distance", "RMS heading error (deg)",
-                        &Errors::yaw_deg, 1.0, both),
+  PlotInto(DistancePlot(cells, "Fig. 19c: RMS robot heading error against distance",
+                        "RMS heading error (deg)", &Errors::yaw_deg, 1.0, both),
            staging_dir, "fig19c_rotation", &summary->files);
-  PlotInto(DistancePlot(cells, "Fig. 19d: RMS rotation error of the tag itself (what the single-tag fix inherits)",
-                        "RMS tag rotation error (deg)", &Errors::yaw_deg, 1.0, {"single"}),
-           staging_dir, "fig19d_tag_rotation", &summary->files);
+  PlotInto(
+      DistancePlot(cells, "Fig. 19d: RMS rotation error of the tag itself (what the single-tag fix inherits)",
+                   "RMS tag rotation error (deg)", &Errors::yaw_deg, 1.0, {"single"}),
+      staging_dir, "fig19d_tag_rotation", &summary->files);
 
   // Qualitative result: dual-tag error grows less with distance than single-tag.
-  const auto position = [&](const std::string& method, bool nearest) -> std::optional<std::pair<int, double>> {
+  const auto position = [&](const std::string& method,
+                            bool nearest) -> std::optional<std::pair<int, double>> {
     std::optional<std::pair<int, double>> best;
     for (const DistanceRow& r : summary->distance) {
       if (r.method != method) continue;
@@ -141,9 +139,10 @@ void RunDistanceExperiment(const ExperimentOptions& options, const std::string& 
   if (holds) {
     const double single_growth = sf->second - sn->second, dual_growth = df->second - dn->second;
     holds = dual_growth < single_growth;
-    finding << "dual-tag position error grows less with distance than single-tag: dual " << Fixed(dn->second * 1e3, 1)
-            << " mm at " << dn->first << " m -> " << Fixed(df->second * 1e3, 1) << " mm at " << df->first
-            << " m; single " << Fixed(sn->second * 1e3, 1) << " -> " << Fixed(sf->second * 1e3, 1) << " mm";
+    finding << "dual-tag position error grows less with distance than single-tag: dual "
+            << Fixed(dn->second * 1e3, 1) << " mm at " << dn->first << " m -> " << Fixed(df->second * 1e3, 1)
+            << " mm at " << df->first << " m; single " << Fixed(sn->second * 1e3, 1) << " -> "
+            << Fixed(sf->second * 1e3, 1) << " mm";
   } else {
     finding << "dual- and single-tag fixes were not both taken at two distances";
   }
@@ -151,17 +150,21 @@ void RunDistanceExperiment(const ExperimentOptions& options, const std::string& 
   if (!holds) summary->status = ExperimentStatus::kNotReproduced;
 
   std::ostringstream md;
-  md << "# Experiment distance" << (options.fast ? " (fast)" : "") << ": single- vs dual-tag fix against distance\n\n"
+  md << "# Experiment distance" << (options.fast ? " (fast)" : "")
+     << ": single- vs dual-tag fix against distance\n\n"
      << "Command: `twintag experiment distance --seeds " << options.seeds << (options.fast ? " --fast" : "")
-     << "`. Every tag fix taken while the robot stands (truth/stops.csv), against the true pose; distance = camera "
-     << "to the tag (single) or to the pair's midpoint (dual), rounded to a metre. Single = the tag's full measured "
+     << "`. Every tag fix taken while the robot stands (truth/stops.csv), against the true pose; distance = "
+        "camera "
+     << "to the tag (single) or to the pair's midpoint (dual), rounded to a metre. Single = the tag's full "
+        "measured "
      << "pose (the paper's eq. 15); dual = the two tag positions only (eqs. 5-12).\n\n"
-     << "| method | distance (m) | fixes | RMS x (mm) | RMS y (mm) | RMS heading (deg) | RMS tag rotation (deg) |\n"
+     << "| method | distance (m) | fixes | RMS x (mm) | RMS y (mm) | RMS heading (deg) | RMS tag rotation "
+        "(deg) |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const DistanceRow& r : summary->distance) {
-    md << "| " << r.method << " | " << r.distance_m << " | " << r.fixes << " | " << Fixed(r.rms_x_m * 1e3, 1) << " | "
-       << Fixed(r.rms_y_m * 1e3, 1) << " | " << Fixed(r.rms_yaw_deg, 2) << " | " << Fixed(r.rms_tag_rotation_deg, 2)
-       << " |\n";
+    md << "| " << r.method << " | " << r.distance_m << " | " << r.fixes << " | " << Fixed(r.rms_x_m * 1e3, 1)
+       << " | " << Fixed(r.rms_y_m * 1e3, 1) << " | " << Fixed(r.rms_yaw_deg, 2) << " | "
+       << Fixed(r.rms_tag_rotation_deg, 2) << " |\n";
   }
   md << "\n## Findings\n\n";
   for (const std::string& f : summary->findings) md << "- " << f << "\n";

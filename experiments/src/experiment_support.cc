@@ -45,7 +45,8 @@ Recording Simulate(const ExperimentOptions& options, const std::string& world_fi
   const fs::path dir(dataset_dir);
   for (const TimedPose3& p : ReadTum((dir / "groundtruth.tum").string()))
     r.truth.push_back({p.t, Pose2::FromIsometry3(p.pose)});
-  CsvReader stops((dir / "truth" / "stops.csv").string(), {"waypoint", "t_arrive", "t_leave", "x", "y", "yaw"});
+  CsvReader stops((dir / "truth" / "stops.csv").string(),
+                  {"waypoint", "t_arrive", "t_leave", "x", "y", "yaw"});
   while (stops.Next()) {
     r.stops.push_back({static_cast<int>(stops.Double(0)), stops.Double(1), stops.Double(2),
                        Pose2(stops.Double(3), stops.Double(4), stops.Double(5))});
@@ -72,6 +73,19 @@ report::RunFolder Localize(const LocalizeRequest& request) {
   return report::ReadRunFolder(request.out_dir);
 }
 
+LocalizeRequest TruthRequest(const Recording& rec, const std::string& init, const std::string& out_dir,
+                             int seed, int threads) {
+  LocalizeRequest request;
+  request.dataset_dir = rec.dataset_dir;
+  request.map_yaml = (fs::path(rec.dataset_dir) / "truth" / "map.yaml").string();
+  request.tagdb_path = init == "tags" ? (fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string() : "";
+  request.init = *localization::ParseInitMode(init);
+  request.out_dir = out_dir;
+  request.seed = static_cast<uint64_t>(seed);
+  request.threads = threads;
+  return request;
+}
+
 std::optional<double> PositionErrorAt(const report::RunFolder& run, const std::vector<TimedPose2>& truth,
                                       double t) {
   const auto it = std::upper_bound(run.poses.begin(), run.poses.end(), t,
@@ -86,7 +100,8 @@ std::optional<double> PositionErrorAt(const report::RunFolder& run, const std::v
 
 void PlotInto(const report::PlotSpec& spec, const std::string& dir, const std::string& name,
               std::vector<std::string>* files) {
-  report::RenderPlot(spec, (fs::path(dir) / (name + ".png")).string(), (fs::path(dir) / (name + ".svg")).string());
+  report::RenderPlot(spec, (fs::path(dir) / (name + ".png")).string(),
+                     (fs::path(dir) / (name + ".svg")).string());
   files->push_back(name + ".png");
   files->push_back(name + ".svg");
 }

@@ -47,6 +47,10 @@ struct LocalizeRequest {
   int threads = 0;
 };
 report::RunFolder Localize(const LocalizeRequest& request);
+// Localize on the recording's own truth map (and truth tags with init
+// "tags"); the experiments isolate the localizer from map and survey errors.
+LocalizeRequest TruthRequest(const Recording& rec, const std::string& init, const std::string& out_dir,
+                             int seed, int threads);
 
 // Error of the run's estimate at t (the last pose at or before t, within
 // 0.5 s); nullopt when the run had no estimate then.

@@ -37,15 +37,8 @@ void RunMultitagExperiment(const ExperimentOptions& options, const std::string& 
     fs::create_directories(seed_dir);
     if (options.progress) std::fprintf(stderr, "experiment multitag: seed %d of %d\n", seed, options.seeds);
     const Recording rec = Simulate(options, world, seed, (seed_dir / "dataset").string());
-    LocalizeRequest request;
-    request.dataset_dir = rec.dataset_dir;
-    request.map_yaml = (fs::path(rec.dataset_dir) / "truth" / "map.yaml").string();
-    request.tagdb_path = (fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string();
-    request.init = *localization::ParseInitMode("tags");
-    request.out_dir = (seed_dir / "run").string();
-    request.seed = static_cast<uint64_t>(seed);
-    request.threads = options.threads;
-    const report::RunFolder run = Localize(request);
+    const report::RunFolder run =
+        Localize(TruthRequest(rec, "tags", (seed_dir / "run").string(), seed, options.threads));
     // Rows of one image share its timestamp; the fix the localizer used is
     // written after the pair baselines.
     std::map<double, std::vector<const report::FixRow*>> by_image;
@@ -60,7 +53,9 @@ void RunMultitagExperiment(const ExperimentOptions& options, const std::string& 
       const std::optional<Pose2> gt = InterpolatePose(rec.truth, t);
       if (!gt) continue;
       const auto error = [&](const report::FixRow& f) { return std::hypot(f.x - gt->x, f.y - gt->y); };
-      const auto yaw_error = [&](const report::FixRow& f) { return NormalizeAngle(f.yaw - gt->yaw) * kRadToDeg; };
+      const auto yaw_error = [&](const report::FixRow& f) {
+        return NormalizeAngle(f.yaw - gt->yaw) * kRadToDeg;
+      };
       Errors& m = by_method["least squares (all tags in view)"];
       m.position_m.push_back(error(*multi));
       m.yaw_deg.push_back(yaw_error(*multi));
@@ -116,16 +111,19 @@ void RunMultitagExperiment(const ExperimentOptions& options, const std::string& 
   const bool holds = multi_rms < best_pair_rms;
   std::ostringstream finding;
   finding << "least squares over all tags in view beats every pair alone: RMS " << Fixed(multi_rms * 1e3, 1)
-          << " mm vs best pair " << Fixed(best_pair_rms * 1e3, 1) << " mm (median pair " << Fixed(median_pair * 1e3, 1)
+          << " mm vs best pair " << Fixed(best_pair_rms * 1e3, 1) << " mm (median pair "
+          << Fixed(median_pair * 1e3, 1)
           << " mm; per image, least squares minus the best pair of that image: median "
           << Fixed(Median(multi_minus_best_pair) * 1e3, 1) << " mm)";
   summary->findings.push_back((holds ? "holds: " : "DOES NOT HOLD: ") + finding.str());
   if (!holds) summary->status = ExperimentStatus::kNotReproduced;
 
   std::ostringstream md;
-  md << "# Experiment multitag" << (options.fast ? " (fast)" : "") << ": least squares over 3+ tags vs each pair\n\n"
+  md << "# Experiment multitag" << (options.fast ? " (fast)" : "")
+     << ": least squares over 3+ tags vs each pair\n\n"
      << "Command: `twintag experiment multitag --seeds " << options.seeds << (options.fast ? " --fast" : "")
-     << "`. Every image with a multi-tag fix; on the same images, the dual fix of every pair of the tags in view "
+     << "`. Every image with a multi-tag fix; on the same images, the dual fix of every pair of the tags in "
+        "view "
      << "alone. Errors against the true pose.\n\n| method | fixes | RMS position (mm) | RMS heading (deg) |\n"
      << "|---|---|---|---|\n";
   for (const MultitagRow& r : summary->multitag) {

@@ -36,7 +36,7 @@ struct MethodRun {
 constexpr double kHoldS = 5.0;  // Converged: right for this long without a break.
 
 struct Convergence {
-  std::optional<double> t;  // Since the first scan.
+  std::optional<double> t;         // Since the first scan.
   double max_error_after_m = 0.0;  // Worst error from then to the end of the segment.
 };
 
@@ -63,7 +63,8 @@ Convergence ConvergenceOf(const report::RunFolder& run, const Recording& rec) {
       holds = holds && errors[j].second < kCorrectM;
     if (!holds) continue;
     c.t = errors[i].first - rec.t0;
-    for (size_t j = i; j < errors.size(); ++j) c.max_error_after_m = std::max(c.max_error_after_m, errors[j].second);
+    for (size_t j = i; j < errors.size(); ++j)
+      c.max_error_after_m = std::max(c.max_error_after_m, errors[j].second);
   }
   return c;
 }
@@ -140,7 +141,8 @@ report::PlotSpec PathPointPlot(const std::vector<StartupMethodResult>& methods, 
     spec.series.push_back(s);
   }
   if (!methods.empty()) {
-    for (size_t i = 0; i < methods.front().path_points.size(); ++i) spec.x_categories.push_back("P" + std::to_string(i + 1));
+    for (size_t i = 0; i < methods.front().path_points.size(); ++i)
+      spec.x_categories.push_back("P" + std::to_string(i + 1));
   }
   if (log_y) spec.y_range = std::make_pair(1e-6, 1e3);
   return spec;
@@ -181,10 +183,11 @@ std::vector<unsigned char> SnapshotPanel(const report::RunFolder& run, const Rec
 
 std::string Summary(const StartupMethodResult& r) {
   std::ostringstream out;
-  out << "| " << r.method << " | " << r.converged << "/" << r.runs << " | " << Fixed(Median(r.convergence_s), 1)
-      << " | " << Fixed(Median(r.first_sighting_s), 1) << " | "
-      << (r.max_error_after_m.empty() ? std::string("-")
-                                      : Fixed(*std::max_element(r.max_error_after_m.begin(), r.max_error_after_m.end()), 3))
+  out << "| " << r.method << " | " << r.converged << "/" << r.runs << " | "
+      << Fixed(Median(r.convergence_s), 1) << " | " << Fixed(Median(r.first_sighting_s), 1) << " | "
+      << (r.max_error_after_m.empty()
+              ? std::string("-")
+              : Fixed(*std::max_element(r.max_error_after_m.begin(), r.max_error_after_m.end()), 3))
       << " | " << Fixed(r.peak_particles_mean, 0) << " |";
   if (r.kidnaps > 0) out << " " << r.kidnaps_recovered << "/" << r.kidnaps << " |";
   return out.str();
@@ -203,22 +206,16 @@ void RunStartupExperiment(const ExperimentOptions& options, const std::string& s
   for (int seed = 1; seed <= options.seeds; ++seed) {
     const fs::path seed_dir = out / ("seed_" + std::to_string(seed));
     fs::create_directories(seed_dir);
-    if (options.progress) std::fprintf(stderr, "experiment %s: seed %d of %d\n", options.name.c_str(), seed, options.seeds);
+    if (options.progress)
+      std::fprintf(stderr, "experiment %s: seed %d of %d\n", options.name.c_str(), seed, options.seeds);
     const Recording rec = Simulate(options, world, seed, (seed_dir / "dataset").string());
     std::vector<double> snapshot_times;
     for (const PathStop& s : rec.stops) snapshot_times.push_back(ScoreTime(s));
-    LocalizeRequest request;
-    request.dataset_dir = rec.dataset_dir;
-    request.map_yaml = (fs::path(rec.dataset_dir) / "truth" / "map.yaml").string();
-    request.snapshot_times = snapshot_times;
-    request.snapshot_every = seed == 1 ? 4 : 0;  // Seed 1 also feeds the report's video and clouds.
-    request.seed = static_cast<uint64_t>(seed);
-    request.threads = options.threads;
     for (StartupMethodResult* method : {&classic, &proposed}) {
-      const bool tags = method == &proposed;
-      request.tagdb_path = tags ? (fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string() : "";
-      request.init = *localization::ParseInitMode(tags ? "tags" : "global");
-      request.out_dir = (seed_dir / method->method).string();
+      LocalizeRequest request = TruthRequest(rec, method == &proposed ? "tags" : "global",
+                                             (seed_dir / method->method).string(), seed, options.threads);
+      request.snapshot_times = snapshot_times;
+      request.snapshot_every = seed == 1 ? 4 : 0;  // Seed 1 also feeds the report's video and clouds.
       MethodRun m{Localize(request), {}, 0.0, {}};
       const Convergence c = ConvergenceOf(m.run, rec);
       m.convergence_s = c.t;
@@ -232,7 +229,8 @@ void RunStartupExperiment(const ExperimentOptions& options, const std::string& s
           if (p.t < kidnap.second) continue;
           const std::optional<Pose2> gt = InterpolatePose(rec.truth, p.t);
           const report::DiagnosticsRow* d = report::DiagnosticsAt(m.run.diagnostics, p.t);
-          if (gt && d && d->state == "tracking" && std::hypot(p.pose.x - gt->x, p.pose.y - gt->y) < kCorrectM) {
+          if (gt && d && d->state == "tracking" &&
+              std::hypot(p.pose.x - gt->x, p.pose.y - gt->y) < kCorrectM) {
             ++method->kidnaps_recovered;
             break;
           }
@@ -243,7 +241,8 @@ void RunStartupExperiment(const ExperimentOptions& options, const std::string& s
         const tagdb::TagDatabase truth_tags =
             tagdb::ReadTagDatabase((fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string());
         const std::string name = "fig_snapshots_" + method->method + ".png";
-        report::WriteBytesAtomically((out / name).string(), SnapshotPanel(m.run, rec, grid, &truth_tags, method->method));
+        report::WriteBytesAtomically((out / name).string(),
+                                     SnapshotPanel(m.run, rec, grid, &truth_tags, method->method));
         summary->files.push_back(name);
         report::ReportOptions r;
         r.run_dir = request.out_dir;
@@ -260,11 +259,11 @@ void RunStartupExperiment(const ExperimentOptions& options, const std::string& s
   Finish(&proposed);
   const std::vector<StartupMethodResult> methods = {classic, proposed};
   const std::string world_title = options.name + (options.fast ? " (fast)" : "");
-  PlotInto(PathPointPlot(methods, world_title + ": particle variance in x per path point (Figs. 14/17)", "var x (m^2)",
-                         &PathPointResult::var_x, true),
+  PlotInto(PathPointPlot(methods, world_title + ": particle variance in x per path point (Figs. 14/17)",
+                         "var x (m^2)", &PathPointResult::var_x, true),
            staging_dir, "fig_variance_x", &summary->files);
-  PlotInto(PathPointPlot(methods, world_title + ": particle variance in y per path point (Figs. 14/17)", "var y (m^2)",
-                         &PathPointResult::var_y, true),
+  PlotInto(PathPointPlot(methods, world_title + ": particle variance in y per path point (Figs. 14/17)",
+                         "var y (m^2)", &PathPointResult::var_y, true),
            staging_dir, "fig_variance_y", &summary->files);
   PlotInto(PathPointPlot(methods, world_title + ": particles used per path point (Fig. 15)", "particles",
                          &PathPointResult::particles, false),
@@ -287,32 +286,38 @@ void RunStartupExperiment(const ExperimentOptions& options, const std::string& s
             std::to_string(proposed.runs) + " runs (classic " + std::to_string(classic.converged) + "/" +
             std::to_string(classic.runs) + ")");
   check(std::isfinite(proposed_convergence) && std::abs(proposed_convergence - first_sighting) < 1.0,
-        "proposed converges at the first tag-pair sighting: " + Fixed(proposed_convergence, 2) + " s vs sighting " +
-            Fixed(first_sighting, 2) + " s (median)");
+        "proposed converges at the first tag-pair sighting: " + Fixed(proposed_convergence, 2) +
+            " s vs sighting " + Fixed(first_sighting, 2) + " s (median)");
   check(!(classic.converged == classic.runs && Median(classic.convergence_s) <= proposed_convergence),
         "classic converges later or not at all: " +
             (classic.convergence_s.empty() ? std::string("never converged")
                                            : "median " + Fixed(Median(classic.convergence_s), 1) + " s in " +
                                                  std::to_string(classic.converged) + " runs"));
   check(proposed_p1.particles < classic_p1.particles,
-        "fewer particles at P1: " + Fixed(proposed_p1.particles, 0) + " vs classic " + Fixed(classic_p1.particles, 0));
+        "fewer particles at P1: " + Fixed(proposed_p1.particles, 0) + " vs classic " +
+            Fixed(classic_p1.particles, 0));
   check(proposed_p1.correct_share >= classic_p1.correct_share && proposed_p1.correct_share == 1.0,
         "right at P1: proposed in " + Fixed(100 * proposed_p1.correct_share, 0) + "% of seeds, classic in " +
-            Fixed(100 * classic_p1.correct_share, 0) + "% (classic P1 variance x " + Fixed(classic_p1.var_x, 3) +
-            " m^2, y " + Fixed(classic_p1.var_y, 3) + " m^2)");
+            Fixed(100 * classic_p1.correct_share, 0) + "% (classic P1 variance x " +
+            Fixed(classic_p1.var_x, 3) + " m^2, y " + Fixed(classic_p1.var_y, 3) + " m^2)");
 
   std::ostringstream md;
   md << "# Experiment " << world_title << ": classic AMCL vs dual-tag start-up\n\n"
-     << "Command: `twintag experiment " << options.name << " --seeds " << options.seeds << (options.fast ? " --fast" : "")
-     << "`. The same recording per seed, localized twice on the true map: classic = `--init global` without tags "
+     << "Command: `twintag experiment " << options.name << " --seeds " << options.seeds
+     << (options.fast ? " --fast" : "")
+     << "`. The same recording per seed, localized twice on the true map: classic = `--init global` without "
+        "tags "
      << "(uniform cloud, 500-2000 particles, KLD), proposed = `--init tags` (dual-tag fix, small cloud). "
-     << "Path points are the waypoints where the robot stops (truth/stops.csv), scored just before it leaves. "
+     << "Path points are the waypoints where the robot stops (truth/stops.csv), scored just before it "
+        "leaves. "
      << "Right = tracking within " << kCorrectM << " m of the truth.\n\n"
-     << "Converged = right for " << kHoldS << " s without a break (before the first kidnap); the worst error after "
+     << "Converged = right for " << kHoldS
+     << " s without a break (before the first kidnap); the worst error after "
      << "convergence is shown, not hidden.\n\n"
-     << "| method | converged | median convergence (s) | median first tag-pair sighting (s) | worst error after convergence (m) | mean peak particles |"
-     << (classic.kidnaps > 0 ? " kidnaps recovered |" : "") << "\n|---|---|---|---|---|---|" << (classic.kidnaps > 0 ? "---|" : "")
-     << "\n"
+     << "| method | converged | median convergence (s) | median first tag-pair sighting (s) | worst error "
+        "after convergence (m) | mean peak particles |"
+     << (classic.kidnaps > 0 ? " kidnaps recovered |" : "") << "\n|---|---|---|---|---|---|"
+     << (classic.kidnaps > 0 ? "---|" : "") << "\n"
      << Summary(classic) << "\n"
      << Summary(proposed) << "\n\n"
      << "Per path point (means over " << options.seeds << " seeds):\n\n"
@@ -322,11 +327,12 @@ void RunStartupExperiment(const ExperimentOptions& options, const std::string& s
     for (const StartupMethodResult* m : {&classic, &proposed}) {
       const PathPointResult& p = m->path_points[i];
       md << "| P" << i + 1 << " | " << Fixed(p.t_mean, 1) << " | " << m->method << " | " << Fixed(p.var_x, 4)
-         << " | " << Fixed(p.var_y, 4) << " | " << Fixed(p.particles, 0) << " | " << Fixed(p.error_m, 3) << " | "
-         << Fixed(100 * p.correct_share, 0) << "% |\n";
+         << " | " << Fixed(p.var_y, 4) << " | " << Fixed(p.particles, 0) << " | " << Fixed(p.error_m, 3)
+         << " | " << Fixed(100 * p.correct_share, 0) << "% |\n";
     }
   }
-  md << "\nError '-': at least one seed had no estimate there yet (classic still uninitialized).\n\n## Findings\n\n";
+  md << "\nError '-': at least one seed had no estimate there yet (classic still uninitialized).\n\n## "
+        "Findings\n\n";
   for (const std::string& f : summary->findings) md << "- " << f << "\n";
   md << "\n## Figures\n\n![particles at the path points, classic](fig_snapshots_classic.png)\n\n"
      << "![particles at the path points, proposed](fig_snapshots_proposed.png)\n\n"

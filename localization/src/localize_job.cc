@@ -186,8 +186,8 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
     WriteFileAtomically((staging / "snapshots" / name).string(), [&](std::ostream& s) {
       s << "# t=" << Fixed(t, 6) << "\nx,y,yaw,weight\n";
       for (const Particle& p : localizer.filter().particles()) {
-        s << Fixed(p.map_from_base.x, 4) << ',' << Fixed(p.map_from_base.y, 4) << ',' << Fixed(p.map_from_base.yaw, 4)
-          << ',' << p.weight << '\n';
+        s << Fixed(p.map_from_base.x, 4) << ',' << Fixed(p.map_from_base.y, 4) << ','
+          << Fixed(p.map_from_base.yaw, 4) << ',' << p.weight << '\n';
       }
     });
   };

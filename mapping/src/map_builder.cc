@@ -1,12 +1,12 @@
 #include "twintag/mapping/map_builder.h"
 
 #include <algorithm>
-#include <random>
 #include <chrono>
 #include <cmath>
 #include <deque>
 #include <list>
 #include <memory>
+#include <random>
 #include <unordered_map>
 
 #include "twintag/common/errors.h"

@@ -33,7 +33,8 @@ std::string MapComparisonOptions::Check() const {
 MapComparison CompareMaps(const OccupancyGrid& map, const OccupancyGrid& truth, const Pose2& truth_from_map,
                           const LaserSpec& laser, const std::vector<Scan>& scans,
                           const std::vector<TimedPose2>& ground_truth, const MapComparisonOptions& options) {
-  if (const std::string problem = options.Check(); !problem.empty()) throw InputError({"", 0, "tolerance"}, problem);
+  if (const std::string problem = options.Check(); !problem.empty())
+    throw InputError({"", 0, "tolerance"}, problem);
   MapComparison c;
   const Pose2 map_from_truth = truth_from_map.inverse();
   for (int row = 0; row < map.height(); ++row) {

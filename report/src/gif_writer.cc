@@ -70,8 +70,8 @@ GifWriter::GifWriter(std::ostream& out, int width, int height, int delay_centise
     out_.put(static_cast<char>(used ? b * 51 : 0));
   }
   // Loop forever (NETSCAPE2.0 application extension).
-  const char loop[] = {'\x21', '\xFF', '\x0B', 'N', 'E', 'T', 'S', 'C', 'A', 'P', 'E', '2', '.', '0',
-                       '\x03', '\x01', '\x00', '\x00', '\x00'};
+  const char loop[] = {'\x21', '\xFF', '\x0B', 'N', 'E',    'T',    'S',    'C',    'A',   'P',
+                       'E',    '2',    '.',    '0', '\x03', '\x01', '\x00', '\x00', '\x00'};
   out_.write(loop, sizeof(loop));
 }
 

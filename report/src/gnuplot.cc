@@ -44,7 +44,8 @@ std::string StyleOf(const PlotSeries& s) {
       with = "boxes fs solid 0.7";
       break;
   }
-  if (!s.y_error.empty()) with = s.style == PlotStyle::kBars ? "boxerrorbars fs solid 0.7" : "yerrorlines lw 2 pt 7 ps 0.9";
+  if (!s.y_error.empty())
+    with = s.style == PlotStyle::kBars ? "boxerrorbars fs solid 0.7" : "yerrorlines lw 2 pt 7 ps 0.9";
   if (!s.color.empty()) with += " lc rgb " + Quote(s.color);
   return with;
 }
@@ -128,7 +129,8 @@ void RenderPlot(const PlotSpec& spec, const std::string& png_path, const std::st
   if (const std::string problem = spec.Check(); !problem.empty())
     throw JobError("plot '" + spec.title + "': " + problem);
   std::string scratch_template = (fs::temp_directory_path() / "twintag-plot-XXXXXX").string();
-  if (!mkdtemp(scratch_template.data())) throw JobError("cannot make a scratch folder for plot " + spec.title);
+  if (!mkdtemp(scratch_template.data()))
+    throw JobError("cannot make a scratch folder for plot " + spec.title);
   const fs::path scratch = scratch_template;
   struct Cleanup {
     fs::path dir;

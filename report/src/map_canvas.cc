@@ -1,10 +1,10 @@
 #include "map_canvas.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <Eigen/Geometry>
 
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/errors.h"
@@ -76,8 +76,8 @@ void MapCanvas::DrawTags(const tagdb::TagDatabase& tags) {
     cv::circle(image_, c, 4, kTagColor, cv::FILLED, cv::LINE_AA);
     // The label goes on the free-space side (along the face normal).
     const cv::Point label = ToPixel(p.x() + 0.5 * normal.x(), p.y() + 0.5 * normal.y());
-    cv::putText(image_, std::to_string(t.id), label - cv::Point(8, -4), cv::FONT_HERSHEY_SIMPLEX, 0.4, kTagColor,
-                1, cv::LINE_AA);
+    cv::putText(image_, std::to_string(t.id), label - cv::Point(8, -4), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                kTagColor, 1, cv::LINE_AA);
   }
 }
 
@@ -87,10 +87,10 @@ void MapCanvas::DrawCaptionOn(cv::Mat& image, const std::string& text) {
   if (text.empty()) return;
   int baseline = 0;
   const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.55, 1, &baseline);
-  cv::rectangle(image, cv::Point(0, 0), cv::Point(size.width + 12, size.height + 14), cv::Scalar(255, 255, 255),
-                cv::FILLED);
-  cv::putText(image, text, cv::Point(6, size.height + 6), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1,
-              cv::LINE_AA);
+  cv::rectangle(image, cv::Point(0, 0), cv::Point(size.width + 12, size.height + 14),
+                cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::putText(image, text, cv::Point(6, size.height + 6), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0),
+              1, cv::LINE_AA);
 }
 
 void MapCanvas::DrawLayers(const MapLayers& layers) {

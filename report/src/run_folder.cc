@@ -23,7 +23,8 @@ std::optional<double> OptionalNumber(const nlohmann::json& j, const char* key) {
 
 void ReadSummary(const std::string& path, RunFolder* run) {
   std::ifstream in(path);
-  if (!in) throw InputError({path, 0, ""}, "cannot read the run summary (is this a twintag localize run folder?)");
+  if (!in)
+    throw InputError({path, 0, ""}, "cannot read the run summary (is this a twintag localize run folder?)");
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
@@ -132,7 +133,8 @@ RunFolder ReadRunFolder(const std::string& dir) {
       int update = 0;
       char tail = 0;
       const bool by_update = std::sscanf(name.c_str(), "update_%d.cs%c", &update, &tail) == 2 && tail == 'v';
-      const bool by_time = !by_update && std::sscanf(name.c_str(), "at_%d.cs%c", &update, &tail) == 2 && tail == 'v';
+      const bool by_time =
+          !by_update && std::sscanf(name.c_str(), "at_%d.cs%c", &update, &tail) == 2 && tail == 'v';
       if (!by_update && !by_time) continue;
       if (by_time) update = -1;  // Not a filter update; ordered by time below.
       std::ifstream in(entry.path());
@@ -166,7 +168,8 @@ std::vector<localization::Particle> ReadSnapshot(const std::string& path) {
     double v[4];
     if (f.size() != 4) throw InputError({path, number, ""}, "expected 4 fields");
     for (int i = 0; i < 4; ++i) {
-      if (!ParseDouble(f[i], &v[i])) throw InputError({path, number, ""}, "'" + std::string(f[i]) + "' is not a number");
+      if (!ParseDouble(f[i], &v[i]))
+        throw InputError({path, number, ""}, "'" + std::string(f[i]) + "' is not a number");
     }
     particles.push_back({Pose2(v[0], v[1], v[2]), v[3]});
   }

@@ -65,7 +65,9 @@ std::string Format(const char* format, double v) {
   return buffer;
 }
 
-std::string OrDash(const std::optional<double>& v, const char* format) { return v ? Format(format, *v) : "-"; }
+std::string OrDash(const std::optional<double>& v, const char* format) {
+  return v ? Format(format, *v) : "-";
+}
 
 Inputs ReadInputs(const ReportOptions& options, std::vector<std::string>* warnings) {
   Inputs in;
@@ -267,9 +269,10 @@ class ReportBuilder {
     if (s.empty()) return chosen;
     if (!options_.cloud_times.empty()) {
       for (double t : options_.cloud_times) {
-        const auto it = std::min_element(s.begin(), s.end(), [&](const SnapshotFile& a, const SnapshotFile& b) {
-          return std::abs(a.t - t) < std::abs(b.t - t);
-        });
+        const auto it =
+            std::min_element(s.begin(), s.end(), [&](const SnapshotFile& a, const SnapshotFile& b) {
+              return std::abs(a.t - t) < std::abs(b.t - t);
+            });
         chosen.push_back(&*it);
       }
     } else {
@@ -325,8 +328,8 @@ class ReportBuilder {
     }
     const size_t step = (all.size() + options_.max_video_frames - 1) / options_.max_video_frames;
     const std::string ext = fs::path(path).extension().string();
-    const std::string tmp = (fs::path(path).parent_path() / ("." + fs::path(path).stem().string() + ".tmp" + ext))
-                                .string();
+    const std::string tmp =
+        (fs::path(path).parent_path() / ("." + fs::path(path).stem().string() + ".tmp" + ext)).string();
     std::optional<cv::VideoWriter> video;
     std::ofstream gif_stream;
     std::optional<GifWriter> gif;
@@ -339,7 +342,8 @@ class ReportBuilder {
       canvas.DrawLayers(layers);
       cv::Mat frame = canvas.image();
       // Encoders want even sizes.
-      if (frame.cols % 2 || frame.rows % 2) frame = frame(cv::Rect(0, 0, frame.cols & ~1, frame.rows & ~1)).clone();
+      if (frame.cols % 2 || frame.rows % 2)
+        frame = frame(cv::Rect(0, 0, frame.cols & ~1, frame.rows & ~1)).clone();
       if (frames == 0) {
         size = frame.size();
         if (ext == ".gif") {
@@ -400,13 +404,16 @@ std::string FiguresTable(const Inputs& in) {
   };
   t << "<table class=\"figures\">\n";
   row("start-up", f.init);
-  row("first fix", f.time_to_first_fix_s ? Format("%.2f s after the first scan", *f.time_to_first_fix_s) : "never");
+  row("first fix",
+      f.time_to_first_fix_s ? Format("%.2f s after the first scan", *f.time_to_first_fix_s) : "never");
   if (f.first_fix_error_m)
-    row("first-fix error", Format("%.3f m", *f.first_fix_error_m) + Format(", %.2f deg", *f.first_fix_error_deg));
+    row("first-fix error",
+        Format("%.3f m", *f.first_fix_error_m) + Format(", %.2f deg", *f.first_fix_error_deg));
   row("ATE rmse / max", OrDash(f.ate_rmse_m, "%.3f m") + " / " + OrDash(f.ate_max_m, "%.3f m"));
   row("yaw rmse", OrDash(f.yaw_rmse_deg, "%.2f deg"));
   if (!in.truth.empty())
-    row("confidently wrong", Format("%.1f s", f.confidently_wrong_s) + Format(" of %.1f s tracking", f.tracking_s));
+    row("confidently wrong",
+        Format("%.1f s", f.confidently_wrong_s) + Format(" of %.1f s tracking", f.tracking_s));
   row("lost events", std::to_string(f.lost_events));
   row("re-localizations", std::to_string(f.relocalizations));
   row("tag fixes ok", std::to_string(f.fixes_ok) + " (" + std::to_string(f.detections) + " detections in " +
@@ -471,15 +478,19 @@ ReportSummary WriteRunReport(const ReportOptions& options) {
        << "figure img{max-width:100%;border:1px solid #ddd}.clouds figure img{width:440px}"
        << "figcaption{font-size:13px;color:#555}.warn{color:#a04000}\n</style></head>\n<body>\n"
        << "<h1>twintag localize run: " << Escape(options.run_dir) << "</h1>\n"
-       << "<p>dataset <code>" << Escape(options.dataset_dir.empty() ? in.run.dataset_dir : options.dataset_dir)
+       << "<p>dataset <code>"
+       << Escape(options.dataset_dir.empty() ? in.run.dataset_dir : options.dataset_dir)
        << "</code>, map <code>" << Escape(options.map_yaml.empty() ? in.run.map_yaml : options.map_yaml)
-       << "</code>, tags <code>" << Escape(options.tagdb_path.empty() ? in.run.tagdb_path : options.tagdb_path)
+       << "</code>, tags <code>"
+       << Escape(options.tagdb_path.empty() ? in.run.tagdb_path : options.tagdb_path)
        << "</code></p>\n<h2>Key figures</h2>\n"
        << FiguresTable(in);
-  for (const std::string& w : in.run.figures.warnings) html << "<p class=\"warn\">run warning: " << Escape(w) << "</p>\n";
+  for (const std::string& w : in.run.figures.warnings)
+    html << "<p class=\"warn\">run warning: " << Escape(w) << "</p>\n";
   for (const std::string& w : summary.warnings) html << "<p class=\"warn\">report: " << Escape(w) << "</p>\n";
   html << "<h2>Map</h2>\n" << Img(overview) << "<h2>Particle clouds</h2>\n<div class=\"clouds\">\n";
-  if (clouds.empty()) html << "<p>No particle snapshots in this run (localize with --snapshots every:N).</p>\n";
+  if (clouds.empty())
+    html << "<p>No particle snapshots in this run (localize with --snapshots every:N).</p>\n";
   for (const Picture& c : clouds) html << Img(c);
   html << "</div>\n<h2>Over time</h2>\n";
   for (const Picture& p : plots) html << Img(p);

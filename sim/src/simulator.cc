@@ -287,8 +287,8 @@ SimulationSummary RunSimulation(const SimulateOptions& options) {
     stream << "waypoint,t_arrive,t_leave,x,y,yaw\n";
     char buffer[160];
     for (const PathStop& p : truth.stops) {
-      std::snprintf(buffer, sizeof(buffer), "%d,%.6f,%.6f,%.4f,%.4f,%.5f\n", p.waypoint, p.t_arrive, p.t_leave,
-                    p.map_from_base.x, p.map_from_base.y, p.map_from_base.yaw);
+      std::snprintf(buffer, sizeof(buffer), "%d,%.6f,%.6f,%.4f,%.4f,%.5f\n", p.waypoint, p.t_arrive,
+                    p.t_leave, p.map_from_base.x, p.map_from_base.y, p.map_from_base.yaw);
       stream << buffer;
     }
   });

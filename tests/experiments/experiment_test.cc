@@ -2,6 +2,8 @@
 // The bounds are set from measured runs (seed 1, `twintag experiment NAME
 // --fast --seeds 1`) with margin; see the README's experiment tables.
 
+#include "twintag/experiments/experiment.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 
 #include "testing/temp_dir.h"
 #include "twintag/common/errors.h"
-#include "twintag/experiments/experiment.h"
 #include "twintag/report/gnuplot.h"
 
 namespace fs = std::filesystem;

@@ -159,10 +159,13 @@ void RunFolderFiles(const uint8_t* d, size_t n) {
     std::ofstream(dir / name, std::ios::binary) << text;
   };
   write("summary.json",
-        "{\"format\": \"twintag-run\", \"version\": 1, \"tag_fixes\": {\"ok\": 1}, \"update_ms\": {\"median\": 1}}");
+        "{\"format\": \"twintag-run\", \"version\": 1, \"tag_fixes\": {\"ok\": 1}, \"update_ms\": "
+        "{\"median\": 1}}");
   write("poses.tum", "0.5 1 2 0 0 0 0 1\n");
-  write("diagnostics.csv", "t,particles,var_x,var_y,var_yaw,state,init_source\n0.5,10,0.1,0.1,0.01,tracking,tags\n");
-  write("tag_fixes.csv", "t,method,status,decision,x,y,yaw,tags,fit,reason\n0.5,dual,ok,initialized,1,2,0,1 2,0.9,\n");
+  write("diagnostics.csv",
+        "t,particles,var_x,var_y,var_yaw,state,init_source\n0.5,10,0.1,0.1,0.01,tracking,tags\n");
+  write("tag_fixes.csv",
+        "t,method,status,decision,x,y,yaw,tags,fit,reason\n0.5,dual,ok,initialized,1,2,0,1 2,0.9,\n");
   write("snapshots/update_000001.csv", "# t=0.5\nx,y,yaw,weight\n1,2,0,0.1\n");
   static const char* kFiles[] = {"summary.json", "diagnostics.csv", "tag_fixes.csv", "poses.tum",
                                  "snapshots/update_000001.csv"};
@@ -177,13 +180,20 @@ void RunFolderFiles(const uint8_t* d, size_t n) {
 
 const std::vector<NamedTarget>& AllTargets() {
   static const std::vector<NamedTarget> targets = {
-      {"world", &World},          {"dataset_yaml", &DatasetYaml},
-      {"odom_csv", &OdomCsv},     {"scans_csv", &ScansCsv},
-      {"images_csv", &ImagesCsv}, {"camera_yaml", &CameraYaml},
-      {"tagdb", &TagDb},          {"map", &Map},
-      {"carmen", &Carmen},        {"tum", &Tum},
-      {"relations", &Relations},  {"amcl_params", &AmclParamsFile},
-      {"pairs", &PairsFile},      {"validate_options", &ValidateOptionsFile},
+      {"world", &World},
+      {"dataset_yaml", &DatasetYaml},
+      {"odom_csv", &OdomCsv},
+      {"scans_csv", &ScansCsv},
+      {"images_csv", &ImagesCsv},
+      {"camera_yaml", &CameraYaml},
+      {"tagdb", &TagDb},
+      {"map", &Map},
+      {"carmen", &Carmen},
+      {"tum", &Tum},
+      {"relations", &Relations},
+      {"amcl_params", &AmclParamsFile},
+      {"pairs", &PairsFile},
+      {"validate_options", &ValidateOptionsFile},
       {"run_folder", &RunFolderFiles},
   };
   return targets;

@@ -34,16 +34,38 @@ constexpr double kMaxAbsoluteErrorM = 0.10;     // Anywhere on the run, map fram
 constexpr double kMinOccupiedPrecision = 0.95;  // Occupied cells within 0.10 m of a true wall.
 constexpr double kMinOccupiedRecall = 0.95;     // Seen true walls within 0.10 m of an occupied cell.
 
-TEST(MapBuilder, MapsASimulatedFactoryRun) {
-  TempDir dir;
+// The fast variant of a bundled world, LiDAR and odometry only, in dir/dataset.
+Dataset SimulateFast(const std::string& world, const TempDir& dir) {
   sim::SimulateOptions simulate;
-  simulate.world_file = SourceDir() + "/data/worlds/factory.yaml";
+  simulate.world_file = SourceDir() + "/data/worlds/" + world + ".yaml";
   simulate.variant = "fast";
   simulate.out_dir = dir / "dataset";
   simulate.render_images = false;
   simulate.progress = false;
   sim::RunSimulation(simulate);
-  const Dataset dataset = Dataset::Load(dir / "dataset");
+  return Dataset::Load(dir / "dataset");
+}
+
+std::vector<TimedPose2> TruthOf(const Dataset& dataset) {
+  std::vector<TimedPose2> truth;
+  for (const TimedPose3& p : *dataset.groundtruth) truth.push_back({p.t, Pose2::FromIsometry3(p.pose)});
+  return truth;
+}
+
+// Worst distance between the trajectory (moved by world_from_map) and the truth.
+double WorstAbsoluteError(const MapBuildResult& result, const std::vector<TimedPose2>& truth,
+                          const Pose2& world_from_map) {
+  double worst = 0.0;
+  for (const TimedPose2& p : result.trajectory) {
+    worst = std::max(
+        worst, (InterpolatePose(truth, p.t)->translation() - (world_from_map * p.pose).translation()).norm());
+  }
+  return worst;
+}
+
+TEST(MapBuilder, MapsASimulatedFactoryRun) {
+  TempDir dir;
+  const Dataset dataset = SimulateFast("factory", dir);
   ASSERT_TRUE(dataset.groundtruth.has_value());
 
   const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
@@ -51,8 +73,7 @@ TEST(MapBuilder, MapsASimulatedFactoryRun) {
   EXPECT_GT(result.summary.local_matches_ok, 0.95 * dataset.scans.size());
 
   // Ground truth at the scan times, and the map frame (the first scan's pose).
-  std::vector<TimedPose2> truth;
-  for (const TimedPose3& p : *dataset.groundtruth) truth.push_back({p.t, Pose2::FromIsometry3(p.pose)});
+  const std::vector<TimedPose2> truth = TruthOf(dataset);
   const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
   double worst_absolute = 0.0, worst_relative = 0.0, worst_relative_t = 0.0;
   for (size_t i = 0; i < result.trajectory.size(); ++i) {
@@ -84,10 +105,10 @@ TEST(MapBuilder, MapsASimulatedFactoryRun) {
   const OccupancyGrid map = ReadMap(dir / "map/map.yaml");
   EXPECT_EQ(map.width(), exported.width);
   const OccupancyGrid truth_map = ReadMap(dir / "dataset/truth/map.yaml");
-  const MapComparison c = CompareMaps(map, truth_map, world_from_map, dataset.info.laser, dataset.scans, truth,
-                                      MapComparisonOptions());
-  std::printf("occupied-cell precision %.3f (%ld cells), recall %.3f (%ld observed true cells)\n", c.precision,
-              c.map_occupied, c.recall, c.truth_observed);
+  const MapComparison c = CompareMaps(map, truth_map, world_from_map, dataset.info.laser, dataset.scans,
+                                      truth, MapComparisonOptions());
+  std::printf("occupied-cell precision %.3f (%ld cells), recall %.3f (%ld observed true cells)\n",
+              c.precision, c.map_occupied, c.recall, c.truth_observed);
   ASSERT_GT(c.map_occupied, 500);
   EXPECT_GE(c.precision, kMinOccupiedPrecision);
   EXPECT_GE(c.recall, kMinOccupiedRecall);
@@ -103,27 +124,18 @@ TEST(MapBuilder, MapsASimulatedFactoryRun) {
 // precision 0.986, recall 0.986, trajectory ATE 4 mm (`twintag eval map`).
 TEST(MapBuilder, MapsASimulatedOmniTrapRun) {
   TempDir dir;
-  sim::SimulateOptions simulate;
-  simulate.world_file = SourceDir() + "/data/worlds/trap.yaml";
-  simulate.variant = "fast";
-  simulate.out_dir = dir / "dataset";
-  simulate.render_images = false;
-  simulate.progress = false;
-  sim::RunSimulation(simulate);
-  const Dataset dataset = Dataset::Load(dir / "dataset");
+  const Dataset dataset = SimulateFast("trap", dir);
   ASSERT_EQ(dataset.info.drive, DriveType::kOmni);
   const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
   WriteMapFolder(dir / "map", dataset, result, MapExportOptions());
-  std::vector<TimedPose2> truth;
-  for (const TimedPose3& p : *dataset.groundtruth) truth.push_back({p.t, Pose2::FromIsometry3(p.pose)});
+  const std::vector<TimedPose2> truth = TruthOf(dataset);
   const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
-  double worst = 0.0;
-  for (const TimedPose2& p : result.trajectory)
-    worst = std::max(worst, (InterpolatePose(truth, p.t)->translation() - (world_from_map * p.pose).translation()).norm());
-  const MapComparison c = CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"),
-                                      world_from_map, dataset.info.laser, dataset.scans, truth,
-                                      MapComparisonOptions());
-  std::printf("omni trap: worst absolute error %.3f m, precision %.3f, recall %.3f\n", worst, c.precision, c.recall);
+  const double worst = WorstAbsoluteError(result, truth, world_from_map);
+  const MapComparison c =
+      CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"), world_from_map,
+                  dataset.info.laser, dataset.scans, truth, MapComparisonOptions());
+  std::printf("omni trap: worst absolute error %.3f m, precision %.3f, recall %.3f\n", worst, c.precision,
+              c.recall);
   EXPECT_LT(worst, kMaxAbsoluteErrorM);
   EXPECT_GE(c.precision, kMinOccupiedPrecision);
   EXPECT_GE(c.recall, kMinOccupiedRecall);
@@ -134,26 +146,15 @@ TEST(MapBuilder, MapsASimulatedOmniTrapRun) {
 // rejected, map identical to the run without them (bench/wrong-closures).
 TEST(MapBuilder, WrongClosuresAreRejectedAndLeaveTheMap) {
   TempDir dir;
-  sim::SimulateOptions simulate;
-  simulate.world_file = SourceDir() + "/data/worlds/factory.yaml";
-  simulate.variant = "fast";
-  simulate.out_dir = dir / "dataset";
-  simulate.render_images = false;
-  simulate.progress = false;
-  sim::RunSimulation(simulate);
-  const Dataset dataset = Dataset::Load(dir / "dataset");
+  const Dataset dataset = SimulateFast("factory", dir);
   MapBuilderOptions options;
   options.wrong_closures.count = 50;
   const MapBuildResult result = BuildMap(dataset, options);
   EXPECT_EQ(result.summary.injected_wrong, 50);
   EXPECT_EQ(result.summary.injected_wrong_rejected, 50);
-  std::vector<TimedPose2> truth;
-  for (const TimedPose3& p : *dataset.groundtruth) truth.push_back({p.t, Pose2::FromIsometry3(p.pose)});
-  const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
-  double worst = 0.0;
-  for (const TimedPose2& p : result.trajectory)
-    worst = std::max(worst, (InterpolatePose(truth, p.t)->translation() - (world_from_map * p.pose).translation()).norm());
-  EXPECT_LT(worst, kMaxAbsoluteErrorM);
+  const std::vector<TimedPose2> truth = TruthOf(dataset);
+  EXPECT_LT(WorstAbsoluteError(result, truth, *InterpolatePose(truth, dataset.scans.front().t)),
+            kMaxAbsoluteErrorM);
 }
 
 // The real MIT CSAIL log against the benchmark relations. Measured 0.0384 m

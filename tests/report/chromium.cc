@@ -20,8 +20,8 @@ std::string DumpDom(const std::string& html_path, const std::string& profile_dir
                               " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
                               " --disable-background-networking --disable-component-update --disable-sync"
                               " --user-data-dir=" +
-                              profile_dir + " --dump-dom 'file://" + std::filesystem::absolute(html_path).string() +
-                              "' 2>/dev/null";
+                              profile_dir + " --dump-dom 'file://" +
+                              std::filesystem::absolute(html_path).string() + "' 2>/dev/null";
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
   if (!pipe) return "";
   std::string dom;

@@ -111,8 +111,9 @@ TEST(GifWriter, RoundTripsEveryPixelThroughAnIndependentDecoder) {
       for (int x = 0; x < w; ++x) {
         uint8_t* p = &frames[f][(static_cast<size_t>(y) * w + x) * 3];
         for (int c = 0; c < 3; ++c) {
-          p[c] = y < h / 3 ? static_cast<uint8_t>(rng()) : y < 2 * h / 3 ? static_cast<uint8_t>(200 * f)
-                                                                         : static_cast<uint8_t>((x + c * 40) % 256);
+          p[c] = y < h / 3       ? static_cast<uint8_t>(rng())
+                 : y < 2 * h / 3 ? static_cast<uint8_t>(200 * f)
+                                 : static_cast<uint8_t>((x + c * 40) % 256);
         }
       }
     }

@@ -25,7 +25,8 @@ namespace {
 bool HasGnuplot() { return !report::GnuplotVersion().empty(); }
 
 TEST(Gnuplot, RendersPngAndSvg) {
-  if (!HasGnuplot()) GTEST_SKIP() << "gnuplot is not installed (scripts/install-deps.sh installs gnuplot-nox)";
+  if (!HasGnuplot())
+    GTEST_SKIP() << "gnuplot is not installed (scripts/install-deps.sh installs gnuplot-nox)";
   TempDir dir;
   report::PlotSpec spec;
   spec.title = "a 'quoted' title";
@@ -138,7 +139,8 @@ TEST_F(RunReport, BadOptionsAndMissingInputs) {
 }
 
 TEST_F(RunReport, HtmlRendersInChromiumWithEveryPicture) {
-  if (!HasGnuplot()) GTEST_SKIP() << "gnuplot is not installed (scripts/install-deps.sh installs gnuplot-nox)";
+  if (!HasGnuplot())
+    GTEST_SKIP() << "gnuplot is not installed (scripts/install-deps.sh installs gnuplot-nox)";
   TempDir out;
   report::ReportOptions o = Options();
   o.html_path = out / "report.html";
@@ -156,8 +158,10 @@ TEST_F(RunReport, HtmlRendersInChromiumWithEveryPicture) {
     GTEST_SKIP() << "chromium is not installed (scripts/install-deps.sh installs it)";
   const std::string dom = twintag::testing::DumpDom(o.html_path, out / "profile");
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(dom, m, std::regex("id=\"render-check\" data-images=\"(\\d+)\" data-loaded=\"(\\d+)\" "
-                                                   "data-errors=\"(\\d+)\"")))
+  ASSERT_TRUE(
+      std::regex_search(dom, m,
+                        std::regex("id=\"render-check\" data-images=\"(\\d+)\" data-loaded=\"(\\d+)\" "
+                                   "data-errors=\"(\\d+)\"")))
       << dom.substr(0, 400);
   EXPECT_EQ(m[1], m[2]) << "pictures that did not decode";
   EXPECT_EQ(std::stoi(m[1]), s.pictures);
@@ -177,11 +181,12 @@ TEST_F(RunReport, GifDecodesInChromium) {
   if (twintag::testing::ChromiumPath().empty())
     GTEST_SKIP() << "chromium is not installed (scripts/install-deps.sh installs it)";
   // The browser's own decoder is the judge of the encoder.
-  twintag::testing::WriteText(out / "gif.html",
-                              "<html><body><img id=\"g\" src=\"run.gif\"><p id=\"r\"></p><script>"
-                              "window.addEventListener('load',function(){var g=document.getElementById('g');"
-                              "document.getElementById('r').dataset.size=g.naturalWidth+'x'+g.naturalHeight;});"
-                              "</script></body></html>");
+  twintag::testing::WriteText(
+      out / "gif.html",
+      "<html><body><img id=\"g\" src=\"run.gif\"><p id=\"r\"></p><script>"
+      "window.addEventListener('load',function(){var g=document.getElementById('g');"
+      "document.getElementById('r').dataset.size=g.naturalWidth+'x'+g.naturalHeight;});"
+      "</script></body></html>");
   const std::string dom = twintag::testing::DumpDom(out / "gif.html", out / "profile");
   std::smatch m;
   ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-size=\"(\\d+)x(\\d+)\""))) << dom.substr(0, 400);

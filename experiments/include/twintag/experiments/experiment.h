@@ -37,8 +37,8 @@ const std::vector<std::string>& ExperimentNames();
 // over the seeds.
 struct PathPointResult {
   int waypoint = 0;
-  double t_mean = 0.0;         // Time since the first scan.
-  double var_x = 0.0;          // Mean over seeds of the particle variance (m^2).
+  double t_mean = 0.0;  // Time since the first scan.
+  double var_x = 0.0;   // Mean over seeds of the particle variance (m^2).
   double var_y = 0.0;
   double particles = 0.0;      // Mean particle count.
   double error_m = 0.0;        // Mean position error of the estimate (NaN: no estimate in any seed).
@@ -49,9 +49,9 @@ struct StartupMethodResult {
   std::string method;  // classic | proposed
   int runs = 0;
   int converged = 0;  // Right (tracking, < 0.2 m) for 5 s without a break, before the first kidnap.
-  std::vector<double> convergence_s;             // Per converged run, since the first scan.
-  std::vector<double> max_error_after_m;         // Per converged run: worst error after converging.
-  std::vector<double> first_sighting_s;          // First dual/multi-tag fix, per run that had one.
+  std::vector<double> convergence_s;      // Per converged run, since the first scan.
+  std::vector<double> max_error_after_m;  // Per converged run: worst error after converging.
+  std::vector<double> first_sighting_s;   // First dual/multi-tag fix, per run that had one.
   std::vector<PathPointResult> path_points;
   double peak_particles_mean = 0.0;
   int kidnaps = 0, kidnaps_recovered = 0;

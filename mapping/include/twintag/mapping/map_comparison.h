@@ -18,10 +18,10 @@ struct MapComparisonOptions {
 };
 
 struct MapComparison {
-  long map_occupied = 0;       // Occupied cells of the built map.
-  long map_near_truth = 0;     // ...within tolerance of an occupied reference cell.
-  long truth_observed = 0;     // Reference cells hit by the recording's beams, from the true poses.
-  long truth_in_map = 0;       // ...within tolerance of an occupied cell of the built map.
+  long map_occupied = 0;    // Occupied cells of the built map.
+  long map_near_truth = 0;  // ...within tolerance of an occupied reference cell.
+  long truth_observed = 0;  // Reference cells hit by the recording's beams, from the true poses.
+  long truth_in_map = 0;    // ...within tolerance of an occupied cell of the built map.
   double precision = 0.0;
   double recall = 0.0;
 };

@@ -10,11 +10,11 @@ namespace twintag::report {
 
 struct ReportOptions {
   std::string run_dir;
-  std::string dataset_dir;  // Empty: the dataset named in the run's summary.json.
-  std::string map_yaml;     // Empty: the run's map.
-  std::string tagdb_path;   // Empty: the run's tag database (none if it had none).
-  std::string html_path;    // Empty: no HTML page.
-  std::string video_path;   // Empty: no video. .mp4 / .avi (OpenCV) or .gif.
+  std::string dataset_dir;          // Empty: the dataset named in the run's summary.json.
+  std::string map_yaml;             // Empty: the run's map.
+  std::string tagdb_path;           // Empty: the run's tag database (none if it had none).
+  std::string html_path;            // Empty: no HTML page.
+  std::string video_path;           // Empty: no video. .mp4 / .avi (OpenCV) or .gif.
   std::vector<double> cloud_times;  // Particle clouds to show; empty = spread over the run.
   int max_clouds = 6;
   int video_fps = 8;

@@ -19,7 +19,7 @@ for name in factory trap distance multitag; do
   [ "$status" -le 1 ] || exit "$status"
   docs="$root/docs/experiments/$name"
   rm -rf "$docs.tmp" && mkdir -p "$docs.tmp"
-  cp "$out/$name/results.md" "$out/$name"/fig_*.png "$out/$name"/fig_*.svg "$docs.tmp/" 2>/dev/null || true
+  cp "$out/$name/results.md" "$out/$name"/fig*.png "$out/$name"/fig*.svg "$docs.tmp/"
   rm -rf "$docs" && mv "$docs.tmp" "$docs"
 done
 echo "figures and tables in $root/docs/experiments/"

@@ -94,8 +94,10 @@ void RunMultitagExperiment(const ExperimentOptions& options, const std::string& 
   report::PlotSeries y = p;
   for (size_t i = 0; i < summary->multitag.size(); ++i) {
     const MultitagRow& r = summary->multitag[i];
-    position.x_categories.push_back(r.method);
-    yaw.x_categories.push_back(r.method);
+    // Short axis labels: "least squares" and the pairs' ids.
+    const std::string label = r.method.rfind("pair ", 0) == 0 ? r.method.substr(5) : "least squares";
+    position.x_categories.push_back(label);
+    yaw.x_categories.push_back(label);
     p.x.push_back(static_cast<double>(i));
     p.y.push_back(r.rms_position_m * 1e3);
     y.x.push_back(static_cast<double>(i));
@@ -103,7 +105,7 @@ void RunMultitagExperiment(const ExperimentOptions& options, const std::string& 
   }
   position.series = {p};
   yaw.series = {y};
-  position.x_label = yaw.x_label = "method";
+  position.x_label = yaw.x_label = "all tags in view (least squares) or one pair alone";
   PlotInto(position, staging_dir, "fig10_position", &summary->files);
   PlotInto(yaw, staging_dir, "fig10_heading", &summary->files);
 

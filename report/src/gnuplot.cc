@@ -2,6 +2,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -72,7 +73,13 @@ void WriteScript(const PlotSpec& spec, const fs::path& scratch, std::ostream& gp
      << "set ylabel " << Quote(spec.y_label) << " noenhanced\n"
      << "set grid\nset key outside right top noenhanced\nset datafile missing 'nan'\n";
   if (spec.log_y) gp << "set logscale y\nset format y '%g'\n";
-  if (spec.y_range) gp << "set yrange [" << spec.y_range->first << ":" << spec.y_range->second << "]\n";
+  const bool bars = std::any_of(spec.series.begin(), spec.series.end(),
+                                [](const PlotSeries& s) { return s.style == PlotStyle::kBars; });
+  if (spec.y_range) {
+    gp << "set yrange [" << spec.y_range->first << ":" << spec.y_range->second << "]\n";
+  } else if (bars && !spec.log_y) {
+    gp << "set yrange [0:*]\n";  // A bar's length is its value: never cut off its base.
+  }
   if (!spec.x_categories.empty()) {
     gp << "set xtics (";
     for (size_t i = 0; i < spec.x_categories.size(); ++i)

@@ -220,13 +220,15 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
     return ReadPairsFile(options.pairs_file, surveyed);
   };
   if (options.cameras.Any() && bundle.status == BundleStatus::kOk) {
-    s.cameras = RefineCameras(kept, base_from_camera, *dataset.camera, options.bundle, options.cameras, &bundle);
+    s.cameras =
+        RefineCameras(kept, base_from_camera, *dataset.camera, options.bundle, options.cameras, &bundle);
     if (!s.cameras.ran) {
       s.warnings.push_back("camera refinement did not run: " + s.cameras.message);
     } else {
       for (CornerObservation& o : kept) {
         const auto refined = s.cameras.map_from_base.find(o.image);
-        if (refined != s.cameras.map_from_base.end()) o.map_from_camera = refined->second * s.cameras.base_from_camera;
+        if (refined != s.cameras.map_from_base.end())
+          o.map_from_camera = refined->second * s.cameras.base_from_camera;
       }
     }
   }
@@ -238,8 +240,8 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
       r.map_from_tag = e.map_from_tag;
       preliminary.push_back(r);
     }
-    const FaceAdjustmentSummary faces = AdjustFaces(kept, PairsFor(preliminary), *dataset.camera,
-                                                    options.bundle, options.faces, &bundle);
+    const FaceAdjustmentSummary faces =
+        AdjustFaces(kept, PairsFor(preliminary), *dataset.camera, options.bundle, options.faces, &bundle);
     s.faces = faces.faces;
     s.faces_adjusted = faces.faces_adjusted;
     for (const std::string& note : faces.notes) s.warnings.push_back(note);

@@ -147,11 +147,12 @@ TEST(Cli, LocalizeSnapshotsAndEvalAte) {
   EXPECT_EQ(ReadText(dir / "run.gif").substr(0, 6), "GIF89a");
   EXPECT_EQ(RunCommand(Twintag() + " report " + (dir / "run")).exit_code, 2);  // Nothing to write.
   EXPECT_EQ(RunCommand(Twintag() + " report " + (dir / "run") + " --video " + (dir / "x.mkv")).exit_code, 2);
-  EXPECT_EQ(RunCommand(Twintag() + " report " + (dir / "run") + " --out " + (dir / "r.html") +
-                       " --clouds-at 1,abc")
-                .exit_code,
-            2);
-  const RunResult missing = RunCommand(Twintag() + " report " + (dir / "nope") + " --out " + (dir / "r.html"));
+  EXPECT_EQ(
+      RunCommand(Twintag() + " report " + (dir / "run") + " --out " + (dir / "r.html") + " --clouds-at 1,abc")
+          .exit_code,
+      2);
+  const RunResult missing =
+      RunCommand(Twintag() + " report " + (dir / "nope") + " --out " + (dir / "r.html"));
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.output.find("nope"), std::string::npos) << missing.output;
   EXPECT_FALSE(fs::exists(dir / "r.html"));
@@ -165,8 +166,8 @@ TEST(Cli, LocalizeSnapshotsAndEvalAte) {
 TEST(Cli, SurveyValidateAndCoverage) {
   TempDir dir;
   const std::string data = dir / "trap";
-  ASSERT_EQ(RunCommand(Twintag() + " simulate '" + SourceDir() + "/data/worlds/trap.yaml' --variant fast --out " +
-                       data + " --quiet")
+  ASSERT_EQ(RunCommand(Twintag() + " simulate '" + SourceDir() +
+                       "/data/worlds/trap.yaml' --variant fast --out " + data + " --quiet")
                 .exit_code,
             0);
   fs::create_directories(dir / "truemap");
@@ -174,9 +175,8 @@ TEST(Cli, SurveyValidateAndCoverage) {
   fs::copy_file(data + "/truth/map.yaml", dir / "truemap/map.yaml");
   fs::copy_file(data + "/truth/map.pgm", dir / "truemap/map.pgm");
   const std::string map = dir / "truemap/map.yaml";
-  const RunResult survey =
-      RunCommand(Twintag() + " survey " + data + " --map " + (dir / "truemap") + " --out " + (dir / "tags.yaml") +
-                 " --quiet");
+  const RunResult survey = RunCommand(Twintag() + " survey " + data + " --map " + (dir / "truemap") +
+                                      " --out " + (dir / "tags.yaml") + " --quiet");
   ASSERT_EQ(survey.exit_code, 0) << survey.output;
 
   const RunResult good = RunCommand(Twintag() + " validate --map " + map + " --tagdb " + (dir / "tags.yaml") +
@@ -210,14 +210,15 @@ TEST(Cli, SurveyValidateAndCoverage) {
   EXPECT_EQ(no_map.exit_code, 2);
   EXPECT_NE(no_map.output.find("nomap.yaml"), std::string::npos) << no_map.output;
 
-  const RunResult coverage = RunCommand(Twintag() + " coverage --map " + map + " --tagdb " + (dir / "tags.yaml") +
-                                        " --dataset " + data + " --out " + (dir / "cov"));
+  const RunResult coverage =
+      RunCommand(Twintag() + " coverage --map " + map + " --tagdb " + (dir / "tags.yaml") + " --dataset " +
+                 data + " --out " + (dir / "cov"));
   ASSERT_EQ(coverage.exit_code, 0) << coverage.output;
   EXPECT_TRUE(fs::file_size(dir / "cov/coverage.png") > 1000);
   EXPECT_NE(ReadText(dir / "cov/coverage.json").find("\"covered_share\""), std::string::npos);
-  const RunResult bad_coverage = RunCommand(Twintag() + " coverage --map " + map + " --tagdb " +
-                                            (dir / "tags.yaml") + " --dataset " + data + " --out " +
-                                            (dir / "cov2") + " --headings 0");
+  const RunResult bad_coverage =
+      RunCommand(Twintag() + " coverage --map " + map + " --tagdb " + (dir / "tags.yaml") + " --dataset " +
+                 data + " --out " + (dir / "cov2") + " --headings 0");
   EXPECT_EQ(bad_coverage.exit_code, 2);
   EXPECT_FALSE(fs::exists(dir / "cov2"));
 }

@@ -29,7 +29,7 @@ struct Kidnap {
 // A waypoint with `stop`: the paper's path points, where the experiments
 // take their particle snapshots.
 struct PathStop {
-  int waypoint = 0;      // Index into robot.path.
+  int waypoint = 0;       // Index into robot.path.
   double t_arrive = 0.0;  // At rest at the requested heading.
   double t_leave = 0.0;
   Pose2 map_from_base;

@@ -26,7 +26,7 @@ struct Recording {
   std::vector<TimedPose2> truth;
   std::vector<PathStop> stops;
   std::vector<std::pair<double, double>> kidnaps;
-  double t0 = 0.0;  // First scan.
+  double t0 = 0.0;  // First ground-truth sample (the simulator starts truth and scans together).
 };
 
 // The world file of an experiment: the user's, or the bundled one.

@@ -5,11 +5,12 @@ twintag_add_library(twintag_tagdb
     src/tag_family.cc
     src/tag_database.cc
     src/corner_refinement.cc
+    src/template_fit.cc
     src/detector.cc
     src/tag_pose.cc
     src/image_detection.cc
     src/bundle_adjustment.cc
     src/survey.cc
   PUBLIC_LINK twintag::common
-  PRIVATE_LINK apriltag::apriltag apriltag::apriltag-utils opencv_core opencv_calib3d opencv_imgcodecs Threads::Threads Ceres::ceres)
+  PRIVATE_LINK apriltag::apriltag apriltag::apriltag-utils opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs Threads::Threads Ceres::ceres)
 target_include_directories(twintag_tagdb SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

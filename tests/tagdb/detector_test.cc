@@ -3,21 +3,19 @@
 
 #include "twintag/tagdb/detector.h"
 
-#include <map>
-
-#include "twintag/tagdb/tag_pose.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "testing/temp_dir.h"
+#include "twintag/tagdb/tag_pose.h"
 
 namespace twintag::tagdb {
 namespace {
@@ -64,37 +62,39 @@ TEST(TagDetector, RejectsBadOptions) {
 
 constexpr double kReferenceAgreementPx = 1.0;  // Issue 4: corners within 1 px.
 
-TEST(TagDetector, AgreesWithReferenceCornersOnRealPhotos) {
-  const std::string shared = twintag::testing::SharedDataDir();
-  if (shared.empty()) GTEST_SKIP() << "../shared/data is absent; real-photo check skipped";
-  DetectorOptions options;
-  options.min_decision_margin = 0.0;  // The reference kept every decode,
-  options.max_hamming = 2;            // with the library's default error correction.
+struct Agreement {
+  int matched = 0, reference_total = 0, beyond_1px = 0, corners = 0;
+  double rms = 0.0, max_error = 0.0;
+  Eigen::Vector2d mean_offset = Eigen::Vector2d::Zero();
+};
+
+Agreement CompareWithReference(const std::string& folder, const DetectorOptions& options) {
   const TagDetector detector(options);
-  int matched = 0, reference_total = 0;
-  double sum_sq = 0.0, max_error = 0.0;
-  int beyond_1px = 0;
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  for (const auto& entry : fs::directory_iterator(shared + "/apriltag-images/nasa-photos")) {
+  Agreement a;
+  double sum_sq = 0.0;
+  for (const auto& entry : fs::directory_iterator(folder)) {
     if (entry.path().extension() != ".jpg") continue;
     const cv::Mat gray = cv::imread(entry.path().string(), cv::IMREAD_GRAYSCALE);
-    ASSERT_FALSE(gray.empty()) << entry.path();
+    EXPECT_FALSE(gray.empty()) << entry.path();
+    if (gray.empty()) continue;
     const auto reference = ReadReference(fs::path(entry.path()).replace_extension(".txt").string());
     const auto detections = detector.Detect(gray.data, gray.cols, gray.rows, static_cast<int>(gray.step));
     for (const ReferenceTag& ref : reference) {
-      ++reference_total;
+      ++a.reference_total;
       bool found = false;
       for (const TagDetection& d : detections) {
-        if (d.id != ref.id || (d.corners_px[0] - ref.corners[0]).norm() > 3.0) continue;
-        ++matched;
+        if (d.id != ref.id || (d.corners_px[0] - ref.corners[0]).norm() > 4.0) continue;
+        ++a.matched;
         found = true;
         for (int k = 0; k < 4; ++k) {
           const Eigen::Vector2d e = d.corners_px[k] - ref.corners[k];
-          max_error = std::max(max_error, e.norm());
-          if (e.norm() > kReferenceAgreementPx) ++beyond_1px;
-          sum += e;
+          a.max_error = std::max(a.max_error, e.norm());
+          if (e.norm() > kReferenceAgreementPx) ++a.beyond_1px;
+          a.mean_offset += e;
           sum_sq += e.squaredNorm();
+          ++a.corners;
         }
+        break;
       }
       if (!found) {
         std::printf("missed id %d at (%.0f, %.0f) in %s\n", ref.id, ref.corners[0].x(), ref.corners[0].y(),
@@ -102,19 +102,57 @@ TEST(TagDetector, AgreesWithReferenceCornersOnRealPhotos) {
       }
     }
   }
-  const double rms = std::sqrt(sum_sq / std::max(1, 4 * matched));
+  a.rms = std::sqrt(sum_sq / std::max(1, a.corners));
+  a.mean_offset /= std::max(1, a.corners);
+  return a;
+}
+
+void Print(const char* what, const Agreement& a) {
   std::printf(
-      "matched %d of %d reference tags, corner RMS %.3f px, max %.3f px, %d of %d corners beyond 1 px, "
+      "%-24s matched %d of %d reference tags, corner RMS %.3f px, max %.3f px, %d of %d corners beyond 1 px, "
       "mean offset (%.3f, %.3f) px\n",
-      matched, reference_total, rms, max_error, beyond_1px, 4 * matched, sum.x() / std::max(1, 4 * matched), sum.y() / std::max(1, 4 * matched));
-  // Measured with the defaults (tests/tagdb/detector_test.cc output): 46 of 47
-  // (the miss is 12 px across, 1.5 px per cell), 4 of 184 corners beyond 1 px
-  // (max 2.35 px, on 15-20 px tags in JPEG), RMS 0.46 px. The reference is
-  // another detector's output, not a hand label.
-  EXPECT_GE(matched, reference_total - 1);
-  EXPECT_LE(beyond_1px, 4);
-  EXPECT_LT(rms, 0.5);
-  EXPECT_LT(sum.norm() / std::max(1, 4 * matched), 0.1);  // No convention offset left.
+      what, a.matched, a.reference_total, a.rms, a.max_error, a.beyond_1px, a.corners, a.mean_offset.x(),
+      a.mean_offset.y());
+}
+
+// The reference is the upstream detector's output (decimate 2), not a hand
+// label, so the library stage is the like-for-like comparison. Our refined
+// corners (mostly the pattern fit: these tags are 10-30 px) move further from
+// it: TemplateFit.* shows the fit 4x closer to the truth than the library on
+// rendered tags of these sizes, but the photos have no truth, and the fit sits
+// 0.18 px lower in y on average than both edge-based methods (every tag here
+// is id 0 and upright, so a mismatch of the blur model, e.g. the photos'
+// sharpening, shifts all of them alike). Measured (test output): library
+// stage 47 of 47, 0.466 px RMS, 4 of 188 beyond 1 px (3 on one cube top seen
+// edge-on, 6 px thick); refined 0.552 px RMS, 4 beyond (the same 3).
+TEST(TagDetector, AgreesWithReferenceCornersOnRealPhotos) {
+  const std::string shared = twintag::testing::SharedDataDir();
+  if (shared.empty()) GTEST_SKIP() << "../shared/data is absent; real-photo check skipped";
+  const std::string folder = shared + "/apriltag-images/nasa-photos";
+  DetectorOptions options;
+  options.min_decision_margin = 0.0;  // The reference kept every decode,
+  options.max_hamming = 2;            // with the library's default error correction,
+  options.upsample = 2;               // and finds tags 12 px across.
+  DetectorOptions library_stage = options;
+  library_stage.refine_corners = false;
+  DetectorOptions full_size = library_stage;
+  full_size.upsample = 1;
+
+  const Agreement full = CompareWithReference(folder, full_size);
+  const Agreement library = CompareWithReference(folder, library_stage);
+  const Agreement refined = CompareWithReference(folder, options);
+  Print("library, full size:", full);
+  Print("library, upsample 2:", library);
+  Print("refined, upsample 2:", refined);
+  EXPECT_EQ(full.matched, full.reference_total - 1);  // The 12 px tag needs the enlarged pass.
+  EXPECT_EQ(library.matched, library.reference_total);
+  EXPECT_EQ(refined.matched, refined.reference_total);
+  EXPECT_LE(library.beyond_1px, 4);
+  EXPECT_LT(library.rms, 0.5);
+  EXPECT_LT(library.mean_offset.norm(), 0.1);  // No convention offset left.
+  EXPECT_LE(refined.beyond_1px, 4);
+  EXPECT_LT(refined.rms, 0.6);
+  EXPECT_LT(refined.mean_offset.norm(), 0.25);
 }
 
 }  // namespace
@@ -123,7 +161,7 @@ TEST(TagDetector, AgreesWithReferenceCornersOnRealPhotos) {
 namespace twintag::tagdb {
 namespace {
 
-constexpr double kYawSweepToleranceDeg = 2.0;    // Issue 4.
+constexpr double kYawSweepToleranceDeg = 2.0;     // Issue 4.
 constexpr double kNearFrontalToleranceDeg = 6.5;  // What we reach below 50 deg.
 
 // The 15-image sweep of ../shared/data/apriltag-images/duckietown: one tag36h11
@@ -181,8 +219,8 @@ TEST(TagPose, RecoversTheDuckietownYawSweep) {
     const Eigen::Vector3d up = c_from_t.linear().col(1), normal = c_from_t.linear().col(2);
     Eigen::Vector3d to_camera = -c_from_t.translation();
     to_camera -= to_camera.dot(up) * up;
-    return std::atan2(up.dot(normal.cross(to_camera.normalized())), normal.dot(to_camera.normalized())) * 180.0 /
-           M_PI;
+    return std::atan2(up.dot(normal.cross(to_camera.normalized())), normal.dot(to_camera.normalized())) *
+           180.0 / M_PI;
   };
   // The convention, fitted from the 0 deg image: the sign of the data's yaw
   // against ours from the sweep's slope, and the 0 deg image's own yaw as the

@@ -13,6 +13,7 @@
 
 #include "twintag/common/camera_model.h"
 #include "twintag/tagdb/corner_refinement.h"
+#include "twintag/tagdb/template_fit.h"
 
 namespace twintag::tagdb {
 
@@ -28,12 +29,23 @@ struct DetectorOptions {
   // before decoding. The library's 5 lets texture and noise through as
   // thousands of candidates; printed tags have contrast far above 20.
   int min_white_black_diff = 20;
-  // Our own sub-pixel corners (corner_refinement.h) on top of the library's.
+  // Our own sub-pixel corners on top of the library's: tags whose shortest
+  // edge is below template_fit.max_edge_px by fitting the whole pattern
+  // (template_fit.h), larger ones (or a failed fit) by their border edges
+  // (corner_refinement.h).
   bool refine_corners = true;
   CornerRefinementOptions corner_refinement;
+  TemplateFitOptions template_fit;
+  // 2: search a 2x (bicubic) enlarged image as well, which finds tags down to
+  // about 10 px across that the library misses at full size; four times the
+  // pixels to search. Corners are refined in the original image.
+  int upsample = 1;
 
   std::string Check() const;  // Empty if valid, else the reason.
 };
+
+enum class CornerMethod { kLibrary, kEdges, kTemplate };
+const char* CornerMethodName(CornerMethod method);
 
 struct TagDetection {
   int id = 0;
@@ -42,6 +54,7 @@ struct TagDetection {
   std::array<Eigen::Vector2d, 4> corners_px;
   Eigen::Vector2d center_px = Eigen::Vector2d::Zero();
   bool corners_refined = false;  // False: the library's corners, as detected.
+  CornerMethod corner_method = CornerMethod::kLibrary;
 };
 
 class TagDetector {

@@ -25,6 +25,9 @@ int RunLocalize(int argc, char** argv) {
                  "or after each time (dataset seconds)");
   app.add_option("--threads", options.threads, "tag detection threads (default: all cores)");
   app.add_option("--decimate", options.detector.decimate, "AprilTag quad_decimate (default 1)");
+  app.add_option(
+      "--upsample", options.detector.upsample,
+      "2: also search a 2x enlarged image, for tags under ~15 px across (4x the search time; default 1)");
   app.add_flag("--align-truth", options.align_truth_to_map,
                "score against ground truth moved into the map's frame (a SLAM map; uses the map folder's "
                "trajectory.tum)");

@@ -26,6 +26,9 @@ int RunSurvey(int argc, char** argv) {
   app.add_option("--pair-distance", options.pairs.max_distance_m, "largest pair baseline, m (default 1.0)");
   app.add_option("--threads", options.threads, "detection threads (default: all cores)");
   app.add_option("--decimate", options.detector.decimate, "AprilTag quad_decimate (default 1)");
+  app.add_option(
+      "--upsample", options.detector.upsample,
+      "2: also search a 2x enlarged image, for tags under ~15 px across (4x the search time; default 1)");
   bool library_corners = false, no_face_prior = false;
   app.add_flag("--no-face-prior", no_face_prior,
                "solve every tag alone (no coplanar-face prior for the tags of a pair)");

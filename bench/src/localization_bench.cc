@@ -142,9 +142,11 @@ struct TagFrame {
   tagdb::TagDatabase database;
 };
 
-const TagFrame& Frame() {
-  static const TagFrame frame = [] {
-    TagFrame f;
+// Images of the distance world with the pair at 2 m and at 5 m (tags about
+// 70 and 29 px across: the edge refinement and the pattern fit).
+const std::map<int, TagFrame>& Frames() {
+  static const std::map<int, TagFrame> frames = [] {
+    std::map<int, TagFrame> out;
     const fs::path dir = fs::temp_directory_path() / ("twintag_bench_" + std::to_string(::getpid()));
     sim::SimulateOptions options;
     options.world_file = std::string(TWINTAG_SOURCE_DIR) + "/data/worlds/distance.yaml";
@@ -153,25 +155,32 @@ const TagFrame& Frame() {
     options.progress = false;
     options.overwrite = true;
     sim::RunSimulation(options);
-    f.dataset = Dataset::Load(options.out_dir);
-    f.database = tagdb::ReadTagDatabase(options.out_dir + "/truth/tags.yaml");
+    const Dataset dataset = Dataset::Load(options.out_dir);
+    const tagdb::TagDatabase database = tagdb::ReadTagDatabase(options.out_dir + "/truth/tags.yaml");
     tagdb::TagDetector detector({});
-    for (const ImageRecord& image : f.dataset.images) {
-      cv::Mat gray = cv::imread(f.dataset.PathOf(image.file), cv::IMREAD_GRAYSCALE);
+    for (const ImageRecord& image : dataset.images) {
+      cv::Mat gray = cv::imread(dataset.PathOf(image.file), cv::IMREAD_GRAYSCALE);
       const auto detections = detector.Detect(gray.data, gray.cols, gray.rows, static_cast<int>(gray.step));
-      if (detections.size() == 2) {
-        const auto o = MeasureTags(detections, *f.dataset.camera, f.dataset.info.camera->base_from_camera,
-                                   f.database, 0.16, {});
-        if (o.size() == 2 && o[0].distance_m > 1.8 && o[0].distance_m < 2.2) {
-          f.gray = gray;
-          break;
+      if (detections.size() != 2) continue;
+      const auto o =
+          MeasureTags(detections, *dataset.camera, dataset.info.camera->base_from_camera, database, 0.16, {});
+      if (o.size() != 2) continue;
+      for (const int distance : {2, 5}) {
+        if (!out.count(distance) && std::abs(o[0].distance_m - distance) < 0.2) {
+          out[distance] = TagFrame{gray, dataset, database};
         }
       }
     }
     fs::remove_all(dir);
-    return f;
+    return out;
   }();
-  return frame;
+  return frames;
+}
+
+const TagFrame& Frame(int distance_m = 2) {
+  static const TagFrame none;
+  const auto it = Frames().find(distance_m);
+  return it == Frames().end() ? none : it->second;
 }
 
 void BM_TagDetectAndDualFix(benchmark::State& state) {
@@ -197,24 +206,37 @@ void BM_TagDetectAndDualFix(benchmark::State& state) {
 }
 BENCHMARK(BM_TagDetectAndDualFix)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
-// Detection alone at full resolution, without (0) and with (1) our sub-pixel
-// corner refinement: what the survey pays per image.
+// Detection alone at full resolution, with the library's corners (0), our
+// sub-pixel corners (1), and those plus the 2x enlarged search (2), with the
+// pair at 2 m (edge refinement) and 5 m (pattern fit): what the survey pays
+// per image.
 void BM_TagDetectCorners(benchmark::State& state) {
-  const TagFrame& f = Frame();
+  const TagFrame& f = Frame(static_cast<int>(state.range(0)));
   if (f.gray.empty()) {
-    state.SkipWithError("no frame with the pair at 2 m");
+    state.SkipWithError("no frame with the pair at that distance");
     return;
   }
   tagdb::DetectorOptions options;
-  options.refine_corners = state.range(0) != 0;
+  options.refine_corners = state.range(1) != 0;
+  options.upsample = state.range(1) == 2 ? 2 : 1;
   const tagdb::TagDetector detector(options, *f.dataset.camera);
+  int found = 0;
   for (auto _ : state) {
     const auto detections =
         detector.Detect(f.gray.data, f.gray.cols, f.gray.rows, static_cast<int>(f.gray.step));
+    found = static_cast<int>(detections.size());
     benchmark::DoNotOptimize(detections);
   }
+  state.counters["tags"] = found;
 }
-BENCHMARK(BM_TagDetectCorners)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TagDetectCorners)
+    ->ArgNames({"m", "corners"})
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->Args({5, 0})
+    ->Args({5, 1})
+    ->Args({5, 2})
+    ->Unit(benchmark::kMillisecond);
 
 // The survey's bundle adjustment: 100 tags on the walls of a 20 x 20 m hall,
 // 2000 detections from cameras along a loop, 0.3 px corner noise, every

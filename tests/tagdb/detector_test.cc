@@ -201,16 +201,14 @@ TEST(TagPose, RecoversTheDuckietownYawSweep) {
   const double tag_size_m = 0.065;
   const TagDetector detector(DetectorOptions{}, camera);
 
-  std::map<int, Eigen::Isometry3d> camera_from_tag;  // By nominal yaw in deg.
+  std::map<int, std::array<Eigen::Vector2d, 4>> corners;  // By nominal yaw in deg.
   for (int yaw = -70; yaw <= 70; yaw += 10) {
     const std::string path = dir + "/test_image_rotation_" + std::to_string(yaw) + ".png";
     const cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(gray.empty()) << path;
     const auto detections = detector.Detect(gray.data, gray.cols, gray.rows, static_cast<int>(gray.step));
     ASSERT_EQ(detections.size(), 1u) << path;
-    const auto candidates = EstimateCameraFromTag(detections[0].corners_px, camera, tag_size_m);
-    ASSERT_FALSE(candidates.empty()) << path;
-    camera_from_tag[yaw] = candidates[0].camera_from_tag;
+    corners[yaw] = detections[0].corners_px;
   }
   // The tag's yaw about its own vertical (tag y) away from the line of sight
   // to the camera: the rotation about that axis taking the tag's normal (z)
@@ -222,19 +220,36 @@ TEST(TagPose, RecoversTheDuckietownYawSweep) {
     return std::atan2(up.dot(normal.cross(to_camera.normalized())), normal.dot(to_camera.normalized())) *
            180.0 / M_PI;
   };
-  // The convention, fitted from the 0 deg image: the sign of the data's yaw
-  // against ours from the sweep's slope, and the 0 deg image's own yaw as the
-  // offset of the stand.
-  double slope = 0.0;
-  for (const auto& [yaw, pose] : camera_from_tag) slope += yaw * yaw_of(pose);
-  const double sign = slope >= 0.0 ? 1.0 : -1.0;
-  const double offset = yaw_of(camera_from_tag.at(0));
-  std::printf("convention: data yaw = %+.0f x (ours - %.2f deg)\n", sign, offset);
-  double worst = 0.0;
-  for (const auto& [yaw, pose] : camera_from_tag) {
-    const double measured = sign * (yaw_of(pose) - offset);
+  // Each image's yaw through `model`, in the data's convention fitted from
+  // the 0 deg image: the sign of the data's yaw against ours from the sweep's
+  // slope, and the 0 deg image's own yaw as the offset of the stand.
+  struct Sweep {
+    double sign = 1.0, offset = 0.0, worst = 0.0;
+    std::map<int, double> measured;
+  };
+  auto sweep = [&](const CameraModel& model) {
+    Sweep out;
+    std::map<int, double> ours;
+    for (const auto& [yaw, c] : corners) {
+      const auto candidates = EstimateCameraFromTag(c, model, tag_size_m);
+      if (candidates.empty()) return out;
+      ours[yaw] = yaw_of(candidates[0].camera_from_tag);
+    }
+    double slope = 0.0;
+    for (const auto& [yaw, value] : ours) slope += yaw * value;
+    out.sign = slope >= 0.0 ? 1.0 : -1.0;
+    out.offset = ours.at(0);
+    for (const auto& [yaw, value] : ours) {
+      out.measured[yaw] = out.sign * (value - out.offset);
+      out.worst = std::max(out.worst, std::abs(out.measured[yaw] - yaw));
+    }
+    return out;
+  };
+  const Sweep stated = sweep(camera);
+  ASSERT_EQ(stated.measured.size(), corners.size());
+  std::printf("convention: data yaw = %+.0f x (ours - %.2f deg)\n", stated.sign, stated.offset);
+  for (const auto& [yaw, measured] : stated.measured) {
     const double error = measured - yaw;
-    worst = std::max(worst, std::abs(error));
     std::printf("nominal %+3d deg: measured %+7.2f deg, error %+5.2f deg\n", yaw, measured, error);
     // Measured: within 2 deg for |yaw| >= 50 deg (2.02 at +40); 10-40 deg off the frontal
     // view the error reaches 6 deg (same with the library's own corners):
@@ -244,7 +259,22 @@ TEST(TagPose, RecoversTheDuckietownYawSweep) {
     EXPECT_LE(std::abs(error), std::abs(yaw) >= 50 ? kYawSweepToleranceDeg : kNearFrontalToleranceDeg)
         << "image at " << yaw << " deg";
   }
-  std::printf("worst yaw error %.2f deg\n", worst);
+  std::printf("worst yaw error %.2f deg\n", stated.worst);
+  // Diagnosis, not a pass: the near-frontal errors pull toward 0 deg on both
+  // sides, the signature of a tag that looks wider than K says. The fx that
+  // fits the sweep best (fy, cx, cy as stated) shows how much.
+  double best_scale = 1.0, best_worst = stated.worst;
+  for (double scale = 0.96; scale <= 1.04 + 1e-9; scale += 0.002) {
+    CameraModel scaled = camera;
+    scaled.fx = camera.fx * scale;
+    const Sweep s = sweep(scaled);
+    if (s.measured.size() == corners.size() && s.worst < best_worst) {
+      best_worst = s.worst;
+      best_scale = scale;
+    }
+  }
+  std::printf("diagnosis: with fx x %.3f (fitted to the sweep) the worst yaw error is %.2f deg\n", best_scale,
+              best_worst);
 }
 
 }  // namespace

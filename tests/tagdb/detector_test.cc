@@ -275,6 +275,18 @@ TEST(TagPose, RecoversTheDuckietownYawSweep) {
   }
   std::printf("diagnosis: with fx x %.3f (fitted to the sweep) the worst yaw error is %.2f deg\n", best_scale,
               best_worst);
+  // And the corners are not what bounds it: the library's own give the same.
+  DetectorOptions library_options;
+  library_options.refine_corners = false;
+  const TagDetector library(library_options, camera);
+  for (auto& [yaw, c] : corners) {
+    const cv::Mat gray =
+        cv::imread(dir + "/test_image_rotation_" + std::to_string(yaw) + ".png", cv::IMREAD_GRAYSCALE);
+    const auto detections = library.Detect(gray.data, gray.cols, gray.rows, static_cast<int>(gray.step));
+    ASSERT_EQ(detections.size(), 1u);
+    c = detections[0].corners_px;
+  }
+  std::printf("with the library's corners the worst yaw error is %.2f deg\n", sweep(camera).worst);
 }
 
 }  // namespace

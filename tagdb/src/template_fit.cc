@@ -32,6 +32,8 @@ constexpr double kMinBlurPx = 0.15;
 constexpr double kStartBlurPx = 0.8;
 constexpr double kHuberShareOfContrast = 0.1;
 constexpr int kMinPixels = 40;
+constexpr double kFunctionTolerance = 1e-5;
+constexpr double kParameterTolerance = 1e-5;
 // Tone curves of real cameras (sRGB is about 0.45 over most of its range).
 constexpr double kMinGamma = 0.4;
 constexpr double kMaxGamma = 2.5;
@@ -43,87 +45,194 @@ struct Pattern {
   std::array<std::array<double, kMaxCells>, kMaxCells> white{};  // [row][column], 1 white.
 };
 
-// Membership of each of the `cells` columns (or rows) for a coordinate `u` in
-// cells under a Gaussian of `sigma` cells: differences of the blurred steps.
-template <typename T>
-void Memberships(const T& u, const T& sigma, int cells, std::array<T, kMaxCells>* out) {
-  const double half = 0.5 * cells;
-  T previous = T(1.0);  // Share right of the left end of the current cell.
-  for (int k = 1; k <= cells; ++k) {
-    T step;  // Share right of boundary k.
-    if (k == cells) {
-      step = T(0.0);
-    } else {
-      const T z = (u - T(-half + k)) / sigma;
-      if (z > T(kFlatBeyondSigmas)) {
-        step = T(1.0);
-      } else if (z < T(-kFlatBeyondSigmas)) {
-        step = T(0.0);
-      } else {
-        step = T(0.5) * (T(1.0) + erf(z * T(M_SQRT1_2)));
-      }
-    }
-    (*out)[k - 1] = previous - step;
-    previous = step;
+constexpr double kInvSqrtTwoPi = 0.3989422804014327;
+
+Pattern MakePattern(const std::vector<uint8_t>& bitmap, int total_width) {
+  Pattern pattern;
+  pattern.cells = total_width;
+  for (int r = 0; r < total_width; ++r) {
+    for (int c = 0; c < total_width; ++c) pattern.white[r][c] = bitmap[r * total_width + c] > 127 ? 1.0 : 0.0;
   }
+  return pattern;
 }
 
-// One pixel: its gray value against dark + (light - dark) * the blurred
-// pattern at the pixel's tag coordinates. `tag_from_pixel` is a homography on
-// normalised pixels ((px - centre) / scale), its last entry fixed at 1.
-class PixelCost {
- public:
-  PixelCost(const Pattern* pattern, const Eigen::Vector2d& normalised, double scale, double value,
-            double clip)
-      : pattern_(pattern),
-        x_(normalised.x()),
-        y_(normalised.y()),
-        scale_(scale),
-        value_(value),
-        clip_(clip) {}
+// Membership of the `cells` columns (or rows) for a coordinate `u` in cells
+// under a Gaussian of `sigma` cells (differences of the blurred steps at the
+// cell boundaries), with its derivatives in u and sigma. Only the cells within
+// kFlatBeyondSigmas of u can be non-zero; they are [*first, *last].
+struct Memberships {
+  std::array<double, kMaxCells> value{}, d_u{}, d_sigma{};
+  int first = 0, last = 0;
 
-  template <typename T>
-  bool operator()(const T* const g, const T* const levels, const T* const blur_px, const T* const gamma,
-                  T* residual) const {
-    const T w = g[6] * x_ + g[7] * y_ + T(1.0);
-    const T u = (g[0] * x_ + g[1] * y_ + g[2]) / w;
-    const T v = (g[3] * x_ + g[4] * y_ + g[5]) / w;
-    // Cells per pixel along the gradients of u and v: the blur in cells.
-    const T du_dx = (g[0] - u * g[6]) / w, du_dy = (g[1] - u * g[7]) / w;
-    const T dv_dx = (g[3] - v * g[6]) / w, dv_dy = (g[4] - v * g[7]) / w;
-    const T su = blur_px[0] * sqrt(du_dx * du_dx + du_dy * du_dy) / scale_;
-    const T sv = blur_px[0] * sqrt(dv_dx * dv_dx + dv_dy * dv_dy) / scale_;
-    std::array<T, kMaxCells> column, row;
-    Memberships(u, su, pattern_->cells, &column);
-    Memberships(v, sv, pattern_->cells, &row);
-    T albedo(0.0);
-    for (int j = 0; j < pattern_->cells; ++j) {
-      T across(0.0);
-      for (int i = 0; i < pattern_->cells; ++i) {
-        if (pattern_->white[j][i] != 0.0) across += column[i];
+  Memberships(double u, double sigma, int cells) {
+    const double half = 0.5 * cells;
+    const double at = u + half;  // In cells from the bitmap's left edge.
+    const double reach = kFlatBeyondSigmas * sigma;
+    first = std::clamp(static_cast<int>(std::floor(at - reach)), 0, cells - 1);
+    last = std::clamp(static_cast<int>(std::floor(at + reach)), 0, cells - 1);
+    // Share right of the left boundary of the current cell, and its derivatives.
+    double previous = 1.0, previous_du = 0.0, previous_ds = 0.0;
+    for (int i = first; i <= last; ++i) {
+      double step = 0.0, step_du = 0.0, step_ds = 0.0;  // Of the cell's right boundary.
+      if (i < cells - 1) {
+        const double z = (u - (-half + i + 1)) / sigma;
+        if (z > kFlatBeyondSigmas) {
+          step = 1.0;
+        } else if (z >= -kFlatBeyondSigmas) {
+          step = 0.5 * (1.0 + std::erf(z * M_SQRT1_2));
+          const double density = kInvSqrtTwoPi * std::exp(-0.5 * z * z);
+          step_du = density / sigma;
+          step_ds = -density * z / sigma;
+        }
       }
-      albedo += row[j] * across;
+      value[i] = previous - step;
+      d_u[i] = previous_du - step_du;
+      d_sigma[i] = previous_ds - step_ds;
+      previous = step;
+      previous_du = step_du;
+      previous_ds = step_ds;
     }
-    // The sensor's tone curve: blur acts on light, the image stores a curve of it.
-    const T shaped = albedo > T(1e-9) ? pow(albedo, gamma[0]) : T(0.0);
-    // Light falling unevenly across the tag (a face lit from above): a
-    // linear ramp of illumination in tag cells.
-    const T lit = T(1.0) + levels[2] * u + levels[3] * v;
-    const T predicted = lit * (levels[0] + (levels[1] - levels[0]) * shaped);
-    // A clipped pixel only says the light was at least the clip level.
-    residual[0] = predicted > T(clip_) ? T(value_) - T(clip_) : T(value_) - predicted;
+  }
+};
+
+struct Sample {
+  Eigen::Vector2d normalised;  // (pixel - centre) / scale.
+  double value;
+};
+
+// Where a pixel falls in the tag (u, v in cells) and the blur there along u
+// and v (su, sv in cells): `g` is tag_from_pixel, a homography on normalised
+// pixels with its last entry fixed at 1.
+template <typename T>
+std::array<T, 4> PixelGeometry(const Sample& sample, double scale, const T* g, const T& blur_px) {
+  const double x = sample.normalised.x(), y = sample.normalised.y();
+  const T w = g[6] * x + g[7] * y + T(1.0);
+  const T u = (g[0] * x + g[1] * y + g[2]) / w;
+  const T v = (g[3] * x + g[4] * y + g[5]) / w;
+  // Cells per pixel along the gradients of u and v: the blur in cells.
+  const T du_dx = (g[0] - u * g[6]) / w, du_dy = (g[1] - u * g[7]) / w;
+  const T dv_dx = (g[3] - v * g[6]) / w, dv_dy = (g[4] - v * g[7]) / w;
+  return {u, v, blur_px * sqrt(du_dx * du_dx + du_dy * du_dy) / scale,
+          blur_px * sqrt(dv_dx * dv_dx + dv_dy * dv_dy) / scale};
+}
+
+constexpr int kHomography = 8, kLevels = 4, kUnknowns = kHomography + kLevels + 2;
+
+// One pixel's residual: its gray value against the blurred pattern at its tag
+// coordinates; levels are dark, light and the light ramp across the tag.
+// With `jacobian`, also d residual / d (g[8], levels[4], blur, gamma): the
+// pattern part analytically (it holds every erf), the geometry by Jets.
+double PixelResidual(const Pattern& pattern, const Sample& sample, double scale, double clip, const double* g,
+                     const double* levels, double blur_px, double gamma, double* jacobian) {
+  using GeometryJet = ceres::Jet<double, kHomography + 1>;
+  std::array<double, 4> at;  // u, v, su, sv.
+  std::array<GeometryJet, 4> geometry;
+  if (jacobian != nullptr) {
+    std::array<GeometryJet, kHomography> gj;
+    for (int k = 0; k < kHomography; ++k) gj[k] = GeometryJet(g[k], k);
+    geometry = PixelGeometry(sample, scale, gj.data(), GeometryJet(blur_px, kHomography));
+    for (int k = 0; k < 4; ++k) at[k] = geometry[k].a;
+  } else {
+    at = PixelGeometry(sample, scale, g, blur_px);
+  }
+  const Memberships column(at[0], at[2], pattern.cells), row(at[1], at[3], pattern.cells);
+  double albedo = 0.0, d_u = 0.0, d_su = 0.0, d_v = 0.0, d_sv = 0.0;
+  for (int j = row.first; j <= row.last; ++j) {
+    double across = 0.0, across_du = 0.0, across_ds = 0.0;
+    for (int i = column.first; i <= column.last; ++i) {
+      if (pattern.white[j][i] == 0.0) continue;
+      across += column.value[i];
+      across_du += column.d_u[i];
+      across_ds += column.d_sigma[i];
+    }
+    albedo += row.value[j] * across;
+    d_u += row.value[j] * across_du;
+    d_su += row.value[j] * across_ds;
+    d_v += row.d_u[j] * across;
+    d_sv += row.d_sigma[j] * across;
+  }
+  // The sensor's tone curve: blur acts on light, the image stores a curve of it.
+  const bool lit_at_all = albedo > 1e-9;
+  const double shaped = lit_at_all ? std::pow(albedo, gamma) : 0.0;
+  // Light falling unevenly across the tag (a face lit from above): a linear
+  // ramp of illumination in tag cells.
+  const double lit = 1.0 + levels[2] * at[0] + levels[3] * at[1];
+  const double base = levels[0] + (levels[1] - levels[0]) * shaped;
+  const double predicted = lit * base;
+  // A clipped pixel only says the light was at least the clip level.
+  const bool clipped = predicted > clip;
+  if (jacobian != nullptr) {
+    std::fill(jacobian, jacobian + kUnknowns, 0.0);
+    if (!clipped) {
+      const double contrast = levels[1] - levels[0];
+      const double d_shaped = lit_at_all ? gamma * shaped / albedo : 0.0;  // d shaped / d albedo
+      const double k = lit * contrast * d_shaped;
+      // d predicted / d (u, v, su, sv).
+      const std::array<double, 4> d_at{levels[2] * base + k * d_u, levels[3] * base + k * d_v, k * d_su,
+                                       k * d_sv};
+      for (int a = 0; a < 4; ++a) {
+        for (int q = 0; q <= kHomography; ++q) {
+          const int column_index = q < kHomography ? q : kHomography + kLevels;  // blur after the levels
+          jacobian[column_index] -= d_at[a] * geometry[a].v[q];
+        }
+      }
+      jacobian[kHomography + 0] = -lit * (1.0 - shaped);
+      jacobian[kHomography + 1] = -lit * shaped;
+      jacobian[kHomography + 2] = -at[0] * base;
+      jacobian[kHomography + 3] = -at[1] * base;
+      jacobian[kUnknowns - 1] = lit_at_all ? -lit * contrast * shaped * std::log(albedo) : 0.0;
+    }
+  }
+  return sample.value - (clipped ? clip : predicted);
+}
+
+// A residual whose square is the Huber loss of `r`, and its slope: the robust
+// loss per pixel inside one multi-pixel block (a block's loss would act on its
+// sum).
+double Huberised(double r, double delta, double* slope) {
+  const double magnitude = std::abs(r);
+  if (magnitude <= delta) {
+    *slope = 1.0;
+    return r;
+  }
+  const double root = std::sqrt(2.0 * delta * magnitude - delta * delta);
+  *slope = delta / root;
+  return r < 0.0 ? -root : root;
+}
+
+// Every pixel of the tag in one cost: with a thousand pixels of 14 unknowns,
+// one residual block per pixel spends more in Ceres' bookkeeping than in the
+// model.
+class PatternCost : public ceres::CostFunction {
+ public:
+  PatternCost(const Pattern& pattern, std::vector<Sample> samples, double scale, double clip, double huber_dn)
+      : pattern_(pattern), samples_(std::move(samples)), scale_(scale), clip_(clip), huber_dn_(huber_dn) {
+    set_num_residuals(static_cast<int>(samples_.size()));
+    *mutable_parameter_block_sizes() = {kHomography, kLevels, 1, 1};
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    std::array<double, kUnknowns> row;
+    const std::array<int, 4> offsets{0, kHomography, kHomography + kLevels, kHomography + kLevels + 1};
+    const std::array<int, 4> sizes{kHomography, kLevels, 1, 1};
+    for (size_t r = 0; r < samples_.size(); ++r) {
+      const double raw = PixelResidual(pattern_, samples_[r], scale_, clip_, parameters[0], parameters[1],
+                                       parameters[2][0], parameters[3][0], jacobians ? row.data() : nullptr);
+      double slope = 1.0;
+      residuals[r] = Huberised(raw, huber_dn_, &slope);
+      if (jacobians == nullptr) continue;
+      for (int b = 0; b < 4; ++b) {
+        if (jacobians[b] == nullptr) continue;  // A constant block.
+        for (int k = 0; k < sizes[b]; ++k) jacobians[b][r * sizes[b] + k] = slope * row[offsets[b] + k];
+      }
+    }
     return true;
   }
 
-  static ceres::CostFunction* Create(const Pattern* pattern, const Eigen::Vector2d& normalised, double scale,
-                                     double value, double clip) {
-    return new ceres::AutoDiffCostFunction<PixelCost, 1, 8, 4, 1, 1>(
-        new PixelCost(pattern, normalised, scale, value, clip));
-  }
-
  private:
-  const Pattern* pattern_;
-  double x_, y_, scale_, value_, clip_;
+  Pattern pattern_;
+  std::vector<Sample> samples_;
+  double scale_, clip_, huber_dn_;
 };
 
 // The homography taking the four `from` points to `to` (h33 = 1).
@@ -171,11 +280,7 @@ TemplateFitSummary FitTagTemplate(const uint8_t* gray, int width, int height, in
   }
   if (!(shortest >= options.min_edge_px)) return summary;  // kOutOfRange.
 
-  Pattern pattern;
-  pattern.cells = total_width;
-  for (int r = 0; r < total_width; ++r) {
-    for (int c = 0; c < total_width; ++c) pattern.white[r][c] = bitmap[r * total_width + c] > 127 ? 1.0 : 0.0;
-  }
+  const Pattern pattern = MakePattern(bitmap, total_width);
   const double b = 0.5 * border_width;
   const std::array<Eigen::Vector2d, 4> corners_in_tag{{{-b, b}, {b, b}, {b, -b}, {-b, -b}}};
   const Eigen::Vector2d centre = 0.25 * (start[0] + start[1] + start[2] + start[3]);
@@ -207,10 +312,6 @@ TemplateFitSummary FitTagTemplate(const uint8_t* gray, int width, int height, in
             x1 = std::min(width - 1, static_cast<int>(std::ceil(hi.x())));
   const int y0 = std::max(0, static_cast<int>(std::floor(lo.y()))),
             y1 = std::min(height - 1, static_cast<int>(std::ceil(hi.y())));
-  struct Sample {
-    Eigen::Vector2d normalised;
-    double value;
-  };
   std::vector<Sample> samples;
   double dark_sum = 0.0, light_sum = 0.0;
   int dark_count = 0, light_count = 0;
@@ -259,14 +360,10 @@ TemplateFitSummary FitTagTemplate(const uint8_t* gray, int width, int height, in
     return summary;
   }
 
-  ceres::Problem::Options problem_options;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
-  ceres::HuberLoss loss(kHuberShareOfContrast * contrast0);
-  for (const Sample& s : samples) {
-    problem.AddResidualBlock(PixelCost::Create(&pattern, s.normalised, scale, s.value, options.clip_dn),
-                             &loss, g.data(), levels.data(), &blur_px, &gamma);
-  }
+  ceres::Problem problem;
+  problem.AddResidualBlock(
+      new PatternCost(pattern, samples, scale, options.clip_dn, kHuberShareOfContrast * contrast0), nullptr,
+      g.data(), levels.data(), &blur_px, &gamma);
   problem.SetParameterLowerBound(&blur_px, 0, kMinBlurPx);
   if (options.fit_gamma) {
     problem.SetParameterLowerBound(&gamma, 0, kMinGamma);
@@ -280,6 +377,10 @@ TemplateFitSummary FitTagTemplate(const uint8_t* gray, int width, int height, in
   solver_options.max_num_iterations = options.max_iterations;
   solver_options.num_threads = 1;
   solver_options.logging_type = ceres::SILENT;
+  // The start is a few tenths of a pixel off; a step of 1e-5 in the
+  // normalised homography moves a corner by under 1e-3 px.
+  solver_options.function_tolerance = kFunctionTolerance;
+  solver_options.parameter_tolerance = kParameterTolerance;
   ceres::Solver::Summary solve;
   ceres::Solve(solver_options, &problem, &solve);
   summary.iterations = static_cast<int>(solve.iterations.size());
@@ -302,10 +403,9 @@ TemplateFitSummary FitTagTemplate(const uint8_t* gray, int width, int height, in
   summary.gamma = gamma;
   // Huber keeps the cost from being 0.5 * sum of squares; recompute plainly.
   double sum_sq = 0.0;
-  for (const Sample& s : samples) {
-    const PixelCost cost(&pattern, s.normalised, scale, s.value, options.clip_dn);
-    double r = 0.0;
-    cost(g.data(), levels.data(), &blur_px, &gamma, &r);
+  for (const Sample& sample : samples) {
+    const double r = PixelResidual(pattern, sample, scale, options.clip_dn, g.data(), levels.data(), blur_px,
+                                   gamma, nullptr);
     sum_sq += r * r;
   }
   summary.rms_dn = std::sqrt(sum_sq / static_cast<double>(samples.size()));
@@ -321,6 +421,16 @@ TemplateFitSummary FitTagTemplate(const uint8_t* gray, int width, int height, in
   summary.status = TemplateFitStatus::kFitted;
   *corners_px = fitted;
   return summary;
+}
+
+void* CreatePatternCostForTest(const std::vector<uint8_t>& bitmap, int total_width,
+                               const std::vector<Eigen::Vector3d>& samples, double scale, double clip_dn,
+                               double huber_dn) {
+  const Pattern pattern = MakePattern(bitmap, total_width);
+  std::vector<Sample> pixels;
+  pixels.reserve(samples.size());
+  for (const Eigen::Vector3d& s : samples) pixels.push_back({s.head<2>(), s.z()});
+  return static_cast<ceres::CostFunction*>(new PatternCost(pattern, pixels, scale, clip_dn, huber_dn));
 }
 
 }  // namespace twintag::tagdb

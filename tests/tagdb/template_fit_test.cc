@@ -6,12 +6,14 @@
 
 #include "twintag/tagdb/template_fit.h"
 
+#include <ceres/ceres.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -33,6 +35,8 @@ constexpr double kNoiseDn = 2.0;
 constexpr double kMaxFitRmsPx = 0.10;    // Measured 0.06-0.08 (test output).
 constexpr double kMaxFitCornerPx = 0.5;  // No fitted corner beyond.
 constexpr int kImagePx = 160;
+constexpr double kGradientStep = 1e-6;
+constexpr double kGradientTolerance = 1e-5;
 constexpr double kWrongPatternRmsFactor = 2.0;  // Measured 2.3-2.7 on a 20 px tag.
 
 struct RenderedTag {
@@ -212,6 +216,61 @@ TEST(TemplateFit, RejectsWhatItCannotFit) {
   bad = TemplateFitOptions();
   bad.clip_dn = 300.0;
   EXPECT_NE(bad.Check(), "");
+}
+
+// The analytic Jacobian (the pattern part) and the Jets (the geometry)
+// against central differences, on pixels across a tag's edges and cells.
+TEST(TemplateFit, GradientCheckOfThePatternCost) {
+  const auto family = TagFamily::Create("tag36h11");
+  std::mt19937_64 rng(kSeed);
+  std::uniform_real_distribution<double> where(-4.6, 4.6), value(20.0, 230.0);
+  std::vector<Eigen::Vector3d> samples;
+  for (int k = 0; k < 60; ++k) samples.emplace_back(where(rng), where(rng), value(rng));
+  const double huber_dn = 15.0;  // Small, so that some residuals are on Huber's linear part.
+  std::unique_ptr<ceres::CostFunction> cost(static_cast<ceres::CostFunction*>(
+      CreatePatternCostForTest(family->Bitmap(7), family->total_width(), samples, 3.0, 255.0, huber_dn)));
+  // Near the identity with a tilt, a ramp and a tone curve.
+  const double g[8] = {1.02, 0.05, 0.03, -0.04, 0.97, -0.02, 0.004, -0.003};
+  const double levels[4] = {30.0, 210.0, 0.01, -0.02};
+  const double blur[1] = {0.8}, gamma[1] = {0.9};
+  const double* parameters[] = {g, levels, blur, gamma};
+  // Central differences of Evaluate, block by block (ceres::GradientChecker's
+  // ProbeResults cannot be used from a sanitized binary, see survey_test.cc).
+  const int n = static_cast<int>(samples.size());
+  const std::vector<int> sizes{8, 4, 1, 1};
+  std::vector<std::vector<double>> blocks{{g, g + 8}, {levels, levels + 4}, {blur[0]}, {gamma[0]}};
+  std::vector<std::vector<double>> jacobians;
+  std::vector<double*> jacobian_pointers;
+  for (int b = 0; b < 4; ++b) jacobians.emplace_back(static_cast<size_t>(n) * sizes[b]);
+  for (auto& j : jacobians) jacobian_pointers.push_back(j.data());
+  std::vector<double> residuals(n), plus(n), minus(n);
+  auto evaluate = [&](std::vector<double>* out, double** jac) {
+    std::vector<const double*> p;
+    for (const auto& block : blocks) p.push_back(block.data());
+    return cost->Evaluate(p.data(), out->data(), jac);
+  };
+  ASSERT_TRUE(evaluate(&residuals, jacobian_pointers.data()));
+  double worst = 0.0;
+  for (int b = 0; b < 4; ++b) {
+    for (int k = 0; k < sizes[b]; ++k) {
+      const double step = kGradientStep * std::max(1.0, std::abs(blocks[b][k]));
+      const double saved = blocks[b][k];
+      blocks[b][k] = saved + step;
+      ASSERT_TRUE(evaluate(&plus, nullptr));
+      blocks[b][k] = saved - step;
+      ASSERT_TRUE(evaluate(&minus, nullptr));
+      blocks[b][k] = saved;
+      for (int r = 0; r < n; ++r) {
+        const double numeric = (plus[r] - minus[r]) / (2.0 * step);
+        const double analytic = jacobians[b][r * sizes[b] + k];
+        const double error = std::abs(numeric - analytic) / std::max(1.0, std::abs(numeric));
+        worst = std::max(worst, error);
+        EXPECT_LT(error, kGradientTolerance) << "block " << b << " entry " << k << " pixel " << r
+                                             << ": analytic " << analytic << ", numeric " << numeric;
+      }
+    }
+  }
+  std::printf("worst relative Jacobian error %.2e\n", worst);
 }
 
 }  // namespace

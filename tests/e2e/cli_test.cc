@@ -178,6 +178,12 @@ TEST(Cli, SurveyValidateAndCoverage) {
   const RunResult survey = RunCommand(Twintag() + " survey " + data + " --map " + (dir / "truemap") +
                                       " --out " + (dir / "tags.yaml") + " --quiet");
   ASSERT_EQ(survey.exit_code, 0) << survey.output;
+  // A detector option out of range: exit 2, the option named, nothing written.
+  const RunResult bad_upsample = RunCommand(Twintag() + " survey " + data + " --map " + (dir / "truemap") +
+                                            " --out " + (dir / "up.yaml") + " --upsample 3 --quiet");
+  EXPECT_EQ(bad_upsample.exit_code, 2) << bad_upsample.output;
+  EXPECT_NE(bad_upsample.output.find("upsample must be 1 or 2"), std::string::npos) << bad_upsample.output;
+  EXPECT_FALSE(fs::exists(dir / "up.yaml"));
 
   const RunResult good = RunCommand(Twintag() + " validate --map " + map + " --tagdb " + (dir / "tags.yaml") +
                                     " --dataset " + data + " --quiet --json " + (dir / "v.json"));

@@ -152,7 +152,6 @@ std::vector<TagDetection> TagDetector::Detect(const uint8_t* gray, int width, in
                          border_width, fit_options, &detection.corners_px);
       if (fit.status == TemplateFitStatus::kFitted) {
         detection.corner_method = CornerMethod::kTemplate;
-        detection.corners_refined = true;
         continue;
       }
     }
@@ -160,7 +159,6 @@ std::vector<TagDetection> TagDetector::Detect(const uint8_t* gray, int width, in
                                                              impl_->refinement, &detection.corners_px);
     if (refined.status == CornerRefinementStatus::kRefined) {
       detection.corner_method = CornerMethod::kEdges;
-      detection.corners_refined = true;
     }
   }
   return out;

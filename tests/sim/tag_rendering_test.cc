@@ -68,14 +68,14 @@ TEST(TagRendering, DetectedAtTheRangesOfARealC920WithAccurateCorners) {
         for (const auto& d : detections) {
           if (d.id != p.id) continue;
           ++stats.detected;
-          if (d.corners_refined) ++stats.refined;
+          if (d.corners_refined()) ++stats.refined;
           for (int k = 0; k < 4; ++k) {
             const Eigen::Vector2d error = d.corners_px[k] - p.corners_px[k];
             stats.sum += error;
             stats.sum_sq += error.squaredNorm();
             stats.max_error = std::max(stats.max_error, error.norm());
             ++stats.corners;
-            if (d.corners_refined) {
+            if (d.corners_refined()) {
               refined.sum_sq += error.squaredNorm();
               ++refined.corners;
             }
@@ -94,10 +94,12 @@ TEST(TagRendering, DetectedAtTheRangesOfARealC920WithAccurateCorners) {
     const double library_rms = std::sqrt(library.sum_sq / std::max(1, library.corners));
     const double refined_rms = std::sqrt(refined.sum_sq / std::max(1, refined.corners));
     std::printf(
-        "distance %d m: detected %d/%d (%d refined), corner RMS %.3f px (refined only %.3f, library alone %.3f), "
+        "distance %d m: detected %d/%d (%d refined), corner RMS %.3f px (refined only %.3f, library alone "
+        "%.3f), "
         "max %.3f px, mean (%.3f, %.3f) px\n",
-        distance, stats.detected, stats.rendered, stats.refined, rms, refined_rms, library_rms, stats.max_error,
-        stats.sum.x() / std::max(1, stats.corners), stats.sum.y() / std::max(1, stats.corners));
+        distance, stats.detected, stats.rendered, stats.refined, rms, refined_rms, library_rms,
+        stats.max_error, stats.sum.x() / std::max(1, stats.corners),
+        stats.sum.y() / std::max(1, stats.corners));
     ASSERT_GT(stats.rendered, 0);
     const double rate = static_cast<double>(stats.detected) / stats.rendered;
     if (distance <= 5) {

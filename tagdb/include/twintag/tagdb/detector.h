@@ -53,8 +53,8 @@ struct TagDetection {
   double decision_margin = 0.0;
   std::array<Eigen::Vector2d, 4> corners_px;
   Eigen::Vector2d center_px = Eigen::Vector2d::Zero();
-  bool corners_refined = false;  // False: the library's corners, as detected.
-  CornerMethod corner_method = CornerMethod::kLibrary;
+  CornerMethod corner_method = CornerMethod::kLibrary;  // kLibrary: as detected.
+  bool corners_refined() const { return corner_method != CornerMethod::kLibrary; }
 };
 
 class TagDetector {

@@ -35,12 +35,9 @@ struct TagObservation {
 
 // How good a tag position measured by the camera is: sigma_px of corner
 // noise gives sigma_lateral = d sigma_px / f across the ray and sigma_depth =
-// d^2 sigma_px / (f s) along it (depth from the apparent size). 0.1 px fits
-// our refined corners: on the distance world's dual fixes the mean NEES is
-// 2.8 / 2.1 / 0.5 / 0.7 / 0.2 at 1-5 m (3 = consistent; 0.3 px gave 0.03-0.09
-// beyond 3 m, a cloud seeded from a 9 m pair then spanning metres).
+// d^2 sigma_px / (f s) along it (depth from the apparent size).
 struct TagMeasurementModel {
-  double corner_sigma_px = 0.1;
+  double corner_sigma_px = 0.3;
   double min_position_sigma_m = 0.002;  // Floor for model errors.
   Eigen::Matrix3d PositionCovarianceInCamera(const Eigen::Vector3d& tag_in_camera, double focal_px,
                                              double size_m) const;

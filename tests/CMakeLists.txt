@@ -47,8 +47,8 @@ twintag_add_test(localization_test
   LINK twintag::localization)
 
 twintag_add_test(localization_e2e_test
-  SRCS localization/localize_job_test.cc localization/validation_test.cc
-  LINK twintag::localization twintag::sim)
+  SRCS localization/localize_job_test.cc localization/validation_test.cc localization/measurement_model_test.cc
+  LINK twintag::localization twintag::sim twintag::tagdb opencv_core opencv_imgcodecs)
 
 twintag_add_test(survey_test
   SRCS tagdb/survey_test.cc

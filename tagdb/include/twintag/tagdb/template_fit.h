@@ -4,8 +4,9 @@
 // dark/light levels are solved so that the blurred bitmap matches every pixel
 // of the tag. A tag 10-30 px across has too few pixels per border edge for
 // edge fitting (corner_refinement.h), but its interior bit edges carry as much
-// information again; on rendered JPEG tags of 12-32 px this halves the corner
-// error of the library and of our edge refinement (docs/survey.md).
+// information again; on rendered JPEG tags of 10-32 px the corner error is a
+// quarter of the library's and of our edge refinement's (TemplateFit.*,
+// docs/survey.md).
 
 #include <Eigen/Core>
 #include <array>

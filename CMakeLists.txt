@@ -49,6 +49,16 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common filters)
 find_package(Ceres 2 REQUIRED)
 find_package(octomap REQUIRED)
 
+# ROS 1 (Debian 12's ros_comm 1.15): bag import/export. On by default when
+# the packages are installed; twintag builds and tests without them.
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(ROS1 QUIET)
+option(TWINTAG_WITH_ROS "Build the ROS 1 bag import/export (needs Debian's ROS 1 packages)" ${ROS1_FOUND})
+if(TWINTAG_WITH_ROS AND NOT ROS1_FOUND)
+  find_package(ROS1 REQUIRED)  # Lists what is missing.
+endif()
+message(STATUS "twintag: ROS 1 support ${TWINTAG_WITH_ROS}")
+
 include(cmake/TwintagHelpers.cmake)
 
 add_subdirectory(common)
@@ -58,6 +68,9 @@ add_subdirectory(localization)
 add_subdirectory(sim)
 add_subdirectory(report)
 add_subdirectory(experiments)
+if(TWINTAG_WITH_ROS)
+  add_subdirectory(rosbag_io)
+endif()
 add_subdirectory(apps)
 if(TWINTAG_BUILD_BENCHMARKS)
   add_subdirectory(bench)

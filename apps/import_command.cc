@@ -1,10 +1,87 @@
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
 
 #include "commands.h"
 #include "twintag/mapping/carmen_import.h"
+#ifdef TWINTAG_WITH_ROS
+#include "twintag/rosbag_io/bag_import.h"
+#endif
 
 namespace twintag::apps {
+
+#ifdef TWINTAG_WITH_ROS
+namespace {
+
+struct RosbagFlags {
+  std::string bag, out;
+  std::vector<double> base_from_laser, base_from_camera;
+  double laser_height = std::numeric_limits<double>::quiet_NaN();
+  rosbag_io::RosbagImportOptions options;
+  bool quiet = false;
+};
+
+void AddRosbagCommand(CLI::App& app, RosbagFlags* f) {
+  CLI::App* rosbag = app.add_subcommand(
+      "rosbag", "ROS 1 bag: LaserScan, Odometry or tf, tf_static, Image/CompressedImage, CameraInfo");
+  rosbag_io::RosbagImportOptions& o = f->options;
+  rosbag->add_option("bag", f->bag, "the .bag file")->required();
+  rosbag->add_option("--out", f->out, "dataset folder to write")->required();
+  rosbag->add_option("--scan-topic", o.scan_topic, "sensor_msgs/LaserScan topic (default: the only one)");
+  rosbag->add_option("--odom-topic", o.odom_topic, "nav_msgs/Odometry topic (default: the only one, else tf)");
+  rosbag->add_option("--odom-frame", o.odom_frame, "odometry from the tf chain ODOM_FRAME -> base (default odom)");
+  rosbag->add_option("--base-frame", o.base_frame, "robot frame (default: the odometry's child frame, else base_link)");
+  rosbag->add_option("--image-topic", o.image_topic, "sensor_msgs/Image or CompressedImage topic");
+  rosbag->add_option("--camera-info-topic", o.camera_info_topic, "sensor_msgs/CameraInfo topic");
+  rosbag->add_option("--camera-yaml", o.camera_yaml, "intrinsics (camera.yaml) instead of CameraInfo");
+  rosbag->add_flag("--no-images", o.no_images, "ignore every camera topic");
+  rosbag->add_option("--base-from-laser", f->base_from_laser, "laser mount X,Y,YAW (m, rad) instead of tf")
+      ->delimiter(',')->expected(3);
+  rosbag->add_option("--laser-height", f->laser_height, "scan plane above the floor, m (default: from tf, else 0.3)");
+  rosbag->add_option("--base-from-camera", f->base_from_camera, "camera optical frame X,Y,Z,QX,QY,QZ,QW instead of tf")
+      ->delimiter(',')->expected(7);
+  rosbag->add_option("--tag-size", o.tag_size_m, "tag size (black square edge, m): writes the dataset's tags block");
+  rosbag->add_option("--tag-family", o.tag_family, "tag family with --tag-size (default tag36h11)");
+  rosbag->add_option("--name", o.name, "dataset name (default: the bag's file name)");
+  rosbag->add_option("--threads", o.threads, "image writer threads (default: all cores)");
+  rosbag->add_flag("--overwrite", o.overwrite, "replace an existing output folder");
+  rosbag->add_flag("--quiet", f->quiet, "no progress bar");
+}
+
+void PrintRosbagSummary(const RosbagFlags& f, const rosbag_io::RosbagImportSummary& s) {
+  std::printf("imported %s into %s\n  topics:\n", f.bag.c_str(), f.out.c_str());
+  for (const rosbag_io::BagTopic& t : s.topics) {
+    std::printf("    %-32s %-28s %7ld  %s\n", t.topic.c_str(), t.type.c_str(), t.messages, t.use.c_str());
+  }
+  std::printf("  %d scans from %s over %.1f s (%d out of order, sorted by stamp; %d without a stamp)\n", s.scans,
+              s.scan_topic.c_str(), s.duration_s, s.out_of_order_scans, s.zero_stamps);
+  std::printf("  beams as the bag declares them: %d, angle_min %.4f deg, increment %.6f deg (pi/%.3f), angle_max %.4f deg%s\n",
+              s.beams, s.angle_min_rad * 180.0 / M_PI, s.angle_increment_rad * 180.0 / M_PI,
+              M_PI / s.angle_increment_rad, s.angle_max_declared_rad * 180.0 / M_PI,
+              s.beam_grid_merged ? " (several angle_min: placed on one grid)" : "");
+  std::printf("  range %.3f..%.3f m; %ld no-return readings (+Inf, range_max or beyond), %ld invalid (NaN, -Inf, 0, below range_min)\n",
+              s.range_min_m, s.range_max_m, s.no_return_readings, s.invalid_readings);
+  std::printf("  laser frame %s in %s at (%.3f, %.3f, %.2f deg), from %s\n", s.laser_frame.c_str(),
+              s.base_frame.c_str(), s.base_from_laser.x, s.base_from_laser.y, s.base_from_laser.yaw * 180.0 / M_PI,
+              s.laser_mount_source.c_str());
+  std::printf("  %d odometry samples from %s", s.odometry_samples, s.odom_source.c_str());
+  if (s.odometry_lookup_failures > 0) std::printf(" (%d stamps outside the tf data skipped)", s.odometry_lookup_failures);
+  std::printf("\n");
+  if (s.images > 0) {
+    std::printf("  %d images (%s) from %s, intrinsics from %s, camera frame %s (mount from %s)\n", s.images,
+                s.image_encoding.c_str(), s.image_topic.c_str(), s.camera_info_topic.c_str(), s.camera_frame.c_str(),
+                s.camera_mount_source.c_str());
+  } else {
+    std::printf("  no camera\n");
+  }
+  for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+}
+
+}  // namespace
+#endif
 
 int RunImport(int argc, char** argv) {
   CLI::App app{"Import a recording into a twintag dataset", "twintag import"};
@@ -24,11 +101,45 @@ int RunImport(int argc, char** argv) {
                      "readings at or above this are no return (default: detect)");
   carmen->add_option("--name", options.name, "dataset name (default: the log's file name)");
   carmen->add_flag("--overwrite", options.overwrite, "replace an existing output folder");
+#ifdef TWINTAG_WITH_ROS
+  RosbagFlags bag_flags;
+  AddRosbagCommand(app, &bag_flags);
+#else
+  app.add_subcommand("rosbag", "ROS 1 bag (this build has no ROS 1: install Debian's ROS packages, rebuild)")
+      ->allow_extras();
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
+#ifdef TWINTAG_WITH_ROS
+  if (app.got_subcommand("rosbag")) {
+    RosbagFlags& f = bag_flags;
+    if (!f.base_from_laser.empty()) f.options.base_from_laser = Pose2(f.base_from_laser[0], f.base_from_laser[1], f.base_from_laser[2]);
+    if (!std::isnan(f.laser_height)) f.options.laser_height_m = f.laser_height;
+    f.options.progress = !f.quiet;
+    return GuardedRun("import", [&]() {
+      if (!f.base_from_camera.empty()) {
+        const auto& v = f.base_from_camera;
+        if (Eigen::Vector4d(v[3], v[4], v[5], v[6]).norm() < 1e-9) {
+          throw InputError({"", 0, "--base-from-camera"}, "the quaternion is zero");
+        }
+        f.options.base_from_camera =
+            IsometryFromTranslationQuaternion({v[0], v[1], v[2]}, Eigen::Vector4d(v[3], v[4], v[5], v[6]));
+      }
+      PrintRosbagSummary(f, rosbag_io::ImportRosbag(f.bag, f.out, f.options));
+      return kExitOk;
+    });
+  }
+#else
+  if (app.got_subcommand("rosbag")) {
+    std::fprintf(stderr,
+                 "twintag import: error: this twintag was built without ROS 1; install Debian's ROS 1 packages "
+                 "(scripts/install-deps.sh) and rebuild\n");
+    return kExitBadInput;
+  }
+#endif
   if (laser == "front") options.laser = mapping::CarmenLaser::kFront;
   if (laser == "rear") options.laser = mapping::CarmenLaser::kRear;
   if (laser == "robotlaser") options.laser = mapping::CarmenLaser::kRobotLaser;

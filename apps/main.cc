@@ -20,7 +20,8 @@ struct Command {
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"simulate", "simulate a world file into a dataset with its truth", &twintag::apps::RunSimulate},
-      {"import", "import a recording (CARMEN log) into a dataset", &twintag::apps::RunImport},
+      {"import", "import a recording (CARMEN log, ROS 1 bag) into a dataset", &twintag::apps::RunImport},
+      {"export", "a dataset as a ROS 1 bag; a tag database for apriltag_ros", &twintag::apps::RunExport},
       {"map", "build the occupancy map of a dataset (2D graph SLAM)", &twintag::apps::RunMap},
       {"survey", "survey the AprilTags of a recording into a tag database", &twintag::apps::RunSurvey},
       {"validate", "check a map and a tag database against each other (QA)", &twintag::apps::RunValidate},

@@ -11,6 +11,7 @@ twintag_add_library(twintag_tagdb
     src/image_detection.cc
     src/bundle_adjustment.cc
     src/survey.cc
+    src/apriltag_ros_export.cc
   PUBLIC_LINK twintag::common
   PRIVATE_LINK apriltag::apriltag apriltag::apriltag-utils opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs Threads::Threads Ceres::ceres)
 target_include_directories(twintag_tagdb SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

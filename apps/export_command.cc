@@ -1,0 +1,87 @@
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+
+#include "commands.h"
+#include "twintag/tagdb/apriltag_ros_export.h"
+#include "twintag/tagdb/tag_database.h"
+#ifdef TWINTAG_WITH_ROS
+#include "twintag/rosbag_io/bag_export.h"
+#endif
+
+namespace twintag::apps {
+
+namespace {
+
+int RunAprilTagRos(const std::string& tagdb_path, const std::string& out,
+                   const tagdb::AprilTagRosExportOptions& options) {
+  return GuardedRun("export", [&]() {
+    const tagdb::TagDatabase database = tagdb::ReadTagDatabase(tagdb_path);
+    tagdb::ExportAprilTagRos(database, out, options);
+    std::printf("exported %zu tags of %s for apriltag_ros into %s\n", database.tags.size(), tagdb_path.c_str(),
+                out.c_str());
+    std::printf("wrote:\n  %s/tags.yaml     (standalone tags + bundle '%s' in the %s frame)\n"
+                "  %s/settings.yaml\n  %s/tags.launch   (static transforms %s -> tag_N)\n",
+                out.c_str(), options.bundle_name.c_str(), options.map_frame.c_str(), out.c_str(), out.c_str(),
+                options.map_frame.c_str());
+    return kExitOk;
+  });
+}
+
+}  // namespace
+
+int RunExport(int argc, char** argv) {
+  CLI::App app{"Export twintag data for ROS 1", "twintag export"};
+  app.require_subcommand(1);
+
+  CLI::App* rosbag = app.add_subcommand("rosbag", "a dataset as a ROS 1 bag (/scan, /odom, /tf, /tf_static, camera)");
+  std::string dataset, bag, compression = "none";
+  bool compressed_images = false, overwrite = false, quiet = false;
+  rosbag->add_option("dataset", dataset, "dataset folder")->required();
+  rosbag->add_option("--out", bag, "bag file to write")->required();
+  rosbag->add_flag("--compressed-images", compressed_images,
+                   "/camera/image_raw/compressed with the image files' bytes instead of raw images");
+  rosbag->add_option("--compression", compression, "bag chunk compression: none (default), lz4, bz2")
+      ->check(CLI::IsMember({"none", "lz4", "bz2"}));
+  rosbag->add_flag("--overwrite", overwrite, "replace an existing bag");
+  rosbag->add_flag("--quiet", quiet, "no progress bar");
+
+  CLI::App* apriltag = app.add_subcommand("apriltag-ros", "a tag database for apriltag_ros (tags.yaml, settings.yaml, launch)");
+  std::string tagdb_path, out;
+  tagdb::AprilTagRosExportOptions tag_options;
+  apriltag->add_option("tagdb", tagdb_path, "tag database (twintag-tagdb YAML)")->required();
+  apriltag->add_option("--out", out, "folder to write")->required();
+  apriltag->add_option("--bundle-name", tag_options.bundle_name, "the bundle's frame (default map_detected)");
+  apriltag->add_option("--map-frame", tag_options.map_frame, "parent of the static tag frames (default map)");
+  apriltag->add_option("--threads", tag_options.threads, "tag_threads (default 2)");
+  apriltag->add_option("--decimate", tag_options.decimate, "tag_decimate (default 1)");
+  apriltag->add_flag("--overwrite", tag_options.overwrite, "replace an existing folder");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  if (app.got_subcommand("apriltag-ros")) return RunAprilTagRos(tagdb_path, out, tag_options);
+#ifdef TWINTAG_WITH_ROS
+  rosbag_io::RosbagExportOptions options;
+  options.compressed_images = compressed_images;
+  options.overwrite = overwrite;
+  options.progress = !quiet;
+  if (compression == "lz4") options.compression = rosbag_io::BagCompression::kLz4;
+  if (compression == "bz2") options.compression = rosbag_io::BagCompression::kBz2;
+  return GuardedRun("export", [&]() {
+    const rosbag_io::RosbagExportSummary s = rosbag_io::ExportRosbag(dataset, bag, options);
+    std::printf("exported %s into %s (%.1f MB, %.3f..%.3f s)\n", dataset.c_str(), bag.c_str(), s.bytes / 1e6,
+                s.start_s, s.end_s);
+    for (const auto& t : s.topics) std::printf("  %-32s %-28s %7ld\n", t.topic.c_str(), t.type.c_str(), t.messages);
+    return kExitOk;
+  });
+#else
+  std::fprintf(stderr,
+               "twintag export: error: this twintag was built without ROS 1; install Debian's ROS 1 packages "
+               "(scripts/install-deps.sh) and rebuild\n");
+  return kExitBadInput;
+#endif
+}
+
+}  // namespace twintag::apps

@@ -1,0 +1,18 @@
+#pragma once
+// sensor_msgs/CameraInfo <-> CameraModel (plumb_bob). Private.
+
+#include <sensor_msgs/CameraInfo.h>
+#include <string>
+
+#include "twintag/common/camera_model.h"
+
+namespace twintag::rosbag_io {
+
+// Sets *why (and returns a default model) for what a CameraModel cannot hold:
+// no calibration (K zero), a distortion model other than plumb_bob (a
+// rational_polynomial with k4..k6 = 0 is plumb_bob exactly), binning or a ROI.
+CameraModel CameraFromInfo(const sensor_msgs::CameraInfo& info, std::string* why);
+
+void CameraToInfo(const CameraModel& camera, sensor_msgs::CameraInfo* info);
+
+}  // namespace twintag::rosbag_io

@@ -34,6 +34,8 @@ void AddRosbagCommand(CLI::App& app, RosbagFlags* f) {
   rosbag->add_option("--odom-topic", o.odom_topic, "nav_msgs/Odometry topic (default: the only one, else tf)");
   rosbag->add_option("--odom-frame", o.odom_frame, "odometry from the tf chain ODOM_FRAME -> base (default odom)");
   rosbag->add_option("--base-frame", o.base_frame, "robot frame (default: the odometry's child frame, else base_link)");
+  rosbag->add_option("--groundtruth-topic", o.groundtruth_topic,
+                     "nav_msgs/Odometry of the true pose -> groundtruth.tum (default: /ground_truth if present)");
   rosbag->add_option("--image-topic", o.image_topic, "sensor_msgs/Image or CompressedImage topic");
   rosbag->add_option("--camera-info-topic", o.camera_info_topic, "sensor_msgs/CameraInfo topic");
   rosbag->add_option("--camera-yaml", o.camera_yaml, "intrinsics (camera.yaml) instead of CameraInfo");
@@ -70,6 +72,9 @@ void PrintRosbagSummary(const RosbagFlags& f, const rosbag_io::RosbagImportSumma
   std::printf("  %d odometry samples from %s", s.odometry_samples, s.odom_source.c_str());
   if (s.odometry_lookup_failures > 0) std::printf(" (%d stamps outside the tf data skipped)", s.odometry_lookup_failures);
   std::printf("\n");
+  if (s.groundtruth_samples > 0) {
+    std::printf("  %d ground-truth poses from %s\n", s.groundtruth_samples, s.groundtruth_topic.c_str());
+  }
   if (s.images > 0) {
     std::printf("  %d images (%s) from %s, intrinsics from %s, camera frame %s (mount from %s)\n", s.images,
                 s.image_encoding.c_str(), s.image_topic.c_str(), s.camera_info_topic.c_str(), s.camera_frame.c_str(),

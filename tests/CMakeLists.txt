@@ -54,6 +54,16 @@ twintag_add_test(survey_test
   SRCS tagdb/survey_test.cc
   LINK twintag::tagdb twintag::sim Ceres::ceres)
 
+if(TWINTAG_WITH_ROS)
+  twintag_add_test(rosbag_io_test
+    SRCS rosbag_io/scan_grid_test.cc rosbag_io/conversion_test.cc rosbag_io/bag_import_test.cc
+         rosbag_io/bag_export_test.cc rosbag_io/bag_fixture.cc
+    LINK twintag::rosbag_io twintag::mapping ROS1::bag opencv_core opencv_imgcodecs)
+  # The message conversions are private to the module; their tests reach in.
+  target_include_directories(rosbag_io_test PRIVATE ${PROJECT_SOURCE_DIR}/rosbag_io/src)
+  add_dependencies(rosbag_io_test twintag)
+endif()
+
 twintag_add_test(e2e_test
   SRCS e2e/cli_test.cc
   LINK twintag::common twintag::mapping twintag::tagdb)

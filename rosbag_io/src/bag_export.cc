@@ -138,8 +138,13 @@ class BagWriter {
   void Write(const std::string& topic, double t, const M& message, bool latched = false) {
     if (latched) {
       auto header = boost::make_shared<ros::M_string>();
+      // A given connection header is stored as is: it must carry the type too.
       (*header)["callerid"] = "/twintag_export";
       (*header)["latching"] = "1";
+      (*header)["topic"] = topic;
+      (*header)["type"] = ros::message_traits::DataType<M>::value();
+      (*header)["md5sum"] = ros::message_traits::MD5Sum<M>::value();
+      (*header)["message_definition"] = ros::message_traits::Definition<M>::value();
       bag_.write(topic, RecordTime(t), message, header);
     } else {
       bag_.write(topic, RecordTime(t), message);

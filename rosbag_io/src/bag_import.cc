@@ -26,6 +26,7 @@
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
 #include "twintag/common/progress.h"
+#include "twintag/common/trajectory.h"
 #include "work_pool.h"
 
 namespace twintag::rosbag_io {
@@ -55,6 +56,7 @@ struct BagContents {
   std::vector<RawLaserScan> scans;
   std::string laser_frame;
   std::vector<OdometryMessage> odometry;
+  std::vector<TimedPose3> groundtruth;
   std::unique_ptr<TransformTree> tree;
   std::optional<sensor_msgs::CameraInfo> camera_info;
   int camera_info_changes = 0;
@@ -82,9 +84,9 @@ void ReadScan(const rosbag::MessageInstance& m, long index, const std::string& b
   if (!scan) throw InputError({bag, 0, ""}, "topic " + m.getTopic() + ": not a sensor_msgs/LaserScan");
   RawLaserScan raw;
   raw.t = StampOf(scan->header, m, &c->zero_stamps);
-  raw.angle_min = FloatAsDecimal(scan->angle_min);
-  raw.angle_max = FloatAsDecimal(scan->angle_max);
-  raw.angle_increment = FloatAsDecimal(scan->angle_increment);
+  raw.angle_min = AngleFromFloat(scan->angle_min);
+  raw.angle_max = AngleFromFloat(scan->angle_max);
+  raw.angle_increment = AngleFromFloat(scan->angle_increment);
   raw.range_min = scan->range_min;
   raw.range_max = scan->range_max;
   raw.ranges = scan->ranges;
@@ -100,23 +102,24 @@ void ReadScan(const rosbag::MessageInstance& m, long index, const std::string& b
   c->scans.push_back(std::move(raw));
 }
 
-void ReadOdometry(const rosbag::MessageInstance& m, const std::string& bag, BagContents* c) {
+void ReadOdometry(const rosbag::MessageInstance& m, const std::string& bag, std::vector<OdometryMessage>* out,
+                  int* zero_stamps) {
   const auto odom = m.instantiate<nav_msgs::Odometry>();
   if (!odom) throw InputError({bag, 0, ""}, "topic " + m.getTopic() + ": not a nav_msgs/Odometry");
   OdometryMessage o;
-  o.t = StampOf(odom->header, m, &c->zero_stamps);
+  o.t = StampOf(odom->header, m, zero_stamps);
   const auto& p = odom->pose.pose;
   o.odom_from_child.setIdentity();
   o.odom_from_child.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
   const Eigen::Quaterniond q(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
   if (!(q.norm() > 1e-6) || !o.odom_from_child.translation().allFinite()) {
-    throw InputError({bag, 0, "pose"}, MessageWhere(m.getTopic(), static_cast<long>(c->odometry.size()), o.t) +
+    throw InputError({bag, 0, "pose"}, MessageWhere(m.getTopic(), static_cast<long>(out->size()), o.t) +
                                            ": the pose is not finite or has a zero quaternion");
   }
   o.odom_from_child.linear() = q.normalized().toRotationMatrix();
   o.frame = StripSlash(odom->header.frame_id);
   o.child = StripSlash(odom->child_frame_id);
-  c->odometry.push_back(std::move(o));
+  out->push_back(std::move(o));
 }
 
 void ReadTf(const rosbag::MessageInstance& m, const std::string& bag, BagContents* c) {
@@ -193,6 +196,7 @@ BagContents ReadBag(rosbag::Bag& bag, const std::string& bag_path, const TopicCh
   std::vector<std::string> topics = choice.tf;
   topics.push_back(choice.scan);
   if (!choice.odometry.empty()) topics.push_back(choice.odometry);
+  if (!choice.groundtruth.empty()) topics.push_back(choice.groundtruth);
   if (!choice.image.empty()) topics.push_back(choice.image);
   if (!choice.camera_info.empty()) topics.push_back(choice.camera_info);
   rosbag::View view(bag, rosbag::TopicQuery(topics));
@@ -208,7 +212,11 @@ BagContents ReadBag(rosbag::Bag& bag, const std::string& bag_path, const TopicCh
       if (topic == choice.scan) {
         ReadScan(m, scan_index++, bag_path, &c);
       } else if (topic == choice.odometry) {
-        ReadOdometry(m, bag_path, &c);
+        ReadOdometry(m, bag_path, &c.odometry, &c.zero_stamps);
+      } else if (topic == choice.groundtruth) {
+        std::vector<OdometryMessage> one;
+        ReadOdometry(m, bag_path, &one, &c.zero_stamps);
+        c.groundtruth.push_back({one.front().t, one.front().odom_from_child});
       } else if (topic == choice.image) {
         ReadImage(m, choice.image_compressed, staging, &pool, &c);
       } else if (topic == choice.camera_info) {
@@ -321,7 +329,10 @@ std::vector<OdomSample> OdometryFromTopic(const BagContents& c, const std::strin
                        MessageWhere(topic, static_cast<long>(i), o.t) + ": frames " + o.frame + " -> " + o.child +
                            " differ from the first message's " + first.frame + " -> " + first.child);
     }
-    out.push_back({o.t, Pose2::FromIsometry3(o.odom_from_child * child_from_base)});
+    // Composed only when needed: x * identity turns -0.0 into +0.0, and a
+    // round trip should give back the file it started from.
+    const bool same_frame = first.child == base_frame;
+    out.push_back({o.t, Pose2::FromIsometry3(same_frame ? o.odom_from_child : o.odom_from_child * child_from_base)});
   }
   return out;
 }
@@ -434,6 +445,7 @@ void MarkTopicUses(const TopicChoice& choice, RosbagImportSummary* s) {
   for (BagTopic& t : s->topics) {
     if (t.topic == choice.scan) t.use = "scans";
     else if (t.topic == choice.odometry) t.use = "odometry";
+    else if (t.topic == choice.groundtruth) t.use = "ground truth";
     else if (t.topic == choice.image) t.use = "images";
     else if (t.topic == choice.camera_info) t.use = "intrinsics";
     else if (std::find(choice.tf.begin(), choice.tf.end(), t.topic) != choice.tf.end()) t.use = "transforms";
@@ -503,6 +515,12 @@ RosbagImportSummary ImportRosbag(const std::string& bag_path, const std::string&
   WriteDatasetInfo(staging + "/dataset.yaml", info);
   WriteOdometry(staging + "/odom.csv", odometry);
   WriteScans(staging + "/scans.csv", scans, grid.beams);
+  if (!c.groundtruth.empty()) {
+    SortByTime(&c.groundtruth);
+    WriteTum(staging + "/groundtruth.tum", c.groundtruth);
+    summary.groundtruth_topic = choice.groundtruth;
+    summary.groundtruth_samples = static_cast<int>(c.groundtruth.size());
+  }
   if (camera) {
     SortByTime(&c.images);
     std::vector<ImageRecord> index;

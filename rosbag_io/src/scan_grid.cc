@@ -31,6 +31,20 @@ double FloatAsDecimal(float value) {
   return std::strtod(buffer, nullptr);
 }
 
+double AngleFromFloat(float angle) {
+  if (!std::isfinite(angle)) return angle;
+  if (angle == 0.0f) return 0.0;
+  for (int d = 1; d <= 1440; ++d) {
+    const double k = std::round(static_cast<double>(angle) * d / M_PI);
+    if (k == 0.0) continue;
+    const double candidate = k * M_PI / d;
+    const float rounded = static_cast<float>(candidate);
+    // Drivers compute in float too (e.g. (max - min) / (n - 1)): one step off.
+    if (rounded == angle || std::nextafter(rounded, angle) == angle) return candidate;
+  }
+  return FloatAsDecimal(angle);
+}
+
 float ConvertRange(float range, float range_min, float range_max, RangeCounts* counts) {
   constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
   constexpr float kInf = std::numeric_limits<float>::infinity();

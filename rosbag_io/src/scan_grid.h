@@ -36,6 +36,14 @@ inline constexpr float kNoReturnCodeTolerance = 1e-3f;
 // (0.3f -> 0.3, not 0.300000011920929), so dataset.yaml says what the bag says.
 double FloatAsDecimal(float value);
 
+// A float32 angle as the double the driver most likely computed: k*pi/D for
+// the smallest D <= 1440 whose float is the bag's float or one float step
+// from it (a float carries 7 digits; -pi/2, pi/360 and 0.25 deg are what
+// scanners are built to), else FloatAsDecimal. The result is within the bag's
+// own precision either way; it only keeps float rounding (1e-8 rad, which
+// moves the CSAIL map's relations error by 5%) out of the geometry.
+double AngleFromFloat(float angle);
+
 // One reading in the dataset's convention.
 float ConvertRange(float range, float range_min, float range_max, RangeCounts* counts);
 

@@ -1,5 +1,7 @@
 #include "topic_selection.h"
 
+#include <algorithm>
+
 #include "twintag/common/errors.h"
 
 namespace twintag::rosbag_io {
@@ -66,10 +68,18 @@ TopicChoice ChooseTopics(const std::vector<BagTopic>& topics, const RosbagImport
     choice.scan = scans.front();
   }
 
+  if (!options.groundtruth_topic.empty()) {
+    choice.groundtruth = Named(topics, options.groundtruth_topic, {kOdometryType}, "--groundtruth-topic", bag).topic;
+  } else if (const BagTopic* t = Find(topics, kDefaultGroundTruthTopic); t != nullptr && t->type == kOdometryType) {
+    choice.groundtruth = t->topic;
+  }
+
   if (!options.odom_topic.empty()) {
     choice.odometry = Named(topics, options.odom_topic, {kOdometryType}, "--odom-topic", bag).topic;
+    if (choice.odometry == choice.groundtruth) choice.groundtruth.clear();
   } else if (options.odom_frame.empty()) {
-    const auto odometry = OfType(topics, kOdometryType);
+    auto odometry = OfType(topics, kOdometryType);
+    odometry.erase(std::remove(odometry.begin(), odometry.end(), choice.groundtruth), odometry.end());
     if (odometry.size() > 1) {
       throw InputError({bag, 0, "--odom-topic"},
                        std::to_string(odometry.size()) + " Odometry topics (" + Join(odometry) +

@@ -14,12 +14,15 @@ inline constexpr const char* kOdometryType = "nav_msgs/Odometry";
 inline constexpr const char* kImageType = "sensor_msgs/Image";
 inline constexpr const char* kCompressedImageType = "sensor_msgs/CompressedImage";
 inline constexpr const char* kCameraInfoType = "sensor_msgs/CameraInfo";
+// What `twintag export rosbag` names the simulator's truth.
+inline constexpr const char* kDefaultGroundTruthTopic = "/ground_truth";
 
 bool IsTfType(const std::string& type);  // tf2_msgs/TFMessage or the older tf/tfMessage.
 
 struct TopicChoice {
   std::string scan;
   std::string odometry;  // Empty: odometry from the tf chain.
+  std::string groundtruth;  // Empty: none.
   std::string image;     // Empty: no camera.
   bool image_compressed = false;
   std::string camera_info;  // May be empty with options.camera_yaml.

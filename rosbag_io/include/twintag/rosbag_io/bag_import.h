@@ -21,6 +21,9 @@ struct RosbagImportOptions {
   std::string image_topic;   // sensor_msgs/Image or CompressedImage.
   std::string camera_info_topic;
   bool no_images = false;    // Ignore every camera topic.
+  // nav_msgs/Odometry of the true pose (a simulator's, a motion-capture
+  // system's) -> groundtruth.tum. Empty: /ground_truth if the bag has it.
+  std::string groundtruth_topic;
 
   // Odometry from tf (odom_frame -> base_frame) instead of an Odometry topic
   // when set, or when the bag has no Odometry topic.
@@ -54,7 +57,7 @@ struct BagTopic {
 
 struct RosbagImportSummary {
   std::vector<BagTopic> topics;
-  std::string scan_topic, odom_source, image_topic, camera_info_topic;
+  std::string scan_topic, odom_source, image_topic, camera_info_topic, groundtruth_topic;
   std::string base_frame, laser_frame, camera_frame;
 
   int scans = 0;
@@ -69,6 +72,7 @@ struct RosbagImportSummary {
 
   int odometry_samples = 0;
   int odometry_lookup_failures = 0;  // tf chain: stamps the buffer could not interpolate.
+  int groundtruth_samples = 0;
   int images = 0;
   std::string image_encoding;        // e.g. "mono8", "bgr8", "jpeg".
   Pose2 base_from_laser;

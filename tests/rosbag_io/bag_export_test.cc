@@ -1,0 +1,141 @@
+// `twintag export rosbag` -> `twintag import rosbag` gives back the dataset;
+// Debian's `rosbag info` reads what twintag writes.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "bag_fixture.h"
+#include "testing/temp_dir.h"
+#include "twintag/common/dataset.h"
+#include "twintag/rosbag_io/bag_export.h"
+#include "twintag/rosbag_io/bag_import.h"
+
+namespace twintag::rosbag_io {
+namespace {
+
+namespace fs = std::filesystem;
+using twintag::testing::ReadText;
+using twintag::testing::TempDir;
+
+constexpr double kPoseTolerance = 1e-9;
+
+std::string RunCommand(const std::string& command, int* exit_code) {
+  std::string output;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return output;
+  std::array<char, 4096> buffer;
+  size_t n = 0;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return output;
+}
+
+// A small simulated recording with images, made once for the suite.
+class RoundTrip : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    int code = -1;
+    const std::string out = RunCommand("'" + twintag::testing::TwintagBinary() + "' simulate '" +
+                                    twintag::testing::SourceDir() + "/data/worlds/distance.yaml' --variant fast --out '" +
+                                    (*dir_ / "sim") + "' --quiet",
+                                &code);
+    ASSERT_EQ(code, 0) << out;
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static TempDir* dir_;
+};
+TempDir* RoundTrip::dir_ = nullptr;
+
+void ExpectSameDataset(const std::string& original_dir, const std::string& copy_dir) {
+  EXPECT_EQ(ReadText(original_dir + "/scans.csv"), ReadText(copy_dir + "/scans.csv"));  // Ranges bit-identical.
+  EXPECT_EQ(ReadText(original_dir + "/odom.csv"), ReadText(copy_dir + "/odom.csv"));
+  EXPECT_EQ(ReadText(original_dir + "/images.csv").size() > 0, true);
+  const Dataset a = Dataset::Load(original_dir), b = Dataset::Load(copy_dir);
+  EXPECT_EQ(a.info.laser.beams, b.info.laser.beams);
+  EXPECT_EQ(a.info.laser.angle_min_rad, b.info.laser.angle_min_rad);
+  EXPECT_EQ(a.info.laser.angle_increment_rad, b.info.laser.angle_increment_rad);
+  EXPECT_NEAR(a.info.laser.base_from_laser.x, b.info.laser.base_from_laser.x, kPoseTolerance);
+  EXPECT_NEAR(a.info.laser.height_m, b.info.laser.height_m, kPoseTolerance);
+  ASSERT_TRUE(b.info.camera.has_value());
+  EXPECT_TRUE(a.info.camera->base_from_camera.isApprox(b.info.camera->base_from_camera, kPoseTolerance));
+  EXPECT_EQ(a.camera->fx, b.camera->fx);
+  EXPECT_EQ(a.camera->distortion, b.camera->distortion);
+  ASSERT_TRUE(b.groundtruth.has_value());
+  ASSERT_EQ(a.groundtruth->size(), b.groundtruth->size());
+  for (size_t i = 0; i < a.groundtruth->size(); ++i) {
+    ASSERT_TRUE((*a.groundtruth)[i].pose.isApprox((*b.groundtruth)[i].pose, 1e-8)) << i;
+  }
+  ASSERT_EQ(a.images.size(), b.images.size());
+  for (size_t i = 0; i < a.images.size(); ++i) {
+    ASSERT_EQ(a.images[i].t, b.images[i].t);
+    const cv::Mat pa = cv::imread(a.PathOf(a.images[i].file), cv::IMREAD_UNCHANGED);
+    const cv::Mat pb = cv::imread(b.PathOf(b.images[i].file), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(pa.size(), pb.size());
+    ASSERT_EQ(pa.type(), pb.type());
+    ASSERT_EQ(cv::norm(pa, pb, cv::NORM_INF), 0.0) << a.images[i].file;  // Pixel-identical.
+  }
+}
+
+TEST_F(RoundTrip, RawImages) {
+  RosbagExportOptions options;
+  options.progress = false;
+  const RosbagExportSummary s = ExportRosbag(*dir_ / "sim", *dir_ / "raw.bag", options);
+  EXPECT_GT(s.bytes, 0);
+  RosbagImportOptions import;
+  import.progress = false;
+  const RosbagImportSummary back = ImportRosbag(*dir_ / "raw.bag", *dir_ / "raw", import);
+  EXPECT_EQ(back.image_encoding, "mono8");
+  EXPECT_EQ(back.groundtruth_topic, "/ground_truth");
+  ExpectSameDataset(*dir_ / "sim", *dir_ / "raw");
+}
+
+TEST_F(RoundTrip, CompressedImagesDecodeToTheSamePixels) {
+  RosbagExportOptions options;
+  options.progress = false;
+  options.compressed_images = true;
+  options.compression = BagCompression::kLz4;
+  ExportRosbag(*dir_ / "sim", *dir_ / "compressed.bag", options);
+  RosbagImportOptions import;
+  import.progress = false;
+  const RosbagImportSummary back = ImportRosbag(*dir_ / "compressed.bag", *dir_ / "compressed", import);
+  EXPECT_EQ(back.image_topic, "/camera/image_raw/compressed");
+  ExpectSameDataset(*dir_ / "sim", *dir_ / "compressed");
+}
+
+TEST_F(RoundTrip, DebiansRosbagInfoReadsWhatTwintagWrites) {
+  if (!fs::exists("/usr/bin/rosbag")) GTEST_SKIP() << "Debian's rosbag tool (python3-rosbag) is not installed";
+  RosbagExportOptions options;
+  options.progress = false;
+  ExportRosbag(*dir_ / "sim", *dir_ / "info.bag", options);
+  int code = -1;
+  // Debian's ROS tools run under /usr/bin/python3, whatever python3 is first on PATH.
+  const std::string out = RunCommand("/usr/bin/python3 /usr/bin/rosbag info '" + (*dir_ / "info.bag") + "'", &code);
+  EXPECT_EQ(code, 0) << out;
+  for (const char* topic : {"/scan", "/odom", "/tf", "/tf_static", "/camera/image_raw", "/camera/camera_info",
+                            "/ground_truth"}) {
+    EXPECT_NE(out.find(topic), std::string::npos) << topic << "\n" << out;
+  }
+}
+
+TEST_F(RoundTrip, AnExistingBagIsKeptWithoutOverwrite) {
+  twintag::testing::WriteText(*dir_ / "keep.bag", "mine");
+  RosbagExportOptions options;
+  options.progress = false;
+  EXPECT_THROW(ExportRosbag(*dir_ / "sim", *dir_ / "keep.bag", options), InputError);
+  EXPECT_EQ(ReadText(*dir_ / "keep.bag"), "mine");
+  EXPECT_FALSE(fs::exists(*dir_ / "keep.bag.partial"));
+}
+
+}  // namespace
+}  // namespace twintag::rosbag_io

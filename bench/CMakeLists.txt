@@ -4,3 +4,9 @@ target_link_libraries(localization_bench PRIVATE twintag::localization twintag::
                                                  opencv_imgcodecs twintag_warnings)
 target_include_directories(localization_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(localization_bench PRIVATE TWINTAG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+if(TWINTAG_WITH_ROS)
+  add_executable(make_bag src/make_bag.cc)
+  target_link_libraries(make_bag PRIVATE ROS1::bag opencv_core opencv_imgproc opencv_imgcodecs twintag_warnings)
+  target_include_directories(make_bag SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+endif()

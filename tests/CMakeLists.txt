@@ -74,12 +74,17 @@ add_dependencies(e2e_test twintag)
 add_library(twintag_fuzz_targets STATIC fuzz/fuzz_targets.cc)
 target_link_libraries(twintag_fuzz_targets PUBLIC twintag::sim twintag::report twintag::localization twintag::mapping twintag::tagdb twintag::common
                                            PRIVATE twintag_warnings)
+if(TWINTAG_WITH_ROS)
+  target_link_libraries(twintag_fuzz_targets PUBLIC twintag::rosbag_io)
+  target_compile_definitions(twintag_fuzz_targets PRIVATE TWINTAG_WITH_ROS=1)
+  set(twintag_ros_fuzz_targets rosbag)
+endif()
 twintag_add_test(fuzz_regressions_test
   SRCS fuzz/regressions_test.cc
   LINK twintag_fuzz_targets)
 
 if(TWINTAG_BUILD_FUZZERS)
-  foreach(target world dataset_yaml odom_csv scans_csv images_csv camera_yaml tagdb map carmen tum relations amcl_params pairs validate_options run_folder)
+  foreach(target world dataset_yaml odom_csv scans_csv images_csv camera_yaml tagdb map carmen tum relations amcl_params pairs validate_options run_folder ${twintag_ros_fuzz_targets})
     add_executable(fuzz_${target} fuzz/fuzz_main.cc)
     target_compile_definitions(fuzz_${target} PRIVATE TWINTAG_FUZZ_TARGET="${target}")
     target_link_libraries(fuzz_${target} PRIVATE twintag_fuzz_targets)

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <stdexcept>
 #include <opencv2/imgcodecs.hpp>
 
 #include "camera_info_conversion.h"
@@ -256,6 +257,18 @@ std::vector<BagTopic> ListTopics(rosbag::Bag& bag, const std::string& bag_path) 
   return topics;
 }
 
+// librosbag reports a damaged chunk or record while iterating: bad input.
+template <typename F>
+auto BagErrorsAsInput(const std::string& bag, F&& read) {
+  try {
+    return read();
+  } catch (const ros::Exception& e) {
+    throw InputError({bag, 0, ""}, std::string("damaged bag: ") + e.what());
+  } catch (const std::length_error& e) {  // A record length no bag can have.
+    throw InputError({bag, 0, ""}, std::string("damaged bag: ") + e.what());
+  }
+}
+
 void OpenBag(rosbag::Bag* bag, const std::string& path) {
   if (!fs::is_regular_file(path)) throw InputError({path, 0, ""}, "cannot open file");
   try {
@@ -461,13 +474,13 @@ RosbagImportSummary ImportRosbag(const std::string& bag_path, const std::string&
   rosbag::Bag bag;
   OpenBag(&bag, bag_path);
   RosbagImportSummary summary;
-  summary.topics = ListTopics(bag, bag_path);
+  summary.topics = BagErrorsAsInput(bag_path, [&] { return ListTopics(bag, bag_path); });
   const TopicChoice choice = ChooseTopics(summary.topics, options, bag_path);
   MarkTopicUses(choice, &summary);
 
   AtomicDirectory out(out_dir, options.overwrite);
   const std::string staging = out.staging_path();
-  BagContents c = ReadBag(bag, bag_path, choice, staging, options);
+  BagContents c = BagErrorsAsInput(bag_path, [&] { return ReadBag(bag, bag_path, choice, staging, options); });
   summary.zero_stamps = c.zero_stamps;
 
   const ScanGrid grid = FindScanGrid(c.scans, bag_path, choice.scan);

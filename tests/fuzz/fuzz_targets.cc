@@ -17,6 +17,9 @@
 #include "twintag/report/run_folder.h"
 #include "twintag/sim/world.h"
 #include "twintag/tagdb/tag_database.h"
+#ifdef TWINTAG_WITH_ROS
+#include "twintag/rosbag_io/bag_import.h"
+#endif
 
 namespace twintag::fuzz {
 
@@ -176,6 +179,19 @@ void RunFolderFiles(const uint8_t* d, size_t n) {
   });
 }
 
+#ifdef TWINTAG_WITH_ROS
+// The bytes as a bag file through the whole import (Debian's librosbag
+// parses the records; twintag handles every message it hands back).
+void Rosbag(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("in.bag", d, n);
+  rosbag_io::RosbagImportOptions options;
+  options.progress = false;
+  options.overwrite = true;
+  options.threads = 1;
+  ExpectOnlyInputErrors([&] { rosbag_io::ImportRosbag(path, (Scratch() / "bag-out").string(), options); });
+}
+#endif
+
 }  // namespace
 
 const std::vector<NamedTarget>& AllTargets() {
@@ -195,6 +211,9 @@ const std::vector<NamedTarget>& AllTargets() {
       {"pairs", &PairsFile},
       {"validate_options", &ValidateOptionsFile},
       {"run_folder", &RunFolderFiles},
+#ifdef TWINTAG_WITH_ROS
+      {"rosbag", &Rosbag},
+#endif
   };
   return targets;
 }

@@ -10,6 +10,12 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox chromium python3
 )
+# ROS 1 (Debian's ros_comm 1.15) for `import rosbag` / `export rosbag`, and
+# Debian's rosbag tool for the tests. TWINTAG_NO_ROS=1 builds without them.
+if [ "${TWINTAG_NO_ROS:-0}" != 1 ]; then
+  packages+=(librosbag-dev libtf2-dev libtf2-msgs-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+             python3-rosbag)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -38,8 +38,8 @@ twintag_add_test(mapping_test
 
 twintag_add_test(tagdb_test
   SRCS tagdb/tag_database_test.cc tagdb/detector_test.cc tagdb/corner_refinement_test.cc
-       tagdb/template_fit_test.cc
-  LINK twintag::tagdb opencv_core opencv_imgproc opencv_imgcodecs Ceres::ceres)
+       tagdb/template_fit_test.cc tagdb/apriltag_ros_export_test.cc
+  LINK twintag::tagdb opencv_core opencv_imgproc opencv_imgcodecs Ceres::ceres yaml-cpp)
 
 twintag_add_test(localization_test
   SRCS localization/tag_fix_test.cc localization/likelihood_field_test.cc localization/particle_test.cc

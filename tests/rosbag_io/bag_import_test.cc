@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +16,8 @@
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
 #include "twintag/mapping/carmen_import.h"
+#include "twintag/mapping/map_builder.h"
+#include "twintag/mapping/relations.h"
 #include "twintag/rosbag_io/bag_import.h"
 
 namespace twintag::rosbag_io {
@@ -252,6 +255,32 @@ TEST(RosbagImport, RealCsailBagMatchesItsCarmenLog) {
   const std::string shared = twintag::testing::SharedDataDir();
   if (shared.empty()) GTEST_SKIP() << "../shared/data is absent; real bags skipped";
   ExpectSameAsCarmen(shared + "/freiburg/bags/mit-csail.orig.bag", shared + "/freiburg/mit-csail.clf", M_PI / 360);
+}
+
+// The criterion: the bag's dataset maps to the CARMEN dataset's
+// relations error within 2%. Measured: 0.0379 vs 0.0384 m (-1.3%); the map
+// builder is deterministic, so this does not flicker, but it is sensitive:
+// the bag's float beam angles taken literally (2e-8 rad off) gave 0.0363.
+constexpr double kSameMappingRelativeTolerance = 0.02;
+
+TEST(RosbagImport, RealCsailBagMapsLikeItsCarmenLog) {
+  const std::string shared = twintag::testing::SharedDataDir();
+  if (shared.empty()) GTEST_SKIP() << "../shared/data is absent; real bags skipped";
+  if (std::getenv("TWINTAG_SKIP_SLOW_TESTS")) GTEST_SKIP() << "TWINTAG_SKIP_SLOW_TESTS is set";
+  TempDir dir;
+  ImportRosbag(shared + "/freiburg/bags/mit-csail.orig.bag", dir / "bag", Quiet());
+  mapping::ImportCarmen(shared + "/freiburg/mit-csail.clf", dir / "carmen", mapping::CarmenImportOptions());
+  const auto relations = mapping::ReadRelations(shared + "/freiburg/mit-csail.relations");
+  double error_m[2] = {0.0, 0.0};
+  const char* names[2] = {"bag", "carmen"};
+  for (int i = 0; i < 2; ++i) {
+    const mapping::MapBuildResult map =
+        mapping::BuildMap(Dataset::Load(dir / names[i]), mapping::MapBuilderOptions());
+    error_m[i] = mapping::EvaluateRelations(map.trajectory, relations, {}).trans_mean_m;
+  }
+  std::printf("CSAIL relations error: bag %.4f m, CARMEN %.4f m (%+.1f%%)\n", error_m[0], error_m[1],
+              100.0 * (error_m[0] / error_m[1] - 1.0));
+  EXPECT_NEAR(error_m[0], error_m[1], kSameMappingRelativeTolerance * error_m[1]);
 }
 
 }  // namespace

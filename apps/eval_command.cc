@@ -78,6 +78,8 @@ int RunEval(int argc, char** argv) {
   if (map->parsed()) {
     return GuardedRun("eval map", [&]() {
       const Dataset dataset = Dataset::Load(dataset_dir);
+      if (!dataset.groundtruth && !dataset.groundtruth_error.empty())
+        throw InputError({}, "unreadable ground truth: " + dataset.groundtruth_error);
       if (!dataset.groundtruth)
         throw InputError({dataset_dir, 0, "groundtruth.tum"}, "the dataset has no ground truth");
       const auto truth = localization::ToPose2(*dataset.groundtruth);

@@ -247,7 +247,13 @@ Dataset Dataset::Load(const std::string& directory) {
     d.camera = ReadCameraYaml(d.PathOf(d.info.camera->intrinsics_file));
     d.images = ReadImageIndex(d.PathOf("images.csv"), directory, /*check_files=*/true);
   }
-  if (PathExists(d.PathOf("groundtruth.tum"))) d.groundtruth = ReadTum(d.PathOf("groundtruth.tum"));
+  if (PathExists(d.PathOf("groundtruth.tum"))) {
+    try {
+      d.groundtruth = ReadTum(d.PathOf("groundtruth.tum"));
+    } catch (const InputError& e) {
+      d.groundtruth_error = e.what();
+    }
+  }
   if (PathExists(d.PathOf("scan_odom.csv"))) {
     const std::string path = d.PathOf("scan_odom.csv");
     d.scan_odometry = ReadOdometry(path);

@@ -84,6 +84,18 @@ std::string Fixed(double v, int digits) {
 
 }  // namespace
 
+const char* ScoringStatusName(ScoringStatus status) {
+  switch (status) {
+    case ScoringStatus::kScored:
+      return "scored";
+    case ScoringStatus::kNoTruth:
+      return "no_truth";
+    case ScoringStatus::kSkipped:
+      return "skipped";
+  }
+  return "?";
+}
+
 LocalizeSummary RunLocalization(const LocalizeOptions& options) {
   if (const std::string why = options.Check(); !why.empty()) throw InputError({}, why);
   const auto wall_start = std::chrono::steady_clock::now();
@@ -129,6 +141,20 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
   for (const OdomSample& s : dataset.odometry) odometry.push_back({s.t, s.odom_from_base});
   std::optional<std::vector<TimedPose2>> truth;
   if (dataset.groundtruth) truth = ToPose2(*dataset.groundtruth);
+  std::vector<std::pair<double, double>> kidnap_times;
+  std::string unreadable_truth = dataset.groundtruth_error;
+  try {
+    kidnap_times = ReadKidnaps(dataset.PathOf("truth/kidnaps.csv"));
+  } catch (const InputError& e) {
+    unreadable_truth = e.what();
+  }
+  if (!unreadable_truth.empty()) {
+    truth.reset();
+    kidnap_times.clear();
+    summary.scoring = ScoringStatus::kSkipped;
+    summary.scoring_skipped_reason = unreadable_truth;
+    summary.warnings.push_back("scoring skipped, unreadable truth: " + unreadable_truth);
+  }
   if (truth && options.align_truth_to_map) {
     const std::string trajectory_path =
         (fs::path(options.map_yaml).parent_path() / "trajectory.tum").string();
@@ -141,7 +167,7 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
     summary.map_from_truth = map_from_truth;
   }
   summary.has_truth = truth.has_value();
-  std::vector<std::pair<double, double>> kidnap_times = ReadKidnaps(dataset.PathOf("truth/kidnaps.csv"));
+  if (truth) summary.scoring = ScoringStatus::kScored;
   for (const auto& [a, b] : kidnap_times) summary.kidnaps.push_back({a, b, {}, {}, {}});
 
   Localizer localizer(params, params.robot_model_type, &grid, &field, dataset.info.laser,
@@ -454,6 +480,7 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
   if (summary.map_from_truth) {
     j["map_from_truth"] = {summary.map_from_truth->x, summary.map_from_truth->y, summary.map_from_truth->yaw};
   }
+  j["scoring"] = {{"status", ScoringStatusName(summary.scoring)}, {"reason", summary.scoring_skipped_reason}};
   j["warnings"] = summary.warnings;
   WriteStringAtomically((staging / "summary.json").string(), j.dump(2) + "\n");
   out.Commit();

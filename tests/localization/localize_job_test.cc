@@ -118,6 +118,41 @@ TEST_F(LocalizeJob, SameSeedSameRun) {
             twintag::testing::ReadText(run_dir_ / "b/poses.tum"));
 }
 
+// A truth folder written by another tool: the run completes and says that it
+// was not scored, and why; the poses are the scored run's.
+TEST_F(LocalizeJob, ForeignTruthSkipsTheScoringNotTheRun) {
+  const std::string copy = run_dir_ / "foreign";
+  fs::copy(DatasetDir(), copy, fs::copy_options::recursive);
+  WriteText(copy + "/truth/kidnaps.csv", "start_time,end_time,where\n10.0,12.0,aisle 3\n");
+  WriteText(copy + "/truth/tags.yaml", "tags:\n  - {id: 1, x: 3.0}\n");  // Not ours; localize never reads it.
+  LocalizeOptions o = Options("foreign-run");
+  o.dataset_dir = copy;
+  o.tagdb_path = DatasetDir() + "/truth/tags.yaml";
+  const LocalizeSummary s = RunLocalization(o);
+  EXPECT_EQ(s.scoring, ScoringStatus::kSkipped);
+  EXPECT_NE(s.scoring_skipped_reason.find("kidnaps.csv"), std::string::npos) << s.scoring_skipped_reason;
+  EXPECT_FALSE(s.has_truth);
+  EXPECT_FALSE(s.ate_rmse_m.has_value());
+  ASSERT_TRUE(s.first_fix_t.has_value());
+  const std::string summary = twintag::testing::ReadText(run_dir_ / "foreign-run/summary.json");
+  EXPECT_NE(summary.find("\"skipped\""), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("\"truth\""), std::string::npos);
+  bool warned = false;
+  for (const std::string& w : s.warnings) warned |= w.find("kidnaps.csv") != std::string::npos;
+  EXPECT_TRUE(warned);
+  // Unreadable ground truth likewise; the filter does not depend on truth.
+  WriteText(copy + "/truth/kidnaps.csv", "t_start,t_end\n");
+  WriteText(copy + "/groundtruth.tum", "# exported by another tool\n0.0 1 2 three\n");
+  const LocalizeSummary g = RunLocalization(Options("scored-run"));
+  o.out_dir = run_dir_ / "foreign-gt";
+  const LocalizeSummary h = RunLocalization(o);
+  EXPECT_EQ(h.scoring, ScoringStatus::kSkipped);
+  EXPECT_NE(h.scoring_skipped_reason.find("groundtruth.tum"), std::string::npos) << h.scoring_skipped_reason;
+  EXPECT_EQ(g.scoring, ScoringStatus::kScored);
+  EXPECT_EQ(twintag::testing::ReadText(run_dir_ / "scored-run/poses.tum"),
+            twintag::testing::ReadText(run_dir_ / "foreign-gt/poses.tum"));
+}
+
 // Tags 1 and 2 moved 1 m along their face after the survey: their fix must
 // not place the robot; the filter starts at the other pair instead.
 TEST_F(LocalizeJob, LidarGateRejectsAMovedTagPair) {

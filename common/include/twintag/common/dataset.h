@@ -89,6 +89,9 @@ struct Dataset {
   std::vector<ImageRecord> images;    // Empty without a camera.
   std::optional<CameraModel> camera;  // Present with a camera block.
   std::optional<std::vector<TimedPose3>> groundtruth;
+  // Why a groundtruth.tum that is there was not read (empty if it was, or is
+  // absent): ground truth only scores a job, so it never stops one.
+  std::string groundtruth_error;
   // Optional scan_odom.csv: the odometry logged with each scan, row for row
   // with scans.csv (imported logs whose scan timestamps are unreliable).
   std::optional<std::vector<OdomSample>> scan_odometry;

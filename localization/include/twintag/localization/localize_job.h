@@ -49,6 +49,12 @@ struct KidnapOutcome {
   std::optional<double> recovered_t;  // First tracking with error < 0.2 m after t_end.
 };
 
+enum class ScoringStatus {
+  kScored,   // Against the dataset's ground truth.
+  kNoTruth,  // The dataset has none.
+  kSkipped,  // It has some that cannot be read (see scoring_skipped_reason).
+};
+
 struct LocalizeSummary {
   int scans = 0;
   int updates = 0;
@@ -71,7 +77,10 @@ struct LocalizeSummary {
   std::optional<double> time_to_first_fix_s;  // From the first scan.
   double peak_particles = 0;
   double wall_time_s = 0.0;
-  // With ground truth.
+  // With ground truth. Unreadable truth (groundtruth.tum, truth/kidnaps.csv
+  // written by another tool) skips the scoring, never the run.
+  ScoringStatus scoring = ScoringStatus::kNoTruth;
+  std::string scoring_skipped_reason;
   bool has_truth = false;
   std::optional<Pose2> map_from_truth;  // With align_truth_to_map.
   std::optional<double> first_fix_error_m;
@@ -85,6 +94,8 @@ struct LocalizeSummary {
   std::vector<KidnapOutcome> kidnaps;
   std::vector<std::string> warnings;
 };
+
+const char* ScoringStatusName(ScoringStatus status);
 
 // Throws InputError for bad inputs, JobError when the job cannot finish.
 LocalizeSummary RunLocalization(const LocalizeOptions& options);

@@ -4,6 +4,7 @@ twintag_add_library(twintag_rosbag_io
   SRCS
     src/bag_import.cc
     src/bag_export.cc
+    src/bag_preflight.cc
     src/topic_selection.cc
     src/scan_grid.cc
     src/transform_tree.cc

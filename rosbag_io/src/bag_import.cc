@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <opencv2/imgcodecs.hpp>
 
+#include "bag_preflight.h"
 #include "camera_info_conversion.h"
 #include "image_conversion.h"
 #include "scan_grid.h"
@@ -271,6 +272,7 @@ auto BagErrorsAsInput(const std::string& bag, F&& read) {
 
 void OpenBag(rosbag::Bag* bag, const std::string& path) {
   if (!fs::is_regular_file(path)) throw InputError({path, 0, ""}, "cannot open file");
+  CheckBagRecordLengths(path);
   try {
     bag->open(path, rosbag::bagmode::Read);
   } catch (const rosbag::BagUnindexedException&) {

@@ -11,6 +11,7 @@ twintag_add_library(twintag_localization
     src/tag_fix.cc
     src/tag_measurement.cc
     src/localizer.cc
+    src/streaming_localizer.cc
     src/ate.cc
     src/scan_refiner.cc
     src/localize_job.cc

@@ -41,10 +41,16 @@ twintag_add_test(tagdb_test
        tagdb/template_fit_test.cc tagdb/apriltag_ros_export_test.cc
   LINK twintag::tagdb opencv_core opencv_imgproc opencv_imgcodecs Ceres::ceres yaml-cpp)
 
+# Small worlds for unit tests: a tiny room, scans and tag views synthesised
+# in it, SE(2) / SE(3) matchers.
+add_library(twintag_test_fixtures STATIC testing/fixtures.cc)
+target_include_directories(twintag_test_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(twintag_test_fixtures PUBLIC twintag::localization GTest::gtest PRIVATE twintag_warnings)
+
 twintag_add_test(localization_test
   SRCS localization/tag_fix_test.cc localization/likelihood_field_test.cc localization/particle_test.cc
-       localization/amcl_params_test.cc
-  LINK twintag::localization)
+       localization/amcl_params_test.cc localization/localizer_test.cc
+  LINK twintag::localization twintag_test_fixtures)
 
 twintag_add_test(localization_e2e_test
   SRCS localization/localize_job_test.cc localization/validation_test.cc localization/measurement_model_test.cc

@@ -16,6 +16,7 @@
 #include "twintag/common/progress.h"
 #include "twintag/localization/ate.h"
 #include "twintag/localization/likelihood_field.h"
+#include "twintag/localization/streaming_localizer.h"
 #include "twintag/localization/tag_measurement.h"
 #include "twintag/mapping/map_io.h"
 #include "twintag/tagdb/image_detection.h"
@@ -57,11 +58,6 @@ std::vector<ImageTags> DetectAll(const Dataset& dataset, const tagdb::TagDatabas
                     default_size, options.measurement);
   }
   return out;
-}
-
-Pose2 OdometryAt(const std::vector<TimedPose2>& odometry, double t) {
-  if (const std::optional<Pose2> p = InterpolatePose(odometry, t)) return *p;
-  return t < odometry.front().t ? odometry.front().pose : odometry.back().pose;
 }
 
 std::vector<std::pair<double, double>> ReadKidnaps(const std::string& path) {
@@ -170,8 +166,12 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
   if (truth) summary.scoring = ScoringStatus::kScored;
   for (const auto& [a, b] : kidnap_times) summary.kidnaps.push_back({a, b, {}, {}, {}});
 
-  Localizer localizer(params, params.robot_model_type, &grid, &field, dataset.info.laser,
-                      tags_available ? &*database : nullptr, options.init, options.fix, options.seed);
+  StreamingLocalizer stream(params, params.robot_model_type, &grid, &field, dataset.info.laser,
+                            tags_available ? &*database : nullptr, options.init, options.fix, options.seed);
+  // A recording is replayed as the robot would stream it; its odometry is
+  // all known up front.
+  for (const TimedPose2& o : odometry) stream.AddOdometry(o.t, o.pose);
+  const Localizer& localizer = stream.localizer();
 
   AtomicDirectory out(options.out_dir, options.overwrite);
   const fs::path staging = out.staging_path();
@@ -222,10 +222,10 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
     const bool take_scan = ii >= n_images || (si < n_scans && dataset.scans[si].t <= dataset.images[ii].t);
     if (take_scan) {
       const Scan& scan = dataset.scans[si];
-      const Pose2 odom =
-          dataset.scan_odometry ? (*dataset.scan_odometry)[si].odom_from_base : OdometryAt(odometry, scan.t);
       const LocalizerState before = localizer.state();
-      const ScanResult r = localizer.ProcessScan(scan.t, odom, scan);
+      const ScanResult r = dataset.scan_odometry
+                               ? stream.AddScan(scan.t, scan, (*dataset.scan_odometry)[si].odom_from_base).scan
+                               : stream.AddScan(scan.t, scan).scan;
       ++summary.scans;
       if (r.updated) {
         ++summary.updates;
@@ -313,9 +313,8 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
         }
       }
       if (tags.observations.empty()) continue;
-      const Pose2 odom = OdometryAt(odometry, image.t);
       const LocalizerState before = localizer.state();
-      const TagSightingResult r = localizer.ProcessTags(image.t, odom, tags.observations);
+      const TagSightingResult r = stream.AddTags(image.t, tags.observations).sighting;
       // The single-tag baseline for every known tag, for the experiments.
       for (const TagObservation& o : tags.observations) {
         const TagFix single = SingleTagFix(o, *database);

@@ -297,8 +297,9 @@ double DetectionRms(const CornerObservation& o, const Eigen::Isometry3d& map_fro
 
 }  // namespace
 
-void* CreateCornerCostForTest(const CornerObservation& observation, const Eigen::Isometry3d& map_from_tag,
-                              double size_m, const CameraModel& camera) {
+ceres::CostFunction* CreateCornerCostForTest(const CornerObservation& observation,
+                                             const Eigen::Isometry3d& map_from_tag, double size_m,
+                                             const CameraModel& camera) {
   return CornerReprojectionCost::Create(observation, map_from_tag, size_m, camera);
 }
 

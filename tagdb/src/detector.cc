@@ -76,7 +76,7 @@ TagDetector::TagDetector(const DetectorOptions& options, const CameraModel& came
   impl_->refinement = options.corner_refinement;
   impl_->refinement.bits_across = impl_->family->width_at_border();
   impl_->detector = apriltag_detector_create();
-  apriltag_detector_add_family_bits(impl_->detector, static_cast<apriltag_family_t*>(impl_->family->native()),
+  apriltag_detector_add_family_bits(impl_->detector, impl_->family->native(),
                                     options.max_hamming);
   impl_->detector->quad_decimate = static_cast<float>(options.decimate);
   impl_->detector->quad_sigma = static_cast<float>(options.blur_sigma);

@@ -14,21 +14,19 @@ namespace {
 
 struct FamilyEntry {
   const char* name;
-  void* (*create)();
-  void (*destroy)(void*);
+  apriltag_family_t* (*create)();
+  void (*destroy)(apriltag_family_t*);
 };
 
-#define TWINTAG_FAMILY(NAME)                                                      \
-  FamilyEntry {                                                                   \
-#NAME, []() -> void* { return NAME##_create(); },                               \
-        [](void* family) { NAME##_destroy(static_cast<apriltag_family_t*>(family)); } \
+#define TWINTAG_FAMILY(NAME)                                                                              \
+  FamilyEntry {                                                                                           \
+#NAME, []() -> apriltag_family_t* { return NAME##_create(); }, [](apriltag_family_t *                 \
+                                                                      family) { NAME##_destroy(family); } \
   }
 
 const FamilyEntry kFamilies[] = {TWINTAG_FAMILY(tag36h11), TWINTAG_FAMILY(tag25h9), TWINTAG_FAMILY(tag16h5),
                                  TWINTAG_FAMILY(tagStandard41h12)};
 #undef TWINTAG_FAMILY
-
-apriltag_family_t* Native(void* family) { return static_cast<apriltag_family_t*>(family); }
 
 }  // namespace
 
@@ -47,21 +45,21 @@ std::vector<std::string> TagFamily::KnownNames() {
   return names;
 }
 
-TagFamily::TagFamily(std::string name, void* family, void (*destroy)(void*))
+TagFamily::TagFamily(std::string name, apriltag_family* family, void (*destroy)(apriltag_family*))
     : name_(std::move(name)), family_(family), destroy_(destroy) {}
 
 TagFamily::~TagFamily() { destroy_(family_); }
 
-int TagFamily::num_codes() const { return static_cast<int>(Native(family_)->ncodes); }
-int TagFamily::width_at_border() const { return Native(family_)->width_at_border; }
-int TagFamily::total_width() const { return Native(family_)->total_width; }
+int TagFamily::num_codes() const { return static_cast<int>(family_->ncodes); }
+int TagFamily::width_at_border() const { return family_->width_at_border; }
+int TagFamily::total_width() const { return family_->total_width; }
 
 std::vector<uint8_t> TagFamily::Bitmap(int id) const {
   if (id < 0 || id >= num_codes()) {
     throw std::out_of_range("tag id " + std::to_string(id) + " is not in " + name_ + " (0.." +
                             std::to_string(num_codes() - 1) + ")");
   }
-  image_u8_t* image = apriltag_to_image(Native(family_), id);
+  image_u8_t* image = apriltag_to_image(family_, id);
   const int n = total_width();
   std::vector<uint8_t> bitmap(static_cast<size_t>(n) * n);
   for (int row = 0; row < n; ++row) {

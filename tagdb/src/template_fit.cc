@@ -423,14 +423,14 @@ TemplateFitSummary FitTagTemplate(const uint8_t* gray, int width, int height, in
   return summary;
 }
 
-void* CreatePatternCostForTest(const std::vector<uint8_t>& bitmap, int total_width,
-                               const std::vector<Eigen::Vector3d>& samples, double scale, double clip_dn,
-                               double huber_dn) {
+ceres::CostFunction* CreatePatternCostForTest(const std::vector<uint8_t>& bitmap, int total_width,
+                                              const std::vector<Eigen::Vector3d>& samples, double scale,
+                                              double clip_dn, double huber_dn) {
   const Pattern pattern = MakePattern(bitmap, total_width);
   std::vector<Sample> pixels;
   pixels.reserve(samples.size());
   for (const Eigen::Vector3d& s : samples) pixels.push_back({s.head<2>(), s.z()});
-  return static_cast<ceres::CostFunction*>(new PatternCost(pattern, pixels, scale, clip_dn, huber_dn));
+  return new PatternCost(pattern, pixels, scale, clip_dn, huber_dn);
 }
 
 }  // namespace twintag::tagdb

@@ -76,8 +76,7 @@ TEST(BundleAdjustment, GradientCheckOfTheCornerCost) {
   const Eigen::Isometry3d tag = WallTag(3.0, 0.2, 0.6);
   std::mt19937_64 rng(1);
   const CornerObservation o = Observe(0, tag, MapFromCamera(0.5, 0.0, 0.1), camera, 0.5, &rng);
-  std::unique_ptr<ceres::CostFunction> cost(
-      static_cast<ceres::CostFunction*>(CreateCornerCostForTest(o, Perturb(tag, 0.02, 0.03), 0.16, camera)));
+  std::unique_ptr<ceres::CostFunction> cost(CreateCornerCostForTest(o, Perturb(tag, 0.02, 0.03), 0.16, camera));
   const double delta[6] = {0.001, -0.002, 0.003, 0.01, -0.02, 0.005};
   const double* parameters[] = {delta};
   ceres::NumericDiffOptions numeric;

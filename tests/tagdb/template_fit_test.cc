@@ -227,8 +227,8 @@ TEST(TemplateFit, GradientCheckOfThePatternCost) {
   std::vector<Eigen::Vector3d> samples;
   for (int k = 0; k < 60; ++k) samples.emplace_back(where(rng), where(rng), value(rng));
   const double huber_dn = 15.0;  // Small, so that some residuals are on Huber's linear part.
-  std::unique_ptr<ceres::CostFunction> cost(static_cast<ceres::CostFunction*>(
-      CreatePatternCostForTest(family->Bitmap(7), family->total_width(), samples, 3.0, 255.0, huber_dn)));
+  std::unique_ptr<ceres::CostFunction> cost(
+      CreatePatternCostForTest(family->Bitmap(7), family->total_width(), samples, 3.0, 255.0, huber_dn));
   // Near the identity with a tilt, a ramp and a tone curve.
   const double g[8] = {1.02, 0.05, 0.03, -0.04, 0.97, -0.02, 0.004, -0.003};
   const double levels[4] = {30.0, 210.0, 0.01, -0.02};

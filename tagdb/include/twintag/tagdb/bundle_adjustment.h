@@ -17,6 +17,10 @@
 #include "twintag/common/camera_model.h"
 #include "twintag/tagdb/tag_database.h"
 
+namespace ceres {
+class CostFunction;
+}
+
 namespace twintag::tagdb {
 
 struct CornerObservation {
@@ -140,8 +144,9 @@ BundleAdjustmentSummary AdjustTags(const std::vector<CornerObservation>& observa
 
 // The cost of one detection for tests (gradient check): 8 residuals over a
 // 6-vector (translation delta, left rotation vector) around `map_from_tag`.
-// The caller owns the returned ceres::CostFunction (opaque here).
-void* CreateCornerCostForTest(const CornerObservation& observation, const Eigen::Isometry3d& map_from_tag,
-                              double size_m, const CameraModel& camera);
+// The caller owns the returned cost.
+ceres::CostFunction* CreateCornerCostForTest(const CornerObservation& observation,
+                                             const Eigen::Isometry3d& map_from_tag, double size_m,
+                                             const CameraModel& camera);
 
 }  // namespace twintag::tagdb

@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+// The C library's family type (apriltag.h), declared so its header stays out.
+struct apriltag_family;
+
 namespace twintag::tagdb {
 
 class TagFamily {
@@ -30,14 +33,14 @@ class TagFamily {
   // total_width x total_width values of 0 (black) or 255 (white).
   std::vector<uint8_t> Bitmap(int id) const;
 
-  // Opaque handle for the detector (apriltag_family_t*).
-  void* native() const { return family_; }
+  // The library's family, for the detector.
+  apriltag_family* native() const { return family_; }
 
  private:
-  TagFamily(std::string name, void* family, void (*destroy)(void*));
+  TagFamily(std::string name, apriltag_family* family, void (*destroy)(apriltag_family*));
   std::string name_;
-  void* family_;
-  void (*destroy_)(void*);
+  apriltag_family* family_;
+  void (*destroy_)(apriltag_family*);
 };
 
 // Corners of a tag of edge `size_m` in the tag frame (x right, y up, z out of

@@ -14,6 +14,10 @@
 #include <string>
 #include <vector>
 
+namespace ceres {
+class CostFunction;
+}
+
 namespace twintag::tagdb {
 
 struct TemplateFitOptions {
@@ -58,12 +62,11 @@ TemplateFitSummary FitTagTemplate(const uint8_t* gray, int width, int height, in
                                   const TemplateFitOptions& options,
                                   std::array<Eigen::Vector2d, 4>* corners_px);
 
-// For the gradient check in the tests: the fit's cost (a ceres::CostFunction*,
-// caller owns) over `samples` (normalised pixel x, y and gray value), with
-// parameter blocks tag_from_pixel (8), levels (dark, light, ramp u, ramp v),
-// blur (1) and gamma (1).
-void* CreatePatternCostForTest(const std::vector<uint8_t>& bitmap, int total_width,
-                               const std::vector<Eigen::Vector3d>& samples, double scale, double clip_dn,
-                               double huber_dn);
+// For the gradient check in the tests: the fit's cost (the caller owns it) over `samples` (normalised pixel
+// x, y and gray value), with parameter blocks tag_from_pixel (8), levels (dark, light, ramp u, ramp v), blur
+// (1) and gamma (1).
+ceres::CostFunction* CreatePatternCostForTest(const std::vector<uint8_t>& bitmap, int total_width,
+                                              const std::vector<Eigen::Vector3d>& samples, double scale,
+                                              double clip_dn, double huber_dn);
 
 }  // namespace twintag::tagdb

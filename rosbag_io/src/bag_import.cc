@@ -20,6 +20,7 @@
 
 #include "bag_preflight.h"
 #include "camera_info_conversion.h"
+#include "checked_instantiate.h"
 #include "image_conversion.h"
 #include "scan_grid.h"
 #include "topic_selection.h"
@@ -82,7 +83,7 @@ std::string MessageWhere(const std::string& topic, long index, double t) {
 }
 
 void ReadScan(const rosbag::MessageInstance& m, long index, const std::string& bag, BagContents* c) {
-  const auto scan = m.instantiate<sensor_msgs::LaserScan>();
+  const auto scan = InstantiateChecked<sensor_msgs::LaserScan_>(m);
   if (!scan) throw InputError({bag, 0, ""}, "topic " + m.getTopic() + ": not a sensor_msgs/LaserScan");
   RawLaserScan raw;
   raw.t = StampOf(scan->header, m, &c->zero_stamps);
@@ -106,7 +107,7 @@ void ReadScan(const rosbag::MessageInstance& m, long index, const std::string& b
 
 void ReadOdometry(const rosbag::MessageInstance& m, const std::string& bag, std::vector<OdometryMessage>* out,
                   int* zero_stamps) {
-  const auto odom = m.instantiate<nav_msgs::Odometry>();
+  const auto odom = InstantiateChecked<nav_msgs::Odometry_>(m);
   if (!odom) throw InputError({bag, 0, ""}, "topic " + m.getTopic() + ": not a nav_msgs/Odometry");
   OdometryMessage o;
   o.t = StampOf(odom->header, m, zero_stamps);
@@ -125,14 +126,14 @@ void ReadOdometry(const rosbag::MessageInstance& m, const std::string& bag, std:
 }
 
 void ReadTf(const rosbag::MessageInstance& m, const std::string& bag, BagContents* c) {
-  const auto tf = m.instantiate<tf2_msgs::TFMessage>();
+  const auto tf = InstantiateChecked<tf2_msgs::TFMessage_>(m);
   if (!tf) throw InputError({bag, 0, ""}, "topic " + m.getTopic() + ": not a tf2_msgs/TFMessage");
   const bool is_static = m.getTopic() == "/tf_static";
   for (const geometry_msgs::TransformStamped& t : tf->transforms) c->tree->Add(t, is_static);
 }
 
 void ReadCameraInfo(const rosbag::MessageInstance& m, const std::string& bag, BagContents* c) {
-  const auto info = m.instantiate<sensor_msgs::CameraInfo>();
+  const auto info = InstantiateChecked<sensor_msgs::CameraInfo_>(m);
   if (!info) throw InputError({bag, 0, ""}, "topic " + m.getTopic() + ": not a sensor_msgs/CameraInfo");
   if (!c->camera_info) {
     c->camera_info = *info;
@@ -149,7 +150,7 @@ void ReadImage(const rosbag::MessageInstance& m, bool compressed, const std::str
   char name[32];
   ImageEntry entry;
   if (!compressed) {
-    const auto image = m.instantiate<sensor_msgs::Image>();
+    const auto image = InstantiateChecked<sensor_msgs::Image_>(m);
     if (!image) throw InputError({"", 0, ""}, "topic " + m.getTopic() + ": not a sensor_msgs/Image");
     entry.t = StampOf(image->header, m, &c->zero_stamps);
     entry.frame = StripSlash(image->header.frame_id);
@@ -167,7 +168,7 @@ void ReadImage(const rosbag::MessageInstance& m, bool compressed, const std::str
       return {};
     });
   } else {
-    const auto image = m.instantiate<sensor_msgs::CompressedImage>();
+    const auto image = InstantiateChecked<sensor_msgs::CompressedImage_>(m);
     if (!image) throw InputError({"", 0, ""}, "topic " + m.getTopic() + ": not a sensor_msgs/CompressedImage");
     entry.t = StampOf(image->header, m, &c->zero_stamps);
     entry.frame = StripSlash(image->header.frame_id);

@@ -216,6 +216,34 @@ TEST(RosbagImport, NotABagAndATruncatedBagAreRefused) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
 }
 
+// roscpp resizes a vector to the length a message declares before checking
+// the bytes are there: a LaserScan declaring 2^30 ranges must be refused, not
+// allocated (4 GB zero-filled).
+TEST(RosbagImport, ALyingVectorLengthIsRefusedWithoutAllocatingIt) {
+  TempDir dir;
+  SyntheticBag spec;
+  spec.scans = 3;
+  WriteSyntheticBag(dir / "in.bag", spec);
+  std::string bytes = ReadText(dir / "in.bag");
+  // range_max (30.0f) then the ranges' uint32 length (spec.beams), little-endian.
+  const float range_max = 30.0f;
+  const uint32_t beams = static_cast<uint32_t>(spec.beams), lie = 1u << 30;
+  std::string pattern(reinterpret_cast<const char*>(&range_max), 4);
+  pattern.append(reinterpret_cast<const char*>(&beams), 4);
+  const size_t at = bytes.find(pattern);
+  ASSERT_NE(at, std::string::npos);
+  bytes.replace(at + 4, 4, std::string(reinterpret_cast<const char*>(&lie), 4));
+  std::ofstream(dir / "lying.bag", std::ios::binary) << bytes;
+  try {
+    ImportRosbag(dir / "lying.bag", dir / "out", Quiet());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("topic /scan"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lying.bag"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 // The same log as a bag and as CARMEN: ranges bit-identical (as written),
 // stamps within 1 us, the same odometry. The bag's own beam geometry is kept.
 void ExpectSameAsCarmen(const std::string& bag, const std::string& log, double expected_increment) {

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <unordered_map>
 #include <limits>
 
 #include "twintag/common/errors.h"
@@ -21,6 +22,19 @@ std::string Where(const std::string& topic, const RawLaserScan& s) {
          ")";
 }
 
+// k pi / D for the smallest D that rounds to `angle` (see AngleFromFloat).
+double AngleSearch(float angle) {
+  for (int d = 1; d <= 1440; ++d) {
+    const double k = std::round(static_cast<double>(angle) * d / M_PI);
+    if (k == 0.0) continue;
+    const double candidate = k * M_PI / d;
+    const float rounded = static_cast<float>(candidate);
+    // Drivers compute in float too (e.g. (max - min) / (n - 1)): one step off.
+    if (rounded == angle || std::nextafter(rounded, angle) == angle) return candidate;
+  }
+  return FloatAsDecimal(angle);
+}
+
 }  // namespace
 
 double FloatAsDecimal(float value) {
@@ -34,16 +48,14 @@ double FloatAsDecimal(float value) {
 double AngleFromFloat(float angle) {
   if (!std::isfinite(angle)) return angle;
   if (angle == 0.0f) return 0.0;
-  for (int d = 1; d <= 1440; ++d) {
-    const double k = std::round(static_cast<double>(angle) * d / M_PI);
-    if (k == 0.0) continue;
-    const double candidate = k * M_PI / d;
-    const float rounded = static_cast<float>(candidate);
-    // Drivers compute in float too (e.g. (max - min) / (n - 1)): one step off.
-    if (rounded == angle || std::nextafter(rounded, angle) == angle) return candidate;
-  }
-  return FloatAsDecimal(angle);
+  // Every message of a bag repeats the same few angles.
+  thread_local std::unordered_map<float, double> known;
+  if (const auto hit = known.find(angle); hit != known.end()) return hit->second;
+  const double value = AngleSearch(angle);
+  if (known.size() < 4096) known.emplace(angle, value);
+  return value;
 }
+
 
 float ConvertRange(float range, float range_min, float range_max, RangeCounts* counts) {
   constexpr float kNan = std::numeric_limits<float>::quiet_NaN();

@@ -1,5 +1,5 @@
-# twintag_mapping: occupancy grids and the map folder (later: scan matching,
-# pose graph and OctoMap; PCL/OctoMap/Ceres stay PRIVATE to this target).
+# twintag_mapping: occupancy grids, the map folder, scan matching, the pose graph
+# with loop closure and the OctoMap / nav2 export (PCL/OctoMap/Ceres stay PRIVATE).
 twintag_add_library(twintag_mapping
   SRCS
     src/occupancy_grid.cc

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the paper's experiments shown in the README: runs
+# Regenerates the paper's experiments shown in docs/measurements.md: runs
 # `twintag experiment NAME --seeds K` for factory, trap, distance and
 # multitag into OUT_DIR/NAME (datasets and runs included), then copies each
 # results.md with its figures into docs/experiments/NAME/. Run it after any

@@ -1,6 +1,6 @@
 // Each experiment's fast variant must show the paper's qualitative result.
 // The bounds are set from measured runs (seed 1, `twintag experiment NAME
-// --fast --seeds 1`) with margin; see the README's experiment tables.
+// --fast --seeds 1`) with margin; see the experiment tables in docs/measurements.md.
 
 #include "twintag/experiments/experiment.h"
 

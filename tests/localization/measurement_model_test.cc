@@ -26,7 +26,7 @@ namespace {
 // 0.3 px is far on the safe side with our refined corners: measured 0.00-0.07
 // at 1-5 m (test output). 0.1 px would still pass here, but shifts the
 // multi-tag least squares' weights toward the 2 mm floor and loses to its best
-// pair (README, Experiments: the trap paragraph).
+// pair (docs/measurements.md, Experiments: the trap paragraph).
 constexpr double kMaxMeanNees = 4.5;
 constexpr int kMinFixesPerDistance = 10;
 

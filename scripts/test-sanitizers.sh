@@ -12,4 +12,4 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # The fast variants only: real-log mapping runs in the Release suite.
 export TWINTAG_SKIP_SLOW_TESTS=1
 cd "$build_dir"
-ctest --output-on-failure -j "$jobs" --timeout 1800
+ctest --output-on-failure --no-tests=error -j "$jobs" --timeout 1800

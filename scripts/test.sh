@@ -6,4 +6,4 @@ scripts/install-deps.sh
 scripts/build.sh build
 jobs="$(nproc 2>/dev/null || echo 2)"
 cd build
-ctest --output-on-failure -j "$jobs" --timeout 900
+ctest --output-on-failure --no-tests=error -j "$jobs" --timeout 900

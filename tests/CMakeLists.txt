@@ -72,7 +72,7 @@ endif()
 
 twintag_add_test(e2e_test
   SRCS e2e/cli_test.cc
-  LINK twintag::common twintag::mapping twintag::tagdb)
+  LINK twintag::common twintag::mapping twintag::tagdb nlohmann_json::nlohmann_json)
 add_dependencies(e2e_test twintag)
 
 # Parser fuzz targets: replayed in the normal suite (saved inputs), and built

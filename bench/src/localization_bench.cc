@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
+#include "twintag/common/angles.h"
 #include "twintag/common/dataset.h"
 #include "twintag/localization/likelihood_field.h"
 #include "twintag/localization/particle_filter.h"
@@ -242,7 +243,7 @@ BENCHMARK(BM_TagDetectCorners)
 // 2000 detections from cameras along a loop, 0.3 px corner noise, every
 // tag started 5 cm / 3 deg off.
 void BM_BundleAdjust100Tags(benchmark::State& state) {
-  CameraModel camera = CameraFromDiagonalFov(1280, 720, 78.0 * 3.14159265358979323846 / 180.0);
+  CameraModel camera = CameraFromDiagonalFov(1280, 720, 78.0 * kPi / 180.0);
   camera.distortion = {0.09, -0.2, 0.0008, -0.0005, 0.08};
   std::mt19937_64 rng(5);
   std::map<int, Eigen::Isometry3d> truth, initial;
@@ -250,8 +251,8 @@ void BM_BundleAdjust100Tags(benchmark::State& state) {
   for (int id = 0; id < 100; ++id) {
     const double along = -9.0 + 18.0 * (id % 25) / 24.0;
     const int wall = id / 25;
-    const double yaw = wall * 3.14159265358979323846 / 2;  // Walls facing the centre.
-    Eigen::Matrix3d face;                                  // Tag z toward the centre, y up.
+    const double yaw = wall * kPi / 2;  // Walls facing the centre.
+    Eigen::Matrix3d face;               // Tag z toward the centre, y up.
     face << 0, 0, -1, -1, 0, 0, 0, 1, 0;
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
     t.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix() * face;

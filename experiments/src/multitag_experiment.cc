@@ -9,6 +9,7 @@
 
 #include "experiment_support.h"
 #include "experiments_impl.h"
+#include "twintag/common/angles.h"
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/errors.h"
 
@@ -18,7 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+constexpr double kRadToDeg = kDegPerRad;
 
 struct Errors {
   std::vector<double> position_m, yaw_deg;

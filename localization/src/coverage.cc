@@ -9,14 +9,13 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "twintag/common/angles.h"
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/errors.h"
 #include "twintag/tagdb/tag_family.h"
 
 namespace twintag::localization {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct UsableTag {
   int id = 0;

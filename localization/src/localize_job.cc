@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "twintag/common/angles.h"
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/csv.h"
 #include "twintag/common/dataset.h"
@@ -202,8 +203,7 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
       if (const std::optional<Pose2> gt = InterpolatePose(*truth, t)) {
         const Pose2 e = localizer.estimate();
         summary.first_fix_error_m = std::hypot(e.x - gt->x, e.y - gt->y);
-        summary.first_fix_error_deg =
-            std::abs(NormalizeAngle(e.yaw - gt->yaw)) * 180.0 / 3.14159265358979323846;
+        summary.first_fix_error_deg = std::abs(NormalizeAngle(e.yaw - gt->yaw)) * 180.0 / kPi;
         first_fix_scored = true;
       }
     }
@@ -223,9 +223,10 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options) {
     if (take_scan) {
       const Scan& scan = dataset.scans[si];
       const LocalizerState before = localizer.state();
-      const ScanResult r = dataset.scan_odometry
-                               ? stream.AddScan(scan.t, scan, (*dataset.scan_odometry)[si].odom_from_base).scan
-                               : stream.AddScan(scan.t, scan).scan;
+      const ScanResult r =
+          dataset.scan_odometry
+              ? stream.AddScan(scan.t, scan, (*dataset.scan_odometry)[si].odom_from_base).scan
+              : stream.AddScan(scan.t, scan).scan;
       ++summary.scans;
       if (r.updated) {
         ++summary.updates;

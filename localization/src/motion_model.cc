@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "twintag/common/angles.h"
+
 namespace twintag::localization {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // A rotation of nearly pi is a small rotation backwards; its noise should be
 // that of the small one (the robot reversing).

@@ -5,6 +5,8 @@
 #include <deque>
 #include <unordered_map>
 
+#include "twintag/common/angles.h"
+
 namespace twintag::localization {
 
 ParticleSpread ComputeSpread(const std::vector<Particle>& particles) {
@@ -43,7 +45,7 @@ constexpr int kYawBinsMax = 4096;
 constexpr long long kXYRange = 1LL << 21;  // Bins per axis, offset to be non-negative.
 
 int YawBins(const BinSize& bins) {
-  return std::clamp(static_cast<int>(std::ceil(2.0 * 3.14159265358979323846 / bins.yaw_rad)), 1, kYawBinsMax);
+  return std::clamp(static_cast<int>(std::ceil(2.0 * kPi / bins.yaw_rad)), 1, kYawBinsMax);
 }
 
 long long Pack(long long ix, long long iy, long long iyaw) {
@@ -56,7 +58,7 @@ long long BinKey(const Pose2& pose, const BinSize& bins) {
   const int yaw_bins = YawBins(bins);
   const long long ix = static_cast<long long>(std::floor(pose.x / bins.xy_m));
   const long long iy = static_cast<long long>(std::floor(pose.y / bins.xy_m));
-  const double turn = (NormalizeAngle(pose.yaw) + 3.14159265358979323846) / (2.0 * 3.14159265358979323846);
+  const double turn = (NormalizeAngle(pose.yaw) + kPi) / (2.0 * kPi);
   long long iyaw = static_cast<long long>(std::floor(turn * yaw_bins));
   iyaw = ((iyaw % yaw_bins) + yaw_bins) % yaw_bins;
   return Pack(ix, iy, iyaw);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <unordered_set>
 
+#include "twintag/common/angles.h"
 #include "twintag/common/errors.h"
 
 namespace twintag::localization {
@@ -69,7 +70,7 @@ Pose2 ParticleFilter::RandomFreePose(std::mt19937_64* rng) {
   const double res = grid_->resolution();
   const Eigen::Vector2d in_grid((col + unit(*rng)) * res, (row + unit(*rng)) * res);
   const Eigen::Vector2d in_map = grid_->origin() * in_grid;
-  return Pose2(in_map.x(), in_map.y(), NormalizeAngle((unit(*rng) * 2.0 - 1.0) * 3.14159265358979323846));
+  return Pose2(in_map.x(), in_map.y(), NormalizeAngle((unit(*rng) * 2.0 - 1.0) * kPi));
 }
 
 void ParticleFilter::InitUniform(int count, std::mt19937_64* rng) {

@@ -5,10 +5,10 @@
 #include <functional>
 #include <sstream>
 
+#include "twintag/common/angles.h"
+
 namespace twintag::localization {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Matrix2d Rot(double yaw) { return Pose2(0, 0, yaw).rotation(); }
 

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "twintag/common/angles.h"
 #include "twintag/common/config.h"
 #include "twintag/common/errors.h"
 #include "twintag/tagdb/image_detection.h"
@@ -16,7 +17,6 @@
 namespace twintag::localization {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = 180.0 / kPi;
 
 std::string Format(const char* format, double a, double b = 0.0, double c = 0.0, double d = 0.0) {

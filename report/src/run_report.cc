@@ -13,6 +13,7 @@
 #include "base64.h"
 #include "gif_writer.h"
 #include "map_canvas.h"
+#include "twintag/common/angles.h"
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/csv.h"
 #include "twintag/common/errors.h"
@@ -26,7 +27,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+constexpr double kRadToDeg = kDegPerRad;
 
 struct Inputs {
   RunFolder run;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <functional>
 
+#include "twintag/common/angles.h"
 #include "twintag/tagdb/tag_family.h"
 
 namespace twintag::tagdb {
@@ -466,7 +467,7 @@ FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observat
         problem->AddResidualBlock(
             FaceCoplanarityCost::Create(summary->tags[index.at(a)].map_from_tag,
                                         summary->tags[index.at(b)].map_from_tag, options.face_flatness_m,
-                                        options.face_parallel_deg * 3.14159265358979323846 / 180.0),
+                                        options.face_parallel_deg * kPi / 180.0),
             nullptr, delta[a].data(), delta[b].data());
       }
     };
@@ -547,7 +548,7 @@ CameraRefinementSummary RefineCameras(const std::vector<CornerObservation>& obse
                                       const BundleAdjustmentOptions& bundle,
                                       const CameraRefinementOptions& options,
                                       BundleAdjustmentSummary* summary) {
-  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+  constexpr double kDegToRad = kRadPerDeg;
   CameraRefinementSummary out;
   out.base_from_camera = base_from_camera;
   out.rms_before_px = summary->rms_px;

@@ -7,14 +7,13 @@
 #include <map>
 #include <stdexcept>
 
+#include "twintag/common/angles.h"
 #include "twintag/tagdb/image_detection.h"
 #include "twintag/tagdb/tag_family.h"
 #include "twintag/tagdb/tag_pose.h"
 
 namespace twintag::tagdb {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // One IPPE solution of a detection, placed in the map.
 struct MapFromTagCandidate {

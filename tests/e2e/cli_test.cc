@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "testing/temp_dir.h"
 #include "twintag/common/dataset.h"
@@ -229,6 +230,14 @@ TEST(Cli, SurveyValidateAndCoverage) {
   EXPECT_FALSE(fs::exists(dir / "cov2"));
 }
 
+// Measured by scripts/run-demo.sh (docs/measurements.md): map ATE 4.3 mm, tag
+// centres 3.1 / 5.2 mm RMS / max, first fix 1.3 mm, tracking ATE 8.3 mm.
+constexpr double kDemoMapAteMaxM = 0.0065;
+constexpr double kDemoTagRmsMaxMm = 4.7;
+constexpr double kDemoTagMaxMm = 7.8;
+constexpr double kDemoFirstFixMaxM = 0.002;
+constexpr double kDemoTrackingAteMaxM = 0.0125;
+
 // The README's main job, the whole pipeline on the full factory world.
 TEST(Cli, ReadmeDemoRunsTheWholePipeline) {
   if (std::getenv("TWINTAG_SKIP_SLOW_TESTS")) GTEST_SKIP() << "TWINTAG_SKIP_SLOW_TESTS is set";
@@ -252,6 +261,24 @@ TEST(Cli, ReadmeDemoRunsTheWholePipeline) {
   EXPECT_GT(fs::file_size(dir / "factory/run.mp4"), 1000u);
   EXPECT_NE(r.output.find("map trajectory ATE"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("centre RMS"), std::string::npos) << r.output;
+  // The demo's accuracy figures (README, docs/measurements.md), each bound
+  // about 1.5x what it measures, so a regression fails here.
+  const nlohmann::json map_ate = nlohmann::json::parse(ReadText(dir / "factory/map_ate.json"));
+  EXPECT_LT(map_ate["rmse_m"].get<double>(), kDemoMapAteMaxM);
+  const nlohmann::json run = nlohmann::json::parse(summary);
+  EXPECT_LT(run["truth"]["first_fix_error_m"].get<double>(), kDemoFirstFixMaxM);
+  EXPECT_LT(run["truth"]["ate_rmse_m"].get<double>(), kDemoTrackingAteMaxM);
+  EXPECT_EQ(run["lost_events"].get<int>(), 0);
+  EXPECT_EQ(run["truth"]["confidently_wrong_s"].get<double>(), 0.0);
+  double centre_rms_mm = 0.0, centre_max_mm = 0.0;
+  const std::string accuracy = ReadText(dir / "factory/survey_accuracy.txt");
+  const size_t at = accuracy.find("centre RMS ");
+  ASSERT_NE(at, std::string::npos) << accuracy;
+  ASSERT_EQ(std::sscanf(accuracy.c_str() + at, "centre RMS %lf mm, max %lf mm", &centre_rms_mm, &centre_max_mm), 2)
+      << accuracy;
+  EXPECT_LT(centre_rms_mm, kDemoTagRmsMaxMm);
+  EXPECT_LT(centre_max_mm, kDemoTagMaxMm);
+  EXPECT_NE(r.output.find(" 0 of 7 checks failed"), std::string::npos) << r.output;
 }
 
 }  // namespace

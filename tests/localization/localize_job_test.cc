@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 #include "testing/temp_dir.h"
@@ -55,6 +56,14 @@ constexpr double kFirstFixMaxDeg = 0.5;
 constexpr double kTrackingAteMaxM = 0.02;
 constexpr double kRecoveryMaxS = 1.0;
 constexpr double kConfidentlyWrongMaxS = 1.0;
+// The kidnap world's main run, about 1.5x what it measures (printed): first
+// fix 2.8 mm / 0.011 deg, ATE 2.5 mm, lost 0.20 s after the pick-up,
+// confidently wrong 0.24 s (the carry before the kidnap shows).
+constexpr double kMeasuredFirstFixMaxM = 0.0045;
+constexpr double kMeasuredFirstFixMaxDeg = 0.017;
+constexpr double kMeasuredAteMaxM = 0.004;
+constexpr double kMeasuredLostAfterS = 0.3;
+constexpr double kMeasuredConfidentlyWrongMaxS = 0.36;
 
 class LocalizeJob : public ::testing::Test {
  protected:
@@ -92,17 +101,22 @@ TEST_F(LocalizeJob, TagStartUpTracksAndRecoversFromAKidnap) {
   const LocalizeSummary s = RunLocalization(Options("run"));
   ASSERT_TRUE(s.first_fix_t.has_value());
   ASSERT_TRUE(s.first_fix_error_m.has_value());
-  EXPECT_LT(*s.first_fix_error_m, kFirstFixMaxM);
-  EXPECT_LT(*s.first_fix_error_deg, kFirstFixMaxDeg);
+  EXPECT_LT(*s.first_fix_error_m, kMeasuredFirstFixMaxM);
+  EXPECT_LT(*s.first_fix_error_deg, kMeasuredFirstFixMaxDeg);
   ASSERT_TRUE(s.ate_rmse_outside_kidnaps_m.has_value());
-  EXPECT_LT(*s.ate_rmse_outside_kidnaps_m, kTrackingAteMaxM);
+  EXPECT_LT(*s.ate_rmse_outside_kidnaps_m, kMeasuredAteMaxM);
   ASSERT_EQ(s.kidnaps.size(), 1u);
   const KidnapOutcome& k = s.kidnaps[0];
+  std::printf("first fix %.1f mm, %.3f deg; ATE outside the kidnap %.1f mm; lost %.2f s after the pick-up, "
+              "recovered %.2f s after the next fix; confidently wrong %.2f s\n",
+              1000 * *s.first_fix_error_m, *s.first_fix_error_deg, 1000 * *s.ate_rmse_outside_kidnaps_m,
+              k.detected_t ? *k.detected_t - k.t_start : -1.0,
+              k.recovered_t && k.next_fix_t ? *k.recovered_t - *k.next_fix_t : -1.0, s.confidently_wrong_s);
   ASSERT_TRUE(k.detected_t.has_value());
-  EXPECT_LT(*k.detected_t - k.t_start, 1.5);
+  EXPECT_LT(*k.detected_t - k.t_start, kMeasuredLostAfterS);
   ASSERT_TRUE(k.next_fix_t && k.recovered_t);
   EXPECT_LT(*k.recovered_t - *k.next_fix_t, kRecoveryMaxS);
-  EXPECT_LT(s.confidently_wrong_s, kConfidentlyWrongMaxS);
+  EXPECT_LT(s.confidently_wrong_s, kMeasuredConfidentlyWrongMaxS);
   EXPECT_LE(s.peak_particles, 2000);
   for (const char* f : {"poses.tum", "diagnostics.csv", "tag_fixes.csv", "summary.json"}) {
     EXPECT_TRUE(fs::exists(run_dir_ / (std::string("run/") + f))) << f;

@@ -5,12 +5,11 @@
 #include <cmath>
 #include <random>
 
+#include "twintag/common/angles.h"
 #include "twintag/localization/motion_model.h"
 
 namespace twintag::localization {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(Kld, CountGrowsWithBinsAndMatchesTheFormula) {
   EXPECT_EQ(KldSampleCount(1, 0.05, 0.99), 1);

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "testing/temp_dir.h"
+#include "twintag/common/angles.h"
 #include "twintag/common/errors.h"
 #include "twintag/sim/simulator.h"
 #include "twintag/tagdb/bundle_adjustment.h"
@@ -16,7 +17,6 @@
 namespace twintag::tagdb {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 CameraModel C920() {
   CameraModel c;

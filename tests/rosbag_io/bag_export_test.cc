@@ -37,16 +37,36 @@ std::string RunCommand(const std::string& command, int* exit_code) {
   return output;
 }
 
-// A small simulated recording with images, made once for the suite.
+// A few seconds in a small room with a tag pair in view: scans, odometry,
+// rendered images and the ground truth (ctest runs each test in its own
+// process, so the recording is kept small).
+const char* kRoundTripWorld = R"(format: twintag-world
+version: 1
+name: roundtrip
+tags: {family: tag36h11, size: 0.16}
+walls: [{points: [[0, 0], [6, 0], [6, 5], [0, 5]], closed: true, height: 3}]
+boxes:
+  - {name: a, center: [4, 2.5], size: [0.4, 1.6], height: 1.5,
+     tags: [{face: back, ids: [1, 2], offsets: [-0.3, 0.3], height: 0.6}]}
+robot:
+  drive: diff
+  start: [1.5, 2.5, 0.0]
+  max_speed: 0.5
+  path:
+    - {to: [2.3, 2.5], yaw_deg: 0, stop: 1}
+laser: {rate: 12.5}
+camera: {rate: 3}
+)";
+
 class RoundTrip : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir();
+    twintag::testing::WriteText(*dir_ / "world.yaml", kRoundTripWorld);
     int code = -1;
     const std::string out = RunCommand("'" + twintag::testing::TwintagBinary() + "' simulate '" +
-                                    twintag::testing::SourceDir() + "/data/worlds/distance.yaml' --variant fast --out '" +
-                                    (*dir_ / "sim") + "' --quiet",
-                                &code);
+                                           (*dir_ / "world.yaml") + "' --out '" + (*dir_ / "sim") + "' --quiet",
+                                       &code);
     ASSERT_EQ(code, 0) << out;
   }
   static void TearDownTestSuite() {

@@ -76,23 +76,52 @@ uint64_t FieldU64(const std::map<std::string, std::string>& fields, const char* 
   return U64(reinterpret_cast<const uint8_t*>(Field(fields, name, 8).data()));
 }
 
-// The records inside a chunk's (uncompressed) data: message data and
-// connection records. Returns the offset of each, for the index data.
-std::set<uint32_t> CheckChunkRecords(const std::vector<uint8_t>& chunk) {
+// Bytes of a chunk's (uncompressed) data: in memory after decompression, or
+// read from the file for an uncompressed chunk (raw images: hundreds of MB
+// that need not be read twice).
+class ChunkBytes {
+ public:
+  explicit ChunkBytes(std::vector<uint8_t> data) : data_(std::move(data)), size_(data_.size()) {}
+  ChunkBytes(std::ifstream* file, uint64_t offset, uint64_t size) : file_(file), offset_(offset), size_(size) {}
+  uint64_t size() const { return size_; }
+  std::vector<uint8_t> Read(uint64_t at, uint64_t length) const {
+    if (file_ == nullptr) return std::vector<uint8_t>(data_.begin() + at, data_.begin() + at + length);
+    std::vector<uint8_t> out(length);
+    file_->seekg(static_cast<std::streamoff>(offset_ + at));
+    file_->read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(length));
+    if (!*file_) throw Damaged{"cannot read a chunk"};
+    return out;
+  }
+
+ private:
+  std::vector<uint8_t> data_;
+  std::ifstream* file_ = nullptr;
+  uint64_t offset_ = 0;
+  uint64_t size_ = 0;
+};
+
+// The records inside a chunk: message data and connection records. Returns
+// the offset of each, for the index data.
+std::set<uint32_t> CheckChunkRecords(const ChunkBytes& chunk) {
   std::set<uint32_t> starts;
-  for (size_t i = 0; i < chunk.size();) {
+  const uint64_t size = chunk.size();
+  for (uint64_t i = 0; i < size;) {
     starts.insert(static_cast<uint32_t>(i));
-    if (chunk.size() - i < 4) throw Damaged{"a record inside a chunk is cut off"};
-    const uint32_t header_length = U32(&chunk[i]);
-    if (header_length > chunk.size() - i - 4) throw Damaged{"a record header runs past its chunk"};
-    const auto fields = Fields(&chunk[i + 4], header_length);
-    const size_t data_at = i + 4 + header_length;
-    if (chunk.size() - data_at < 4) throw Damaged{"a record inside a chunk is cut off after its header"};
-    const uint32_t data_length = U32(&chunk[data_at]);
-    if (data_length > chunk.size() - data_at - 4) throw Damaged{"a record's data runs past its chunk"};
+    if (size - i < 4) throw Damaged{"a record inside a chunk is cut off"};
+    const uint32_t header_length = U32(chunk.Read(i, 4).data());
+    if (header_length > kMaxHeaderBytes || header_length > size - i - 4) {
+      throw Damaged{"a record header runs past its chunk"};
+    }
+    const std::vector<uint8_t> header = chunk.Read(i + 4, header_length);
+    const auto fields = Fields(header.data(), header.size());
+    const uint64_t data_at = i + 4 + header_length;
+    if (size - data_at < 4) throw Damaged{"a record inside a chunk is cut off after its header"};
+    const uint32_t data_length = U32(chunk.Read(data_at, 4).data());
+    if (data_length > size - data_at - 4) throw Damaged{"a record's data runs past its chunk"};
     const uint8_t op = OpOf(fields);
     if (op == kConnection) {
-      Fields(&chunk[data_at + 4], data_length);  // The connection header.
+      const std::vector<uint8_t> connection = chunk.Read(data_at + 4, data_length);
+      Fields(connection.data(), connection.size());  // The connection header.
       FieldU32(fields, "conn");
     } else if (op == kMessageData) {
       FieldU32(fields, "conn");
@@ -106,10 +135,6 @@ std::set<uint32_t> CheckChunkRecords(const std::vector<uint8_t>& chunk) {
 }
 
 std::vector<uint8_t> Decompress(const std::string& compression, std::vector<uint8_t> data, uint32_t size) {
-  if (compression == "none") {
-    if (data.size() != size) throw Damaged{"an uncompressed chunk whose size field disagrees with its data"};
-    return data;
-  }
   std::vector<uint8_t> out(size);
   unsigned int out_size = size;
   if (compression == "bz2") {
@@ -190,7 +215,13 @@ class Walker {
         if (size > kMaxChunkBytes) throw Damaged{"a chunk declaring more than 1 GiB uncompressed"};
         const auto compression = fields.find("compression");
         if (compression == fields.end()) throw Damaged{"a chunk without a compression field"};
-        last_chunk_records_ = CheckChunkRecords(Decompress(compression->second, Read(data, data_length), size));
+        if (compression->second == "none") {
+          if (size != data_length) throw Damaged{"an uncompressed chunk whose size field disagrees with its data"};
+          last_chunk_records_ = CheckChunkRecords(ChunkBytes(&in_, data, data_length));
+        } else {
+          last_chunk_records_ =
+              CheckChunkRecords(ChunkBytes(Decompress(compression->second, Read(data, data_length), size)));
+        }
         chunks_.insert(offset);
         break;
       }

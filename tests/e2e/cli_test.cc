@@ -27,22 +27,8 @@ using twintag::testing::TempDir;
 using twintag::testing::TwintagBinary;
 using twintag::testing::WriteText;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together.
-};
-
-RunResult RunCommand(const std::string& command) {
-  RunResult result;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer;
-  size_t n = 0;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using RunResult = twintag::testing::CommandResult;
+using twintag::testing::RunCommand;
 
 std::string Twintag() { return "'" + TwintagBinary() + "'"; }
 

@@ -1,6 +1,8 @@
 // `twintag export rosbag` -> `twintag import rosbag` gives back the dataset;
 // Debian's `rosbag info` reads what twintag writes.
 
+#include "twintag/rosbag_io/bag_export.h"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -13,7 +15,6 @@
 #include "bag_fixture.h"
 #include "testing/temp_dir.h"
 #include "twintag/common/dataset.h"
-#include "twintag/rosbag_io/bag_export.h"
 #include "twintag/rosbag_io/bag_import.h"
 
 namespace twintag::rosbag_io {
@@ -24,18 +25,6 @@ using twintag::testing::ReadText;
 using twintag::testing::TempDir;
 
 constexpr double kPoseTolerance = 1e-9;
-
-std::string RunCommand(const std::string& command, int* exit_code) {
-  std::string output;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return output;
-  std::array<char, 4096> buffer;
-  size_t n = 0;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return output;
-}
 
 // A few seconds in a small room with a tag pair in view: scans, odometry,
 // rendered images and the ground truth (ctest runs each test in its own
@@ -63,11 +52,10 @@ class RoundTrip : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new TempDir();
     twintag::testing::WriteText(*dir_ / "world.yaml", kRoundTripWorld);
-    int code = -1;
-    const std::string out = RunCommand("'" + twintag::testing::TwintagBinary() + "' simulate '" +
-                                           (*dir_ / "world.yaml") + "' --out '" + (*dir_ / "sim") + "' --quiet",
-                                       &code);
-    ASSERT_EQ(code, 0) << out;
+    const auto sim =
+        twintag::testing::RunCommand("'" + twintag::testing::TwintagBinary() + "' simulate '" +
+                                     (*dir_ / "world.yaml") + "' --out '" + (*dir_ / "sim") + "' --quiet");
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -78,7 +66,8 @@ class RoundTrip : public ::testing::Test {
 TempDir* RoundTrip::dir_ = nullptr;
 
 void ExpectSameDataset(const std::string& original_dir, const std::string& copy_dir) {
-  EXPECT_EQ(ReadText(original_dir + "/scans.csv"), ReadText(copy_dir + "/scans.csv"));  // Ranges bit-identical.
+  EXPECT_EQ(ReadText(original_dir + "/scans.csv"),
+            ReadText(copy_dir + "/scans.csv"));  // Ranges bit-identical.
   EXPECT_EQ(ReadText(original_dir + "/odom.csv"), ReadText(copy_dir + "/odom.csv"));
   EXPECT_EQ(ReadText(original_dir + "/images.csv").size() > 0, true);
   const Dataset a = Dataset::Load(original_dir), b = Dataset::Load(copy_dir);
@@ -134,16 +123,18 @@ TEST_F(RoundTrip, CompressedImagesDecodeToTheSamePixels) {
 }
 
 TEST_F(RoundTrip, DebiansRosbagInfoReadsWhatTwintagWrites) {
-  if (!fs::exists("/usr/bin/rosbag")) GTEST_SKIP() << "Debian's rosbag tool (python3-rosbag) is not installed";
+  if (!fs::exists("/usr/bin/rosbag"))
+    GTEST_SKIP() << "Debian's rosbag tool (python3-rosbag) is not installed";
   RosbagExportOptions options;
   options.progress = false;
   ExportRosbag(*dir_ / "sim", *dir_ / "info.bag", options);
-  int code = -1;
   // Debian's ROS tools run under /usr/bin/python3, whatever python3 is first on PATH.
-  const std::string out = RunCommand("/usr/bin/python3 /usr/bin/rosbag info '" + (*dir_ / "info.bag") + "'", &code);
-  EXPECT_EQ(code, 0) << out;
-  for (const char* topic : {"/scan", "/odom", "/tf", "/tf_static", "/camera/image_raw", "/camera/camera_info",
-                            "/ground_truth"}) {
+  const auto info =
+      twintag::testing::RunCommand("/usr/bin/python3 /usr/bin/rosbag info '" + (*dir_ / "info.bag") + "'");
+  EXPECT_EQ(info.exit_code, 0) << info.output;
+  const std::string& out = info.output;
+  for (const char* topic :
+       {"/scan", "/odom", "/tf", "/tf_static", "/camera/image_raw", "/camera/camera_info", "/ground_truth"}) {
     EXPECT_NE(out.find(topic), std::string::npos) << topic << "\n" << out;
   }
 }

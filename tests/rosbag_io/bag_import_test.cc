@@ -1,13 +1,15 @@
 // `twintag import rosbag` on bags written here (every bad-input case) and on
 // the real Freiburg bags against the CARMEN import of the same logs.
 
+#include "twintag/rosbag_io/bag_import.h"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <array>
-#include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -18,7 +20,6 @@
 #include "twintag/mapping/carmen_import.h"
 #include "twintag/mapping/map_builder.h"
 #include "twintag/mapping/relations.h"
-#include "twintag/rosbag_io/bag_import.h"
 
 namespace twintag::rosbag_io {
 namespace {
@@ -28,10 +29,10 @@ using twintag::testing::ReadText;
 using twintag::testing::SyntheticBag;
 using twintag::testing::TempDir;
 
-constexpr double kStampToleranceS = 1e-6;   // The "within 1 microsecond".
-constexpr double kPoseToleranceM = 1e-6;    // odom.csv keeps 6 decimals.
+constexpr double kStampToleranceS = 1e-6;  // The "within 1 microsecond".
+constexpr double kPoseToleranceM = 1e-6;   // odom.csv keeps 6 decimals.
 constexpr double kYawToleranceRad = 1e-6;
-constexpr double kYamlDigits = 1e-14;       // dataset.yaml keeps 15 significant digits.
+constexpr double kYamlDigits = 1e-14;  // dataset.yaml keeps 15 significant digits.
 
 RosbagImportOptions Quiet() {
   RosbagImportOptions options;
@@ -39,22 +40,8 @@ RosbagImportOptions Quiet() {
   return options;
 }
 
-struct RunResult {
-  int exit_code = -1;
-  std::string output;
-};
-
-RunResult RunCommand(const std::string& command) {
-  RunResult result;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer;
-  size_t n = 0;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using RunResult = twintag::testing::CommandResult;
+using twintag::testing::RunCommand;
 
 std::string Twintag() { return "'" + twintag::testing::TwintagBinary() + "'"; }
 
@@ -127,7 +114,8 @@ TEST(RosbagImport, MountsAndTopicsCanBeGivenByHand) {
 TEST(RosbagImport, AnUpsideDownLaserIsMirroredIntoTheBaseFrame) {
   TempDir dir;
   SyntheticBag spec;
-  spec.base_from_laser = Eigen::Translation3d(0.1, 0, 0.2) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+  spec.base_from_laser =
+      Eigen::Translation3d(0.1, 0, 0.2) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
   WriteSyntheticBag(dir / "in.bag", spec);
   const RosbagImportSummary s = ImportRosbag(dir / "in.bag", dir / "out", Quiet());
   const Dataset d = Dataset::Load(dir / "out");
@@ -155,11 +143,12 @@ TEST_P(RosbagBadInput, ExitsTwoNamingBagAndTopicAndWritesNothing) {
   spec.images = 2;
   c.change(&spec);
   WriteSyntheticBag(dir / "in.bag", spec);
-  const RunResult r = RunCommand(Twintag() + " import rosbag '" + (dir / "in.bag") + "' --out '" + (dir / "out") +
-                          "' --quiet " + c.extra_flags);
+  const RunResult r = RunCommand(Twintag() + " import rosbag '" + (dir / "in.bag") + "' --out '" +
+                                 (dir / "out") + "' --quiet " + c.extra_flags);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(dir / "in.bag"), std::string::npos) << r.output;
-  for (const std::string& part : c.message_parts) EXPECT_NE(r.output.find(part), std::string::npos) << r.output;
+  for (const std::string& part : c.message_parts)
+    EXPECT_NE(r.output.find(part), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out"));
   for (const auto& entry : fs::directory_iterator(dir.path())) {
     EXPECT_EQ(entry.path().filename(), "in.bag") << "left behind: " << entry.path();
@@ -169,35 +158,57 @@ TEST_P(RosbagBadInput, ExitsTwoNamingBagAndTopicAndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, RosbagBadInput,
     ::testing::Values(
-        BadBag{"NoLaserScan", [](SyntheticBag* s) { s->scan_topics.clear(); }, "", {"no sensor_msgs/LaserScan"}},
-        BadBag{"TwoLaserScans", [](SyntheticBag* s) { s->scan_topics = {"/a/scan", "/b/scan"}; }, "",
+        BadBag{
+            "NoLaserScan", [](SyntheticBag* s) { s->scan_topics.clear(); }, "", {"no sensor_msgs/LaserScan"}},
+        BadBag{"TwoLaserScans",
+               [](SyntheticBag* s) {
+                 s->scan_topics = {"/a/scan", "/b/scan"};
+               },
+               "",
                {"/a/scan", "/b/scan", "--scan-topic"}},
-        BadBag{"UnsupportedEncoding", [](SyntheticBag* s) { s->image_encoding = "bayer_rggb8"; }, "",
+        BadBag{"UnsupportedEncoding",
+               [](SyntheticBag* s) { s->image_encoding = "bayer_rggb8"; },
+               "",
                {"/camera/image_raw", "bayer_rggb8"}},
-        BadBag{"UnsupportedDistortion", [](SyntheticBag* s) { s->distortion_model = "equidistant"; }, "",
+        BadBag{"UnsupportedDistortion",
+               [](SyntheticBag* s) { s->distortion_model = "equidistant"; },
+               "",
                {"/camera/camera_info", "equidistant"}},
-        BadBag{"RationalPolynomialWithK4", [](SyntheticBag* s) { s->distortion_model = "rational_polynomial"; }, "",
+        BadBag{"RationalPolynomialWithK4",
+               [](SyntheticBag* s) { s->distortion_model = "rational_polynomial"; },
+               "",
                {"/camera/camera_info", "rational_polynomial"}},
-        BadBag{"NoLaserTransform", [](SyntheticBag* s) { s->tf_static = false; }, "",
+        BadBag{"NoLaserTransform",
+               [](SyntheticBag* s) { s->tf_static = false; },
+               "",
                {"base_link -> laser", "/scan", "--base-from-laser"}},
-        BadBag{"ScanFrameNotInTree", [](SyntheticBag* s) { s->tf_laser_frame = "base_laser"; }, "",
+        BadBag{"ScanFrameNotInTree",
+               [](SyntheticBag* s) { s->tf_laser_frame = "base_laser"; },
+               "",
                {"base_link -> laser", "/scan", "base_laser"}},
-        BadBag{"ImagesWithoutCameraInfo", [](SyntheticBag* s) { s->camera_info = false; }, "",
+        BadBag{"ImagesWithoutCameraInfo",
+               [](SyntheticBag* s) { s->camera_info = false; },
+               "",
                {"/camera/image_raw", "CameraInfo", "--camera-yaml"}},
         BadBag{"NamedTopicMissing", [](SyntheticBag*) {}, "--scan-topic /nope", {"/nope", "/scan"}},
-        BadBag{"NamedTopicWrongType", [](SyntheticBag*) {}, "--scan-topic /odom", {"/odom", "nav_msgs/Odometry"}},
+        BadBag{"NamedTopicWrongType",
+               [](SyntheticBag*) {},
+               "--scan-topic /odom",
+               {"/odom", "nav_msgs/Odometry"}},
         BadBag{"NoOdometryAtAll",
                [](SyntheticBag* s) {
                  s->odometry_topic = false;
                  s->odometry_tf = false;
                },
-               "", {"no odometry", "--odom-topic"}}),
+               "",
+               {"no odometry", "--odom-topic"}}),
     [](const ::testing::TestParamInfo<BadBag>& p) { return std::string(p.param.name); });
 
 TEST(RosbagImport, NotABagAndATruncatedBagAreRefused) {
   TempDir dir;
   twintag::testing::WriteText(dir / "text.bag", "this is not a bag\n");
-  RunResult r = RunCommand(Twintag() + " import rosbag '" + (dir / "text.bag") + "' --out '" + (dir / "a") + "' --quiet");
+  RunResult r = RunCommand(Twintag() + " import rosbag '" + (dir / "text.bag") + "' --out '" + (dir / "a") +
+                           "' --quiet");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("text.bag"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "a"));
@@ -212,7 +223,8 @@ TEST(RosbagImport, NotABagAndATruncatedBagAreRefused) {
     EXPECT_NE(r.output.find("cut.bag"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir / "b"));
   }
-  r = RunCommand(Twintag() + " import rosbag '" + (dir / "missing.bag") + "' --out '" + (dir / "c") + "' --quiet");
+  r = RunCommand(Twintag() + " import rosbag '" + (dir / "missing.bag") + "' --out '" + (dir / "c") +
+                 "' --quiet");
   EXPECT_EQ(r.exit_code, 2) << r.output;
 }
 
@@ -260,11 +272,14 @@ void ExpectSameAsCarmen(const std::string& bag, const std::string& log, double e
   ASSERT_EQ(from_bag.odometry.size(), from_log.odometry.size());
   for (size_t i = 0; i < from_bag.odometry.size(); ++i) {
     ASSERT_NEAR(from_bag.odometry[i].t, from_log.odometry[i].t, kStampToleranceS) << i;
-    ASSERT_NEAR(from_bag.odometry[i].odom_from_base.x, from_log.odometry[i].odom_from_base.x, kPoseToleranceM);
-    ASSERT_NEAR(from_bag.odometry[i].odom_from_base.y, from_log.odometry[i].odom_from_base.y, kPoseToleranceM);
-    ASSERT_NEAR(std::remainder(from_bag.odometry[i].odom_from_base.yaw - from_log.odometry[i].odom_from_base.yaw,
-                               2 * M_PI),
-                0.0, kYawToleranceRad);
+    ASSERT_NEAR(from_bag.odometry[i].odom_from_base.x, from_log.odometry[i].odom_from_base.x,
+                kPoseToleranceM);
+    ASSERT_NEAR(from_bag.odometry[i].odom_from_base.y, from_log.odometry[i].odom_from_base.y,
+                kPoseToleranceM);
+    ASSERT_NEAR(
+        std::remainder(from_bag.odometry[i].odom_from_base.yaw - from_log.odometry[i].odom_from_base.yaw,
+                       2 * M_PI),
+        0.0, kYawToleranceRad);
   }
   EXPECT_NEAR(from_bag.info.laser.angle_increment_rad, expected_increment, kYamlDigits);
   EXPECT_NEAR(from_bag.info.laser.angle_min_rad, -M_PI / 2, kYamlDigits);
@@ -282,7 +297,8 @@ TEST(RosbagImport, RealAcesBagMatchesItsCarmenLog) {
 TEST(RosbagImport, RealCsailBagMatchesItsCarmenLog) {
   const std::string shared = twintag::testing::SharedDataDir();
   if (shared.empty()) GTEST_SKIP() << "../shared/data is absent; real bags skipped";
-  ExpectSameAsCarmen(shared + "/freiburg/bags/mit-csail.orig.bag", shared + "/freiburg/mit-csail.clf", M_PI / 360);
+  ExpectSameAsCarmen(shared + "/freiburg/bags/mit-csail.orig.bag", shared + "/freiburg/mit-csail.clf",
+                     M_PI / 360);
 }
 
 // The criterion: the bag's dataset maps to the CARMEN dataset's

@@ -23,6 +23,13 @@ class TempDir {
 void WriteText(const std::string& path, const std::string& contents);
 std::string ReadText(const std::string& path);
 
+// A shell command's exit status and its stdout and stderr together.
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;
+};
+CommandResult RunCommand(const std::string& command);
+
 // Locations baked in by CMake; the environment variables TWINTAG_SOURCE_DIR,
 // TWINTAG_BINARY and TWINTAG_SHARED_DATA override them.
 std::string SourceDir();

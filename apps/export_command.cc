@@ -18,12 +18,13 @@ int RunAprilTagRos(const std::string& tagdb_path, const std::string& out,
   return GuardedRun("export", [&]() {
     const tagdb::TagDatabase database = tagdb::ReadTagDatabase(tagdb_path);
     tagdb::ExportAprilTagRos(database, out, options);
-    std::printf("exported %zu tags of %s for apriltag_ros into %s\n", database.tags.size(), tagdb_path.c_str(),
-                out.c_str());
-    std::printf("wrote:\n  %s/tags.yaml     (standalone tags + bundle '%s' in the %s frame)\n"
-                "  %s/settings.yaml\n  %s/tags.launch   (static transforms %s -> tag_N)\n",
-                out.c_str(), options.bundle_name.c_str(), options.map_frame.c_str(), out.c_str(), out.c_str(),
-                options.map_frame.c_str());
+    std::printf("exported %zu tags of %s for apriltag_ros into %s\n", database.tags.size(),
+                tagdb_path.c_str(), out.c_str());
+    std::printf(
+        "wrote:\n  %s/tags.yaml     (standalone tags + bundle '%s' in the %s frame)\n"
+        "  %s/settings.yaml\n  %s/tags.launch   (static transforms %s -> tag_N)\n",
+        out.c_str(), options.bundle_name.c_str(), options.map_frame.c_str(), out.c_str(), out.c_str(),
+        options.map_frame.c_str());
     return kExitOk;
   });
 }
@@ -34,7 +35,8 @@ int RunExport(int argc, char** argv) {
   CLI::App app{"Export twintag data for ROS 1", "twintag export"};
   app.require_subcommand(1);
 
-  CLI::App* rosbag = app.add_subcommand("rosbag", "a dataset as a ROS 1 bag (/scan, /odom, /tf, /tf_static, camera)");
+  CLI::App* rosbag =
+      app.add_subcommand("rosbag", "a dataset as a ROS 1 bag (/scan, /odom, /tf, /tf_static, camera)");
   std::string dataset, bag, compression = "none";
   bool compressed_images = false, overwrite = false, quiet = false;
   rosbag->add_option("dataset", dataset, "dataset folder")->required();
@@ -46,7 +48,8 @@ int RunExport(int argc, char** argv) {
   rosbag->add_flag("--overwrite", overwrite, "replace an existing bag");
   rosbag->add_flag("--quiet", quiet, "no progress bar");
 
-  CLI::App* apriltag = app.add_subcommand("apriltag-ros", "a tag database for apriltag_ros (tags.yaml, settings.yaml, launch)");
+  CLI::App* apriltag = app.add_subcommand(
+      "apriltag-ros", "a tag database for apriltag_ros (tags.yaml, settings.yaml, launch)");
   std::string tagdb_path, out;
   tagdb::AprilTagRosExportOptions tag_options;
   apriltag->add_option("tagdb", tagdb_path, "tag database (twintag-tagdb YAML)")->required();
@@ -73,7 +76,8 @@ int RunExport(int argc, char** argv) {
     const rosbag_io::RosbagExportSummary s = rosbag_io::ExportRosbag(dataset, bag, options);
     std::printf("exported %s into %s (%.1f MB, %.3f..%.3f s)\n", dataset.c_str(), bag.c_str(), s.bytes / 1e6,
                 s.start_s, s.end_s);
-    for (const auto& t : s.topics) std::printf("  %-32s %-28s %7ld\n", t.topic.c_str(), t.type.c_str(), t.messages);
+    for (const auto& t : s.topics)
+      std::printf("  %-32s %-28s %7ld\n", t.topic.c_str(), t.type.c_str(), t.messages);
     return kExitOk;
   });
 #else

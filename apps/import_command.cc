@@ -31,21 +31,31 @@ void AddRosbagCommand(CLI::App& app, RosbagFlags* f) {
   rosbag->add_option("bag", f->bag, "the .bag file")->required();
   rosbag->add_option("--out", f->out, "dataset folder to write")->required();
   rosbag->add_option("--scan-topic", o.scan_topic, "sensor_msgs/LaserScan topic (default: the only one)");
-  rosbag->add_option("--odom-topic", o.odom_topic, "nav_msgs/Odometry topic (default: the only one, else tf)");
-  rosbag->add_option("--odom-frame", o.odom_frame, "odometry from the tf chain ODOM_FRAME -> base (default odom)");
-  rosbag->add_option("--base-frame", o.base_frame, "robot frame (default: the odometry's child frame, else base_link)");
-  rosbag->add_option("--groundtruth-topic", o.groundtruth_topic,
-                     "nav_msgs/Odometry of the true pose -> groundtruth.tum (default: /ground_truth if present)");
+  rosbag->add_option("--odom-topic", o.odom_topic,
+                     "nav_msgs/Odometry topic (default: the only one, else tf)");
+  rosbag->add_option("--odom-frame", o.odom_frame,
+                     "odometry from the tf chain ODOM_FRAME -> base (default odom)");
+  rosbag->add_option("--base-frame", o.base_frame,
+                     "robot frame (default: the odometry's child frame, else base_link)");
+  rosbag->add_option(
+      "--groundtruth-topic", o.groundtruth_topic,
+      "nav_msgs/Odometry of the true pose -> groundtruth.tum (default: /ground_truth if present)");
   rosbag->add_option("--image-topic", o.image_topic, "sensor_msgs/Image or CompressedImage topic");
   rosbag->add_option("--camera-info-topic", o.camera_info_topic, "sensor_msgs/CameraInfo topic");
   rosbag->add_option("--camera-yaml", o.camera_yaml, "intrinsics (camera.yaml) instead of CameraInfo");
   rosbag->add_flag("--no-images", o.no_images, "ignore every camera topic");
   rosbag->add_option("--base-from-laser", f->base_from_laser, "laser mount X,Y,YAW (m, rad) instead of tf")
-      ->delimiter(',')->expected(3);
-  rosbag->add_option("--laser-height", f->laser_height, "scan plane above the floor, m (default: from tf, else 0.3)");
-  rosbag->add_option("--base-from-camera", f->base_from_camera, "camera optical frame X,Y,Z,QX,QY,QZ,QW instead of tf")
-      ->delimiter(',')->expected(7);
-  rosbag->add_option("--tag-size", o.tag_size_m, "tag size (black square edge, m): writes the dataset's tags block");
+      ->delimiter(',')
+      ->expected(3);
+  rosbag->add_option("--laser-height", f->laser_height,
+                     "scan plane above the floor, m (default: from tf, else 0.3)");
+  rosbag
+      ->add_option("--base-from-camera", f->base_from_camera,
+                   "camera optical frame X,Y,Z,QX,QY,QZ,QW instead of tf")
+      ->delimiter(',')
+      ->expected(7);
+  rosbag->add_option("--tag-size", o.tag_size_m,
+                     "tag size (black square edge, m): writes the dataset's tags block");
   rosbag->add_option("--tag-family", o.tag_family, "tag family with --tag-size (default tag36h11)");
   rosbag->add_option("--name", o.name, "dataset name (default: the bag's file name)");
   rosbag->add_option("--threads", o.threads, "image writer threads (default: all cores)");
@@ -58,27 +68,32 @@ void PrintRosbagSummary(const RosbagFlags& f, const rosbag_io::RosbagImportSumma
   for (const rosbag_io::BagTopic& t : s.topics) {
     std::printf("    %-32s %-28s %7ld  %s\n", t.topic.c_str(), t.type.c_str(), t.messages, t.use.c_str());
   }
-  std::printf("  %d scans from %s over %.1f s (%d out of order, sorted by stamp; %d without a stamp)\n", s.scans,
-              s.scan_topic.c_str(), s.duration_s, s.out_of_order_scans, s.zero_stamps);
-  std::printf("  beams as the bag declares them: %d, angle_min %.4f deg, increment %.6f deg (pi/%.3f), angle_max %.4f deg%s\n",
-              s.beams, s.angle_min_rad * 180.0 / M_PI, s.angle_increment_rad * 180.0 / M_PI,
-              M_PI / s.angle_increment_rad, s.angle_max_declared_rad * 180.0 / M_PI,
-              s.beam_grid_merged ? " (several angle_min: placed on one grid)" : "");
-  std::printf("  range %.3f..%.3f m; %ld no-return readings (+Inf, range_max or beyond), %ld invalid (NaN, -Inf, 0, below range_min)\n",
-              s.range_min_m, s.range_max_m, s.no_return_readings, s.invalid_readings);
+  std::printf("  %d scans from %s over %.1f s (%d out of order, sorted by stamp; %d without a stamp)\n",
+              s.scans, s.scan_topic.c_str(), s.duration_s, s.out_of_order_scans, s.zero_stamps);
+  std::printf(
+      "  beams as the bag declares them: %d, angle_min %.4f deg, increment %.6f deg (pi/%.3f), angle_max "
+      "%.4f deg%s\n",
+      s.beams, s.angle_min_rad * 180.0 / M_PI, s.angle_increment_rad * 180.0 / M_PI,
+      M_PI / s.angle_increment_rad, s.angle_max_declared_rad * 180.0 / M_PI,
+      s.beam_grid_merged ? " (several angle_min: placed on one grid)" : "");
+  std::printf(
+      "  range %.3f..%.3f m; %ld no-return readings (+Inf, range_max or beyond), %ld invalid (NaN, -Inf, 0, "
+      "below range_min)\n",
+      s.range_min_m, s.range_max_m, s.no_return_readings, s.invalid_readings);
   std::printf("  laser frame %s in %s at (%.3f, %.3f, %.2f deg), from %s\n", s.laser_frame.c_str(),
-              s.base_frame.c_str(), s.base_from_laser.x, s.base_from_laser.y, s.base_from_laser.yaw * 180.0 / M_PI,
-              s.laser_mount_source.c_str());
+              s.base_frame.c_str(), s.base_from_laser.x, s.base_from_laser.y,
+              s.base_from_laser.yaw * 180.0 / M_PI, s.laser_mount_source.c_str());
   std::printf("  %d odometry samples from %s", s.odometry_samples, s.odom_source.c_str());
-  if (s.odometry_lookup_failures > 0) std::printf(" (%d stamps outside the tf data skipped)", s.odometry_lookup_failures);
+  if (s.odometry_lookup_failures > 0)
+    std::printf(" (%d stamps outside the tf data skipped)", s.odometry_lookup_failures);
   std::printf("\n");
   if (s.groundtruth_samples > 0) {
     std::printf("  %d ground-truth poses from %s\n", s.groundtruth_samples, s.groundtruth_topic.c_str());
   }
   if (s.images > 0) {
     std::printf("  %d images (%s) from %s, intrinsics from %s, camera frame %s (mount from %s)\n", s.images,
-                s.image_encoding.c_str(), s.image_topic.c_str(), s.camera_info_topic.c_str(), s.camera_frame.c_str(),
-                s.camera_mount_source.c_str());
+                s.image_encoding.c_str(), s.image_topic.c_str(), s.camera_info_topic.c_str(),
+                s.camera_frame.c_str(), s.camera_mount_source.c_str());
   } else {
     std::printf("  no camera\n");
   }
@@ -121,7 +136,8 @@ int RunImport(int argc, char** argv) {
 #ifdef TWINTAG_WITH_ROS
   if (app.got_subcommand("rosbag")) {
     RosbagFlags& f = bag_flags;
-    if (!f.base_from_laser.empty()) f.options.base_from_laser = Pose2(f.base_from_laser[0], f.base_from_laser[1], f.base_from_laser[2]);
+    if (!f.base_from_laser.empty())
+      f.options.base_from_laser = Pose2(f.base_from_laser[0], f.base_from_laser[1], f.base_from_laser[2]);
     if (!std::isnan(f.laser_height)) f.options.laser_height_m = f.laser_height;
     f.options.progress = !f.quiet;
     return GuardedRun("import", [&]() {
@@ -139,9 +155,10 @@ int RunImport(int argc, char** argv) {
   }
 #else
   if (app.got_subcommand("rosbag")) {
-    std::fprintf(stderr,
-                 "twintag import: error: this twintag was built without ROS 1; install Debian's ROS 1 packages "
-                 "(scripts/install-deps.sh) and rebuild\n");
+    std::fprintf(
+        stderr,
+        "twintag import: error: this twintag was built without ROS 1; install Debian's ROS 1 packages "
+        "(scripts/install-deps.sh) and rebuild\n");
     return kExitBadInput;
   }
 #endif

@@ -21,8 +21,8 @@
 
 namespace {
 
-geometry_msgs::TransformStamped Transform(double x, double y, double z, double qx, double qy, double qz, double qw,
-                                          const char* parent, const char* child, double t) {
+geometry_msgs::TransformStamped Transform(double x, double y, double z, double qx, double qy, double qz,
+                                          double qw, const char* parent, const char* child, double t) {
   geometry_msgs::TransformStamped out;
   out.header.stamp = ros::Time(t);
   out.header.frame_id = parent;
@@ -42,10 +42,12 @@ geometry_msgs::TransformStamped Transform(double x, double y, double z, double q
 cv::Mat Frame(int k, std::mt19937* rng) {
   cv::Mat image(720, 1280, CV_8UC1);
   for (int r = 0; r < image.rows; ++r) {
-    for (int c = 0; c < image.cols; ++c) image.at<uint8_t>(r, c) = static_cast<uint8_t>(60 + (r + c + 4 * k) % 120);
+    for (int c = 0; c < image.cols; ++c)
+      image.at<uint8_t>(r, c) = static_cast<uint8_t>(60 + (r + c + 4 * k) % 120);
   }
   std::uniform_int_distribution<int> x(0, 1200), y(0, 650), v(0, 255);
-  for (int i = 0; i < 40; ++i) cv::rectangle(image, cv::Rect(x(*rng), y(*rng), 80, 70), cv::Scalar(v(*rng)), cv::FILLED);
+  for (int i = 0; i < 40; ++i)
+    cv::rectangle(image, cv::Rect(x(*rng), y(*rng), 80, 70), cv::Scalar(v(*rng)), cv::FILLED);
   cv::Mat noise(image.size(), CV_8UC1);
   cv::randn(noise, 0, 4);
   return image + noise;
@@ -81,7 +83,8 @@ int main(int argc, char** argv) {
     odom.pose.pose.orientation.w = std::cos(yaw / 2);
     bag.write("/odom", ros::Time(t), odom);
     tf2_msgs::TFMessage tf;
-    tf.transforms.push_back(Transform(x, 0, 0, 0, 0, std::sin(yaw / 2), std::cos(yaw / 2), "odom", "base_link", t));
+    tf.transforms.push_back(
+        Transform(x, 0, 0, 0, 0, std::sin(yaw / 2), std::cos(yaw / 2), "odom", "base_link", t));
     bag.write("/tf", ros::Time(t), tf);
     if (k % 4 == 0) {  // 12.5 Hz
       sensor_msgs::LaserScan scan;
@@ -92,7 +95,8 @@ int main(int argc, char** argv) {
       scan.angle_max = static_cast<float>(3 * M_PI / 4);
       scan.range_min = 0.05f;
       scan.range_max = 30.0f;
-      for (int i = 0; i < 541; ++i) scan.ranges.push_back(i % 97 == 0 ? 30.0f : 3.0f + std::sin(i * 0.05f) + noise(rng));
+      for (int i = 0; i < 541; ++i)
+        scan.ranges.push_back(i % 97 == 0 ? 30.0f : 3.0f + std::sin(i * 0.05f) + noise(rng));
       bag.write("/scan", ros::Time(t), scan);
     }
     if (t - t0 >= images / image_hz) {

@@ -27,8 +27,9 @@ const char* LocalizerEventName(LocalizerEvent event) {
 
 void StreamingLocalizer::AddOdometry(double t, const Pose2& odom_from_base) {
   if (!odometry_.empty() && t < odometry_.back().t) {
-    throw InputError({"", 0, "odometry"}, "odometry at t=" + std::to_string(t) + " is older than the previous (t=" +
-                                              std::to_string(odometry_.back().t) + ")");
+    throw InputError({"", 0, "odometry"},
+                     "odometry at t=" + std::to_string(t) +
+                         " is older than the previous (t=" + std::to_string(odometry_.back().t) + ")");
   }
   odometry_.push_back({t, odom_from_base});
 }
@@ -84,7 +85,8 @@ void StreamingLocalizer::Fill(double t, LocalizerState before, Output* out) cons
 ScanOutput StreamingLocalizer::AddScan(double t, const Scan& scan) {
   double gap = 0.0;
   const std::optional<Pose2> odom = OdometryAt(t, &gap);
-  if (!odom) throw InputError({"", 0, "odometry"}, "a scan at t=" + std::to_string(t) + " before any odometry");
+  if (!odom)
+    throw InputError({"", 0, "odometry"}, "a scan at t=" + std::to_string(t) + " before any odometry");
   ScanOutput out = AddScan(t, scan, *odom);
   out.odometry_gap_s = gap;
   return out;
@@ -104,7 +106,6 @@ TagOutput StreamingLocalizer::AddTags(double t, const std::vector<TagObservation
   double gap = 0.0;
   const std::optional<Pose2> odom = OdometryAt(t, &gap);
   TagOutput out;
-  out.odometry_gap_s = gap;
   const LocalizerState before = localizer_.state();
   if (odom) out.sighting = localizer_.ProcessTags(t, *odom, tags);
   Fill(t, before, &out);

@@ -45,8 +45,8 @@ geometry_msgs::Quaternion ToQuaternion(const Eigen::Quaterniond& q) {
   return out;
 }
 
-geometry_msgs::TransformStamped ToTransform(const Eigen::Isometry3d& parent_from_child, const std::string& parent,
-                                            const std::string& child, double t) {
+geometry_msgs::TransformStamped ToTransform(const Eigen::Isometry3d& parent_from_child,
+                                            const std::string& parent, const std::string& child, double t) {
   geometry_msgs::TransformStamped out;
   out.header.stamp = Stamp(t);
   out.header.frame_id = parent;
@@ -170,8 +170,8 @@ class BagWriter {
 
 void WriteStatic(const Dataset& d, double t0, BagWriter* bag) {
   tf2_msgs::TFMessage tf;
-  tf.transforms.push_back(
-      ToTransform(d.info.laser.base_from_laser.ToIsometry3(d.info.laser.height_m), kBaseFrame, kLaserFrame, t0));
+  tf.transforms.push_back(ToTransform(d.info.laser.base_from_laser.ToIsometry3(d.info.laser.height_m),
+                                      kBaseFrame, kLaserFrame, t0));
   if (d.info.camera) {
     tf.transforms.push_back(ToTransform(d.info.camera->base_from_camera, kBaseFrame, kCameraFrame, t0));
   }

@@ -15,8 +15,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <stdexcept>
 #include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
 
 #include "bag_preflight.h"
 #include "camera_info_conversion.h"
@@ -156,7 +156,8 @@ void ReadImage(const rosbag::MessageInstance& m, bool compressed, const std::str
     entry.frame = StripSlash(image->header.frame_id);
     std::string why;
     cv::Mat pixels = ImageFromMessage(*image, &why);
-    if (pixels.empty()) throw InputError({"", 0, "encoding"}, MessageWhere(m.getTopic(), index, entry.t) + ": " + why);
+    if (pixels.empty())
+      throw InputError({"", 0, "encoding"}, MessageWhere(m.getTopic(), index, entry.t) + ": " + why);
     if (c->image_encoding.empty()) c->image_encoding = image->encoding;
     std::snprintf(name, sizeof(name), "images/%06ld.png", index);
     entry.file = name;
@@ -169,13 +170,15 @@ void ReadImage(const rosbag::MessageInstance& m, bool compressed, const std::str
     });
   } else {
     const auto image = InstantiateChecked<sensor_msgs::CompressedImage_>(m);
-    if (!image) throw InputError({"", 0, ""}, "topic " + m.getTopic() + ": not a sensor_msgs/CompressedImage");
+    if (!image)
+      throw InputError({"", 0, ""}, "topic " + m.getTopic() + ": not a sensor_msgs/CompressedImage");
     entry.t = StampOf(image->header, m, &c->zero_stamps);
     entry.frame = StripSlash(image->header.frame_id);
     const CompressedFormat format = DetectCompressedFormat(image->data);
     if (format == CompressedFormat::kUnknown) {
       throw InputError({"", 0, "format"}, MessageWhere(m.getTopic(), index, entry.t) + ": format '" +
-                                              image->format + "' is not JPEG or PNG data (supported: jpeg, png)");
+                                              image->format +
+                                              "' is not JPEG or PNG data (supported: jpeg, png)");
     }
     if (c->image_encoding.empty()) c->image_encoding = format == CompressedFormat::kPng ? "png" : "jpeg";
     std::snprintf(name, sizeof(name), "images/%06ld.%s", index, FileExtension(format));
@@ -240,15 +243,14 @@ BagContents ReadBag(rosbag::Bag& bag, const std::string& bag_path, const TopicCh
   return c;
 }
 
-
 std::vector<BagTopic> ListTopics(rosbag::Bag& bag, const std::string& bag_path) {
   std::map<std::string, std::string> type_of;
   rosbag::View all(bag);
   for (const rosbag::ConnectionInfo* c : all.getConnections()) {
     auto [it, inserted] = type_of.emplace(c->topic, c->datatype);
     if (!inserted && it->second != c->datatype) {
-      throw InputError({bag_path, 0, ""}, "topic " + c->topic + " carries two types: " + it->second + " and " +
-                                              c->datatype);
+      throw InputError({bag_path, 0, ""},
+                       "topic " + c->topic + " carries two types: " + it->second + " and " + c->datatype);
     }
   }
   std::vector<BagTopic> topics;
@@ -277,7 +279,8 @@ void OpenBag(rosbag::Bag* bag, const std::string& path) {
   try {
     bag->open(path, rosbag::bagmode::Read);
   } catch (const rosbag::BagUnindexedException&) {
-    throw InputError({path, 0, ""}, "the bag has no index (a recording cut short?): `rosbag reindex` repairs it");
+    throw InputError({path, 0, ""},
+                     "the bag has no index (a recording cut short?): `rosbag reindex` repairs it");
   } catch (const ros::Exception& e) {
     throw InputError({path, 0, ""}, std::string("not a readable ROS 1 bag: ") + e.what());
   }
@@ -290,8 +293,9 @@ struct LaserMount {
   std::string source;
 };
 
-LaserMount ResolveLaserMount(const BagContents& c, const std::string& base_frame, const std::string& scan_topic,
-                             const RosbagImportOptions& options, const std::string& bag) {
+LaserMount ResolveLaserMount(const BagContents& c, const std::string& base_frame,
+                             const std::string& scan_topic, const RosbagImportOptions& options,
+                             const std::string& bag) {
   LaserMount mount;
   if (options.base_from_laser) {
     mount.base_from_laser = *options.base_from_laser;
@@ -301,8 +305,8 @@ LaserMount ResolveLaserMount(const BagContents& c, const std::string& base_frame
     const auto base_from_laser = c.tree->Latest(base_frame, c.laser_frame, &why);
     if (!base_from_laser) {
       throw InputError({bag, 0, "--base-from-laser"},
-                       "no transform " + base_frame + " -> " + c.laser_frame + " (the frame of " + scan_topic +
-                           ") in /tf_static or /tf (frames: " + c.tree->FrameList() +
+                       "no transform " + base_frame + " -> " + c.laser_frame + " (the frame of " +
+                           scan_topic + ") in /tf_static or /tf (frames: " + c.tree->FrameList() +
                            "): give it with --base-from-laser X,Y,YAW, or the base with --base-frame");
     }
     const double up = base_from_laser->linear().col(2).z();
@@ -310,7 +314,8 @@ LaserMount ResolveLaserMount(const BagContents& c, const std::string& base_frame
       throw InputError({bag, 0, "/tf_static"},
                        "the laser frame " + c.laser_frame + " is tilted by " +
                            std::to_string(std::acos(std::min(1.0, std::abs(up))) * 180.0 / M_PI) +
-                           " deg from " + base_frame + "'s horizontal plane; a 2D dataset needs a level scan");
+                           " deg from " + base_frame +
+                           "'s horizontal plane; a 2D dataset needs a level scan");
     }
     mount.mirrored = up < 0.0;
     mount.base_from_laser = Pose2::FromIsometry3(*base_from_laser);
@@ -341,14 +346,16 @@ std::vector<OdomSample> OdometryFromTopic(const BagContents& c, const std::strin
   for (size_t i = 0; i < c.odometry.size(); ++i) {
     const OdometryMessage& o = c.odometry[i];
     if (o.frame != first.frame || o.child != first.child) {
-      throw InputError({bag, 0, "header.frame_id"},
-                       MessageWhere(topic, static_cast<long>(i), o.t) + ": frames " + o.frame + " -> " + o.child +
-                           " differ from the first message's " + first.frame + " -> " + first.child);
+      throw InputError({bag, 0, "header.frame_id"}, MessageWhere(topic, static_cast<long>(i), o.t) +
+                                                        ": frames " + o.frame + " -> " + o.child +
+                                                        " differ from the first message's " + first.frame +
+                                                        " -> " + first.child);
     }
     // Composed only when needed: x * identity turns -0.0 into +0.0, and a
     // round trip should give back the file it started from.
     const bool same_frame = first.child == base_frame;
-    out.push_back({o.t, Pose2::FromIsometry3(same_frame ? o.odom_from_child : o.odom_from_child * child_from_base)});
+    out.push_back(
+        {o.t, Pose2::FromIsometry3(same_frame ? o.odom_from_child : o.odom_from_child * child_from_base)});
   }
   return out;
 }
@@ -359,9 +366,9 @@ std::vector<OdomSample> OdometryFromTf(const BagContents& c, const std::string& 
   std::string why;
   const std::vector<double> stamps = c.tree->ChainStamps(odom_frame, base_frame, &why);
   if (stamps.empty()) {
-    throw InputError({bag, 0, "--odom-frame"},
-                     "no odometry: the bag has no nav_msgs/Odometry topic and " + why +
-                         " (give --odom-topic, or --odom-frame / --base-frame)");
+    throw InputError({bag, 0, "--odom-frame"}, "no odometry: the bag has no nav_msgs/Odometry topic and " +
+                                                   why +
+                                                   " (give --odom-topic, or --odom-frame / --base-frame)");
   }
   std::vector<OdomSample> out;
   out.reserve(stamps.size());
@@ -373,7 +380,8 @@ std::vector<OdomSample> OdometryFromTf(const BagContents& c, const std::string& 
     }
     out.push_back({t, Pose2::FromIsometry3(*odom_from_base)});
   }
-  if (out.empty()) throw InputError({bag, 0, "/tf"}, "no time at which " + odom_frame + " -> " + base_frame + " is known");
+  if (out.empty())
+    throw InputError({bag, 0, "/tf"}, "no time at which " + odom_frame + " -> " + base_frame + " is known");
   return out;
 }
 
@@ -400,9 +408,11 @@ CameraResult ResolveCamera(const BagContents& c, const TopicChoice& choice, cons
     if (!c.camera_info) throw InputError({bag, 0, ""}, "topic " + choice.camera_info + " has no messages");
     std::string why;
     out.model = CameraFromInfo(*c.camera_info, &why);
-    if (!why.empty()) throw InputError({bag, 0, "distortion_model"}, "topic " + choice.camera_info + ": " + why);
+    if (!why.empty())
+      throw InputError({bag, 0, "distortion_model"}, "topic " + choice.camera_info + ": " + why);
     if (c.camera_info_changes > 0) {
-      summary->warnings.push_back(std::to_string(c.camera_info_changes) + " messages on " + choice.camera_info +
+      summary->warnings.push_back(std::to_string(c.camera_info_changes) + " messages on " +
+                                  choice.camera_info +
                                   " differ from the first; the first calibration is used");
     }
   }
@@ -424,9 +434,11 @@ CameraResult ResolveCamera(const BagContents& c, const TopicChoice& choice, cons
     out.mount.base_from_camera = *base_from_camera;
     summary->camera_mount_source = "tf";
     // An optical frame looks along z with y down; a body frame (x forward) is a common mistake.
-    if (base_from_camera->linear().col(1).z() > 0.5 || std::abs(base_from_camera->linear().col(2).z()) > 0.9) {
-      summary->warnings.push_back("camera frame '" + frame +
-                                  "' does not look like an optical frame (z forward, y down); check the mount");
+    if (base_from_camera->linear().col(1).z() > 0.5 ||
+        std::abs(base_from_camera->linear().col(2).z()) > 0.9) {
+      summary->warnings.push_back(
+          "camera frame '" + frame +
+          "' does not look like an optical frame (z forward, y down); check the mount");
     }
   }
   return out;
@@ -448,24 +460,33 @@ void FillScanSummary(const ScanGrid& grid, const LaserMount& mount, const std::v
   s->range_max_m = FloatAsDecimal(range_max);
   s->base_from_laser = mount.base_from_laser;
   s->laser_mount_source = mount.source;
-  const double expected_max = raw.front().angle_min + raw.front().angle_increment * (raw.front().ranges.size() - 1);
+  const double expected_max =
+      raw.front().angle_min + raw.front().angle_increment * (raw.front().ranges.size() - 1);
   if (std::abs(expected_max - raw.front().angle_max) > 0.5 * raw.front().angle_increment) {
     s->warnings.push_back("the first scan's angle_max (" + std::to_string(raw.front().angle_max) +
                           ") disagrees with angle_min + (n-1) x increment (" + std::to_string(expected_max) +
                           "); the beams are placed by angle_min and angle_increment");
   }
-  if (mount.mirrored) s->warnings.push_back("the laser is mounted upside down: beams reversed into the base frame");
+  if (mount.mirrored)
+    s->warnings.push_back("the laser is mounted upside down: beams reversed into the base frame");
 }
 
 void MarkTopicUses(const TopicChoice& choice, RosbagImportSummary* s) {
   for (BagTopic& t : s->topics) {
-    if (t.topic == choice.scan) t.use = "scans";
-    else if (t.topic == choice.odometry) t.use = "odometry";
-    else if (t.topic == choice.groundtruth) t.use = "ground truth";
-    else if (t.topic == choice.image) t.use = "images";
-    else if (t.topic == choice.camera_info) t.use = "intrinsics";
-    else if (std::find(choice.tf.begin(), choice.tf.end(), t.topic) != choice.tf.end()) t.use = "transforms";
-    else t.use = "skipped";
+    if (t.topic == choice.scan)
+      t.use = "scans";
+    else if (t.topic == choice.odometry)
+      t.use = "odometry";
+    else if (t.topic == choice.groundtruth)
+      t.use = "ground truth";
+    else if (t.topic == choice.image)
+      t.use = "images";
+    else if (t.topic == choice.camera_info)
+      t.use = "intrinsics";
+    else if (std::find(choice.tf.begin(), choice.tf.end(), t.topic) != choice.tf.end())
+      t.use = "transforms";
+    else
+      t.use = "skipped";
   }
 }
 
@@ -483,7 +504,8 @@ RosbagImportSummary ImportRosbag(const std::string& bag_path, const std::string&
 
   AtomicDirectory out(out_dir, options.overwrite);
   const std::string staging = out.staging_path();
-  BagContents c = BagErrorsAsInput(bag_path, [&] { return ReadBag(bag, bag_path, choice, staging, options); });
+  BagContents c =
+      BagErrorsAsInput(bag_path, [&] { return ReadBag(bag, bag_path, choice, staging, options); });
   summary.zero_stamps = c.zero_stamps;
 
   const ScanGrid grid = FindScanGrid(c.scans, bag_path, choice.scan);
@@ -506,15 +528,17 @@ RosbagImportSummary ImportRosbag(const std::string& bag_path, const std::string&
       choice.odometry.empty() ? OdometryFromTf(c, odom_frame, summary.base_frame, bag_path, &summary)
                               : OdometryFromTopic(c, summary.base_frame, choice.odometry, bag_path);
   SortByTime(&odometry);
-  summary.odom_source = choice.odometry.empty() ? "tf " + odom_frame + " -> " + summary.base_frame : choice.odometry;
+  summary.odom_source =
+      choice.odometry.empty() ? "tf " + odom_frame + " -> " + summary.base_frame : choice.odometry;
   summary.odometry_samples = static_cast<int>(odometry.size());
 
   DatasetInfo info;
   info.name = options.name.empty() ? fs::path(bag_path).stem().string() : options.name;
   info.drive = DriveType::kDiff;
   const ScanGrid dataset_grid = mount.mirrored ? MirrorGrid(grid) : grid;
-  info.laser = {mount.base_from_laser, mount.height_m, dataset_grid.angle_min, dataset_grid.angle_increment,
-                dataset_grid.beams, summary.range_min_m, summary.range_max_m};
+  info.laser = {mount.base_from_laser,        mount.height_m,     dataset_grid.angle_min,
+                dataset_grid.angle_increment, dataset_grid.beams, summary.range_min_m,
+                summary.range_max_m};
   if (options.tag_size_m > 0.0) info.tags = TagSpec{options.tag_family, options.tag_size_m};
   std::optional<CameraModel> camera;
   if (!c.images.empty()) {

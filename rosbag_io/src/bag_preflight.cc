@@ -82,7 +82,8 @@ uint64_t FieldU64(const std::map<std::string, std::string>& fields, const char* 
 class ChunkBytes {
  public:
   explicit ChunkBytes(std::vector<uint8_t> data) : data_(std::move(data)), size_(data_.size()) {}
-  ChunkBytes(std::ifstream* file, uint64_t offset, uint64_t size) : file_(file), offset_(offset), size_(size) {}
+  ChunkBytes(std::ifstream* file, uint64_t offset, uint64_t size)
+      : file_(file), offset_(offset), size_(size) {}
   uint64_t size() const { return size_; }
   std::vector<uint8_t> Read(uint64_t at, uint64_t length) const {
     if (file_ == nullptr) return std::vector<uint8_t>(data_.begin() + at, data_.begin() + at + length);
@@ -141,7 +142,8 @@ std::vector<uint8_t> Decompress(const std::string& compression, std::vector<uint
     const int status = BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &out_size,
                                                   reinterpret_cast<char*>(data.data()),
                                                   static_cast<unsigned int>(data.size()), 0, 0);
-    if (status != BZ_OK) throw Damaged{"a bz2 chunk does not decompress (bzip2 status " + std::to_string(status) + ")"};
+    if (status != BZ_OK)
+      throw Damaged{"a bz2 chunk does not decompress (bzip2 status " + std::to_string(status) + ")"};
   } else if (compression == "lz4") {
     const int status = roslz4_buffToBuffDecompress(reinterpret_cast<char*>(data.data()),
                                                    static_cast<unsigned int>(data.size()),
@@ -173,8 +175,8 @@ class Walker {
       while (offset < size_) offset = Record(offset);
       CheckReferences();
     } catch (const Damaged& d) {
-      throw InputError({path_, 0, ""}, "damaged bag: record at byte " + std::to_string(offset) + ": " + d.what +
-                                           " (`rosbag check` / `rosbag reindex` may tell more)");
+      throw InputError({path_, 0, ""}, "damaged bag: record at byte " + std::to_string(offset) + ": " +
+                                           d.what + " (`rosbag check` / `rosbag reindex` may tell more)");
     }
   }
 
@@ -216,7 +218,8 @@ class Walker {
         const auto compression = fields.find("compression");
         if (compression == fields.end()) throw Damaged{"a chunk without a compression field"};
         if (compression->second == "none") {
-          if (size != data_length) throw Damaged{"an uncompressed chunk whose size field disagrees with its data"};
+          if (size != data_length)
+            throw Damaged{"an uncompressed chunk whose size field disagrees with its data"};
           last_chunk_records_ = CheckChunkRecords(ChunkBytes(&in_, data, data_length));
         } else {
           last_chunk_records_ =
@@ -229,7 +232,8 @@ class Walker {
         if (FieldU32(fields, "ver") != 1) throw Damaged{"index data of an unknown version"};
         FieldU32(fields, "conn");
         const uint32_t count = FieldU32(fields, "count");
-        if (uint64_t{count} * 12 != data_length) throw Damaged{"index data whose count disagrees with its size"};
+        if (uint64_t{count} * 12 != data_length)
+          throw Damaged{"index data whose count disagrees with its size"};
         const std::vector<uint8_t> entries = Read(data, data_length);
         for (uint32_t k = 0; k < count; ++k) {
           if (last_chunk_records_.count(U32(&entries[12 * k + 8])) == 0) {
@@ -250,7 +254,8 @@ class Walker {
         FieldU64(fields, "start_time");
         FieldU64(fields, "end_time");
         const uint32_t count = FieldU32(fields, "count");
-        if (uint64_t{count} * 8 != data_length) throw Damaged{"chunk info whose count disagrees with its size"};
+        if (uint64_t{count} * 8 != data_length)
+          throw Damaged{"chunk info whose count disagrees with its size"};
         break;
       }
       default:
@@ -266,7 +271,8 @@ class Walker {
                     " is not a record (truncated?)"};
     }
     for (uint64_t pos : chunk_refs_) {
-      if (chunks_.count(pos) == 0) throw Damaged{"a chunk info pointing at byte " + std::to_string(pos) + ", not a chunk"};
+      if (chunks_.count(pos) == 0)
+        throw Damaged{"a chunk info pointing at byte " + std::to_string(pos) + ", not a chunk"};
     }
   }
 

@@ -2,6 +2,7 @@
 // sensor_msgs/CameraInfo <-> CameraModel (plumb_bob). Private.
 
 #include <sensor_msgs/CameraInfo.h>
+
 #include <string>
 
 #include "twintag/common/camera_model.h"

@@ -4,9 +4,7 @@
 #include "twintag/rosbag_io/bag_import.h"
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>

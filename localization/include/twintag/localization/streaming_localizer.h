@@ -18,12 +18,12 @@
 namespace twintag::localization {
 
 enum class LocalizerEvent {
-  kInitialized,    // Started: from tags, a given pose, or a converged global cloud.
-  kBecameLost,     // The scan stopped fitting (a kidnap, or a wrong estimate).
-  kRecovered,      // Lost -> tracking from the LiDAR alone.
-  kRelocalized,    // A tag fix overruled the tracked pose.
-  kFixConfirmed,   // A tag fix agreed and was fused.
-  kFixRejected,    // A tag fix failed the LiDAR gate or lost to the tracked pose.
+  kInitialized,   // Started: from tags, a given pose, or a converged global cloud.
+  kBecameLost,    // The scan stopped fitting (a kidnap, or a wrong estimate).
+  kRecovered,     // Lost -> tracking from the LiDAR alone.
+  kRelocalized,   // A tag fix overruled the tracked pose.
+  kFixConfirmed,  // A tag fix agreed and was fused.
+  kFixRejected,   // A tag fix failed the LiDAR gate or lost to the tracked pose.
 };
 const char* LocalizerEventName(LocalizerEvent event);
 

@@ -52,6 +52,10 @@ twintag_add_test(localization_test
        localization/amcl_params_test.cc localization/localizer_test.cc
   LINK twintag::localization twintag_test_fixtures)
 
+twintag_add_test(live_test
+  SRCS live/live_localizer_test.cc live/tag_worker_test.cc
+  LINK twintag::live twintag_test_fixtures)
+
 twintag_add_test(localization_e2e_test
   SRCS localization/localize_job_test.cc localization/validation_test.cc localization/measurement_model_test.cc
   LINK twintag::localization twintag::sim twintag::tagdb opencv_core opencv_imgcodecs)

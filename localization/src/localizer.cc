@@ -53,6 +53,18 @@ const char* TagDecisionName(TagDecision decision) {
   return "?";
 }
 
+const char* LostReasonName(LostReason reason) {
+  switch (reason) {
+    case LostReason::kNone:
+      return "none";
+    case LostReason::kSpread:
+      return "spread";
+    case LostReason::kScanFit:
+      return "scan_fit";
+  }
+  return "?";
+}
+
 std::optional<InitMode> ParseInitMode(const std::string& text) {
   InitMode mode;
   if (text == "tags") return mode;
@@ -127,10 +139,62 @@ void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covarian
   // Tags and a user's pose both start tracking (nav2 trusts an initial pose
   // too); a wide cloud is then not lost while the scan fits.
   state_ = LocalizerState::kTracking;
+  lost_reason_ = LostReason::kNone;
   low_fit_scans_ = 0;
   force_update_ = true;
   RefreshEstimate();
   RefineEstimate();
+}
+
+Eigen::Matrix3d Localizer::InitialCovariance() const {
+  if (init_.covariance) return *init_.covariance;
+  return Eigen::Vector3d(params_.initial_cov_xx, params_.initial_cov_yy, params_.initial_cov_aa).asDiagonal();
+}
+
+void Localizer::SetPose(const Pose2& map_from_base, const Eigen::Matrix3d& covariance) {
+  if (!started_) {
+    init_.kind = InitMode::Kind::kPose;
+    init_.pose = map_from_base;
+    init_.covariance = covariance;
+    return;
+  }
+  StartFromPose(map_from_base, covariance, params_.max_particles, InitSource::kPose);
+}
+
+void Localizer::StartGlobal() {
+  if (!started_) {
+    init_.kind = InitMode::Kind::kGlobal;
+    return;
+  }
+  StartUniform();
+}
+
+void Localizer::StartUniform() {
+  filter_.InitUniform(params_.max_particles, &rng_);
+  filter_.set_min_particles(params_.min_particles);
+  odom_at_update_ = odom_at_scan_;
+  init_source_ = InitSource::kGlobal;
+  state_ = LocalizerState::kUninitialized;
+  lost_reason_ = LostReason::kNone;
+  low_fit_scans_ = 0;
+  force_update_ = true;
+  refined_.reset();
+  RefreshEstimate();
+}
+
+void Localizer::Reset() {
+  filter_.Clear();
+  state_ = LocalizerState::kUninitialized;
+  init_source_ = InitSource::kNone;
+  lost_reason_ = LostReason::kNone;
+  low_fit_scans_ = 0;
+  refined_.reset();
+  if (!started_) init_ = InitMode();
+}
+
+double Localizer::FitAtLastScan(const Pose2& map_from_base) const {
+  if (!have_scan_) return 0.0;
+  return ScanFit(*field_, last_scan_all_, map_from_base, params_.gate_hit_distance);
 }
 
 ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const Scan& scan) {
@@ -150,15 +214,9 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
     started_ = true;
     odom_at_update_ = odom_from_base;
     if (init_.kind == InitMode::Kind::kGlobal) {
-      filter_.InitUniform(params_.max_particles, &rng_);
-      filter_.set_min_particles(params_.min_particles);
-      init_source_ = InitSource::kGlobal;
-      RefreshEstimate();
+      StartUniform();
     } else if (init_.kind == InitMode::Kind::kPose) {
-      StartFromPose(init_.pose,
-                    Eigen::Vector3d(params_.initial_cov_xx, params_.initial_cov_yy, params_.initial_cov_aa)
-                        .asDiagonal(),
-                    params_.max_particles, InitSource::kPose);
+      StartFromPose(init_.pose, InitialCovariance(), params_.max_particles, InitSource::kPose);
     }
   }
   if (filter_.empty()) return result;
@@ -207,6 +265,7 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
       if ((spread_wide && result.fit_at_estimate < params_.gate_min_fit) ||
           low_fit_scans_ >= params_.lost_fit_scans) {
         state_ = LocalizerState::kLost;
+        lost_reason_ = low_fit_scans_ >= params_.lost_fit_scans ? LostReason::kScanFit : LostReason::kSpread;
         result.became_lost = true;
       }
       break;
@@ -214,6 +273,7 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
       if (result.updated && (params_.lidar_relocalization || database_ == nullptr) && spread_tight &&
           result.fit_at_estimate >= params_.gate_min_fit) {
         state_ = LocalizerState::kTracking;
+        lost_reason_ = LostReason::kNone;
         low_fit_scans_ = 0;
       }
       break;

@@ -96,10 +96,19 @@ ScanOutput StreamingLocalizer::AddScan(double t, const Scan& scan, const Pose2& 
   const LocalizerState before = localizer_.state();
   ScanOutput out;
   out.scan = localizer_.ProcessScan(t, odom_from_base, scan);
+  odom_at_last_scan_ = odom_from_base;
   Fill(t, before, &out);
   if (out.scan.became_lost) out.events.push_back(LocalizerEvent::kBecameLost);
   Trim(t);
   return out;
+}
+
+void StreamingLocalizer::SetPose(double t, const Pose2& map_from_base, const Eigen::Matrix3d& covariance) {
+  Pose2 at_scan = map_from_base;
+  if (odom_at_last_scan_) {
+    if (const std::optional<Pose2> odom = OdometryAt(t)) at_scan = map_from_base * (odom->inverse() * *odom_at_last_scan_);
+  }
+  localizer_.SetPose(at_scan, covariance);
 }
 
 TagOutput StreamingLocalizer::AddTags(double t, const std::vector<TagObservation>& tags) {

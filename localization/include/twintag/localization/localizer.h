@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -22,12 +23,18 @@ namespace twintag::localization {
 
 enum class LocalizerState { kUninitialized, kTracking, kLost };
 enum class InitSource { kNone, kTags, kGlobal, kPose };
+// Why the state is lost: the cloud spread out while the scan stopped
+// fitting, or the scan fit stayed low for lost_fit_scans scans.
+enum class LostReason { kNone, kSpread, kScanFit };
 const char* LocalizerStateName(LocalizerState state);
 const char* InitSourceName(InitSource source);
+const char* LostReasonName(LostReason reason);
 
 struct InitMode {
   enum class Kind { kTags, kGlobal, kPose } kind = Kind::kTags;
   Pose2 pose;  // kPose only.
+  // kPose only: the initial cloud; unset: initial_cov_xx / yy / aa.
+  std::optional<Eigen::Matrix3d> covariance;
 };
 // "tags", "global" or "pose:X,Y,YAW" (YAW in radians); nullopt if malformed.
 std::optional<InitMode> ParseInitMode(const std::string& text);
@@ -69,7 +76,23 @@ class Localizer {
   TagSightingResult ProcessTags(double t, const Pose2& odom_from_base,
                                 const std::vector<TagObservation>& tags);
 
+  // Commands a live robot gives (amcl's topics and services). All act at the
+  // last scan's time; before the first scan they replace the start-up mode.
+  // initialpose: start tracking at a user's pose.
+  void SetPose(const Pose2& map_from_base, const Eigen::Matrix3d& covariance);
+  // global_localization: a uniform cloud, tracking once it converges.
+  void StartGlobal();
+  // Forget the estimate: uninitialized until a tag pair (or a command).
+  void Reset();
+  // request_nomotion_update: the next scan corrects even without motion.
+  void RequestUpdate() { force_update_ = true; }
+  // The share of the last scan's beams that fit the map at a pose (0 before
+  // any scan): the gate's and the lost detector's measure.
+  double FitAtLastScan(const Pose2& map_from_base) const;
+  bool has_scan() const { return have_scan_; }
+
   LocalizerState state() const { return state_; }
+  LostReason lost_reason() const { return lost_reason_; }
   InitSource init_source() const { return init_source_; }
   bool has_estimate() const { return !filter_.empty(); }
   // Pose at the last processed scan: the best cluster at the last filter
@@ -89,6 +112,8 @@ class Localizer {
  private:
   void StartFromPose(const Pose2& map_from_base_at_update, const Eigen::Matrix3d& covariance, int count,
                      InitSource source);
+  void StartUniform();
+  Eigen::Matrix3d InitialCovariance() const;
   void RefreshEstimate();
   void RefineEstimate();
 
@@ -114,6 +139,7 @@ class Localizer {
   double cluster_var_yaw_ = 0.0;
   ParticleSpread spread_;
   int low_fit_scans_ = 0;
+  LostReason lost_reason_ = LostReason::kNone;
   ScanRefiner refiner_;
   ScanBeams refine_beams_;
   std::optional<Pose2> refined_;  // For the last scan.

@@ -69,6 +69,13 @@ class StreamingLocalizer {
   ScanOutput AddScan(double t, const Scan& scan, const Pose2& odom_from_base);
   TagOutput AddTags(double t, const std::vector<TagObservation>& tags);
 
+  // Commands (localizer.h). A pose given for time t is carried to the last
+  // scan by the odometry in between (amcl does the same with initialpose).
+  void SetPose(double t, const Pose2& map_from_base, const Eigen::Matrix3d& covariance);
+  void StartGlobal() { localizer_.StartGlobal(); }
+  void Reset() { localizer_.Reset(); }
+  void RequestUpdate() { localizer_.RequestUpdate(); }
+
   const Localizer& localizer() const { return localizer_; }
   // The odometry interpolated at t (held at the ends); nullopt before any.
   std::optional<Pose2> OdometryAt(double t, double* gap_s = nullptr) const;
@@ -80,7 +87,8 @@ class StreamingLocalizer {
 
   Localizer localizer_;
   std::vector<TimedPose2> odometry_;
-  size_t dead_ = 0;  // Samples at the front no longer needed.
+  size_t dead_ = 0;
+  std::optional<Pose2> odom_at_last_scan_;  // Samples at the front no longer needed.
 };
 
 }  // namespace twintag::localization

@@ -1,0 +1,10 @@
+# twintag_live: what a live robot node needs around the streaming localizer,
+# without ROS: start-up policy, pose persistence, state and score, the tag
+# detection thread and its hand-over. A ROS node is an adapter over it.
+twintag_add_library(twintag_live
+  SRCS
+    src/pose_file.cc
+    src/live_localizer.cc
+    src/tag_worker.cc
+  PUBLIC_LINK twintag::localization twintag::tagdb twintag::mapping twintag::common
+  PRIVATE_LINK yaml-cpp Threads::Threads)

@@ -57,7 +57,18 @@ option(TWINTAG_WITH_ROS "Build the ROS 1 bag import/export (needs Debian's ROS 1
 if(TWINTAG_WITH_ROS AND NOT ROS1_FOUND)
   find_package(ROS1 REQUIRED)  # Lists what is missing.
 endif()
-message(STATUS "twintag: ROS 1 support ${TWINTAG_WITH_ROS}")
+# The live node needs roscpp and friends on top of the bag libraries.
+set(_node_default OFF)
+if(TWINTAG_WITH_ROS AND ROS1_NODE_FOUND)
+  set(_node_default ON)
+endif()
+option(TWINTAG_WITH_ROS_NODE "Build the twintag_localizer ROS 1 node (roscpp, tf2_ros, image_transport, cv_bridge)"
+       ${_node_default})
+if(TWINTAG_WITH_ROS_NODE AND NOT ROS1_NODE_FOUND)
+  message(FATAL_ERROR "TWINTAG_WITH_ROS_NODE needs Debian's roscpp, tf2_ros, image_transport, cv_bridge, "
+                      "diagnostic_updater, std_srvs, nav_msgs: scripts/install-deps.sh installs them")
+endif()
+message(STATUS "twintag: ROS 1 bags ${TWINTAG_WITH_ROS}, ROS 1 node ${TWINTAG_WITH_ROS_NODE}")
 
 include(cmake/TwintagHelpers.cmake)
 
@@ -70,7 +81,11 @@ add_subdirectory(sim)
 add_subdirectory(report)
 add_subdirectory(experiments)
 if(TWINTAG_WITH_ROS)
+  add_subdirectory(ros_msgs)
   add_subdirectory(rosbag_io)
+  if(TWINTAG_WITH_ROS_NODE)
+    add_subdirectory(ros_node)
+  endif()
 endif()
 add_subdirectory(apps)
 if(TWINTAG_BUILD_BENCHMARKS)

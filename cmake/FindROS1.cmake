@@ -51,3 +51,46 @@ if(ROS1_FOUND AND NOT TARGET ROS1::bag)
     INTERFACE_INCLUDE_DIRECTORIES "${_dirs}"
     INTERFACE_LINK_LIBRARIES "${_libs}")
 endif()
+
+# ROS1::node  what a live node needs on top: roscpp, tf2_ros, message
+# filters, image_transport, cv_bridge, diagnostic_updater and the service
+# headers. Sets ROS1_NODE_FOUND (not required for ROS1_FOUND).
+set(_ros1_node_include_vars)
+foreach(pair "ROSCPP;ros/ros.h" "TF2_ROS;tf2_ros/transform_listener.h" "MESSAGE_FILTERS;message_filters/subscriber.h"
+             "IMAGE_TRANSPORT;image_transport/image_transport.h" "CV_BRIDGE;cv_bridge/cv_bridge.h"
+             "DIAGNOSTIC_UPDATER;diagnostic_updater/diagnostic_updater.h" "STD_SRVS;std_srvs/Empty.h"
+             "NAV_MSGS_SRV;nav_msgs/GetMap.h" "XMLRPCPP;XmlRpcValue.h")
+  list(GET pair 0 _name)
+  list(GET pair 1 _header)
+  find_path(ROS1_${_name}_INCLUDE_DIR ${_header} PATH_SUFFIXES xmlrpcpp)
+  list(APPEND _ros1_node_include_vars ROS1_${_name}_INCLUDE_DIR)
+endforeach()
+set(_ros1_node_library_vars)
+foreach(lib roscpp rosconsole xmlrpcpp tf2_ros message_filters image_transport cv_bridge diagnostic_updater
+            boost_system boost_thread)
+  string(TOUPPER ${lib} _upper)
+  find_library(ROS1_NODE_${_upper}_LIBRARY ${lib})
+  list(APPEND _ros1_node_library_vars ROS1_NODE_${_upper}_LIBRARY)
+endforeach()
+set(ROS1_NODE_FOUND ON)
+foreach(var ${_ros1_node_include_vars} ${_ros1_node_library_vars})
+  if(NOT ${var})
+    set(ROS1_NODE_FOUND OFF)
+  endif()
+endforeach()
+if(ROS1_FOUND AND ROS1_NODE_FOUND AND NOT TARGET ROS1::node)
+  add_library(ROS1::node INTERFACE IMPORTED)
+  set(_dirs)
+  foreach(var ${_ros1_node_include_vars})
+    list(APPEND _dirs ${${var}})
+  endforeach()
+  list(REMOVE_DUPLICATES _dirs)
+  list(REMOVE_ITEM _dirs /usr/include)
+  set(_libs ROS1::bag)
+  foreach(var ${_ros1_node_library_vars})
+    list(APPEND _libs ${${var}})
+  endforeach()
+  set_target_properties(ROS1::node PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${_dirs}"
+    INTERFACE_LINK_LIBRARIES "${_libs}")
+endif()

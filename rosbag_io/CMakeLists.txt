@@ -6,11 +6,8 @@ twintag_add_library(twintag_rosbag_io
     src/bag_export.cc
     src/bag_preflight.cc
     src/topic_selection.cc
-    src/scan_grid.cc
     src/transform_tree.cc
-    src/image_conversion.cc
-    src/camera_info_conversion.cc
     src/work_pool.cc
   PUBLIC_LINK twintag::common Eigen3::Eigen
-  PRIVATE_LINK ROS1::bag Threads::Threads opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE_LINK twintag::ros_msgs ROS1::bag Threads::Threads opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(twintag_rosbag_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

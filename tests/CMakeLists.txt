@@ -52,6 +52,17 @@ twintag_add_test(localization_test
        localization/amcl_params_test.cc localization/localizer_test.cc
   LINK twintag::localization twintag_test_fixtures)
 
+# twintag_localizer against a real ROS master (roscore on 127.0.0.1, a free
+# port, its own ROS_HOME): tests/ros_node/node_test.py under Debian's python3.
+if(TWINTAG_WITH_ROS_NODE)
+  add_test(NAME ros_node_test
+    COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/ros_node/node_test.py)
+  set_tests_properties(ros_node_test PROPERTIES
+    TIMEOUT 900
+    SKIP_RETURN_CODE 77
+    ENVIRONMENT "TWINTAG_BINARY=$<TARGET_FILE:twintag>;TWINTAG_NODE_BINARY=$<TARGET_FILE:twintag_localizer>;TWINTAG_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()
+
 twintag_add_test(live_test
   SRCS live/live_localizer_test.cc live/tag_worker_test.cc
   LINK twintag::live twintag_test_fixtures)
@@ -68,7 +79,7 @@ if(TWINTAG_WITH_ROS)
   twintag_add_test(rosbag_io_test
     SRCS rosbag_io/scan_grid_test.cc rosbag_io/conversion_test.cc rosbag_io/bag_import_test.cc
          rosbag_io/bag_export_test.cc rosbag_io/bag_fixture.cc
-    LINK twintag::rosbag_io twintag::mapping ROS1::bag opencv_core opencv_imgcodecs)
+    LINK twintag::rosbag_io twintag::ros_msgs twintag::mapping ROS1::bag opencv_core opencv_imgcodecs)
   # The message conversions are private to the module; their tests reach in.
   target_include_directories(rosbag_io_test PRIVATE ${PROJECT_SOURCE_DIR}/rosbag_io/src)
   add_dependencies(rosbag_io_test twintag)

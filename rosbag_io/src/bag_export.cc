@@ -14,8 +14,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "camera_info_conversion.h"
-#include "image_conversion.h"
+#include "twintag/ros_msgs/camera_info_conversion.h"
+#include "twintag/ros_msgs/image_conversion.h"
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
 #include "twintag/common/progress.h"
@@ -23,6 +23,7 @@
 namespace twintag::rosbag_io {
 
 namespace fs = std::filesystem;
+using namespace twintag::ros_msgs;  // NOLINT: the message conversions, one owner.
 
 namespace {
 

@@ -19,10 +19,10 @@
 #include <stdexcept>
 
 #include "bag_preflight.h"
-#include "camera_info_conversion.h"
+#include "twintag/ros_msgs/camera_info_conversion.h"
 #include "checked_instantiate.h"
-#include "image_conversion.h"
-#include "scan_grid.h"
+#include "twintag/ros_msgs/image_conversion.h"
+#include "twintag/ros_msgs/scan_grid.h"
 #include "topic_selection.h"
 #include "transform_tree.h"
 #include "twintag/common/atomic_output.h"
@@ -35,6 +35,7 @@
 namespace twintag::rosbag_io {
 
 namespace fs = std::filesystem;
+using namespace twintag::ros_msgs;  // NOLINT: the message conversions, one owner.
 
 namespace {
 

@@ -1,11 +1,11 @@
 #include <gtest/gtest.h>
 
-#include "camera_info_conversion.h"
-#include "image_conversion.h"
+#include "twintag/ros_msgs/camera_info_conversion.h"
+#include "twintag/ros_msgs/image_conversion.h"
 #include "topic_selection.h"
 #include "twintag/common/errors.h"
 
-namespace twintag::rosbag_io {
+namespace twintag::ros_msgs {
 namespace {
 
 sensor_msgs::CameraInfo Info(const std::string& model, std::vector<double> d) {
@@ -110,4 +110,4 @@ TEST(TopicSelection, ByTypeWhenUniqueRawOverCompressedAndTheImagesOwnCameraInfo)
 }
 
 }  // namespace
-}  // namespace twintag::rosbag_io
+}  // namespace twintag::ros_msgs

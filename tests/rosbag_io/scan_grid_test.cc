@@ -1,4 +1,4 @@
-#include "scan_grid.h"
+#include "twintag/ros_msgs/scan_grid.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "twintag/common/errors.h"
 
-namespace twintag::rosbag_io {
+namespace twintag::ros_msgs {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -96,4 +96,4 @@ TEST(ScanGrid, AnUpsideDownLaserIsMirrored) {
 }
 
 }  // namespace
-}  // namespace twintag::rosbag_io
+}  // namespace twintag::ros_msgs

@@ -1,4 +1,4 @@
-#include "scan_grid.h"
+#include "twintag/ros_msgs/scan_grid.h"
 
 #include <charconv>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include "twintag/common/errors.h"
 
-namespace twintag::rosbag_io {
+namespace twintag::ros_msgs {
 
 namespace {
 
@@ -156,4 +156,4 @@ std::vector<Scan> PlaceOnGrid(const std::vector<RawLaserScan>& scans, const Scan
   return out;
 }
 
-}  // namespace twintag::rosbag_io
+}  // namespace twintag::ros_msgs

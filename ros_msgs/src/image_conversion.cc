@@ -1,9 +1,9 @@
-#include "image_conversion.h"
+#include "twintag/ros_msgs/image_conversion.h"
 
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 
-namespace twintag::rosbag_io {
+namespace twintag::ros_msgs {
 
 namespace {
 
@@ -83,4 +83,4 @@ std::string CompressedFormatString(CompressedFormat format, int channels) {
   return encoding + "; " + (format == CompressedFormat::kPng ? "png" : "jpeg") + " compressed " + encoding;
 }
 
-}  // namespace twintag::rosbag_io
+}  // namespace twintag::ros_msgs

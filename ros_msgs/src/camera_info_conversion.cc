@@ -1,6 +1,6 @@
-#include "camera_info_conversion.h"
+#include "twintag/ros_msgs/camera_info_conversion.h"
 
-namespace twintag::rosbag_io {
+namespace twintag::ros_msgs {
 
 CameraModel CameraFromInfo(const sensor_msgs::CameraInfo& info, std::string* why) {
   CameraModel camera;
@@ -69,4 +69,4 @@ void CameraToInfo(const CameraModel& camera, sensor_msgs::CameraInfo* info) {
   info->P = {camera.fx, 0.0, camera.cx, 0.0, 0.0, camera.fy, camera.cy, 0.0, 0.0, 0.0, 1.0, 0.0};
 }
 
-}  // namespace twintag::rosbag_io
+}  // namespace twintag::ros_msgs

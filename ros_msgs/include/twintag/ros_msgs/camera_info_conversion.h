@@ -1,5 +1,5 @@
 #pragma once
-// sensor_msgs/CameraInfo <-> CameraModel (plumb_bob). Private.
+// sensor_msgs/CameraInfo <-> CameraModel (plumb_bob).
 
 #include <sensor_msgs/CameraInfo.h>
 
@@ -7,7 +7,7 @@
 
 #include "twintag/common/camera_model.h"
 
-namespace twintag::rosbag_io {
+namespace twintag::ros_msgs {
 
 // Sets *why (and returns a default model) for what a CameraModel cannot hold:
 // no calibration (K zero), a distortion model other than plumb_bob (a
@@ -16,4 +16,4 @@ CameraModel CameraFromInfo(const sensor_msgs::CameraInfo& info, std::string* why
 
 void CameraToInfo(const CameraModel& camera, sensor_msgs::CameraInfo* info);
 
-}  // namespace twintag::rosbag_io
+}  // namespace twintag::ros_msgs

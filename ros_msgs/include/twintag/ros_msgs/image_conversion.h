@@ -1,5 +1,5 @@
 #pragma once
-// sensor_msgs/Image and CompressedImage to image files, and back. Private:
+// sensor_msgs/Image and CompressedImage to image files, and back. 
 // ROS message types stay inside the module.
 
 #include <opencv2/core.hpp>
@@ -7,7 +7,7 @@
 #include <sensor_msgs/Image.h>
 #include <string>
 
-namespace twintag::rosbag_io {
+namespace twintag::ros_msgs {
 
 // The encodings a dataset image can carry (PNG 8-bit gray / BGR, 16-bit gray).
 // Returns an empty matrix and sets *why for anything else or a malformed
@@ -26,4 +26,4 @@ const char* FileExtension(CompressedFormat format);
 // The image_transport "compressed" format string for a file's bytes.
 std::string CompressedFormatString(CompressedFormat format, int channels);
 
-}  // namespace twintag::rosbag_io
+}  // namespace twintag::ros_msgs

@@ -1,0 +1,248 @@
+#include "node_params.h"
+
+#include <XmlRpcValue.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include "twintag/common/errors.h"
+
+namespace twintag::ros_node {
+namespace {
+
+using localization::AmclParams;
+
+class ParamReader {
+ public:
+  explicit ParamReader(const ros::NodeHandle& nh) : nh_(nh) {}
+
+  bool Has(const std::string& name) const { return nh_.hasParam(name); }
+
+  double Double(const std::string& name, double fallback) const {
+    XmlRpc::XmlRpcValue v;
+    if (!nh_.getParam(name, v)) return fallback;
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(v);
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<int>(v);
+    throw std::runtime_error(Name(name) + ": expected a number");
+  }
+  int Int(const std::string& name, int fallback) const {
+    XmlRpc::XmlRpcValue v;
+    if (!nh_.getParam(name, v)) return fallback;
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<int>(v);
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
+      const double d = static_cast<double>(v);
+      if (d == std::floor(d) && std::abs(d) < 1e9) return static_cast<int>(d);
+    }
+    throw std::runtime_error(Name(name) + ": expected an integer");
+  }
+  bool Bool(const std::string& name, bool fallback) const {
+    XmlRpc::XmlRpcValue v;
+    if (!nh_.getParam(name, v)) return fallback;
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeBoolean) return static_cast<bool>(v);
+    throw std::runtime_error(Name(name) + ": expected true or false");
+  }
+  std::string String(const std::string& name, const std::string& fallback) const {
+    XmlRpc::XmlRpcValue v;
+    if (!nh_.getParam(name, v)) return fallback;
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeString) return static_cast<std::string>(v);
+    throw std::runtime_error(Name(name) + ": expected a string");
+  }
+  std::string Name(const std::string& name) const { return nh_.resolveName(name); }
+
+ private:
+  const ros::NodeHandle& nh_;
+};
+
+// ROS 1 amcl's names for the filter's keys (nav2 renamed a few).
+const std::map<std::string, std::function<void(const ParamReader&, const std::string&, AmclParams*)>>&
+AmclKeys() {
+  using Setter = std::function<void(const ParamReader&, const std::string&, AmclParams*)>;
+  static const auto* keys = [] {
+    auto* m = new std::map<std::string, Setter>;
+    const auto d = [m](const std::string& name, double AmclParams::*field) {
+      (*m)[name] = [field](const ParamReader& r, const std::string& n, AmclParams* p) {
+        p->*field = r.Double(n, p->*field);
+      };
+    };
+    const auto i = [m](const std::string& name, int AmclParams::*field) {
+      (*m)[name] = [field](const ParamReader& r, const std::string& n, AmclParams* p) {
+        p->*field = r.Int(n, p->*field);
+      };
+    };
+    const auto b = [m](const std::string& name, bool AmclParams::*field) {
+      (*m)[name] = [field](const ParamReader& r, const std::string& n, AmclParams* p) {
+        p->*field = r.Bool(n, p->*field);
+      };
+    };
+    i("min_particles", &AmclParams::min_particles);
+    i("max_particles", &AmclParams::max_particles);
+    d("kld_err", &AmclParams::pf_err);
+    d("kld_z", &AmclParams::pf_z);
+    d("odom_alpha1", &AmclParams::alpha1);
+    d("odom_alpha2", &AmclParams::alpha2);
+    d("odom_alpha3", &AmclParams::alpha3);
+    d("odom_alpha4", &AmclParams::alpha4);
+    d("odom_alpha5", &AmclParams::alpha5);
+    d("laser_z_hit", &AmclParams::z_hit);
+    d("laser_z_short", &AmclParams::z_short);
+    d("laser_z_max", &AmclParams::z_max);
+    d("laser_z_rand", &AmclParams::z_rand);
+    d("laser_sigma_hit", &AmclParams::sigma_hit);
+    d("laser_lambda_short", &AmclParams::lambda_short);
+    d("laser_likelihood_max_dist", &AmclParams::laser_likelihood_max_dist);
+    d("laser_max_range", &AmclParams::laser_max_range);
+    d("laser_min_range", &AmclParams::laser_min_range);
+    i("laser_max_beams", &AmclParams::max_beams);
+    d("update_min_d", &AmclParams::update_min_d);
+    d("update_min_a", &AmclParams::update_min_a);
+    i("resample_interval", &AmclParams::resample_interval);
+    d("recovery_alpha_slow", &AmclParams::recovery_alpha_slow);
+    d("recovery_alpha_fast", &AmclParams::recovery_alpha_fast);
+    d("initial_cov_xx", &AmclParams::initial_cov_xx);
+    d("initial_cov_yy", &AmclParams::initial_cov_yy);
+    d("initial_cov_aa", &AmclParams::initial_cov_aa);
+    // twintag's keys, as in its nav2-style file (docs/localization.md).
+    d("resample_ess_fraction", &AmclParams::resample_ess_fraction);
+    i("tag_init_particles", &AmclParams::tag_init_particles);
+    d("tag_init_min_sigma_xy", &AmclParams::tag_init_min_sigma_xy);
+    d("tag_init_min_sigma_yaw", &AmclParams::tag_init_min_sigma_yaw);
+    d("gate_hit_distance", &AmclParams::gate_hit_distance);
+    d("gate_min_fit", &AmclParams::gate_min_fit);
+    d("tag_conflict_distance", &AmclParams::tag_conflict_distance);
+    d("tag_conflict_yaw", &AmclParams::tag_conflict_yaw);
+    d("gate_fit_margin", &AmclParams::gate_fit_margin);
+    d("lost_var_xy", &AmclParams::lost_var_xy);
+    d("lost_var_yaw", &AmclParams::lost_var_yaw);
+    d("lost_cluster_weight", &AmclParams::lost_cluster_weight);
+    d("lost_fit", &AmclParams::lost_fit);
+    i("lost_fit_scans", &AmclParams::lost_fit_scans);
+    d("converged_var_xy", &AmclParams::converged_var_xy);
+    d("converged_var_yaw", &AmclParams::converged_var_yaw);
+    d("converged_cluster_weight", &AmclParams::converged_cluster_weight);
+    b("refine_estimate", &AmclParams::refine_estimate);
+    d("refine_sigma", &AmclParams::refine_sigma);
+    i("refine_max_beams", &AmclParams::refine_max_beams);
+    b("lidar_relocalization", &AmclParams::lidar_relocalization);
+    return m;
+  }();
+  return *keys;
+}
+
+// amcl's parameters with no meaning here: accepted so a launch file keeps
+// working, reported once at start-up.
+const std::set<std::string>& IgnoredAmclKeys() {
+  static const std::set<std::string> keys = {"gui_publish_rate", "laser_model_type_beam_skip",
+                                             "do_beamskip", "beam_skip_distance", "beam_skip_threshold",
+                                             "beam_skip_error_threshold", "restore_defaults",
+                                             "force_update_after_initialpose", "force_update_after_set_map",
+                                             "receive_map_topic"};
+  return keys;
+}
+
+// The node's own (non-filter) keys.
+const std::set<std::string>& NodeKeys() {
+  static const std::set<std::string> keys = {
+      "params_file", "global_frame_id", "odom_frame_id", "base_frame_id", "tf_broadcast",
+      "transform_tolerance", "use_map_topic", "first_map_only", "map_yaml", "tag_db", "image_transport",
+      "pose_file", "save_pose_rate", "pose_file_min_fit", "global_tag_max_age", "global_tag_wait",
+      "initial_pose_x", "initial_pose_y", "initial_pose_a", "seed", "tag_decimate", "tag_upsample",
+      "tag_corner_sigma_px", "laser_model_type", "odom_model_type", "selective_resampling"};
+  return keys;
+}
+
+}  // namespace
+
+std::string NodeConfig::Check() const {
+  if (const std::string why = amcl.Check(); !why.empty()) return why;
+  if (const std::string why = live.Check(); !why.empty()) return why;
+  if (const std::string why = detector.Check(); !why.empty()) return "tag detector: " + why;
+  if (const std::string why = fix.Check(); !why.empty()) return "tag fix: " + why;
+  if (!use_map_topic && map_yaml.empty()) return "~map_yaml is required unless ~use_map_topic is true";
+  if (image_transport != "raw" && image_transport != "compressed")
+    return "~image_transport must be raw or compressed, not " + image_transport;
+  if (!(transform_tolerance >= 0.0)) return "~transform_tolerance must be >= 0";
+  if (global_frame_id.empty() || odom_frame_id.empty() || base_frame_id.empty()) return "frame ids must not be empty";
+  return "";
+}
+
+NodeConfig ReadNodeConfig(const ros::NodeHandle& private_nh) {
+  const ParamReader r(private_nh);
+  NodeConfig c;
+  // Unknown keys first: a typo must not silently leave a default.
+  std::vector<std::string> names;
+  ros::NodeHandle(private_nh).getParamNames(names);
+  const std::string prefix = private_nh.getNamespace() + "/";
+  for (const std::string& full : names) {
+    if (full.rfind(prefix, 0) != 0) continue;
+    std::string key = full.substr(prefix.size());
+    key = key.substr(0, key.find('/'));  // A struct's members belong to it.
+    if (AmclKeys().count(key) || NodeKeys().count(key)) continue;
+    if (IgnoredAmclKeys().count(key)) {
+      if (std::find(c.ignored.begin(), c.ignored.end(), key) == c.ignored.end()) c.ignored.push_back(key);
+      continue;
+    }
+    throw std::runtime_error(full + ": unknown parameter (docs/ros_node.md lists every one)");
+  }
+  const std::string params_file = r.String("params_file", "");
+  if (!params_file.empty()) c.amcl = localization::ReadAmclParams(params_file);  // InputError names file:line.
+  for (const auto& [name, set] : AmclKeys()) {
+    if (r.Has(name)) set(r, name, &c.amcl);
+  }
+  if (r.Has("laser_model_type")) {
+    const std::string model = r.String("laser_model_type", "");
+    if (model == "likelihood_field") {
+      c.amcl.laser_model_type = localization::LaserModelType::kLikelihoodField;
+    } else if (model == "beam") {
+      c.amcl.laser_model_type = localization::LaserModelType::kBeam;
+    } else {
+      throw std::runtime_error(r.Name("laser_model_type") + ": '" + model +
+                               "' is not supported (likelihood_field or beam; likelihood_field_prob is not)");
+    }
+  }
+  if (r.Has("odom_model_type")) {
+    const std::string model = r.String("odom_model_type", "");
+    if (model == "diff" || model == "diff-corrected") {
+      c.amcl.robot_model_type = localization::RobotModelType::kDifferential;
+    } else if (model == "omni" || model == "omni-corrected") {
+      c.amcl.robot_model_type = localization::RobotModelType::kOmni;
+    } else {
+      throw std::runtime_error(r.Name("odom_model_type") + ": '" + model + "' is not diff or omni");
+    }
+    c.amcl.robot_model_type_given = true;
+  }
+  if (r.Has("selective_resampling")) {
+    c.amcl.resample_ess_fraction = r.Bool("selective_resampling", true) ? 0.5 : 1.0;
+  }
+  c.global_frame_id = r.String("global_frame_id", c.global_frame_id);
+  c.odom_frame_id = r.String("odom_frame_id", c.odom_frame_id);
+  c.base_frame_id = r.String("base_frame_id", c.base_frame_id);
+  c.tf_broadcast = r.Bool("tf_broadcast", c.tf_broadcast);
+  c.transform_tolerance = r.Double("transform_tolerance", c.transform_tolerance);
+  c.use_map_topic = r.Bool("use_map_topic", c.use_map_topic);
+  c.first_map_only = r.Bool("first_map_only", c.first_map_only);
+  c.map_yaml = r.String("map_yaml", c.map_yaml);
+  c.tag_db = r.String("tag_db", c.tag_db);
+  c.image_transport = r.String("image_transport", c.image_transport);
+  c.live.pose_file = r.String("pose_file", c.live.pose_file);
+  const double save_rate = r.Double("save_pose_rate", 1.0 / c.live.pose_file_period_s);
+  if (!(save_rate > 0.0)) throw std::runtime_error(r.Name("save_pose_rate") + ": must be > 0 (Hz)");
+  c.live.pose_file_period_s = 1.0 / save_rate;
+  c.live.pose_file_min_fit = r.Double("pose_file_min_fit", c.live.pose_file_min_fit);
+  c.live.global_tag_max_age_s = r.Double("global_tag_max_age", c.live.global_tag_max_age_s);
+  c.live.global_tag_wait_s = r.Double("global_tag_wait", c.live.global_tag_wait_s);
+  if (r.Has("initial_pose_x") || r.Has("initial_pose_y") || r.Has("initial_pose_a")) {
+    c.initial_pose = Pose2(r.Double("initial_pose_x", 0.0), r.Double("initial_pose_y", 0.0),
+                           NormalizeAngle(r.Double("initial_pose_a", 0.0)));
+  }
+  c.seed = static_cast<uint64_t>(r.Int("seed", 1));
+  c.detector.decimate = r.Double("tag_decimate", c.detector.decimate);
+  c.detector.upsample = r.Int("tag_upsample", c.detector.upsample);
+  c.measurement.corner_sigma_px = r.Double("tag_corner_sigma_px", c.measurement.corner_sigma_px);
+  if (const std::string why = c.Check(); !why.empty()) throw std::runtime_error(prefix + ": " + why);
+  return c;
+}
+
+}  // namespace twintag::ros_node

@@ -8,3 +8,10 @@ target_link_libraries(twintag_ros_node
 
 add_executable(twintag_localizer src/main.cc)
 target_link_libraries(twintag_localizer PRIVATE twintag_ros_node twintag_warnings)
+
+# A ROS package folder in the build tree, so roslaunch finds the node:
+# ROS_PACKAGE_PATH=build/ros roslaunch twintag_localizer twintag_localizer.launch
+set(_package_dir ${CMAKE_BINARY_DIR}/ros/twintag_localizer)
+set_target_properties(twintag_localizer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${_package_dir})
+configure_file(package.xml ${_package_dir}/package.xml COPYONLY)
+configure_file(launch/twintag_localizer.launch ${_package_dir}/launch/twintag_localizer.launch COPYONLY)

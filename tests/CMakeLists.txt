@@ -60,7 +60,9 @@ if(TWINTAG_WITH_ROS_NODE)
   set_tests_properties(ros_node_test PROPERTIES
     TIMEOUT 900
     SKIP_RETURN_CODE 77
-    ENVIRONMENT "TWINTAG_BINARY=$<TARGET_FILE:twintag>;TWINTAG_NODE_BINARY=$<TARGET_FILE:twintag_localizer>;TWINTAG_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+    # Under the sanitizers: ROS 1's own allocations at exit are not ours to
+    # report (live_test covers the node's logic with leak checks on).
+    ENVIRONMENT "TWINTAG_BINARY=$<TARGET_FILE:twintag>;TWINTAG_NODE_BINARY=$<TARGET_FILE:twintag_localizer>;TWINTAG_SOURCE_DIR=${CMAKE_SOURCE_DIR};ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
 
 twintag_add_test(live_test

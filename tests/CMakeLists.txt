@@ -54,7 +54,7 @@ twintag_add_test(localization_test
 
 # twintag_localizer against a real ROS master (roscore on 127.0.0.1, a free
 # port, its own ROS_HOME): tests/ros_node/node_test.py under Debian's python3.
-if(TWINTAG_WITH_ROS_NODE)
+if(TARGET twintag_localizer)
   add_test(NAME ros_node_test
     COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/ros_node/node_test.py)
   set_tests_properties(ros_node_test PROPERTIES

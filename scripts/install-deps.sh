@@ -18,7 +18,8 @@ if [ "${TWINTAG_NO_ROS:-0}" != 1 ]; then
   # The live node (twintag_localizer) and its tests against a real master.
   packages+=(libroscpp-dev libtf2-ros-dev libmessage-filters-dev libimage-transport-dev libcv-bridge-dev
              libdiagnostic-updater-dev libstd-srvs-dev python3-roslaunch python3-rospy python3-rostopic
-             python3-geometry-msgs python3-sensor-msgs python3-tf2-msgs python3-std-srvs python3-nav-msgs)
+             python3-geometry-msgs python3-sensor-msgs python3-tf2-msgs python3-std-srvs python3-nav-msgs
+             python3-diagnostic-msgs)
 fi
 
 missing=()

@@ -6,7 +6,9 @@
 #include <std_msgs/Float32.h>
 #include <std_msgs/String.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -31,6 +33,7 @@ std::string Fixed(double v, int digits) {
 
 LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : nh_(nh), private_nh_(private_nh), config_(ReadNodeConfig(private_nh)), tf_listener_(tf_buffer_) {
+  const auto start = std::chrono::steady_clock::now();
   for (const std::string& key : config_.ignored) ROS_WARN("~%s is an amcl parameter twintag does not use", key.c_str());
   if (!config_.tag_db.empty()) {
     database_ = tagdb::ReadTagDatabase(config_.tag_db);
@@ -42,7 +45,10 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   if (!config_.use_map_topic) {
     map_publisher_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, /*latch=*/true);
     map_metadata_publisher_ = nh_.advertise<nav_msgs::MapMetaData>("map_metadata", 1, /*latch=*/true);
-    InstallMap(mapping::ReadMap(config_.map_yaml), config_.initial_pose);
+    const auto load_start = std::chrono::steady_clock::now();
+    mapping::OccupancyGrid grid = mapping::ReadMap(config_.map_yaml);
+    map_load_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
+    InstallMap(std::move(grid), config_.initial_pose);
     static_map_service_ = nh_.advertiseService("static_map", &LocalizerNode::OnStaticMap, this);
   } else {
     map_subscriber_ = nh_.subscribe("map", 1, &LocalizerNode::OnMap, this);
@@ -88,6 +94,9 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   diagnostics_.setHardwareID("twintag_localizer");
   diagnostics_.add("localization", this, &LocalizerNode::Diagnose);
   PublishState(live_ ? live_->status() : live::LiveStatus());
+  startup_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ROS_INFO("twintag_localizer: up in %.3f s (map %.3f s, likelihood field %.3f s)", startup_s_, map_load_s_,
+           field_build_s_);
 }
 
 LocalizerNode::~LocalizerNode() = default;
@@ -104,8 +113,10 @@ void LocalizerNode::Spin() {
 void LocalizerNode::InstallMap(mapping::OccupancyGrid grid, const std::optional<Pose2>& initial_pose) {
   auto state = std::make_unique<MapState>();
   state->grid = std::move(grid);
+  const auto field_start = std::chrono::steady_clock::now();
   state->field = std::make_unique<localization::DistanceField>(
       localization::DistanceField::Build(state->grid, config_.amcl.laser_likelihood_max_dist));
+  field_build_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - field_start).count();
   auto live = std::make_unique<live::LiveLocalizer>(config_.amcl, config_.amcl.robot_model_type, &state->grid,
                                                     state->field.get(), database_ ? &*database_ : nullptr,
                                                     config_.fix, config_.live, config_.seed);
@@ -188,6 +199,7 @@ void LocalizerNode::OnScan(const sensor_msgs::LaserScanConstPtr& message) {
   if (out.has_pose) map_from_odom_ = out.map_from_odom;
   if (map_from_odom_ && config_.tf_broadcast) PublishTransform(stamp);
   last_scan_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (map_from_odom_) RecordLatency(last_scan_ms_);
   if (out.has_pose) {
     PublishPose(stamp, out.output);
     if (out.output.scan.updated && cloud_publisher_.getNumSubscribers() > 0) {
@@ -200,6 +212,15 @@ void LocalizerNode::OnScan(const sensor_msgs::LaserScanConstPtr& message) {
     }
   }
   PublishState(out.status);
+}
+
+void LocalizerNode::RecordLatency(double ms) {
+  if (scan_latency_ms_.size() < kLatencyWindow) {
+    scan_latency_ms_.push_back(ms);
+  } else {
+    scan_latency_ms_[latency_next_] = ms;
+    latency_next_ = (latency_next_ + 1) % kLatencyWindow;
+  }
 }
 
 void LocalizerNode::TakeTagBatches() {
@@ -379,6 +400,16 @@ void LocalizerNode::Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status
   status.add("score", Fixed(s.score, 3));
   status.add("particles", s.particles);
   status.add("last scan ms", Fixed(last_scan_ms_, 3));
+  if (!scan_latency_ms_.empty()) {
+    std::vector<double> sorted = scan_latency_ms_;
+    std::sort(sorted.begin(), sorted.end());
+    status.add("scan to map->odom median ms", Fixed(sorted[sorted.size() / 2], 3));
+    status.add("scan to map->odom max ms", Fixed(sorted.back(), 3));
+    status.add("scan latency samples", static_cast<long>(sorted.size()));
+  }
+  status.add("start-up s", Fixed(startup_s_, 3));
+  status.add("map load s", Fixed(map_load_s_, 3));
+  status.add("likelihood field s", Fixed(field_build_s_, 3));
   if (live_) {
     const live::LiveCounters& c = live_->counters();
     status.add("scans", c.scans);

@@ -29,6 +29,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <vector>
 
 #include "node_params.h"
 #include "twintag/common/camera_model.h"
@@ -54,6 +55,7 @@ class LocalizerNode {
   };
 
   void InstallMap(mapping::OccupancyGrid grid, const std::optional<Pose2>& initial_pose);
+  void RecordLatency(double ms);
   void PublishMap();
 
   void OnScan(const sensor_msgs::LaserScanConstPtr& message);
@@ -113,6 +115,12 @@ class LocalizerNode {
   std::atomic<long> images_without_transform_{0};
   long tag_fixes_published_ = 0;
   double last_scan_ms_ = 0.0;
+  // Scan arrival (the callback, after the tf filter) to map -> odom sent, the
+  // last kLatencyWindow scans: the diagnostics' median and max.
+  static constexpr size_t kLatencyWindow = 1000;
+  std::vector<double> scan_latency_ms_;
+  size_t latency_next_ = 0;
+  double map_load_s_ = 0.0, field_build_s_ = 0.0, startup_s_ = 0.0;
   bool map_received_ = false;
 };
 

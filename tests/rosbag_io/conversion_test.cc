@@ -5,7 +5,8 @@
 #include "topic_selection.h"
 #include "twintag/common/errors.h"
 
-namespace twintag::ros_msgs {
+namespace twintag::rosbag_io {
+using namespace twintag::ros_msgs;  // NOLINT: the conversions under test.
 namespace {
 
 sensor_msgs::CameraInfo Info(const std::string& model, std::vector<double> d) {
@@ -110,4 +111,4 @@ TEST(TopicSelection, ByTypeWhenUniqueRawOverCompressedAndTheImagesOwnCameraInfo)
 }
 
 }  // namespace
-}  // namespace twintag::ros_msgs
+}  // namespace twintag::rosbag_io

@@ -54,7 +54,7 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     map_subscriber_ = nh_.subscribe("map", 1, &LocalizerNode::OnMap, this);
   }
 
-  pose_publisher_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("amcl_pose", 2, /*latch=*/true);
+  pose_publisher_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("amcl_pose", 20, /*latch=*/true);
   cloud_publisher_ = nh_.advertise<geometry_msgs::PoseArray>("particlecloud", 2, /*latch=*/true);
   tag_pose_publisher_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("tag_pose", 2);
   state_publisher_ = nh_.advertise<std_msgs::String>("localization_state", 2, /*latch=*/true);
@@ -105,7 +105,7 @@ void LocalizerNode::Spin() {
   ros::AsyncSpinner image_spinner(1, &image_queue_);
   image_spinner.start();
   const ros::WallTimer diagnostics_timer = nh_.createWallTimer(
-      ros::WallDuration(kDiagnosticsPeriodS), [this](const ros::WallTimerEvent&) { diagnostics_.update(); });
+      ros::WallDuration(kDiagnosticsPeriodS), [this](const ros::WallTimerEvent&) { diagnostics_.force_update(); });  // Wall time: also when a bag's clock stops.
   ros::spin();
   image_spinner.stop();
 }
@@ -199,7 +199,10 @@ void LocalizerNode::OnScan(const sensor_msgs::LaserScanConstPtr& message) {
   if (out.has_pose) map_from_odom_ = out.map_from_odom;
   if (map_from_odom_ && config_.tf_broadcast) PublishTransform(stamp);
   last_scan_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  if (map_from_odom_) RecordLatency(last_scan_ms_);
+  if (map_from_odom_) {
+    scan_latency_.Add(last_scan_ms_);
+    if (out.output.scan.updated) update_latency_.Add(last_scan_ms_);
+  }
   if (out.has_pose) {
     PublishPose(stamp, out.output);
     if (out.output.scan.updated && cloud_publisher_.getNumSubscribers() > 0) {
@@ -214,12 +217,12 @@ void LocalizerNode::OnScan(const sensor_msgs::LaserScanConstPtr& message) {
   PublishState(out.status);
 }
 
-void LocalizerNode::RecordLatency(double ms) {
-  if (scan_latency_ms_.size() < kLatencyWindow) {
-    scan_latency_ms_.push_back(ms);
+void LocalizerNode::LatencyWindow::Add(double value) {
+  if (ms.size() < kLatencyWindow) {
+    ms.push_back(value);
   } else {
-    scan_latency_ms_[latency_next_] = ms;
-    latency_next_ = (latency_next_ + 1) % kLatencyWindow;
+    ms[next] = value;
+    next = (next + 1) % kLatencyWindow;
   }
 }
 
@@ -400,12 +403,14 @@ void LocalizerNode::Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status
   status.add("score", Fixed(s.score, 3));
   status.add("particles", s.particles);
   status.add("last scan ms", Fixed(last_scan_ms_, 3));
-  if (!scan_latency_ms_.empty()) {
-    std::vector<double> sorted = scan_latency_ms_;
+  for (const auto& [name, window] : {std::pair<const char*, const LatencyWindow*>{"", &scan_latency_},
+                                      {" (filter updates)", &update_latency_}}) {
+    if (window->empty()) continue;
+    std::vector<double> sorted = window->ms;
     std::sort(sorted.begin(), sorted.end());
-    status.add("scan to map->odom median ms", Fixed(sorted[sorted.size() / 2], 3));
-    status.add("scan to map->odom max ms", Fixed(sorted.back(), 3));
-    status.add("scan latency samples", static_cast<long>(sorted.size()));
+    status.add(std::string("scan to map->odom median ms") + name, Fixed(sorted[sorted.size() / 2], 3));
+    status.add(std::string("scan to map->odom max ms") + name, Fixed(sorted.back(), 3));
+    status.add(std::string("scan latency samples") + name, static_cast<long>(sorted.size()));
   }
   status.add("start-up s", Fixed(startup_s_, 3));
   status.add("map load s", Fixed(map_load_s_, 3));

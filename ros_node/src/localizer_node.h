@@ -55,7 +55,6 @@ class LocalizerNode {
   };
 
   void InstallMap(mapping::OccupancyGrid grid, const std::optional<Pose2>& initial_pose);
-  void RecordLatency(double ms);
   void PublishMap();
 
   void OnScan(const sensor_msgs::LaserScanConstPtr& message);
@@ -118,8 +117,13 @@ class LocalizerNode {
   // Scan arrival (the callback, after the tf filter) to map -> odom sent, the
   // last kLatencyWindow scans: the diagnostics' median and max.
   static constexpr size_t kLatencyWindow = 1000;
-  std::vector<double> scan_latency_ms_;
-  size_t latency_next_ = 0;
+  struct LatencyWindow {
+    std::vector<double> ms;
+    size_t next = 0;
+    void Add(double value);
+    bool empty() const { return ms.empty(); }
+  };
+  LatencyWindow scan_latency_, update_latency_;  // All scans; scans that ran a filter update.
   double map_load_s_ = 0.0, field_build_s_ = 0.0, startup_s_ = 0.0;
   bool map_received_ = false;
 };

@@ -98,6 +98,26 @@ def pair_sightings(dataset):
     return sorted(t for t, ids in per_image.items() if len(ids) >= 2)
 
 
+_MASTER = []
+
+
+def shared_master():
+    """One master and one rospy client for the module (rospy cannot switch masters)."""
+    if not _MASTER:
+        master = RosMaster(log)
+        master.set_param("/use_sim_time", True)
+        rospy.init_node("node_test", anonymous=True, disable_signals=True)
+        _MASTER.append(master)
+    return _MASTER[0]
+
+
+def tearDownModule():  # noqa: N802 (unittest's name)
+    if _MASTER:
+        rospy.signal_shutdown("done")
+        _MASTER[0].shutdown()
+        shutil.rmtree(_MASTER[0].home, ignore_errors=True)
+
+
 class Recorder:
     """Everything the node publishes, with header stamps."""
 
@@ -157,15 +177,10 @@ class NodeOnASimulatedBag(unittest.TestCase):
         cls.pairs = pair_sightings(cls.dataset)
         with open(cls.truth("kidnaps.csv")) as f:
             cls.kidnaps = [(float(r["t_start"]), float(r["t_end"])) for r in csv.DictReader(f)]
-        cls.master = RosMaster(log)
-        cls.master.set_param("/use_sim_time", True)
-        rospy.init_node("node_test", anonymous=True, disable_signals=True)
+        cls.master = shared_master()
 
     @classmethod
     def tearDownClass(cls):
-        rospy.signal_shutdown("done")
-        cls.master.shutdown()
-        shutil.rmtree(cls.master.home, ignore_errors=True)
         shutil.rmtree(cls.work, ignore_errors=True)
 
     @classmethod
@@ -300,6 +315,63 @@ class NodeOnASimulatedBag(unittest.TestCase):
         log("from initialpose: %.1f mm off before the global localization" % (1000 * err[0]))
         self.assertLess(err[0], 0.05)
         self.assertIn("uninitialized global_converging", states)
+
+
+SHARED = os.environ.get("TWINTAG_SHARED_DATA", os.path.join(SOURCE, "..", "shared", "data"))
+ACES_BAG = os.path.join(SHARED, "freiburg", "bags", "aces.orig.bag")
+ACES_RELATIONS = os.path.join(SHARED, "freiburg", "aces.relations")
+ACES_RATE = 20           # rosbag play -r: the 1366 s log in about 70 s.
+ACES_VS_OFFLINE = 1.10   # The issue's bound: within 10% of the offline relations error.
+
+
+def relations_error(poses_tum, out_json):
+    subprocess.run([TWINTAG, "eval", "relations", "--poses", poses_tum, "--relations", ACES_RELATIONS,
+                    "--skip-missing", "--json", out_json], check=True, timeout=120, stdout=subprocess.DEVNULL)
+    import json
+    with open(out_json) as f:
+        return json.load(f)
+
+
+@unittest.skipUnless(os.path.exists(ACES_BAG), "../shared/data is absent: the real ACES bag test is skipped")
+@unittest.skipIf(os.environ.get("TWINTAG_SKIP_SLOW_TESTS"), "TWINTAG_SKIP_SLOW_TESTS: the ACES bag is skipped")
+class NodeOnTheRealAcesBag(unittest.TestCase):
+    """LiDAR only, started with an initial pose, on the map `twintag map` built
+    from the same bag; against the offline `twintag localize` on that map."""
+
+    def test_tracks_the_aces_bag_like_the_offline_replay(self):
+        work = tempfile.mkdtemp(prefix="twintag-aces-node-")
+        try:
+            dataset, map_dir = os.path.join(work, "aces"), os.path.join(work, "map")
+            for argv in ([TWINTAG, "import", "rosbag", ACES_BAG, "--out", dataset, "--quiet"],
+                         [TWINTAG, "map", dataset, "--out", map_dir, "--quiet"],
+                         [TWINTAG, "localize", dataset, "--map", os.path.join(map_dir, "map.yaml"), "--init",
+                          "pose:0,0,0", "--out", os.path.join(work, "offline"), "--quiet"]):
+                subprocess.run(argv, check=True, timeout=900, stdout=subprocess.DEVNULL)
+            offline = relations_error(os.path.join(work, "offline", "poses.tum"), os.path.join(work, "off.json"))
+            master = shared_master()
+            node = master.start([NODE, "_map_yaml:=" + os.path.join(map_dir, "map.yaml"), "_initial_pose_x:=0.0",
+                                 "_initial_pose_y:=0.0", "_initial_pose_a:=0.0"], "node")
+            rospy.wait_for_service("/global_localization", timeout=NODE_START_TIMEOUT_S)
+            recorder = Recorder()
+            player = master.start(["/usr/bin/python3", "/usr/bin/rosbag", "play", "--clock", "-q", "-d", "1",
+                                   "-r", str(ACES_RATE), ACES_BAG], "play")
+            player.wait(timeout=BAG_TIMEOUT_S + 1366.0 / ACES_RATE)
+            time.sleep(1.0)
+            recorder.close()
+            master.stop(node)
+            node_tum = os.path.join(work, "node.tum")
+            with open(node_tum, "w") as f:
+                f.write("# t x y z qx qy qz qw\n")
+                for t, x, y, a in recorder.poses:
+                    f.write("%.6f %.6f %.6f 0 0 0 %.9f %.9f\n" % (t, x, y, math.sin(0.5 * a), math.cos(0.5 * a)))
+            live = relations_error(node_tum, os.path.join(work, "node.json"))
+            log("ACES relations: node %.4f m over %d relations (%d scans, %d poses), offline %.4f m over %d" %
+                (live["translation_m"]["mean"], live["relations"], len(recorder.scans), len(recorder.poses),
+                 offline["translation_m"]["mean"], offline["relations"]))
+            self.assertGreater(live["relations"], 0.95 * offline["relations"])
+            self.assertLess(live["translation_m"]["mean"], ACES_VS_OFFLINE * offline["translation_m"]["mean"])
+        finally:
+            shutil.rmtree(work, ignore_errors=True)
 
 
 class NodeBadInput(unittest.TestCase):

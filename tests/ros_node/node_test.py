@@ -351,7 +351,11 @@ class NodeOnTheRealAcesBag(unittest.TestCase):
             master = shared_master()
             node = master.start([NODE, "_map_yaml:=" + os.path.join(map_dir, "map.yaml"), "_initial_pose_x:=0.0",
                                  "_initial_pose_y:=0.0", "_initial_pose_a:=0.0"], "node")
-            rospy.wait_for_service("/global_localization", timeout=NODE_START_TIMEOUT_S)
+            try:
+                rospy.wait_for_service("/global_localization", timeout=NODE_START_TIMEOUT_S)
+            except rospy.ROSException:
+                master.stop(node)
+                self.fail("the node did not come up: " + master.output("node"))
             recorder = Recorder()
             player = master.start(["/usr/bin/python3", "/usr/bin/rosbag", "play", "--clock", "-q", "-d", "1",
                                    "-r", str(ACES_RATE), ACES_BAG], "play")

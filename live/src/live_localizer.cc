@@ -186,6 +186,17 @@ void LiveLocalizer::MaybeSavePose(double t) {
   if (localizer.state() != LocalizerState::kTracking) return;
   if (last_pose_save_t_ && t - *last_pose_save_t_ < options_.pose_file_period_s) return;
   last_pose_save_t_ = t;
+  WritePose(t);
+}
+
+bool LiveLocalizer::SavePose() {
+  if (options_.pose_file.empty() || !stream_ || !last_scan_t_) return false;
+  if (stream_->localizer().state() != LocalizerState::kTracking) return false;
+  return WritePose(*last_scan_t_);
+}
+
+bool LiveLocalizer::WritePose(double t) {
+  const localization::Localizer& localizer = stream_->localizer();
   SavedPose pose;
   pose.t = t;
   pose.map_from_base = localizer.estimate();
@@ -194,8 +205,10 @@ void LiveLocalizer::MaybeSavePose(double t) {
   try {
     WritePoseFile(options_.pose_file, pose);
     ++counters_.pose_file_writes;
+    return true;
   } catch (const std::exception&) {
     ++counters_.pose_file_write_errors;  // A full disk must not stop the robot.
+    return false;
   }
 }
 

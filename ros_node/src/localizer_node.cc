@@ -108,6 +108,7 @@ void LocalizerNode::Spin() {
       ros::WallDuration(kDiagnosticsPeriodS), [this](const ros::WallTimerEvent&) { diagnostics_.force_update(); });  // Wall time: also when a bag's clock stops.
   ros::spin();
   image_spinner.stop();
+  if (live_ && live_->SavePose()) ROS_INFO("twintag_localizer: pose saved to %s", config_.live.pose_file.c_str());
 }
 
 void LocalizerNode::InstallMap(mapping::OccupancyGrid grid, const std::optional<Pose2>& initial_pose) {
@@ -228,14 +229,14 @@ void LocalizerNode::LatencyWindow::Add(double value) {
 
 void LocalizerNode::TakeTagBatches() {
   if (!worker_) return;
-  static thread_local std::vector<live::TagBatch> later;  // Images newer than this scan.
   std::vector<live::TagBatch> batches = worker_->Take();
-  batches.insert(batches.begin(), std::make_move_iterator(later.begin()), std::make_move_iterator(later.end()));
-  later.clear();
+  batches.insert(batches.begin(), std::make_move_iterator(later_batches_.begin()),
+                 std::make_move_iterator(later_batches_.end()));
+  later_batches_.clear();
   const double now = last_scan_stamp_.toSec();
   for (live::TagBatch& batch : batches) {
     if (batch.t > now) {
-      later.push_back(std::move(batch));
+      later_batches_.push_back(std::move(batch));
       continue;
     }
     const live::LiveTagOutput out = live_->AddTags(batch.t, batch.observations);
@@ -272,10 +273,9 @@ void LocalizerNode::PublishTransform(const ros::Time& stamp) {
 void LocalizerNode::PublishState(const live::LiveStatus& status) {
   std_msgs::String state;
   state.data = std::string(localization::LocalizerStateName(status.state)) + " " + live::StateReasonName(status.reason);
-  static thread_local std::string last;
-  if (state.data != last) {
+  if (state.data != last_state_) {
     state_publisher_.publish(state);
-    last = state.data;
+    last_state_ = state.data;
     ROS_INFO("twintag_localizer: %s", state.data.c_str());
   }
   std_msgs::Float32 score;

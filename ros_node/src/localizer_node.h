@@ -82,6 +82,8 @@ class LocalizerNode {
   std::unique_ptr<MapState> map_;
   std::unique_ptr<live::LiveLocalizer> live_;
   std::unique_ptr<live::TagWorker> worker_;
+  std::vector<live::TagBatch> later_batches_;  // Detected images newer than the last scan.
+  std::string last_state_;                     // As last published on localization_state.
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;

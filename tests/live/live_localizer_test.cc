@@ -176,6 +176,7 @@ TEST(LiveLocalizer, APoseFileRestartsWhereTheRobotStoodIfTheScanAgrees) {
     for (int k = 1; k <= 20; ++k) robot.Step(Pose2(kStart.x + 0.025 * k, kStart.y + 0.02 * k, 0.015 * k));
     for (int k = 0; k < 40; ++k) robot.Step(parked, false);  // Parked past the save period.
     EXPECT_GE(robot.live().counters().pose_file_writes, 2);
+    EXPECT_TRUE(robot.live().SavePose());  // At shutdown, where it stands.
     ASSERT_TRUE(std::filesystem::exists(options.pose_file));
   }
   {  // Switched on where it stood: tracking from the first scan, no tags needed.
@@ -202,6 +203,7 @@ TEST(LiveLocalizer, ABrokenPoseFileIsReportedNotFatal) {
   std::ofstream(options.pose_file) << "format: twintag-pose 1\nt: 1\nx: [oops\n";
   LiveRobot robot(options);
   robot.Step(kStart, false);
+  EXPECT_FALSE(robot.live().SavePose());  // Not tracking: nothing to keep.
   EXPECT_EQ(robot.live().pose_file_outcome(), PoseFileOutcome::kUnreadable);
   EXPECT_NE(robot.live().pose_file_message().find("pose.yaml"), std::string::npos)
       << robot.live().pose_file_message();

@@ -45,6 +45,8 @@ SOURCE = os.environ.get("TWINTAG_SOURCE_DIR", os.path.join(os.path.dirname(__fil
 # 3 cm / 0.5 deg, 1 s, 2 cm ATE and 5 mm node vs offline.
 FIRST_POSE_M = 0.0035       # Measured 2.3 mm.
 FIRST_POSE_DEG = 0.1        # Measured 0.014 deg.
+FIRST_POSE_JPEG_M = 0.01    # From JPEG images (export --compressed-images).
+POSE_FILE_M = 0.02          # The saved pose, refined on the first scans after the restart.
 ATE_M = 0.003               # Outside the kidnap; measured 1.9 mm.
 NODE_VS_OFFLINE_M = 0.001   # Measured 0.01 mm: the same Localizer on the same stream.
 # Wall-clock bound (a scan period plus a detection; slower under sanitizers):
@@ -166,9 +168,11 @@ class NodeOnASimulatedBag(unittest.TestCase):
         cls.work = tempfile.mkdtemp(prefix="twintag-node-test-")
         cls.dataset = os.path.join(cls.work, "sim")
         cls.bag = os.path.join(cls.work, "sim.bag")
+        cls.jpeg_bag = os.path.join(cls.work, "sim-jpeg.bag")
         world = os.path.join(SOURCE, "tests", "ros_node", "node_world.yaml")
         for argv in ([TWINTAG, "simulate", world, "--out", cls.dataset, "--quiet"],
                      [TWINTAG, "export", "rosbag", cls.dataset, "--out", cls.bag],
+                     [TWINTAG, "export", "rosbag", cls.dataset, "--out", cls.jpeg_bag, "--compressed-images"],
                      [TWINTAG, "localize", cls.dataset, "--map", cls.truth("map.yaml"), "--tagdb",
                       cls.truth("tags.yaml"), "--out", os.path.join(cls.work, "offline"), "--quiet"]):
             subprocess.run(argv, check=True, timeout=300, stdout=subprocess.DEVNULL)
@@ -191,6 +195,7 @@ class NodeOnASimulatedBag(unittest.TestCase):
         # The world's robot is omni-directional; amcl's default model is diff.
         argv = [NODE, "image:=/camera/image_raw", "_map_yaml:=" + self.truth("map.yaml"),
                 "_odom_model_type:=omni"] + list(extra)
+        self.master.delete_params("/amcl")
         node = self.master.start(argv, "node")
         try:
             rospy.wait_for_service("/global_localization", timeout=NODE_START_TIMEOUT_S)
@@ -199,10 +204,12 @@ class NodeOnASimulatedBag(unittest.TestCase):
             self.fail("the node did not come up: " + self.master.output("node"))
         return node
 
-    def play(self, during=None):
-        """Plays the bag in real time; `during(t_wall)` is polled while it plays."""
-        player = self.master.start(["/usr/bin/python3", "/usr/bin/rosbag", "play", "--clock", "-q", "-d", "1",
-                                    self.bag], "play")
+    def play(self, during=None, bag=None, window=()):
+        """Plays the bag in real time; `during()` is polled while it plays;
+        window: rosbag play's (-s START, -u DURATION)."""
+        span = ["-s", str(window[0]), "-u", str(window[1])] if window else []
+        player = self.master.start(["/usr/bin/python3", "/usr/bin/rosbag", "play", "--clock", "-q", "-d", "1"] + span +
+                                   [bag or self.bag], "play")
         deadline = time.time() + BAG_TIMEOUT_S
         while player.poll() is None and time.time() < deadline:
             if during is not None:
@@ -273,6 +280,52 @@ class NodeOnASimulatedBag(unittest.TestCase):
         lost = [i for i, s in enumerate(states) if s.startswith("lost")]
         self.assertTrue(lost, "the state never said lost: %s" % states)
         self.assertTrue(any(s.startswith("tracking") for s in states[lost[0]:]), states)
+
+    def test_compressed_images_start_it_too(self):
+        node = self.start_node("_tag_db:=" + self.truth("tags.yaml"), "_image_transport:=compressed")
+        recorder = Recorder()
+        try:
+            self.play(bag=self.jpeg_bag)
+        finally:
+            recorder.close()
+            self.master.stop(node)
+        self.assertTrue(recorder.poses, self.master.output("node"))
+        err_m, err_rad = self.error_at(recorder.poses[0])
+        log("compressed: first pose %.3f s after the first pair, %.1f mm / %.3f deg off; %d tag fixes" %
+            (recorder.poses[0][0] - self.pairs[0], 1000 * err_m, math.degrees(err_rad), len(recorder.tag_fixes)))
+        self.assertLess(err_m, FIRST_POSE_JPEG_M)
+        self.assertLess(recorder.poses[0][0] - self.pairs[0], FIRST_POSE_AFTER_PAIR_S)
+        self.assertGreater(len(recorder.tag_fixes), 10)
+
+    def test_a_restart_resumes_from_the_pose_file_and_serves_the_map(self):
+        pose_file = os.path.join(self.work, "pose.yaml")
+        # Started by the second pair while the robot stands at it (12.8-20.7 s);
+        # stopped there: the pose is saved at shutdown.
+        node = self.start_node("_tag_db:=" + self.truth("tags.yaml"), "_pose_file:=" + pose_file)
+        try:
+            self.play(window=(13.0, 5.5))
+        finally:
+            self.master.stop(node)
+        self.assertTrue(os.path.exists(pose_file), self.master.output("node"))
+        # Switched on again where it stopped, without tags: the first scan agrees.
+        node = self.start_node("_pose_file:=" + pose_file)
+        recorder = Recorder()
+        try:
+            from nav_msgs.srv import GetMap
+            grid = rospy.ServiceProxy("/static_map", GetMap)().map
+            self.play(window=(19.0, 1.0))
+        finally:
+            recorder.close()
+            self.master.stop(node)
+        states = [s for _, s in recorder.states]
+        log("after the restart: %s; static_map %d x %d" % (states, grid.info.width, grid.info.height))
+        self.assertIn("tracking from_pose_file", states, self.master.output("node"))
+        self.assertTrue(recorder.poses)
+        self.assertLess(self.error_at(recorder.poses[0])[0], POSE_FILE_M)
+        with open(self.truth("map.pgm"), "rb") as f:  # P5, then "W H".
+            header = f.read(64).split()
+        self.assertEqual((grid.info.width, grid.info.height), (int(header[1]), int(header[2])))
+        self.assertAlmostEqual(grid.info.resolution, 0.05, places=6)
 
     def test_initialpose_and_global_localization_without_tags(self):
         node = self.start_node()
@@ -349,6 +402,7 @@ class NodeOnTheRealAcesBag(unittest.TestCase):
                 subprocess.run(argv, check=True, timeout=900, stdout=subprocess.DEVNULL)
             offline = relations_error(os.path.join(work, "offline", "poses.tum"), os.path.join(work, "off.json"))
             master = shared_master()
+            master.delete_params("/amcl")
             node = master.start([NODE, "_map_yaml:=" + os.path.join(map_dir, "map.yaml"), "_initial_pose_x:=0.0",
                                  "_initial_pose_y:=0.0", "_initial_pose_a:=0.0"], "node")
             try:

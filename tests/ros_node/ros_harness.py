@@ -63,6 +63,14 @@ class RosMaster:
     def set_param(self, name, value):
         xmlrpc.client.ServerProxy(self.uri).setParam("/harness", name, value)
 
+    def delete_params(self, namespace):
+        """`_name:=value` arguments stay on the parameter server after their
+        node exits: a node started next must not inherit them."""
+        master = xmlrpc.client.ServerProxy(self.uri)
+        code, _, exists = master.hasParam("/harness", namespace)
+        if code == 1 and exists:
+            master.deleteParam("/harness", namespace)
+
     def stop(self, p, timeout_s=10.0):
         """Stops one process (and its children) by its own id."""
         if p.poll() is None:

@@ -133,6 +133,9 @@ class LiveLocalizer {
   void GlobalLocalization();
   // request_nomotion_update.
   void RequestNoMotionUpdate();
+  // Writes the pose file now if tracking (at shutdown: a robot switched off
+  // where it stopped restarts there). False if nothing was written.
+  bool SavePose();
 
   LiveStatus status() const;
   const LiveCounters& counters() const { return counters_; }
@@ -147,6 +150,7 @@ class LiveLocalizer {
   void StartStream(const LaserSpec& laser);
   void TryPoseFile();
   void MaybeSavePose(double t);
+  bool WritePose(double t);
   LiveStatus Status() const;
 
   localization::AmclParams params_;

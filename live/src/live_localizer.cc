@@ -72,8 +72,9 @@ std::string LiveOptions::Check() const {
 
 LiveLocalizer::LiveLocalizer(const localization::AmclParams& params, localization::RobotModelType robot,
                              const mapping::OccupancyGrid* grid, const localization::DistanceField* field,
-                             const tagdb::TagDatabase* database, const localization::TagFixOptions& fix_options,
-                             const LiveOptions& options, uint64_t seed)
+                             const tagdb::TagDatabase* database,
+                             const localization::TagFixOptions& fix_options, const LiveOptions& options,
+                             uint64_t seed)
     : params_(params),
       robot_(robot),
       grid_(grid),
@@ -97,7 +98,8 @@ void LiveLocalizer::AddOdometry(double t, const Pose2& odom_from_base) {
     return;
   }
   if (!early_odometry_.empty() && t < early_odometry_.back().t) {
-    throw InputError({"", 0, "odometry"}, "odometry at t=" + std::to_string(t) + " is older than the previous");
+    throw InputError({"", 0, "odometry"},
+                     "odometry at t=" + std::to_string(t) + " is older than the previous");
   }
   early_odometry_.push_back({t, odom_from_base});
   // Only the window the stream would keep.
@@ -126,8 +128,8 @@ std::string LiveLocalizer::CheckGeometry(const LaserSpec& laser, const Scan& sca
 void LiveLocalizer::StartStream(const LaserSpec& laser) {
   laser_ = laser;
   localization::InitMode init;  // Tags; commands and the pose file act on it below.
-  stream_ = std::make_unique<localization::StreamingLocalizer>(params_, robot_, grid_, field_, laser, database_,
-                                                               init, fix_options_, seed_);
+  stream_ = std::make_unique<localization::StreamingLocalizer>(params_, robot_, grid_, field_, laser,
+                                                               database_, init, fix_options_, seed_);
   for (const TimedPose2& o : early_odometry_) stream_->AddOdometry(o.t, o.pose);
   early_odometry_.clear();
   if (pending_pose_) {
@@ -159,12 +161,13 @@ void LiveLocalizer::TryPoseFile() {
                          std::to_string(grid_->width()) + " x " + std::to_string(grid_->height());
     return;
   }
-  const double min_fit = options_.pose_file_min_fit >= 0.0 ? options_.pose_file_min_fit : params_.gate_min_fit;
+  const double min_fit =
+      options_.pose_file_min_fit >= 0.0 ? options_.pose_file_min_fit : params_.gate_min_fit;
   const double fit = stream_->localizer().FitAtLastScan(saved.map_from_base);
   if (fit < min_fit) {
     pose_file_outcome_ = PoseFileOutcome::kRejectedByScan;
-    pose_file_message_ = "the first scan fits the saved pose " + std::to_string(fit) + ", below " +
-                         std::to_string(min_fit);
+    pose_file_message_ =
+        "the first scan fits the saved pose " + std::to_string(fit) + ", below " + std::to_string(min_fit);
     return;
   }
   // The robot has not moved since (it was off): the saved pose is at this scan.

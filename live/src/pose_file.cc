@@ -43,7 +43,8 @@ bool MapIdentity::Matches(const MapIdentity& other) const {
   constexpr double kTolerance = 1e-6;  // The YAML round trip of a double.
   return width == other.width && height == other.height &&
          std::abs(resolution_m - other.resolution_m) < kTolerance &&
-         std::abs(origin.x - other.origin.x) < kTolerance && std::abs(origin.y - other.origin.y) < kTolerance &&
+         std::abs(origin.x - other.origin.x) < kTolerance &&
+         std::abs(origin.y - other.origin.y) < kTolerance &&
          std::abs(origin.yaw - other.origin.yaw) < kTolerance;
 }
 
@@ -83,8 +84,8 @@ SavedPose ReadPoseFile(const std::string& path) {
   }
   SavedPose pose;
   pose.t = Number(root["t"], path, "t");
-  pose.map_from_base = Pose2(Number(root["x"], path, "x"), Number(root["y"], path, "y"),
-                             Number(root["yaw"], path, "yaw"));
+  pose.map_from_base =
+      Pose2(Number(root["x"], path, "x"), Number(root["y"], path, "y"), Number(root["yaw"], path, "yaw"));
   const YAML::Node cov = root["covariance"];
   if (!cov || !cov.IsSequence() || cov.size() != 9)
     throw InputError({path, 0, "covariance"}, "expected 9 numbers (row-major 3x3: x, y, yaw)");

@@ -52,7 +52,8 @@ std::vector<TagBatch> TagWorker::Take() {
 
 bool TagWorker::WaitIdle(double timeout_s) {
   std::unique_lock<std::mutex> lock(mutex_);
-  return idle_.wait_for(lock, std::chrono::duration<double>(timeout_s), [this] { return !waiting_ && !busy_; });
+  return idle_.wait_for(lock, std::chrono::duration<double>(timeout_s),
+                        [this] { return !waiting_ && !busy_; });
 }
 
 TagWorkerCounters TagWorker::counters() const {
@@ -97,7 +98,8 @@ void TagWorker::Run() {
     batch.detections = static_cast<int>(found.size());
     batch.observations = localization::MeasureTags(found, frame.camera, frame.base_from_camera, *database_,
                                                    default_size_m_, model_);
-    batch.detect_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    batch.detect_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     std::lock_guard<std::mutex> lock(mutex_);
     ++counters_.processed;
     // Images are handed over in stamp order; keep the batches so too.

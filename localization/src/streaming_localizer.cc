@@ -106,7 +106,8 @@ ScanOutput StreamingLocalizer::AddScan(double t, const Scan& scan, const Pose2& 
 void StreamingLocalizer::SetPose(double t, const Pose2& map_from_base, const Eigen::Matrix3d& covariance) {
   Pose2 at_scan = map_from_base;
   if (odom_at_last_scan_) {
-    if (const std::optional<Pose2> odom = OdometryAt(t)) at_scan = map_from_base * (odom->inverse() * *odom_at_last_scan_);
+    if (const std::optional<Pose2> odom = OdometryAt(t))
+      at_scan = map_from_base * (odom->inverse() * *odom_at_last_scan_);
   }
   localizer_.SetPose(at_scan, covariance);
 }

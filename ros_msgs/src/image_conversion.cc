@@ -66,17 +66,21 @@ void ImageToMessage(const cv::Mat& image, sensor_msgs::Image* message) {
   const size_t row_bytes = static_cast<size_t>(image.cols) * image.elemSize();
   message->step = static_cast<uint32_t>(row_bytes);
   message->data.resize(row_bytes * image.rows);
-  for (int r = 0; r < image.rows; ++r) std::memcpy(message->data.data() + r * row_bytes, image.ptr(r), row_bytes);
+  for (int r = 0; r < image.rows; ++r)
+    std::memcpy(message->data.data() + r * row_bytes, image.ptr(r), row_bytes);
 }
 
 CompressedFormat DetectCompressedFormat(const std::vector<uint8_t>& data) {
-  if (data.size() >= 3 && data[0] == 0xFF && data[1] == 0xD8 && data[2] == 0xFF) return CompressedFormat::kJpeg;
+  if (data.size() >= 3 && data[0] == 0xFF && data[1] == 0xD8 && data[2] == 0xFF)
+    return CompressedFormat::kJpeg;
   static const uint8_t kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   if (data.size() >= 8 && std::memcmp(data.data(), kPng, 8) == 0) return CompressedFormat::kPng;
   return CompressedFormat::kUnknown;
 }
 
-const char* FileExtension(CompressedFormat format) { return format == CompressedFormat::kPng ? "png" : "jpg"; }
+const char* FileExtension(CompressedFormat format) {
+  return format == CompressedFormat::kPng ? "png" : "jpg";
+}
 
 std::string CompressedFormatString(CompressedFormat format, int channels) {
   const std::string encoding = channels == 1 ? "mono8" : "bgr8";

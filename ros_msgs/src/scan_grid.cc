@@ -3,8 +3,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
-#include <unordered_map>
 #include <limits>
+#include <unordered_map>
 
 #include "twintag/common/errors.h"
 
@@ -55,7 +55,6 @@ double AngleFromFloat(float angle) {
   if (known.size() < 4096) known.emplace(angle, value);
   return value;
 }
-
 
 float ConvertRange(float range, float range_min, float range_max, RangeCounts* counts) {
   constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
@@ -123,10 +122,10 @@ ScanGrid FindScanGrid(const std::vector<RawLaserScan>& scans, const std::string&
   grid.angle_min = grid_start;
   grid.beams = static_cast<int>(std::lround((grid_end - grid_start) / grid.angle_increment)) + 1;
   if (grid.angle_increment * (grid.beams - 1) > 2.0 * M_PI + 1e-6) {
-    throw InputError({bag, 0, "angle_increment"},
-                     "topic " + topic + ": the scans' beams span more than 360 degrees (" +
-                         std::to_string(grid.beams) + " beams of " + std::to_string(grid.angle_increment) +
-                         " rad)");
+    throw InputError({bag, 0, "angle_increment"}, "topic " + topic +
+                                                      ": the scans' beams span more than 360 degrees (" +
+                                                      std::to_string(grid.beams) + " beams of " +
+                                                      std::to_string(grid.angle_increment) + " rad)");
   }
   return grid;
 }

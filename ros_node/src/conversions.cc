@@ -30,7 +30,8 @@ Eigen::Isometry3d IsometryFromMsg(const geometry_msgs::Transform& transform) {
   const Eigen::Quaterniond q(transform.rotation.w, transform.rotation.x, transform.rotation.y,
                              transform.rotation.z);
   iso.linear() = q.normalized().toRotationMatrix();
-  iso.translation() = Eigen::Vector3d(transform.translation.x, transform.translation.y, transform.translation.z);
+  iso.translation() =
+      Eigen::Vector3d(transform.translation.x, transform.translation.y, transform.translation.z);
   return iso;
 }
 
@@ -77,7 +78,8 @@ std::string ScanFromMsg(const sensor_msgs::LaserScan& message, const Eigen::Isom
   ros_msgs::RangeCounts counts;
   scan->ranges_m.resize(beams);
   for (int i = 0; i < beams; ++i) {
-    scan->ranges_m[i] = ros_msgs::ConvertRange(message.ranges[i], message.range_min, message.range_max, &counts);
+    scan->ranges_m[i] =
+        ros_msgs::ConvertRange(message.ranges[i], message.range_min, message.range_max, &counts);
   }
   if (mirrored) {
     // Upside down: bearing b in the laser is -b about the base's up axis.
@@ -105,11 +107,13 @@ void GridToMsg(const mapping::OccupancyGrid& grid, nav_msgs::OccupancyGrid* mess
 }
 
 mapping::OccupancyGrid GridFromMsg(const nav_msgs::OccupancyGrid& message) {
-  if (message.info.width == 0 || message.info.height == 0) throw std::invalid_argument("info.width/height is 0");
+  if (message.info.width == 0 || message.info.height == 0)
+    throw std::invalid_argument("info.width/height is 0");
   if (!(message.info.resolution > 0.0f)) throw std::invalid_argument("info.resolution is not positive");
   if (message.data.size() != static_cast<size_t>(message.info.width) * message.info.height)
     throw std::invalid_argument("data has " + std::to_string(message.data.size()) + " cells for " +
-                                std::to_string(message.info.width) + " x " + std::to_string(message.info.height));
+                                std::to_string(message.info.width) + " x " +
+                                std::to_string(message.info.height));
   mapping::OccupancyGrid grid(static_cast<int>(message.info.width), static_cast<int>(message.info.height),
                               message.info.resolution, PoseFromMsg(message.info.origin));
   for (size_t i = 0; i < message.data.size(); ++i) {

@@ -34,7 +34,8 @@ std::string Fixed(double v, int digits) {
 LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : nh_(nh), private_nh_(private_nh), config_(ReadNodeConfig(private_nh)), tf_listener_(tf_buffer_) {
   const auto start = std::chrono::steady_clock::now();
-  for (const std::string& key : config_.ignored) ROS_WARN("~%s is an amcl parameter twintag does not use", key.c_str());
+  for (const std::string& key : config_.ignored)
+    ROS_WARN("~%s is an amcl parameter twintag does not use", key.c_str());
   if (!config_.tag_db.empty()) {
     database_ = tagdb::ReadTagDatabase(config_.tag_db);
     if (!database_->tags.empty()) default_tag_size_m_ = database_->tags.front().size_m;
@@ -80,7 +81,8 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     if (config_.image_transport == "compressed") {
       // Debian ships no image_transport plugins: the compressed topic is
       // read directly and decoded with OpenCV.
-      compressed_subscriber_ = image_nh_.subscribe(image_topic + "/compressed", 2, &LocalizerNode::OnCompressedImage, this);
+      compressed_subscriber_ =
+          image_nh_.subscribe(image_topic + "/compressed", 2, &LocalizerNode::OnCompressedImage, this);
     } else {
       image_transport::ImageTransport transport(image_nh_);
       image_subscriber_ = transport.subscribe(image_topic, 2, &LocalizerNode::OnImage, this,
@@ -88,8 +90,8 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     }
     const std::string info_topic = ros::names::parentNamespace(image_topic) + "/camera_info";
     camera_info_subscriber_ = image_nh_.subscribe(info_topic, 2, &LocalizerNode::OnCameraInfo, this);
-    ROS_INFO("twintag_localizer: tags from %s (%s) and %s", image_topic.c_str(), config_.image_transport.c_str(),
-             info_topic.c_str());
+    ROS_INFO("twintag_localizer: tags from %s (%s) and %s", image_topic.c_str(),
+             config_.image_transport.c_str(), info_topic.c_str());
   }
   diagnostics_.setHardwareID("twintag_localizer");
   diagnostics_.add("localization", this, &LocalizerNode::Diagnose);
@@ -104,11 +106,14 @@ LocalizerNode::~LocalizerNode() = default;
 void LocalizerNode::Spin() {
   ros::AsyncSpinner image_spinner(1, &image_queue_);
   image_spinner.start();
-  const ros::WallTimer diagnostics_timer = nh_.createWallTimer(
-      ros::WallDuration(kDiagnosticsPeriodS), [this](const ros::WallTimerEvent&) { diagnostics_.force_update(); });  // Wall time: also when a bag's clock stops.
+  const ros::WallTimer diagnostics_timer =
+      nh_.createWallTimer(ros::WallDuration(kDiagnosticsPeriodS), [this](const ros::WallTimerEvent&) {
+        diagnostics_.force_update();
+      });  // Wall time: also when a bag's clock stops.
   ros::spin();
   image_spinner.stop();
-  if (live_ && live_->SavePose()) ROS_INFO("twintag_localizer: pose saved to %s", config_.live.pose_file.c_str());
+  if (live_ && live_->SavePose())
+    ROS_INFO("twintag_localizer: pose saved to %s", config_.live.pose_file.c_str());
 }
 
 void LocalizerNode::InstallMap(mapping::OccupancyGrid grid, const std::optional<Pose2>& initial_pose) {
@@ -188,7 +193,8 @@ void LocalizerNode::OnScan(const sensor_msgs::LaserScanConstPtr& message) {
     live_->AddOdometry(t, Pose2::FromIsometry3(odom_from_base));
   } catch (const InputError& e) {
     ++scans_unusable_;
-    last_scan_problem_ = std::string("time went backwards (a restarted bag or clock?): ") + e.what();
+    last_scan_problem_ =
+        std::string("older than the last scan (out of order, or a restarted clock): ") + e.what();
     return;
   }
   last_scan_stamp_ = stamp;
@@ -272,7 +278,8 @@ void LocalizerNode::PublishTransform(const ros::Time& stamp) {
 
 void LocalizerNode::PublishState(const live::LiveStatus& status) {
   std_msgs::String state;
-  state.data = std::string(localization::LocalizerStateName(status.state)) + " " + live::StateReasonName(status.reason);
+  state.data = std::string(localization::LocalizerStateName(status.state)) + " " +
+               live::StateReasonName(status.reason);
   if (state.data != last_state_) {
     state_publisher_.publish(state);
     last_state_ = state.data;
@@ -311,10 +318,10 @@ bool LocalizerNode::OnSetMap(nav_msgs::SetMap::Request& request, nav_msgs::SetMa
   try {
     mapping::OccupancyGrid grid = GridFromMsg(request.map);
     InstallMap(std::move(grid), std::nullopt);
-    live_->SetInitialPose(request.initial_pose.header.stamp.isZero() ? last_scan_stamp_.toSec()
-                                                                     : request.initial_pose.header.stamp.toSec(),
-                          PoseFromMsg(request.initial_pose.pose.pose),
-                          CovarianceFromMsg(request.initial_pose.pose.covariance));
+    live_->SetInitialPose(
+        request.initial_pose.header.stamp.isZero() ? last_scan_stamp_.toSec()
+                                                   : request.initial_pose.header.stamp.toSec(),
+        PoseFromMsg(request.initial_pose.pose.pose), CovarianceFromMsg(request.initial_pose.pose.covariance));
     response.success = true;
   } catch (const std::exception& e) {
     ROS_ERROR("twintag_localizer: set_map refused: %s", e.what());
@@ -379,8 +386,8 @@ void LocalizerNode::SubmitImage(const std_msgs::Header& header, const cv::Mat& i
   }
   try {
     // The mount is static: the latest transform.
-    frame.base_from_camera =
-        IsometryFromMsg(tf_buffer_.lookupTransform(config_.base_frame_id, header.frame_id, ros::Time(0)).transform);
+    frame.base_from_camera = IsometryFromMsg(
+        tf_buffer_.lookupTransform(config_.base_frame_id, header.frame_id, ros::Time(0)).transform);
   } catch (const tf2::TransformException&) {
     ++images_without_transform_;
     return;
@@ -389,22 +396,25 @@ void LocalizerNode::SubmitImage(const std_msgs::Header& header, const cv::Mat& i
   frame.width = image.cols;
   frame.height = image.rows;
   frame.gray.resize(static_cast<size_t>(image.cols) * image.rows);
-  for (int r = 0; r < image.rows; ++r) std::memcpy(&frame.gray[static_cast<size_t>(r) * image.cols], image.ptr(r), image.cols);
+  for (int r = 0; r < image.rows; ++r)
+    std::memcpy(&frame.gray[static_cast<size_t>(r) * image.cols], image.ptr(r), image.cols);
   worker_->Submit(std::move(frame));
 }
 
 void LocalizerNode::Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
   const live::LiveStatus s = live_ ? live_->status() : live::LiveStatus();
   using diagnostic_msgs::DiagnosticStatus;
-  const unsigned char level = s.state == localization::LocalizerState::kTracking      ? DiagnosticStatus::OK
-                              : s.state == localization::LocalizerState::kUninitialized ? DiagnosticStatus::WARN
-                                                                          : DiagnosticStatus::ERROR;
-  status.summary(level, std::string(localization::LocalizerStateName(s.state)) + ": " + live::StateReasonName(s.reason));
+  const unsigned char level = s.state == localization::LocalizerState::kTracking ? DiagnosticStatus::OK
+                              : s.state == localization::LocalizerState::kUninitialized
+                                  ? DiagnosticStatus::WARN
+                                  : DiagnosticStatus::ERROR;
+  status.summary(
+      level, std::string(localization::LocalizerStateName(s.state)) + ": " + live::StateReasonName(s.reason));
   status.add("score", Fixed(s.score, 3));
   status.add("particles", s.particles);
   status.add("last scan ms", Fixed(last_scan_ms_, 3));
   for (const auto& [name, window] : {std::pair<const char*, const LatencyWindow*>{"", &scan_latency_},
-                                      {" (filter updates)", &update_latency_}}) {
+                                     {" (filter updates)", &update_latency_}}) {
     if (window->empty()) continue;
     std::vector<double> sorted = window->ms;
     std::sort(sorted.begin(), sorted.end());

@@ -25,9 +25,9 @@
 #include <tf2_ros/transform_listener.h>
 
 #include <atomic>
-#include <opencv2/core.hpp>
 #include <memory>
 #include <mutex>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
 

@@ -134,22 +134,47 @@ AmclKeys() {
 // amcl's parameters with no meaning here: accepted so a launch file keeps
 // working, reported once at start-up.
 const std::set<std::string>& IgnoredAmclKeys() {
-  static const std::set<std::string> keys = {"gui_publish_rate", "laser_model_type_beam_skip",
-                                             "do_beamskip", "beam_skip_distance", "beam_skip_threshold",
-                                             "beam_skip_error_threshold", "restore_defaults",
-                                             "force_update_after_initialpose", "force_update_after_set_map",
+  static const std::set<std::string> keys = {"gui_publish_rate",
+                                             "laser_model_type_beam_skip",
+                                             "do_beamskip",
+                                             "beam_skip_distance",
+                                             "beam_skip_threshold",
+                                             "beam_skip_error_threshold",
+                                             "restore_defaults",
+                                             "force_update_after_initialpose",
+                                             "force_update_after_set_map",
                                              "receive_map_topic"};
   return keys;
 }
 
 // The node's own (non-filter) keys.
 const std::set<std::string>& NodeKeys() {
-  static const std::set<std::string> keys = {
-      "params_file", "global_frame_id", "odom_frame_id", "base_frame_id", "tf_broadcast",
-      "transform_tolerance", "use_map_topic", "first_map_only", "map_yaml", "tag_db", "image_transport",
-      "pose_file", "save_pose_rate", "pose_file_min_fit", "global_tag_max_age", "global_tag_wait",
-      "initial_pose_x", "initial_pose_y", "initial_pose_a", "seed", "tag_decimate", "tag_upsample",
-      "tag_corner_sigma_px", "laser_model_type", "odom_model_type", "selective_resampling"};
+  static const std::set<std::string> keys = {"params_file",
+                                             "global_frame_id",
+                                             "odom_frame_id",
+                                             "base_frame_id",
+                                             "tf_broadcast",
+                                             "transform_tolerance",
+                                             "use_map_topic",
+                                             "first_map_only",
+                                             "map_yaml",
+                                             "tag_db",
+                                             "image_transport",
+                                             "pose_file",
+                                             "save_pose_rate",
+                                             "pose_file_min_fit",
+                                             "global_tag_max_age",
+                                             "global_tag_wait",
+                                             "initial_pose_x",
+                                             "initial_pose_y",
+                                             "initial_pose_a",
+                                             "seed",
+                                             "tag_decimate",
+                                             "tag_upsample",
+                                             "tag_corner_sigma_px",
+                                             "laser_model_type",
+                                             "odom_model_type",
+                                             "selective_resampling"};
   return keys;
 }
 
@@ -164,7 +189,8 @@ std::string NodeConfig::Check() const {
   if (image_transport != "raw" && image_transport != "compressed")
     return "~image_transport must be raw or compressed, not " + image_transport;
   if (!(transform_tolerance >= 0.0)) return "~transform_tolerance must be >= 0";
-  if (global_frame_id.empty() || odom_frame_id.empty() || base_frame_id.empty()) return "frame ids must not be empty";
+  if (global_frame_id.empty() || odom_frame_id.empty() || base_frame_id.empty())
+    return "frame ids must not be empty";
   return "";
 }
 
@@ -187,7 +213,8 @@ NodeConfig ReadNodeConfig(const ros::NodeHandle& private_nh) {
     throw std::runtime_error(full + ": unknown parameter (docs/ros_node.md lists every one)");
   }
   const std::string params_file = r.String("params_file", "");
-  if (!params_file.empty()) c.amcl = localization::ReadAmclParams(params_file);  // InputError names file:line.
+  if (!params_file.empty())
+    c.amcl = localization::ReadAmclParams(params_file);  // InputError names file:line.
   for (const auto& [name, set] : AmclKeys()) {
     if (r.Has(name)) set(r, name, &c.amcl);
   }

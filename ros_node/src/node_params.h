@@ -30,8 +30,8 @@ struct NodeConfig {
   double transform_tolerance = 0.1;  // s the map -> odom stamp is set ahead (amcl).
   bool use_map_topic = false;
   bool first_map_only = false;
-  std::string map_yaml;  // Without use_map_topic: loaded and served.
-  std::string tag_db;    // Empty: LiDAR only.
+  std::string map_yaml;                 // Without use_map_topic: loaded and served.
+  std::string tag_db;                   // Empty: LiDAR only.
   std::string image_transport = "raw";  // Or "compressed".
   live::LiveOptions live;
   std::optional<Pose2> initial_pose;  // initial_pose_x / _y / _a when set.

@@ -51,7 +51,8 @@ class LiveRobot {
     t_ += kScanPeriodS;
     odom_ = odom_from_map_ * truth;
     live_.AddOdometry(t_, odom_);
-    LiveScanOutput out = live_.AddScan(t_, laser_, twintag::testing::SynthesizeScan(grid_, laser_, truth, t_, 0.01, &rng_));
+    LiveScanOutput out =
+        live_.AddScan(t_, laser_, twintag::testing::SynthesizeScan(grid_, laser_, truth, t_, 0.01, &rng_));
     // The previous image is detected by now (it took a scan period).
     last_tags_.reset();
     if (pending_view_) last_tags_ = live_.AddTags(pending_view_->first, pending_view_->second);
@@ -127,7 +128,8 @@ TEST(LiveLocalizer, AnInitialPoseIsCarriedFromItsStampByOdometry) {
   }
   EXPECT_EQ(out.status.reason, StateReason::kTrackingFromPose);
   EXPECT_TRUE(PoseNear(out.output.map_from_base, truth, kPoseToleranceM, kPoseToleranceRad));
-  std::printf("from initialpose: %.1f mm off after 15 scans\n", 1000 * ErrorM(out.output.map_from_base, truth));
+  std::printf("from initialpose: %.1f mm off after 15 scans\n",
+              1000 * ErrorM(out.output.map_from_base, truth));
 }
 
 TEST(LiveLocalizer, GlobalLocalizationTriesARecentTagPairFirst) {
@@ -261,6 +263,19 @@ TEST(LiveLocalizer, AScanOnAnotherBeamGridIsRefusedAndCounted) {
   EXPECT_FALSE(robot.live().AddScan(robot.t() + 0.02, robot.laser(), scan).accepted);
   EXPECT_EQ(robot.live().counters().scans_refused, 2);
   EXPECT_TRUE(robot.Step(kStart).accepted);  // And it goes on.
+}
+
+TEST(LiveLocalizer, UnknownTagIdsAreCounted) {
+  LiveRobot robot;
+  robot.Step(kStart, false);
+  auto view = twintag::testing::SynthesizeTagView(twintag::testing::TinyRoomTags(), kStart);
+  ASSERT_EQ(view.size(), 2u);
+  view[0].id = 99;
+  view[1].id = 98;
+  const LiveTagOutput out = robot.live().AddTags(robot.t(), view);
+  EXPECT_FALSE(out.accepted);
+  EXPECT_EQ(robot.live().counters().unknown_tag_sightings, 2);
+  EXPECT_EQ(robot.live().counters().fixes_not_ok, 1);
 }
 
 TEST(LiveLocalizer, BadOptionsAreRefusedByName) {

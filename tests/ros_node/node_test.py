@@ -26,7 +26,7 @@ SKIP = 77  # ctest's SKIP_RETURN_CODE.
 try:
     import rospy  # noqa: E402
     from geometry_msgs.msg import PoseWithCovarianceStamped  # noqa: E402
-    from sensor_msgs.msg import LaserScan  # noqa: E402
+    from sensor_msgs.msg import Image, LaserScan  # noqa: E402
     from std_msgs.msg import String  # noqa: E402
     from std_srvs.srv import Empty  # noqa: E402
     from tf2_msgs.msg import TFMessage  # noqa: E402
@@ -322,10 +322,65 @@ class NodeOnASimulatedBag(unittest.TestCase):
         self.assertIn("tracking from_pose_file", states, self.master.output("node"))
         self.assertTrue(recorder.poses)
         self.assertLess(self.error_at(recorder.poses[0])[0], POSE_FILE_M)
-        with open(self.truth("map.pgm"), "rb") as f:  # P5, then "W H".
-            header = f.read(64).split()
-        self.assertEqual((grid.info.width, grid.info.height), (int(header[1]), int(header[2])))
+        with open(self.truth("map.pgm"), "rb") as f:  # P5, comments, then "W H".
+            lines = [line for line in f.read(512).split(b"\n") if not line.startswith(b"#")]
+        width, height = map(int, lines[1].split()[:2])
+        self.assertEqual((grid.info.width, grid.info.height), (width, height))
         self.assertAlmostEqual(grid.info.resolution, 0.05, places=6)
+
+    def test_unusable_messages_are_counted_and_the_node_keeps_publishing(self):
+        from diagnostic_msgs.msg import DiagnosticArray
+        node = self.start_node("_initial_pose_x:=%f" % self.groundtruth[0][1],
+                               "_initial_pose_y:=%f" % self.groundtruth[0][2],
+                               "_initial_pose_a:=%f" % self.groundtruth[0][3], "image:=/bad/image_raw",
+                               "_tag_db:=" + self.truth("tags.yaml"))
+        recorder = Recorder()
+        diagnostics = {}
+        diag_sub = rospy.Subscriber("/diagnostics", DiagnosticArray, lambda m: diagnostics.update(
+            {kv.key: kv.value for s in m.status if "localization" in s.name for kv in s.values}))
+        scans = rospy.Publisher("/scan", LaserScan, queue_size=10)
+        images = rospy.Publisher("/bad/image_raw", Image, queue_size=10)
+        sent = {"n": 0}
+
+        def during():
+            with recorder.lock:
+                n = len(recorder.scans)
+            if n < 20 or sent["n"] >= 5 or rospy.get_time() <= 0:
+                return
+            stamp = rospy.Time.now() - rospy.Duration(0.05)
+            short = LaserScan()  # Another beam grid than the first scan's.
+            short.header.stamp, short.header.frame_id = stamp, "laser"
+            short.angle_min, short.angle_increment, short.range_min, short.range_max = -1.0, 0.2, 0.05, 30.0
+            short.ranges = [2.0] * 10
+            scans.publish(short)
+            image = Image()  # No camera_info on /bad/camera_info.
+            image.header.stamp, image.header.frame_id = stamp, "camera"
+            image.height, image.width, image.encoding, image.step = 4, 4, "mono8", 4
+            image.data = bytes(16)
+            images.publish(image)
+            sent["n"] += 1
+            time.sleep(0.2)
+
+        try:
+            self.play(during, window=(0.0, 8.0))
+            time.sleep(1.5)  # A diagnostics period after the last message.
+            alive = node.poll() is None
+        finally:
+            recorder.close()
+            diag_sub.unregister()
+            self.master.stop(node)
+        log("sent %d bad scans and images; refused %s, unusable %s, images without camera_info %s" %
+            (sent["n"], diagnostics.get("scans refused (beam grid)"), diagnostics.get("scans unusable"),
+             diagnostics.get("images without camera_info")))
+        self.assertTrue(alive, self.master.output("node"))
+        self.assertEqual(sent["n"], 5)
+        # Refused for their beam grid, or (stamped before the bag's scan that
+        # overtook them) as out of order: counted either way.
+        self.assertEqual(int(diagnostics["scans refused (beam grid)"]) + int(diagnostics["scans unusable"]), 5)
+        self.assertEqual(int(diagnostics["images without camera_info"]), 5)
+        late = [p for p in recorder.poses if p[0] > 6.0]
+        self.assertTrue(late, "no pose after the bad messages")
+        self.assertLess(self.error_at(late[-1])[0], 0.01)
 
     def test_initialpose_and_global_localization_without_tags(self):
         node = self.start_node()

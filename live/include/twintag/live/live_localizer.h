@@ -40,11 +40,11 @@ struct LiveOptions {
 
 // The state and why, as published.
 enum class StateReason {
-  kWaitingForScan,      // Nothing heard from the laser yet.
-  kWaitingForTags,      // Uninitialized: a tag pair, initialpose or global_localization starts it.
-  kWaitingForPose,      // Uninitialized without a tag database.
+  kWaitingForScan,        // Nothing heard from the laser yet.
+  kWaitingForTags,        // Uninitialized: a tag pair, initialpose or global_localization starts it.
+  kWaitingForPose,        // Uninitialized without a tag database.
   kGlobalWaitingForTags,  // global_localization: waiting for a tag pair before the uniform cloud.
-  kGlobalConverging,    // A uniform cloud that has not converged.
+  kGlobalConverging,      // A uniform cloud that has not converged.
   kTrackingFromTags,
   kTrackingFromPose,      // initialpose (or a configured pose).
   kTrackingFromPoseFile,  // The saved pose, confirmed by the first scan.
@@ -81,9 +81,9 @@ struct LiveCounters {
   long scans_without_pose = 0;
   long filter_updates = 0;
   long tag_batches = 0;
-  long fixes_not_ok = 0;     // Too few tags, ambiguous, rejected geometry.
-  long fixes_accepted = 0;   // Initialized, relocalized or confirmed.
-  long fixes_rejected = 0;   // By the LiDAR gate or by the tracked pose.
+  long fixes_not_ok = 0;           // Too few tags, ambiguous, rejected geometry.
+  long fixes_accepted = 0;         // Initialized, relocalized or confirmed.
+  long fixes_rejected = 0;         // By the LiDAR gate or by the tracked pose.
   long unknown_tag_sightings = 0;  // Ids the database does not have.
   long lost_events = 0;
   long pose_file_writes = 0;

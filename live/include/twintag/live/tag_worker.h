@@ -26,8 +26,8 @@ struct CameraFrame {
   double t = 0.0;  // Exposure stamp.
   int width = 0;
   int height = 0;
-  std::vector<uint8_t> gray;  // Row-major, width bytes per row.
-  CameraModel camera;         // Its camera_info.
+  std::vector<uint8_t> gray;                                           // Row-major, width bytes per row.
+  CameraModel camera;                                                  // Its camera_info.
   Eigen::Isometry3d base_from_camera = Eigen::Isometry3d::Identity();  // Optical frame.
 };
 

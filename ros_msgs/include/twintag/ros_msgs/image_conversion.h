@@ -1,10 +1,11 @@
 #pragma once
-// sensor_msgs/Image and CompressedImage to image files, and back. 
+// sensor_msgs/Image and CompressedImage to image files, and back.
 // ROS message types stay inside the module.
 
-#include <opencv2/core.hpp>
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
+
+#include <opencv2/core.hpp>
 #include <string>
 
 namespace twintag::ros_msgs {

@@ -9,11 +9,10 @@
 namespace twintag::ros_node {
 
 Pose2 PoseFromMsg(const geometry_msgs::Pose& pose) {
-  const Eigen::Quaterniond q(pose.orientation.w, pose.orientation.x, pose.orientation.y, pose.orientation.z);
-  Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
-  iso.linear() = q.normalized().toRotationMatrix();
-  iso.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  return Pose2::FromIsometry3(iso);
+  const auto& q = pose.orientation;
+  return Pose2::FromIsometry3(
+      IsometryFromTranslationQuaternion(Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z),
+                                        Eigen::Vector4d(q.x, q.y, q.z, q.w)));
 }
 
 geometry_msgs::Pose PoseToMsg(const Pose2& pose) {
@@ -26,13 +25,10 @@ geometry_msgs::Pose PoseToMsg(const Pose2& pose) {
 }
 
 Eigen::Isometry3d IsometryFromMsg(const geometry_msgs::Transform& transform) {
-  Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
-  const Eigen::Quaterniond q(transform.rotation.w, transform.rotation.x, transform.rotation.y,
-                             transform.rotation.z);
-  iso.linear() = q.normalized().toRotationMatrix();
-  iso.translation() =
-      Eigen::Vector3d(transform.translation.x, transform.translation.y, transform.translation.z);
-  return iso;
+  const auto& q = transform.rotation;
+  return IsometryFromTranslationQuaternion(
+      Eigen::Vector3d(transform.translation.x, transform.translation.y, transform.translation.z),
+      Eigen::Vector4d(q.x, q.y, q.z, q.w));
 }
 
 geometry_msgs::Transform TransformToMsg(const Pose2& pose) {

@@ -299,7 +299,14 @@ void LocalizerNode::OnInitialPose(const geometry_msgs::PoseWithCovarianceStamped
     return;
   }
   const double t = message->header.stamp.isZero() ? last_scan_stamp_.toSec() : message->header.stamp.toSec();
-  live_->SetInitialPose(t, PoseFromMsg(message->pose.pose), CovarianceFromMsg(message->pose.covariance));
+  Pose2 pose;
+  try {
+    pose = PoseFromMsg(message->pose.pose);
+  } catch (const std::invalid_argument& e) {
+    ROS_WARN("twintag_localizer: initialpose ignored: %s", e.what());
+    return;
+  }
+  live_->SetInitialPose(t, pose, CovarianceFromMsg(message->pose.covariance));
   ROS_INFO("twintag_localizer: initial pose received");
 }
 

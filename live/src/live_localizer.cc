@@ -1,5 +1,6 @@
 #include "twintag/live/live_localizer.h"
 
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <stdexcept>
 
@@ -317,15 +318,28 @@ LiveTagOutput LiveLocalizer::AddTags(double t, const std::vector<localization::T
   return out;
 }
 
-void LiveLocalizer::SetInitialPose(double t, const Pose2& map_from_base, const Eigen::Matrix3d& covariance) {
+std::string LiveLocalizer::SetInitialPose(double t, const Pose2& map_from_base,
+                                          const Eigen::Matrix3d& given_covariance) {
+  if (!std::isfinite(t) || !std::isfinite(map_from_base.x) || !std::isfinite(map_from_base.y) ||
+      !std::isfinite(map_from_base.yaw)) {
+    return "the pose is not finite: refused";
+  }
+  std::string note;
+  Eigen::Matrix3d covariance = given_covariance;
+  if (!covariance.allFinite() || covariance.llt().info() != Eigen::Success) {
+    covariance =
+        Eigen::Vector3d(params_.initial_cov_xx, params_.initial_cov_yy, params_.initial_cov_aa).asDiagonal();
+    note = "the covariance is not finite and positive definite: initial_cov_xx/yy/aa used";
+  }
   global_deadline_.reset();
   pending_global_ = false;
   started_from_pose_file_ = false;
   if (!stream_) {
     pending_pose_ = PendingPose{t, map_from_base, covariance};
-    return;
+    return note;
   }
   stream_->SetPose(t, map_from_base, covariance);
+  return note;
 }
 
 void LiveLocalizer::GlobalLocalization() {

@@ -306,8 +306,12 @@ void LocalizerNode::OnInitialPose(const geometry_msgs::PoseWithCovarianceStamped
     ROS_WARN("twintag_localizer: initialpose ignored: %s", e.what());
     return;
   }
-  live_->SetInitialPose(t, pose, CovarianceFromMsg(message->pose.covariance));
-  ROS_INFO("twintag_localizer: initial pose received");
+  if (const std::string note = live_->SetInitialPose(t, pose, CovarianceFromMsg(message->pose.covariance));
+      !note.empty()) {
+    ROS_WARN("twintag_localizer: initialpose: %s", note.c_str());
+  } else {
+    ROS_INFO("twintag_localizer: initial pose received");
+  }
 }
 
 bool LocalizerNode::OnGlobalLocalization(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {

@@ -132,6 +132,19 @@ TEST(LiveLocalizer, AnInitialPoseIsCarriedFromItsStampByOdometry) {
               1000 * ErrorM(out.output.map_from_base, truth));
 }
 
+TEST(LiveLocalizer, AnUnusableInitialPoseIsRefusedAndABadCovarianceReplaced) {
+  LiveRobot robot(LiveOptions(), /*with_tags=*/false);
+  robot.Step(kStart, false);
+  EXPECT_NE(robot.live().SetInitialPose(robot.t(), Pose2(NAN, 0.0, 0.0), Eigen::Matrix3d::Identity()), "");
+  EXPECT_EQ(robot.live().status().state, LocalizerState::kUninitialized);
+  Eigen::Matrix3d negative = -Eigen::Matrix3d::Identity();
+  EXPECT_NE(robot.live().SetInitialPose(robot.t(), kStart, negative).find("initial_cov"), std::string::npos);
+  const LiveScanOutput out = robot.Step(kStart, false);
+  ASSERT_TRUE(out.has_pose);
+  EXPECT_TRUE(out.output.map_from_base.x == out.output.map_from_base.x);  // Not NaN.
+  EXPECT_TRUE(PoseNear(out.output.map_from_base, kStart, kPoseToleranceM, kPoseToleranceRad));
+}
+
 TEST(LiveLocalizer, GlobalLocalizationTriesARecentTagPairFirst) {
   LiveRobot robot;
   robot.Step(kStart);

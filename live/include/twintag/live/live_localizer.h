@@ -128,7 +128,10 @@ class LiveLocalizer {
   LiveTagOutput AddTags(double t, const std::vector<localization::TagObservation>& tags);
 
   // initialpose: the pose at time t, carried to the last scan by odometry.
-  void SetInitialPose(double t, const Pose2& map_from_base, const Eigen::Matrix3d& covariance);
+  // A non-finite pose is refused; a covariance that is not finite and
+  // positive definite is replaced by initial_cov_xx / yy / aa. Returns what
+  // was refused or replaced ("" if nothing).
+  std::string SetInitialPose(double t, const Pose2& map_from_base, const Eigen::Matrix3d& covariance);
   // global_localization: the tags first, then a uniform cloud.
   void GlobalLocalization();
   // request_nomotion_update.

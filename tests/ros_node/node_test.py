@@ -30,6 +30,7 @@ try:
     from std_msgs.msg import String  # noqa: E402
     from std_srvs.srv import Empty  # noqa: E402
     from tf2_msgs.msg import TFMessage  # noqa: E402
+    from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 except ImportError as e:
     sys.stderr.write("node test skipped: %s (scripts/install-deps.sh installs Debian's rospy and messages)\n" % e)
     sys.exit(SKIP)
@@ -46,6 +47,7 @@ SOURCE = os.environ.get("TWINTAG_SOURCE_DIR", os.path.join(os.path.dirname(__fil
 FIRST_POSE_M = 0.0035       # Measured 2.3 mm.
 FIRST_POSE_DEG = 0.1        # Measured 0.014 deg.
 FIRST_POSE_JPEG_M = 0.01    # From JPEG images (export --compressed-images).
+MAX_CLIENT_MISSED = 2       # Messages the rospy client may miss under load (see the check).
 POSE_FILE_M = 0.02          # The saved pose, refined on the first scans after the restart.
 ATE_M = 0.003               # Outside the kidnap; measured 1.9 mm.
 NODE_VS_OFFLINE_M = 0.001   # Measured 0.01 mm: the same Localizer on the same stream.
@@ -132,7 +134,15 @@ class Recorder:
             rospy.Subscriber("/tf", TFMessage, self.on_tf, queue_size=5000),
             rospy.Subscriber("/scan", LaserScan, self.on_scan, queue_size=1000),
             rospy.Subscriber("/tag_pose", PoseWithCovarianceStamped, self.on_tag, queue_size=100),
+            rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diagnostics, queue_size=10),
         ]
+        self.diagnostics = {}
+
+    def on_diagnostics(self, m):
+        with self.lock:
+            for s in m.status:
+                if "localization" in s.name:
+                    self.diagnostics = {kv.key: kv.value for kv in s.values}
 
     def on_pose(self, m):
         with self.lock:
@@ -231,6 +241,7 @@ class NodeOnASimulatedBag(unittest.TestCase):
         recorder = Recorder()
         try:
             self.play()
+            time.sleep(1.5)  # A diagnostics period after the bag.
         finally:
             recorder.close()
             self.master.stop(node)
@@ -257,9 +268,20 @@ class NodeOnASimulatedBag(unittest.TestCase):
         self.assertLess(node_vs_offline, NODE_VS_OFFLINE_M)
 
         # map -> odom on every scan from the first pose on.
-        scans_after = [t for t in recorder.scans if t >= first[0]]
-        log("map->odom for %d of %d scans since the first pose" % (len(recorder.map_to_odom), len(scans_after)))
-        self.assertGreaterEqual(len(recorder.map_to_odom), len(scans_after))
+        # The bag's last scan may wait in the tf filter for odometry that never
+        # comes (the bag ends at its stamp); every other scan must have one.
+        scans_after = [t for t in recorder.scans if first[0] <= t < max(recorder.scans)]
+        published = set(round(t - 0.1, 3) for t in recorder.map_to_odom)  # transform_tolerance ahead.
+        missing = [t for t in scans_after if round(t, 3) not in published]
+        log("map->odom for %d scans since the first pose; missing for %s" % (len(scans_after), missing))
+        # The node's own account: it dropped no scan and processed all but at
+        # most the last; after the first pose each one sends map -> odom. The
+        # client's count is a cross-check: rospy under a loaded CI machine has
+        # lost one message now and then (1 of 309 in 1 of 5 runs).
+        d = recorder.diagnostics
+        self.assertEqual((d.get("scans dropped by tf filter"), d.get("scans unusable")), ("0", "0"), d)
+        self.assertGreaterEqual(int(d["scans"]), len(recorder.scans) - 1, d)
+        self.assertLessEqual(len(missing), MAX_CLIENT_MISSED, d)
 
         # ATE outside the kidnap (until the recovery).
         kidnap_start, kidnap_end = self.kidnaps[0]

@@ -56,6 +56,10 @@ NODE_VS_OFFLINE_M = 0.001   # Measured 0.01 mm: the same Localizer on the same s
 FIRST_POSE_AFTER_PAIR_S = 1.0
 RECOVERY_AFTER_PAIR_S = 1.0
 BAG_TIMEOUT_S = 120.0
+# rosbag play waits this long after advertising: the node's and the client's
+# subscriptions must connect first, or the bag's first scans are lost (seen
+# with 1 s on a loaded CI machine).
+PLAY_DELAY_S = 3
 NODE_START_TIMEOUT_S = 30.0
 
 
@@ -218,7 +222,7 @@ class NodeOnASimulatedBag(unittest.TestCase):
         """Plays the bag in real time; `during()` is polled while it plays;
         window: rosbag play's (-s START, -u DURATION)."""
         span = ["-s", str(window[0]), "-u", str(window[1])] if window else []
-        player = self.master.start(["/usr/bin/python3", "/usr/bin/rosbag", "play", "--clock", "-q", "-d", "1"] + span +
+        player = self.master.start(["/usr/bin/python3", "/usr/bin/rosbag", "play", "--clock", "-q", "-d", str(PLAY_DELAY_S)] + span +
                                    [bag or self.bag], "play")
         deadline = time.time() + BAG_TIMEOUT_S
         while player.poll() is None and time.time() < deadline:
@@ -488,7 +492,7 @@ class NodeOnTheRealAcesBag(unittest.TestCase):
                 master.stop(node)
                 self.fail("the node did not come up: " + master.output("node"))
             recorder = Recorder()
-            player = master.start(["/usr/bin/python3", "/usr/bin/rosbag", "play", "--clock", "-q", "-d", "1",
+            player = master.start(["/usr/bin/python3", "/usr/bin/rosbag", "play", "--clock", "-q", "-d", str(PLAY_DELAY_S),
                                    "-r", str(ACES_RATE), ACES_BAG], "play")
             player.wait(timeout=BAG_TIMEOUT_S + 1366.0 / ACES_RATE)
             time.sleep(1.0)

@@ -128,7 +128,7 @@ def main():
         if with_images:
             publisher = threading.Thread(target=lambda: result.update(images=image_publisher(bag, stop)))
             publisher.start()
-        player = master.start(["/usr/bin/python3", "/usr/bin/rosbag", "play", "--clock", "-q", "-d", "1", bag,
+        player = master.start(["/usr/bin/python3", "/usr/bin/rosbag", "play", "--clock", "-q", "-d", "3", bag,
                                "--topics", "/scan", "/tf", "/tf_static", "/odom"], "play")
         player.wait(timeout=180)
         time.sleep(1.5)  # One more diagnostics period.

@@ -109,6 +109,18 @@ def main():
         offline = json.load(f)
 
     master = RosMaster(quiet)
+    try:
+        rows = measure(args, master, work, bag, truth, x, y, yaw, offline)
+    finally:  # Every process this bench started, also when a phase fails.
+        master.shutdown()
+        shutil.rmtree(master.home, ignore_errors=True)
+        shutil.rmtree(work, ignore_errors=True)
+    print("%-48s %10s  %-92s %s" % ("benchmark", "median", "extra", "target"))
+    for r in rows:
+        print("%-48s %10s  %-92s %s" % r)
+
+
+def measure(args, master, work, bag, truth, x, y, yaw, offline):
     master.set_param("/use_sim_time", True)
     rospy.init_node("node_bench", anonymous=True, disable_signals=True)
     diagnostics = Diagnostics()
@@ -119,6 +131,7 @@ def main():
 
     def phase(name, with_images):
         extra = ["_tag_db:=" + os.path.join(truth, "tags.yaml")] if with_images else []
+        master.delete_params("/amcl")
         node = master.start([args.node] + node_args + extra, "node")
         rospy.wait_for_service("/global_localization", timeout=30)
         diagnostics.values = {}
@@ -157,6 +170,8 @@ def main():
 
     willow = os.path.join(args.shared, "maps", "willow-garage", "willow-full-0.05.yaml")
     if os.path.exists(willow):
+        master.set_param("/use_sim_time", False)
+        master.delete_params("/amcl")
         node = master.start([args.node, "_map_yaml:=" + willow], "node")
         rospy.wait_for_service("/global_localization", timeout=30)
         values = Diagnostics().wait_for("start-up s", timeout_s=15)
@@ -168,12 +183,7 @@ def main():
                  if "update_ms" in offline else "?", "filter update median (twintag localize)", "-"))
 
     rospy.signal_shutdown("done")
-    master.shutdown()
-    shutil.rmtree(master.home, ignore_errors=True)
-    shutil.rmtree(work, ignore_errors=True)
-    print("%-48s %10s  %-92s %s" % ("benchmark", "median", "extra", "target"))
-    for r in rows:
-        print("%-48s %10s  %-92s %s" % r)
+    return rows
 
 
 if __name__ == "__main__":

@@ -7,4 +7,4 @@ twintag_add_library(twintag_live
     src/live_localizer.cc
     src/tag_worker.cc
   PUBLIC_LINK twintag::localization twintag::tagdb twintag::mapping twintag::common
-  PRIVATE_LINK yaml-cpp Threads::Threads)
+  PRIVATE_LINK Threads::Threads)

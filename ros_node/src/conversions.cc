@@ -32,11 +32,11 @@ Eigen::Isometry3d IsometryFromMsg(const geometry_msgs::Transform& transform) {
 }
 
 geometry_msgs::Transform TransformToMsg(const Pose2& pose) {
+  const geometry_msgs::Pose p = PoseToMsg(pose);
   geometry_msgs::Transform out;
-  out.translation.x = pose.x;
-  out.translation.y = pose.y;
-  out.rotation.z = std::sin(0.5 * pose.yaw);
-  out.rotation.w = std::cos(0.5 * pose.yaw);
+  out.translation.x = p.position.x;
+  out.translation.y = p.position.y;
+  out.rotation = p.orientation;
   return out;
 }
 

@@ -14,11 +14,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "twintag/ros_msgs/camera_info_conversion.h"
-#include "twintag/ros_msgs/image_conversion.h"
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
 #include "twintag/common/progress.h"
+#include "twintag/ros_msgs/camera_info_conversion.h"
+#include "twintag/ros_msgs/image_conversion.h"
 
 namespace twintag::rosbag_io {
 

@@ -19,10 +19,7 @@
 #include <stdexcept>
 
 #include "bag_preflight.h"
-#include "twintag/ros_msgs/camera_info_conversion.h"
 #include "checked_instantiate.h"
-#include "twintag/ros_msgs/image_conversion.h"
-#include "twintag/ros_msgs/scan_grid.h"
 #include "topic_selection.h"
 #include "transform_tree.h"
 #include "twintag/common/atomic_output.h"
@@ -30,6 +27,9 @@
 #include "twintag/common/errors.h"
 #include "twintag/common/progress.h"
 #include "twintag/common/trajectory.h"
+#include "twintag/ros_msgs/camera_info_conversion.h"
+#include "twintag/ros_msgs/image_conversion.h"
+#include "twintag/ros_msgs/scan_grid.h"
 #include "work_pool.h"
 
 namespace twintag::rosbag_io {

@@ -260,7 +260,8 @@ TEST(Cli, ReadmeDemoRunsTheWholePipeline) {
   const std::string accuracy = ReadText(dir / "factory/survey_accuracy.txt");
   const size_t at = accuracy.find("centre RMS ");
   ASSERT_NE(at, std::string::npos) << accuracy;
-  ASSERT_EQ(std::sscanf(accuracy.c_str() + at, "centre RMS %lf mm, max %lf mm", &centre_rms_mm, &centre_max_mm), 2)
+  ASSERT_EQ(
+      std::sscanf(accuracy.c_str() + at, "centre RMS %lf mm, max %lf mm", &centre_rms_mm, &centre_max_mm), 2)
       << accuracy;
   EXPECT_LT(centre_rms_mm, kDemoTagRmsMaxMm);
   EXPECT_LT(centre_max_mm, kDemoTagMaxMm);

@@ -114,12 +114,10 @@ TEST(LiveLocalizer, AnInitialPoseIsCarriedFromItsStampByOdometry) {
   LiveRobot robot(LiveOptions(), /*with_tags=*/false);
   EXPECT_EQ(robot.Step(kStart, false).status.reason, StateReason::kWaitingForPose);
   const double given_at = robot.t();
-  const Pose2 odom_then = robot.odom();
   robot.Step(Pose2(kStart.x + 0.1, kStart.y, 0.0), false);
   // A user clicked the pose of the previous scan's time; it arrives late.
   robot.live().SetInitialPose(given_at, Pose2(kStart.x + 0.05, kStart.y - 0.04, 0.02),
                               Eigen::Vector3d(0.01, 0.01, 0.003).asDiagonal());
-  (void)odom_then;
   LiveScanOutput out;
   Pose2 truth = kStart;
   for (int k = 0; k < 15; ++k) {

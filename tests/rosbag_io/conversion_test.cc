@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
-#include "twintag/ros_msgs/camera_info_conversion.h"
-#include "twintag/ros_msgs/image_conversion.h"
 #include "topic_selection.h"
 #include "twintag/common/errors.h"
+#include "twintag/ros_msgs/camera_info_conversion.h"
+#include "twintag/ros_msgs/image_conversion.h"
 
 namespace twintag::rosbag_io {
 using namespace twintag::ros_msgs;  // NOLINT: the conversions under test.

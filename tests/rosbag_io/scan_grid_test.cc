@@ -29,9 +29,9 @@ RawLaserScan MakeScan(double angle_min, double increment, std::vector<float> ran
 TEST(ScanGrid, Rep117ReadingsBecomeTheDatasetsNoReturnAndInvalid) {
   RangeCounts counts;
   EXPECT_EQ(ConvertRange(5.0f, 0.1f, 30.0f, &counts), 5.0f);
-  EXPECT_EQ(ConvertRange(kInf, 0.1f, 30.0f, &counts), kInf);         // REP 117: nothing in range.
-  EXPECT_EQ(ConvertRange(30.0f, 0.1f, 30.0f, &counts), kInf);        // A driver's no-return code.
-  EXPECT_EQ(ConvertRange(81.91f, 0.1f, 80.0f, &counts), kInf);       // The CSAIL bag's code, above range_max.
+  EXPECT_EQ(ConvertRange(kInf, 0.1f, 30.0f, &counts), kInf);    // REP 117: nothing in range.
+  EXPECT_EQ(ConvertRange(30.0f, 0.1f, 30.0f, &counts), kInf);   // A driver's no-return code.
+  EXPECT_EQ(ConvertRange(81.91f, 0.1f, 80.0f, &counts), kInf);  // The CSAIL bag's code, above range_max.
   EXPECT_TRUE(std::isnan(ConvertRange(-kInf, 0.1f, 30.0f, &counts)));  // REP 117: too close.
   EXPECT_TRUE(std::isnan(ConvertRange(kNan, 0.1f, 30.0f, &counts)));
   EXPECT_TRUE(std::isnan(ConvertRange(0.05f, 0.1f, 30.0f, &counts)));  // Below range_min.
@@ -76,8 +76,9 @@ TEST(ScanGrid, AChangedSpacingOrAnOffGridStartIsRefusedNamingTheMessage) {
     EXPECT_NE(std::string(e.what()).find("topic /scan, message 1"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("x.bag"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(FindScanGrid({MakeScan(0, inc, {1, 2}, 0), MakeScan(0.3 * inc, inc, {1, 2}, 1)}, "x.bag", "/scan"),
-               InputError);
+  EXPECT_THROW(
+      FindScanGrid({MakeScan(0, inc, {1, 2}, 0), MakeScan(0.3 * inc, inc, {1, 2}, 1)}, "x.bag", "/scan"),
+      InputError);
   EXPECT_THROW(FindScanGrid({MakeScan(0, -inc, {1, 2}, 0)}, "x.bag", "/scan"), InputError);
   EXPECT_THROW(FindScanGrid({}, "x.bag", "/scan"), InputError);
 }

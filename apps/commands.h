@@ -8,6 +8,8 @@ namespace twintag::apps {
 
 int RunSimulate(int argc, char** argv);
 int RunImport(int argc, char** argv);
+int RunDetect(int argc, char** argv);
+int RunCalibrate(int argc, char** argv);
 int RunExport(int argc, char** argv);
 int RunEval(int argc, char** argv);
 int RunMap(int argc, char** argv);

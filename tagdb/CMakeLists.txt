@@ -3,6 +3,8 @@
 twintag_add_library(twintag_tagdb
   SRCS
     src/tag_family.cc
+    src/gray_image.cc
+    src/detection_drawing.cc
     src/tag_database.cc
     src/corner_refinement.cc
     src/template_fit.cc

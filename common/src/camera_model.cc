@@ -6,17 +6,14 @@
 
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/config.h"
+#include "twintag/common/plumb_bob.h"
 
 namespace twintag {
 
 Eigen::Vector2d CameraModel::Distort(const Eigen::Vector2d& p) const {
-  const double k1 = distortion[0], k2 = distortion[1], p1 = distortion[2], p2 = distortion[3],
-               k3 = distortion[4];
-  const double x = p.x(), y = p.y();
-  const double r2 = x * x + y * y;
-  const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-  return {x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x),
-          y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y};
+  Eigen::Vector2d out;
+  PlumbBobDistort(distortion.data(), p.x(), p.y(), &out.x(), &out.y());
+  return out;
 }
 
 std::optional<Eigen::Vector2d> CameraModel::Undistort(const Eigen::Vector2d& distorted) const {

@@ -16,6 +16,7 @@ std::string CornerRefinementOptions::Check() const {
   if (!(min_contrast_dn > 0.0)) return "min_contrast_dn must be > 0";
   if (!(max_shift_px > 0.0)) return "max_shift_px must be > 0";
   if (bits_across < 3) return "bits_across must be >= 3";
+  if (border_cells < 1 || 2 * border_cells >= bits_across) return "border_cells must be in [1, bits_across / 2)";
   return "";
 }
 
@@ -177,9 +178,10 @@ CornerRefinementSummary RefineTagCorners(const uint8_t* gray, int width, int hei
       const Eigen::Vector2d along = (to - from) / length;
       Eigen::Vector2d outward(-along.y(), along.x());
       if (outward.dot(0.5 * (from + to) - centre) < 0.0) outward = -outward;
-      // Inside the border stays within its black cell, outside within the
+      // Inside the border stays within its black cells, outside within the
       // white ring.
-      const double half_width = std::clamp(0.45 * length / options.bits_across, 1.0, 4.0);
+      const double half_width =
+          std::clamp(0.45 * options.border_cells * length / options.bits_across, 1.0, 4.0 * options.border_cells);
       std::vector<Eigen::Vector2d> points;
       for (double t = options.corner_margin * length; t <= (1.0 - options.corner_margin) * length;
            t += options.sample_step_px) {

@@ -75,6 +75,7 @@ TagDetector::TagDetector(const DetectorOptions& options, const CameraModel& came
   impl_->camera = camera;
   impl_->refinement = options.corner_refinement;
   impl_->refinement.bits_across = impl_->family->width_at_border();
+  impl_->refinement.border_cells = impl_->family->border_cells();
   impl_->detector = apriltag_detector_create();
   apriltag_detector_add_family_bits(impl_->detector, impl_->family->native(),
                                     options.max_hamming);

@@ -6,6 +6,8 @@
 #include <apriltag/tag36h11.h>
 #include <apriltag/tagStandard41h12.h>
 
+#include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 
 namespace twintag::tagdb {
@@ -16,6 +18,7 @@ struct FamilyEntry {
   const char* name;
   apriltag_family_t* (*create)();
   void (*destroy)(apriltag_family_t*);
+  int border_cells = 1;
 };
 
 #define TWINTAG_FAMILY(NAME)                                                                              \
@@ -24,8 +27,28 @@ struct FamilyEntry {
                                                                       family) { NAME##_destroy(family); } \
   }
 
+// Kalibr's aprilgrid tags: tag36h11's codes inside a black border two cells
+// wide (10 cells across the border instead of 8). The library decodes any
+// layout its family structure describes, so the variant is tag36h11 with
+// every bit moved one cell inwards.
+apriltag_family_t* CreateTag36h11Border2() {
+  apriltag_family_t* family = tag36h11_create();
+  constexpr int kExtraBorder = 1;
+  family->width_at_border += 2 * kExtraBorder;
+  family->total_width += 2 * kExtraBorder;
+  for (uint32_t i = 0; i < family->nbits; ++i) {
+    family->bit_x[i] += kExtraBorder;
+    family->bit_y[i] += kExtraBorder;
+  }
+  std::free(family->name);
+  family->name = strdup("tag36h11b2");
+  return family;
+}
+
 const FamilyEntry kFamilies[] = {TWINTAG_FAMILY(tag36h11), TWINTAG_FAMILY(tag25h9), TWINTAG_FAMILY(tag16h5),
-                                 TWINTAG_FAMILY(tagStandard41h12)};
+                                 TWINTAG_FAMILY(tagStandard41h12),
+                                 FamilyEntry{"tag36h11b2", &CreateTag36h11Border2,
+                                             [](apriltag_family_t* family) { tag36h11_destroy(family); }, 2}};
 #undef TWINTAG_FAMILY
 
 }  // namespace
@@ -33,7 +56,9 @@ const FamilyEntry kFamilies[] = {TWINTAG_FAMILY(tag36h11), TWINTAG_FAMILY(tag25h
 std::unique_ptr<TagFamily> TagFamily::Create(const std::string& name) {
   for (const FamilyEntry& entry : kFamilies) {
     if (name == entry.name) {
-      return std::unique_ptr<TagFamily>(new TagFamily(name, entry.create(), entry.destroy));
+      auto family = std::unique_ptr<TagFamily>(new TagFamily(name, entry.create(), entry.destroy));
+      family->border_cells_ = entry.border_cells;
+      return family;
     }
   }
   throw std::invalid_argument("unknown tag family '" + name + "'");
@@ -53,6 +78,7 @@ TagFamily::~TagFamily() { destroy_(family_); }
 int TagFamily::num_codes() const { return static_cast<int>(family_->ncodes); }
 int TagFamily::width_at_border() const { return family_->width_at_border; }
 int TagFamily::total_width() const { return family_->total_width; }
+int TagFamily::border_cells() const { return border_cells_; }
 
 std::vector<uint8_t> TagFamily::Bitmap(int id) const {
   if (id < 0 || id >= num_codes()) {

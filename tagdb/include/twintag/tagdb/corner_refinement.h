@@ -24,6 +24,9 @@ struct CornerRefinementOptions {
   double min_contrast_dn = 12.0;  // Dark/light difference for a usable profile.
   double max_shift_px = 1.5;      // A refined corner further away is rejected.
   int bits_across = 8;            // Cells across the black border square (tag36h11: 8).
+  // Black border width in cells (Kalibr grids: 2): profiles across an edge
+  // reach this far inside, so a start further off still finds the edge.
+  int border_cells = 1;
 
   std::string Check() const;  // Empty if valid, else the reason.
 };

@@ -16,7 +16,9 @@ namespace twintag::tagdb {
 
 class TagFamily {
  public:
-  // Known names: tag36h11, tag25h9, tag16h5, tagStandard41h12. Throws
+  // Known names: tag36h11, tag25h9, tag16h5, tagStandard41h12, and
+  // tag36h11b2 (tag36h11 with a 2-cell black border, as on Kalibr's
+  // aprilgrids). Throws
   // std::invalid_argument for others.
   static std::unique_ptr<TagFamily> Create(const std::string& name);
   static std::vector<std::string> KnownNames();
@@ -28,6 +30,7 @@ class TagFamily {
   int num_codes() const;
   int width_at_border() const;  // Cells across the outer black border.
   int total_width() const;      // Cells across the bitmap, with the white ring.
+  int border_cells() const;     // Width of the black border in cells (1; tag36h11b2: 2).
 
   // The library's own bitmap (apriltag_to_image), row 0 at the top,
   // total_width x total_width values of 0 (black) or 255 (white).
@@ -41,6 +44,7 @@ class TagFamily {
   std::string name_;
   apriltag_family* family_;
   void (*destroy_)(apriltag_family*);
+  int border_cells_ = 1;
 };
 
 // Corners of a tag of edge `size_m` in the tag frame (x right, y up, z out of

@@ -1,0 +1,62 @@
+#pragma once
+// Camera intrinsics from aprilgrid views: OpenCV's calibrateCamera for the
+// start, then a Ceres bundle adjustment of the intrinsics, the distortion and
+// every view's pose over all corners, with corner and view outliers removed
+// and the intrinsics' standard deviations from the solution's covariance.
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "twintag/calib/board_views.h"
+#include "twintag/common/camera_model.h"
+
+namespace twintag::calib {
+
+enum class DistortionModel { kPlumbBob, kRadTan4, kNone };  // k1 k2 p1 p2 k3 | k3 = 0 | none.
+const char* DistortionModelName(DistortionModel model);
+// Throws std::invalid_argument naming the known models.
+DistortionModel ParseDistortionModel(const std::string& name);
+
+struct CameraCalibrationOptions {
+  DistortionModel model = DistortionModel::kPlumbBob;
+  int min_corners_per_view = 16;     // Fewer: the view is not used.
+  double outlier_sigmas = 4.0;       // A corner this many robust sigmas off is left out...
+  double min_outlier_px = 0.5;       // ...but never one closer than this.
+  double max_view_rms_px = 1.0;      // A view worse than this after the outliers is rejected.
+  int max_rounds = 4;                // Solve, remove outliers, solve again.
+  std::string camera_name = "camera";
+  std::string Check() const;
+};
+
+enum class CalibrationStatus { kConverged, kTooFewViews, kFailed };
+const char* CalibrationStatusName(CalibrationStatus status);
+
+struct ViewResidual {
+  std::string file;
+  int corners = 0;        // Detected.
+  int used = 0;           // After outliers.
+  double rms_px = 0.0;    // Over the used corners.
+  double max_px = 0.0;
+  bool rejected = false;
+  std::string why;        // Empty unless rejected.
+  Eigen::Isometry3d camera_from_grid = Eigen::Isometry3d::Identity();
+};
+
+struct CameraCalibrationSummary {
+  CalibrationStatus status = CalibrationStatus::kFailed;
+  std::string message;
+  CameraModel camera;
+  double rms_px = 0.0;  // Over every used corner of every used view.
+  int views_used = 0;
+  int corners_used = 0;
+  int outlier_corners = 0;
+  // 1-sigma of fx, fy, cx, cy, k1, k2, p1, p2, k3 (0 for fixed ones).
+  std::array<double, 9> stddev{};
+  std::vector<ViewResidual> views;  // One per input view, in order.
+};
+
+CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
+                                         const CameraCalibrationOptions& options);
+
+}  // namespace twintag::calib

@@ -1,0 +1,38 @@
+#pragma once
+// Sub-pixel position of an X-junction (where two dark and two light
+// quadrants meet, as at every tag corner of a Kalibr grid, whose corner
+// squares touch the tags diagonally). Each image gradient near the junction
+// is perpendicular to a line through it, so the point that minimises
+// sum w (g . (q - p))^2 over the window is the junction (Foerstner). Blur,
+// a clipped white and a tilted view leave it symmetric, unlike an edge fit.
+
+#include <Eigen/Core>
+#include <optional>
+
+#include "twintag/tagdb/gray_image.h"
+
+namespace twintag::calib {
+
+struct XJunctionOptions {
+  double radius_px = 3.0;      // Window half-size; keep it under the junction's nearest other edge.
+  int max_iterations = 10;
+  double converged_px = 0.005;
+  double max_shift_px = 1.0;   // From the start; further means another feature.
+  double min_isotropy = 0.1;   // Smaller/larger eigenvalue of the gradient matrix: two edge directions.
+  std::string Check() const;
+};
+
+enum class XJunctionStatus { kRefined, kNoStructure, kMovedTooFar, kOutside };
+
+struct XJunctionSummary {
+  XJunctionStatus status = XJunctionStatus::kOutside;
+  int iterations = 0;
+  double shift_px = 0.0;
+  double isotropy = 0.0;
+};
+
+// `pixel` (OpenCV convention) is replaced only when the status is kRefined.
+XJunctionSummary RefineXJunction(const tagdb::GrayImage& image, const XJunctionOptions& options,
+                                 Eigen::Vector2d* pixel);
+
+}  // namespace twintag::calib

@@ -1,0 +1,307 @@
+#include "twintag/calib/board_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <stdexcept>
+
+#include "twintag/tagdb/corner_refinement.h"
+#include "twintag/tagdb/tag_family.h"
+
+namespace twintag::calib {
+
+std::string GridCompletionOptions::Check() const {
+  if (neighbour_tags < 2) return "neighbour_tags must be >= 2";
+  if (rounds < 0) return "rounds must be >= 0";
+  if (!(max_start_error_px > 0.0)) return "max_start_error_px must be > 0";
+  if (max_wrong_cells < 0) return "max_wrong_cells must be >= 0";
+  if (!(min_contrast_dn > 0.0)) return "min_contrast_dn must be > 0";
+  if (!(max_library_offset_px > 0.0)) return "max_library_offset_px must be > 0";
+  return "";
+}
+
+std::string BoardDetectorOptions::Check() const {
+  if (const std::string why = detector.Check(); !why.empty()) return why;
+  if (const std::string why = completion.Check(); !why.empty()) return "completion: " + why;
+  if (!(x_junction_radius_cells > 0.0)) return "x_junction_radius_cells must be > 0";
+  if (const std::string why = x_junction.Check(); !why.empty()) return "x_junction: " + why;
+  return "";
+}
+
+const char* BoardTagSourceName(BoardTagSource source) {
+  switch (source) {
+    case BoardTagSource::kLibrary:
+      return "library";
+    case BoardTagSource::kGrid:
+      return "grid";
+  }
+  return "?";
+}
+
+namespace {
+
+using Corners = std::array<Eigen::Vector2d, 4>;
+
+// Distorted image pixels <-> undistorted pixels, where a plane maps to the
+// image by a homography.
+class IdealPixels {
+ public:
+  explicit IdealPixels(const CameraModel& camera) : camera_(camera), active_(camera.fx > 0.0 && camera.fy > 0.0) {}
+  std::optional<Eigen::Vector2d> FromImage(const Eigen::Vector2d& px) const {
+    if (!active_) return px;
+    const auto n = camera_.Undistort({(px.x() - camera_.cx) / camera_.fx, (px.y() - camera_.cy) / camera_.fy});
+    if (!n) return std::nullopt;
+    return Eigen::Vector2d(camera_.fx * n->x() + camera_.cx, camera_.fy * n->y() + camera_.cy);
+  }
+  Eigen::Vector2d ToImage(const Eigen::Vector2d& ideal) const {
+    if (!active_) return ideal;
+    const Eigen::Vector2d d =
+        camera_.Distort({(ideal.x() - camera_.cx) / camera_.fx, (ideal.y() - camera_.cy) / camera_.fy});
+    return {camera_.fx * d.x() + camera_.cx, camera_.fy * d.y() + camera_.cy};
+  }
+
+ private:
+  const CameraModel& camera_;
+  bool active_;
+};
+
+Eigen::Vector2d Apply(const cv::Mat& h, const Eigen::Vector2d& p) {
+  const double x = h.at<double>(0, 0) * p.x() + h.at<double>(0, 1) * p.y() + h.at<double>(0, 2);
+  const double y = h.at<double>(1, 0) * p.x() + h.at<double>(1, 1) * p.y() + h.at<double>(1, 2);
+  const double w = h.at<double>(2, 0) * p.x() + h.at<double>(2, 1) * p.y() + h.at<double>(2, 2);
+  return {x / w, y / w};
+}
+
+double Bilinear(const tagdb::GrayImage& image, const Eigen::Vector2d& p, bool* inside) {
+  if (!(p.x() >= 0.0 && p.y() >= 0.0 && p.x() < image.width - 1 && p.y() < image.height - 1)) {
+    *inside = false;
+    return 0.0;
+  }
+  const int x = static_cast<int>(p.x()), y = static_cast<int>(p.y());
+  const double fx = p.x() - x, fy = p.y() - y;
+  const uint8_t* row = image.data() + static_cast<long>(y) * image.width + x;
+  const double top = row[0] + fx * (row[1] - row[0]);
+  const double bottom = row[image.width] + fx * (row[image.width + 1] - row[image.width]);
+  return top + fy * (bottom - top);
+}
+
+double ShortestEdge(const Corners& c) {
+  double shortest = 1e300;
+  for (int k = 0; k < 4; ++k) shortest = std::min(shortest, (c[(k + 1) % 4] - c[k]).norm());
+  return shortest;
+}
+
+}  // namespace
+
+struct BoardDetector::Impl {
+  AprilGrid grid;
+  BoardDetectorOptions options;
+  CameraModel camera;
+  std::unique_ptr<tagdb::TagDetector> detector;
+  std::unique_ptr<tagdb::TagFamily> family;
+  tagdb::CornerRefinementOptions refinement;
+
+  // The tag's corners from the homography of its nearest known tags;
+  // nullopt with fewer than two of them.
+  std::optional<Corners> Predict(int id, const std::map<int, Corners>& known) const {
+    const IdealPixels ideal(camera);
+    const int row = id / grid.cols, col = id % grid.cols;
+    std::vector<std::pair<int, int>> by_distance;  // (squared grid distance, id)
+    for (const auto& [other, corners] : known) {
+      if (other == id) continue;
+      const int dr = other / grid.cols - row, dc = other % grid.cols - col;
+      by_distance.emplace_back(dr * dr + dc * dc, other);
+    }
+    if (by_distance.size() < 2) return std::nullopt;
+    std::sort(by_distance.begin(), by_distance.end());
+    by_distance.resize(std::min<size_t>(by_distance.size(), options.completion.neighbour_tags));
+    std::vector<cv::Point2d> from, to;
+    for (const auto& [distance, other] : by_distance) {
+      for (int k = 0; k < 4; ++k) {
+        const auto p = ideal.FromImage(known.at(other)[k]);
+        if (!p) continue;
+        const Eigen::Vector3d g = grid.CornerInGrid(other, k);
+        from.emplace_back(g.x(), g.y());
+        to.emplace_back(p->x(), p->y());
+      }
+    }
+    if (from.size() < 8) return std::nullopt;
+    const cv::Mat h = cv::findHomography(from, to, 0);
+    if (h.empty()) return std::nullopt;
+    Corners out;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d g = grid.CornerInGrid(id, k);
+      out[k] = ideal.ToImage(Apply(h, g.head<2>()));
+    }
+    return out;
+  }
+
+  // Each corner on its X-junction; the number that got there.
+  int PlaceOnXJunctions(const tagdb::GrayImage& image, Corners* corners) const {
+    const double cell = ShortestEdge(*corners) / family->width_at_border();
+    XJunctionOptions x = options.x_junction;
+    x.radius_px = std::clamp(options.x_junction_radius_cells * cell, 1.5, options.x_junction.radius_px);
+    x.max_shift_px = std::min(options.x_junction.max_shift_px, 0.5 * cell);
+    int placed = 0;
+    for (Eigen::Vector2d& corner : *corners) {
+      placed += RefineXJunction(image, x, &corner).status == XJunctionStatus::kRefined;
+    }
+    return placed;
+  }
+
+  // Cells of the black square read against the code tag `id` must carry;
+  // nullopt if the contrast is too low or the square leaves the image.
+  std::optional<int> WrongCells(const tagdb::GrayImage& image, int id, const Corners& corners,
+                                double* contrast) const {
+    const IdealPixels ideal(camera);
+    const int w = family->width_at_border(), total = family->total_width(), offset = (total - w) / 2;
+    // Border-cell coordinates (x right, y down on the printed tag) of the
+    // corners in detector order: left-bottom, right-bottom, right-top, left-top.
+    const std::vector<cv::Point2d> cells = {{0.0, double(w)}, {double(w), double(w)}, {double(w), 0.0}, {0.0, 0.0}};
+    std::vector<cv::Point2d> pixels;
+    for (const Eigen::Vector2d& c : corners) {
+      const auto p = ideal.FromImage(c);
+      if (!p) return std::nullopt;
+      pixels.emplace_back(p->x(), p->y());
+    }
+    const cv::Mat h = cv::findHomography(cells, pixels, 0);
+    if (h.empty()) return std::nullopt;
+    const std::vector<uint8_t> bitmap = family->Bitmap(id);
+    std::vector<double> values(static_cast<size_t>(w) * w);
+    std::vector<bool> white(values.size());
+    double sum[2] = {0.0, 0.0};
+    int count[2] = {0, 0};
+    constexpr double kSubCell = 0.2;  // Samples inside each cell, away from its edges.
+    for (int r = 0; r < w; ++r) {
+      for (int c = 0; c < w; ++c) {
+        double v = 0.0;
+        bool inside = true;
+        for (const auto& [dx, dy] : {std::pair{0.0, 0.0}, {-kSubCell, 0.0}, {kSubCell, 0.0}, {0.0, -kSubCell}, {0.0, kSubCell}}) {
+          v += Bilinear(image, ideal.ToImage(Apply(h, {c + 0.5 + dx, r + 0.5 + dy})), &inside);
+        }
+        if (!inside) return std::nullopt;
+        const size_t i = static_cast<size_t>(r) * w + c;
+        values[i] = v / 5.0;
+        white[i] = bitmap[static_cast<size_t>(r + offset) * total + c + offset] > 127;
+        sum[white[i]] += values[i];
+        ++count[white[i]];
+      }
+    }
+    if (count[0] == 0 || count[1] == 0) return std::nullopt;
+    const double black_mean = sum[0] / count[0], white_mean = sum[1] / count[1];
+    *contrast = white_mean - black_mean;
+    if (*contrast < options.completion.min_contrast_dn) return std::nullopt;
+    const double threshold = 0.5 * (black_mean + white_mean);
+    int wrong = 0;
+    for (size_t i = 0; i < values.size(); ++i) wrong += (values[i] > threshold) != white[i];
+    return wrong;
+  }
+};
+
+BoardDetector::BoardDetector(const AprilGrid& grid, const BoardDetectorOptions& options, const CameraModel& camera)
+    : impl_(std::make_unique<Impl>()) {
+  if (const std::string why = grid.Check(); !why.empty()) throw std::invalid_argument(why);
+  if (const std::string why = options.Check(); !why.empty()) throw std::invalid_argument(why);
+  impl_->grid = grid;
+  impl_->options = options;
+  impl_->options.detector.family = grid.family;
+  impl_->camera = camera;
+  impl_->detector = std::make_unique<tagdb::TagDetector>(impl_->options.detector, camera);
+  impl_->family = tagdb::TagFamily::Create(grid.family);
+  impl_->refinement = options.detector.corner_refinement;
+  impl_->refinement.bits_across = impl_->family->width_at_border();
+  impl_->refinement.border_cells = impl_->family->border_cells();
+  impl_->refinement.max_shift_px = options.completion.max_start_error_px;
+  impl_->refinement.iterations = std::max(impl_->refinement.iterations, 3);
+}
+
+BoardDetector::~BoardDetector() = default;
+
+BoardDetection BoardDetector::Detect(const tagdb::GrayImage& image) const {
+  const Impl& m = *impl_;
+  BoardDetection out;
+  std::map<int, tagdb::TagDetection> library;
+  for (const tagdb::TagDetection& d : m.detector->Detect(image.data(), image.width, image.height, image.width)) {
+    if (!m.grid.HasTag(d.id)) {
+      ++out.foreign_tags;
+      continue;
+    }
+    auto it = library.find(d.id);
+    if (it == library.end()) {
+      library.emplace(d.id, d);
+    } else {
+      // An id twice: neither can be trusted.
+      ++out.dropped_library_tags;
+      it->second.decision_margin = -1.0;
+    }
+  }
+  std::map<int, Corners> known;
+  for (const auto& [id, d] : library) {
+    if (d.decision_margin >= 0.0) known.emplace(id, d.corners_px);
+  }
+  // Each library tag against the prediction from the others.
+  if (m.options.completion.enabled) {
+    std::vector<int> disagreeing;
+    for (const auto& [id, corners] : known) {
+      const auto predicted = m.Predict(id, known);
+      if (!predicted) continue;
+      double offset = 0.0;
+      for (int k = 0; k < 4; ++k) offset = std::max(offset, ((*predicted)[k] - corners[k]).norm());
+      if (offset > m.options.completion.max_library_offset_px) disagreeing.push_back(id);
+    }
+    // With few tags a prediction is poor: drop only a minority.
+    if (2 * disagreeing.size() < known.size()) {
+      for (int id : disagreeing) known.erase(id);
+      out.dropped_library_tags += static_cast<int>(disagreeing.size());
+    }
+  }
+  for (const auto& [id, corners] : known) out.tags.push_back({library.at(id), BoardTagSource::kLibrary, 0});
+  if (m.options.completion.enabled) {
+    for (int round = 0; round < m.options.completion.rounds; ++round) {
+      std::map<int, Corners> added;
+      for (int id = 0; id < m.grid.num_tags(); ++id) {
+        if (known.count(id) > 0) continue;
+        const auto predicted = m.Predict(id, known);
+        if (!predicted || ShortestEdge(*predicted) < m.refinement.min_edge_px) continue;
+        // The prediction is within a pixel or so: the X-junctions first (a
+        // clipped white defeats the edge profiles), the edges otherwise.
+        Corners corners = *predicted;
+        int placed = m.options.x_junctions ? m.PlaceOnXJunctions(image, &corners) : 0;
+        if (placed < 4) {
+          corners = *predicted;
+          placed = 0;
+          const tagdb::CornerRefinementSummary refined = tagdb::RefineTagCorners(
+              image.data(), image.width, image.height, image.width, m.camera, m.refinement, &corners);
+          if (refined.status != tagdb::CornerRefinementStatus::kRefined) continue;
+        }
+        double contrast = 0.0;
+        const auto wrong = m.WrongCells(image, id, corners, &contrast);
+        if (!wrong || *wrong > m.options.completion.max_wrong_cells) continue;
+        tagdb::TagDetection d;
+        d.id = id;
+        d.hamming = *wrong;
+        d.decision_margin = 0.5 * contrast;
+        d.corners_px = corners;
+        d.center_px = 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
+        d.corner_method = tagdb::CornerMethod::kEdges;
+        out.tags.push_back({d, BoardTagSource::kGrid, placed});
+        added.emplace(id, corners);
+      }
+      if (added.empty()) break;
+      known.insert(added.begin(), added.end());
+    }
+  }
+  if (m.options.x_junctions) {
+    for (BoardTag& tag : out.tags) {
+      if (tag.source == BoardTagSource::kLibrary) tag.x_junction_corners = m.PlaceOnXJunctions(image, &tag.detection.corners_px);
+    }
+  }
+  std::sort(out.tags.begin(), out.tags.end(),
+            [](const BoardTag& a, const BoardTag& b) { return a.detection.id < b.detection.id; });
+  return out;
+}
+
+}  // namespace twintag::calib

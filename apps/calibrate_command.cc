@@ -15,7 +15,8 @@ namespace twintag::apps {
 
 namespace {
 
-void PrintCameraSummary(const calib::CameraCalibrationSummary& s, const std::vector<calib::BoardView>& views) {
+void PrintCameraSummary(const calib::CameraCalibrationSummary& s,
+                        const std::vector<calib::BoardView>& views) {
   std::printf("%-28s %5s %7s %5s %8s %8s  %s\n", "view", "tags", "corners", "used", "rms px", "max px", "");
   for (size_t v = 0; v < s.views.size(); ++v) {
     const calib::ViewResidual& r = s.views[v];
@@ -25,11 +26,12 @@ void PrintCameraSummary(const calib::CameraCalibrationSummary& s, const std::vec
   }
   const CameraModel& c = s.camera;
   std::printf("\ncalibrate camera: %s, %d views, %d corners (%d outliers left out), rms %.4f px\n",
-              calib::CalibrationStatusName(s.status), s.views_used, s.corners_used, s.outlier_corners, s.rms_px);
-  std::printf("  fx %.3f +- %.3f  fy %.3f +- %.3f  cx %.3f +- %.3f  cy %.3f +- %.3f\n", c.fx, s.stddev[0], c.fy,
-              s.stddev[1], c.cx, s.stddev[2], c.cy, s.stddev[3]);
-  std::printf("  k1 %.5f  k2 %.5f  p1 %.6f  p2 %.6f  k3 %.5f\n", c.distortion[0], c.distortion[1], c.distortion[2],
-              c.distortion[3], c.distortion[4]);
+              calib::CalibrationStatusName(s.status), s.views_used, s.corners_used, s.outlier_corners,
+              s.rms_px);
+  std::printf("  fx %.3f +- %.3f  fy %.3f +- %.3f  cx %.3f +- %.3f  cy %.3f +- %.3f\n", c.fx, s.stddev[0],
+              c.fy, s.stddev[1], c.cx, s.stddev[2], c.cy, s.stddev[3]);
+  std::printf("  k1 %.5f  k2 %.5f  p1 %.6f  p2 %.6f  k3 %.5f\n", c.distortion[0], c.distortion[1],
+              c.distortion[2], c.distortion[3], c.distortion[4]);
 }
 
 nlohmann::json CameraSummaryJson(const calib::CameraCalibrationSummary& s) {
@@ -51,8 +53,13 @@ nlohmann::json CameraSummaryJson(const calib::CameraCalibrationSummary& s) {
   j["stddev"] = {{"fx", s.stddev[0]}, {"fy", s.stddev[1]}, {"cx", s.stddev[2]}, {"cy", s.stddev[3]}};
   nlohmann::json views = nlohmann::json::array();
   for (const calib::ViewResidual& r : s.views) {
-    views.push_back({{"file", r.file}, {"corners", r.corners}, {"used", r.used}, {"rms_px", r.rms_px},
-                     {"max_px", r.max_px}, {"rejected", r.rejected}, {"why", r.why}});
+    views.push_back({{"file", r.file},
+                     {"corners", r.corners},
+                     {"used", r.used},
+                     {"rms_px", r.rms_px},
+                     {"max_px", r.max_px},
+                     {"rejected", r.rejected},
+                     {"why", r.why}});
   }
   j["views"] = views;
   return j;
@@ -61,7 +68,8 @@ nlohmann::json CameraSummaryJson(const calib::CameraCalibrationSummary& s) {
 }  // namespace
 
 int RunCalibrate(int argc, char** argv) {
-  CLI::App app{"Calibrate a camera from aprilgrid views, or its mounting on a tracked rig", "twintag calibrate"};
+  CLI::App app{"Calibrate a camera from aprilgrid views, or its mounting on a tracked rig",
+               "twintag calibrate"};
   app.require_subcommand(1);
   CLI::App* camera_cmd = app.add_subcommand("camera", "intrinsics and distortion from aprilgrid images");
   std::vector<std::string> images;
@@ -69,15 +77,18 @@ int RunCalibrate(int argc, char** argv) {
   calib::BoardDetectionOptions detection;
   calib::CameraCalibrationOptions options;
   bool no_completion = false, quiet = false;
-  camera_cmd->add_option("images", images, "images of the board (PNG, JPEG; 8/16-bit, gray or colour)")->required();
+  camera_cmd->add_option("images", images, "images of the board (PNG, JPEG; 8/16-bit, gray or colour)")
+      ->required();
   camera_cmd->add_option("--board", board_path, "Kalibr aprilgrid target file (aprilgrid.yaml)")->required();
-  camera_cmd->add_option("--out", out_path, "camera.yaml to write (ROS camera_info YAML, plumb_bob)")->required();
+  camera_cmd->add_option("--out", out_path, "camera.yaml to write (ROS camera_info YAML, plumb_bob)")
+      ->required();
   camera_cmd->add_option("--model", model_name, "plumb_bob (default), radtan4 (k3 = 0) or none");
   camera_cmd->add_option("--report", report_dir, "folder for views.csv, coverage.png and summary.json");
   camera_cmd->add_option("--json", json_path, "write the summary as JSON");
   camera_cmd->add_option("--name", camera_name, "camera_name in the YAML (default camera)");
   camera_cmd->add_option("--min-corners", options.min_corners_per_view, "a view with fewer is not used (16)");
-  camera_cmd->add_option("--max-view-rms", options.max_view_rms_px, "a view worse than this is rejected, px (1.0)");
+  camera_cmd->add_option("--max-view-rms", options.max_view_rms_px,
+                         "a view worse than this is rejected, px (1.0)");
   camera_cmd->add_option("--threads", detection.threads, "detection threads (default: all cores)");
   camera_cmd->add_flag("--no-grid-completion", no_completion, "only the tags the AprilTag library decodes");
   camera_cmd->add_flag("--quiet", quiet, "no progress or table");

@@ -49,9 +49,11 @@ int RunDetect(int argc, char** argv) {
   bool library_corners = false, quiet = false, no_completion = false;
   app.add_option("images", images, "image files (PNG, JPEG, ...; 8- or 16-bit, gray or colour)")->required();
   app.add_option("--family", family, "tag family (default tag36h11; Kalibr grids: tag36h11b2)");
-  app.add_option("--board", board_path,
-                 "Kalibr aprilgrid target file: detect its tags (family tag36h11b2) and give grid corner ids");
-  app.add_option("--camera", camera_path, "camera.yaml: fit tag edges as straight lines in undistorted pixels");
+  app.add_option(
+      "--board", board_path,
+      "Kalibr aprilgrid target file: detect its tags (family tag36h11b2) and give grid corner ids");
+  app.add_option("--camera", camera_path,
+                 "camera.yaml: fit tag edges as straight lines in undistorted pixels");
   app.add_option("--json", json_path, "write the detections as JSON");
   app.add_option("--draw", draw_dir, "write <image stem>.png with the detections drawn into this folder");
   app.add_option("--decimate", options.decimate, "AprilTag quad_decimate (default 1)");
@@ -70,8 +72,8 @@ int RunDetect(int argc, char** argv) {
     if (!board_path.empty()) {
       grid = calib::ReadAprilGrid(board_path);
       if (app.count("--family") > 0 && family != grid->family) {
-        throw InputError({board_path, 0, ""}, "--family " + family + " contradicts the board's family " +
-                                                  grid->family);
+        throw InputError({board_path, 0, ""},
+                         "--family " + family + " contradicts the board's family " + grid->family);
       }
       family = grid->family;
     }
@@ -105,7 +107,8 @@ int RunDetect(int argc, char** argv) {
       if (!camera_path.empty() && (image.width != camera.width || image.height != camera.height)) {
         throw InputError({path, 0, ""}, "image is " + std::to_string(image.width) + " x " +
                                             std::to_string(image.height) + ", the camera " +
-                                            std::to_string(camera.width) + " x " + std::to_string(camera.height));
+                                            std::to_string(camera.width) + " x " +
+                                            std::to_string(camera.height));
       }
       std::vector<tagdb::TagDetection> found;
       std::vector<const char*> sources;

@@ -124,3 +124,9 @@ target_include_directories(report_test PRIVATE ${PROJECT_SOURCE_DIR}/report/src)
 twintag_add_test(experiments_test
   SRCS experiments/experiment_test.cc
   LINK twintag::experiments twintag::report)
+
+twintag_add_test(calib_test
+  SRCS calib/aprilgrid_test.cc calib/board_detector_test.cc calib/camera_calibration_test.cc
+       calib/calib_cli_test.cc calib/grid_rendering.cc
+  LINK twintag::calib twintag::tagdb opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
+target_include_directories(calib_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -5,6 +5,7 @@
 #include <map>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <stdexcept>
 
@@ -49,10 +50,12 @@ using Corners = std::array<Eigen::Vector2d, 4>;
 // image by a homography.
 class IdealPixels {
  public:
-  explicit IdealPixels(const CameraModel& camera) : camera_(camera), active_(camera.fx > 0.0 && camera.fy > 0.0) {}
+  explicit IdealPixels(const CameraModel& camera)
+      : camera_(camera), active_(camera.fx > 0.0 && camera.fy > 0.0) {}
   std::optional<Eigen::Vector2d> FromImage(const Eigen::Vector2d& px) const {
     if (!active_) return px;
-    const auto n = camera_.Undistort({(px.x() - camera_.cx) / camera_.fx, (px.y() - camera_.cy) / camera_.fy});
+    const auto n =
+        camera_.Undistort({(px.x() - camera_.cx) / camera_.fx, (px.y() - camera_.cy) / camera_.fy});
     if (!n) return std::nullopt;
     return Eigen::Vector2d(camera_.fx * n->x() + camera_.cx, camera_.fy * n->y() + camera_.cy);
   }
@@ -101,6 +104,7 @@ struct BoardDetector::Impl {
   BoardDetectorOptions options;
   CameraModel camera;
   std::unique_ptr<tagdb::TagDetector> detector;
+  std::unique_ptr<tagdb::TagDetector> seed_detector;  // On the dilated image, corners unrefined.
   std::unique_ptr<tagdb::TagFamily> family;
   tagdb::CornerRefinementOptions refinement;
 
@@ -140,11 +144,11 @@ struct BoardDetector::Impl {
   }
 
   // Each corner on its X-junction; the number that got there.
-  int PlaceOnXJunctions(const tagdb::GrayImage& image, Corners* corners) const {
+  int PlaceOnXJunctions(const tagdb::GrayImage& image, Corners* corners, double max_shift_cells = 0.5) const {
     const double cell = ShortestEdge(*corners) / family->width_at_border();
     XJunctionOptions x = options.x_junction;
     x.radius_px = std::clamp(options.x_junction_radius_cells * cell, 1.5, options.x_junction.radius_px);
-    x.max_shift_px = std::min(options.x_junction.max_shift_px, 0.5 * cell);
+    x.max_shift_px = std::min(options.x_junction.max_shift_px, max_shift_cells * cell);
     int placed = 0;
     for (Eigen::Vector2d& corner : *corners) {
       placed += RefineXJunction(image, x, &corner).status == XJunctionStatus::kRefined;
@@ -160,7 +164,8 @@ struct BoardDetector::Impl {
     const int w = family->width_at_border(), total = family->total_width(), offset = (total - w) / 2;
     // Border-cell coordinates (x right, y down on the printed tag) of the
     // corners in detector order: left-bottom, right-bottom, right-top, left-top.
-    const std::vector<cv::Point2d> cells = {{0.0, double(w)}, {double(w), double(w)}, {double(w), 0.0}, {0.0, 0.0}};
+    const std::vector<cv::Point2d> cells = {
+        {0.0, double(w)}, {double(w), double(w)}, {double(w), 0.0}, {0.0, 0.0}};
     std::vector<cv::Point2d> pixels;
     for (const Eigen::Vector2d& c : corners) {
       const auto p = ideal.FromImage(c);
@@ -179,7 +184,8 @@ struct BoardDetector::Impl {
       for (int c = 0; c < w; ++c) {
         double v = 0.0;
         bool inside = true;
-        for (const auto& [dx, dy] : {std::pair{0.0, 0.0}, {-kSubCell, 0.0}, {kSubCell, 0.0}, {0.0, -kSubCell}, {0.0, kSubCell}}) {
+        for (const auto& [dx, dy] :
+             {std::pair{0.0, 0.0}, {-kSubCell, 0.0}, {kSubCell, 0.0}, {0.0, -kSubCell}, {0.0, kSubCell}}) {
           v += Bilinear(image, ideal.ToImage(Apply(h, {c + 0.5 + dx, r + 0.5 + dy})), &inside);
         }
         if (!inside) return std::nullopt;
@@ -201,7 +207,8 @@ struct BoardDetector::Impl {
   }
 };
 
-BoardDetector::BoardDetector(const AprilGrid& grid, const BoardDetectorOptions& options, const CameraModel& camera)
+BoardDetector::BoardDetector(const AprilGrid& grid, const BoardDetectorOptions& options,
+                             const CameraModel& camera)
     : impl_(std::make_unique<Impl>()) {
   if (const std::string why = grid.Check(); !why.empty()) throw std::invalid_argument(why);
   if (const std::string why = options.Check(); !why.empty()) throw std::invalid_argument(why);
@@ -211,6 +218,12 @@ BoardDetector::BoardDetector(const AprilGrid& grid, const BoardDetectorOptions& 
   impl_->camera = camera;
   impl_->detector = std::make_unique<tagdb::TagDetector>(impl_->options.detector, camera);
   impl_->family = tagdb::TagFamily::Create(grid.family);
+  tagdb::DetectorOptions seed_options = impl_->options.detector;
+  seed_options.refine_corners = false;
+  // Seeds are checked against the code they must carry; let weak ones in.
+  seed_options.min_decision_margin = 5.0;
+  seed_options.max_hamming = 2;
+  impl_->seed_detector = std::make_unique<tagdb::TagDetector>(seed_options);
   impl_->refinement = options.detector.corner_refinement;
   impl_->refinement.bits_across = impl_->family->width_at_border();
   impl_->refinement.border_cells = impl_->family->border_cells();
@@ -224,7 +237,8 @@ BoardDetection BoardDetector::Detect(const tagdb::GrayImage& image) const {
   const Impl& m = *impl_;
   BoardDetection out;
   std::map<int, tagdb::TagDetection> library;
-  for (const tagdb::TagDetection& d : m.detector->Detect(image.data(), image.width, image.height, image.width)) {
+  for (const tagdb::TagDetection& d :
+       m.detector->Detect(image.data(), image.width, image.height, image.width)) {
     if (!m.grid.HasTag(d.id)) {
       ++out.foreign_tags;
       continue;
@@ -259,36 +273,63 @@ BoardDetection BoardDetector::Detect(const tagdb::GrayImage& image) const {
     }
   }
   for (const auto& [id, corners] : known) out.tags.push_back({library.at(id), BoardTagSource::kLibrary, 0});
+  // A tag from a start within a pixel or two: the X-junctions first (a
+  // clipped white defeats the edge profiles), the edges otherwise; kept if
+  // its cells read as the code it must carry.
+  auto locate = [&](int id, const Corners& start, double max_shift_cells) -> std::optional<BoardTag> {
+    Corners corners = start;
+    int placed = m.options.x_junctions ? m.PlaceOnXJunctions(image, &corners, max_shift_cells) : 0;
+    if (placed < 4) {
+      corners = start;
+      placed = 0;
+      const tagdb::CornerRefinementSummary refined = tagdb::RefineTagCorners(
+          image.data(), image.width, image.height, image.width, m.camera, m.refinement, &corners);
+      if (refined.status != tagdb::CornerRefinementStatus::kRefined) return std::nullopt;
+    }
+    double contrast = 0.0;
+    const auto wrong = m.WrongCells(image, id, corners, &contrast);
+    if (!wrong || *wrong > m.options.completion.max_wrong_cells) return std::nullopt;
+    tagdb::TagDetection d;
+    d.id = id;
+    d.hamming = *wrong;
+    d.decision_margin = 0.5 * contrast;
+    d.corners_px = corners;
+    d.center_px = 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
+    d.corner_method = tagdb::CornerMethod::kEdges;
+    return BoardTag{d, BoardTagSource::kGrid, placed};
+  };
   if (m.options.completion.enabled) {
+    // Tags seen at an angle merge with their corner squares into one dark
+    // blob; on an image whose white is grown by a pixel they come apart.
+    // Those detections are only starts: their edges moved by the growing.
+    const cv::Mat gray(image.height, image.width, CV_8UC1, const_cast<uint8_t*>(image.data()));
+    cv::Mat grown;
+    cv::dilate(gray, grown, cv::Mat::ones(3, 3, CV_8U));
+    for (const tagdb::TagDetection& seed :
+         m.seed_detector->Detect(grown.data, grown.cols, grown.rows, static_cast<int>(grown.step))) {
+      if (!m.grid.HasTag(seed.id) || known.count(seed.id) > 0) continue;
+      if (ShortestEdge(seed.corners_px) < m.refinement.min_edge_px) continue;
+      // Growing the white by one pixel moved each edge one pixel inwards.
+      Corners start = seed.corners_px;
+      for (Eigen::Vector2d& corner : start) {
+        const Eigen::Vector2d out_dir = corner - seed.center_px;
+        corner += std::sqrt(2.0) * out_dir.normalized();
+      }
+      if (const auto tag = locate(seed.id, start, 0.5)) {
+        out.tags.push_back(*tag);
+        known.emplace(seed.id, tag->detection.corners_px);
+      }
+    }
     for (int round = 0; round < m.options.completion.rounds; ++round) {
       std::map<int, Corners> added;
       for (int id = 0; id < m.grid.num_tags(); ++id) {
         if (known.count(id) > 0) continue;
         const auto predicted = m.Predict(id, known);
         if (!predicted || ShortestEdge(*predicted) < m.refinement.min_edge_px) continue;
-        // The prediction is within a pixel or so: the X-junctions first (a
-        // clipped white defeats the edge profiles), the edges otherwise.
-        Corners corners = *predicted;
-        int placed = m.options.x_junctions ? m.PlaceOnXJunctions(image, &corners) : 0;
-        if (placed < 4) {
-          corners = *predicted;
-          placed = 0;
-          const tagdb::CornerRefinementSummary refined = tagdb::RefineTagCorners(
-              image.data(), image.width, image.height, image.width, m.camera, m.refinement, &corners);
-          if (refined.status != tagdb::CornerRefinementStatus::kRefined) continue;
+        if (const auto tag = locate(id, *predicted, 0.5)) {
+          out.tags.push_back(*tag);
+          added.emplace(id, tag->detection.corners_px);
         }
-        double contrast = 0.0;
-        const auto wrong = m.WrongCells(image, id, corners, &contrast);
-        if (!wrong || *wrong > m.options.completion.max_wrong_cells) continue;
-        tagdb::TagDetection d;
-        d.id = id;
-        d.hamming = *wrong;
-        d.decision_margin = 0.5 * contrast;
-        d.corners_px = corners;
-        d.center_px = 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
-        d.corner_method = tagdb::CornerMethod::kEdges;
-        out.tags.push_back({d, BoardTagSource::kGrid, placed});
-        added.emplace(id, corners);
       }
       if (added.empty()) break;
       known.insert(added.begin(), added.end());
@@ -296,7 +337,8 @@ BoardDetection BoardDetector::Detect(const tagdb::GrayImage& image) const {
   }
   if (m.options.x_junctions) {
     for (BoardTag& tag : out.tags) {
-      if (tag.source == BoardTagSource::kLibrary) tag.x_junction_corners = m.PlaceOnXJunctions(image, &tag.detection.corners_px);
+      if (tag.source == BoardTagSource::kLibrary)
+        tag.x_junction_corners = m.PlaceOnXJunctions(image, &tag.detection.corners_px);
     }
   }
   std::sort(out.tags.begin(), out.tags.end(),

@@ -40,8 +40,8 @@ std::vector<BoardView> DetectBoardViews(const std::vector<std::string>& files, c
   std::vector<BoardView> views(files.size());
   if (files.empty()) return views;
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int workers = std::clamp(options.threads > 0 ? options.threads : hardware, 1,
-                                 static_cast<int>(files.size()));
+  const int workers =
+      std::clamp(options.threads > 0 ? options.threads : hardware, 1, static_cast<int>(files.size()));
   std::atomic<size_t> next{0};
   std::atomic<long> done{0};
   std::mutex error_mutex;

@@ -25,7 +25,8 @@ Eigen::Vector2d ProjectCorner(const CameraModel& camera, const Eigen::Isometry3d
 void WriteCoveragePicture(const std::string& png_path, const std::vector<BoardView>& views,
                           const CameraCalibrationSummary& summary) {
   const int width = summary.camera.width > 0 ? summary.camera.width : (views.empty() ? 640 : views[0].width);
-  const int height = summary.camera.height > 0 ? summary.camera.height : (views.empty() ? 480 : views[0].height);
+  const int height =
+      summary.camera.height > 0 ? summary.camera.height : (views.empty() ? 480 : views[0].height);
   cv::Mat canvas(height, width, CV_8UC3, cv::Scalar(40, 40, 40));
   for (size_t v = 0; v < views.size() && v < summary.views.size(); ++v) {
     for (const BoardCorner& c : views[v].corners) {
@@ -34,8 +35,12 @@ void WriteCoveragePicture(const std::string& png_path, const std::vector<BoardVi
         cv::drawMarker(canvas, at, cv::Scalar(140, 140, 140), cv::MARKER_CROSS, 5, 1);
         continue;
       }
-      const double r = (ProjectCorner(summary.camera, summary.views[v].camera_from_grid, c.point_in_grid) - c.pixel).norm();
-      const cv::Scalar colour = r < 0.2 ? cv::Scalar(0, 200, 0) : r < 0.5 ? cv::Scalar(0, 220, 255) : cv::Scalar(0, 0, 255);
+      const double r =
+          (ProjectCorner(summary.camera, summary.views[v].camera_from_grid, c.point_in_grid) - c.pixel)
+              .norm();
+      const cv::Scalar colour = r < 0.2   ? cv::Scalar(0, 200, 0)
+                                : r < 0.5 ? cv::Scalar(0, 220, 255)
+                                          : cv::Scalar(0, 0, 255);
       cv::circle(canvas, at, 2, colour, cv::FILLED, cv::LINE_AA);
     }
   }

@@ -78,7 +78,8 @@ struct GridCornerCost {
   }
 
   static ceres::CostFunction* Create(const Eigen::Vector2d& pixel, const Eigen::Vector3d& point_in_grid) {
-    return new ceres::AutoDiffCostFunction<GridCornerCost, 2, 4, 5, 6>(new GridCornerCost(pixel, point_in_grid));
+    return new ceres::AutoDiffCostFunction<GridCornerCost, 2, 4, 5, 6>(
+        new GridCornerCost(pixel, point_in_grid));
   }
 
  private:
@@ -154,7 +155,8 @@ CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
   cv::Mat k_cv, d_cv;
   std::vector<cv::Mat> rvecs, tvecs;
   try {
-    cv::calibrateCamera(object_points, image_points, cv::Size(width, height), k_cv, d_cv, rvecs, tvecs, flags);
+    cv::calibrateCamera(object_points, image_points, cv::Size(width, height), k_cv, d_cv, rvecs, tvecs,
+                        flags);
   } catch (const cv::Exception& e) {
     summary.status = CalibrationStatus::kFailed;
     summary.message = std::string("OpenCV's initial calibration failed: ") + e.what();
@@ -182,8 +184,8 @@ CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
       for (size_t i = 0; i < views[v].corners.size(); ++i) {
         if (!inlier[v][i]) continue;
         const BoardCorner& c = views[v].corners[i];
-        problem.AddResidualBlock(GridCornerCost::Create(c.pixel, c.point_in_grid), nullptr, k.data(), d.data(),
-                                 poses[v].data());
+        problem.AddResidualBlock(GridCornerCost::Create(c.pixel, c.point_in_grid), nullptr, k.data(),
+                                 d.data(), poses[v].data());
       }
     }
     if (options.model == DistortionModel::kNone) {
@@ -218,7 +220,12 @@ CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
                      abs_components.end());
     const double sigma = 1.4826 * abs_components[abs_components.size() / 2];
     const double limit = std::max(options.min_outlier_px, options.outlier_sigmas * sigma);
+    // Corner outliers everywhere; of the views that fail, only the worst is
+    // rejected per round (one wrong view skews the others' residuals).
     bool changed = false;
+    size_t worst = views.size();
+    double worst_rms = 0.0;
+    std::string worst_why;
     for (size_t v = 0; v < views.size(); ++v) {
       if (!active[v]) continue;
       int used = 0;
@@ -234,16 +241,25 @@ CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
           sum_sq += r * r;
         }
       }
-      const double rms = used > 0 ? std::sqrt(sum_sq / used) : 0.0;
-      if (used < options.min_corners_per_view || rms > options.max_view_rms_px) {
-        active[v] = false;
-        changed = true;
-        summary.views[v].rejected = true;
+      const double rms = used > 0 ? std::sqrt(sum_sq / used) : 1e9;
+      const bool fails = used < options.min_corners_per_view || rms > options.max_view_rms_px;
+      // Rank failing views by how much of them is lost, then by rms.
+      const double badness = (1.0 - static_cast<double>(used) / summary.views[v].corners) * 1e3 + rms;
+      if (fails && badness > worst_rms) {
+        worst = v;
+        worst_rms = badness;
         char why[160];
         std::snprintf(why, sizeof(why), "%d of %d corners within %.2f px, rms %.3f px", used,
                       summary.views[v].corners, limit, rms);
-        summary.views[v].why = why;
+        worst_why = why;
       }
+    }
+    if (worst < views.size()) {
+      active[worst] = false;
+      changed = true;
+      summary.views[worst].rejected = true;
+      summary.views[worst].why = worst_why;
+      for (size_t v = 0; v < views.size(); ++v) inlier[v].assign(views[v].corners.size(), true);
     }
     if (count_active() < kMinViews) {
       summary.status = CalibrationStatus::kTooFewViews;
@@ -282,13 +298,14 @@ CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
       for (size_t i = 0; i < views[v].corners.size(); ++i) {
         if (!inlier[v][i]) continue;
         const BoardCorner& c = views[v].corners[i];
-        problem.AddResidualBlock(GridCornerCost::Create(c.pixel, c.point_in_grid), nullptr, k.data(), d.data(),
-                                 poses[v].data());
+        problem.AddResidualBlock(GridCornerCost::Create(c.pixel, c.point_in_grid), nullptr, k.data(),
+                                 d.data(), poses[v].data());
       }
     }
     const bool distortion_fixed = options.model == DistortionModel::kNone;
     if (distortion_fixed) problem.SetParameterBlockConstant(d.data());
-    if (options.model == DistortionModel::kRadTan4) problem.SetManifold(d.data(), new ceres::SubsetManifold(5, {4}));
+    if (options.model == DistortionModel::kRadTan4)
+      problem.SetManifold(d.data(), new ceres::SubsetManifold(5, {4}));
     ceres::Covariance::Options covariance_options;
     covariance_options.algorithm_type = ceres::DENSE_SVD;
     ceres::Covariance covariance(covariance_options);

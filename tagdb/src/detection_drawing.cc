@@ -29,7 +29,8 @@ void WriteDetectionDrawing(const GrayImage& image, const std::vector<TagDetectio
                kShiftBits);
     }
     cv::circle(canvas, Fixed(d.corners_px[0]), 3 << kShiftBits, first, 1, cv::LINE_AA, kShiftBits);
-    cv::putText(canvas, std::to_string(d.id), cv::Point(cvRound(d.center_px.x()) - 6, cvRound(d.center_px.y()) + 4),
+    cv::putText(canvas, std::to_string(d.id),
+                cv::Point(cvRound(d.center_px.x()) - 6, cvRound(d.center_px.y()) + 4),
                 cv::FONT_HERSHEY_SIMPLEX, 0.35, label, 1, cv::LINE_AA);
   }
   std::vector<uint8_t> png;

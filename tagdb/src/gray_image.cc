@@ -37,7 +37,8 @@ GrayImage LoadGrayImage(const std::string& path) {
   out.height = image.rows;
   out.pixels.resize(static_cast<size_t>(out.width) * out.height);
   for (int row = 0; row < out.height; ++row) {
-    std::copy_n(image.ptr<uint8_t>(row), out.width, out.pixels.begin() + static_cast<size_t>(row) * out.width);
+    std::copy_n(image.ptr<uint8_t>(row), out.width,
+                out.pixels.begin() + static_cast<size_t>(row) * out.width);
   }
   return out;
 }

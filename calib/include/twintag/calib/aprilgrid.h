@@ -12,7 +12,7 @@ namespace twintag::calib {
 struct AprilGrid {
   int cols = 6;
   int rows = 6;
-  double tag_size_m = 0.088;  // Outer black square, edge to edge.
+  double tag_size_m = 0.088;   // Outer black square, edge to edge.
   double spacing_ratio = 0.3;  // Gap between tags / tag_size_m.
   std::string family = "tag36h11b2";
 

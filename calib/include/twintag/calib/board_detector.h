@@ -23,11 +23,11 @@ namespace twintag::calib {
 
 struct GridCompletionOptions {
   bool enabled = true;
-  int neighbour_tags = 4;          // Found tags whose corners predict a missing one.
-  int rounds = 3;                  // New tags predict their neighbours in the next round.
-  double max_start_error_px = 2.0; // Refined corners this far from the prediction are refused.
-  int max_wrong_cells = 3;         // Cells of the black square (border + code) read wrongly.
-  double min_contrast_dn = 20.0;   // Between the code's black and white cells.
+  int neighbour_tags = 4;              // Found tags whose corners predict a missing one.
+  int rounds = 3;                      // New tags predict their neighbours in the next round.
+  double max_start_error_px = 2.0;     // Refined corners this far from the prediction are refused.
+  int max_wrong_cells = 3;             // Cells of the black square (border + code) read wrongly.
+  double min_contrast_dn = 20.0;       // Between the code's black and white cells.
   double max_library_offset_px = 3.0;  // A library tag this far from its neighbours' prediction is dropped.
   std::string Check() const;
 };
@@ -42,7 +42,7 @@ struct BoardDetectorOptions {
   // (sigma = radius / 2) keeps the far pixels faint. 1.8 cells measured best
   // on the D435i frames (docs/calibration.md).
   double x_junction_radius_cells = 1.8;
-  XJunctionOptions x_junction{6.0};      // radius_px is the upper bound.
+  XJunctionOptions x_junction{6.0};  // radius_px is the upper bound.
   std::string Check() const;
 };
 
@@ -64,7 +64,8 @@ struct BoardDetection {
 class BoardDetector {
  public:
   // Throws std::invalid_argument for bad options or an invalid grid.
-  BoardDetector(const AprilGrid& grid, const BoardDetectorOptions& options, const CameraModel& camera = CameraModel());
+  BoardDetector(const AprilGrid& grid, const BoardDetectorOptions& options,
+                const CameraModel& camera = CameraModel());
   ~BoardDetector();
   BoardDetector(const BoardDetector&) = delete;
   BoardDetector& operator=(const BoardDetector&) = delete;

@@ -7,30 +7,30 @@
 #include <vector>
 
 #include "twintag/calib/aprilgrid.h"
-#include "twintag/common/camera_model.h"
 #include "twintag/calib/board_detector.h"
+#include "twintag/common/camera_model.h"
 
 namespace twintag::calib {
 
 struct BoardCorner {
   int tag_id = 0;
-  int corner = 0;               // 0..3, detector order.
-  Eigen::Vector2d pixel;        // OpenCV pixel convention.
+  int corner = 0;         // 0..3, detector order.
+  Eigen::Vector2d pixel;  // OpenCV pixel convention.
   Eigen::Vector3d point_in_grid;
 };
 
 struct BoardView {
   std::string file;
   int width = 0, height = 0;
-  int tags_found = 0;           // Tags of this grid (others are ignored).
-  int from_grid = 0;            // Of tags_found, found by the grid's prediction.
-  int foreign_tags = 0;         // Decoded ids the grid does not have.
+  int tags_found = 0;    // Tags of this grid (others are ignored).
+  int from_grid = 0;     // Of tags_found, found by the grid's prediction.
+  int foreign_tags = 0;  // Decoded ids the grid does not have.
   std::vector<BoardCorner> corners;
 };
 
 struct BoardDetectionOptions {
   BoardDetectorOptions board;
-  int threads = 0;                  // 0: all cores.
+  int threads = 0;  // 0: all cores.
   bool progress = false;
   std::string Check() const;
 };

@@ -20,11 +20,11 @@ DistortionModel ParseDistortionModel(const std::string& name);
 
 struct CameraCalibrationOptions {
   DistortionModel model = DistortionModel::kPlumbBob;
-  int min_corners_per_view = 16;     // Fewer: the view is not used.
-  double outlier_sigmas = 4.0;       // A corner this many robust sigmas off is left out...
-  double min_outlier_px = 0.5;       // ...but never one closer than this.
-  double max_view_rms_px = 1.0;      // A view worse than this after the outliers is rejected.
-  int max_rounds = 4;                // Solve, remove outliers, solve again.
+  int min_corners_per_view = 16;  // Fewer: the view is not used.
+  double outlier_sigmas = 4.0;    // A corner this many robust sigmas off is left out...
+  double min_outlier_px = 0.5;    // ...but never one closer than this.
+  double max_view_rms_px = 1.0;   // A view worse than this after the outliers is rejected.
+  int max_rounds = 4;             // Solve, remove outliers, solve again.
   std::string camera_name = "camera";
   std::string Check() const;
 };
@@ -34,12 +34,12 @@ const char* CalibrationStatusName(CalibrationStatus status);
 
 struct ViewResidual {
   std::string file;
-  int corners = 0;        // Detected.
-  int used = 0;           // After outliers.
-  double rms_px = 0.0;    // Over the used corners.
+  int corners = 0;      // Detected.
+  int used = 0;         // After outliers.
+  double rms_px = 0.0;  // Over the used corners.
   double max_px = 0.0;
   bool rejected = false;
-  std::string why;        // Empty unless rejected.
+  std::string why;  // Empty unless rejected.
   Eigen::Isometry3d camera_from_grid = Eigen::Isometry3d::Identity();
 };
 

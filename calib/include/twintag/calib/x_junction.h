@@ -14,11 +14,11 @@
 namespace twintag::calib {
 
 struct XJunctionOptions {
-  double radius_px = 3.0;      // Window half-size; keep it under the junction's nearest other edge.
+  double radius_px = 3.0;  // Window half-size; keep it under the junction's nearest other edge.
   int max_iterations = 10;
   double converged_px = 0.005;
-  double max_shift_px = 1.0;   // From the start; further means another feature.
-  double min_isotropy = 0.1;   // Smaller/larger eigenvalue of the gradient matrix: two edge directions.
+  double max_shift_px = 1.0;  // From the start; further means another feature.
+  double min_isotropy = 0.1;  // Smaller/larger eigenvalue of the gradient matrix: two edge directions.
   std::string Check() const;
 };
 

@@ -1,0 +1,120 @@
+#include "twintag/calib/camera_calibration.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "calib/grid_rendering.h"
+#include "testing/temp_dir.h"
+#include "twintag/calib/board_detector.h"
+
+namespace twintag::calib {
+namespace {
+
+// Named tolerances, near what the tests measure (printed by each).
+constexpr double kSyntheticFocalPx = 0.3;
+constexpr double kSyntheticCentrePx = 0.3;
+constexpr double kSyntheticRmsPx = 0.06;
+constexpr double kRealRmsPx = 0.22;            // Measured 0.211 on the 30 D435i frames.
+constexpr int kRealMinTags = 1010;             // Measured 1018 of 1080.
+constexpr double kRealLibraryRmsRatio = 0.85;  // X-junction rms / library-corner rms (measured 0.78).
+
+std::vector<BoardView> RenderedViews(const AprilGrid& grid, const CameraModel& camera) {
+  const BoardDetector detector(grid, BoardDetectorOptions{});
+  std::vector<BoardView> views;
+  const double poses[][4] = {{1.2, 0.0, 0.0, 0.0},   {1.3, 0.5, 0.0, 0.3},  {1.3, -0.5, 0.1, -0.2},
+                             {1.25, 0.0, 0.5, 1.0},  {1.3, 0.1, -0.5, 2.0}, {1.5, 0.3, 0.3, -1.0},
+                             {1.1, -0.2, -0.3, 0.5}, {1.4, 0.6, -0.2, 2.5}};
+  unsigned seed = 1;
+  for (const auto& p : poses) {
+    const Eigen::Isometry3d camera_from_grid = testing::LookAtGrid(grid, p[0], p[1], p[2], p[3]);
+    testing::GridRenderOptions render;
+    render.seed = seed++;
+    const tagdb::GrayImage image = testing::RenderGrid(grid, camera, camera_from_grid, render);
+    BoardView view = ToBoardView(detector.Detect(image), grid);
+    view.file = "view" + std::to_string(seed);
+    view.width = image.width;
+    view.height = image.height;
+    views.push_back(view);
+  }
+  return views;
+}
+
+TEST(CameraCalibration, RecoversTheRenderingCamera) {
+  const AprilGrid grid;
+  const CameraModel truth = testing::TestCamera();
+  const std::vector<BoardView> views = RenderedViews(grid, truth);
+  const CameraCalibrationSummary s = CalibrateCamera(views, CameraCalibrationOptions{});
+  ASSERT_EQ(s.status, CalibrationStatus::kConverged) << s.message;
+  std::printf("rendered: rms %.4f px, fx %.3f fy %.3f cx %.3f cy %.3f (truth %.1f %.1f %.1f %.1f)\n",
+              s.rms_px, s.camera.fx, s.camera.fy, s.camera.cx, s.camera.cy, truth.fx, truth.fy, truth.cx,
+              truth.cy);
+  for (const ViewResidual& v : s.views) EXPECT_FALSE(v.rejected) << v.file << ": " << v.why;
+  EXPECT_EQ(s.views_used, 8);
+  EXPECT_LT(s.rms_px, kSyntheticRmsPx);
+  EXPECT_NEAR(s.camera.fx, truth.fx, kSyntheticFocalPx);
+  EXPECT_NEAR(s.camera.fy, truth.fy, kSyntheticFocalPx);
+  EXPECT_NEAR(s.camera.cx, truth.cx, kSyntheticCentrePx);
+  EXPECT_NEAR(s.camera.cy, truth.cy, kSyntheticCentrePx);
+  // The covariance's sigmas are of the size of the errors, not zero.
+  EXPECT_GT(s.stddev[0], 0.005);
+  EXPECT_LT(s.stddev[0], kSyntheticFocalPx);
+}
+
+TEST(CameraCalibration, NamesViewsItCannotUse) {
+  const AprilGrid grid;
+  std::vector<BoardView> views = RenderedViews(grid, testing::TestCamera());
+  views[2].corners.resize(8);  // Two tags only.
+  // A view whose pixels were handed to the wrong corners fits nowhere.
+  std::vector<BoardCorner>& shuffled = views[4].corners;
+  for (size_t i = 0; i + 1 < shuffled.size(); i += 2) std::swap(shuffled[i].pixel, shuffled[i + 1].pixel);
+  const CameraCalibrationSummary s = CalibrateCamera(views, CameraCalibrationOptions{});
+  ASSERT_EQ(s.status, CalibrationStatus::kConverged) << s.message;
+  EXPECT_TRUE(s.views[2].rejected);
+  EXPECT_NE(s.views[2].why.find("8 corners"), std::string::npos) << s.views[2].why;
+  EXPECT_TRUE(s.views[4].rejected) << s.views[4].rms_px;
+  EXPECT_EQ(s.views_used, 6);
+  EXPECT_LT(s.rms_px, kSyntheticRmsPx);
+  const CameraCalibrationSummary none = CalibrateCamera({views[0], views[1]}, CameraCalibrationOptions{});
+  EXPECT_EQ(none.status, CalibrationStatus::kTooFewViews);
+}
+
+std::vector<std::string> RealFrames(const std::string& dir) {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) files.push_back(entry.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// The real D435i frames of ../shared/data/aprilgrid-mocap.
+TEST(CameraCalibration, RealAprilgridFrames) {
+  const std::string shared = testing::SharedDataDir();
+  if (shared.empty() || !std::filesystem::exists(shared + "/aprilgrid-mocap/cam0/data")) {
+    GTEST_SKIP() << "../shared/data/aprilgrid-mocap is absent; real calibration check skipped";
+  }
+  const AprilGrid grid = ReadAprilGrid(shared + "/aprilgrid-mocap/aprilgrid.yaml");
+  const std::vector<std::string> files = RealFrames(shared + "/aprilgrid-mocap/cam0/data");
+  ASSERT_EQ(files.size(), 30u);
+  BoardDetectionOptions detection;
+  const std::vector<BoardView> views = DetectBoardViews(files, grid, detection);
+  int tags = 0;
+  for (const BoardView& v : views) tags += v.tags_found;
+  const CameraCalibrationSummary s = CalibrateCamera(views, CameraCalibrationOptions{});
+  ASSERT_EQ(s.status, CalibrationStatus::kConverged) << s.message;
+  detection.board.x_junctions = false;
+  const CameraCalibrationSummary library =
+      CalibrateCamera(DetectBoardViews(files, grid, detection), CameraCalibrationOptions{});
+  ASSERT_EQ(library.status, CalibrationStatus::kConverged) << library.message;
+  std::printf(
+      "D435i: %d tags of %zu; rms %.4f px (corners without X-junctions: %.4f px); fx %.2f fy %.2f cx %.2f cy "
+      "%.2f\n",
+      tags, 36 * files.size(), s.rms_px, library.rms_px, s.camera.fx, s.camera.fy, s.camera.cx, s.camera.cy);
+  EXPECT_GE(tags, kRealMinTags);
+  EXPECT_EQ(s.views_used, 30);
+  EXPECT_LT(s.rms_px, kRealRmsPx);
+  EXPECT_LT(s.rms_px, kRealLibraryRmsRatio * library.rms_px);
+}
+
+}  // namespace
+}  // namespace twintag::calib

@@ -15,14 +15,31 @@ namespace twintag::apps {
 
 namespace {
 
-void PrintCameraSummary(const calib::CameraCalibrationSummary& s,
-                        const std::vector<calib::BoardView>& views) {
-  std::printf("%-28s %5s %7s %5s %8s %8s  %s\n", "view", "tags", "corners", "used", "rms px", "max px", "");
+// Tags the calibrated camera says were in view and were not found.
+std::string MissedTags(const calib::CameraCalibrationSummary& s, const std::vector<calib::BoardView>& views,
+                       const calib::AprilGrid& grid, size_t v, int* in_view) {
+  *in_view = 0;
+  if (s.status != calib::CalibrationStatus::kConverged || s.views[v].rejected) return "";
+  const calib::ViewCoverage coverage =
+      calib::CheckViewCoverage(views[v], grid, s.camera, s.views[v].camera_from_grid);
+  *in_view = coverage.tags_in_view;
+  std::string missed;
+  for (int id : coverage.missed_tags) missed += (missed.empty() ? "" : " ") + std::to_string(id);
+  return missed;
+}
+
+void PrintCameraSummary(const calib::CameraCalibrationSummary& s, const std::vector<calib::BoardView>& views,
+                        const calib::AprilGrid& grid) {
+  std::printf("%-28s %5s %7s %7s %5s %8s %8s  %s\n", "view", "tags", "in view", "corners", "used", "rms px",
+              "max px", "");
   for (size_t v = 0; v < s.views.size(); ++v) {
     const calib::ViewResidual& r = s.views[v];
     const std::string name = std::filesystem::path(r.file).filename().string();
-    std::printf("%-28s %5d %7d %5d %8.3f %8.3f  %s\n", name.c_str(), views[v].tags_found, r.corners, r.used,
-                r.rms_px, r.max_px, r.rejected ? ("rejected: " + r.why).c_str() : "");
+    int in_view = 0;
+    const std::string missed = MissedTags(s, views, grid, v, &in_view);
+    const std::string note = r.rejected ? "rejected: " + r.why : missed.empty() ? "" : "missed " + missed;
+    std::printf("%-28s %5d %7d %7d %5d %8.3f %8.3f  %s\n", name.c_str(), views[v].tags_found, in_view, r.corners,
+                r.used, r.rms_px, r.max_px, note.c_str());
   }
   const CameraModel& c = s.camera;
   std::printf("\ncalibrate camera: %s, %d views, %d corners (%d outliers left out), rms %.4f px\n",
@@ -34,7 +51,8 @@ void PrintCameraSummary(const calib::CameraCalibrationSummary& s,
               c.distortion[2], c.distortion[3], c.distortion[4]);
 }
 
-nlohmann::json CameraSummaryJson(const calib::CameraCalibrationSummary& s) {
+nlohmann::json CameraSummaryJson(const calib::CameraCalibrationSummary& s, const std::vector<calib::BoardView>& views,
+                                 const calib::AprilGrid& grid) {
   const CameraModel& c = s.camera;
   nlohmann::json j;
   j["status"] = calib::CalibrationStatusName(s.status);
@@ -51,17 +69,26 @@ nlohmann::json CameraSummaryJson(const calib::CameraCalibrationSummary& s) {
   j["cy"] = c.cy;
   j["distortion"] = c.distortion;
   j["stddev"] = {{"fx", s.stddev[0]}, {"fy", s.stddev[1]}, {"cx", s.stddev[2]}, {"cy", s.stddev[3]}};
-  nlohmann::json views = nlohmann::json::array();
-  for (const calib::ViewResidual& r : s.views) {
-    views.push_back({{"file", r.file},
+  nlohmann::json view_list = nlohmann::json::array();
+  for (size_t v = 0; v < s.views.size(); ++v) {
+    const calib::ViewResidual& r = s.views[v];
+    int in_view = 0;
+    const std::string missed = MissedTags(s, views, grid, v, &in_view);
+    const Eigen::Quaterniond q(r.camera_from_grid.linear());
+    const Eigen::Vector3d t = r.camera_from_grid.translation();
+    view_list.push_back({{"file", r.file},
                      {"corners", r.corners},
                      {"used", r.used},
                      {"rms_px", r.rms_px},
                      {"max_px", r.max_px},
                      {"rejected", r.rejected},
-                     {"why", r.why}});
+                     {"why", r.why},
+                     {"tags", views[v].tags_found},
+                     {"tags_in_view", in_view},
+                     {"missed_tags", missed},
+                     {"camera_from_grid", {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()}}});
   }
-  j["views"] = views;
+  j["views"] = view_list;
   return j;
 }
 
@@ -109,10 +136,10 @@ int RunCalibrate(int argc, char** argv) {
     detection.progress = !quiet;
     const std::vector<calib::BoardView> views = calib::DetectBoardViews(images, grid, detection);
     const calib::CameraCalibrationSummary summary = calib::CalibrateCamera(views, options);
-    if (!quiet) PrintCameraSummary(summary, views);
-    const nlohmann::json json = CameraSummaryJson(summary);
+    if (!quiet) PrintCameraSummary(summary, views, grid);
+    const nlohmann::json json = CameraSummaryJson(summary, views, grid);
     if (!report_dir.empty()) {
-      calib::WriteCalibrationReport(report_dir, views, summary);
+      calib::WriteCalibrationReport(report_dir, views, grid, summary);
       WriteStringAtomically(report_dir + "/summary.json", json.dump(1) + "\n");
     }
     if (!json_path.empty()) WriteStringAtomically(json_path, json.dump(1) + "\n");

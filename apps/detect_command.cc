@@ -19,7 +19,7 @@ namespace twintag::apps {
 namespace {
 
 nlohmann::json DetectionJson(const tagdb::TagDetection& d, const calib::AprilGrid* grid, const char* source,
-                             int x_junction_corners) {
+                             int x_junction_corners, const std::array<bool, 4>& corner_valid) {
   nlohmann::json tag;
   tag["id"] = d.id;
   nlohmann::json corners = nlohmann::json::array();
@@ -32,6 +32,7 @@ nlohmann::json DetectionJson(const tagdb::TagDetection& d, const calib::AprilGri
   tag["source"] = source;
   if (grid != nullptr && grid->HasTag(d.id)) {
     tag["x_junction_corners"] = x_junction_corners;
+    tag["corner_valid"] = corner_valid;
     tag["grid_corner_ids"] = {calib::AprilGrid::CornerId(d.id, 0), calib::AprilGrid::CornerId(d.id, 1),
                               calib::AprilGrid::CornerId(d.id, 2), calib::AprilGrid::CornerId(d.id, 3)};
   }
@@ -113,16 +114,19 @@ int RunDetect(int argc, char** argv) {
       std::vector<tagdb::TagDetection> found;
       std::vector<const char*> sources;
       std::vector<int> x_junctions;
+      std::vector<std::array<bool, 4>> valid;
       if (board_detector) {
         for (const calib::BoardTag& tag : board_detector->Detect(image).tags) {
           found.push_back(tag.detection);
           sources.push_back(calib::BoardTagSourceName(tag.source));
           x_junctions.push_back(tag.x_junction_corners);
+          valid.push_back(tag.corner_valid);
         }
       } else {
         found = tag_detector->Detect(image.data(), image.width, image.height, image.width);
         sources.assign(found.size(), "library");
         x_junctions.assign(found.size(), 0);
+        valid.assign(found.size(), {true, true, true, true});
       }
       nlohmann::json entry;
       entry["file"] = path;
@@ -131,7 +135,7 @@ int RunDetect(int argc, char** argv) {
       nlohmann::json tags = nlohmann::json::array();
       int on_board = 0;
       for (size_t i = 0; i < found.size(); ++i) {
-        tags.push_back(DetectionJson(found[i], grid ? &*grid : nullptr, sources[i], x_junctions[i]));
+        tags.push_back(DetectionJson(found[i], grid ? &*grid : nullptr, sources[i], x_junctions[i], valid[i]));
         if (grid && grid->HasTag(found[i].id)) ++on_board;
       }
       entry["tags"] = tags;

@@ -143,15 +143,27 @@ struct BoardDetector::Impl {
     return out;
   }
 
-  // Each corner on its X-junction; the number that got there.
-  int PlaceOnXJunctions(const tagdb::GrayImage& image, Corners* corners, double max_shift_cells = 0.5) const {
+  // Each corner on its X-junction; the number that got there. A corner
+  // that runs off is tried once more with a cell of room (extrapolated
+  // predictions at the board's edge are that far off; the next junction is
+  // three cells away).
+  int PlaceOnXJunctions(const tagdb::GrayImage& image, Corners* corners, double max_shift_cells = 0.5,
+                        std::array<bool, 4>* placed_flags = nullptr) const {
     const double cell = ShortestEdge(*corners) / family->width_at_border();
     XJunctionOptions x = options.x_junction;
     x.radius_px = std::clamp(options.x_junction_radius_cells * cell, 1.5, options.x_junction.radius_px);
-    x.max_shift_px = std::min(options.x_junction.max_shift_px, max_shift_cells * cell);
     int placed = 0;
-    for (Eigen::Vector2d& corner : *corners) {
-      placed += RefineXJunction(image, x, &corner).status == XJunctionStatus::kRefined;
+    for (int k = 0; k < 4; ++k) {
+      Eigen::Vector2d& corner = (*corners)[k];
+      x.max_shift_px = std::min(options.x_junction.max_shift_px, max_shift_cells * cell);
+      XJunctionStatus status = RefineXJunction(image, x, &corner).status;
+      if (status == XJunctionStatus::kMovedTooFar) {
+        constexpr double kRetryCells = 1.0;
+        x.max_shift_px = std::min(2.0 * options.x_junction.max_shift_px, kRetryCells * cell);
+        status = RefineXJunction(image, x, &corner).status;
+      }
+      placed += status == XJunctionStatus::kRefined;
+      if (placed_flags != nullptr) (*placed_flags)[k] = status == XJunctionStatus::kRefined;
     }
     return placed;
   }
@@ -272,16 +284,23 @@ BoardDetection BoardDetector::Detect(const tagdb::GrayImage& image) const {
       out.dropped_library_tags += static_cast<int>(disagreeing.size());
     }
   }
-  for (const auto& [id, corners] : known) out.tags.push_back({library.at(id), BoardTagSource::kLibrary, 0});
+  for (const auto& [id, corners] : known) {
+    out.tags.push_back({library.at(id), BoardTagSource::kLibrary, 0, {true, true, true, true}});
+  }
   // A tag from a start within a pixel or two: the X-junctions first (a
   // clipped white defeats the edge profiles), the edges otherwise; kept if
   // its cells read as the code it must carry.
   auto locate = [&](int id, const Corners& start, double max_shift_cells) -> std::optional<BoardTag> {
     Corners corners = start;
-    int placed = m.options.x_junctions ? m.PlaceOnXJunctions(image, &corners, max_shift_cells) : 0;
-    if (placed < 4) {
+    std::array<bool, 4> valid{true, true, true, true};
+    int placed = m.options.x_junctions ? m.PlaceOnXJunctions(image, &corners, max_shift_cells, &valid) : 0;
+    // Three junctions and the code read right: the tag is there; the fourth
+    // corner (often the board's outermost, in glare) is left out.
+    constexpr int kMinJunctions = 3;
+    if (placed < kMinJunctions) {
       corners = start;
       placed = 0;
+      valid = {true, true, true, true};
       const tagdb::CornerRefinementSummary refined = tagdb::RefineTagCorners(
           image.data(), image.width, image.height, image.width, m.camera, m.refinement, &corners);
       if (refined.status != tagdb::CornerRefinementStatus::kRefined) return std::nullopt;
@@ -296,7 +315,7 @@ BoardDetection BoardDetector::Detect(const tagdb::GrayImage& image) const {
     d.corners_px = corners;
     d.center_px = 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
     d.corner_method = tagdb::CornerMethod::kEdges;
-    return BoardTag{d, BoardTagSource::kGrid, placed};
+    return BoardTag{d, BoardTagSource::kGrid, placed, valid};
   };
   if (m.options.completion.enabled) {
     // Tags seen at an angle merge with their corner squares into one dark

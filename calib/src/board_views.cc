@@ -25,6 +25,7 @@ BoardView ToBoardView(const BoardDetection& found, const AprilGrid& grid) {
     ++view.tags_found;
     view.from_grid += tag.source == BoardTagSource::kGrid;
     for (int k = 0; k < 4; ++k) {
+      if (!tag.corner_valid[k]) continue;
       view.corners.push_back({detection.id, k, detection.corners_px[k], grid.CornerInGrid(detection.id, k)});
     }
   }

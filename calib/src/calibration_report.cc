@@ -22,6 +22,27 @@ Eigen::Vector2d ProjectCorner(const CameraModel& camera, const Eigen::Isometry3d
 
 }  // namespace
 
+ViewCoverage CheckViewCoverage(const BoardView& view, const AprilGrid& grid, const CameraModel& camera,
+                               const Eigen::Isometry3d& camera_from_grid, double margin_px) {
+  ViewCoverage out;
+  std::vector<bool> found(grid.num_tags(), false);
+  for (const BoardCorner& c : view.corners) found[c.tag_id] = true;
+  out.whole_board_in_view = true;
+  for (int id = 0; id < grid.num_tags(); ++id) {
+    bool inside = true;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d p = camera_from_grid * grid.CornerInGrid(id, k);
+      const auto px = camera.Project(p);
+      inside = inside && px && camera.Contains(*px, margin_px);
+    }
+    out.whole_board_in_view = out.whole_board_in_view && inside;
+    if (!inside) continue;
+    ++out.tags_in_view;
+    if (!found[id]) out.missed_tags.push_back(id);
+  }
+  return out;
+}
+
 void WriteCoveragePicture(const std::string& png_path, const std::vector<BoardView>& views,
                           const CameraCalibrationSummary& summary) {
   const int width = summary.camera.width > 0 ? summary.camera.width : (views.empty() ? 640 : views[0].width);
@@ -49,17 +70,23 @@ void WriteCoveragePicture(const std::string& png_path, const std::vector<BoardVi
   WriteStringAtomically(png_path, std::string(png.begin(), png.end()));
 }
 
-void WriteCalibrationReport(const std::string& dir, const std::vector<BoardView>& views,
+void WriteCalibrationReport(const std::string& dir, const std::vector<BoardView>& views, const AprilGrid& grid,
                             const CameraCalibrationSummary& summary) {
   std::filesystem::create_directories(dir);
   WriteFileAtomically(dir + "/views.csv", [&](std::ostream& out) {
-    out << "file,tags,corners,used,rms_px,max_px,rejected,why\n";
-    char line[512];
-    for (size_t v = 0; v < summary.views.size(); ++v) {
+    out << "file,tags,tags_in_view,missed_tags,corners,used,rms_px,max_px,rejected,why\n";
+    char line[1024];
+    for (size_t v = 0; v < summary.views.size() && v < views.size(); ++v) {
       const ViewResidual& r = summary.views[v];
-      std::snprintf(line, sizeof(line), "%s,%d,%d,%d,%.4f,%.4f,%d,\"%s\"\n", r.file.c_str(),
-                    v < views.size() ? views[v].tags_found : 0, r.corners, r.used, r.rms_px, r.max_px,
-                    r.rejected ? 1 : 0, r.why.c_str());
+      std::string missed;
+      int in_view = 0;
+      if (!r.rejected && summary.status == CalibrationStatus::kConverged) {
+        const ViewCoverage coverage = CheckViewCoverage(views[v], grid, summary.camera, r.camera_from_grid);
+        in_view = coverage.tags_in_view;
+        for (int id : coverage.missed_tags) missed += (missed.empty() ? "" : " ") + std::to_string(id);
+      }
+      std::snprintf(line, sizeof(line), "%s,%d,%d,%s,%d,%d,%.4f,%.4f,%d,\"%s\"\n", r.file.c_str(), views[v].tags_found,
+                    in_view, missed.c_str(), r.corners, r.used, r.rms_px, r.max_px, r.rejected ? 1 : 0, r.why.c_str());
       out << line;
     }
   });

@@ -9,6 +9,7 @@
 // disagree with their neighbours' prediction are dropped. Corners end on the
 // X-junctions the grid's corner squares make with each tag (x_junction.h).
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -53,6 +54,9 @@ struct BoardTag {
   tagdb::TagDetection detection;
   BoardTagSource source = BoardTagSource::kLibrary;
   int x_junction_corners = 0;  // Of the four, placed on their X-junction.
+  // False for a corner that could not be placed (a tag found by the grid
+  // from three junctions); such a corner is not used for calibration.
+  std::array<bool, 4> corner_valid{true, true, true, true};
 };
 
 struct BoardDetection {

@@ -10,8 +10,18 @@
 
 namespace twintag::calib {
 
+// Which of the grid's tags the calibrated camera says were in view (all
+// four corners at least `margin_px` inside the image) and were not found.
+struct ViewCoverage {
+  int tags_in_view = 0;
+  bool whole_board_in_view = false;
+  std::vector<int> missed_tags;
+};
+ViewCoverage CheckViewCoverage(const BoardView& view, const AprilGrid& grid, const CameraModel& camera,
+                               const Eigen::Isometry3d& camera_from_grid, double margin_px = 3.0);
+
 // `dir` is created; every file is written atomically.
-void WriteCalibrationReport(const std::string& dir, const std::vector<BoardView>& views,
+void WriteCalibrationReport(const std::string& dir, const std::vector<BoardView>& views, const AprilGrid& grid,
                             const CameraCalibrationSummary& summary);
 
 // The image frame with every used corner as a dot coloured by its residual

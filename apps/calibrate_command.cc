@@ -8,8 +8,10 @@
 #include "twintag/calib/board_views.h"
 #include "twintag/calib/calibration_report.h"
 #include "twintag/calib/camera_calibration.h"
+#include "twintag/calib/hand_eye.h"
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/camera_model.h"
+#include "twintag/common/trajectory.h"
 
 namespace twintag::apps {
 
@@ -38,8 +40,8 @@ void PrintCameraSummary(const calib::CameraCalibrationSummary& s, const std::vec
     int in_view = 0;
     const std::string missed = MissedTags(s, views, grid, v, &in_view);
     const std::string note = r.rejected ? "rejected: " + r.why : missed.empty() ? "" : "missed " + missed;
-    std::printf("%-28s %5d %7d %7d %5d %8.3f %8.3f  %s\n", name.c_str(), views[v].tags_found, in_view, r.corners,
-                r.used, r.rms_px, r.max_px, note.c_str());
+    std::printf("%-28s %5d %7d %7d %5d %8.3f %8.3f  %s\n", name.c_str(), views[v].tags_found, in_view,
+                r.corners, r.used, r.rms_px, r.max_px, note.c_str());
   }
   const CameraModel& c = s.camera;
   std::printf("\ncalibrate camera: %s, %d views, %d corners (%d outliers left out), rms %.4f px\n",
@@ -51,8 +53,8 @@ void PrintCameraSummary(const calib::CameraCalibrationSummary& s, const std::vec
               c.distortion[2], c.distortion[3], c.distortion[4]);
 }
 
-nlohmann::json CameraSummaryJson(const calib::CameraCalibrationSummary& s, const std::vector<calib::BoardView>& views,
-                                 const calib::AprilGrid& grid) {
+nlohmann::json CameraSummaryJson(const calib::CameraCalibrationSummary& s,
+                                 const std::vector<calib::BoardView>& views, const calib::AprilGrid& grid) {
   const CameraModel& c = s.camera;
   nlohmann::json j;
   j["status"] = calib::CalibrationStatusName(s.status);
@@ -77,19 +79,59 @@ nlohmann::json CameraSummaryJson(const calib::CameraCalibrationSummary& s, const
     const Eigen::Quaterniond q(r.camera_from_grid.linear());
     const Eigen::Vector3d t = r.camera_from_grid.translation();
     view_list.push_back({{"file", r.file},
-                     {"corners", r.corners},
-                     {"used", r.used},
-                     {"rms_px", r.rms_px},
-                     {"max_px", r.max_px},
-                     {"rejected", r.rejected},
-                     {"why", r.why},
-                     {"tags", views[v].tags_found},
-                     {"tags_in_view", in_view},
-                     {"missed_tags", missed},
-                     {"camera_from_grid", {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()}}});
+                         {"corners", r.corners},
+                         {"used", r.used},
+                         {"rms_px", r.rms_px},
+                         {"max_px", r.max_px},
+                         {"rejected", r.rejected},
+                         {"why", r.why},
+                         {"tags", views[v].tags_found},
+                         {"tags_in_view", in_view},
+                         {"missed_tags", missed},
+                         {"camera_from_grid", {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()}}});
   }
   j["views"] = view_list;
   return j;
+}
+
+// EuRoC / Kalibr image names are their time stamp in nanoseconds.
+double TimeFromImageName(const std::string& path) {
+  const std::string stem = std::filesystem::path(path).stem().string();
+  constexpr size_t kMinDigits = 10;
+  if (stem.size() < kMinDigits || stem.find_first_not_of("0123456789") != std::string::npos) {
+    throw InputError({path, 0, ""},
+                     "the image's name is not its time stamp in nanoseconds (EuRoC/Kalibr layout: "
+                     "<timestamp_ns>.jpg)");
+  }
+  return std::stod(stem) * 1e-9;
+}
+
+std::string PoseList(const Eigen::Isometry3d& pose) {
+  const Eigen::Quaterniond q(pose.linear());
+  const Eigen::Vector3d t = pose.translation();
+  char text[256];
+  std::snprintf(text, sizeof(text), "[%.6f, %.6f, %.6f, %.9f, %.9f, %.9f, %.9f]", t.x(), t.y(), t.z(), q.x(),
+                q.y(), q.z(), q.w());
+  return text;
+}
+
+std::string ExtrinsicsYaml(const calib::HandEyeSummary& s) {
+  char text[2048];
+  std::snprintf(
+      text, sizeof(text),
+      "# twintag calibrate extrinsics: where the camera's optical frame sits on the rig.\n"
+      "# base_from_camera is a dataset's camera.base_from_camera (x y z qx qy qz qw).\n"
+      "base_from_camera: %s\n"
+      "base_from_camera_sigma:\n  translation_m: [%.6f, %.6f, %.6f]\n  rotation_deg: [%.4f, %.4f, %.4f]\n"
+      "target_from_grid: %s\n"
+      "rms_px: %.4f\nviews_used: %d\ncorners_used: %d\n"
+      "pairs: %d\nmedian_rotation_error_deg: %.4f\np90_rotation_error_deg: %.4f\n"
+      "median_translation_error_m: %.5f\n",
+      PoseList(s.base_from_camera).c_str(), s.translation_sigma_m.x(), s.translation_sigma_m.y(),
+      s.translation_sigma_m.z(), s.rotation_sigma_deg.x(), s.rotation_sigma_deg.y(), s.rotation_sigma_deg.z(),
+      PoseList(s.target_from_grid).c_str(), s.rms_px, s.views_used, s.corners_used, s.pairs,
+      s.median_rotation_error_deg, s.p90_rotation_error_deg, s.median_translation_error_m);
+  return text;
 }
 
 }  // namespace
@@ -119,10 +161,95 @@ int RunCalibrate(int argc, char** argv) {
   camera_cmd->add_option("--threads", detection.threads, "detection threads (default: all cores)");
   camera_cmd->add_flag("--no-grid-completion", no_completion, "only the tags the AprilTag library decodes");
   camera_cmd->add_flag("--quiet", quiet, "no progress or table");
+  CLI::App* extrinsics_cmd = app.add_subcommand(
+      "extrinsics",
+      "the camera's mounting on a tracked rig (hand-eye) from aprilgrid images and the rig's poses");
+  std::vector<std::string> rig_images;
+  std::string rig_board, rig_camera, rig_trajectory, target_trajectory, rig_out;
+  calib::HandEyeOptions hand_eye;
+  extrinsics_cmd
+      ->add_option("images", rig_images, "images named <timestamp_ns>.<ext> (EuRoC / Kalibr layout)")
+      ->required();
+  extrinsics_cmd->add_option("--board", rig_board, "Kalibr aprilgrid target file")->required();
+  extrinsics_cmd->add_option("--camera", rig_camera, "camera.yaml (e.g. from calibrate camera)")->required();
+  extrinsics_cmd
+      ->add_option(
+          "--trajectory", rig_trajectory,
+          "the rig's poses world_from_base: TUM, or a EuRoC/ASL CSV (timestamp [ns],x,y,z,qx,qy,qz,qw)")
+      ->required();
+  extrinsics_cmd->add_option("--target-trajectory", target_trajectory,
+                             "the board's poses world_from_target, if it was tracked too (same formats)");
+  extrinsics_cmd->add_option("--out", rig_out, "extrinsics YAML to write (base_from_camera with its sigmas)")
+      ->required();
+  extrinsics_cmd->add_option("--max-pose-gap", hand_eye.max_pose_gap_s,
+                             "interpolate rig poses only across gaps up to this, s (0.1)");
+  std::string refined_camera_out;
+  extrinsics_cmd->add_flag("--refine-intrinsics", hand_eye.refine_intrinsics,
+                           "refine the intrinsics and distortion with the rig's poses too");
+  extrinsics_cmd->add_option("--camera-out", refined_camera_out,
+                             "with --refine-intrinsics: write the refined camera.yaml");
+  extrinsics_cmd->add_flag("--quiet", quiet, "no progress or table");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  if (extrinsics_cmd->parsed()) {
+    return GuardedRun("calibrate extrinsics", [&]() {
+      const calib::AprilGrid grid = calib::ReadAprilGrid(rig_board);
+      const CameraModel camera = ReadCameraYaml(rig_camera);
+      std::vector<double> times;
+      for (const std::string& image : rig_images) times.push_back(TimeFromImageName(image));
+      const std::vector<TimedPose3> base_track = ReadPoseTrack(rig_trajectory);
+      const std::vector<TimedPose3> target_track =
+          target_trajectory.empty() ? std::vector<TimedPose3>() : ReadPoseTrack(target_trajectory);
+      calib::BoardDetectionOptions rig_detection;
+      rig_detection.progress = !quiet;
+      const std::vector<calib::BoardView> views = calib::DetectBoardViews(rig_images, grid, rig_detection);
+      for (const calib::BoardView& v : views) {
+        if (v.width != camera.width || v.height != camera.height) {
+          throw InputError({v.file, 0, ""}, "image is " + std::to_string(v.width) + " x " +
+                                                std::to_string(v.height) + ", the camera " +
+                                                std::to_string(camera.width) + " x " +
+                                                std::to_string(camera.height));
+        }
+      }
+      const calib::HandEyeSummary s =
+          calib::CalibrateHandEye(views, times, camera, base_track, target_track, hand_eye);
+      if (!quiet) {
+        std::printf("%-28s %7s %8s %8s  %s\n", "view", "corners", "pnp px", "rig px", "");
+        for (const calib::HandEyeView& v : s.views) {
+          std::printf("%-28s %7d %8.3f %8.3f  %s\n",
+                      std::filesystem::path(v.file).filename().string().c_str(), v.corners, v.pnp_rms_px,
+                      v.rms_px, v.used ? "" : ("not used: " + v.why).c_str());
+        }
+      }
+      std::printf("calibrate extrinsics: %s, %d views, %d corners, rms %.4f px\n",
+                  calib::HandEyeStatusName(s.status), s.views_used, s.corners_used, s.rms_px);
+      if (s.status != calib::HandEyeStatus::kSolved) throw JobError("no extrinsics: " + s.message);
+      const Eigen::Vector3d t = s.base_from_camera.translation();
+      std::printf(
+          "  base_from_camera t [%.4f, %.4f, %.4f] m +- [%.4f, %.4f, %.4f]; rotation +- [%.3f, %.3f, %.3f] "
+          "deg\n",
+          t.x(), t.y(), t.z(), s.translation_sigma_m.x(), s.translation_sigma_m.y(),
+          s.translation_sigma_m.z(), s.rotation_sigma_deg.x(), s.rotation_sigma_deg.y(),
+          s.rotation_sigma_deg.z());
+      std::printf(
+          "  %d view pairs: relative rotation board vs rig median %.3f deg (90%%: %.3f), translation median "
+          "%.1f mm\n",
+          s.pairs, s.median_rotation_error_deg, s.p90_rotation_error_deg, 1e3 * s.median_translation_error_m);
+      std::printf("  rotation angles alone (independent of the mounting): median difference %.3f deg\n",
+                  s.median_angle_error_deg);
+      if (hand_eye.refine_intrinsics) {
+        std::printf(
+            "  refined camera: fx %.3f fy %.3f cx %.3f cy %.3f  k1 %.5f k2 %.5f p1 %.6f p2 %.6f k3 %.5f\n",
+            s.camera.fx, s.camera.fy, s.camera.cx, s.camera.cy, s.camera.distortion[0],
+            s.camera.distortion[1], s.camera.distortion[2], s.camera.distortion[3], s.camera.distortion[4]);
+      }
+      WriteStringAtomically(rig_out, ExtrinsicsYaml(s));
+      if (!refined_camera_out.empty()) WriteCameraYaml(refined_camera_out, s.camera);
+      return kExitOk;
+    });
   }
   return GuardedRun("calibrate camera", [&]() {
     try {

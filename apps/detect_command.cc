@@ -135,7 +135,8 @@ int RunDetect(int argc, char** argv) {
       nlohmann::json tags = nlohmann::json::array();
       int on_board = 0;
       for (size_t i = 0; i < found.size(); ++i) {
-        tags.push_back(DetectionJson(found[i], grid ? &*grid : nullptr, sources[i], x_junctions[i], valid[i]));
+        tags.push_back(
+            DetectionJson(found[i], grid ? &*grid : nullptr, sources[i], x_junctions[i], valid[i]));
         if (grid && grid->HasTag(found[i].id)) ++on_board;
       }
       entry["tags"] = tags;

@@ -127,6 +127,6 @@ twintag_add_test(experiments_test
 
 twintag_add_test(calib_test
   SRCS calib/aprilgrid_test.cc calib/board_detector_test.cc calib/camera_calibration_test.cc
-       calib/calib_cli_test.cc calib/grid_rendering.cc
+       calib/calib_cli_test.cc calib/hand_eye_test.cc calib/grid_rendering.cc
   LINK twintag::calib twintag::tagdb opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_include_directories(calib_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

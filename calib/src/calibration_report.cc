@@ -70,8 +70,8 @@ void WriteCoveragePicture(const std::string& png_path, const std::vector<BoardVi
   WriteStringAtomically(png_path, std::string(png.begin(), png.end()));
 }
 
-void WriteCalibrationReport(const std::string& dir, const std::vector<BoardView>& views, const AprilGrid& grid,
-                            const CameraCalibrationSummary& summary) {
+void WriteCalibrationReport(const std::string& dir, const std::vector<BoardView>& views,
+                            const AprilGrid& grid, const CameraCalibrationSummary& summary) {
   std::filesystem::create_directories(dir);
   WriteFileAtomically(dir + "/views.csv", [&](std::ostream& out) {
     out << "file,tags,tags_in_view,missed_tags,corners,used,rms_px,max_px,rejected,why\n";
@@ -85,8 +85,9 @@ void WriteCalibrationReport(const std::string& dir, const std::vector<BoardView>
         in_view = coverage.tags_in_view;
         for (int id : coverage.missed_tags) missed += (missed.empty() ? "" : " ") + std::to_string(id);
       }
-      std::snprintf(line, sizeof(line), "%s,%d,%d,%s,%d,%d,%.4f,%.4f,%d,\"%s\"\n", r.file.c_str(), views[v].tags_found,
-                    in_view, missed.c_str(), r.corners, r.used, r.rms_px, r.max_px, r.rejected ? 1 : 0, r.why.c_str());
+      std::snprintf(line, sizeof(line), "%s,%d,%d,%s,%d,%d,%.4f,%.4f,%d,\"%s\"\n", r.file.c_str(),
+                    views[v].tags_found, in_view, missed.c_str(), r.corners, r.used, r.rms_px, r.max_px,
+                    r.rejected ? 1 : 0, r.why.c_str());
       out << line;
     }
   });

@@ -7,6 +7,7 @@
 
 #include "calib/grid_rendering.h"
 #include "testing/temp_dir.h"
+#include "twintag/common/camera_model.h"
 
 namespace twintag::calib {
 namespace {
@@ -70,6 +71,22 @@ TEST(CalibrateCommand, TooFewViewsFailsWithoutWritingTheCamera) {
                                        (dir / "checker.yaml") + " --out " + (dir / "camera.yaml"));
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_NE(bad.output.find("checker.yaml"), std::string::npos) << bad.output;
+}
+
+TEST(CalibrateCommand, ExtrinsicsNeedsTimeStampedImageNames) {
+  testing::TempDir dir;
+  testing::WriteText(dir / "grid.yaml", kGridYaml);
+  WriteCameraYaml(dir / "camera.yaml", testing::TestCamera());
+  testing::WriteText(dir / "rig.csv", "timestamp [ns],x,y,z,qx,qy,qz,qw\n1000000000,0,0,0,0,0,0,1\n");
+  const std::string image = WriteRenderedView(dir, "view.png");
+  const auto r =
+      testing::RunCommand(testing::TwintagBinary() + " calibrate extrinsics " + image + " --board " +
+                          (dir / "grid.yaml") + " --camera " + (dir / "camera.yaml") + " --trajectory " +
+                          (dir / "rig.csv") + " --out " + (dir / "ext.yaml"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("view.png"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("nanoseconds"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "ext.yaml"));
 }
 
 }  // namespace

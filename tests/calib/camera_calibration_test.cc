@@ -8,6 +8,7 @@
 #include "calib/grid_rendering.h"
 #include "testing/temp_dir.h"
 #include "twintag/calib/board_detector.h"
+#include "twintag/calib/calibration_report.h"
 
 namespace twintag::calib {
 namespace {
@@ -111,6 +112,15 @@ TEST(CameraCalibration, RealAprilgridFrames) {
       "%.2f\n",
       tags, 36 * files.size(), s.rms_px, library.rms_px, s.camera.fx, s.camera.fy, s.camera.cx, s.camera.cy);
   EXPECT_GE(tags, kRealMinTags);
+  // Every tag the calibrated camera says was in view, in the frames that hold the whole board.
+  int whole_board_views = 0;
+  for (size_t v = 0; v < views.size(); ++v) {
+    const ViewCoverage coverage = CheckViewCoverage(views[v], grid, s.camera, s.views[v].camera_from_grid);
+    if (!coverage.whole_board_in_view) continue;
+    ++whole_board_views;
+    EXPECT_TRUE(coverage.missed_tags.empty()) << views[v].file << " missed " << coverage.missed_tags.size();
+  }
+  EXPECT_GE(whole_board_views, 26);  // Measured 26 of 30.
   EXPECT_EQ(s.views_used, 30);
   EXPECT_LT(s.rms_px, kRealRmsPx);
   EXPECT_LT(s.rms_px, kRealLibraryRmsRatio * library.rms_px);

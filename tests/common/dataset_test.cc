@@ -152,5 +152,32 @@ TEST(Trajectory, TumRoundTripAndInterpolation) {
   EXPECT_THROW(ReadTum(dir / "bad.tum"), InputError);
 }
 
+// Motion-capture exports (EuRoC / ASL): nanoseconds, commas, a header.
+TEST(Trajectory, PoseTrackReadsTumAndAslCsv) {
+  TempDir dir;
+  WriteText(dir / "body.csv",
+            "timestamp [ns],x,y,z,qx,qy,qz,qw\n1606153863362296104,1,2,3,0,0,0,1\n"
+            "1606153863412387371,1.1,2,3,0,0,0.0499792,0.9987503\n");
+  const auto csv = ReadPoseTrack(dir / "body.csv");
+  ASSERT_EQ(csv.size(), 2u);
+  EXPECT_NEAR(csv[0].t, 1606153863.362296, 1e-5);
+  const auto mid = InterpolatePose3(csv, 0.5 * (csv[0].t + csv[1].t), 0.1);
+  ASSERT_TRUE(mid.has_value());
+  EXPECT_NEAR(mid->translation().x(), 1.05, 1e-6);
+  EXPECT_NEAR(Eigen::AngleAxisd(mid->linear()).angle(), 0.05, 1e-5);
+  EXPECT_FALSE(InterpolatePose3(csv, csv[0].t + 0.01, 0.01).has_value());  // The samples are 50 ms apart.
+  EXPECT_FALSE(InterpolatePose3(csv, csv[1].t + 1.0, 0.1).has_value());
+  WriteText(dir / "t.tum", "10 1 2 3 0 0 0 1\n");
+  EXPECT_EQ(ReadPoseTrack(dir / "t.tum").size(), 1u);
+  WriteText(dir / "bad.csv", "timestamp [ns],x,y,z,qx,qy,qz,qw\n1,1,2,3,0,0,0,1\n2,1,2,x,0,0,0,1\n");
+  try {
+    ReadPoseTrack(dir / "bad.csv");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.location().line, 3);
+    EXPECT_EQ(e.location().field, "z");
+  }
+}
+
 }  // namespace
 }  // namespace twintag

@@ -24,10 +24,12 @@ namespace twintag::calib {
 
 struct GridCompletionOptions {
   bool enabled = true;
-  int neighbour_tags = 4;              // Found tags whose corners predict a missing one.
-  int rounds = 3;                      // New tags predict their neighbours in the next round.
-  double max_start_error_px = 2.0;     // Refined corners this far from the prediction are refused.
-  int max_wrong_cells = 3;             // Cells of the black square (border + code) read wrongly.
+  int neighbour_tags = 4;           // Found tags whose corners predict a missing one.
+  int rounds = 3;                   // New tags predict their neighbours in the next round.
+  double max_start_error_px = 2.0;  // Refined corners this far from the prediction are refused.
+  // Cells of the black square (border + code) read wrongly. Another
+  // tag36h11 code differs in at least 11 cells, paper in the 64 border ones.
+  int max_wrong_cells = 6;
   double min_contrast_dn = 20.0;       // Between the code's black and white cells.
   double max_library_offset_px = 3.0;  // A library tag this far from its neighbours' prediction is dropped.
   std::string Check() const;

@@ -21,8 +21,8 @@ ViewCoverage CheckViewCoverage(const BoardView& view, const AprilGrid& grid, con
                                const Eigen::Isometry3d& camera_from_grid, double margin_px = 3.0);
 
 // `dir` is created; every file is written atomically.
-void WriteCalibrationReport(const std::string& dir, const std::vector<BoardView>& views, const AprilGrid& grid,
-                            const CameraCalibrationSummary& summary);
+void WriteCalibrationReport(const std::string& dir, const std::vector<BoardView>& views,
+                            const AprilGrid& grid, const CameraCalibrationSummary& summary);
 
 // The image frame with every used corner as a dot coloured by its residual
 // (green under 0.2 px, yellow under 0.5, red above) and rejected views' corners

@@ -26,6 +26,16 @@ std::vector<TimedPose3> ReadTum(const std::string& path);
 void WriteTum(const std::string& path, const std::vector<TimedPose3>& poses);
 void WriteTum(const std::string& path, const std::vector<TimedPose2>& poses);
 
+// A TUM file, or a EuRoC/ASL pose CSV ("timestamp [ns],x,y,z,qx,qy,qz,qw",
+// as motion-capture exports write them; t in seconds), told apart by the
+// first data line. Throws InputError with the line.
+std::vector<TimedPose3> ReadPoseTrack(const std::string& path);
+
+// Linear in translation, slerp in rotation, between the neighbours of t;
+// nullopt outside the span or when they are more than max_gap_s apart.
+std::optional<Eigen::Isometry3d> InterpolatePose3(const std::vector<TimedPose3>& poses, double t,
+                                                  double max_gap_s);
+
 // Pose at time t by interpolation between the two neighbours; nullopt
 // outside [front.t, back.t]. `poses` must be sorted by t.
 std::optional<Pose2> InterpolatePose(const std::vector<TimedPose2>& poses, double t);

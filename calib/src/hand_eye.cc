@@ -1,0 +1,374 @@
+#include "twintag/calib/hand_eye.h"
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <stdexcept>
+
+#include "twintag/common/angles.h"
+#include "twintag/common/plumb_bob.h"
+
+namespace twintag::calib {
+
+std::string HandEyeOptions::Check() const {
+  if (!(max_pose_gap_s > 0.0)) return "max_pose_gap_s must be > 0";
+  if (min_corners_per_view < 6) return "min_corners_per_view must be >= 6";
+  if (!(outlier_sigmas > 0.0) || !(min_outlier_px > 0.0)) return "outlier limits must be > 0";
+  if (min_views < 3) return "min_views must be >= 3";
+  return "";
+}
+
+const char* HandEyeStatusName(HandEyeStatus status) {
+  switch (status) {
+    case HandEyeStatus::kSolved:
+      return "solved";
+    case HandEyeStatus::kTooFewViews:
+      return "too_few_views";
+    case HandEyeStatus::kFailed:
+      return "failed";
+  }
+  return "?";
+}
+
+namespace {
+
+// A grid corner in one view against base_from_camera (q, t) and
+// target_from_grid (q, t), the view's target_from_base fixed.
+struct RigCornerCost {
+  RigCornerCost(const Eigen::Isometry3d& base_from_target, const Eigen::Vector3d& point_in_grid,
+                const Eigen::Vector2d& pixel)
+      : base_from_target_(base_from_target), point_in_grid_(point_in_grid), pixel_(pixel) {}
+
+  // intrinsics: fx fy cx cy; distortion: plumb_bob.
+  template <typename T>
+  bool operator()(const T* camera_q, const T* camera_t, const T* grid_q, const T* grid_t, const T* intrinsics,
+                  const T* distortion, T* residual) const {
+    using Quaternion = Eigen::Quaternion<T>;
+    using Vector3 = Eigen::Matrix<T, 3, 1>;
+    const Eigen::Map<const Quaternion> base_from_camera_q(camera_q), target_from_grid_q(grid_q);
+    const Eigen::Map<const Vector3> base_from_camera_t(camera_t), target_from_grid_t(grid_t);
+    const Vector3 point_in_target = target_from_grid_q * point_in_grid_.cast<T>() + target_from_grid_t;
+    const Vector3 point_in_base =
+        base_from_target_.linear().cast<T>() * point_in_target + base_from_target_.translation().cast<T>();
+    const Vector3 point_in_camera = base_from_camera_q.conjugate() * (point_in_base - base_from_camera_t);
+    const T x = point_in_camera.x() / point_in_camera.z(), y = point_in_camera.y() / point_in_camera.z();
+    T xd, yd;
+    PlumbBobDistort(distortion, x, y, &xd, &yd);
+    residual[0] = intrinsics[0] * xd + intrinsics[2] - T(pixel_.x());
+    residual[1] = intrinsics[1] * yd + intrinsics[3] - T(pixel_.y());
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Isometry3d& base_from_target,
+                                     const Eigen::Vector3d& point_in_grid, const Eigen::Vector2d& pixel) {
+    return new ceres::AutoDiffCostFunction<RigCornerCost, 2, 4, 3, 4, 3, 4, 5>(
+        new RigCornerCost(base_from_target, point_in_grid, pixel));
+  }
+
+ private:
+  Eigen::Isometry3d base_from_target_;
+  Eigen::Vector3d point_in_grid_;
+  Eigen::Vector2d pixel_;
+};
+
+double AngleDeg(const Eigen::Matrix3d& r) { return DegFromRad(Eigen::AngleAxisd(r).angle()); }
+
+Eigen::Quaterniond MeanRotation(const std::vector<Eigen::Quaterniond>& qs) {
+  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+  for (const Eigen::Quaterniond& q : qs) {
+    Eigen::Vector4d v = q.coeffs();
+    if (v.dot(qs.front().coeffs()) < 0.0) v = -v;
+    sum += v;
+  }
+  Eigen::Quaterniond mean;
+  mean.coeffs() = sum.normalized();
+  return mean;
+}
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+}  // namespace
+
+HandEyeSummary CalibrateHandEye(const std::vector<BoardView>& views, const std::vector<double>& view_times,
+                                const CameraModel& camera, const std::vector<TimedPose3>& world_from_base,
+                                const std::vector<TimedPose3>& world_from_target,
+                                const HandEyeOptions& options) {
+  if (const std::string why = options.Check(); !why.empty()) throw std::invalid_argument(why);
+  if (views.size() != view_times.size()) throw std::invalid_argument("one time per view");
+  HandEyeSummary summary;
+  summary.views.resize(views.size());
+  cv::Mat k = (cv::Mat_<double>(3, 3) << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
+  cv::Mat d(1, 5, CV_64F);
+  for (int i = 0; i < 5; ++i) d.at<double>(i) = camera.distortion[i];
+
+  std::vector<size_t> used;
+  std::vector<Eigen::Isometry3d> camera_from_grid(views.size()), target_from_base(views.size());
+  for (size_t v = 0; v < views.size(); ++v) {
+    HandEyeView& out = summary.views[v];
+    out.file = views[v].file;
+    out.t = view_times[v];
+    out.corners = static_cast<int>(views[v].corners.size());
+    if (out.corners < options.min_corners_per_view) {
+      out.why = "only " + std::to_string(out.corners) + " corners";
+      continue;
+    }
+    const auto base = InterpolatePose3(world_from_base, view_times[v], options.max_pose_gap_s);
+    if (!base) {
+      out.why = "no rig pose at its time";
+      continue;
+    }
+    Eigen::Isometry3d world_from_target_now = Eigen::Isometry3d::Identity();
+    if (!world_from_target.empty()) {
+      const auto target = InterpolatePose3(world_from_target, view_times[v], options.max_pose_gap_s);
+      if (!target) {
+        out.why = "no board pose at its time";
+        continue;
+      }
+      world_from_target_now = *target;
+    }
+    target_from_base[v] = world_from_target_now.inverse() * *base;
+    std::vector<cv::Point3d> object;
+    std::vector<cv::Point2d> image;
+    for (const BoardCorner& c : views[v].corners) {
+      object.emplace_back(c.point_in_grid.x(), c.point_in_grid.y(), c.point_in_grid.z());
+      image.emplace_back(c.pixel.x(), c.pixel.y());
+    }
+    cv::Mat rvec, tvec;
+    if (!cv::solvePnP(object, image, k, d, rvec, tvec, false, cv::SOLVEPNP_IPPE)) {
+      out.why = "no board pose (PnP failed)";
+      continue;
+    }
+    cv::solvePnPRefineLM(object, image, k, d, rvec, tvec);
+    cv::Mat r;
+    cv::Rodrigues(rvec, r);
+    Eigen::Matrix3d rotation;
+    cv::cv2eigen(r, rotation);
+    camera_from_grid[v].linear() = rotation;
+    camera_from_grid[v].translation() =
+        Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+    double sum_sq = 0.0;
+    for (const BoardCorner& c : views[v].corners) {
+      const auto p = camera.Project(camera_from_grid[v] * c.point_in_grid);
+      sum_sq += p ? (*p - c.pixel).squaredNorm() : 1e6;
+    }
+    out.pnp_rms_px = std::sqrt(sum_sq / out.corners);
+    out.used = true;
+    used.push_back(v);
+  }
+  if (static_cast<int>(used.size()) < options.min_views) {
+    summary.status = HandEyeStatus::kTooFewViews;
+    summary.message = std::to_string(used.size()) + " views with a board pose and a rig pose (need " +
+                      std::to_string(options.min_views) + ")";
+    return summary;
+  }
+
+  // Park-Martin for the start ("gripper" = base in the target frame).
+  std::vector<cv::Mat> r_base, t_base, r_grid, t_grid;
+  for (size_t v : used) {
+    cv::Mat rb, tb, rg, tg;
+    cv::eigen2cv(Eigen::Matrix3d(target_from_base[v].linear()), rb);
+    cv::eigen2cv(Eigen::Vector3d(target_from_base[v].translation()), tb);
+    cv::eigen2cv(Eigen::Matrix3d(camera_from_grid[v].linear()), rg);
+    cv::eigen2cv(Eigen::Vector3d(camera_from_grid[v].translation()), tg);
+    r_base.push_back(rb);
+    t_base.push_back(tb);
+    r_grid.push_back(rg);
+    t_grid.push_back(tg);
+  }
+  cv::Mat r_x, t_x;
+  cv::calibrateHandEye(r_base, t_base, r_grid, t_grid, r_x, t_x, cv::CALIB_HAND_EYE_PARK);
+  Eigen::Matrix3d rx;
+  Eigen::Vector3d tx;
+  cv::cv2eigen(r_x, rx);
+  cv::cv2eigen(t_x, tx);
+  Eigen::Quaterniond camera_q(rx);
+  Eigen::Vector3d camera_t = tx;
+  std::vector<Eigen::Quaterniond> grid_rotations;
+  Eigen::Vector3d grid_t = Eigen::Vector3d::Zero();
+  for (size_t v : used) {
+    Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+    x.linear() = rx;
+    x.translation() = tx;
+    const Eigen::Isometry3d target_from_grid = target_from_base[v] * x * camera_from_grid[v];
+    grid_rotations.emplace_back(target_from_grid.linear());
+    grid_t += target_from_grid.translation();
+  }
+  Eigen::Quaterniond grid_q = MeanRotation(grid_rotations);
+  grid_t /= static_cast<double>(used.size());
+
+  std::array<double, 4> intrinsics = {camera.fx, camera.fy, camera.cx, camera.cy};
+  std::array<double, 5> distortion = camera.distortion;
+  std::vector<std::vector<bool>> inlier(views.size());
+  for (size_t v : used) inlier[v].assign(views[v].corners.size(), true);
+  auto project = [&](size_t v, const BoardCorner& c) {
+    Eigen::Vector2d r;
+    RigCornerCost cost(target_from_base[v].inverse(), c.point_in_grid, c.pixel);
+    cost(camera_q.coeffs().data(), camera_t.data(), grid_q.coeffs().data(), grid_t.data(), intrinsics.data(),
+         distortion.data(), r.data());
+    return r;  // Residual.
+  };
+  auto build = [&](ceres::Problem* problem) {
+    for (size_t v : used) {
+      const Eigen::Isometry3d base_from_target = target_from_base[v].inverse();
+      for (size_t i = 0; i < views[v].corners.size(); ++i) {
+        if (!inlier[v][i]) continue;
+        const BoardCorner& c = views[v].corners[i];
+        problem->AddResidualBlock(RigCornerCost::Create(base_from_target, c.point_in_grid, c.pixel), nullptr,
+                                  camera_q.coeffs().data(), camera_t.data(), grid_q.coeffs().data(),
+                                  grid_t.data(), intrinsics.data(), distortion.data());
+      }
+    }
+    if (!options.refine_intrinsics) {
+      problem->SetParameterBlockConstant(intrinsics.data());
+      problem->SetParameterBlockConstant(distortion.data());
+    }
+    problem->SetManifold(camera_q.coeffs().data(), new ceres::EigenQuaternionManifold);
+    problem->SetManifold(grid_q.coeffs().data(), new ceres::EigenQuaternionManifold);
+  };
+  constexpr int kRounds = 3;
+  for (int round = 0; round < kRounds; ++round) {
+    ceres::Problem problem;
+    build(&problem);
+    ceres::Solver::Options solver;
+    solver.linear_solver_type = ceres::DENSE_QR;
+    solver.max_num_iterations = 100;
+    ceres::Solver::Summary result;
+    ceres::Solve(solver, &problem, &result);
+    if (!result.IsSolutionUsable()) {
+      summary.status = HandEyeStatus::kFailed;
+      summary.message = "the adjustment failed: " + result.message;
+      return summary;
+    }
+    std::vector<double> components;
+    for (size_t v : used) {
+      for (size_t i = 0; i < views[v].corners.size(); ++i) {
+        if (!inlier[v][i]) continue;
+        const Eigen::Vector2d r = project(v, views[v].corners[i]);
+        components.push_back(std::abs(r.x()));
+        components.push_back(std::abs(r.y()));
+      }
+    }
+    const double limit =
+        std::max(options.min_outlier_px, options.outlier_sigmas * 1.4826 * Percentile(components, 0.5));
+    bool changed = false;
+    for (size_t v : used) {
+      for (size_t i = 0; i < views[v].corners.size(); ++i) {
+        const bool keep = project(v, views[v].corners[i]).norm() <= limit;
+        changed |= keep != inlier[v][i];
+        inlier[v][i] = keep;
+      }
+    }
+    if (!changed) break;
+  }
+
+  double total_sq = 0.0;
+  for (size_t v : used) {
+    double sum_sq = 0.0;
+    int n = 0;
+    for (size_t i = 0; i < views[v].corners.size(); ++i) {
+      if (!inlier[v][i]) continue;
+      sum_sq += project(v, views[v].corners[i]).squaredNorm();
+      ++n;
+    }
+    summary.views[v].rms_px = n > 0 ? std::sqrt(sum_sq / n) : 0.0;
+    total_sq += sum_sq;
+    summary.corners_used += n;
+  }
+  summary.views_used = static_cast<int>(used.size());
+  summary.rms_px = std::sqrt(total_sq / std::max(1, summary.corners_used));
+  summary.base_from_camera.linear() = camera_q.normalized().toRotationMatrix();
+  summary.base_from_camera.translation() = camera_t;
+  summary.camera = camera;
+  summary.camera.fx = intrinsics[0];
+  summary.camera.fy = intrinsics[1];
+  summary.camera.cx = intrinsics[2];
+  summary.camera.cy = intrinsics[3];
+  summary.camera.distortion = distortion;
+  summary.target_from_grid.linear() = grid_q.normalized().toRotationMatrix();
+  summary.target_from_grid.translation() = grid_t;
+
+  {
+    ceres::Problem problem;
+    build(&problem);
+    ceres::Covariance::Options covariance_options;
+    covariance_options.algorithm_type = ceres::DENSE_SVD;
+    ceres::Covariance covariance(covariance_options);
+    const std::vector<std::pair<const double*, const double*>> blocks = {
+        {camera_q.coeffs().data(), camera_q.coeffs().data()}, {camera_t.data(), camera_t.data()}};
+    if (covariance.Compute(blocks, &problem)) {
+      const int n = 2 * summary.corners_used, p = options.refine_intrinsics ? 21 : 12;
+      const double scale = n > p ? total_sq / (n - p) : 1.0;
+      double cq[9], ct[9];
+      covariance.GetCovarianceBlockInTangentSpace(camera_q.coeffs().data(), camera_q.coeffs().data(), cq);
+      covariance.GetCovarianceBlock(camera_t.data(), camera_t.data(), ct);
+      for (int i = 0; i < 3; ++i) {
+        // The quaternion manifold's tangent is half the rotation vector.
+        summary.rotation_sigma_deg[i] = DegFromRad(2.0 * std::sqrt(std::max(0.0, cq[4 * i] * scale)));
+        summary.translation_sigma_m[i] = std::sqrt(std::max(0.0, ct[4 * i] * scale));
+      }
+    }
+  }
+
+  // With refined intrinsics the board's own poses are recomputed with them.
+  if (options.refine_intrinsics) {
+    cv::Mat k2 =
+        (cv::Mat_<double>(3, 3) << intrinsics[0], 0, intrinsics[2], 0, intrinsics[1], intrinsics[3], 0, 0, 1);
+    cv::Mat d2(1, 5, CV_64F);
+    for (int i = 0; i < 5; ++i) d2.at<double>(i) = distortion[i];
+    for (size_t v : used) {
+      std::vector<cv::Point3d> object;
+      std::vector<cv::Point2d> image;
+      for (const BoardCorner& c : views[v].corners) {
+        object.emplace_back(c.point_in_grid.x(), c.point_in_grid.y(), c.point_in_grid.z());
+        image.emplace_back(c.pixel.x(), c.pixel.y());
+      }
+      cv::Mat rvec, tvec, r;
+      Eigen::Matrix3d rotation;
+      cv::eigen2cv(Eigen::Matrix3d(camera_from_grid[v].linear()), r);
+      cv::Rodrigues(r, rvec);
+      cv::eigen2cv(Eigen::Vector3d(camera_from_grid[v].translation()), tvec);
+      cv::solvePnPRefineLM(object, image, k2, d2, rvec, tvec);
+      cv::Rodrigues(rvec, r);
+      cv::cv2eigen(r, rotation);
+      camera_from_grid[v].linear() = rotation;
+      camera_from_grid[v].translation() =
+          Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+    }
+  }
+
+  // Pairs: the board's relative motion against the rig's through the fit.
+  std::vector<double> rotation_errors, translation_errors, angle_errors;
+  for (size_t a = 0; a < used.size(); ++a) {
+    for (size_t b = a + 1; b < used.size(); ++b) {
+      const size_t i = used[a], j = used[b];
+      const Eigen::Isometry3d from_board = camera_from_grid[i] * camera_from_grid[j].inverse();
+      const Eigen::Isometry3d from_rig = (target_from_base[i] * summary.base_from_camera).inverse() *
+                                         (target_from_base[j] * summary.base_from_camera);
+      rotation_errors.push_back(AngleDeg(from_board.linear().transpose() * from_rig.linear()));
+      // The angle of a relative rotation does not depend on the mounting.
+      const Eigen::Matrix3d rig_motion =
+          (target_from_base[i].linear().transpose() * target_from_base[j].linear());
+      angle_errors.push_back(std::abs(AngleDeg(from_board.linear()) - AngleDeg(rig_motion)));
+      translation_errors.push_back((from_board.translation() - from_rig.translation()).norm());
+    }
+  }
+  summary.pairs = static_cast<int>(rotation_errors.size());
+  summary.median_rotation_error_deg = Percentile(rotation_errors, 0.5);
+  summary.p90_rotation_error_deg = Percentile(rotation_errors, 0.9);
+  summary.median_translation_error_m = Percentile(translation_errors, 0.5);
+  summary.median_angle_error_deg = Percentile(angle_errors, 0.5);
+  summary.status = HandEyeStatus::kSolved;
+  return summary;
+}
+
+}  // namespace twintag::calib

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "commands.h"
 #include "twintag/calib/aprilgrid.h"
@@ -160,6 +161,10 @@ int RunCalibrate(int argc, char** argv) {
                          "a view worse than this is rejected, px (1.0)");
   camera_cmd->add_option("--threads", detection.threads, "detection threads (default: all cores)");
   camera_cmd->add_flag("--no-grid-completion", no_completion, "only the tags the AprilTag library decodes");
+  int stability_subsets = 0;
+  camera_cmd->add_option("--stability", stability_subsets,
+                         "also recalibrate without 5 views, N random subsets + consecutive blocks (seed 1), "
+                         "and print how far fx, fy, cx, cy move");
   camera_cmd->add_flag("--quiet", quiet, "no progress or table");
   CLI::App* extrinsics_cmd = app.add_subcommand(
       "extrinsics",
@@ -264,12 +269,28 @@ int RunCalibrate(int argc, char** argv) {
     const std::vector<calib::BoardView> views = calib::DetectBoardViews(images, grid, detection);
     const calib::CameraCalibrationSummary summary = calib::CalibrateCamera(views, options);
     if (!quiet) PrintCameraSummary(summary, views, grid);
-    const nlohmann::json json = CameraSummaryJson(summary, views, grid);
+    nlohmann::json out_json = CameraSummaryJson(summary, views, grid);
+    if (stability_subsets > 0 && summary.status == calib::CalibrationStatus::kConverged) {
+      std::mt19937 rng(1);
+      constexpr int kLeaveOut = 5;
+      const calib::StabilitySummary st =
+          calib::LeaveOutStability(views, summary, options, kLeaveOut, stability_subsets, &rng);
+      std::printf(
+          "  leaving out %d views (%d calibrations): max change fx %.3f fy %.3f cx %.3f cy %.3f px "
+          "(rms %.3f %.3f %.3f %.3f)\n",
+          kLeaveOut, st.subsets, st.max_change_px[0], st.max_change_px[1], st.max_change_px[2],
+          st.max_change_px[3], st.rms_change_px[0], st.rms_change_px[1], st.rms_change_px[2],
+          st.rms_change_px[3]);
+      out_json["stability"] = {{"leave_out", kLeaveOut},
+                               {"calibrations", st.subsets},
+                               {"max_change_px", st.max_change_px},
+                               {"rms_change_px", st.rms_change_px}};
+    }
     if (!report_dir.empty()) {
       calib::WriteCalibrationReport(report_dir, views, grid, summary);
-      WriteStringAtomically(report_dir + "/summary.json", json.dump(1) + "\n");
+      WriteStringAtomically(report_dir + "/summary.json", out_json.dump(1) + "\n");
     }
-    if (!json_path.empty()) WriteStringAtomically(json_path, json.dump(1) + "\n");
+    if (!json_path.empty()) WriteStringAtomically(json_path, out_json.dump(1) + "\n");
     if (summary.status != calib::CalibrationStatus::kConverged) {
       throw JobError("no calibration: " + summary.message);
     }

@@ -10,3 +10,12 @@ if(TWINTAG_WITH_ROS)
   target_link_libraries(make_bag PRIVATE ROS1::bag opencv_core opencv_imgproc opencv_imgcodecs twintag_warnings)
   target_include_directories(make_bag SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()
+
+# twintag's aprilgrid corners against OpenCV's aruco ones (opencv_contrib).
+find_package(OpenCV 4 QUIET COMPONENTS aruco)
+if(TARGET opencv_aruco)
+  add_executable(calibration_bench src/calibration_bench.cc)
+  target_link_libraries(calibration_bench PRIVATE twintag::calib opencv_core opencv_imgcodecs opencv_calib3d opencv_aruco
+                                                  twintag_warnings)
+  target_include_directories(calibration_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+endif()

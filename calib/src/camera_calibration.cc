@@ -308,6 +308,7 @@ CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
       problem.SetManifold(d.data(), new ceres::SubsetManifold(5, {4}));
     ceres::Covariance::Options covariance_options;
     covariance_options.algorithm_type = ceres::DENSE_SVD;
+    covariance_options.null_space_rank = -1;  // A weak direction gets a large sigma, not an error.
     ceres::Covariance covariance(covariance_options);
     std::vector<std::pair<const double*, const double*>> blocks = {{k.data(), k.data()}};
     if (!distortion_fixed) blocks.emplace_back(d.data(), d.data());
@@ -334,6 +335,47 @@ CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
   for (int i = 0; i < 5; ++i) camera.distortion[i] = d[i];
   summary.status = CalibrationStatus::kConverged;
   return summary;
+}
+
+StabilitySummary LeaveOutStability(const std::vector<BoardView>& views, const CameraCalibrationSummary& full,
+                                   const CameraCalibrationOptions& options, int leave_out, int subsets,
+                                   std::mt19937* rng) {
+  StabilitySummary out;
+  std::vector<size_t> usable;
+  for (size_t v = 0; v < views.size() && v < full.views.size(); ++v) {
+    if (!full.views[v].rejected) usable.push_back(v);
+  }
+  if (full.status != CalibrationStatus::kConverged || static_cast<int>(usable.size()) <= leave_out + 3)
+    return out;
+  std::vector<std::vector<size_t>> left_out;
+  for (size_t start = 0; start + leave_out <= usable.size(); start += leave_out) {
+    left_out.emplace_back(usable.begin() + start, usable.begin() + start + leave_out);
+  }
+  for (int k = 0; k < subsets; ++k) {
+    std::vector<size_t> shuffled = usable;
+    std::shuffle(shuffled.begin(), shuffled.end(), *rng);
+    left_out.emplace_back(shuffled.begin(), shuffled.begin() + leave_out);
+  }
+  const std::array<double, 4> reference = {full.camera.fx, full.camera.fy, full.camera.cx, full.camera.cy};
+  std::array<double, 4> sum_sq{};
+  for (const std::vector<size_t>& drop : left_out) {
+    std::vector<BoardView> kept;
+    for (size_t v : usable) {
+      if (std::find(drop.begin(), drop.end(), v) == drop.end()) kept.push_back(views[v]);
+    }
+    const CameraCalibrationSummary s = CalibrateCamera(kept, options);
+    if (s.status != CalibrationStatus::kConverged) continue;
+    ++out.subsets;
+    const std::array<double, 4> value = {s.camera.fx, s.camera.fy, s.camera.cx, s.camera.cy};
+    for (int i = 0; i < 4; ++i) {
+      const double change = std::abs(value[i] - reference[i]);
+      out.max_change_px[i] = std::max(out.max_change_px[i], change);
+      sum_sq[i] += change * change;
+    }
+  }
+  for (int i = 0; i < 4; ++i)
+    out.rms_change_px[i] = out.subsets > 0 ? std::sqrt(sum_sq[i] / out.subsets) : 0.0;
+  return out;
 }
 
 }  // namespace twintag::calib

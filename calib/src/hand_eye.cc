@@ -302,6 +302,7 @@ HandEyeSummary CalibrateHandEye(const std::vector<BoardView>& views, const std::
     build(&problem);
     ceres::Covariance::Options covariance_options;
     covariance_options.algorithm_type = ceres::DENSE_SVD;
+    covariance_options.null_space_rank = -1;  // A weak direction gets a large sigma, not an error.
     ceres::Covariance covariance(covariance_options);
     const std::vector<std::pair<const double*, const double*>> blocks = {
         {camera_q.coeffs().data(), camera_q.coeffs().data()}, {camera_t.data(), camera_t.data()}};

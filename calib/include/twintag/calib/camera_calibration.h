@@ -5,6 +5,8 @@
 // and the intrinsics' standard deviations from the solution's covariance.
 
 #include <Eigen/Geometry>
+#include <array>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -58,5 +60,18 @@ struct CameraCalibrationSummary {
 
 CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
                                          const CameraCalibrationOptions& options);
+
+// How much fx, fy, cx, cy move when views are left out: the calibration is
+// repeated without `leave_out` views for `subsets` subsets drawn by `rng`
+// (plus consecutive blocks of views, the usual way a bad stretch of a
+// recording drops out). Views the full calibration rejected stay out.
+struct StabilitySummary {
+  int subsets = 0;                        // Calibrations run (converged ones counted).
+  std::array<double, 4> max_change_px{};  // fx, fy, cx, cy against the full calibration.
+  std::array<double, 4> rms_change_px{};
+};
+StabilitySummary LeaveOutStability(const std::vector<BoardView>& views, const CameraCalibrationSummary& full,
+                                   const CameraCalibrationOptions& options, int leave_out, int subsets,
+                                   std::mt19937* rng);
 
 }  // namespace twintag::calib

@@ -110,7 +110,8 @@ struct BoardDetector::Impl {
 
   // The tag's corners from the homography of its nearest known tags;
   // nullopt with fewer than two of them.
-  std::optional<Corners> Predict(int id, const std::map<int, Corners>& known) const {
+  std::optional<Corners> Predict(int id, const std::map<int, Corners>& known,
+                                 const std::vector<std::pair<int, Eigen::Vector2d>>& own = {}) const {
     const IdealPixels ideal(camera);
     const int row = id / grid.cols, col = id % grid.cols;
     std::vector<std::pair<int, int>> by_distance;  // (squared grid distance, id)
@@ -128,6 +129,16 @@ struct BoardDetector::Impl {
         const auto p = ideal.FromImage(known.at(other)[k]);
         if (!p) continue;
         const Eigen::Vector3d g = grid.CornerInGrid(other, k);
+        from.emplace_back(g.x(), g.y());
+        to.emplace_back(p->x(), p->y());
+      }
+    }
+    // The tag's own corners already placed weigh as much as a neighbour.
+    for (const auto& [k, pixel] : own) {
+      const auto p = ideal.FromImage(pixel);
+      if (!p) continue;
+      const Eigen::Vector3d g = grid.CornerInGrid(id, k);
+      for (int copy = 0; copy < 4; ++copy) {
         from.emplace_back(g.x(), g.y());
         to.emplace_back(p->x(), p->y());
       }
@@ -156,10 +167,16 @@ struct BoardDetector::Impl {
     for (int k = 0; k < 4; ++k) {
       Eigen::Vector2d& corner = (*corners)[k];
       x.max_shift_px = std::min(options.x_junction.max_shift_px, max_shift_cells * cell);
+      x.method = options.x_junction.method;
       XJunctionStatus status = RefineXJunction(image, x, &corner).status;
+      // The other estimator where the first one fails (the gradient one
+      // tolerates a poorer start and a junction in glare).
+      x.method = x.method == XJunctionMethod::kSaddle ? XJunctionMethod::kGradient : XJunctionMethod::kSaddle;
+      if (status != XJunctionStatus::kRefined) status = RefineXJunction(image, x, &corner).status;
       if (status == XJunctionStatus::kMovedTooFar) {
         constexpr double kRetryCells = 1.0;
         x.max_shift_px = std::min(2.0 * options.x_junction.max_shift_px, kRetryCells * cell);
+        x.method = XJunctionMethod::kGradient;
         status = RefineXJunction(image, x, &corner).status;
       }
       placed += status == XJunctionStatus::kRefined;
@@ -297,6 +314,26 @@ BoardDetection BoardDetector::Detect(const tagdb::GrayImage& image) const {
     // Three junctions and the code read right: the tag is there; the fourth
     // corner (often the board's outermost, in glare) is left out.
     constexpr int kMinJunctions = 3;
+    if (placed == kMinJunctions) {
+      // The unplaced corner predicted again with the three placed ones, then
+      // tried once more from there.
+      std::vector<std::pair<int, Eigen::Vector2d>> own;
+      for (int k = 0; k < 4; ++k) {
+        if (valid[k]) own.emplace_back(k, corners[k]);
+      }
+      const auto again_predicted = m.Predict(id, known, own);
+      for (int k = 0; k < 4; ++k) {
+        if (valid[k] || !again_predicted) continue;
+        corners[k] = (*again_predicted)[k];
+        Corners again = corners;
+        std::array<bool, 4> again_valid{};
+        if (m.PlaceOnXJunctions(image, &again, max_shift_cells, &again_valid) > 0 && again_valid[k]) {
+          corners[k] = again[k];
+          valid[k] = true;
+          ++placed;
+        }
+      }
+    }
     if (placed < kMinJunctions) {
       corners = start;
       placed = 0;

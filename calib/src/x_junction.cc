@@ -14,8 +14,62 @@ std::string XJunctionOptions::Check() const {
   return "";
 }
 
+namespace {
+// The saddle point of a quadratic surface fitted (Gaussian-weighted) to the
+// intensities around the junction; the fit itself smooths the noise.
+XJunctionSummary RefineSaddle(const tagdb::GrayImage& image, const XJunctionOptions& options,
+                              Eigen::Vector2d* pixel) {
+  XJunctionSummary summary;
+  const Eigen::Vector2d start = *pixel;
+  Eigen::Vector2d q = start;
+  const int reach = static_cast<int>(std::ceil(options.radius_px));
+  const double sigma = 0.5 * options.radius_px;
+  const uint8_t* data = image.data();
+  const int w = image.width;
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    summary.iterations = iteration + 1;
+    const int cx = static_cast<int>(std::lround(q.x())), cy = static_cast<int>(std::lround(q.y()));
+    if (cx - reach < 1 || cy - reach < 1 || cx + reach >= image.width - 1 || cy + reach >= image.height - 1) {
+      summary.status = XJunctionStatus::kOutside;
+      return summary;
+    }
+    Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
+    for (int y = cy - reach; y <= cy + reach; ++y) {
+      for (int x = cx - reach; x <= cx + reach; ++x) {
+        const double dx = x - q.x(), dy = y - q.y();
+        const double weight = std::exp(-(dx * dx + dy * dy) / (2.0 * sigma * sigma));
+        Eigen::Matrix<double, 6, 1> row;
+        row << dx * dx, dx * dy, dy * dy, dx, dy, 1.0;
+        ata += weight * row * row.transpose();
+        atb += weight * row * static_cast<double>(data[y * w + x]);
+      }
+    }
+    const Eigen::Matrix<double, 6, 1> c = ata.ldlt().solve(atb);
+    Eigen::Matrix2d h;
+    h << 2.0 * c[0], c[1], c[1], 2.0 * c[2];
+    if (!(h.determinant() < 0.0)) {
+      summary.status = XJunctionStatus::kNoStructure;
+      return summary;
+    }
+    const Eigen::Vector2d step = -h.inverse() * Eigen::Vector2d(c[3], c[4]);
+    q += step;
+    if ((q - start).norm() > options.max_shift_px) {
+      summary.status = XJunctionStatus::kMovedTooFar;
+      return summary;
+    }
+    if (step.norm() < options.converged_px) break;
+  }
+  summary.shift_px = (q - start).norm();
+  summary.status = XJunctionStatus::kRefined;
+  *pixel = q;
+  return summary;
+}
+}  // namespace
+
 XJunctionSummary RefineXJunction(const tagdb::GrayImage& image, const XJunctionOptions& options,
                                  Eigen::Vector2d* pixel) {
+  if (options.method == XJunctionMethod::kSaddle) return RefineSaddle(image, options, pixel);
   XJunctionSummary summary;
   const Eigen::Vector2d start = *pixel;
   Eigen::Vector2d q = start;

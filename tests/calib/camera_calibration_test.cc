@@ -16,10 +16,10 @@ namespace {
 // Named tolerances, near what the tests measure (printed by each).
 constexpr double kSyntheticFocalPx = 0.3;
 constexpr double kSyntheticCentrePx = 0.3;
-constexpr double kSyntheticRmsPx = 0.06;
-constexpr double kRealRmsPx = 0.22;            // Measured 0.211 on the 30 D435i frames.
-constexpr int kRealMinTags = 1010;             // Measured 1018 of 1080.
-constexpr double kRealLibraryRmsRatio = 0.85;  // X-junction rms / library-corner rms (measured 0.78).
+constexpr double kSyntheticRmsPx = 0.075;      // Measured 0.061 and 0.065.
+constexpr double kRealRmsPx = 0.20;            // Measured 0.1896 on the 30 D435i frames.
+constexpr int kRealMinTags = 1050;             // Measured 1057 of 1080.
+constexpr double kRealLibraryRmsRatio = 0.75;  // X-junction rms / edge-corner rms (measured 0.69).
 
 std::vector<BoardView> RenderedViews(const AprilGrid& grid, const CameraModel& camera) {
   const BoardDetector detector(grid, BoardDetectorOptions{});

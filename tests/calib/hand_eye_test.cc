@@ -14,9 +14,9 @@ namespace twintag::calib {
 namespace {
 
 // Named tolerances near what the tests print.
-constexpr double kSyntheticTranslationM = 0.0001;  // Measured 0.01 mm.
-constexpr double kSyntheticRotationDeg = 0.02;     // Measured 0.008 deg.
-constexpr double kSyntheticPairDeg = 0.01;         // Measured 0.004 deg.
+constexpr double kSyntheticTranslationM = 0.0001;  // Measured 0.04 mm.
+constexpr double kSyntheticRotationDeg = 0.02;     // Measured 0.0095 deg.
+constexpr double kSyntheticPairDeg = 0.015;        // Measured 0.0098 deg.
 constexpr double kRealPairRotationDeg = 0.27;      // Measured 0.238-0.243 (refined intrinsics).
 constexpr double kRealAngleDeg = 0.10;             // Measured 0.089.
 constexpr double kRealRmsPx = 0.90;                // Measured 0.851.

@@ -42,9 +42,9 @@ struct BoardDetectorOptions {
   // square; the window radius follows the tag's cell size.
   bool x_junctions = true;
   // The border is 2 cells and the corner square 3; the Gaussian weight
-  // (sigma = radius / 2) keeps the far pixels faint. 1.8 cells measured best
-  // on the D435i frames (docs/calibration.md).
-  double x_junction_radius_cells = 1.8;
+  // (sigma = radius / 2) keeps the far pixels faint. 1.2 cells measured best
+  // on the D435i frames with the saddle fit (docs/calibration.md).
+  double x_junction_radius_cells = 1.2;
   XJunctionOptions x_junction{6.0};  // radius_px is the upper bound.
   std::string Check() const;
 };

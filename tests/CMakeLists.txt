@@ -38,7 +38,7 @@ twintag_add_test(mapping_test
 
 twintag_add_test(tagdb_test
   SRCS tagdb/tag_database_test.cc tagdb/detector_test.cc tagdb/corner_refinement_test.cc
-       tagdb/template_fit_test.cc tagdb/apriltag_ros_export_test.cc
+       tagdb/template_fit_test.cc tagdb/apriltag_ros_export_test.cc tagdb/gray_image_test.cc
   LINK twintag::tagdb opencv_core opencv_imgproc opencv_imgcodecs Ceres::ceres yaml-cpp)
 
 # Small worlds for unit tests: a tiny room, scans and tag views synthesised

@@ -14,5 +14,6 @@ twintag_add_library(twintag_common
     src/trajectory.cc
     src/progress.cc
     src/files.cc
+    src/parallel.cc
   PUBLIC_LINK Eigen3::Eigen
-  PRIVATE_LINK yaml-cpp)
+  PRIVATE_LINK yaml-cpp Threads::Threads)

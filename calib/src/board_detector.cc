@@ -46,31 +46,6 @@ namespace {
 
 using Corners = std::array<Eigen::Vector2d, 4>;
 
-// Distorted image pixels <-> undistorted pixels, where a plane maps to the
-// image by a homography.
-class IdealPixels {
- public:
-  explicit IdealPixels(const CameraModel& camera)
-      : camera_(camera), active_(camera.fx > 0.0 && camera.fy > 0.0) {}
-  std::optional<Eigen::Vector2d> FromImage(const Eigen::Vector2d& px) const {
-    if (!active_) return px;
-    const auto n =
-        camera_.Undistort({(px.x() - camera_.cx) / camera_.fx, (px.y() - camera_.cy) / camera_.fy});
-    if (!n) return std::nullopt;
-    return Eigen::Vector2d(camera_.fx * n->x() + camera_.cx, camera_.fy * n->y() + camera_.cy);
-  }
-  Eigen::Vector2d ToImage(const Eigen::Vector2d& ideal) const {
-    if (!active_) return ideal;
-    const Eigen::Vector2d d =
-        camera_.Distort({(ideal.x() - camera_.cx) / camera_.fx, (ideal.y() - camera_.cy) / camera_.fy});
-    return {camera_.fx * d.x() + camera_.cx, camera_.fy * d.y() + camera_.cy};
-  }
-
- private:
-  const CameraModel& camera_;
-  bool active_;
-};
-
 Eigen::Vector2d Apply(const cv::Mat& h, const Eigen::Vector2d& p) {
   const double x = h.at<double>(0, 0) * p.x() + h.at<double>(0, 1) * p.y() + h.at<double>(0, 2);
   const double y = h.at<double>(1, 0) * p.x() + h.at<double>(1, 1) * p.y() + h.at<double>(1, 2);

@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
-#include <mutex>
-#include <thread>
+#include <memory>
 
 #include "twintag/common/errors.h"
+#include "twintag/common/parallel.h"
 #include "twintag/common/progress.h"
 #include "twintag/tagdb/gray_image.h"
 
@@ -40,38 +39,21 @@ std::vector<BoardView> DetectBoardViews(const std::vector<std::string>& files, c
   if (const std::string why = options.Check(); !why.empty()) throw std::invalid_argument(why);
   std::vector<BoardView> views(files.size());
   if (files.empty()) return views;
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int workers =
-      std::clamp(options.threads > 0 ? options.threads : hardware, 1, static_cast<int>(files.size()));
-  std::atomic<size_t> next{0};
   std::atomic<long> done{0};
-  std::mutex error_mutex;
-  std::exception_ptr error;
   Progress bar("detecting the grid", static_cast<long>(files.size()), options.progress);
-  auto work = [&]() {
-    try {
-      const BoardDetector detector(grid, options.board);
-      for (size_t i = next++; i < files.size(); i = next++) {
-        const tagdb::GrayImage image = tagdb::LoadGrayImage(files[i]);
-        views[i] = ToBoardView(detector.Detect(image), grid);
-        views[i].file = files[i];
-        views[i].width = image.width;
-        views[i].height = image.height;
-        ++done;
-      }
-    } catch (...) {
-      const std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next = files.size();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < workers; ++k) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  ParallelFor(files.size(), options.threads, [&]() -> std::function<void(size_t)> {
+    auto detector = std::make_shared<const BoardDetector>(grid, options.board);
+    return [&, detector](size_t i) {
+      const tagdb::GrayImage image = tagdb::LoadGrayImage(files[i]);
+      views[i] = ToBoardView(detector->Detect(image), grid);
+      views[i].file = files[i];
+      views[i].width = image.width;
+      views[i].height = image.height;
+      ++done;
+    };
+  });
   bar.Update(done);
   bar.Finish();
-  if (error) std::rethrow_exception(error);
   for (const BoardView& view : views) {
     if (view.width != views.front().width || view.height != views.front().height) {
       throw InputError({view.file, 0, ""}, "image is " + std::to_string(view.width) + " x " +

@@ -176,23 +176,27 @@ CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
     }
   }
 
-  ceres::Solver::Summary last;
-  for (int round = 0; round < options.max_rounds; ++round) {
-    ceres::Problem problem;
+  // Every inlier corner of every active view; the model's fixed coefficients.
+  auto build = [&](ceres::Problem* problem) {
     for (size_t v = 0; v < views.size(); ++v) {
       if (!active[v]) continue;
       for (size_t i = 0; i < views[v].corners.size(); ++i) {
         if (!inlier[v][i]) continue;
         const BoardCorner& c = views[v].corners[i];
-        problem.AddResidualBlock(GridCornerCost::Create(c.pixel, c.point_in_grid), nullptr, k.data(),
-                                 d.data(), poses[v].data());
+        problem->AddResidualBlock(GridCornerCost::Create(c.pixel, c.point_in_grid), nullptr, k.data(),
+                                  d.data(), poses[v].data());
       }
     }
     if (options.model == DistortionModel::kNone) {
-      problem.SetParameterBlockConstant(d.data());
+      problem->SetParameterBlockConstant(d.data());
     } else if (options.model == DistortionModel::kRadTan4) {
-      problem.SetManifold(d.data(), new ceres::SubsetManifold(5, {4}));
+      problem->SetManifold(d.data(), new ceres::SubsetManifold(5, {4}));
     }
+  };
+  ceres::Solver::Summary last;
+  for (int round = 0; round < options.max_rounds; ++round) {
+    ceres::Problem problem;
+    build(&problem);
     ceres::Solver::Options solver;
     solver.linear_solver_type = ceres::SPARSE_SCHUR;
     solver.max_num_iterations = 100;
@@ -293,19 +297,8 @@ CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
   summary.rms_px = std::sqrt(sum_sq / summary.corners_used);
   {
     ceres::Problem problem;
-    for (size_t v = 0; v < views.size(); ++v) {
-      if (!active[v]) continue;
-      for (size_t i = 0; i < views[v].corners.size(); ++i) {
-        if (!inlier[v][i]) continue;
-        const BoardCorner& c = views[v].corners[i];
-        problem.AddResidualBlock(GridCornerCost::Create(c.pixel, c.point_in_grid), nullptr, k.data(),
-                                 d.data(), poses[v].data());
-      }
-    }
+    build(&problem);
     const bool distortion_fixed = options.model == DistortionModel::kNone;
-    if (distortion_fixed) problem.SetParameterBlockConstant(d.data());
-    if (options.model == DistortionModel::kRadTan4)
-      problem.SetManifold(d.data(), new ceres::SubsetManifold(5, {4}));
     ceres::Covariance::Options covariance_options;
     covariance_options.algorithm_type = ceres::DENSE_SVD;
     covariance_options.null_space_rank = -1;  // A weak direction gets a large sigma, not an error.

@@ -40,6 +40,24 @@ std::optional<Eigen::Vector2d> CameraModel::Undistort(const Eigen::Vector2d& dis
   return std::nullopt;
 }
 
+IdealPixels::IdealPixels(const CameraModel& camera)
+    : camera_(camera), active_(camera.fx > 0.0 && camera.fy > 0.0) {}
+
+std::optional<Eigen::Vector2d> IdealPixels::FromImage(const Eigen::Vector2d& pixel) const {
+  if (!active_) return pixel;
+  const auto n =
+      camera_.Undistort({(pixel.x() - camera_.cx) / camera_.fx, (pixel.y() - camera_.cy) / camera_.fy});
+  if (!n) return std::nullopt;
+  return Eigen::Vector2d(camera_.fx * n->x() + camera_.cx, camera_.fy * n->y() + camera_.cy);
+}
+
+Eigen::Vector2d IdealPixels::ToImage(const Eigen::Vector2d& ideal) const {
+  if (!active_) return ideal;
+  const Eigen::Vector2d d =
+      camera_.Distort({(ideal.x() - camera_.cx) / camera_.fx, (ideal.y() - camera_.cy) / camera_.fy});
+  return {camera_.fx * d.x() + camera_.cx, camera_.fy * d.y() + camera_.cy};
+}
+
 std::optional<Eigen::Vector2d> CameraModel::Project(const Eigen::Vector3d& point_in_camera) const {
   if (!(point_in_camera.z() > 1e-9)) return std::nullopt;
   const Eigen::Vector2d normalized = point_in_camera.head<2>() / point_in_camera.z();

@@ -16,7 +16,8 @@ std::string CornerRefinementOptions::Check() const {
   if (!(min_contrast_dn > 0.0)) return "min_contrast_dn must be > 0";
   if (!(max_shift_px > 0.0)) return "max_shift_px must be > 0";
   if (bits_across < 3) return "bits_across must be >= 3";
-  if (border_cells < 1 || 2 * border_cells >= bits_across) return "border_cells must be in [1, bits_across / 2)";
+  if (border_cells < 1 || 2 * border_cells >= bits_across)
+    return "border_cells must be in [1, bits_across / 2)";
   return "";
 }
 
@@ -51,29 +52,6 @@ class Image {
   int width_, height_, stride_;
 };
 
-// Distorted pixels to undistorted ("ideal") pixels and back, so lines are
-// straight where they are fitted.
-class IdealPixels {
- public:
-  explicit IdealPixels(const CameraModel& camera) : camera_(camera), active_(camera.fx > 0.0 && camera.fy > 0.0) {}
-  std::optional<Eigen::Vector2d> FromImage(const Eigen::Vector2d& px) const {
-    if (!active_) return px;
-    const auto n = camera_.Undistort({(px.x() - camera_.cx) / camera_.fx, (px.y() - camera_.cy) / camera_.fy});
-    if (!n) return std::nullopt;
-    return Eigen::Vector2d(camera_.fx * n->x() + camera_.cx, camera_.fy * n->y() + camera_.cy);
-  }
-  Eigen::Vector2d ToImage(const Eigen::Vector2d& ideal) const {
-    if (!active_) return ideal;
-    const Eigen::Vector2d d =
-        camera_.Distort({(ideal.x() - camera_.cx) / camera_.fx, (ideal.y() - camera_.cy) / camera_.fy});
-    return {camera_.fx * d.x() + camera_.cx, camera_.fy * d.y() + camera_.cy};
-  }
-
- private:
-  const CameraModel& camera_;
-  bool active_;
-};
-
 struct Line {
   Eigen::Vector2d point, direction;
 };
@@ -82,8 +60,8 @@ struct Line {
 // it, normalised between the dark (inside) and light (outside) plateaus: for a
 // step at e the area over [-r, r] is r - e. Unlike a mid-level crossing this
 // is unbiased for pixel-integrated, blurred edges (any symmetric blur).
-std::optional<double> EdgeOffset(const Image& image, const Eigen::Vector2d& at, const Eigen::Vector2d& outward,
-                                 double half_width_px, double min_contrast) {
+std::optional<double> EdgeOffset(const Image& image, const Eigen::Vector2d& at,
+                                 const Eigen::Vector2d& outward, double half_width_px, double min_contrast) {
   const int n = static_cast<int>(std::floor(half_width_px / kProfileStepPx));
   std::vector<double> profile(2 * n + 1);
   for (int i = -n; i <= n; ++i) {
@@ -180,8 +158,8 @@ CornerRefinementSummary RefineTagCorners(const uint8_t* gray, int width, int hei
       if (outward.dot(0.5 * (from + to) - centre) < 0.0) outward = -outward;
       // Inside the border stays within its black cells, outside within the
       // white ring.
-      const double half_width =
-          std::clamp(0.45 * options.border_cells * length / options.bits_across, 1.0, 4.0 * options.border_cells);
+      const double half_width = std::clamp(0.45 * options.border_cells * length / options.bits_across, 1.0,
+                                           4.0 * options.border_cells);
       std::vector<Eigen::Vector2d> points;
       for (double t = options.corner_margin * length; t <= (1.0 - options.corner_margin) * length;
            t += options.sample_step_px) {
@@ -210,7 +188,8 @@ CornerRefinementSummary RefineTagCorners(const uint8_t* gray, int width, int hei
       corners[k] = ideal.ToImage(*corner);
     }
   }
-  for (int k = 0; k < 4; ++k) summary.max_shift_px = std::max(summary.max_shift_px, (corners[k] - start[k]).norm());
+  for (int k = 0; k < 4; ++k)
+    summary.max_shift_px = std::max(summary.max_shift_px, (corners[k] - start[k]).norm());
   if (!(summary.max_shift_px <= options.max_shift_px)) {
     summary.status = CornerRefinementStatus::kRejected;
     return summary;

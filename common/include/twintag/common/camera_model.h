@@ -35,6 +35,20 @@ struct CameraModel {
   std::string Validate() const;
 };
 
+// Distorted image pixels <-> undistorted ("ideal") pixels of the same
+// camera matrix, where straight lines stay straight and a plane maps by a
+// homography. A camera with fx = 0 (none given) leaves pixels as they are.
+class IdealPixels {
+ public:
+  explicit IdealPixels(const CameraModel& camera);
+  std::optional<Eigen::Vector2d> FromImage(const Eigen::Vector2d& pixel) const;  // nullopt: no convergence.
+  Eigen::Vector2d ToImage(const Eigen::Vector2d& ideal) const;
+
+ private:
+  const CameraModel& camera_;
+  bool active_;
+};
+
 // The ROS camera_calibration YAML (image_width, image_height, camera_name,
 // camera_matrix, distortion_model: plumb_bob, distortion_coefficients, and
 // optionally rectification_matrix / projection_matrix). Throws InputError.

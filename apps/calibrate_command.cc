@@ -21,14 +21,9 @@ namespace {
 // Tags the calibrated camera says were in view and were not found.
 std::string MissedTags(const calib::CameraCalibrationSummary& s, const std::vector<calib::BoardView>& views,
                        const calib::AprilGrid& grid, size_t v, int* in_view) {
-  *in_view = 0;
-  if (s.status != calib::CalibrationStatus::kConverged || s.views[v].rejected) return "";
-  const calib::ViewCoverage coverage =
-      calib::CheckViewCoverage(views[v], grid, s.camera, s.views[v].camera_from_grid);
+  const calib::ViewCoverage coverage = calib::CalibratedViewCoverage(s, views, grid, v);
   *in_view = coverage.tags_in_view;
-  std::string missed;
-  for (int id : coverage.missed_tags) missed += (missed.empty() ? "" : " ") + std::to_string(id);
-  return missed;
+  return calib::TagIdList(coverage.missed_tags);
 }
 
 void PrintCameraSummary(const calib::CameraCalibrationSummary& s, const std::vector<calib::BoardView>& views,

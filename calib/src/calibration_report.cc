@@ -43,6 +43,18 @@ ViewCoverage CheckViewCoverage(const BoardView& view, const AprilGrid& grid, con
   return out;
 }
 
+ViewCoverage CalibratedViewCoverage(const CameraCalibrationSummary& summary,
+                                    const std::vector<BoardView>& views, const AprilGrid& grid, size_t v) {
+  if (summary.status != CalibrationStatus::kConverged || summary.views[v].rejected) return ViewCoverage{};
+  return CheckViewCoverage(views[v], grid, summary.camera, summary.views[v].camera_from_grid);
+}
+
+std::string TagIdList(const std::vector<int>& ids) {
+  std::string out;
+  for (int id : ids) out += (out.empty() ? "" : " ") + std::to_string(id);
+  return out;
+}
+
 void WriteCoveragePicture(const std::string& png_path, const std::vector<BoardView>& views,
                           const CameraCalibrationSummary& summary) {
   const int width = summary.camera.width > 0 ? summary.camera.width : (views.empty() ? 640 : views[0].width);
@@ -78,16 +90,10 @@ void WriteCalibrationReport(const std::string& dir, const std::vector<BoardView>
     char line[1024];
     for (size_t v = 0; v < summary.views.size() && v < views.size(); ++v) {
       const ViewResidual& r = summary.views[v];
-      std::string missed;
-      int in_view = 0;
-      if (!r.rejected && summary.status == CalibrationStatus::kConverged) {
-        const ViewCoverage coverage = CheckViewCoverage(views[v], grid, summary.camera, r.camera_from_grid);
-        in_view = coverage.tags_in_view;
-        for (int id : coverage.missed_tags) missed += (missed.empty() ? "" : " ") + std::to_string(id);
-      }
+      const ViewCoverage coverage = CalibratedViewCoverage(summary, views, grid, v);
       std::snprintf(line, sizeof(line), "%s,%d,%d,%s,%d,%d,%.4f,%.4f,%d,\"%s\"\n", r.file.c_str(),
-                    views[v].tags_found, in_view, missed.c_str(), r.corners, r.used, r.rms_px, r.max_px,
-                    r.rejected ? 1 : 0, r.why.c_str());
+                    views[v].tags_found, coverage.tags_in_view, TagIdList(coverage.missed_tags).c_str(),
+                    r.corners, r.used, r.rms_px, r.max_px, r.rejected ? 1 : 0, r.why.c_str());
       out << line;
     }
   });

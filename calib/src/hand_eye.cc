@@ -8,6 +8,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/core/eigen.hpp>
+#include <optional>
 #include <stdexcept>
 
 #include "twintag/common/angles.h"
@@ -76,6 +77,37 @@ struct RigCornerCost {
   Eigen::Vector2d pixel_;
 };
 
+// The view's board pose by PnP with `camera`: IPPE then Levenberg-Marquardt,
+// or LM alone from `start`; nullopt if PnP fails.
+std::optional<Eigen::Isometry3d> BoardPose(const BoardView& view, const CameraModel& camera,
+                                           const Eigen::Isometry3d* start = nullptr) {
+  const cv::Mat k = (cv::Mat_<double>(3, 3) << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
+  cv::Mat d(1, 5, CV_64F);
+  for (int i = 0; i < 5; ++i) d.at<double>(i) = camera.distortion[i];
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  for (const BoardCorner& c : view.corners) {
+    object.emplace_back(c.point_in_grid.x(), c.point_in_grid.y(), c.point_in_grid.z());
+    image.emplace_back(c.pixel.x(), c.pixel.y());
+  }
+  cv::Mat rvec, tvec, r;
+  if (start == nullptr) {
+    if (!cv::solvePnP(object, image, k, d, rvec, tvec, false, cv::SOLVEPNP_IPPE)) return std::nullopt;
+  } else {
+    cv::eigen2cv(Eigen::Matrix3d(start->linear()), r);
+    cv::Rodrigues(r, rvec);
+    cv::eigen2cv(Eigen::Vector3d(start->translation()), tvec);
+  }
+  cv::solvePnPRefineLM(object, image, k, d, rvec, tvec);
+  cv::Rodrigues(rvec, r);
+  Eigen::Matrix3d rotation;
+  cv::cv2eigen(r, rotation);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = rotation;
+  pose.translation() = Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+  return pose;
+}
+
 double AngleDeg(const Eigen::Matrix3d& r) { return DegFromRad(Eigen::AngleAxisd(r).angle()); }
 
 Eigen::Quaterniond MeanRotation(const std::vector<Eigen::Quaterniond>& qs) {
@@ -107,10 +139,6 @@ HandEyeSummary CalibrateHandEye(const std::vector<BoardView>& views, const std::
   if (views.size() != view_times.size()) throw std::invalid_argument("one time per view");
   HandEyeSummary summary;
   summary.views.resize(views.size());
-  cv::Mat k = (cv::Mat_<double>(3, 3) << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
-  cv::Mat d(1, 5, CV_64F);
-  for (int i = 0; i < 5; ++i) d.at<double>(i) = camera.distortion[i];
-
   std::vector<size_t> used;
   std::vector<Eigen::Isometry3d> camera_from_grid(views.size()), target_from_base(views.size());
   for (size_t v = 0; v < views.size(); ++v) {
@@ -137,25 +165,12 @@ HandEyeSummary CalibrateHandEye(const std::vector<BoardView>& views, const std::
       world_from_target_now = *target;
     }
     target_from_base[v] = world_from_target_now.inverse() * *base;
-    std::vector<cv::Point3d> object;
-    std::vector<cv::Point2d> image;
-    for (const BoardCorner& c : views[v].corners) {
-      object.emplace_back(c.point_in_grid.x(), c.point_in_grid.y(), c.point_in_grid.z());
-      image.emplace_back(c.pixel.x(), c.pixel.y());
-    }
-    cv::Mat rvec, tvec;
-    if (!cv::solvePnP(object, image, k, d, rvec, tvec, false, cv::SOLVEPNP_IPPE)) {
+    const auto pose = BoardPose(views[v], camera);
+    if (!pose) {
       out.why = "no board pose (PnP failed)";
       continue;
     }
-    cv::solvePnPRefineLM(object, image, k, d, rvec, tvec);
-    cv::Mat r;
-    cv::Rodrigues(rvec, r);
-    Eigen::Matrix3d rotation;
-    cv::cv2eigen(r, rotation);
-    camera_from_grid[v].linear() = rotation;
-    camera_from_grid[v].translation() =
-        Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+    camera_from_grid[v] = *pose;
     double sum_sq = 0.0;
     for (const BoardCorner& c : views[v].corners) {
       const auto p = camera.Project(camera_from_grid[v] * c.point_in_grid);
@@ -322,28 +337,9 @@ HandEyeSummary CalibrateHandEye(const std::vector<BoardView>& views, const std::
 
   // With refined intrinsics the board's own poses are recomputed with them.
   if (options.refine_intrinsics) {
-    cv::Mat k2 =
-        (cv::Mat_<double>(3, 3) << intrinsics[0], 0, intrinsics[2], 0, intrinsics[1], intrinsics[3], 0, 0, 1);
-    cv::Mat d2(1, 5, CV_64F);
-    for (int i = 0; i < 5; ++i) d2.at<double>(i) = distortion[i];
     for (size_t v : used) {
-      std::vector<cv::Point3d> object;
-      std::vector<cv::Point2d> image;
-      for (const BoardCorner& c : views[v].corners) {
-        object.emplace_back(c.point_in_grid.x(), c.point_in_grid.y(), c.point_in_grid.z());
-        image.emplace_back(c.pixel.x(), c.pixel.y());
-      }
-      cv::Mat rvec, tvec, r;
-      Eigen::Matrix3d rotation;
-      cv::eigen2cv(Eigen::Matrix3d(camera_from_grid[v].linear()), r);
-      cv::Rodrigues(r, rvec);
-      cv::eigen2cv(Eigen::Vector3d(camera_from_grid[v].translation()), tvec);
-      cv::solvePnPRefineLM(object, image, k2, d2, rvec, tvec);
-      cv::Rodrigues(rvec, r);
-      cv::cv2eigen(r, rotation);
-      camera_from_grid[v].linear() = rotation;
-      camera_from_grid[v].translation() =
-          Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+      if (const auto pose = BoardPose(views[v], summary.camera, &camera_from_grid[v]))
+        camera_from_grid[v] = *pose;
     }
   }
 

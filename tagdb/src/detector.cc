@@ -77,8 +77,7 @@ TagDetector::TagDetector(const DetectorOptions& options, const CameraModel& came
   impl_->refinement.bits_across = impl_->family->width_at_border();
   impl_->refinement.border_cells = impl_->family->border_cells();
   impl_->detector = apriltag_detector_create();
-  apriltag_detector_add_family_bits(impl_->detector, impl_->family->native(),
-                                    options.max_hamming);
+  apriltag_detector_add_family_bits(impl_->detector, impl_->family->native(), options.max_hamming);
   impl_->detector->quad_decimate = static_cast<float>(options.decimate);
   impl_->detector->quad_sigma = static_cast<float>(options.blur_sigma);
   impl_->detector->refine_edges = options.refine_edges;

@@ -20,6 +20,13 @@ struct ViewCoverage {
 ViewCoverage CheckViewCoverage(const BoardView& view, const AprilGrid& grid, const CameraModel& camera,
                                const Eigen::Isometry3d& camera_from_grid, double margin_px = 3.0);
 
+// The same for view v of a calibration: its pose and camera; zero tags in
+// view for a rejected view or a calibration that did not converge.
+ViewCoverage CalibratedViewCoverage(const CameraCalibrationSummary& summary,
+                                    const std::vector<BoardView>& views, const AprilGrid& grid, size_t v);
+// "3 17 35": tag ids as a space-separated list.
+std::string TagIdList(const std::vector<int>& ids);
+
 // `dir` is created; every file is written atomically.
 void WriteCalibrationReport(const std::string& dir, const std::vector<BoardView>& views,
                             const AprilGrid& grid, const CameraCalibrationSummary& summary);

@@ -33,7 +33,9 @@ int RunEval(int argc, char** argv) {
       ->check(CLI::IsMember({"none", "se2"}));
   ate->add_option("--json", ate_json, "also write the result as JSON to this file");
   CLI::App* map = app.add_subcommand(
-      "map", "a built map against the simulator's truth map: occupied-cell precision and recall");
+      "map",
+      "a built map against the simulator's truth map: occupied-cell precision and recall, free cells "
+      "inside obstacles or beyond the outer walls");
   std::string map_dir, dataset_dir, map_json;
   mapping::MapComparisonOptions map_options;
   map->add_option("mapdir", map_dir, "map folder written by twintag map (map.yaml, trajectory.tum)")
@@ -104,12 +106,17 @@ int RunEval(int argc, char** argv) {
                   c.map_near_truth, c.map_occupied);
       std::printf("recall    %.4f (%ld of %ld true wall cells the scans hit are in the map)\n", c.recall,
                   c.truth_in_map, c.truth_observed);
-      char json[400];
+      std::printf(
+          "free      %ld cells; %ld inside an obstacle, %ld beyond the outer walls (farther than the "
+          "tolerance from the true free space)\n",
+          c.map_free, c.free_inside_obstacles, c.free_beyond_walls);
+      char json[512];
       std::snprintf(json, sizeof(json),
                     "{\"tolerance_m\": %.3f, \"precision\": %.6f, \"recall\": %.6f, \"map_occupied\": %ld, "
-                    "\"truth_observed\": %ld, \"trajectory_ate_m\": %.6f}",
+                    "\"truth_observed\": %ld, \"map_free\": %ld, \"free_inside_obstacles\": %ld, "
+                    "\"free_beyond_walls\": %ld, \"trajectory_ate_m\": %.6f}",
                     map_options.tolerance_m, c.precision, c.recall, c.map_occupied, c.truth_observed,
-                    fit.rmse_m);
+                    c.map_free, c.free_inside_obstacles, c.free_beyond_walls, fit.rmse_m);
       std::printf("%s\n", json);
       if (!map_json.empty()) WriteStringAtomically(map_json, std::string(json) + "\n");
       return kExitOk;

@@ -16,7 +16,7 @@ int RunMap(int argc, char** argv) {
   bool quiet = false;
   app.add_option("dataset", dataset_dir, "dataset folder")->required();
   app.add_option("--out", out, "map folder to write")->required();
-  app.add_option("--resolution", export_options.resolution_m, "map resolution, m (default 0.05)");
+  app.add_option("--resolution", export_options.occupancy.resolution_m, "map resolution, m (default 0.05)");
   app.add_option("--options", options_file, "YAML file overriding the map builder's defaults");
   app.add_flag("--overwrite", export_options.overwrite, "replace an existing output folder");
   app.add_flag("--quiet", quiet, "no progress output");
@@ -46,9 +46,14 @@ int RunMap(int argc, char** argv) {
       std::printf("  robustness study: %d wrong closures injected, %d of them rejected\n", s.injected_wrong,
                   s.injected_wrong_rejected);
     }
-    std::printf("  map %d x %d cells at %.3f m (%ld occupied, %ld free), octree %.1f MB, export %.1f s\n",
-                exported.width, exported.height, export_options.resolution_m, exported.occupied_cells,
-                exported.free_cells, exported.octree_memory_mb, exported.seconds);
+    const mapping::OccupancyIntegrationSummary& o = exported.occupancy;
+    std::printf(
+        "  map %d x %d cells at %.3f m (%ld occupied, %ld free) from %d scans, octree %.1f MB, export %.1f "
+        "s\n",
+        exported.width, exported.height, export_options.occupancy.resolution_m, o.occupied_cells,
+        o.free_cells, o.scans_inserted, exported.octree_memory_mb, exported.seconds);
+    std::printf("  no-return rays: %ld, %ld of them stopped at an occupied cell\n", o.no_return_rays,
+                o.no_return_rays_stopped);
     std::printf("wrote:\n  %s/trajectory.tum\n  %s/map.yaml\n  %s/map.pgm\n  %s/map.bt\n  %s/map.png\n",
                 out.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str());
     return kExitOk;

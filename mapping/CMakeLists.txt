@@ -9,6 +9,7 @@ twintag_add_library(twintag_mapping
     src/relations.cc
     src/scan_preprocessing.cc
     src/probability_grid.cc
+    src/occupancy_integration.cc
     src/correlative_scan_matcher.cc
     src/ceres_scan_matcher.cc
     src/fast_correlative_matcher.cc

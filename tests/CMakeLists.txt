@@ -33,7 +33,7 @@ twintag_add_test(mapping_e2e_test
 
 twintag_add_test(mapping_test
   SRCS mapping/map_io_test.cc mapping/carmen_import_test.cc mapping/relations_test.cc
-       mapping/scan_matching_test.cc mapping/pose_graph_test.cc
+       mapping/scan_matching_test.cc mapping/pose_graph_test.cc mapping/free_space_test.cc
   LINK twintag::mapping ZLIB::ZLIB)
 
 twintag_add_test(tagdb_test

@@ -1,6 +1,7 @@
 #include "twintag/mapping/map_comparison.h"
 
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "twintag/common/errors.h"
@@ -9,18 +10,42 @@ namespace twintag::mapping {
 
 namespace {
 
-// Whether an occupied cell of `grid` lies within `radius_cells` of `point`.
-bool OccupiedNear(const OccupancyGrid& grid, const Eigen::Vector2d& point, double radius_m) {
+// Whether a cell of `grid` for which is(col, row) holds lies within
+// `radius_m` of `point`.
+template <typename Predicate>
+bool CellNear(const OccupancyGrid& grid, const Eigen::Vector2d& point, double radius_m, Predicate is) {
   const Eigen::Vector2i center = grid.CellOf(point);
   const int r = static_cast<int>(std::ceil(radius_m / grid.resolution()));
   for (int dy = -r; dy <= r; ++dy) {
     for (int dx = -r; dx <= r; ++dx) {
       const int col = center.x() + dx, row = center.y() + dy;
-      if (!grid.InBounds(col, row) || !grid.IsOccupied(col, row)) continue;
+      if (!grid.InBounds(col, row) || !is(grid, col, row)) continue;
       if ((grid.CenterOf(col, row) - point).norm() <= radius_m + 0.5 * grid.resolution()) return true;
     }
   }
   return false;
+}
+
+bool OccupiedNear(const OccupancyGrid& grid, const Eigen::Vector2d& point, double radius_m) {
+  return CellNear(grid, point, radius_m,
+                  [](const OccupancyGrid& g, int col, int row) { return g.IsOccupied(col, row); });
+}
+
+// The reference's free cells and the wall cells bordering them: a surface on
+// a cell edge marks the cells on both sides, so the free cells alone stop a
+// cell short of it.
+std::vector<char> FreeSpaceOrItsBorder(const OccupancyGrid& truth) {
+  std::vector<char> mask(static_cast<size_t>(truth.width()) * truth.height(), 0);
+  for (int row = 0; row < truth.height(); ++row) {
+    for (int col = 0; col < truth.width(); ++col) {
+      bool touches = truth.IsFree(col, row);
+      for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        touches = touches || (truth.InBounds(col + dx, row + dy) && truth.IsFree(col + dx, row + dy));
+      }
+      mask[static_cast<size_t>(row) * truth.width() + col] = touches;
+    }
+  }
+  return mask;
 }
 
 }  // namespace
@@ -37,8 +62,24 @@ MapComparison CompareMaps(const OccupancyGrid& map, const OccupancyGrid& truth, 
     throw InputError({"", 0, "tolerance"}, problem);
   MapComparison c;
   const Pose2 map_from_truth = truth_from_map.inverse();
+  const std::vector<char> free_space = FreeSpaceOrItsBorder(truth);
+  const auto near_free_space = [&](const OccupancyGrid& g, int col, int row) {
+    return free_space[static_cast<size_t>(row) * g.width() + col] != 0;
+  };
   for (int row = 0; row < map.height(); ++row) {
     for (int col = 0; col < map.width(); ++col) {
+      if (map.IsFree(col, row)) {
+        // Free space the planner may drive into: it must lie in the
+        // reference's free space (reachable from the robot's path).
+        ++c.map_free;
+        const Eigen::Vector2d point = truth_from_map * map.CenterOf(col, row);
+        if (CellNear(truth, point, options.tolerance_m, near_free_space)) continue;
+        const Eigen::Vector2i cell = truth.CellOf(point);
+        const bool in_obstacle = truth.InBounds(cell.x(), cell.y()) && truth.IsOccupied(cell.x(), cell.y());
+        ++(in_obstacle ? c.free_inside_obstacles : c.free_beyond_walls);
+
+        continue;
+      }
       if (!map.IsOccupied(col, row)) continue;
       ++c.map_occupied;
       c.map_near_truth += OccupiedNear(truth, truth_from_map * map.CenterOf(col, row), options.tolerance_m);

@@ -15,17 +15,13 @@
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/errors.h"
 #include "twintag/mapping/map_io.h"
+#include "twintag/mapping/occupancy_integration.h"
 
 namespace twintag::mapping {
 
 namespace fs = std::filesystem;
 
-std::string MapExportOptions::Check() const {
-  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) return "resolution must be positive";
-  if (!(max_range_m > 0.0)) return "max_range must be positive";
-  if (!(insert_min_distance_m >= 0.0) || !(insert_min_angle_rad >= 0.0)) return "motion filter must be >= 0";
-  return "";
-}
+std::string MapExportOptions::Check() const { return occupancy.Check(); }
 
 namespace {
 
@@ -69,66 +65,30 @@ MapExportSummary WriteMapFolder(const std::string& out_dir, const Dataset& datas
   const auto start = std::chrono::steady_clock::now();
   MapExportSummary summary;
   const LaserSpec& laser = dataset.info.laser;
-  const double z = laser.height_m;
-  // Keep the slice's voxels centred on the laser plane.
-  const double slice_z = (std::floor(z / options.resolution_m) + 0.5) * options.resolution_m;
+  const OccupancyGrid grid = IntegrateScans(result.trajectory, result.scans, laser.base_from_laser,
+                                            options.occupancy, &summary.occupancy);
+  summary.width = grid.width();
+  summary.height = grid.height();
 
-  octomap::OcTree tree(options.resolution_m);
-  Pose2 last_inserted;
-  bool any = false;
-  for (size_t i = 0; i < result.trajectory.size(); ++i) {
-    const Pose2& map_from_base = result.trajectory[i].pose;
-    const Pose2 since = last_inserted.inverse() * map_from_base;
-    if (any && std::hypot(since.x, since.y) < options.insert_min_distance_m &&
-        std::abs(since.yaw) < options.insert_min_angle_rad && i + 1 != result.trajectory.size()) {
-      continue;
+  // The OctoMap holds the same cells, one voxel thick at the laser height
+  // (voxels centred on the scan plane): the two files never disagree.
+  const double r = options.occupancy.resolution_m;
+  const double slice_z = (std::floor(laser.height_m / r) + 0.5) * r;
+  octomap::OcTree tree(r);
+  const float occupied_log_odds = tree.getClampingThresMaxLog();
+  const float free_log_odds = tree.getClampingThresMinLog();
+  for (int row = 0; row < grid.height(); ++row) {
+    for (int col = 0; col < grid.width(); ++col) {
+      const int8_t v = grid.at(col, row);
+      if (v == kUnknown) continue;
+      const Eigen::Vector2d center = grid.CenterOf(col, row);
+      tree.setNodeValue(octomap::point3d(static_cast<float>(center.x()), static_cast<float>(center.y()),
+                                         static_cast<float>(slice_z)),
+                        v == kOccupied ? occupied_log_odds : free_log_odds, /*lazy_eval=*/true);
     }
-    last_inserted = map_from_base;
-    any = true;
-    const FilteredScan& scan = result.scans[i];
-    const Eigen::Vector2d sensor = map_from_base * laser.base_from_laser.translation();
-    const octomap::point3d origin(static_cast<float>(sensor.x()), static_cast<float>(sensor.y()),
-                                  static_cast<float>(slice_z));
-    octomap::Pointcloud cloud;
-    for (const auto& p : scan.hits_in_base) {
-      const Eigen::Vector2d q = map_from_base * p.cast<double>();
-      cloud.push_back(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(slice_z));
-    }
-    tree.insertPointCloud(cloud, origin, options.max_range_m, /*lazy_eval=*/true);
-    // No-return beams: free space along them, no endpoint.
-    for (const auto& p : scan.misses_in_base) {
-      const Eigen::Vector2d q = map_from_base * p.cast<double>();
-      tree.insertRay(
-          origin,
-          octomap::point3d(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(slice_z)),
-          options.max_range_m, /*lazy_eval=*/true);
-    }
-    ++summary.scans_inserted;
   }
   tree.updateInnerOccupancy();
   summary.octree_memory_mb = tree.memoryUsage() / 1e6;
-
-  // The 2D grid is the OctoMap's slice at the laser height.
-  double min_x, min_y, min_z, max_x, max_y, max_z;
-  tree.getMetricMin(min_x, min_y, min_z);
-  tree.getMetricMax(max_x, max_y, max_z);
-  const double r = options.resolution_m;
-  const double origin_x = std::floor(min_x / r) * r, origin_y = std::floor(min_y / r) * r;
-  const int width = std::max(1, static_cast<int>(std::ceil((max_x - origin_x) / r)));
-  const int height = std::max(1, static_cast<int>(std::ceil((max_y - origin_y) / r)));
-  OccupancyGrid grid(width, height, r, Pose2(origin_x, origin_y, 0.0));
-  for (int row = 0; row < height; ++row) {
-    for (int col = 0; col < width; ++col) {
-      const octomap::OcTreeNode* node =
-          tree.search(origin_x + (col + 0.5) * r, origin_y + (row + 0.5) * r, slice_z);
-      if (!node) continue;
-      const bool occupied = tree.isNodeOccupied(node);
-      grid.set(col, row, occupied ? kOccupied : kFree);
-      ++(occupied ? summary.occupied_cells : summary.free_cells);
-    }
-  }
-  summary.width = width;
-  summary.height = height;
 
   AtomicDirectory out(out_dir, options.overwrite);
   const fs::path staging(out.staging_path());

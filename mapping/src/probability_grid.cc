@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "ray_walk.h"
+
 namespace twintag::mapping {
 
 namespace {
@@ -100,6 +102,18 @@ void ProbabilityGrid::Update(const Eigen::Vector2i& cell, float delta) {
   }
 }
 
+bool ProbabilityGrid::HoldsHit(const Eigen::Vector2i& cell) const {
+  const float l = log_odds_[IndexOf(cell)];
+  return !std::isnan(l) && l > 0.0f;
+}
+
+void ProbabilityGrid::Miss(const Eigen::Vector2i& cell) {
+  // A pass-through never turns a cell with evidence of a hit into free
+  // space: grazing beams would dot the walls they run along.
+  if (HoldsHit(cell)) return;
+  Update(cell, miss_log_odds_);
+}
+
 void ProbabilityGrid::InsertScan(const std::vector<Eigen::Vector2f>& hits_in_map,
                                  const std::vector<Eigen::Vector2f>& misses_in_map,
                                  const Eigen::Vector2f& sensor_in_map) {
@@ -111,29 +125,22 @@ void ProbabilityGrid::InsertScan(const std::vector<Eigen::Vector2f>& hits_in_map
   // Hits first, so a cell that is both a return and on another beam's path
   // counts as a hit for this scan.
   for (const auto& p : hits_in_map) Update(CellOf(p), hit_log_odds_);
-  auto trace = [&](const Eigen::Vector2i& end) {
-    // Bresenham from the sensor to (excluding) the end cell.
-    Eigen::Vector2i c = origin;
-    const int dx = std::abs(end.x() - c.x()), dy = -std::abs(end.y() - c.y());
-    const int sx = c.x() < end.x() ? 1 : -1, sy = c.y() < end.y() ? 1 : -1;
-    int error = dx + dy;
-    while (c != end) {
-      Update(c, miss_log_odds_);
-      const int e2 = 2 * error;
-      if (e2 >= dy) {
-        error += dy;
-        c.x() += sx;
-      }
-      if (e2 <= dx) {
-        error += dx;
-        c.y() += sy;
-      }
-    }
+  const auto miss = [&](const Eigen::Vector2i& cell) {
+    Miss(cell);
+    return true;
   };
-  for (const auto& p : hits_in_map) trace(CellOf(p));
+  for (const auto& p : hits_in_map)
+    internal::WalkRay(origin, CellOf(p), internal::Connectivity::kEight, miss);
+  // A no-return ray stops at the first cell the submap holds occupied: a
+  // dropout says nothing about what lies behind a wall.
+  const auto miss_until_wall = [&](const Eigen::Vector2i& cell) {
+    if (HoldsHit(cell)) return false;
+    Miss(cell);
+    return true;
+  };
   for (const auto& p : misses_in_map) {
-    trace(CellOf(p));
-    Update(CellOf(p), miss_log_odds_);
+    if (internal::WalkRay(origin, CellOf(p), internal::Connectivity::kFour, miss_until_wall))
+      miss_until_wall(CellOf(p));
   }
 }
 

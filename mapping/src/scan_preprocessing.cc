@@ -5,6 +5,8 @@
 #include <pcl/point_types.h>
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 namespace twintag::mapping {
 
@@ -15,6 +17,8 @@ std::string ScanFilterOptions::Check() const {
   if (!(missing_data_ray_length_m >= 0.0) || !std::isfinite(missing_data_ray_length_m)) {
     return "missing_data_ray_length must be >= 0";
   }
+  if (dropout_max_run_beams < 0) return "dropout_max_run_beams must be >= 0";
+  if (!(dropout_margin_m >= 0.0) || !std::isfinite(dropout_margin_m)) return "dropout_margin must be >= 0";
   return "";
 }
 
@@ -23,27 +27,53 @@ FilteredScan FilterScan(const Scan& scan, const LaserSpec& laser, const ScanFilt
   out.t = scan.t;
   const double max_range = std::min(options.max_range_m, laser.range_max_m);
   const double min_range = std::max(options.min_range_m, laser.range_min_m);
+  const int n = static_cast<int>(scan.ranges_m.size());
+  enum class Beam : uint8_t { kReturn, kNoReturn, kInvalid };
+  std::vector<Beam> kind(n);
+  for (int i = 0; i < n; ++i) {
+    const float r = scan.ranges_m[i];
+    kind[i] = (std::isnan(r) || r < min_range)   ? Beam::kInvalid
+              : (std::isinf(r) || r > max_range) ? Beam::kNoReturn
+                                                 : Beam::kReturn;
+  }
+  // How far each no-return ray clears, run by run. A short run of dropouts
+  // between two returns is a dark spot on the surface its neighbours hit:
+  // it clears only up to the nearer of them.
+  std::vector<double> clear_length(n, std::min(max_range, options.missing_data_ray_length_m));
+  for (int first = 0; first < n;) {
+    if (kind[first] != Beam::kNoReturn) {
+      ++first;
+      continue;
+    }
+    int last = first;
+    while (last + 1 < n && kind[last + 1] == Beam::kNoReturn) ++last;
+    if (last - first + 1 <= options.dropout_max_run_beams && first > 0 && last + 1 < n &&
+        kind[first - 1] == Beam::kReturn && kind[last + 1] == Beam::kReturn) {
+      const double flank = std::min(scan.ranges_m[first - 1], scan.ranges_m[last + 1]);
+      for (int i = first; i <= last; ++i) {
+        clear_length[i] = std::min(clear_length[i], flank - options.dropout_margin_m);
+      }
+    }
+    first = last + 1;
+  }
   pcl::PointCloud<pcl::PointXYZ>::Ptr hits(new pcl::PointCloud<pcl::PointXYZ>);
   hits->reserve(scan.ranges_m.size());
-  for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
-    const float r = scan.ranges_m[i];
-    const double bearing = laser.BearingOf(static_cast<int>(i));
+  for (int i = 0; i < n; ++i) {
+    const double bearing = laser.BearingOf(i);
     const Eigen::Vector2d direction_in_laser(std::cos(bearing), std::sin(bearing));
-    if (std::isnan(r) || r < min_range) {
+    if (kind[i] == Beam::kInvalid) {
       ++out.invalid_beams;
       continue;
     }
-    if (std::isinf(r) || r > max_range) {
-      if (options.missing_data_ray_length_m > 0.0) {
-        const Eigen::Vector2d end =
-            laser.base_from_laser *
-            (direction_in_laser * std::min(max_range, options.missing_data_ray_length_m));
-        out.misses_in_base.push_back(end.cast<float>());
+    if (kind[i] == Beam::kNoReturn) {
+      if (clear_length[i] > 0.0) {
+        out.misses_in_base.push_back(
+            (laser.base_from_laser * (direction_in_laser * clear_length[i])).cast<float>());
       }
       continue;
     }
     const Eigen::Vector2d point_in_base =
-        laser.base_from_laser * (direction_in_laser * static_cast<double>(r));
+        laser.base_from_laser * (direction_in_laser * static_cast<double>(scan.ranges_m[i]));
     hits->push_back(
         pcl::PointXYZ(static_cast<float>(point_in_base.x()), static_cast<float>(point_in_base.y()), 0.f));
   }

@@ -30,20 +30,36 @@ using twintag::testing::TempDir;
 // submap holds only two scans; elsewhere below 0.03 m (next: seed the first
 // submap before matching).
 constexpr double kMaxRelativeErrorM = 0.07;
-constexpr double kMaxAbsoluteErrorM = 0.10;     // Anywhere on the run, map frame aligned at the start.
-constexpr double kMinOccupiedPrecision = 0.95;  // Occupied cells within 0.10 m of a true wall.
-constexpr double kMinOccupiedRecall = 0.95;     // Seen true walls within 0.10 m of an occupied cell.
+constexpr double kMaxAbsoluteErrorM = 0.10;  // Anywhere on the run, map frame aligned at the start.
+// Measured 1.000 / 0.9998 (factory), 1.000 / 1.000 (trap, dropout room);
+// the target is 0.97. Before the free-space policy: 0.60 precision on
+// the dropout room.
+constexpr double kMinOccupiedPrecision = 0.99;  // Occupied cells within 0.10 m of a true wall.
+constexpr double kMinOccupiedRecall = 0.99;     // Seen true walls within 0.10 m of an occupied cell.
 
-// The fast variant of a bundled world, LiDAR and odometry only, in dir/dataset.
-Dataset SimulateFast(const std::string& world, const TempDir& dir) {
+// A world file, LiDAR and odometry only, in dir/dataset.
+Dataset SimulateWorld(const std::string& world_file, const std::string& variant, const TempDir& dir) {
   sim::SimulateOptions simulate;
-  simulate.world_file = SourceDir() + "/data/worlds/" + world + ".yaml";
-  simulate.variant = "fast";
+  simulate.world_file = world_file;
+  simulate.variant = variant;
   simulate.out_dir = dir / "dataset";
   simulate.render_images = false;
   simulate.progress = false;
   sim::RunSimulation(simulate);
   return Dataset::Load(dir / "dataset");
+}
+
+// The fast variant of a bundled world.
+Dataset SimulateFast(const std::string& world, const TempDir& dir) {
+  return SimulateWorld(SourceDir() + "/data/worlds/" + world + ".yaml", "fast", dir);
+}
+
+// No free cell where no robot can be: inside an obstacle or beyond the
+// outer walls (farther than the comparison's tolerance from true free space).
+void ExpectFreeSpaceWithinTheWorld(const MapComparison& c) {
+  EXPECT_GT(c.map_free, 0);
+  EXPECT_EQ(c.free_inside_obstacles, 0);
+  EXPECT_EQ(c.free_beyond_walls, 0);
 }
 
 std::vector<TimedPose2> TruthOf(const Dataset& dataset) {
@@ -112,6 +128,7 @@ TEST(MapBuilder, MapsASimulatedFactoryRun) {
   ASSERT_GT(c.map_occupied, 500);
   EXPECT_GE(c.precision, kMinOccupiedPrecision);
   EXPECT_GE(c.recall, kMinOccupiedRecall);
+  ExpectFreeSpaceWithinTheWorld(c);
   // The comparison can fail: the same map 0.3 m off in x and y matches little of the truth.
   const MapComparison shifted = CompareMaps(map, truth_map, world_from_map * Pose2(0.3, 0.3, 0.0),
                                             dataset.info.laser, dataset.scans, truth, MapComparisonOptions());
@@ -121,7 +138,7 @@ TEST(MapBuilder, MapsASimulatedFactoryRun) {
 }
 
 // The omni robot of the trap world (fast variant): same targets. Measured
-// precision 0.986, recall 0.986, trajectory ATE 4 mm (`twintag eval map`).
+// precision 1.000, recall 1.000, worst absolute error 0.038 m.
 TEST(MapBuilder, MapsASimulatedOmniTrapRun) {
   TempDir dir;
   const Dataset dataset = SimulateFast("trap", dir);
@@ -139,6 +156,29 @@ TEST(MapBuilder, MapsASimulatedOmniTrapRun) {
   EXPECT_LT(worst, kMaxAbsoluteErrorM);
   EXPECT_GE(c.precision, kMinOccupiedPrecision);
   EXPECT_GE(c.recall, kMinOccupiedRecall);
+  ExpectFreeSpaceWithinTheWorld(c);
+}
+
+// The room: 1% of the beams lost. Before the free-space policy every
+// dropout put an obstacle 5 m out and cleared space through the boxes and
+// past the walls (precision 0.60).
+TEST(MapBuilder, DropoutsLeaveNoPhantomObstaclesAndNoFreeSpaceBeyondWalls) {
+  TempDir dir;
+  const Dataset dataset = SimulateWorld(SourceDir() + "/tests/mapping/data/dropout_room.yaml", "", dir);
+  const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
+  const MapExportSummary exported = WriteMapFolder(dir / "map", dataset, result, MapExportOptions());
+  const std::vector<TimedPose2> truth = TruthOf(dataset);
+  const MapComparison c = CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"),
+                                      *InterpolatePose(truth, dataset.scans.front().t), dataset.info.laser,
+                                      dataset.scans, truth, MapComparisonOptions());
+  std::printf(
+      "dropout room: %ld no-return rays, %ld stopped at a wall; precision %.3f, recall %.3f, %ld free\n",
+      exported.occupancy.no_return_rays, exported.occupancy.no_return_rays_stopped, c.precision, c.recall,
+      c.map_free);
+  EXPECT_GT(exported.occupancy.no_return_rays, 500);  // The room really lost beams.
+  EXPECT_GE(c.precision, kMinOccupiedPrecision);
+  EXPECT_GE(c.recall, kMinOccupiedRecall);
+  ExpectFreeSpaceWithinTheWorld(c);
 }
 
 // Confident wrong closures (1 m off, up to 0.3 rad) between random nodes: the

@@ -1,8 +1,9 @@
 #pragma once
 // A built map against a reference map of the same place (the simulator's
 // truth/map.pgm): occupied-cell precision (map walls near a true wall) and
-// recall (true walls the recording saw that are in the map), at a distance
-// tolerance, after moving the map into the reference frame.
+// recall (true walls the recording saw that are in the map), and free cells
+// where no robot can be (inside an obstacle, beyond the outer walls), at a
+// distance tolerance, after moving the map into the reference frame.
 
 #include <vector>
 
@@ -18,10 +19,14 @@ struct MapComparisonOptions {
 };
 
 struct MapComparison {
-  long map_occupied = 0;    // Occupied cells of the built map.
-  long map_near_truth = 0;  // ...within tolerance of an occupied reference cell.
-  long truth_observed = 0;  // Reference cells hit by the recording's beams, from the true poses.
-  long truth_in_map = 0;    // ...within tolerance of an occupied cell of the built map.
+  long map_occupied = 0;           // Occupied cells of the built map.
+  long map_near_truth = 0;         // ...within tolerance of an occupied reference cell.
+  long truth_observed = 0;         // Reference cells hit by the recording's beams, from the true poses.
+  long truth_in_map = 0;           // ...within tolerance of an occupied cell of the built map.
+  long map_free = 0;               // Free cells of the built map.
+  long free_inside_obstacles = 0;  // ...farther than tolerance from the reference's free space (its free
+                                   // cells and the wall cells bordering them), in an obstacle;
+  long free_beyond_walls = 0;  // ...or where the reference is not free (beyond its outer walls).
   double precision = 0.0;
   double recall = 0.0;
 };

@@ -1,29 +1,27 @@
 #pragma once
-// The map folder: trajectory.tum, map.bt (OctoMap), map.yaml + map.pgm (its
-// slice at the laser height, nav2 trinary) and map.png (a preview with the
+// The map folder: trajectory.tum, map.yaml + map.pgm (nav2 trinary, the
+// free-space policy of occupancy_integration.h), map.bt (OctoMap: the same
+// cells, one voxel thick at the laser height) and map.png (a preview with the
 // trajectory and the accepted loop closures).
 
 #include <string>
 
 #include "twintag/common/dataset.h"
 #include "twintag/mapping/map_builder.h"
+#include "twintag/mapping/occupancy_integration.h"
 
 namespace twintag::mapping {
 
 struct MapExportOptions {
-  double resolution_m = 0.05;
-  double max_range_m = 30.0;           // Ray length for free space.
-  double insert_min_distance_m = 0.1;  // Scans inserted into the OctoMap: motion filter.
-  double insert_min_angle_rad = 0.1;
+  OccupancyIntegrationOptions occupancy;  // The free-space policy (occupancy_integration.h).
   bool overwrite = false;
 
   std::string Check() const;
 };
 
 struct MapExportSummary {
-  int scans_inserted = 0;
+  OccupancyIntegrationSummary occupancy;
   int width = 0, height = 0;
-  long occupied_cells = 0, free_cells = 0;
   double octree_memory_mb = 0.0;
   double seconds = 0.0;
 };

@@ -1,7 +1,10 @@
 #pragma once
 // A growable 2D occupancy probability grid (log-odds per cell) for SLAM
 // submaps: scans are inserted as hit cells at their returns and miss cells
-// along each beam, Bresenham-traced from the sensor.
+// along each beam, Bresenham-traced from the sensor. A miss never lowers a
+// cell that holds more hits than misses, and a no-return ray (traced
+// 4-connected, so it cannot slip through a diagonal wall) stops at the first
+// such cell.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -51,6 +54,8 @@ class ProbabilityGrid {
   size_t IndexOf(const Eigen::Vector2i& cell) const;
   bool InStorage(const Eigen::Vector2i& cell) const;
   void Update(const Eigen::Vector2i& cell, float log_odds_delta);
+  bool HoldsHit(const Eigen::Vector2i& cell) const;  // More evidence of hits than of misses.
+  void Miss(const Eigen::Vector2i& cell);
 
   ProbabilityGridOptions options_;
   float hit_log_odds_, miss_log_odds_, min_log_odds_, max_log_odds_;

@@ -1,0 +1,172 @@
+#include "twintag/mapping/occupancy_integration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "ray_walk.h"
+#include "twintag/common/errors.h"
+
+namespace twintag::mapping {
+
+std::string OccupancyIntegrationOptions::Check() const {
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) return "resolution must be positive";
+  if (!(insert_min_distance_m >= 0.0) || !(insert_min_angle_rad >= 0.0)) return "motion filter must be >= 0";
+  if (min_hits < 1) return "min_hits must be >= 1";
+  return "";
+}
+
+namespace {
+
+// Hit and pass-through counters on a fixed window of the cell lattice.
+class CountGrid {
+ public:
+  CountGrid(const Eigen::Vector2i& min_cell, const Eigen::Vector2i& max_cell)
+      : offset_(min_cell),
+        width_(max_cell.x() - min_cell.x() + 1),
+        height_(max_cell.y() - min_cell.y() + 1),
+        hits_(static_cast<size_t>(width_) * height_, 0),
+        misses_(hits_.size(), 0) {}
+
+  uint16_t hits(const Eigen::Vector2i& cell) const { return hits_[IndexOf(cell)]; }
+  uint16_t misses(const Eigen::Vector2i& cell) const { return misses_[IndexOf(cell)]; }
+  void AddHit(const Eigen::Vector2i& cell) { Increment(&hits_[IndexOf(cell)]); }
+  void AddMiss(const Eigen::Vector2i& cell) { Increment(&misses_[IndexOf(cell)]); }
+  const Eigen::Vector2i& offset() const { return offset_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  size_t IndexOf(const Eigen::Vector2i& cell) const {
+    return static_cast<size_t>(cell.y() - offset_.y()) * width_ + (cell.x() - offset_.x());
+  }
+  static void Increment(uint16_t* count) {
+    if (*count < std::numeric_limits<uint16_t>::max()) ++*count;
+  }
+
+  Eigen::Vector2i offset_;
+  int width_, height_;
+  std::vector<uint16_t> hits_, misses_;
+};
+
+}  // namespace
+
+OccupancyGrid IntegrateScans(const std::vector<TimedPose2>& map_from_base,
+                             const std::vector<FilteredScan>& scans, const Pose2& base_from_laser,
+                             const OccupancyIntegrationOptions& options,
+                             OccupancyIntegrationSummary* summary_out) {
+  if (const std::string why = options.Check(); !why.empty()) throw InputError({"", 0, "map export"}, why);
+  if (map_from_base.size() != scans.size()) {
+    throw JobError("occupancy integration: " + std::to_string(map_from_base.size()) + " poses for " +
+                   std::to_string(scans.size()) + " scans");
+  }
+  OccupancyIntegrationSummary summary;
+  const double inverse_resolution = 1.0 / options.resolution_m;
+  const auto cell_of = [&](const Eigen::Vector2d& p) {
+    return Eigen::Vector2i(static_cast<int>(std::floor(p.x() * inverse_resolution)),
+                           static_cast<int>(std::floor(p.y() * inverse_resolution)));
+  };
+
+  // The scans kept by the motion filter (always the last one).
+  std::vector<size_t> inserted;
+  Pose2 last_inserted;
+  for (size_t i = 0; i < scans.size(); ++i) {
+    const Pose2 since = last_inserted.inverse() * map_from_base[i].pose;
+    if (!inserted.empty() && std::hypot(since.x, since.y) < options.insert_min_distance_m &&
+        std::abs(since.yaw) < options.insert_min_angle_rad && i + 1 != scans.size()) {
+      continue;
+    }
+    inserted.push_back(i);
+    last_inserted = map_from_base[i].pose;
+  }
+  summary.scans_inserted = static_cast<int>(inserted.size());
+
+  // Every cell a ray can reach, so the counters never grow.
+  Eigen::Vector2i lo = Eigen::Vector2i::Constant(std::numeric_limits<int>::max());
+  Eigen::Vector2i hi = Eigen::Vector2i::Constant(std::numeric_limits<int>::min());
+  const auto include = [&](const Eigen::Vector2i& c) {
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  };
+  for (size_t i : inserted) {
+    const Pose2& pose = map_from_base[i].pose;
+    include(cell_of(pose * base_from_laser.translation()));
+    for (const auto& p : scans[i].hits_in_base) include(cell_of(pose * p.cast<double>()));
+    for (const auto& p : scans[i].misses_in_base) include(cell_of(pose * p.cast<double>()));
+  }
+  if (inserted.empty()) return OccupancyGrid(1, 1, options.resolution_m, Pose2());
+  constexpr double kMaxCells = 4e8;  // 1.6 GB of counters: a trajectory gone astray, not a building.
+  if (static_cast<double>(hi.x() - lo.x() + 1) * (hi.y() - lo.y() + 1) > kMaxCells) {
+    throw JobError("the map would span " + std::to_string((hi.x() - lo.x() + 1) * options.resolution_m) +
+                   " x " + std::to_string((hi.y() - lo.y() + 1) * options.resolution_m) + " m");
+  }
+  CountGrid counts(lo, hi);
+
+  // Returns first, from every scan, then the no-return rays against them.
+  const auto miss = [&](const Eigen::Vector2i& c) {
+    counts.AddMiss(c);
+    return true;
+  };
+  for (size_t i : inserted) {
+    const Pose2& pose = map_from_base[i].pose;
+    const Eigen::Vector2i sensor = cell_of(pose * base_from_laser.translation());
+    for (const auto& p : scans[i].hits_in_base) {
+      const Eigen::Vector2i end = cell_of(pose * p.cast<double>());
+      counts.AddHit(end);
+      internal::WalkRay(sensor, end, internal::Connectivity::kEight, miss);
+      ++summary.returns;
+    }
+  }
+  const auto miss_until_wall = [&](const Eigen::Vector2i& c) {
+    if (counts.hits(c) >= options.min_hits) return false;
+    counts.AddMiss(c);
+    return true;
+  };
+  for (size_t i : inserted) {
+    const Pose2& pose = map_from_base[i].pose;
+    const Eigen::Vector2i sensor = cell_of(pose * base_from_laser.translation());
+    for (const auto& p : scans[i].misses_in_base) {
+      const Eigen::Vector2i end = cell_of(pose * p.cast<double>());
+      ++summary.no_return_rays;
+      if (!internal::WalkRay(sensor, end, internal::Connectivity::kFour, miss_until_wall) ||
+          !miss_until_wall(end)) {
+        ++summary.no_return_rays_stopped;
+      }
+    }
+  }
+
+  // Cropped to the cells with evidence (rays that stopped early reserved more).
+  Eigen::Vector2i known_lo = hi, known_hi = lo;
+  for (int row = 0; row < counts.height(); ++row) {
+    for (int col = 0; col < counts.width(); ++col) {
+      const Eigen::Vector2i cell = lo + Eigen::Vector2i(col, row);
+      if (counts.hits(cell) == 0 && counts.misses(cell) == 0) continue;
+      known_lo = known_lo.cwiseMin(cell);
+      known_hi = known_hi.cwiseMax(cell);
+    }
+  }
+  if (known_lo.x() > known_hi.x()) {  // No ray at all.
+    if (summary_out) *summary_out = summary;
+    return OccupancyGrid(1, 1, options.resolution_m, Pose2());
+  }
+  const Eigen::Vector2i size = known_hi - known_lo + Eigen::Vector2i::Ones();
+  OccupancyGrid grid(size.x(), size.y(), options.resolution_m,
+                     Pose2(known_lo.x() * options.resolution_m, known_lo.y() * options.resolution_m, 0.0));
+  for (int row = 0; row < size.y(); ++row) {
+    for (int col = 0; col < size.x(); ++col) {
+      const Eigen::Vector2i cell = known_lo + Eigen::Vector2i(col, row);
+      if (counts.hits(cell) >= options.min_hits) {
+        grid.set(col, row, kOccupied);
+        ++summary.occupied_cells;
+      } else if (counts.misses(cell) > 0) {
+        grid.set(col, row, kFree);
+        ++summary.free_cells;
+      }
+    }
+  }
+  if (summary_out) *summary_out = summary;
+  return grid;
+}
+
+}  // namespace twintag::mapping

@@ -1,0 +1,191 @@
+// The free-space policy: no-return beams mark no obstacle and do not clear
+// past walls, misses never erase a hit, and the map comparison counts free
+// cells where no robot can be.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "twintag/mapping/map_comparison.h"
+#include "twintag/mapping/occupancy_integration.h"
+#include "twintag/mapping/probability_grid.h"
+#include "twintag/mapping/scan_preprocessing.h"
+
+namespace twintag::mapping {
+namespace {
+
+constexpr double kResolutionM = 0.05;
+constexpr double kLengthToleranceM = 1e-4;
+
+// One laser beam per entry of `ranges`, every `increment` radians from 0.
+LaserSpec FanLaser(int beams, double increment_rad) {
+  LaserSpec laser;
+  laser.beams = beams;
+  laser.angle_min_rad = 0.0;
+  laser.angle_increment_rad = increment_rad;
+  laser.range_min_m = 0.05;
+  laser.range_max_m = 30.0;
+  return laser;
+}
+
+FilteredScan OneScan(std::vector<Eigen::Vector2f> hits, std::vector<Eigen::Vector2f> misses) {
+  FilteredScan scan;
+  scan.hits_in_base = std::move(hits);
+  scan.misses_in_base = std::move(misses);
+  return scan;
+}
+
+int8_t CellAt(const OccupancyGrid& grid, double x, double y) {
+  const Eigen::Vector2i c = grid.CellOf({x, y});
+  return grid.InBounds(c.x(), c.y()) ? grid.at(c.x(), c.y()) : static_cast<int8_t>(kUnknown);
+}
+
+TEST(ScanPreprocessing, ShortDropoutRunsClearOnlyToTheirNeighbours) {
+  const LaserSpec laser = FanLaser(12, 0.01);
+  Scan scan;
+  // Returns at 3 m with a one-beam dropout (index 2), a four-beam run
+  // (5..8), and a dropout at the end of the scan (11).
+  scan.ranges_m = {3.0f,     3.2f,     INFINITY, 3.4f, 3.0f, INFINITY,
+                   INFINITY, INFINITY, INFINITY, 3.0f, 3.0f, INFINITY};
+  ScanFilterOptions options;
+  options.voxel_size_m = 0.0;
+  const FilteredScan filtered = FilterScan(scan, laser, options);
+  ASSERT_EQ(filtered.misses_in_base.size(), 6u);
+  // Between 3.2 and 3.4 m: up to the nearer, less the margin.
+  EXPECT_NEAR(filtered.misses_in_base[0].norm(), 3.2 - options.dropout_margin_m, kLengthToleranceM);
+  // A run longer than dropout_max_run_beams is open space, as is a run
+  // without a return on both sides.
+  for (size_t i = 1; i < 6; ++i) {
+    EXPECT_NEAR(filtered.misses_in_base[i].norm(), options.missing_data_ray_length_m, kLengthToleranceM) << i;
+  }
+  options.dropout_max_run_beams = 0;
+  EXPECT_NEAR(FilterScan(scan, laser, options).misses_in_base[0].norm(), options.missing_data_ray_length_m,
+              kLengthToleranceM);
+}
+
+TEST(OccupancyIntegration, ANoReturnRayClearsButMarksNoObstacle) {
+  const std::vector<TimedPose2> poses = {{0.0, Pose2(0.02, 0.02, 0.0)}};
+  const OccupancyGrid grid = IntegrateScans(poses, {OneScan({}, {{3.0f, 0.0f}})}, Pose2(), {});
+  long occupied = 0;
+  for (int8_t v : grid.cells()) occupied += v == kOccupied;
+  EXPECT_EQ(occupied, 0);
+  EXPECT_EQ(CellAt(grid, 1.5, 0.02), kFree);
+  EXPECT_EQ(CellAt(grid, 3.02, 0.02), kFree);  // Its end is cleared too, not made an obstacle.
+}
+
+TEST(OccupancyIntegration, NoReturnRaysStopAtWallsSeenFromAnywhere) {
+  // A wall at x = 2 m seen by the second scan; the first scan's no-return ray
+  // crosses it: the ray stops at the wall all the same.
+  std::vector<Eigen::Vector2f> wall;
+  for (double y = -1.0; y <= 1.0; y += 0.02) wall.emplace_back(2.0f, static_cast<float>(y));
+  const std::vector<TimedPose2> poses = {{0.0, Pose2(0.5, 0.3, 0.0)}, {1.0, Pose2(0.0, 0.0, 0.0)}};
+  OccupancyIntegrationSummary summary;
+  OccupancyIntegrationOptions options;
+  options.insert_min_distance_m = 0.0;
+  const OccupancyGrid grid =
+      IntegrateScans(poses, {OneScan({}, {{4.0f, 0.0f}}), OneScan(wall, {})}, Pose2(), options, &summary);
+  EXPECT_EQ(summary.no_return_rays, 1);
+  EXPECT_EQ(summary.no_return_rays_stopped, 1);
+  EXPECT_EQ(CellAt(grid, 1.0, 0.3), kFree);
+  EXPECT_EQ(CellAt(grid, 2.0, 0.3), kOccupied);
+  EXPECT_EQ(CellAt(grid, 3.0, 0.3), kUnknown);
+}
+
+TEST(OccupancyIntegration, ADiagonalWallStopsARayBetweenItsCells) {
+  // Wall cells touching only at corners, along y = x; a no-return ray across.
+  std::vector<Eigen::Vector2f> wall;
+  for (int k = 0; k < 40; ++k) {
+    const float c = static_cast<float>((k + 0.5) * kResolutionM);
+    wall.emplace_back(c, c);
+  }
+  const std::vector<TimedPose2> poses = {{0.0, Pose2(1.675, 0.425, 0.0)}, {1.0, Pose2()}};
+  OccupancyIntegrationOptions options;
+  options.insert_min_distance_m = 0.0;
+  // From below the wall, diagonally up-left through it.
+  const OccupancyGrid grid =
+      IntegrateScans(poses, {OneScan({}, {{-1.5f, 1.5f}}), OneScan(wall, {})}, Pose2(0.0, 0.0, 0.0), options);
+  const Eigen::Vector2i sensor = grid.CellOf({1.675, 0.425});
+  for (int row = 0; row < grid.height(); ++row) {
+    for (int col = 0; col < grid.width(); ++col) {
+      const Eigen::Vector2d p = grid.CenterOf(col, row);
+      if (p.y() > p.x() + 1.5 * kResolutionM && grid.IsFree(col, row)) {
+        ADD_FAILURE() << "free beyond the wall at " << p.transpose() << " (sensor cell " << sensor.transpose()
+                      << ")";
+      }
+    }
+  }
+}
+
+TEST(OccupancyIntegration, GrazingRaysDoNotDotAWall) {
+  // A wall along y = 1 hit once from below, then passed by 50 returns from
+  // far along it, whose rays run inside the wall's cells: none is erased.
+  std::vector<Eigen::Vector2f> wall;
+  for (double x = 0.0; x <= 2.0; x += 0.02) wall.emplace_back(static_cast<float>(x), 1.0f);
+  std::vector<Eigen::Vector2f> grazing;
+  for (int i = 0; i < 50; ++i) grazing.emplace_back(10.0f, static_cast<float>(-0.02 + 0.0008 * i));
+  const std::vector<TimedPose2> poses = {{0.0, Pose2()}, {1.0, Pose2(-4.0, 1.02, 0.0)}};
+  OccupancyIntegrationOptions options;
+  options.insert_min_distance_m = 0.0;
+  const OccupancyGrid grid =
+      IntegrateScans(poses, {OneScan(wall, {}), OneScan(grazing, {})}, Pose2(), options);
+  for (double x = 0.01; x < 2.0; x += kResolutionM) EXPECT_EQ(CellAt(grid, x, 1.0), kOccupied) << x;
+}
+
+TEST(OccupancyIntegration, RejectsMismatchedInputAndBadOptions) {
+  EXPECT_THROW(IntegrateScans({{0.0, Pose2()}}, {}, Pose2(), {}), std::exception);
+  OccupancyIntegrationOptions options;
+  options.min_hits = 0;
+  EXPECT_FALSE(options.Check().empty());
+}
+
+TEST(ProbabilityGrid, NoReturnRaysStopAtOccupiedCellsAndMissesKeepHits) {
+  ProbabilityGrid grid;
+  const Eigen::Vector2f sensor(0.02f, 0.02f);
+  grid.InsertScan({{2.0f, 0.02f}}, {}, sensor);
+  // A no-return ray through the wall: the wall stays, nothing behind it is seen.
+  for (int i = 0; i < 20; ++i) grid.InsertScan({}, {{4.0f, 0.02f}}, sensor);
+  EXPECT_GT(grid.Probability(grid.CellOf({2.0f, 0.02f})), 0.5f);
+  EXPECT_FALSE(grid.IsKnown(grid.CellOf({3.0f, 0.02f})));
+  EXPECT_LT(grid.Probability(grid.CellOf({1.0f, 0.02f})), 0.45f);
+  // Returns farther on, through the wall cell: misses do not lower it.
+  for (int i = 0; i < 20; ++i) grid.InsertScan({{3.5f, 0.02f}}, {}, sensor);
+  EXPECT_GT(grid.Probability(grid.CellOf({2.0f, 0.02f})), 0.5f);
+}
+
+// A 4 x 3 m reference room (free inside, a 1 m box in the middle) and maps
+// with a free cell in the box, beyond the wall, and just across the wall.
+TEST(MapComparison, CountsFreeCellsInsideObstaclesAndBeyondWalls) {
+  OccupancyGrid truth(100, 80, kResolutionM, Pose2(-0.5, -0.5, 0.0));
+  for (int row = 0; row < truth.height(); ++row) {
+    for (int col = 0; col < truth.width(); ++col) {
+      const Eigen::Vector2d p = truth.CenterOf(col, row);
+      const bool inside = p.x() > 0.0 && p.x() < 4.0 && p.y() > 0.0 && p.y() < 3.0;
+      const bool wall = inside && (p.x() < 0.05 || p.x() > 3.95 || p.y() < 0.05 || p.y() > 2.95);
+      const bool box = std::abs(p.x() - 2.0) < 0.5 && std::abs(p.y() - 1.5) < 0.5;
+      truth.set(col, row, wall || box ? kOccupied : (inside ? kFree : kUnknown));
+    }
+  }
+  const auto with_free_cell_at = [&](double x, double y) {
+    OccupancyGrid map(100, 80, kResolutionM, Pose2(-0.5, -0.5, 0.0));
+    map.set(map.CellOf({1.0, 1.0}).x(), map.CellOf({1.0, 1.0}).y(), kFree);  // Fine: in the room.
+    map.set(map.CellOf({x, y}).x(), map.CellOf({x, y}).y(), kFree);
+    return CompareMaps(map, truth, Pose2(), LaserSpec(), {}, {}, MapComparisonOptions());
+  };
+  const MapComparison in_box = with_free_cell_at(2.0, 1.5);
+  EXPECT_EQ(in_box.map_free, 2);
+  EXPECT_EQ(in_box.free_inside_obstacles, 1);
+  EXPECT_EQ(in_box.free_beyond_walls, 0);
+  const MapComparison outside = with_free_cell_at(-0.3, 1.5);
+  EXPECT_EQ(outside.free_inside_obstacles, 0);
+  EXPECT_EQ(outside.free_beyond_walls, 1);
+  // Within the tolerance of the free space (one cell across the wall): not counted.
+  const MapComparison at_wall = with_free_cell_at(-0.06, 1.5);
+  EXPECT_EQ(at_wall.free_inside_obstacles + at_wall.free_beyond_walls, 0);
+  // The box's surface cells border free space; two cells deep they do not.
+  EXPECT_EQ(with_free_cell_at(1.52, 1.5).free_inside_obstacles, 0);
+  EXPECT_EQ(with_free_cell_at(1.72, 1.5).free_inside_obstacles, 1);
+}
+
+}  // namespace
+}  // namespace twintag::mapping

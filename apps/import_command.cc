@@ -172,6 +172,12 @@ int RunImport(int argc, char** argv) {
     std::printf("imported %s into %s\n", log.c_str(), out.c_str());
     std::printf("  %d %s scans of %d beams over %.1f s (%d out of order in the file, sorted by time)\n",
                 s.scans, s.laser_message.c_str(), s.beams, s.duration_s, s.out_of_order_scans);
+    if (s.beam_subdivision > 1) {
+      std::printf(
+          "  start angles move by 1/%d of the beam step: one grid of that step, each scan on every %dth "
+          "beam (the others not measured)\n",
+          s.beam_subdivision, s.beam_subdivision);
+    }
     std::printf("  %d odometry samples; range_max %.2f m (%ld no-return readings)\n", s.odometry_lines,
                 s.range_max_m, s.no_return_readings);
     std::printf("  %d lines skipped as malformed, %d lines of other messages ignored\n", s.skipped_lines,

@@ -32,7 +32,12 @@ ScanBeams SelectBeams(const Scan& scan, const LaserSpec& laser, const BeamSelect
                        ? 1
                        : std::max(1, (n - 1) / (selection.max_beams - 1));
   const Eigen::Vector2d laser_in_base = laser.base_from_laser.translation();
-  for (int i = 0; i < n; i += step) {
+  for (int window = 0; window < n; window += step) {
+    // The window's first measured beam: on an interleaved beam grid (CARMEN
+    // start angles moving by a fraction of the step) most beams of a scan are
+    // NaN, and a fixed stride could land on none of its readings.
+    int i = window;
+    while (i + 1 < std::min(n, window + step) && std::isnan(scan.ranges_m[i])) ++i;
     const float r = scan.ranges_m[i];
     if (std::isnan(r)) continue;
     if (std::isinf(r) || r >= selection.range_max_m) {

@@ -251,7 +251,9 @@ CarmenImportSummary ImportCarmen(const std::string& log_path, const std::string&
   summary.laser_message = chosen;
 
   // One beam grid for the whole log: ROBOTLASER1's start angle may change per
-  // line, so readings are placed on the union of all lines' bearings.
+  // line, so readings are placed on the union of all lines' bearings. When
+  // start angles move by a fraction of the step (a quarter, say), the grid
+  // is that fraction of the step, and each line fills every q-th beam.
   const double increment = raw.front().increment;
   double grid_start = raw.front().start_angle, grid_end = grid_start;
   for (const RawScan& s : raw) {
@@ -261,8 +263,28 @@ CarmenImportSummary ImportCarmen(const std::string& log_path, const std::string&
     grid_start = std::min(grid_start, s.start_angle);
     grid_end = std::max(grid_end, s.start_angle + s.increment * (s.ranges.size() - 1));
   }
-  const int beams = static_cast<int>(std::lround((grid_end - grid_start) / increment)) + 1;
+  constexpr int kMaxSubdivision = 16;
+  constexpr double kOnGridSteps = 1e-3;  // In steps: CARMEN writes angles with 6 digits.
+  const auto off_grid = [&](int q) -> const RawScan* {
+    for (const RawScan& s : raw) {
+      const double offset = (s.start_angle - grid_start) / increment;
+      if (std::abs(offset - std::round(offset * q) / q) > kOnGridSteps) return &s;
+    }
+    return nullptr;
+  };
+  int subdivision = 1;
+  while (subdivision <= kMaxSubdivision && off_grid(subdivision)) ++subdivision;
+  if (subdivision > kMaxSubdivision) {
+    const RawScan* s = off_grid(kMaxSubdivision);
+    throw InputError({log_path, s->line, chosen}, "start angle " + std::to_string(s->start_angle) +
+                                                      " rad is not on a grid of 1/" +
+                                                      std::to_string(kMaxSubdivision) +
+                                                      " of the beam step from the log's first start angle");
+  }
+  const double grid_increment = increment / subdivision;
+  const int beams = static_cast<int>(std::lround((grid_end - grid_start) / grid_increment)) + 1;
   summary.beams = beams;
+  summary.beam_subdivision = subdivision;
 
   // Precedence: the user's value, the sensor's own (ROBOTLASER1), the log's code.
   double range_max = options.range_max_m;
@@ -280,11 +302,7 @@ CarmenImportSummary ImportCarmen(const std::string& log_path, const std::string&
   for (size_t k = 0; k < raw.size(); ++k) {
     const RawScan& s = raw[k];
     if (k > 0 && s.t < raw[k - 1].t) ++summary.out_of_order_scans;
-    const double offset = (s.start_angle - grid_start) / increment;
-    const long first = std::lround(offset);
-    if (std::abs(offset - first) > 1e-3) {
-      throw InputError({log_path, s.line, chosen}, "start angle is not on the log's beam grid");
-    }
+    const long first = std::lround((s.start_angle - grid_start) / grid_increment);
     Scan scan;
     scan.t = s.t;
     scan.ranges_m.assign(beams, std::numeric_limits<float>::quiet_NaN());
@@ -296,7 +314,7 @@ CarmenImportSummary ImportCarmen(const std::string& log_path, const std::string&
       } else if (!(r > 0.0f)) {
         r = std::numeric_limits<float>::quiet_NaN();  // CARMEN writes 0 for an invalid reading.
       }
-      scan.ranges_m[first + i] = r;
+      scan.ranges_m[first + static_cast<long>(i) * subdivision] = r;
     }
     scans.push_back(std::move(scan));
     scan_odometry.push_back({s.t, s.odom_from_base});
@@ -324,7 +342,7 @@ CarmenImportSummary ImportCarmen(const std::string& log_path, const std::string&
   info.drive = DriveType::kDiff;
   info.laser.beams = beams;
   info.laser.angle_min_rad = grid_start;
-  info.laser.angle_increment_rad = increment;
+  info.laser.angle_increment_rad = grid_increment;
   info.laser.range_min_m = 0.0;
   info.laser.range_max_m = range_max;
   info.laser.height_m = 0.3;  // Not in CARMEN logs; a typical mounting.

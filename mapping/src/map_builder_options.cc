@@ -32,6 +32,8 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadDouble(n, "max_range", &o.filter.max_range_m);
     ReadDouble(n, "voxel_size", &o.filter.voxel_size_m);
     ReadDouble(n, "missing_data_ray_length", &o.filter.missing_data_ray_length_m);
+    ReadInt(n, "dropout_max_run_beams", &o.filter.dropout_max_run_beams);
+    ReadDouble(n, "dropout_margin", &o.filter.dropout_margin_m);
   });
   Section(root, "grid", [&](const ConfigNode& n) {
     ReadDouble(n, "resolution", &o.grid.resolution_m);
@@ -39,6 +41,7 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadDouble(n, "miss_probability", &o.grid.miss_probability);
     ReadDouble(n, "min_probability", &o.grid.min_probability);
     ReadDouble(n, "max_probability", &o.grid.max_probability);
+    o.grid.misses_keep_hits = n.GetBool("misses_keep_hits", o.grid.misses_keep_hits);
   });
   Section(root, "local_search", [&](const ConfigNode& n) {
     ReadDouble(n, "linear_window", &o.local_search.linear_window_m);

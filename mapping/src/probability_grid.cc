@@ -110,7 +110,7 @@ bool ProbabilityGrid::HoldsHit(const Eigen::Vector2i& cell) const {
 void ProbabilityGrid::Miss(const Eigen::Vector2i& cell) {
   // A pass-through never turns a cell with evidence of a hit into free
   // space: grazing beams would dot the walls they run along.
-  if (HoldsHit(cell)) return;
+  if (options_.misses_keep_hits && HoldsHit(cell)) return;
   Update(cell, miss_log_odds_);
 }
 

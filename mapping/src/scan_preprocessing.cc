@@ -38,20 +38,26 @@ FilteredScan FilterScan(const Scan& scan, const LaserSpec& laser, const ScanFilt
   }
   // How far each no-return ray clears, run by run. A short run of dropouts
   // between two returns is a dark spot on the surface its neighbours hit:
-  // it clears only up to the nearer of them.
+  // it clears only up to the nearer of them. Invalid beams do not break a
+  // run (nor beams a scan did not measure, on an interleaved grid).
   std::vector<double> clear_length(n, std::min(max_range, options.missing_data_ray_length_m));
-  for (int first = 0; first < n;) {
-    if (kind[first] != Beam::kNoReturn) {
+  std::vector<int> measured;
+  measured.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    if (kind[i] != Beam::kInvalid) measured.push_back(i);
+  }
+  const int m = static_cast<int>(measured.size());
+  for (int first = 0; first < m;) {
+    if (kind[measured[first]] != Beam::kNoReturn) {
       ++first;
       continue;
     }
     int last = first;
-    while (last + 1 < n && kind[last + 1] == Beam::kNoReturn) ++last;
-    if (last - first + 1 <= options.dropout_max_run_beams && first > 0 && last + 1 < n &&
-        kind[first - 1] == Beam::kReturn && kind[last + 1] == Beam::kReturn) {
-      const double flank = std::min(scan.ranges_m[first - 1], scan.ranges_m[last + 1]);
-      for (int i = first; i <= last; ++i) {
-        clear_length[i] = std::min(clear_length[i], flank - options.dropout_margin_m);
+    while (last + 1 < m && kind[measured[last + 1]] == Beam::kNoReturn) ++last;
+    if (last - first + 1 <= options.dropout_max_run_beams && first > 0 && last + 1 < m) {
+      const double flank = std::min(scan.ranges_m[measured[first - 1]], scan.ranges_m[measured[last + 1]]);
+      for (int k = first; k <= last; ++k) {
+        clear_length[measured[k]] = std::min(clear_length[measured[k]], flank - options.dropout_margin_m);
       }
     }
     first = last + 1;

@@ -112,5 +112,26 @@ TEST(BeamModel, CastsRaysAndPrefersTheTruePose) {
   }
 }
 
+// An interleaved beam grid (a CARMEN log whose start angle moves by quarter
+// steps): a scan measured every 4th beam, from beam 1. A stride of 4 would
+// land on none of them; each window takes its first measured beam.
+TEST(SelectBeams, TakesEachWindowsFirstMeasuredBeam) {
+  LaserSpec laser;
+  laser.angle_min_rad = -1.0;
+  laser.angle_increment_rad = 0.01;
+  laser.beams = 201;
+  laser.range_max_m = 30.0;
+  Scan scan;
+  scan.ranges_m.assign(laser.beams, NAN);
+  for (int i = 1; i < laser.beams; i += 4) scan.ranges_m[i] = 2.0f + 0.001f * i;
+  const ScanBeams beams = SelectBeams(scan, laser, {51, 0.05, 30.0});  // Step (201 - 1) / 50 = 4.
+  ASSERT_EQ(beams.range_m.size(), 50u);
+  for (size_t k = 0; k < beams.range_m.size(); ++k) {
+    const int beam = static_cast<int>(std::lround((beams.range_m[k] - 2.0f) / 0.001f));
+    EXPECT_EQ(beam % 4, 1);
+    EXPECT_NEAR(beams.bearing_in_base[k], laser.BearingOf(beam), 1e-6);
+  }
+}
+
 }  // namespace
 }  // namespace twintag::localization

@@ -9,6 +9,7 @@
 #include "testing/temp_dir.h"
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
+#include "twintag/mapping/scan_preprocessing.h"
 
 namespace twintag::mapping {
 namespace {
@@ -86,6 +87,79 @@ TEST(CarmenImport, RobotLaserWithChangingStartAngleSharesOneGrid) {
   EXPECT_TRUE(std::isnan(d.scans[0].ranges_m[5]));  // First scan ends at +0.2.
   EXPECT_TRUE(std::isnan(d.scans[1].ranges_m[0]));  // Second starts at 0.0.
   EXPECT_FLOAT_EQ(d.scans[1].ranges_m[2], 2.0f);
+}
+
+// Start angles of -90, -89.75, -89.5 and -89.25 deg with a 1 deg step: one
+// grid of quarter steps, every reading at the bearing it was written with.
+TEST(CarmenImport, RobotLaserWithQuarterStepStartAnglesKeepsExactBearings) {
+  TempDir dir;
+  constexpr double kDeg = M_PI / 180.0;
+  constexpr double kBearingToleranceRad = 1e-8;  // The log is written with 10 decimals.
+  constexpr int kReadings = 181;
+  // Each reading's range encodes its bearing, so the dataset's bearing can be checked against it.
+  const auto range_of = [](double bearing_rad) { return 20.0 + 10.0 * bearing_rad; };
+  constexpr double kRangeToleranceM = 6e-5;  // scans.csv keeps 0.1 mm: 6e-6 rad, a beam is 4.4e-3.
+  std::string log;
+  char number[96];
+  for (int k = 0; k < 8; ++k) {
+    const double start = (-90.0 + 0.25 * (k % 4)) * kDeg;
+    std::snprintf(number, sizeof(number), "%.10f %.10f %.10f", start, (kReadings - 1) * kDeg, kDeg);
+    std::string line = "ROBOTLASER1 0 " + std::string(number) + " 50 0.01 0 " + std::to_string(kReadings);
+    for (int i = 0; i < kReadings; ++i) {
+      std::snprintf(number, sizeof(number), " %.10f", range_of(start + i * kDeg));
+      line += number;
+    }
+    const std::string t = std::to_string(1.0 + 0.1 * k);
+    line += " 0 0.1 0.0 0.0 0.0 0.0 0.0 0 0 0 0 0 " + t + " host " + t + "\n";
+    log += line;
+  }
+  WriteText(dir / "log.clf", log);
+  const CarmenImportSummary s = ImportCarmen(dir / "log.clf", dir / "out", Quiet());
+  EXPECT_EQ(s.beam_subdivision, 4);
+  EXPECT_EQ(s.beams, 4 * (kReadings - 1) + 4);  // -90 .. +90.75 deg in quarter steps.
+  const Dataset d = Dataset::Load(dir / "out");
+  EXPECT_NEAR(d.info.laser.angle_increment_rad, 0.25 * kDeg, kBearingToleranceRad);
+  for (size_t k = 0; k < d.scans.size(); ++k) {
+    int measured = 0;
+    for (int j = 0; j < d.info.laser.beams; ++j) {
+      const float r = d.scans[k].ranges_m[j];
+      if (std::isnan(r)) continue;
+      ++measured;
+      // The range says which bearing it was written for.
+      EXPECT_NEAR(r, range_of(d.info.laser.BearingOf(j)), kRangeToleranceM) << "scan " << k << " beam " << j;
+    }
+    EXPECT_EQ(measured, kReadings) << "scan " << k;
+    // Its first reading sits on the start angle it was logged with.
+    const int first = static_cast<int>(k % 4);
+    EXPECT_NEAR(d.info.laser.BearingOf(first), (-90.0 + 0.25 * first) * kDeg, kBearingToleranceRad);
+    EXPECT_FALSE(std::isnan(d.scans[k].ranges_m[first]));
+    // The map builder's filter sees every reading, none of the unmeasured beams.
+    ScanFilterOptions filter;
+    filter.voxel_size_m = 0.0;
+    filter.max_range_m = 50.0;
+    const FilteredScan points = FilterScan(d.scans[k], d.info.laser, filter);
+    EXPECT_EQ(points.hits_in_base.size(), static_cast<size_t>(kReadings));
+    EXPECT_EQ(points.invalid_beams, d.info.laser.beams - kReadings);
+  }
+}
+
+TEST(CarmenImport, StartAnglesOffEveryFineGridAreRefusedByLine) {
+  TempDir dir;
+  auto robotlaser = [](double t, double start) {
+    std::string line = "ROBOTLASER1 0 " + std::to_string(start) + " 0.4 0.1 30 0.01 0 5 2 2 2 2 2";
+    line += " 0 0.1 0.0 0.0 0.0 0.0 0.0 0 0 0 0 0 " + std::to_string(t) + " host " + std::to_string(t) + "\n";
+    return line;
+  };
+  // 0.0123 rad is 0.123 of the 0.1 rad step: on no grid of up to 1/16 step.
+  WriteText(dir / "log.clf", robotlaser(1.0, 0.0) + robotlaser(2.0, 0.0123));
+  try {
+    ImportCarmen(dir / "log.clf", dir / "out", Quiet());
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.location().line, 2);
+    EXPECT_NE(std::string(e.what()).find("not on a grid"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
 TEST(CarmenImport, RepeatedLargestReadingIsNoReturn) {

@@ -33,6 +33,7 @@ struct CarmenImportSummary {
   int odometry_lines = 0;
   int scans = 0;
   int beams = 0;
+  int beam_subdivision = 1;  // The dataset's beam step is the log's / this (fractional start angles).
   double range_max_m = 0.0;
   long no_return_readings = 0;
   int out_of_order_scans = 0;         // Timestamps earlier than their predecessor in the file.

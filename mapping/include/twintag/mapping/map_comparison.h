@@ -26,7 +26,7 @@ struct MapComparison {
   long map_free = 0;               // Free cells of the built map.
   long free_inside_obstacles = 0;  // ...farther than tolerance from the reference's free space (its free
                                    // cells and the wall cells bordering them), in an obstacle;
-  long free_beyond_walls = 0;  // ...or where the reference is not free (beyond its outer walls).
+  long free_beyond_walls = 0;      // ...or where the reference is not free (beyond its outer walls).
   double precision = 0.0;
   double recall = 0.0;
 };

@@ -21,6 +21,9 @@ struct ProbabilityGridOptions {
   double miss_probability = 0.49;  // Evidence of one pass-through.
   double min_probability = 0.12;   // Clamp, so cells can always change their mind.
   double max_probability = 0.97;
+  // A miss leaves a cell that holds more hits than misses as it is (walls
+  // seen at grazing angles stay whole); false: Cartographer's plain update.
+  bool misses_keep_hits = true;
 
   std::string Check() const;
 };

@@ -139,7 +139,7 @@ TEST(OccupancyIntegration, RejectsMismatchedInputAndBadOptions) {
   EXPECT_FALSE(options.Check().empty());
 }
 
-TEST(ProbabilityGrid, NoReturnRaysStopAtOccupiedCellsAndMissesKeepHits) {
+TEST(ProbabilityGrid, NoReturnRaysStopAtOccupiedCells) {
   ProbabilityGrid grid;
   const Eigen::Vector2f sensor(0.02f, 0.02f);
   grid.InsertScan({{2.0f, 0.02f}}, {}, sensor);
@@ -148,9 +148,20 @@ TEST(ProbabilityGrid, NoReturnRaysStopAtOccupiedCellsAndMissesKeepHits) {
   EXPECT_GT(grid.Probability(grid.CellOf({2.0f, 0.02f})), 0.5f);
   EXPECT_FALSE(grid.IsKnown(grid.CellOf({3.0f, 0.02f})));
   EXPECT_LT(grid.Probability(grid.CellOf({1.0f, 0.02f})), 0.45f);
-  // Returns farther on, through the wall cell: misses do not lower it.
-  for (int i = 0; i < 20; ++i) grid.InsertScan({{3.5f, 0.02f}}, {}, sensor);
-  EXPECT_GT(grid.Probability(grid.CellOf({2.0f, 0.02f})), 0.5f);
+}
+
+// Returns farther on, through a wall cell: by default (matching) the misses
+// clear it, as a person who walked away; with misses_keep_hits they do not.
+TEST(ProbabilityGrid, MissesClearHitsUnlessTheyKeepThem) {
+  for (const bool keep : {false, true}) {
+    ProbabilityGridOptions options;
+    options.misses_keep_hits = keep;
+    ProbabilityGrid grid(options);
+    const Eigen::Vector2f sensor(0.02f, 0.02f);
+    grid.InsertScan({{2.0f, 0.02f}}, {}, sensor);
+    for (int i = 0; i < 20; ++i) grid.InsertScan({{3.5f, 0.02f}}, {}, sensor);
+    EXPECT_EQ(grid.Probability(grid.CellOf({2.0f, 0.02f})) > 0.5f, keep);
+  }
 }
 
 // A 4 x 3 m reference room (free inside, a 1 m box in the middle) and maps

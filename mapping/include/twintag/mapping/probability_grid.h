@@ -1,10 +1,9 @@
 #pragma once
 // A growable 2D occupancy probability grid (log-odds per cell) for SLAM
 // submaps: scans are inserted as hit cells at their returns and miss cells
-// along each beam, Bresenham-traced from the sensor. A miss never lowers a
-// cell that holds more hits than misses, and a no-return ray (traced
+// along each beam, Bresenham-traced from the sensor. A no-return ray (traced
 // 4-connected, so it cannot slip through a diagonal wall) stops at the first
-// such cell.
+// cell that holds more hits than misses, and marks no obstacle.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -21,9 +20,11 @@ struct ProbabilityGridOptions {
   double miss_probability = 0.49;  // Evidence of one pass-through.
   double min_probability = 0.12;   // Clamp, so cells can always change their mind.
   double max_probability = 0.97;
-  // A miss leaves a cell that holds more hits than misses as it is (walls
-  // seen at grazing angles stay whole); false: Cartographer's plain update.
-  bool misses_keep_hits = true;
+  // true: a miss leaves a cell that holds more hits than misses as it is.
+  // Off for matching: people walking by must fade from a submap (ACES 0.0380
+  // m with it, 0.0365 without; CSAIL 0.0370 / 0.0358); the exported map keeps
+  // every hit (occupancy_integration.h).
+  bool misses_keep_hits = false;
 
   std::string Check() const;
 };

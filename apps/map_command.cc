@@ -39,8 +39,8 @@ int RunMap(int argc, char** argv) {
     const mapping::MapExportSummary exported = mapping::WriteMapFolder(out, dataset, result, export_options);
     const mapping::MapBuildSummary& s = result.summary;
     std::printf("mapped %s into %s\n", dataset_dir.c_str(), out.c_str());
-    std::printf("  %d scans in %.1f s (%.0f scans/s), %d submaps\n", s.nodes, s.seconds, s.scans_per_second,
-                s.submaps);
+    std::printf("  %d scans in %.1f s (%.0f scans/s), %d submaps (%.0f MB)\n", s.nodes, s.seconds,
+                s.scans_per_second, s.submaps, s.submap_memory_mb);
     std::printf("  local matches: %d ok, %d fell back to odometry\n", s.local_matches_ok,
                 s.local_matches_fallback);
     std::printf("  loop closures: %d searches, %d found, %d rejected after optimisation; %d optimisations\n",

@@ -43,7 +43,6 @@ struct Submap {
   int anchor_node = 0;  // The grid lives in the local frame; this node anchors it in the graph.
   int last_node = 0;
   int insertions = 0;
-  bool finished = false;
   Eigen::Vector2d center_in_local = Eigen::Vector2d::Zero();
   explicit Submap(const ProbabilityGridOptions& options) : grid(options) {}
 };
@@ -258,7 +257,7 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
         submap.last_node = i;
       }
       if (submaps[active.front()]->insertions >= options.scans_per_submap) {
-        submaps[active.front()]->finished = true;
+        submaps[active.front()]->grid.Finish();
         active.pop_front();
       }
       last_inserted = local[i];
@@ -278,7 +277,7 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
       std::vector<Candidate> candidates;
       for (size_t s = 0; s < submaps.size(); ++s) {
         const Submap& submap = *submaps[s];
-        if (!submap.finished || submap.last_node > i - options.loop_min_node_gap) continue;
+        if (!submap.grid.finished() || submap.last_node > i - options.loop_min_node_gap) continue;
         // The submap's grid frame (local at its time) placed in the map by its anchor.
         const Pose2 map_from_grid = global[submap.anchor_node] * local[submap.anchor_node].inverse();
         const double distance =
@@ -347,6 +346,7 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
   for (int i = 0; i < n; ++i) result.trajectory.push_back({dataset.scans[i].t, global[i]});
   result.summary.nodes = n;
   result.summary.submaps = static_cast<int>(submaps.size());
+  for (const auto& submap : submaps) result.summary.submap_memory_mb += submap->grid.MemoryBytes() / 1e6;
   result.summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.summary.scans_per_second = n / std::max(1e-9, result.summary.seconds);
   return result;

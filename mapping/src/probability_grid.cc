@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "ray_walk.h"
 
@@ -49,11 +50,50 @@ size_t ProbabilityGrid::IndexOf(const Eigen::Vector2i& cell) const {
 }
 
 bool ProbabilityGrid::IsKnown(const Eigen::Vector2i& cell) const {
-  return InStorage(cell) && !std::isnan(log_odds_[IndexOf(cell)]);
+  if (!InStorage(cell)) return false;
+  return finished_ ? codes_[IndexOf(cell)] != 0 : !std::isnan(log_odds_[IndexOf(cell)]);
+}
+
+void ProbabilityGrid::Finish() {
+  if (finished_) return;
+  finished_ = true;
+  const bool empty = min_known_.x() > max_known_.x();
+  const Eigen::Vector2i size =
+      empty ? Eigen::Vector2i(0, 0) : Eigen::Vector2i(max_known_ - min_known_ + Eigen::Vector2i::Ones());
+  // 16 bits over [min_probability, max_probability]: steps of 1.3e-5 with
+  // the defaults, far below what a scan match can tell apart.
+  const double span = options_.max_probability - options_.min_probability;
+  code_step_ = static_cast<float>(span / (kMaxCode - 1));
+  std::vector<uint16_t> codes(static_cast<size_t>(size.x()) * size.y(), 0);
+  for (int row = 0; row < size.y(); ++row) {
+    for (int col = 0; col < size.x(); ++col) {
+      const size_t from = IndexOf(min_known_ + Eigen::Vector2i(col, row));
+      if (std::isnan(log_odds_[from])) continue;
+      const double level = (probability_[from] - options_.min_probability) / span;
+      codes[static_cast<size_t>(row) * size.x() + col] =
+          static_cast<uint16_t>(1 + std::lround(std::clamp(level, 0.0, 1.0) * (kMaxCode - 1)));
+    }
+  }
+  codes_.swap(codes);
+  std::vector<float>().swap(log_odds_);
+  std::vector<float>().swap(probability_);
+  std::vector<uint32_t>().swap(stamp_);
+  if (!empty) offset_ = min_known_;
+  width_ = size.x();
+  height_ = size.y();
+}
+
+size_t ProbabilityGrid::MemoryBytes() const {
+  return log_odds_.capacity() * sizeof(float) + probability_.capacity() * sizeof(float) +
+         stamp_.capacity() * sizeof(uint32_t) + codes_.capacity() * sizeof(uint16_t);
 }
 
 float ProbabilityGrid::Probability(const Eigen::Vector2i& cell) const {
   if (!InStorage(cell)) return static_cast<float>(options_.min_probability);
+  if (finished_) {
+    const uint16_t code = codes_[IndexOf(cell)];
+    return static_cast<float>(options_.min_probability) + (code == 0 ? 0.0f : (code - 1) * code_step_);
+  }
   return probability_[IndexOf(cell)];
 }
 
@@ -117,6 +157,7 @@ void ProbabilityGrid::Miss(const Eigen::Vector2i& cell) {
 void ProbabilityGrid::InsertScan(const std::vector<Eigen::Vector2f>& hits_in_map,
                                  const std::vector<Eigen::Vector2f>& misses_in_map,
                                  const Eigen::Vector2f& sensor_in_map) {
+  if (finished_) throw std::logic_error("ProbabilityGrid::InsertScan on a finished grid");
   ++insertions_;
   const Eigen::Vector2i origin = CellOf(sensor_in_map);
   GrowToInclude(origin);

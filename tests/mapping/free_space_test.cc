@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "twintag/mapping/map_comparison.h"
@@ -162,6 +164,33 @@ TEST(ProbabilityGrid, MissesClearHitsUnlessTheyKeepThem) {
     for (int i = 0; i < 20; ++i) grid.InsertScan({{3.5f, 0.02f}}, {}, sensor);
     EXPECT_EQ(grid.Probability(grid.CellOf({2.0f, 0.02f})) > 0.5f, keep);
   }
+}
+
+// A finished submap answers as before, in a sixth of the memory.
+TEST(ProbabilityGrid, FinishKeepsTheAnswersInLessMemory) {
+  constexpr float kCodeToleranceP = 1e-5f;
+  ProbabilityGrid grid;
+  std::vector<Eigen::Vector2f> wall;
+  for (float y = -1.0f; y <= 1.0f; y += 0.02f) wall.emplace_back(3.0f, y);
+  for (int i = 0; i < 7; ++i) grid.InsertScan(wall, {{0.0f, 2.5f}}, {0.02f, 0.02f});
+  std::vector<std::pair<Eigen::Vector2i, float>> before;
+  std::vector<bool> known_before;
+  for (int y = -30; y <= 60; ++y) {
+    for (int x = -10; x <= 70; ++x) {
+      before.emplace_back(Eigen::Vector2i(x, y), grid.Probability({x, y}));
+      known_before.push_back(grid.IsKnown({x, y}));
+    }
+  }
+  const size_t bytes_before = grid.MemoryBytes();
+  grid.Finish();
+  EXPECT_TRUE(grid.finished());
+  EXPECT_LT(grid.MemoryBytes() * 6, bytes_before);
+  for (size_t i = 0; i < before.size(); ++i) {
+    EXPECT_NEAR(grid.Probability(before[i].first), before[i].second, kCodeToleranceP)
+        << before[i].first.transpose();
+    EXPECT_EQ(grid.IsKnown(before[i].first), known_before[i]) << before[i].first.transpose();
+  }
+  EXPECT_THROW(grid.InsertScan(wall, {}, {0.02f, 0.02f}), std::logic_error);
 }
 
 // A 4 x 3 m reference room (free inside, a 1 m box in the middle) and maps

@@ -74,6 +74,7 @@ struct LoopClosure {
 struct MapBuildSummary {
   int nodes = 0;
   int submaps = 0;
+  double submap_memory_mb = 0.0;  // Every submap's grid at the end.
   int local_matches_ok = 0;
   int local_matches_fallback = 0;  // Degenerate or failed: odometry used.
   int loop_searches = 0;

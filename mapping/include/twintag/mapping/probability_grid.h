@@ -42,8 +42,16 @@ class ProbabilityGrid {
   float Probability(const Eigen::Vector2i& cell) const;
   bool IsKnown(const Eigen::Vector2i& cell) const;
 
+  // Throws std::logic_error once the grid is finished.
   void InsertScan(const std::vector<Eigen::Vector2f>& hits_in_map,
                   const std::vector<Eigen::Vector2f>& misses_in_map, const Eigen::Vector2f& sensor_in_map);
+
+  // No more insertions: storage shrinks to the known cells and keeps only
+  // the probability, on 16 bits (2 bytes a cell instead of 12, without the
+  // growth margin). Probability answers within 1e-5; IsKnown as before.
+  void Finish();
+  bool finished() const { return finished_; }
+  size_t MemoryBytes() const;
 
   // Known extent as [min_cell, max_cell] (inclusive); empty grid: min > max.
   Eigen::Vector2i min_cell() const { return min_known_; }
@@ -68,6 +76,12 @@ class ProbabilityGrid {
   std::vector<float> log_odds_;     // NaN = unknown.
   std::vector<float> probability_;  // Cached from log_odds_: matching reads cells millions of times.
   std::vector<uint32_t> stamp_;     // Last insertion that touched the cell (one update per scan).
+  // Once finished, only codes_: 0 unknown, else 1 + the probability on 16
+  // bits between min_probability and max_probability.
+  static constexpr int kMaxCode = 65535;
+  std::vector<uint16_t> codes_;
+  float code_step_ = 0.0f;
+  bool finished_ = false;
   uint32_t insertions_ = 0;
   Eigen::Vector2i min_known_{1, 1}, max_known_{0, 0};
 };

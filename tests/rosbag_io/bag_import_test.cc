@@ -300,7 +300,7 @@ TEST(RosbagImport, RealCsailBagMatchesItsCarmenLog) {
 }
 
 // The criterion: the bag's dataset maps to the CARMEN dataset's
-// relations error within 2%. Measured: 0.0379 vs 0.0384 m (-1.3%); the map
+// relations error within 2%. Measured: 0.0360 vs 0.0358 m (+0.7%); the map
 // builder is deterministic, so this does not flicker, but it is sensitive:
 // the bag's float beam angles taken literally (2e-8 rad off) gave 0.0363.
 constexpr double kSameMappingRelativeTolerance = 0.02;

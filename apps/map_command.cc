@@ -18,8 +18,8 @@ int RunMap(int argc, char** argv) {
   app.add_option("--out", out, "map folder to write")->required();
   app.add_option("--resolution", export_options.occupancy.resolution_m, "map resolution, m (default 0.05)");
   app.add_option("--min-hits", export_options.occupancy.min_hits,
-                 "returns a cell needs to be occupied in the exported map (default 1; 2 drops single stray "
-                 "returns: mixed pixels, reflections)");
+                 "returns a cell needs to be occupied in the exported map (default 2; a cell with fewer is "
+                 "unknown, never free)");
   app.add_option("--options", options_file, "YAML file overriding the map builder's defaults");
   app.add_flag("--overwrite", export_options.overwrite, "replace an existing output folder");
   app.add_flag("--quiet", quiet, "no progress output");

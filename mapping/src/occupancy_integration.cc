@@ -119,7 +119,7 @@ OccupancyGrid IntegrateScans(const std::vector<TimedPose2>& map_from_base,
     }
   }
   const auto miss_until_wall = [&](const Eigen::Vector2i& c) {
-    if (counts.hits(c) >= options.min_hits) return false;
+    if (counts.hits(c) > 0) return false;
     counts.AddMiss(c);
     return true;
   };
@@ -156,10 +156,11 @@ OccupancyGrid IntegrateScans(const std::vector<TimedPose2>& map_from_base,
   for (int row = 0; row < size.y(); ++row) {
     for (int col = 0; col < size.x(); ++col) {
       const Eigen::Vector2i cell = known_lo + Eigen::Vector2i(col, row);
+      // Fewer returns than min_hits: unknown, never free.
       if (counts.hits(cell) >= options.min_hits) {
         grid.set(col, row, kOccupied);
         ++summary.occupied_cells;
-      } else if (counts.misses(cell) > 0) {
+      } else if (counts.hits(cell) == 0 && counts.misses(cell) > 0) {
         grid.set(col, row, kFree);
         ++summary.free_cells;
       }

@@ -134,6 +134,23 @@ TEST(OccupancyIntegration, GrazingRaysDoNotDotAWall) {
   for (double x = 0.01; x < 2.0; x += kResolutionM) EXPECT_EQ(CellAt(grid, x, 1.0), kOccupied) << x;
 }
 
+// One return in a cell that 30 rays cross: occupied when one return is
+// enough, unknown (never free) when it takes two.
+TEST(OccupancyIntegration, ACellWithTooFewReturnsIsUnknownNeverFree) {
+  const std::vector<TimedPose2> poses = {{0.0, Pose2()}, {1.0, Pose2(0.0, 0.51, 0.0)}};
+  std::vector<Eigen::Vector2f> through;
+  for (int i = 0; i < 30; ++i) through.emplace_back(4.0f, static_cast<float>(0.0005 * i));
+  OccupancyIntegrationOptions options;
+  options.insert_min_distance_m = 0.0;
+  const std::vector<FilteredScan> scans = {OneScan({{2.02f, 0.52f}}, {}), OneScan(through, {})};
+  options.min_hits = 1;
+  EXPECT_EQ(CellAt(IntegrateScans(poses, scans, Pose2(), options), 2.02, 0.52), kOccupied);
+  options.min_hits = 2;
+  const OccupancyGrid strict = IntegrateScans(poses, scans, Pose2(), options);
+  EXPECT_EQ(CellAt(strict, 2.02, 0.52), kUnknown);
+  EXPECT_EQ(CellAt(strict, 1.02, 0.52), kFree);
+}
+
 TEST(OccupancyIntegration, RejectsMismatchedInputAndBadOptions) {
   EXPECT_THROW(IntegrateScans({{0.0, Pose2()}}, {}, Pose2(), {}), std::exception);
   OccupancyIntegrationOptions options;

@@ -31,7 +31,8 @@ using twintag::testing::TempDir;
 // submap before matching).
 constexpr double kMaxRelativeErrorM = 0.07;
 constexpr double kMaxAbsoluteErrorM = 0.10;  // Anywhere on the run, map frame aligned at the start.
-// Measured 1.000 / 0.9998 (factory), 1.000 / 1.000 (trap, dropout room);
+// Measured 1.000 / 0.9967 (factory), 1.000 / 0.9970 (trap), 1.000 / 1.000
+// (dropout room);
 // the target is 0.97. Before the free-space policy: 0.60 precision on
 // the dropout room.
 constexpr double kMinOccupiedPrecision = 0.99;  // Occupied cells within 0.10 m of a true wall.
@@ -138,7 +139,7 @@ TEST(MapBuilder, MapsASimulatedFactoryRun) {
 }
 
 // The omni robot of the trap world (fast variant): same targets. Measured
-// precision 1.000, recall 1.000, worst absolute error 0.038 m.
+// precision 1.000, recall 0.997, worst absolute error 0.038 m.
 TEST(MapBuilder, MapsASimulatedOmniTrapRun) {
   TempDir dir;
   const Dataset dataset = SimulateFast("trap", dir);

@@ -1,12 +1,13 @@
 #pragma once
 // The exported map's occupancy from the optimised trajectory and its scans,
 // with a free-space policy a planner can trust:
-//  - a cell any return landed in is occupied, whatever rays crossed it later
-//    (grazing beams along a wall do not dot it);
+//  - a cell with min_hits returns is occupied, whatever rays crossed it later
+//    (grazing beams along a wall do not dot it); a cell with fewer returns is
+//    unknown, never free: a miss never overrides evidence of a hit;
 //  - a no-return beam marks no obstacle, and clears space only up to the
-//    first cell the finished map holds occupied (all returns are integrated
-//    before any no-return ray, so a wall seen from anywhere on the run stops
-//    it), and only as far as its filtered length (scan_preprocessing.h);
+//    first cell any return landed in (all returns are integrated before any
+//    no-return ray, so a wall seen from anywhere on the run stops it), and
+//    only as far as its filtered length (scan_preprocessing.h);
 //  - no-return rays walk 4-connected, so none slips between diagonal wall
 //    cells (a return's ray walks Bresenham's line: it ends at its hit).
 // Memory grows with the area mapped: two counters per cell.
@@ -24,7 +25,10 @@ struct OccupancyIntegrationOptions {
   double resolution_m = 0.05;
   double insert_min_distance_m = 0.1;  // Motion filter: scans closer than this to the last one inserted...
   double insert_min_angle_rad = 0.1;   // ...and turned less than this are skipped.
-  int min_hits = 1;                    // Returns a cell needs to be occupied.
+  // Returns a cell needs to be occupied. One stray return (range noise one
+  // cell behind a wall) would thicken walls by a cell and bias a scan fit on
+  // the map: the demo's first fix 11 mm with 1, 1 mm with 2.
+  int min_hits = 2;
 
   std::string Check() const;  // Empty if valid.
 };

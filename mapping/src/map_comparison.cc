@@ -77,7 +77,6 @@ MapComparison CompareMaps(const OccupancyGrid& map, const OccupancyGrid& truth, 
         const Eigen::Vector2i cell = truth.CellOf(point);
         const bool in_obstacle = truth.InBounds(cell.x(), cell.y()) && truth.IsOccupied(cell.x(), cell.y());
         ++(in_obstacle ? c.free_inside_obstacles : c.free_beyond_walls);
-
         continue;
       }
       if (!map.IsOccupied(col, row)) continue;

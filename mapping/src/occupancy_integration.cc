@@ -33,7 +33,6 @@ class CountGrid {
   uint16_t misses(const Eigen::Vector2i& cell) const { return misses_[IndexOf(cell)]; }
   void AddHit(const Eigen::Vector2i& cell) { Increment(&hits_[IndexOf(cell)]); }
   void AddMiss(const Eigen::Vector2i& cell) { Increment(&misses_[IndexOf(cell)]); }
-  const Eigen::Vector2i& offset() const { return offset_; }
   int width() const { return width_; }
   int height() const { return height_; }
 
@@ -95,7 +94,10 @@ OccupancyGrid IntegrateScans(const std::vector<TimedPose2>& map_from_base,
     for (const auto& p : scans[i].hits_in_base) include(cell_of(pose * p.cast<double>()));
     for (const auto& p : scans[i].misses_in_base) include(cell_of(pose * p.cast<double>()));
   }
-  if (inserted.empty()) return OccupancyGrid(1, 1, options.resolution_m, Pose2());
+  if (inserted.empty()) {  // No scans.
+    if (summary_out) *summary_out = summary;
+    return OccupancyGrid(1, 1, options.resolution_m, Pose2());
+  }
   constexpr double kMaxCells = 4e8;  // 1.6 GB of counters: a trajectory gone astray, not a building.
   if (static_cast<double>(hi.x() - lo.x() + 1) * (hi.y() - lo.y() + 1) > kMaxCells) {
     throw JobError("the map would span " + std::to_string((hi.x() - lo.x() + 1) * options.resolution_m) +

@@ -21,9 +21,9 @@ struct ProbabilityGridOptions {
   double min_probability = 0.12;   // Clamp, so cells can always change their mind.
   double max_probability = 0.97;
   // true: a miss leaves a cell that holds more hits than misses as it is.
-  // Off for matching: people walking by must fade from a submap (ACES 0.0380
-  // m with it, 0.0365 without; CSAIL 0.0370 / 0.0358); the exported map keeps
-  // every hit (occupancy_integration.h).
+  // Off for matching: people walking by must fade from a submap (ACES 0.0381
+  // m with it, 0.0365 without; CSAIL 0.0364 / 0.0358); in the exported map a
+  // miss never erases a hit (occupancy_integration.h).
   bool misses_keep_hits = false;
 
   std::string Check() const;

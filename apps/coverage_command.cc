@@ -3,15 +3,15 @@
 
 #include "commands.h"
 #include "twintag/common/dataset.h"
-#include "twintag/localization/coverage.h"
 #include "twintag/mapping/map_io.h"
+#include "twintag/qa/coverage.h"
 
 namespace twintag::apps {
 
 int RunCoverage(int argc, char** argv) {
   CLI::App app{"Where a dual-tag start-up is possible: coverage.png and coverage.json", "twintag coverage"};
   std::string map_yaml, tagdb_path, dataset_dir, out_dir;
-  localization::CoverageOptions options;
+  qa::CoverageOptions options;
   app.add_option("--map", map_yaml, "map.yaml (nav2 map_server format)")->required();
   app.add_option("--tagdb", tagdb_path, "tag database (twintag-tagdb)")->required();
   app.add_option("--dataset", dataset_dir, "dataset whose camera model and mounting are used")->required();
@@ -37,9 +37,9 @@ int RunCoverage(int argc, char** argv) {
       throw InputError({dataset.PathOf("dataset.yaml"), 0, "camera"},
                        "the dataset has no camera: coverage needs its model and mounting");
     }
-    const localization::CoverageResult result = localization::ComputeCoverage(
-        map, database, *dataset.camera, dataset.info.camera->base_from_camera, options);
-    localization::WriteCoverage(out_dir, map, database, options, result);
+    const qa::CoverageResult result =
+        qa::ComputeCoverage(map, database, *dataset.camera, dataset.info.camera->base_from_camera, options);
+    qa::WriteCoverage(out_dir, map, database, options, result);
     for (const std::string& w : result.warnings)
       std::fprintf(stderr, "twintag coverage: warning: %s\n", w.c_str());
     const double share = result.free_area_m2 > 0.0 ? result.covered_area_m2 / result.free_area_m2 : 0.0;
@@ -48,7 +48,7 @@ int RunCoverage(int argc, char** argv) {
         "detection range up to %.1f m; %.1f s\n",
         result.covered_area_m2, result.free_area_m2, 100.0 * share, options.headings, result.max_range_m,
         result.seconds);
-    for (const localization::PairCoverage& p : result.pairs) {
+    for (const qa::PairCoverage& p : result.pairs) {
       std::printf("  pair %d-%d: %.1f m2\n", p.ids.first, p.ids.second, p.area_m2);
     }
     std::printf("wrote:\n  %s/coverage.png\n  %s/coverage.json\n", out_dir.c_str(), out_dir.c_str());

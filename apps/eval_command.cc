@@ -5,10 +5,10 @@
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/dataset.h"
 #include "twintag/common/trajectory.h"
-#include "twintag/localization/ate.h"
-#include "twintag/mapping/map_comparison.h"
+#include "twintag/evaluation/ate.h"
+#include "twintag/evaluation/map_comparison.h"
+#include "twintag/evaluation/relations.h"
 #include "twintag/mapping/map_io.h"
-#include "twintag/mapping/relations.h"
 
 namespace twintag::apps {
 
@@ -18,7 +18,7 @@ int RunEval(int argc, char** argv) {
   CLI::App* relations = app.add_subcommand(
       "relations", "the SLAM benchmark metric (Kuemmerle et al. 2009) against a .relations file");
   std::string poses_path, relations_path, json_path;
-  mapping::RelationsOptions options;
+  evaluation::RelationsOptions options;
   relations->add_option("--poses", poses_path, "estimated trajectory (TUM), one pose per scan")->required();
   relations->add_option("--relations", relations_path, "reference relations (t1 t2 x y z roll pitch yaw)")
       ->required();
@@ -37,7 +37,7 @@ int RunEval(int argc, char** argv) {
       "a built map against the simulator's truth map: occupied-cell precision and recall, free cells "
       "inside obstacles or beyond the outer walls");
   std::string map_dir, dataset_dir, map_json;
-  mapping::MapComparisonOptions map_options;
+  evaluation::MapComparisonOptions map_options;
   map->add_option("mapdir", map_dir, "map folder written by twintag map (map.yaml, trajectory.tum)")
       ->required();
   map->add_option("--dataset", dataset_dir,
@@ -52,13 +52,13 @@ int RunEval(int argc, char** argv) {
   }
   if (ate->parsed()) {
     return GuardedRun("eval ate", [&]() {
-      const auto truth = localization::ToPose2(ReadTum(truth_path));
-      const auto estimate = localization::ToPose2(ReadTum(estimate_path));
-      localization::AteResult r;
+      const auto truth = evaluation::ToPose2(ReadTum(truth_path));
+      const auto estimate = evaluation::ToPose2(ReadTum(estimate_path));
+      evaluation::AteResult r;
       try {
-        r = localization::ComputeAte(
+        r = evaluation::ComputeAte(
             truth, estimate,
-            align == "se2" ? localization::AteAlignment::kSe2 : localization::AteAlignment::kNone);
+            align == "se2" ? evaluation::AteAlignment::kSe2 : evaluation::AteAlignment::kNone);
       } catch (const std::invalid_argument& e) {
         throw InputError({estimate_path, 0, ""}, e.what());
       }
@@ -84,20 +84,20 @@ int RunEval(int argc, char** argv) {
         throw InputError({}, "unreadable ground truth: " + dataset.groundtruth_error);
       if (!dataset.groundtruth)
         throw InputError({dataset_dir, 0, "groundtruth.tum"}, "the dataset has no ground truth");
-      const auto truth = localization::ToPose2(*dataset.groundtruth);
+      const auto truth = evaluation::ToPose2(*dataset.groundtruth);
       const std::string trajectory_path = map_dir + "/trajectory.tum";
       // The map frame is wherever the robot started: the trajectory's rigid
       // 2D fit to the ground truth moves the map into the truth's frame.
-      localization::AteResult fit;
+      evaluation::AteResult fit;
       try {
-        fit = localization::ComputeAte(truth, localization::ToPose2(ReadTum(trajectory_path)),
-                                       localization::AteAlignment::kSe2);
+        fit = evaluation::ComputeAte(truth, evaluation::ToPose2(ReadTum(trajectory_path)),
+                                     evaluation::AteAlignment::kSe2);
       } catch (const std::invalid_argument& e) {
         throw InputError({trajectory_path, 0, ""}, e.what());
       }
       const mapping::OccupancyGrid built = mapping::ReadMap(map_dir + "/map.yaml");
       const mapping::OccupancyGrid reference = mapping::ReadMap(dataset.PathOf("truth/map.yaml"));
-      const mapping::MapComparison c = mapping::CompareMaps(
+      const evaluation::MapComparison c = evaluation::CompareMaps(
           built, reference, fit.truth_from_estimate, dataset.info.laser, dataset.scans, truth, map_options);
       std::printf("map   %s against %s, tolerance %.2f m (trajectory ATE after alignment %.4f m)\n",
                   map_dir.c_str(), dataset.PathOf("truth/map.yaml").c_str(), map_options.tolerance_m,
@@ -125,8 +125,9 @@ int RunEval(int argc, char** argv) {
   return GuardedRun("eval", [&]() {
     std::vector<TimedPose2> poses;
     for (const TimedPose3& p : ReadTum(poses_path)) poses.push_back({p.t, Pose2::FromIsometry3(p.pose)});
-    const auto reference = mapping::ReadRelations(relations_path);
-    const mapping::RelationsResult r = mapping::EvaluateRelations(poses, reference, options, poses_path);
+    const auto reference = evaluation::ReadRelations(relations_path);
+    const evaluation::RelationsResult r =
+        evaluation::EvaluateRelations(poses, reference, options, poses_path);
     std::printf("relations   %d evaluated, %d without poses\n", r.relations, r.missing);
     std::printf("%-12s %10s %10s %10s\n", "error", "mean", "std", "max");
     std::printf("%-12s %10.4f %10.4f %10.4f\n", "trans [m]", r.trans_mean_m, r.trans_std_m, r.trans_max_m);

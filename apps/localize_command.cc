@@ -3,14 +3,14 @@
 
 #include "commands.h"
 #include "time_list.h"
-#include "twintag/localization/localize_job.h"
+#include "twintag/replay/localize_job.h"
 
 namespace twintag::apps {
 
 int RunLocalize(int argc, char** argv) {
   CLI::App app{"Localize a dataset on a map: dual-tag start-up, AMCL tracking, kidnap recovery",
                "twintag localize"};
-  localization::LocalizeOptions options;
+  replay::LocalizeOptions options;
   std::string init = "tags", snapshots;
   bool quiet = false;
   app.add_option("dataset", options.dataset_dir, "dataset folder")->required();
@@ -56,9 +56,10 @@ int RunLocalize(int argc, char** argv) {
       options.snapshot_every = every;
     }
     options.progress = !quiet;
-    const localization::LocalizeSummary s = localization::RunLocalization(options);
-    for (const std::string& w : s.warnings)
+    const replay::LocalizeSummary summary = replay::RunLocalization(options);
+    for (const std::string& w : summary.warnings)
       std::fprintf(stderr, "twintag localize: warning: %s\n", w.c_str());
+    const replay::RunCounts& s = summary.counts;
     std::printf("localized %s on %s into %s\n", options.dataset_dir.c_str(), options.map_yaml.c_str(),
                 options.out_dir.c_str());
     std::printf("  %d scans, %d filter updates (%.3f ms median, %.3f ms max), peak %.0f particles\n", s.scans,
@@ -72,21 +73,22 @@ int RunLocalize(int argc, char** argv) {
                 s.relocalizations, s.lost_events);
     if (s.time_to_first_fix_s)
       std::printf("  first fix %.2f s after the first scan\n", *s.time_to_first_fix_s);
-    if (s.has_truth) {
-      if (s.first_fix_error_m) {
-        std::printf("  truth: first-fix error %.3f m %.2f deg\n", *s.first_fix_error_m,
-                    *s.first_fix_error_deg);
+    if (const std::optional<evaluation::RunScore>& score = summary.score) {
+      if (score->first_fix_error_m) {
+        std::printf("  truth: first-fix error %.3f m %.2f deg\n", *score->first_fix_error_m,
+                    *score->first_fix_error_deg);
       }
-      if (s.ate_rmse_m) {
+      if (score->ate_rmse_m) {
         std::printf(
             "  truth: ATE rmse %.3f m (max %.3f m), yaw rmse %.2f deg; confidently wrong %.1f s of %.1f s "
             "tracking\n",
-            *s.ate_rmse_m, *s.ate_max_m, *s.yaw_rmse_deg, s.confidently_wrong_s, s.tracking_s);
-        if (!s.kidnaps.empty() && s.ate_rmse_outside_kidnaps_m) {
-          std::printf("  truth: ATE rmse outside kidnaps %.3f m\n", *s.ate_rmse_outside_kidnaps_m);
+            *score->ate_rmse_m, *score->ate_max_m, *score->yaw_rmse_deg, score->confidently_wrong_s,
+            score->tracking_s);
+        if (!score->kidnaps.empty() && score->ate_rmse_outside_kidnaps_m) {
+          std::printf("  truth: ATE rmse outside kidnaps %.3f m\n", *score->ate_rmse_outside_kidnaps_m);
         }
       }
-      for (const localization::KidnapOutcome& k : s.kidnaps) {
+      for (const evaluation::KidnapOutcome& k : score->kidnaps) {
         std::printf("  kidnap %.1f-%.1f s: detected %s, next tag fix %s, recovered %s\n", k.t_start, k.t_end,
                     k.detected_t ? std::to_string(*k.detected_t).c_str() : "never",
                     k.next_fix_t ? std::to_string(*k.next_fix_t).c_str() : "none",

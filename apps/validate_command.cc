@@ -5,16 +5,15 @@
 #include "commands.h"
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/files.h"
-#include "twintag/localization/validation.h"
 #include "twintag/mapping/map_io.h"
+#include "twintag/qa/validation.h"
 
 namespace twintag::apps {
 
 namespace {
 
-void Print(const localization::CheckResult& c) {
-  std::printf("  %-7s %-22s %s\n", localization::CheckStatusName(c.status), c.name.c_str(),
-              c.summary.c_str());
+void Print(const qa::CheckResult& c) {
+  std::printf("  %-7s %-22s %s\n", qa::CheckStatusName(c.status), c.name.c_str(), c.summary.c_str());
   for (const std::string& p : c.problems) std::printf("          - %s\n", p.c_str());
 }
 
@@ -39,25 +38,25 @@ int RunValidate(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
   return GuardedRun("validate", [&]() {
-    localization::ValidationOptions options;
-    if (!options_path.empty()) options = localization::ReadValidationOptions(options_path);
+    qa::ValidationOptions options;
+    if (!options_path.empty()) options = qa::ReadValidationOptions(options_path);
     options.progress = !quiet;
     const mapping::OccupancyGrid map = mapping::ReadMap(map_yaml);
-    localization::ValidationReport report;
+    qa::ValidationReport report;
     std::optional<tagdb::TagDatabase> database;
     try {
       database = tagdb::ReadTagDatabase(tagdb_path);
     } catch (const InputError& e) {
       // An unreadable database is the schema check failing, not a crash of QA.
-      localization::CheckResult schema;
+      qa::CheckResult schema;
       schema.name = "schema";
-      schema.status = localization::CheckStatus::kFail;
+      schema.status = qa::CheckStatus::kFail;
       schema.summary = "the tag database does not read";
       schema.problems.push_back(e.what());
       report.checks.push_back(schema);
     }
     if (database) {
-      report = localization::ValidateMapAndTags(map, *database, options);
+      report = qa::ValidateMapAndTags(map, *database, options);
       if (!dataset_dir.empty()) {
         if (trajectory_path.empty()) {
           trajectory_path = (std::filesystem::path(map_yaml).parent_path() / "trajectory.tum").string();
@@ -67,16 +66,16 @@ int RunValidate(int argc, char** argv) {
                            "no trajectory for --dataset (run `twintag map`, or pass --trajectory)");
         }
         const Dataset dataset = Dataset::Load(dataset_dir);
-        report.checks.push_back(localization::CheckDatasetReprojection(dataset, ReadTum(trajectory_path),
-                                                                       *database, options, &report.warnings));
+        report.checks.push_back(qa::CheckDatasetReprojection(dataset, ReadTum(trajectory_path), *database,
+                                                             options, &report.warnings));
       }
     }
     std::printf("validating %s against %s%s%s\n", tagdb_path.c_str(), map_yaml.c_str(),
                 dataset_dir.empty() ? "" : " and ", dataset_dir.c_str());
-    for (const localization::CheckResult& c : report.checks) Print(c);
+    for (const qa::CheckResult& c : report.checks) Print(c);
     for (const std::string& w : report.warnings)
       std::fprintf(stderr, "twintag validate: warning: %s\n", w.c_str());
-    if (!json_path.empty()) WriteStringAtomically(json_path, localization::ValidationReportJson(report));
+    if (!json_path.empty()) WriteStringAtomically(json_path, qa::ValidationReportJson(report));
     const int failed = report.Failed();
     std::printf("%s: %d of %zu checks failed\n", failed == 0 ? "PASSED" : "FAILED", failed,
                 report.checks.size());

@@ -15,5 +15,6 @@ twintag_add_library(twintag_common
     src/progress.cc
     src/files.cc
     src/parallel.cc
+    src/truth_kidnaps.cc
   PUBLIC_LINK Eigen3::Eigen
   PRIVATE_LINK yaml-cpp Threads::Threads)

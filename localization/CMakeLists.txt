@@ -12,11 +12,7 @@ twintag_add_library(twintag_localization
     src/tag_measurement.cc
     src/localizer.cc
     src/streaming_localizer.cc
-    src/ate.cc
     src/scan_refiner.cc
-    src/localize_job.cc
-    src/validation.cc
-    src/coverage.cc
   PUBLIC_LINK twintag::mapping twintag::tagdb twintag::common
   PRIVATE_LINK Ceres::ceres nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(twintag_localization SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -4,9 +4,7 @@ twintag_add_library(twintag_mapping
   SRCS
     src/occupancy_grid.cc
     src/map_io.cc
-    src/map_comparison.cc
     src/carmen_import.cc
-    src/relations.cc
     src/scan_preprocessing.cc
     src/probability_grid.cc
     src/occupancy_integration.cc

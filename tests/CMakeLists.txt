@@ -29,12 +29,16 @@ twintag_add_test(sim_test
 
 twintag_add_test(mapping_e2e_test
   SRCS mapping/map_builder_test.cc
-  LINK twintag::mapping twintag::sim)
+  LINK twintag::mapping twintag::evaluation twintag::sim)
 
 twintag_add_test(mapping_test
-  SRCS mapping/map_io_test.cc mapping/carmen_import_test.cc mapping/relations_test.cc
-       mapping/scan_matching_test.cc mapping/pose_graph_test.cc mapping/free_space_test.cc
-  LINK twintag::mapping ZLIB::ZLIB)
+  SRCS mapping/map_io_test.cc mapping/carmen_import_test.cc mapping/scan_matching_test.cc
+       mapping/pose_graph_test.cc mapping/free_space_test.cc
+  LINK twintag::mapping twintag::evaluation ZLIB::ZLIB)
+
+twintag_add_test(evaluation_test
+  SRCS evaluation/relations_test.cc evaluation/run_scoring_test.cc
+  LINK twintag::evaluation)
 
 twintag_add_test(tagdb_test
   SRCS tagdb/tag_database_test.cc tagdb/detector_test.cc tagdb/corner_refinement_test.cc
@@ -70,8 +74,9 @@ twintag_add_test(live_test
   LINK twintag::live twintag_test_fixtures)
 
 twintag_add_test(localization_e2e_test
-  SRCS localization/localize_job_test.cc localization/validation_test.cc localization/measurement_model_test.cc
-  LINK twintag::localization twintag::sim twintag::tagdb opencv_core opencv_imgcodecs)
+  SRCS replay/localize_job_test.cc replay/run_folder_test.cc qa/validation_test.cc
+       localization/measurement_model_test.cc
+  LINK twintag::replay twintag::qa twintag::localization twintag::sim twintag::tagdb opencv_core opencv_imgcodecs)
 
 twintag_add_test(survey_test
   SRCS tagdb/survey_test.cc
@@ -81,7 +86,7 @@ if(TWINTAG_WITH_ROS)
   twintag_add_test(rosbag_io_test
     SRCS rosbag_io/scan_grid_test.cc rosbag_io/conversion_test.cc rosbag_io/bag_import_test.cc
          rosbag_io/bag_export_test.cc rosbag_io/bag_fixture.cc
-    LINK twintag::rosbag_io twintag::ros_msgs twintag::mapping ROS1::bag opencv_core opencv_imgcodecs)
+    LINK twintag::rosbag_io twintag::ros_msgs twintag::mapping twintag::evaluation ROS1::bag opencv_core opencv_imgcodecs)
   # The message conversions are private to the module; their tests reach in.
   target_include_directories(rosbag_io_test PRIVATE ${PROJECT_SOURCE_DIR}/rosbag_io/src)
   add_dependencies(rosbag_io_test twintag)
@@ -95,7 +100,7 @@ add_dependencies(e2e_test twintag)
 # Parser fuzz targets: replayed in the normal suite (saved inputs), and built
 # as libFuzzer binaries with -DTWINTAG_BUILD_FUZZERS=ON (see bench/fuzz).
 add_library(twintag_fuzz_targets STATIC fuzz/fuzz_targets.cc)
-target_link_libraries(twintag_fuzz_targets PUBLIC twintag::sim twintag::report twintag::localization twintag::mapping twintag::tagdb twintag::common
+target_link_libraries(twintag_fuzz_targets PUBLIC twintag::sim twintag::report twintag::replay twintag::qa twintag::evaluation twintag::localization twintag::mapping twintag::tagdb twintag::common
                                            PRIVATE twintag_warnings)
 if(TWINTAG_WITH_ROS)
   target_link_libraries(twintag_fuzz_targets PUBLIC twintag::rosbag_io)
@@ -117,7 +122,7 @@ endif()
 
 twintag_add_test(report_test
   SRCS report/report_test.cc report/chromium.cc report/gif_writer_test.cc
-  LINK twintag::report twintag::localization twintag::sim)
+  LINK twintag::report twintag::replay twintag::localization twintag::sim)
 # The GIF encoder is private to the module; its test reaches in.
 target_include_directories(report_test PRIVATE ${PROJECT_SOURCE_DIR}/report/src)
 

@@ -32,16 +32,6 @@ std::string BoardDetectorOptions::Check() const {
   return "";
 }
 
-const char* BoardTagSourceName(BoardTagSource source) {
-  switch (source) {
-    case BoardTagSource::kLibrary:
-      return "library";
-    case BoardTagSource::kGrid:
-      return "grid";
-  }
-  return "?";
-}
-
 namespace {
 
 using Corners = std::array<Eigen::Vector2d, 4>;

@@ -13,35 +13,11 @@
 
 namespace twintag::calib {
 
-const char* DistortionModelName(DistortionModel model) {
-  switch (model) {
-    case DistortionModel::kPlumbBob:
-      return "plumb_bob";
-    case DistortionModel::kRadTan4:
-      return "radtan4";
-    case DistortionModel::kNone:
-      return "none";
-  }
-  return "?";
-}
-
 DistortionModel ParseDistortionModel(const std::string& name) {
   for (DistortionModel m : {DistortionModel::kPlumbBob, DistortionModel::kRadTan4, DistortionModel::kNone}) {
     if (name == DistortionModelName(m)) return m;
   }
   throw std::invalid_argument("unknown distortion model '" + name + "' (known: plumb_bob, radtan4, none)");
-}
-
-const char* CalibrationStatusName(CalibrationStatus status) {
-  switch (status) {
-    case CalibrationStatus::kConverged:
-      return "converged";
-    case CalibrationStatus::kTooFewViews:
-      return "too_few_views";
-    case CalibrationStatus::kFailed:
-      return "failed";
-  }
-  return "?";
 }
 
 std::string CameraCalibrationOptions::Check() const {

@@ -24,18 +24,6 @@ std::string HandEyeOptions::Check() const {
   return "";
 }
 
-const char* HandEyeStatusName(HandEyeStatus status) {
-  switch (status) {
-    case HandEyeStatus::kSolved:
-      return "solved";
-    case HandEyeStatus::kTooFewViews:
-      return "too_few_views";
-    case HandEyeStatus::kFailed:
-      return "failed";
-  }
-  return "?";
-}
-
 namespace {
 
 // A grid corner in one view against base_from_camera (q, t) and

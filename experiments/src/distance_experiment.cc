@@ -73,12 +73,19 @@ void RunDistanceExperiment(const ExperimentOptions& options, const std::string& 
     const Eigen::Vector3d camera_in_base = info.camera->base_from_camera.translation();
     const std::string tags_path = (fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string();
     const tagdb::TagDatabase truth_tags = tagdb::ReadTagDatabase(tags_path);
-    const report::RunFolder run =
-        Localize(TruthRequest(rec, "tags", (seed_dir / "run").string(), seed, options.threads));
-    for (const report::FixRow& f : run.fixes) {
-      const bool single = f.method == "single" && f.decision == "baseline";
-      const bool dual = f.method == "dual" && f.decision != "baseline";
-      if (f.status != "ok" || !(single || dual)) continue;
+    std::vector<BaselineFix> baselines;
+    const replay::RunFolder run =
+        Localize(TruthRequest(rec, "tags", (seed_dir / "run").string(), seed, options.threads), &baselines);
+    // The single-tag baselines and the dual fixes the localizer took.
+    std::vector<BaselineFix> fixes;
+    for (const BaselineFix& f : baselines)
+      if (f.method == localization::TagFixMethod::kSingle) fixes.push_back(f);
+    for (const replay::FixRow& f : run.fixes) {
+      if (f.method == localization::TagFixMethod::kDual && f.status == localization::TagFixStatus::kOk)
+        fixes.push_back({f.t, f.method, f.map_from_base, f.tags});
+    }
+    for (const BaselineFix& f : fixes) {
+      const bool single = f.method == localization::TagFixMethod::kSingle;
       const PathStop* stop = StopAt(rec, f.t);
       if (!stop) continue;  // Moving: timing, not the fix, would dominate.
       Eigen::Vector2d target = Eigen::Vector2d::Zero();
@@ -87,9 +94,9 @@ void RunDistanceExperiment(const ExperimentOptions& options, const std::string& 
       const Eigen::Vector2d camera = stop->map_from_base * camera_in_base.head<2>();
       const int distance = static_cast<int>(std::lround((camera - target).norm()));
       Errors& e = cells[{single ? "single" : "dual", distance}];
-      e.x.push_back(f.x - stop->map_from_base.x);
-      e.y.push_back(f.y - stop->map_from_base.y);
-      e.yaw_deg.push_back(NormalizeAngle(f.yaw - stop->map_from_base.yaw) * kRadToDeg);
+      e.x.push_back(f.map_from_base.x - stop->map_from_base.x);
+      e.y.push_back(f.map_from_base.y - stop->map_from_base.y);
+      e.yaw_deg.push_back(NormalizeAngle(f.map_from_base.yaw - stop->map_from_base.yaw) * kRadToDeg);
     }
   }
   if (cells.empty()) throw JobError("distance experiment: no fix was taken at any stop");

@@ -9,7 +9,8 @@
 #include "twintag/common/csv.h"
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
-#include "twintag/localization/localize_job.h"
+#include "twintag/common/truth_kidnaps.h"
+#include "twintag/replay/localize_job.h"
 #include "twintag/sim/simulator.h"
 
 #ifndef TWINTAG_DATA_DIR
@@ -51,14 +52,14 @@ Recording Simulate(const ExperimentOptions& options, const std::string& world_fi
     r.stops.push_back({static_cast<int>(stops.Double(0)), stops.Double(1), stops.Double(2),
                        Pose2(stops.Double(3), stops.Double(4), stops.Double(5))});
   }
-  CsvReader kidnaps((dir / "truth" / "kidnaps.csv").string(), {"t_start", "t_end"});
-  while (kidnaps.Next()) r.kidnaps.emplace_back(kidnaps.Double(0), kidnaps.Double(1));
+  for (const KidnapInterval& k : ReadKidnaps((dir / "truth" / "kidnaps.csv").string()))
+    r.kidnaps.emplace_back(k.t_start, k.t_end);
   r.t0 = r.truth.empty() ? 0.0 : r.truth.front().t;
   return r;
 }
 
-report::RunFolder Localize(const LocalizeRequest& request) {
-  localization::LocalizeOptions o;
+replay::RunFolder Localize(const LocalizeRequest& request, std::vector<BaselineFix>* baselines) {
+  replay::LocalizeOptions o;
   o.dataset_dir = request.dataset_dir;
   o.map_yaml = request.map_yaml;
   o.tagdb_path = request.tagdb_path;
@@ -69,8 +70,12 @@ report::RunFolder Localize(const LocalizeRequest& request) {
   o.snapshot_every = request.snapshot_every;
   o.progress = false;
   o.threads = request.threads;
-  localization::RunLocalization(o);
-  return report::ReadRunFolder(request.out_dir);
+  BaselineFixes baseline_fixes(o.fix);
+  std::vector<replay::ReplayObserver*> observers;
+  if (baselines) observers.push_back(&baseline_fixes);
+  replay::RunLocalization(o, observers);
+  if (baselines) *baselines = baseline_fixes.fixes();
+  return replay::ReadRunFolder(request.out_dir);
 }
 
 LocalizeRequest TruthRequest(const Recording& rec, const std::string& init, const std::string& out_dir,
@@ -86,7 +91,7 @@ LocalizeRequest TruthRequest(const Recording& rec, const std::string& init, cons
   return request;
 }
 
-std::optional<double> PositionErrorAt(const report::RunFolder& run, const std::vector<TimedPose2>& truth,
+std::optional<double> PositionErrorAt(const replay::RunFolder& run, const std::vector<TimedPose2>& truth,
                                       double t) {
   const auto it = std::upper_bound(run.poses.begin(), run.poses.end(), t,
                                    [](double value, const TimedPose2& p) { return value < p.t; });

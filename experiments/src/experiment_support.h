@@ -6,11 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "baseline_fixes.h"
 #include "twintag/common/trajectory.h"
 #include "twintag/experiments/experiment.h"
 #include "twintag/localization/localizer.h"
+#include "twintag/replay/run_folder.h"
 #include "twintag/report/gnuplot.h"
-#include "twintag/report/run_folder.h"
 
 namespace twintag::experiments {
 
@@ -46,7 +47,9 @@ struct LocalizeRequest {
   uint64_t seed = 1;
   int threads = 0;
 };
-report::RunFolder Localize(const LocalizeRequest& request);
+// With baselines, the experiments' baseline fixes are computed beside the
+// replay (baseline_fixes.h).
+replay::RunFolder Localize(const LocalizeRequest& request, std::vector<BaselineFix>* baselines = nullptr);
 // Localize on the recording's own truth map (and truth tags with init
 // "tags"); the experiments isolate the localizer from map and survey errors.
 LocalizeRequest TruthRequest(const Recording& rec, const std::string& init, const std::string& out_dir,
@@ -54,7 +57,7 @@ LocalizeRequest TruthRequest(const Recording& rec, const std::string& init, cons
 
 // Error of the run's estimate at t (the last pose at or before t, within
 // 0.5 s); nullopt when the run had no estimate then.
-std::optional<double> PositionErrorAt(const report::RunFolder& run, const std::vector<TimedPose2>& truth,
+std::optional<double> PositionErrorAt(const replay::RunFolder& run, const std::vector<TimedPose2>& truth,
                                       double t);
 
 // PNG + SVG named `name` in dir; both file names appended to files.

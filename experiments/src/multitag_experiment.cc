@@ -38,31 +38,37 @@ void RunMultitagExperiment(const ExperimentOptions& options, const std::string& 
     fs::create_directories(seed_dir);
     if (options.progress) std::fprintf(stderr, "experiment multitag: seed %d of %d\n", seed, options.seeds);
     const Recording rec = Simulate(options, world, seed, (seed_dir / "dataset").string());
-    const report::RunFolder run =
-        Localize(TruthRequest(rec, "tags", (seed_dir / "run").string(), seed, options.threads));
-    // Rows of one image share its timestamp; the fix the localizer used is
-    // written after the pair baselines.
-    std::map<double, std::vector<const report::FixRow*>> by_image;
-    for (const report::FixRow& f : run.fixes) {
-      if (f.status == "ok" && f.method != "single") by_image[f.t].push_back(&f);
+    std::vector<BaselineFix> baselines;
+    const replay::RunFolder run =
+        Localize(TruthRequest(rec, "tags", (seed_dir / "run").string(), seed, options.threads), &baselines);
+    // Per image (its timestamp): the multi-tag fix the localizer took, and
+    // each pair's baseline.
+    std::map<double, const replay::FixRow*> multi_at;
+    for (const replay::FixRow& f : run.fixes) {
+      if (f.status == localization::TagFixStatus::kOk && f.method == localization::TagFixMethod::kMulti)
+        multi_at[f.t] = &f;
     }
-    for (const auto& [t, rows] : by_image) {
-      const report::FixRow* multi = nullptr;
-      for (const report::FixRow* f : rows)
-        if (f->method == "multi" && f->decision != "baseline") multi = f;
-      if (!multi) continue;
+    std::map<double, std::vector<const BaselineFix*>> pairs_at;
+    for (const BaselineFix& f : baselines)
+      if (f.method == localization::TagFixMethod::kDual) pairs_at[f.t].push_back(&f);
+    for (const auto& [t, multi_row] : multi_at) {
+      const BaselineFix multi_fix{t, multi_row->method, multi_row->map_from_base, multi_row->tags};
+      const BaselineFix* multi = &multi_fix;
+      const std::vector<const BaselineFix*>& rows = pairs_at[t];
       const std::optional<Pose2> gt = InterpolatePose(rec.truth, t);
       if (!gt) continue;
-      const auto error = [&](const report::FixRow& f) { return std::hypot(f.x - gt->x, f.y - gt->y); };
-      const auto yaw_error = [&](const report::FixRow& f) {
-        return NormalizeAngle(f.yaw - gt->yaw) * kRadToDeg;
+      const auto error = [&](const BaselineFix& f) {
+        return std::hypot(f.map_from_base.x - gt->x, f.map_from_base.y - gt->y);
+      };
+      const auto yaw_error = [&](const BaselineFix& f) {
+        return NormalizeAngle(f.map_from_base.yaw - gt->yaw) * kRadToDeg;
       };
       Errors& m = by_method["least squares (all tags in view)"];
       m.position_m.push_back(error(*multi));
       m.yaw_deg.push_back(yaw_error(*multi));
       double best_pair = 1e9;
-      for (const report::FixRow* f : rows) {
-        if (f->method != "dual" || f->decision != "baseline" || f->tags.size() != 2) continue;
+      for (const BaselineFix* f : rows) {
+        if (f->tags.size() != 2) continue;
         Errors& p = by_method["pair " + std::to_string(f->tags[0]) + "-" + std::to_string(f->tags[1])];
         p.position_m.push_back(error(*f));
         p.yaw_deg.push_back(yaw_error(*f));

@@ -27,7 +27,7 @@ namespace {
 constexpr double kCorrectM = 0.2;  // "Right": tracking within this of the truth.
 
 struct MethodRun {
-  report::RunFolder run;
+  replay::RunFolder run;
   std::optional<double> convergence_s;
   double max_error_after_m = 0.0;
   std::optional<double> first_sighting_s;
@@ -43,15 +43,15 @@ struct Convergence {
 // First time from which the run tracks within kCorrectM of the truth for
 // kHoldS (or to the end of the segment: the first kidnap, or the end of the
 // recording); later excursions are kept as max_error_after_m, not hidden.
-Convergence ConvergenceOf(const report::RunFolder& run, const Recording& rec) {
+Convergence ConvergenceOf(const replay::RunFolder& run, const Recording& rec) {
   const double segment_end =
       rec.kidnaps.empty() ? std::numeric_limits<double>::infinity() : rec.kidnaps.front().first;
   std::vector<std::pair<double, double>> errors;  // (t, error), inf when not tracking.
   for (const TimedPose2& p : run.poses) {
     if (p.t >= segment_end) break;
-    const report::DiagnosticsRow* d = report::DiagnosticsAt(run.diagnostics, p.t);
+    const replay::DiagnosticsRow* d = replay::DiagnosticsAt(run.diagnostics, p.t);
     const std::optional<Pose2> gt = InterpolatePose(rec.truth, p.t);
-    const bool tracking = d && d->state == "tracking" && gt;
+    const bool tracking = d && d->state == localization::LocalizerState::kTracking && gt;
     errors.emplace_back(p.t, tracking ? std::hypot(p.pose.x - gt->x, p.pose.y - gt->y)
                                       : std::numeric_limits<double>::infinity());
   }
@@ -69,9 +69,9 @@ Convergence ConvergenceOf(const report::RunFolder& run, const Recording& rec) {
   return c;
 }
 
-std::optional<double> FirstSighting(const report::RunFolder& run, const Recording& rec) {
-  for (const report::FixRow& f : run.fixes) {
-    if (f.decision != "baseline" && f.status == "ok") return f.t - rec.t0;
+std::optional<double> FirstSighting(const replay::RunFolder& run, const Recording& rec) {
+  for (const replay::FixRow& f : run.fixes) {
+    if (f.status == localization::TagFixStatus::kOk) return f.t - rec.t0;
   }
   return std::nullopt;
 }
@@ -87,14 +87,14 @@ void Accumulate(const MethodRun& m, const Recording& rec, StartupMethodResult* o
     out->max_error_after_m.push_back(m.max_error_after_m);
   }
   if (m.first_sighting_s) out->first_sighting_s.push_back(*m.first_sighting_s);
-  out->peak_particles_mean += m.run.figures.peak_particles;
+  out->peak_particles_mean += m.run.summary.counts.peak_particles;
   if (out->path_points.empty()) {
     for (const PathStop& s : rec.stops) out->path_points.push_back({s.waypoint, 0, 0, 0, 0, 0, 0});
   }
   for (size_t i = 0; i < rec.stops.size() && i < out->path_points.size(); ++i) {
     PathPointResult& p = out->path_points[i];
     const double t = ScoreTime(rec.stops[i]);
-    const report::DiagnosticsRow* d = report::DiagnosticsAt(m.run.diagnostics, t);
+    const replay::DiagnosticsRow* d = replay::DiagnosticsAt(m.run.diagnostics, t);
     const std::optional<double> e = PositionErrorAt(m.run, rec.truth, t);
     p.t_mean += t - rec.t0;
     p.var_x += d ? d->var_x : 0.0;
@@ -102,7 +102,8 @@ void Accumulate(const MethodRun& m, const Recording& rec, StartupMethodResult* o
     p.particles += d ? d->particles : 0.0;
     // No estimate at all counts as "not right"; the error mean skips it.
     p.error_m += e ? *e : std::nan("");
-    if (d && d->state == "tracking" && e && *e < kCorrectM) p.correct_share += 1.0;
+    if (d && d->state == localization::LocalizerState::kTracking && e && *e < kCorrectM)
+      p.correct_share += 1.0;
   }
 }
 
@@ -148,15 +149,15 @@ report::PlotSpec PathPointPlot(const std::vector<StartupMethodResult>& methods, 
   return spec;
 }
 
-std::vector<unsigned char> SnapshotPanel(const report::RunFolder& run, const Recording& rec,
+std::vector<unsigned char> SnapshotPanel(const replay::RunFolder& run, const Recording& rec,
                                          const mapping::OccupancyGrid& grid, const tagdb::TagDatabase* tags,
                                          const std::string& method) {
   std::vector<report::MapLayers> panels;
   for (size_t i = 0; i < rec.stops.size(); ++i) {
     const double t = ScoreTime(rec.stops[i]);
     // The snapshot taken for this path point: the first at or after its time.
-    const report::SnapshotFile* chosen = nullptr;
-    for (const report::SnapshotFile& s : run.snapshots) {
+    const replay::SnapshotFile* chosen = nullptr;
+    for (const replay::SnapshotFile& s : run.snapshots) {
       if (s.t >= t - 1e-6) {
         chosen = &s;
         break;
@@ -167,7 +168,7 @@ std::vector<unsigned char> SnapshotPanel(const report::RunFolder& run, const Rec
     layers.tags = tags;
     layers.max_side_px = 640;
     layers.truth_pose = InterpolatePose(rec.truth, t);
-    if (chosen) layers.particles = report::ReadSnapshot(chosen->path);
+    if (chosen) layers.particles = replay::ReadSnapshot(chosen->path);
     std::ostringstream caption;
     caption << method << " P" << i + 1 << ": ";
     if (chosen) {
@@ -228,8 +229,8 @@ void RunStartupExperiment(const ExperimentOptions& options, const std::string& s
         for (const TimedPose2& p : m.run.poses) {
           if (p.t < kidnap.second) continue;
           const std::optional<Pose2> gt = InterpolatePose(rec.truth, p.t);
-          const report::DiagnosticsRow* d = report::DiagnosticsAt(m.run.diagnostics, p.t);
-          if (gt && d && d->state == "tracking" &&
+          const replay::DiagnosticsRow* d = replay::DiagnosticsAt(m.run.diagnostics, p.t);
+          if (gt && d && d->state == localization::LocalizerState::kTracking &&
               std::hypot(p.pose.x - gt->x, p.pose.y - gt->y) < kCorrectM) {
             ++method->kidnaps_recovered;
             break;

@@ -14,54 +14,6 @@ using localization::LocalizerEvent;
 using localization::LostReason;
 using localization::TagDecision;
 
-const char* StateReasonName(StateReason reason) {
-  switch (reason) {
-    case StateReason::kWaitingForScan:
-      return "waiting_for_scan";
-    case StateReason::kWaitingForTags:
-      return "waiting_for_tags";
-    case StateReason::kWaitingForPose:
-      return "waiting_for_pose";
-    case StateReason::kGlobalWaitingForTags:
-      return "global_waiting_for_tags";
-    case StateReason::kGlobalConverging:
-      return "global_converging";
-    case StateReason::kTrackingFromTags:
-      return "from_tags";
-    case StateReason::kTrackingFromPose:
-      return "from_pose";
-    case StateReason::kTrackingFromPoseFile:
-      return "from_pose_file";
-    case StateReason::kTrackingFromGlobal:
-      return "from_global";
-    case StateReason::kLostSpread:
-      return "lost_spread";
-    case StateReason::kLostScanFit:
-      return "lost_scan_fit";
-  }
-  return "?";
-}
-
-const char* PoseFileOutcomeName(PoseFileOutcome outcome) {
-  switch (outcome) {
-    case PoseFileOutcome::kNotConfigured:
-      return "not_configured";
-    case PoseFileOutcome::kAbsent:
-      return "absent";
-    case PoseFileOutcome::kUnreadable:
-      return "unreadable";
-    case PoseFileOutcome::kOtherMap:
-      return "other_map";
-    case PoseFileOutcome::kRejectedByScan:
-      return "rejected_by_scan";
-    case PoseFileOutcome::kSuperseded:
-      return "superseded";
-    case PoseFileOutcome::kUsed:
-      return "used";
-  }
-  return "?";
-}
-
 std::string LiveOptions::Check() const {
   if (pose_file_min_fit > 1.0) return "pose_file_min_fit must be <= 1 (a share of beams)";
   if (!(pose_file_period_s > 0.0)) return "pose_file_period_s must be > 0";

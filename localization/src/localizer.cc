@@ -7,64 +7,6 @@
 
 namespace twintag::localization {
 
-const char* LocalizerStateName(LocalizerState state) {
-  switch (state) {
-    case LocalizerState::kUninitialized:
-      return "uninitialized";
-    case LocalizerState::kTracking:
-      return "tracking";
-    case LocalizerState::kLost:
-      return "lost";
-  }
-  return "?";
-}
-
-const char* InitSourceName(InitSource source) {
-  switch (source) {
-    case InitSource::kNone:
-      return "none";
-    case InitSource::kTags:
-      return "tags";
-    case InitSource::kGlobal:
-      return "global";
-    case InitSource::kPose:
-      return "pose";
-  }
-  return "?";
-}
-
-const char* TagDecisionName(TagDecision decision) {
-  switch (decision) {
-    case TagDecision::kNoFix:
-      return "no_fix";
-    case TagDecision::kNoScanYet:
-      return "no_scan_yet";
-    case TagDecision::kGateRejected:
-      return "gate_rejected";
-    case TagDecision::kInitialized:
-      return "initialized";
-    case TagDecision::kRelocalized:
-      return "relocalized";
-    case TagDecision::kConfirmed:
-      return "confirmed";
-    case TagDecision::kConflictRejected:
-      return "conflict_rejected";
-  }
-  return "?";
-}
-
-const char* LostReasonName(LostReason reason) {
-  switch (reason) {
-    case LostReason::kNone:
-      return "none";
-    case LostReason::kSpread:
-      return "spread";
-    case LostReason::kScanFit:
-      return "scan_fit";
-  }
-  return "?";
-}
-
 std::optional<InitMode> ParseInitMode(const std::string& text) {
   InitMode mode;
   if (text == "tags") return mode;

@@ -24,20 +24,6 @@ std::string ScanRefinerOptions::Check() const {
   return "";
 }
 
-const char* RefineStatusName(RefineStatus status) {
-  switch (status) {
-    case RefineStatus::kOk:
-      return "ok";
-    case RefineStatus::kTooFewPoints:
-      return "too_few_points";
-    case RefineStatus::kNoImprovement:
-      return "no_improvement";
-    case RefineStatus::kTooFar:
-      return "too_far";
-  }
-  return "?";
-}
-
 // 1 - closeness per cell (0 on obstacles), for ceres::BiCubicInterpolator;
 // outside the map the cost is 1.
 class ClosenessGrid {

@@ -7,24 +7,6 @@
 
 namespace twintag::localization {
 
-const char* LocalizerEventName(LocalizerEvent event) {
-  switch (event) {
-    case LocalizerEvent::kInitialized:
-      return "initialized";
-    case LocalizerEvent::kBecameLost:
-      return "became_lost";
-    case LocalizerEvent::kRecovered:
-      return "recovered";
-    case LocalizerEvent::kRelocalized:
-      return "relocalized";
-    case LocalizerEvent::kFixConfirmed:
-      return "fix_confirmed";
-    case LocalizerEvent::kFixRejected:
-      return "fix_rejected";
-  }
-  return "?";
-}
-
 void StreamingLocalizer::AddOdometry(double t, const Pose2& odom_from_base) {
   if (!odometry_.empty() && t < odometry_.back().t) {
     throw InputError({"", 0, "odometry"},

@@ -119,34 +119,6 @@ std::string TagFixOptions::Check() const {
   return "";
 }
 
-const char* TagFixStatusName(TagFixStatus status) {
-  switch (status) {
-    case TagFixStatus::kOk:
-      return "ok";
-    case TagFixStatus::kAmbiguous:
-      return "ambiguous";
-    case TagFixStatus::kTooFewTags:
-      return "too_few_tags";
-    case TagFixStatus::kRejected:
-      return "rejected";
-  }
-  return "?";
-}
-
-const char* TagFixMethodName(TagFixMethod method) {
-  switch (method) {
-    case TagFixMethod::kNone:
-      return "none";
-    case TagFixMethod::kSingle:
-      return "single";
-    case TagFixMethod::kDual:
-      return "dual";
-    case TagFixMethod::kMulti:
-      return "multi";
-  }
-  return "?";
-}
-
 TagFix SingleTagFix(const TagObservation& observation, const tagdb::TagDatabase& database) {
   TagFix fix;
   fix.method = TagFixMethod::kSingle;

@@ -5,18 +5,6 @@
 
 namespace twintag::mapping {
 
-const char* MatchStatusName(MatchStatus status) {
-  switch (status) {
-    case MatchStatus::kOk:
-      return "ok";
-    case MatchStatus::kTooFewPoints:
-      return "too few points";
-    case MatchStatus::kLowScore:
-      return "low score";
-  }
-  return "?";
-}
-
 std::string CorrelativeMatcherOptions::Check() const {
   if (!(linear_window_m >= 0.0)) return "linear_window must be >= 0";
   if (!(angular_window_rad >= 0.0 && angular_window_rad <= M_PI)) return "angular_window must be in [0, pi]";

@@ -17,13 +17,19 @@
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/csv.h"
 #include "twintag/common/errors.h"
+#include "twintag/common/truth_kidnaps.h"
 #include "twintag/mapping/map_io.h"
+#include "twintag/replay/run_folder.h"
 #include "twintag/report/gnuplot.h"
-#include "twintag/report/run_folder.h"
 
 namespace twintag::report {
 
 namespace fs = std::filesystem;
+using localization::LocalizerState;
+using replay::DiagnosticsRow;
+using replay::FixRow;
+using replay::RunFolder;
+using replay::SnapshotFile;
 
 namespace {
 
@@ -72,14 +78,14 @@ std::string OrDash(const std::optional<double>& v, const char* format) {
 
 Inputs ReadInputs(const ReportOptions& options, std::vector<std::string>* warnings) {
   Inputs in;
-  in.run = ReadRunFolder(options.run_dir);
-  const std::string map_yaml = options.map_yaml.empty() ? in.run.map_yaml : options.map_yaml;
+  in.run = replay::ReadRunFolder(options.run_dir);
+  const std::string map_yaml = options.map_yaml.empty() ? in.run.summary.map_yaml : options.map_yaml;
   if (map_yaml.empty() || !fs::exists(map_yaml)) {
     throw InputError({(fs::path(options.run_dir) / "summary.json").string(), 0, "map"},
                      "the run's map '" + map_yaml + "' is not readable from here; pass --map");
   }
   in.grid = mapping::ReadMap(map_yaml);
-  const std::string tagdb = options.tagdb_path.empty() ? in.run.tagdb_path : options.tagdb_path;
+  const std::string tagdb = options.tagdb_path.empty() ? in.run.summary.tagdb_path : options.tagdb_path;
   if (!tagdb.empty()) {
     if (!fs::exists(tagdb)) {
       if (!options.tagdb_path.empty()) throw InputError({tagdb, 0, ""}, "tag database does not exist");
@@ -88,19 +94,19 @@ Inputs ReadInputs(const ReportOptions& options, std::vector<std::string>* warnin
       in.tags = tagdb::ReadTagDatabase(tagdb);
     }
   }
-  const std::string dataset = options.dataset_dir.empty() ? in.run.dataset_dir : options.dataset_dir;
+  const std::string dataset = options.dataset_dir.empty() ? in.run.summary.dataset_dir : options.dataset_dir;
   if (!options.dataset_dir.empty() && !fs::is_directory(dataset))
     throw InputError({dataset, 0, ""}, "dataset folder does not exist");
   const fs::path truth_path = fs::path(dataset) / "groundtruth.tum";
   if (!dataset.empty() && fs::exists(truth_path)) {
     for (const TimedPose3& p : ReadTum(truth_path.string())) {
       const Pose2 pose = Pose2::FromIsometry3(p.pose);
-      in.truth.push_back({p.t, in.run.map_from_truth ? *in.run.map_from_truth * pose : pose});
+      in.truth.push_back({p.t, in.run.summary.map_from_truth ? *in.run.summary.map_from_truth * pose : pose});
     }
     const fs::path kidnaps = fs::path(dataset) / "truth" / "kidnaps.csv";
     if (fs::exists(kidnaps)) {
-      CsvReader csv(kidnaps.string(), {"t_start", "t_end"});
-      while (csv.Next()) in.kidnaps.emplace_back(csv.Double(0), csv.Double(1));
+      for (const KidnapInterval& k : ReadKidnaps(kidnaps.string()))
+        in.kidnaps.emplace_back(k.t_start, k.t_end);
     }
   } else if (!dataset.empty()) {
     warnings->push_back("no ground truth in " + dataset + ": no error plots");
@@ -116,8 +122,8 @@ std::vector<PlotBand> StateBands(const Inputs& in) {
     size_t j = i;
     while (j + 1 < d.size() && d[j + 1].state == d[i].state) ++j;
     const double end = j + 1 < d.size() ? d[j + 1].t : d[j].t;
-    if (d[i].state == "lost") bands.push_back({d[i].t, end, "#e04040"});
-    if (d[i].state == "uninitialized") bands.push_back({d[i].t, end, "#a0a0a0"});
+    if (d[i].state == LocalizerState::kLost) bands.push_back({d[i].t, end, "#e04040"});
+    if (d[i].state == LocalizerState::kUninitialized) bands.push_back({d[i].t, end, "#a0a0a0"});
     i = j + 1;
   }
   for (const auto& [a, b] : in.kidnaps) bands.push_back({a, b, "#9050d0"});
@@ -199,7 +205,9 @@ class ReportBuilder {
           var_y.y.push_back(std::max(r.var_y, 1e-8));
         }
         state.x.push_back(r.t - t0);
-        state.y.push_back(r.state == "uninitialized" ? 0 : r.state == "tracking" ? 1 : 2);
+        state.y.push_back(r.state == LocalizerState::kUninitialized ? 0
+                          : r.state == LocalizerState::kTracking    ? 1
+                                                                    : 2);
       }
       PlotSpec spec;
       spec.title = "Particles in the filter";
@@ -229,14 +237,15 @@ class ReportBuilder {
     if (!in_.truth.empty()) {
       std::map<std::string, PlotSeries> by_decision;
       for (const FixRow& f : in_.run.fixes) {
-        if (f.decision == "baseline" || f.status != "ok") continue;
+        if (f.status != localization::TagFixStatus::kOk) continue;
         const std::optional<Pose2> gt = InterpolatePose(in_.truth, f.t);
         if (!gt) continue;
-        PlotSeries& s = by_decision[f.decision];
-        s.title = f.method + " fix, " + f.decision;
+        PlotSeries& s = by_decision[localization::TagDecisionName(f.decision)];
+        s.title = std::string(localization::TagFixMethodName(f.method)) + " fix, " +
+                  localization::TagDecisionName(f.decision);
         s.style = PlotStyle::kPoints;
         s.x.push_back(f.t - t0);
-        s.y.push_back(std::max(1e-4, std::hypot(f.x - gt->x, f.y - gt->y)));
+        s.y.push_back(std::max(1e-4, std::hypot(f.map_from_base.x - gt->x, f.map_from_base.y - gt->y)));
       }
       if (!by_decision.empty()) {
         PlotSpec spec;
@@ -290,7 +299,7 @@ class ReportBuilder {
     MapLayers layers;
     layers.grid = &in_.grid;
     layers.tags = in_.tags ? &*in_.tags : nullptr;
-    layers.particles = ReadSnapshot(snapshot.path);
+    layers.particles = replay::ReadSnapshot(snapshot.path);
     const auto until = [&](const std::vector<TimedPose2>& path) {
       std::vector<TimedPose2> out;
       for (const TimedPose2& p : path)
@@ -300,11 +309,11 @@ class ReportBuilder {
     layers.truth_path = until(in_.truth);
     layers.estimated_path = until(in_.run.poses);
     if (!in_.truth.empty()) layers.truth_pose = InterpolatePose(in_.truth, snapshot.t);
-    const DiagnosticsRow* d = DiagnosticsAt(in_.run.diagnostics, snapshot.t);
+    const DiagnosticsRow* d = replay::DiagnosticsAt(in_.run.diagnostics, snapshot.t);
     const double t0 = in_.run.diagnostics.empty() ? 0.0 : in_.run.diagnostics.front().t;
     std::ostringstream caption;
     caption << "t = " << Format("%.1f", snapshot.t - t0) << " s, " << layers.particles.size() << " particles"
-            << (d ? ", " + d->state : "");
+            << (d ? std::string(", ") + localization::LocalizerStateName(d->state) : "");
     layers.caption = caption.str();
     return layers;
   }
@@ -398,23 +407,24 @@ std::string Img(const Picture& p) {
 }
 
 std::string FiguresTable(const Inputs& in) {
-  const RunFigures& f = in.run.figures;
+  const replay::RunCounts& f = in.run.summary.counts;
+  const evaluation::RunScore score = in.run.summary.score.value_or(evaluation::RunScore());
   std::ostringstream t;
   const auto row = [&](const std::string& name, const std::string& value) {
     t << "<tr><th>" << Escape(name) << "</th><td>" << Escape(value) << "</td></tr>\n";
   };
   t << "<table class=\"figures\">\n";
-  row("start-up", f.init);
+  row("start-up", NameOf(localization::kInitModeKindNames, in.run.summary.init));
   row("first fix",
       f.time_to_first_fix_s ? Format("%.2f s after the first scan", *f.time_to_first_fix_s) : "never");
-  if (f.first_fix_error_m)
+  if (score.first_fix_error_m)
     row("first-fix error",
-        Format("%.3f m", *f.first_fix_error_m) + Format(", %.2f deg", *f.first_fix_error_deg));
-  row("ATE rmse / max", OrDash(f.ate_rmse_m, "%.3f m") + " / " + OrDash(f.ate_max_m, "%.3f m"));
-  row("yaw rmse", OrDash(f.yaw_rmse_deg, "%.2f deg"));
+        Format("%.3f m", *score.first_fix_error_m) + Format(", %.2f deg", *score.first_fix_error_deg));
+  row("ATE rmse / max", OrDash(score.ate_rmse_m, "%.3f m") + " / " + OrDash(score.ate_max_m, "%.3f m"));
+  row("yaw rmse", OrDash(score.yaw_rmse_deg, "%.2f deg"));
   if (!in.truth.empty())
     row("confidently wrong",
-        Format("%.1f s", f.confidently_wrong_s) + Format(" of %.1f s tracking", f.tracking_s));
+        Format("%.1f s", score.confidently_wrong_s) + Format(" of %.1f s tracking", score.tracking_s));
   row("lost events", std::to_string(f.lost_events));
   row("re-localizations", std::to_string(f.relocalizations));
   row("tag fixes ok", std::to_string(f.fixes_ok) + " (" + std::to_string(f.detections) + " detections in " +
@@ -425,7 +435,8 @@ std::string FiguresTable(const Inputs& in) {
 }
 
 std::string TimingsTable(const Inputs& in) {
-  const RunFigures& f = in.run.figures;
+  const replay::RunCounts& f = in.run.summary.counts;
+  const double wall_time_s = in.run.summary.wall_time_s;
   const double duration =
       in.run.diagnostics.size() > 1 ? in.run.diagnostics.back().t - in.run.diagnostics.front().t : 0.0;
   std::ostringstream t;
@@ -434,9 +445,9 @@ std::string TimingsTable(const Inputs& in) {
     << "<tr><th>filter update</th><td>" << Format("%.3f ms median", f.update_ms_median)
     << Format(", %.3f ms max", f.update_ms_max) << "</td></tr>\n"
     << "<tr><th>peak particles</th><td>" << Format("%.0f", f.peak_particles) << "</td></tr>\n"
-    << "<tr><th>wall time</th><td>" << Format("%.1f s", f.wall_time_s) << " for "
-    << Format("%.1f s", duration) << " of recording"
-    << (f.wall_time_s > 0 ? Format(" (%.1fx real time)", duration / f.wall_time_s) : "") << "</td></tr>\n"
+    << "<tr><th>wall time</th><td>" << Format("%.1f s", wall_time_s) << " for " << Format("%.1f s", duration)
+    << " of recording" << (wall_time_s > 0 ? Format(" (%.1fx real time)", duration / wall_time_s) : "")
+    << "</td></tr>\n"
     << "</table>\n";
   return t.str();
 }
@@ -480,13 +491,14 @@ ReportSummary WriteRunReport(const ReportOptions& options) {
        << "figcaption{font-size:13px;color:#555}.warn{color:#a04000}\n</style></head>\n<body>\n"
        << "<h1>twintag localize run: " << Escape(options.run_dir) << "</h1>\n"
        << "<p>dataset <code>"
-       << Escape(options.dataset_dir.empty() ? in.run.dataset_dir : options.dataset_dir)
-       << "</code>, map <code>" << Escape(options.map_yaml.empty() ? in.run.map_yaml : options.map_yaml)
+       << Escape(options.dataset_dir.empty() ? in.run.summary.dataset_dir : options.dataset_dir)
+       << "</code>, map <code>"
+       << Escape(options.map_yaml.empty() ? in.run.summary.map_yaml : options.map_yaml)
        << "</code>, tags <code>"
-       << Escape(options.tagdb_path.empty() ? in.run.tagdb_path : options.tagdb_path)
+       << Escape(options.tagdb_path.empty() ? in.run.summary.tagdb_path : options.tagdb_path)
        << "</code></p>\n<h2>Key figures</h2>\n"
        << FiguresTable(in);
-  for (const std::string& w : in.run.figures.warnings)
+  for (const std::string& w : in.run.summary.warnings)
     html << "<p class=\"warn\">run warning: " << Escape(w) << "</p>\n";
   for (const std::string& w : summary.warnings) html << "<p class=\"warn\">report: " << Escape(w) << "</p>\n";
   html << "<h2>Map</h2>\n" << Img(overview) << "<h2>Particle clouds</h2>\n<div class=\"clouds\">\n";

@@ -18,6 +18,7 @@
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
 #include "twintag/common/progress.h"
+#include "twintag/common/truth_kidnaps.h"
 #include "twintag/mapping/map_io.h"
 #include "twintag/sim/camera_renderer.h"
 #include "twintag/sim/lidar_simulator.h"
@@ -274,14 +275,9 @@ SimulationSummary RunSimulation(const SimulateOptions& options) {
   mapping::WriteMap((staging / "truth" / "map.yaml").string(), truth_map);
   record("truth/map.yaml");
   record("truth/map.pgm");
-  WriteFileAtomically((staging / "truth" / "kidnaps.csv").string(), [&](std::ostream& stream) {
-    stream << "t_start,t_end\n";
-    char buffer[64];
-    for (const Kidnap& k : truth.kidnaps) {
-      std::snprintf(buffer, sizeof(buffer), "%.6f,%.6f\n", k.t_start, k.t_end);
-      stream << buffer;
-    }
-  });
+  std::vector<KidnapInterval> kidnaps;
+  for (const Kidnap& k : truth.kidnaps) kidnaps.push_back({k.t_start, k.t_end});
+  WriteKidnaps((staging / "truth" / "kidnaps.csv").string(), kidnaps);
   record("truth/kidnaps.csv");
   WriteFileAtomically((staging / "truth" / "stops.csv").string(), [&](std::ostream& stream) {
     stream << "waypoint,t_arrive,t_leave,x,y,yaw\n";

@@ -35,18 +35,6 @@ std::string BundleAdjustmentOptions::Check() const {
   return "";
 }
 
-const char* BundleStatusName(BundleStatus status) {
-  switch (status) {
-    case BundleStatus::kOk:
-      return "ok";
-    case BundleStatus::kNoObservations:
-      return "no_observations";
-    case BundleStatus::kSolverFailed:
-      return "solver_failed";
-  }
-  return "?";
-}
-
 namespace {
 
 constexpr double kBehindCamera = 1e9;  // DetectionRms of a corner behind the camera.

@@ -28,18 +28,6 @@ std::string DetectorOptions::Check() const {
   return "";
 }
 
-const char* CornerMethodName(CornerMethod method) {
-  switch (method) {
-    case CornerMethod::kLibrary:
-      return "library";
-    case CornerMethod::kEdges:
-      return "edges";
-    case CornerMethod::kTemplate:
-      return "template";
-  }
-  return "?";
-}
-
 namespace {
 
 constexpr double kLibraryPixelOffset = 0.5;

@@ -9,12 +9,12 @@
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
 #include "twintag/common/trajectory.h"
+#include "twintag/evaluation/relations.h"
 #include "twintag/localization/amcl_params.h"
-#include "twintag/localization/validation.h"
 #include "twintag/mapping/carmen_import.h"
 #include "twintag/mapping/map_io.h"
-#include "twintag/mapping/relations.h"
-#include "twintag/report/run_folder.h"
+#include "twintag/qa/validation.h"
+#include "twintag/replay/run_folder.h"
 #include "twintag/sim/world.h"
 #include "twintag/tagdb/tag_database.h"
 #ifdef TWINTAG_WITH_ROS
@@ -123,11 +123,11 @@ void Tum(const uint8_t* d, size_t n) {
 void Relations(const uint8_t* d, size_t n) {
   const std::string path = WriteInput("r.relations", d, n);
   ExpectOnlyInputErrors([&] {
-    const auto relations = mapping::ReadRelations(path);
-    mapping::RelationsOptions options;
+    const auto relations = evaluation::ReadRelations(path);
+    evaluation::RelationsOptions options;
     options.skip_missing = true;
     const std::vector<TimedPose2> poses{{relations.front().t1, {}}, {relations.front().t2, {1, 0, 0}}};
-    mapping::EvaluateRelations(poses, relations, options);
+    evaluation::EvaluateRelations(poses, relations, options);
   });
 }
 
@@ -144,7 +144,7 @@ void PairsFile(const uint8_t* d, size_t n) {
 
 void ValidateOptionsFile(const uint8_t* d, size_t n) {
   const std::string path = WriteInput("validate.yaml", d, n);
-  ExpectOnlyInputErrors([&] { localization::ReadValidationOptions(path); });
+  ExpectOnlyInputErrors([&] { qa::ReadValidationOptions(path); });
 }
 
 void AmclParamsFile(const uint8_t* d, size_t n) {
@@ -174,8 +174,8 @@ void RunFolderFiles(const uint8_t* d, size_t n) {
                                  "snapshots/update_000001.csv"};
   write(kFiles[d[0] % 5], std::string(reinterpret_cast<const char*>(d + 1), n - 1));
   ExpectOnlyInputErrors([&] {
-    const report::RunFolder run = report::ReadRunFolder(dir.string());
-    for (const report::SnapshotFile& f : run.snapshots) report::ReadSnapshot(f.path);
+    const replay::RunFolder run = replay::ReadRunFolder(dir.string());
+    for (const replay::SnapshotFile& f : run.snapshots) replay::ReadSnapshot(f.path);
   });
 }
 

@@ -9,13 +9,17 @@
 #include <utility>
 #include <vector>
 
-#include "twintag/mapping/map_comparison.h"
+#include "twintag/evaluation/map_comparison.h"
 #include "twintag/mapping/occupancy_integration.h"
 #include "twintag/mapping/probability_grid.h"
 #include "twintag/mapping/scan_preprocessing.h"
 
 namespace twintag::mapping {
 namespace {
+
+using evaluation::CompareMaps;
+using evaluation::MapComparison;
+using evaluation::MapComparisonOptions;
 
 constexpr double kResolutionM = 0.05;
 constexpr double kLengthToleranceM = 1e-4;

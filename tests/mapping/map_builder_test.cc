@@ -12,15 +12,22 @@
 
 #include "testing/temp_dir.h"
 #include "twintag/common/errors.h"
+#include "twintag/evaluation/map_comparison.h"
+#include "twintag/evaluation/relations.h"
 #include "twintag/mapping/carmen_import.h"
-#include "twintag/mapping/map_comparison.h"
 #include "twintag/mapping/map_export.h"
 #include "twintag/mapping/map_io.h"
-#include "twintag/mapping/relations.h"
 #include "twintag/sim/simulator.h"
 
 namespace twintag::mapping {
 namespace {
+
+using evaluation::CompareMaps;
+using evaluation::EvaluateRelations;
+using evaluation::MapComparison;
+using evaluation::MapComparisonOptions;
+using evaluation::ReadRelations;
+using evaluation::RelationsResult;
 
 namespace fs = std::filesystem;
 using twintag::testing::SourceDir;

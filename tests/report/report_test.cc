@@ -9,9 +9,9 @@
 #include "report/chromium.h"
 #include "testing/temp_dir.h"
 #include "twintag/common/errors.h"
-#include "twintag/localization/localize_job.h"
+#include "twintag/replay/localize_job.h"
+#include "twintag/replay/run_folder.h"
 #include "twintag/report/gnuplot.h"
-#include "twintag/report/run_folder.h"
 #include "twintag/report/run_report.h"
 #include "twintag/sim/simulator.h"
 
@@ -19,6 +19,8 @@ namespace fs = std::filesystem;
 using twintag::InputError;
 using twintag::testing::TempDir;
 namespace report = twintag::report;
+namespace replay = twintag::replay;
+namespace localization = twintag::localization;
 
 namespace {
 
@@ -63,7 +65,7 @@ class RunReport : public ::testing::Test {
     sim.out_dir = *dir_ / "dataset";
     sim.progress = false;
     twintag::sim::RunSimulation(sim);
-    twintag::localization::LocalizeOptions loc;
+    twintag::replay::LocalizeOptions loc;
     loc.dataset_dir = *dir_ / "dataset";
     loc.map_yaml = *dir_ / "dataset/truth/map.yaml";
     loc.tagdb_path = *dir_ / "dataset/truth/tags.yaml";
@@ -72,7 +74,7 @@ class RunReport : public ::testing::Test {
     loc.snapshot_times = {3.0};
     loc.progress = false;
     loc.init = *twintag::localization::ParseInitMode("tags");
-    twintag::localization::RunLocalization(loc);
+    twintag::replay::RunLocalization(loc);
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -89,11 +91,11 @@ class RunReport : public ::testing::Test {
 TempDir* RunReport::dir_ = nullptr;
 
 TEST_F(RunReport, ReadsTheRunFolderBack) {
-  const report::RunFolder run = report::ReadRunFolder(Path("run"));
-  EXPECT_EQ(run.figures.init, "tags");
+  const replay::RunFolder run = replay::ReadRunFolder(Path("run"));
+  EXPECT_EQ(run.summary.init, localization::InitMode::Kind::kTags);
   EXPECT_FALSE(run.poses.empty());
-  EXPECT_EQ(static_cast<int>(run.diagnostics.size()), run.figures.scans);
-  EXPECT_GT(run.figures.fixes_ok, 0);
+  EXPECT_EQ(static_cast<int>(run.diagnostics.size()), run.summary.counts.scans);
+  EXPECT_GT(run.summary.counts.fixes_ok, 0);
   ASSERT_GE(run.snapshots.size(), 2u);
   // The time snapshot is there, and snapshots come in time order.
   bool has_time_snapshot = false;
@@ -104,7 +106,7 @@ TEST_F(RunReport, ReadsTheRunFolderBack) {
     }
   }
   EXPECT_TRUE(has_time_snapshot);
-  EXPECT_FALSE(report::ReadSnapshot(run.snapshots.front().path).empty());
+  EXPECT_FALSE(replay::ReadSnapshot(run.snapshots.front().path).empty());
 }
 
 TEST_F(RunReport, MalformedDiagnosticsNameFileAndLine) {
@@ -114,7 +116,7 @@ TEST_F(RunReport, MalformedDiagnosticsNameFileAndLine) {
   text.replace(text.find('\n', text.find('\n') + 1) + 1, 4, "nope");  // Line 3.
   twintag::testing::WriteText(copy / "run/diagnostics.csv", text);
   try {
-    report::ReadRunFolder(copy / "run");
+    replay::ReadRunFolder(copy / "run");
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("diagnostics.csv:3"), std::string::npos) << e.what();

@@ -15,9 +15,9 @@
 #include "testing/temp_dir.h"
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
+#include "twintag/evaluation/relations.h"
 #include "twintag/mapping/carmen_import.h"
 #include "twintag/mapping/map_builder.h"
-#include "twintag/mapping/relations.h"
 
 namespace twintag::rosbag_io {
 namespace {
@@ -312,13 +312,13 @@ TEST(RosbagImport, RealCsailBagMapsLikeItsCarmenLog) {
   TempDir dir;
   ImportRosbag(shared + "/freiburg/bags/mit-csail.orig.bag", dir / "bag", Quiet());
   mapping::ImportCarmen(shared + "/freiburg/mit-csail.clf", dir / "carmen", mapping::CarmenImportOptions());
-  const auto relations = mapping::ReadRelations(shared + "/freiburg/mit-csail.relations");
+  const auto relations = evaluation::ReadRelations(shared + "/freiburg/mit-csail.relations");
   double error_m[2] = {0.0, 0.0};
   const char* names[2] = {"bag", "carmen"};
   for (int i = 0; i < 2; ++i) {
     const mapping::MapBuildResult map =
         mapping::BuildMap(Dataset::Load(dir / names[i]), mapping::MapBuilderOptions());
-    error_m[i] = mapping::EvaluateRelations(map.trajectory, relations, {}).trans_mean_m;
+    error_m[i] = evaluation::EvaluateRelations(map.trajectory, relations, {}).trans_mean_m;
   }
   std::printf("CSAIL relations error: bag %.4f m, CARMEN %.4f m (%+.1f%%)\n", error_m[0], error_m[1],
               100.0 * (error_m[0] / error_m[1] - 1.0));

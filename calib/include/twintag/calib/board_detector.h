@@ -17,6 +17,7 @@
 #include "twintag/calib/aprilgrid.h"
 #include "twintag/calib/x_junction.h"
 #include "twintag/common/camera_model.h"
+#include "twintag/common/enum_names.h"
 #include "twintag/tagdb/detector.h"
 #include "twintag/tagdb/gray_image.h"
 
@@ -50,7 +51,11 @@ struct BoardDetectorOptions {
 };
 
 enum class BoardTagSource { kLibrary, kGrid };
-const char* BoardTagSourceName(BoardTagSource source);
+inline constexpr EnumName<BoardTagSource> kBoardTagSourceNames[] = {
+    {BoardTagSource::kLibrary, "library"},
+    {BoardTagSource::kGrid, "grid"},
+};
+inline const char* BoardTagSourceName(BoardTagSource source) { return NameOf(kBoardTagSourceNames, source); }
 
 struct BoardTag {
   tagdb::TagDetection detection;

@@ -12,11 +12,17 @@
 
 #include "twintag/calib/board_views.h"
 #include "twintag/common/camera_model.h"
+#include "twintag/common/enum_names.h"
 
 namespace twintag::calib {
 
 enum class DistortionModel { kPlumbBob, kRadTan4, kNone };  // k1 k2 p1 p2 k3 | k3 = 0 | none.
-const char* DistortionModelName(DistortionModel model);
+inline constexpr EnumName<DistortionModel> kDistortionModelNames[] = {
+    {DistortionModel::kPlumbBob, "plumb_bob"},
+    {DistortionModel::kRadTan4, "radtan4"},
+    {DistortionModel::kNone, "none"},
+};
+inline const char* DistortionModelName(DistortionModel model) { return NameOf(kDistortionModelNames, model); }
 // Throws std::invalid_argument naming the known models.
 DistortionModel ParseDistortionModel(const std::string& name);
 
@@ -32,7 +38,14 @@ struct CameraCalibrationOptions {
 };
 
 enum class CalibrationStatus { kConverged, kTooFewViews, kFailed };
-const char* CalibrationStatusName(CalibrationStatus status);
+inline constexpr EnumName<CalibrationStatus> kCalibrationStatusNames[] = {
+    {CalibrationStatus::kConverged, "converged"},
+    {CalibrationStatus::kTooFewViews, "too_few_views"},
+    {CalibrationStatus::kFailed, "failed"},
+};
+inline const char* CalibrationStatusName(CalibrationStatus status) {
+  return NameOf(kCalibrationStatusNames, status);
+}
 
 struct ViewResidual {
   std::string file;

@@ -14,6 +14,7 @@
 
 #include "twintag/calib/board_views.h"
 #include "twintag/common/camera_model.h"
+#include "twintag/common/enum_names.h"
 #include "twintag/common/trajectory.h"
 
 namespace twintag::calib {
@@ -31,7 +32,12 @@ struct HandEyeOptions {
 };
 
 enum class HandEyeStatus { kSolved, kTooFewViews, kFailed };
-const char* HandEyeStatusName(HandEyeStatus status);
+inline constexpr EnumName<HandEyeStatus> kHandEyeStatusNames[] = {
+    {HandEyeStatus::kSolved, "solved"},
+    {HandEyeStatus::kTooFewViews, "too_few_views"},
+    {HandEyeStatus::kFailed, "failed"},
+};
+inline const char* HandEyeStatusName(HandEyeStatus status) { return NameOf(kHandEyeStatusNames, status); }
 
 struct HandEyeView {
   std::string file;

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "twintag/common/enum_names.h"
 #include "twintag/live/pose_file.h"
 #include "twintag/localization/streaming_localizer.h"
 
@@ -52,7 +53,20 @@ enum class StateReason {
   kLostSpread,   // The cloud spread out and the scan stopped fitting.
   kLostScanFit,  // The scan has not fit for several scans (a kidnap?).
 };
-const char* StateReasonName(StateReason reason);
+inline constexpr EnumName<StateReason> kStateReasonNames[] = {
+    {StateReason::kWaitingForScan, "waiting_for_scan"},
+    {StateReason::kWaitingForTags, "waiting_for_tags"},
+    {StateReason::kWaitingForPose, "waiting_for_pose"},
+    {StateReason::kGlobalWaitingForTags, "global_waiting_for_tags"},
+    {StateReason::kGlobalConverging, "global_converging"},
+    {StateReason::kTrackingFromTags, "from_tags"},
+    {StateReason::kTrackingFromPose, "from_pose"},
+    {StateReason::kTrackingFromPoseFile, "from_pose_file"},
+    {StateReason::kTrackingFromGlobal, "from_global"},
+    {StateReason::kLostSpread, "lost_spread"},
+    {StateReason::kLostScanFit, "lost_scan_fit"},
+};
+inline const char* StateReasonName(StateReason reason) { return NameOf(kStateReasonNames, reason); }
 
 enum class PoseFileOutcome {
   kNotConfigured,
@@ -63,7 +77,18 @@ enum class PoseFileOutcome {
   kSuperseded,      // A command (initialpose, global_localization) came first.
   kUsed,
 };
-const char* PoseFileOutcomeName(PoseFileOutcome outcome);
+inline constexpr EnumName<PoseFileOutcome> kPoseFileOutcomeNames[] = {
+    {PoseFileOutcome::kNotConfigured, "not_configured"},
+    {PoseFileOutcome::kAbsent, "absent"},
+    {PoseFileOutcome::kUnreadable, "unreadable"},
+    {PoseFileOutcome::kOtherMap, "other_map"},
+    {PoseFileOutcome::kRejectedByScan, "rejected_by_scan"},
+    {PoseFileOutcome::kSuperseded, "superseded"},
+    {PoseFileOutcome::kUsed, "used"},
+};
+inline const char* PoseFileOutcomeName(PoseFileOutcome outcome) {
+  return NameOf(kPoseFileOutcomeNames, outcome);
+}
 
 struct LiveStatus {
   LocalizerState state = LocalizerState::kUninitialized;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "twintag/common/dataset.h"
+#include "twintag/common/enum_names.h"
 #include "twintag/localization/amcl_params.h"
 #include "twintag/localization/likelihood_field.h"
 #include "twintag/localization/particle_filter.h"
@@ -26,15 +27,36 @@ enum class InitSource { kNone, kTags, kGlobal, kPose };
 // Why the state is lost: the cloud spread out while the scan stopped
 // fitting, or the scan fit stayed low for lost_fit_scans scans.
 enum class LostReason { kNone, kSpread, kScanFit };
-const char* LocalizerStateName(LocalizerState state);
-const char* InitSourceName(InitSource source);
-const char* LostReasonName(LostReason reason);
+inline constexpr EnumName<LocalizerState> kLocalizerStateNames[] = {
+    {LocalizerState::kUninitialized, "uninitialized"},
+    {LocalizerState::kTracking, "tracking"},
+    {LocalizerState::kLost, "lost"},
+};
+inline const char* LocalizerStateName(LocalizerState state) { return NameOf(kLocalizerStateNames, state); }
+inline constexpr EnumName<InitSource> kInitSourceNames[] = {
+    {InitSource::kNone, "none"},
+    {InitSource::kTags, "tags"},
+    {InitSource::kGlobal, "global"},
+    {InitSource::kPose, "pose"},
+};
+inline const char* InitSourceName(InitSource source) { return NameOf(kInitSourceNames, source); }
+inline constexpr EnumName<LostReason> kLostReasonNames[] = {
+    {LostReason::kNone, "none"},
+    {LostReason::kSpread, "spread"},
+    {LostReason::kScanFit, "scan_fit"},
+};
+inline const char* LostReasonName(LostReason reason) { return NameOf(kLostReasonNames, reason); }
 
 struct InitMode {
   enum class Kind { kTags, kGlobal, kPose } kind = Kind::kTags;
   Pose2 pose;  // kPose only.
   // kPose only: the initial cloud; unset: initial_cov_xx / yy / aa.
   std::optional<Eigen::Matrix3d> covariance;
+};
+inline constexpr EnumName<InitMode::Kind> kInitModeKindNames[] = {
+    {InitMode::Kind::kTags, "tags"},
+    {InitMode::Kind::kGlobal, "global"},
+    {InitMode::Kind::kPose, "pose"},
 };
 // "tags", "global" or "pose:X,Y,YAW" (YAW in radians); nullopt if malformed.
 std::optional<InitMode> ParseInitMode(const std::string& text);
@@ -49,7 +71,16 @@ enum class TagDecision {
   kConfirmed,         // Agreed with the tracked pose (and was fused).
   kConflictRejected,  // Disagreed, and the scan fits the tracked pose better.
 };
-const char* TagDecisionName(TagDecision decision);
+inline constexpr EnumName<TagDecision> kTagDecisionNames[] = {
+    {TagDecision::kNoFix, "no_fix"},
+    {TagDecision::kNoScanYet, "no_scan_yet"},
+    {TagDecision::kGateRejected, "gate_rejected"},
+    {TagDecision::kInitialized, "initialized"},
+    {TagDecision::kRelocalized, "relocalized"},
+    {TagDecision::kConfirmed, "confirmed"},
+    {TagDecision::kConflictRejected, "conflict_rejected"},
+};
+inline const char* TagDecisionName(TagDecision decision) { return NameOf(kTagDecisionNames, decision); }
 
 struct TagSightingResult {
   TagDecision decision = TagDecision::kNoFix;

@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "twintag/common/enum_names.h"
 #include "twintag/localization/likelihood_field.h"
 #include "twintag/localization/sensor_model.h"
 
@@ -25,7 +26,13 @@ struct ScanRefinerOptions {
 };
 
 enum class RefineStatus { kOk, kTooFewPoints, kNoImprovement, kTooFar };
-const char* RefineStatusName(RefineStatus status);
+inline constexpr EnumName<RefineStatus> kRefineStatusNames[] = {
+    {RefineStatus::kOk, "ok"},
+    {RefineStatus::kTooFewPoints, "too_few_points"},
+    {RefineStatus::kNoImprovement, "no_improvement"},
+    {RefineStatus::kTooFar, "too_far"},
+};
+inline const char* RefineStatusName(RefineStatus status) { return NameOf(kRefineStatusNames, status); }
 
 struct RefineSummary {
   RefineStatus status = RefineStatus::kTooFewPoints;

@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "twintag/common/enum_names.h"
 #include "twintag/common/trajectory.h"
 #include "twintag/localization/localizer.h"
 
@@ -25,7 +26,12 @@ enum class LocalizerEvent {
   kFixConfirmed,  // A tag fix agreed and was fused.
   kFixRejected,   // A tag fix failed the LiDAR gate or lost to the tracked pose.
 };
-const char* LocalizerEventName(LocalizerEvent event);
+inline constexpr EnumName<LocalizerEvent> kLocalizerEventNames[] = {
+    {LocalizerEvent::kInitialized, "initialized"},    {LocalizerEvent::kBecameLost, "became_lost"},
+    {LocalizerEvent::kRecovered, "recovered"},        {LocalizerEvent::kRelocalized, "relocalized"},
+    {LocalizerEvent::kFixConfirmed, "fix_confirmed"}, {LocalizerEvent::kFixRejected, "fix_rejected"},
+};
+inline const char* LocalizerEventName(LocalizerEvent event) { return NameOf(kLocalizerEventNames, event); }
 
 // The state after one input.
 struct LocalizerOutput {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "twintag/common/enum_names.h"
 #include "twintag/common/pose2.h"
 #include "twintag/tagdb/tag_database.h"
 
@@ -55,10 +56,22 @@ struct TagFixOptions {
 };
 
 enum class TagFixStatus { kOk, kAmbiguous, kTooFewTags, kRejected };
-const char* TagFixStatusName(TagFixStatus status);
+inline constexpr EnumName<TagFixStatus> kTagFixStatusNames[] = {
+    {TagFixStatus::kOk, "ok"},
+    {TagFixStatus::kAmbiguous, "ambiguous"},
+    {TagFixStatus::kTooFewTags, "too_few_tags"},
+    {TagFixStatus::kRejected, "rejected"},
+};
+inline const char* TagFixStatusName(TagFixStatus status) { return NameOf(kTagFixStatusNames, status); }
 
 enum class TagFixMethod { kNone, kSingle, kDual, kMulti };
-const char* TagFixMethodName(TagFixMethod method);
+inline constexpr EnumName<TagFixMethod> kTagFixMethodNames[] = {
+    {TagFixMethod::kNone, "none"},
+    {TagFixMethod::kSingle, "single"},
+    {TagFixMethod::kDual, "dual"},
+    {TagFixMethod::kMulti, "multi"},
+};
+inline const char* TagFixMethodName(TagFixMethod method) { return NameOf(kTagFixMethodNames, method); }
 
 struct TagFix {
   TagFixStatus status = TagFixStatus::kTooFewTags;

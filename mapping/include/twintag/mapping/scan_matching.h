@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "twintag/common/enum_names.h"
 #include "twintag/common/pose2.h"
 #include "twintag/mapping/probability_grid.h"
 
@@ -18,7 +19,12 @@ enum class MatchStatus {
   kTooFewPoints,  // Nothing to match: keep the prior.
   kLowScore,      // The best candidate explains too few points.
 };
-const char* MatchStatusName(MatchStatus status);
+inline constexpr EnumName<MatchStatus> kMatchStatusNames[] = {
+    {MatchStatus::kOk, "ok"},
+    {MatchStatus::kTooFewPoints, "too few points"},
+    {MatchStatus::kLowScore, "low score"},
+};
+inline const char* MatchStatusName(MatchStatus status) { return NameOf(kMatchStatusNames, status); }
 
 struct MatchResult {
   MatchStatus status = MatchStatus::kTooFewPoints;

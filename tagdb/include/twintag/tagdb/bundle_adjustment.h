@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "twintag/common/camera_model.h"
+#include "twintag/common/enum_names.h"
 #include "twintag/tagdb/tag_database.h"
 
 namespace ceres {
@@ -44,7 +45,12 @@ struct BundleAdjustmentOptions {
 };
 
 enum class BundleStatus { kOk, kNoObservations, kSolverFailed };
-const char* BundleStatusName(BundleStatus status);
+inline constexpr EnumName<BundleStatus> kBundleStatusNames[] = {
+    {BundleStatus::kOk, "ok"},
+    {BundleStatus::kNoObservations, "no_observations"},
+    {BundleStatus::kSolverFailed, "solver_failed"},
+};
+inline const char* BundleStatusName(BundleStatus status) { return NameOf(kBundleStatusNames, status); }
 
 struct TagEstimate {
   int id = 0;

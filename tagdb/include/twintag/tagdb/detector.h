@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "twintag/common/camera_model.h"
+#include "twintag/common/enum_names.h"
 #include "twintag/tagdb/corner_refinement.h"
 #include "twintag/tagdb/template_fit.h"
 
@@ -45,7 +46,12 @@ struct DetectorOptions {
 };
 
 enum class CornerMethod { kLibrary, kEdges, kTemplate };
-const char* CornerMethodName(CornerMethod method);
+inline constexpr EnumName<CornerMethod> kCornerMethodNames[] = {
+    {CornerMethod::kLibrary, "library"},
+    {CornerMethod::kEdges, "edges"},
+    {CornerMethod::kTemplate, "template"},
+};
+inline const char* CornerMethodName(CornerMethod method) { return NameOf(kCornerMethodNames, method); }
 
 struct TagDetection {
   int id = 0;

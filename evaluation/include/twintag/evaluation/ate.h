@@ -7,7 +7,7 @@
 
 #include "twintag/common/trajectory.h"
 
-namespace twintag::localization {
+namespace twintag::evaluation {
 
 enum class AteAlignment { kNone, kSe2 };
 
@@ -29,4 +29,4 @@ AteResult ComputeAte(const std::vector<TimedPose2>& truth, const std::vector<Tim
 
 std::vector<TimedPose2> ToPose2(const std::vector<TimedPose3>& poses);
 
-}  // namespace twintag::localization
+}  // namespace twintag::evaluation

@@ -1,4 +1,4 @@
-#include "twintag/localization/validation.h"
+#include "twintag/qa/validation.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -14,7 +14,7 @@
 #include "twintag/tagdb/image_detection.h"
 #include "twintag/tagdb/tag_family.h"
 
-namespace twintag::localization {
+namespace twintag::qa {
 namespace {
 
 constexpr double kDeg = 180.0 / kPi;
@@ -295,18 +295,6 @@ ValidationOptions ReadValidationOptions(const std::string& path) {
   return o;
 }
 
-const char* CheckStatusName(CheckStatus status) {
-  switch (status) {
-    case CheckStatus::kPass:
-      return "pass";
-    case CheckStatus::kFail:
-      return "FAIL";
-    case CheckStatus::kSkipped:
-      return "skipped";
-  }
-  return "?";
-}
-
 bool ValidationReport::AllPassed() const { return Failed() == 0; }
 
 int ValidationReport::Failed() const {
@@ -446,4 +434,4 @@ std::string ValidationReportJson(const ValidationReport& report) {
   return j.dump(2) + "\n";
 }
 
-}  // namespace twintag::localization
+}  // namespace twintag::qa

@@ -11,7 +11,7 @@
 #include "twintag/common/pose2.h"
 #include "twintag/common/trajectory.h"
 
-namespace twintag::mapping {
+namespace twintag::evaluation {
 
 struct Relation {
   double t1 = 0.0;
@@ -43,4 +43,4 @@ RelationsResult EvaluateRelations(const std::vector<TimedPose2>& poses,
                                   const std::vector<Relation>& relations, const RelationsOptions& options,
                                   const std::string& poses_file = "");
 
-}  // namespace twintag::mapping
+}  // namespace twintag::evaluation

@@ -1,4 +1,4 @@
-#include "twintag/mapping/relations.h"
+#include "twintag/evaluation/relations.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "twintag/common/csv.h"
 #include "twintag/common/errors.h"
 
-namespace twintag::mapping {
+namespace twintag::evaluation {
 
 std::vector<Relation> ReadRelations(const std::string& path) {
   std::vector<Relation> out;
@@ -98,4 +98,4 @@ std::string RelationsResult::ToJson() const {
   return buffer;
 }
 
-}  // namespace twintag::mapping
+}  // namespace twintag::evaluation

@@ -1,4 +1,4 @@
-#include "twintag/localization/coverage.h"
+#include "twintag/qa/coverage.h"
 
 #include <algorithm>
 #include <chrono>
@@ -14,7 +14,7 @@
 #include "twintag/common/errors.h"
 #include "twintag/tagdb/tag_family.h"
 
-namespace twintag::localization {
+namespace twintag::qa {
 namespace {
 
 struct UsableTag {
@@ -252,4 +252,4 @@ void WriteCoverage(const std::string& out_dir, const mapping::OccupancyGrid& map
   WriteStringAtomically(out_dir + "/coverage.json", j.dump(2) + "\n");
 }
 
-}  // namespace twintag::localization
+}  // namespace twintag::qa

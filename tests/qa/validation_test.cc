@@ -2,18 +2,17 @@
 // kind of damage QA must catch fails its own check (duplicate id, a tag in
 // free space, a tag facing the wall, a bad pair, a loose covariance, a tag
 // moved along its wall since the survey, caught only by a recording).
-#include "twintag/localization/validation.h"
-
-#include "twintag/localization/coverage.h"
+#include "twintag/qa/validation.h"
 
 #include <gtest/gtest.h>
 
 #include "testing/temp_dir.h"
 #include "twintag/common/dataset.h"
 #include "twintag/mapping/map_io.h"
+#include "twintag/qa/coverage.h"
 #include "twintag/sim/simulator.h"
 
-namespace twintag::localization {
+namespace twintag::qa {
 namespace {
 
 using twintag::testing::TempDir;
@@ -84,8 +83,8 @@ TempDir* Validation::dir_ = nullptr;
 TEST_F(Validation, ConsistentMapAndDatabasePass) {
   const ValidationReport report = ValidateMapAndTags(Map(), Truth(), ValidationOptions());
   for (const CheckResult& c : report.checks) {
-    EXPECT_EQ(c.status, CheckStatus::kPass) << c.name << ": " << c.summary << " "
-                                            << (c.problems.empty() ? "" : c.problems[0]);
+    EXPECT_EQ(c.status, CheckStatus::kPass)
+        << c.name << ": " << c.summary << " " << (c.problems.empty() ? "" : c.problems[0]);
   }
   EXPECT_TRUE(report.AllPassed());
   EXPECT_EQ(report.checks.size(), 6u);
@@ -207,4 +206,4 @@ TEST(ValidationOptions, DefaultsAreValidAndBadOnesNamed) {
 }
 
 }  // namespace
-}  // namespace twintag::localization
+}  // namespace twintag::qa

@@ -1,4 +1,4 @@
-#include "twintag/mapping/map_comparison.h"
+#include "twintag/evaluation/map_comparison.h"
 
 #include <cmath>
 #include <utility>
@@ -6,14 +6,15 @@
 
 #include "twintag/common/errors.h"
 
-namespace twintag::mapping {
+namespace twintag::evaluation {
 
 namespace {
 
 // Whether a cell of `grid` for which is(col, row) holds lies within
 // `radius_m` of `point`.
 template <typename Predicate>
-bool CellNear(const OccupancyGrid& grid, const Eigen::Vector2d& point, double radius_m, Predicate is) {
+bool CellNear(const mapping::OccupancyGrid& grid, const Eigen::Vector2d& point, double radius_m,
+              Predicate is) {
   const Eigen::Vector2i center = grid.CellOf(point);
   const int r = static_cast<int>(std::ceil(radius_m / grid.resolution()));
   for (int dy = -r; dy <= r; ++dy) {
@@ -26,15 +27,15 @@ bool CellNear(const OccupancyGrid& grid, const Eigen::Vector2d& point, double ra
   return false;
 }
 
-bool OccupiedNear(const OccupancyGrid& grid, const Eigen::Vector2d& point, double radius_m) {
+bool OccupiedNear(const mapping::OccupancyGrid& grid, const Eigen::Vector2d& point, double radius_m) {
   return CellNear(grid, point, radius_m,
-                  [](const OccupancyGrid& g, int col, int row) { return g.IsOccupied(col, row); });
+                  [](const mapping::OccupancyGrid& g, int col, int row) { return g.IsOccupied(col, row); });
 }
 
 // The reference's free cells and the wall cells bordering them: a surface on
 // a cell edge marks the cells on both sides, so the free cells alone stop a
 // cell short of it.
-std::vector<char> FreeSpaceOrItsBorder(const OccupancyGrid& truth) {
+std::vector<char> FreeSpaceOrItsBorder(const mapping::OccupancyGrid& truth) {
   std::vector<char> mask(static_cast<size_t>(truth.width()) * truth.height(), 0);
   for (int row = 0; row < truth.height(); ++row) {
     for (int col = 0; col < truth.width(); ++col) {
@@ -55,15 +56,15 @@ std::string MapComparisonOptions::Check() const {
   return "";
 }
 
-MapComparison CompareMaps(const OccupancyGrid& map, const OccupancyGrid& truth, const Pose2& truth_from_map,
-                          const LaserSpec& laser, const std::vector<Scan>& scans,
+MapComparison CompareMaps(const mapping::OccupancyGrid& map, const mapping::OccupancyGrid& truth,
+                          const Pose2& truth_from_map, const LaserSpec& laser, const std::vector<Scan>& scans,
                           const std::vector<TimedPose2>& ground_truth, const MapComparisonOptions& options) {
   if (const std::string problem = options.Check(); !problem.empty())
     throw InputError({"", 0, "tolerance"}, problem);
   MapComparison c;
   const Pose2 map_from_truth = truth_from_map.inverse();
   const std::vector<char> free_space = FreeSpaceOrItsBorder(truth);
-  const auto near_free_space = [&](const OccupancyGrid& g, int col, int row) {
+  const auto near_free_space = [&](const mapping::OccupancyGrid& g, int col, int row) {
     return free_space[static_cast<size_t>(row) * g.width() + col] != 0;
   };
   for (int row = 0; row < map.height(); ++row) {
@@ -127,4 +128,4 @@ MapComparison CompareMaps(const OccupancyGrid& map, const OccupancyGrid& truth, 
   return c;
 }
 
-}  // namespace twintag::mapping
+}  // namespace twintag::evaluation

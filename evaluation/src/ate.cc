@@ -1,4 +1,4 @@
-#include "twintag/localization/ate.h"
+#include "twintag/evaluation/ate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "twintag/common/angles.h"
 
-namespace twintag::localization {
+namespace twintag::evaluation {
 
 std::vector<TimedPose2> ToPose2(const std::vector<TimedPose3>& poses) {
   std::vector<TimedPose2> out;
@@ -70,4 +70,4 @@ AteResult ComputeAte(const std::vector<TimedPose2>& truth, const std::vector<Tim
   return result;
 }
 
-}  // namespace twintag::localization
+}  // namespace twintag::evaluation

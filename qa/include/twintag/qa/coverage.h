@@ -12,7 +12,7 @@
 #include "twintag/mapping/occupancy_grid.h"
 #include "twintag/tagdb/tag_database.h"
 
-namespace twintag::localization {
+namespace twintag::qa {
 
 struct CoverageOptions {
   int headings = 36;    // Robot headings per cell (every 10 deg).
@@ -58,4 +58,4 @@ void WriteCoverage(const std::string& out_dir, const mapping::OccupancyGrid& map
                    const tagdb::TagDatabase& database, const CoverageOptions& options,
                    const CoverageResult& result);
 
-}  // namespace twintag::localization
+}  // namespace twintag::qa

@@ -1,4 +1,4 @@
-#include "twintag/mapping/relations.h"
+#include "twintag/evaluation/relations.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include "twintag/common/errors.h"
 #include "twintag/mapping/carmen_import.h"
 
-namespace twintag::mapping {
+namespace twintag::evaluation {
 namespace {
 
 using twintag::testing::SharedDataDir;
@@ -82,7 +82,7 @@ TEST(Relations, RawOdometryOfTheRealLogsMatchesThePublishedScores) {
   } cases[] = {{"aces.clf.gz", "aces.relations", 0.55}, {"intel.clf.gz", "intel.relations", 7.4}};
   for (const auto& c : cases) {
     const std::string out = dir / c.log;
-    ImportCarmen(shared + "/freiburg/" + c.log, out, CarmenImportOptions());
+    mapping::ImportCarmen(shared + "/freiburg/" + c.log, out, mapping::CarmenImportOptions());
     const Dataset dataset = Dataset::Load(out);
     std::vector<TimedPose2> poses;
     for (const OdomSample& s : *dataset.scan_odometry) poses.push_back({s.t, s.odom_from_base});
@@ -94,4 +94,4 @@ TEST(Relations, RawOdometryOfTheRealLogsMatchesThePublishedScores) {
 }
 
 }  // namespace
-}  // namespace twintag::mapping
+}  // namespace twintag::evaluation

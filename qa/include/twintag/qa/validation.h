@@ -9,13 +9,14 @@
 #include <vector>
 
 #include "twintag/common/dataset.h"
+#include "twintag/common/enum_names.h"
 #include "twintag/common/trajectory.h"
 #include "twintag/mapping/occupancy_grid.h"
 #include "twintag/tagdb/detector.h"
 #include "twintag/tagdb/survey.h"
 #include "twintag/tagdb/tag_database.h"
 
-namespace twintag::localization {
+namespace twintag::qa {
 
 struct ValidationOptions {
   // A tag is glued to something the LiDAR sees: its centre (in 2D) within
@@ -45,7 +46,12 @@ struct ValidationOptions {
 ValidationOptions ReadValidationOptions(const std::string& path);
 
 enum class CheckStatus { kPass, kFail, kSkipped };
-const char* CheckStatusName(CheckStatus status);
+inline constexpr EnumName<CheckStatus> kCheckStatusNames[] = {
+    {CheckStatus::kPass, "pass"},
+    {CheckStatus::kFail, "FAIL"},
+    {CheckStatus::kSkipped, "skipped"},
+};
+inline const char* CheckStatusName(CheckStatus status) { return NameOf(kCheckStatusNames, status); }
 
 struct CheckResult {
   std::string name;
@@ -80,4 +86,4 @@ CheckResult CheckDatasetReprojection(const Dataset& dataset, const std::vector<T
 // A report as JSON (checks with status, numbers and problems).
 std::string ValidationReportJson(const ValidationReport& report);
 
-}  // namespace twintag::localization
+}  // namespace twintag::qa

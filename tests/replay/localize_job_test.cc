@@ -1,7 +1,7 @@
 // End-to-end localization on simulated recordings: dual-tag start-up,
 // tracking accuracy, kidnap detection and recovery, the LiDAR gate against a
 // moved tag pair, and the LiDAR-only modes.
-#include "twintag/localization/localize_job.h"
+#include "twintag/replay/localize_job.h"
 
 #include <gtest/gtest.h>
 
@@ -15,10 +15,13 @@
 #include "twintag/sim/simulator.h"
 #include "twintag/tagdb/tag_database.h"
 
-namespace twintag::localization {
+namespace twintag::replay {
 namespace {
 
 namespace fs = std::filesystem;
+using evaluation::KidnapOutcome;
+using evaluation::ScoringStatus;
+using localization::ParseInitMode;
 using twintag::testing::TempDir;
 using twintag::testing::WriteText;
 
@@ -99,25 +102,27 @@ TempDir* LocalizeJob::dir_ = nullptr;
 
 TEST_F(LocalizeJob, TagStartUpTracksAndRecoversFromAKidnap) {
   const LocalizeSummary s = RunLocalization(Options("run"));
-  ASSERT_TRUE(s.first_fix_t.has_value());
-  ASSERT_TRUE(s.first_fix_error_m.has_value());
-  EXPECT_LT(*s.first_fix_error_m, kMeasuredFirstFixMaxM);
-  EXPECT_LT(*s.first_fix_error_deg, kMeasuredFirstFixMaxDeg);
-  ASSERT_TRUE(s.ate_rmse_outside_kidnaps_m.has_value());
-  EXPECT_LT(*s.ate_rmse_outside_kidnaps_m, kMeasuredAteMaxM);
-  ASSERT_EQ(s.kidnaps.size(), 1u);
-  const KidnapOutcome& k = s.kidnaps[0];
-  std::printf("first fix %.1f mm, %.3f deg; ATE outside the kidnap %.1f mm; lost %.2f s after the pick-up, "
-              "recovered %.2f s after the next fix; confidently wrong %.2f s\n",
-              1000 * *s.first_fix_error_m, *s.first_fix_error_deg, 1000 * *s.ate_rmse_outside_kidnaps_m,
-              k.detected_t ? *k.detected_t - k.t_start : -1.0,
-              k.recovered_t && k.next_fix_t ? *k.recovered_t - *k.next_fix_t : -1.0, s.confidently_wrong_s);
+  ASSERT_TRUE(s.score.has_value());
+  ASSERT_TRUE(s.counts.first_fix_t.has_value());
+  ASSERT_TRUE(s.score->first_fix_error_m.has_value());
+  EXPECT_LT(*s.score->first_fix_error_m, kMeasuredFirstFixMaxM);
+  EXPECT_LT(*s.score->first_fix_error_deg, kMeasuredFirstFixMaxDeg);
+  ASSERT_TRUE(s.score->ate_rmse_outside_kidnaps_m.has_value());
+  EXPECT_LT(*s.score->ate_rmse_outside_kidnaps_m, kMeasuredAteMaxM);
+  ASSERT_EQ(s.score->kidnaps.size(), 1u);
+  const KidnapOutcome& k = s.score->kidnaps[0];
+  std::printf(
+      "first fix %.1f mm, %.3f deg; ATE outside the kidnap %.1f mm; lost %.2f s after the pick-up, "
+      "recovered %.2f s after the next fix; confidently wrong %.2f s\n",
+      1000 * *s.score->first_fix_error_m, *s.score->first_fix_error_deg,
+      1000 * *s.score->ate_rmse_outside_kidnaps_m, k.detected_t ? *k.detected_t - k.t_start : -1.0,
+      k.recovered_t && k.next_fix_t ? *k.recovered_t - *k.next_fix_t : -1.0, s.score->confidently_wrong_s);
   ASSERT_TRUE(k.detected_t.has_value());
   EXPECT_LT(*k.detected_t - k.t_start, kMeasuredLostAfterS);
   ASSERT_TRUE(k.next_fix_t && k.recovered_t);
   EXPECT_LT(*k.recovered_t - *k.next_fix_t, kRecoveryMaxS);
-  EXPECT_LT(s.confidently_wrong_s, kMeasuredConfidentlyWrongMaxS);
-  EXPECT_LE(s.peak_particles, 2000);
+  EXPECT_LT(s.score->confidently_wrong_s, kMeasuredConfidentlyWrongMaxS);
+  EXPECT_LE(s.counts.peak_particles, 2000);
   for (const char* f : {"poses.tum", "diagnostics.csv", "tag_fixes.csv", "summary.json"}) {
     EXPECT_TRUE(fs::exists(run_dir_ / (std::string("run/") + f))) << f;
   }
@@ -145,9 +150,8 @@ TEST_F(LocalizeJob, ForeignTruthSkipsTheScoringNotTheRun) {
   const LocalizeSummary s = RunLocalization(o);
   EXPECT_EQ(s.scoring, ScoringStatus::kSkipped);
   EXPECT_NE(s.scoring_skipped_reason.find("kidnaps.csv"), std::string::npos) << s.scoring_skipped_reason;
-  EXPECT_FALSE(s.has_truth);
-  EXPECT_FALSE(s.ate_rmse_m.has_value());
-  ASSERT_TRUE(s.first_fix_t.has_value());
+  EXPECT_FALSE(s.score.has_value());
+  ASSERT_TRUE(s.counts.first_fix_t.has_value());
   const std::string summary = twintag::testing::ReadText(run_dir_ / "foreign-run/summary.json");
   EXPECT_NE(summary.find("\"skipped\""), std::string::npos) << summary;
   EXPECT_EQ(summary.find("\"truth\""), std::string::npos);
@@ -178,11 +182,12 @@ TEST_F(LocalizeJob, LidarGateRejectsAMovedTagPair) {
   o.tagdb_path = run_dir_ / "moved.yaml";
   tagdb::WriteTagDatabase(o.tagdb_path, db);
   const LocalizeSummary s = RunLocalization(o);
-  EXPECT_GT(s.gate_rejections, 0);
-  EXPECT_LT(s.confidently_wrong_s, kConfidentlyWrongMaxS);
-  ASSERT_TRUE(s.first_fix_t.has_value());
-  EXPECT_GT(*s.first_fix_t, s.kidnaps.at(0).t_start);  // Started from tags 3 and 4.
-  EXPECT_LT(*s.first_fix_error_m, kFirstFixMaxM);
+  ASSERT_TRUE(s.score.has_value());
+  EXPECT_GT(s.counts.gate_rejections, 0);
+  EXPECT_LT(s.score->confidently_wrong_s, kConfidentlyWrongMaxS);
+  ASSERT_TRUE(s.counts.first_fix_t.has_value());
+  EXPECT_GT(*s.counts.first_fix_t, s.score->kidnaps.at(0).t_start);  // Started from tags 3 and 4.
+  EXPECT_LT(*s.score->first_fix_error_m, kFirstFixMaxM);
 }
 
 // LiDAR only, started from a given pose: the kidnap is detected as lost.
@@ -191,10 +196,11 @@ TEST_F(LocalizeJob, LidarOnlyDetectsTheKidnap) {
   o.tagdb_path.clear();
   o.init = *ParseInitMode("pose:1.5,3.0,0.0");
   const LocalizeSummary s = RunLocalization(o);
-  ASSERT_EQ(s.kidnaps.size(), 1u);
-  ASSERT_TRUE(s.kidnaps[0].detected_t.has_value());
-  EXPECT_LT(*s.kidnaps[0].detected_t - s.kidnaps[0].t_start, 1.5);
-  EXPECT_GE(s.lost_events, 1);
+  ASSERT_TRUE(s.score.has_value());
+  ASSERT_EQ(s.score->kidnaps.size(), 1u);
+  ASSERT_TRUE(s.score->kidnaps[0].detected_t.has_value());
+  EXPECT_LT(*s.score->kidnaps[0].detected_t - s.score->kidnaps[0].t_start, 1.5);
+  EXPECT_GE(s.counts.lost_events, 1);
 }
 
 // A copy of the dataset with 5 s of all-NaN scans (a LiDAR outage), one image
@@ -236,8 +242,9 @@ TEST_F(LocalizeJob, SurvivesOutagesAndUnknownTags) {
   o.tagdb_path = run_dir_ / "no3.yaml";
   tagdb::WriteTagDatabase(o.tagdb_path, db);
   const LocalizeSummary s = RunLocalization(o);
-  EXPECT_EQ(s.images_unreadable, 1);
-  EXPECT_GT(s.unknown_tag_sightings, 0);
+  ASSERT_TRUE(s.score.has_value());
+  EXPECT_EQ(s.counts.images_unreadable, 1);
+  EXPECT_GT(s.counts.unknown_tag_sightings, 0);
   bool named_image = false, named_tag = false;
   for (const std::string& w : s.warnings) {
     named_image = named_image || w.find(dataset.images.at(3).file) != std::string::npos;
@@ -245,9 +252,9 @@ TEST_F(LocalizeJob, SurvivesOutagesAndUnknownTags) {
   }
   EXPECT_TRUE(named_image);
   EXPECT_TRUE(named_tag);
-  EXPECT_LT(s.confidently_wrong_s, kConfidentlyWrongMaxS);
-  ASSERT_TRUE(s.ate_rmse_outside_kidnaps_m.has_value());
-  EXPECT_LT(*s.ate_rmse_outside_kidnaps_m, 0.05);  // Odometry alone through the outage.
+  EXPECT_LT(s.score->confidently_wrong_s, kConfidentlyWrongMaxS);
+  ASSERT_TRUE(s.score->ate_rmse_outside_kidnaps_m.has_value());
+  EXPECT_LT(*s.score->ate_rmse_outside_kidnaps_m, 0.05);  // Odometry alone through the outage.
 }
 
 TEST_F(LocalizeJob, BadInputsAreNamed) {
@@ -276,4 +283,4 @@ TEST_F(LocalizeJob, BadInputsAreNamed) {
 }
 
 }  // namespace
-}  // namespace twintag::localization
+}  // namespace twintag::replay

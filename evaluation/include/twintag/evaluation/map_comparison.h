@@ -11,7 +11,7 @@
 #include "twintag/common/trajectory.h"
 #include "twintag/mapping/occupancy_grid.h"
 
-namespace twintag::mapping {
+namespace twintag::evaluation {
 
 struct MapComparisonOptions {
   double tolerance_m = 0.10;
@@ -36,8 +36,8 @@ struct MapComparison {
 // the scans actually hit: every beam endpoint of `scans`, placed with the
 // ground-truth pose at the scan's time, marks the reference cell it lands in
 // (a wall the laser never saw cannot be in any map).
-MapComparison CompareMaps(const OccupancyGrid& map, const OccupancyGrid& truth, const Pose2& truth_from_map,
-                          const LaserSpec& laser, const std::vector<Scan>& scans,
+MapComparison CompareMaps(const mapping::OccupancyGrid& map, const mapping::OccupancyGrid& truth,
+                          const Pose2& truth_from_map, const LaserSpec& laser, const std::vector<Scan>& scans,
                           const std::vector<TimedPose2>& ground_truth, const MapComparisonOptions& options);
 
-}  // namespace twintag::mapping
+}  // namespace twintag::evaluation

@@ -1,0 +1,11 @@
+# twintag_evaluation: the metrics, in one home: ATE against ground truth, the
+# SLAM benchmark's relations (Kümmerle et al. 2009), map-vs-truth-map
+# comparison, and scoring a localization run against truth. Used by jobs,
+# tools, tests and benchmarks; no runtime code depends on it.
+twintag_add_library(twintag_evaluation
+  SRCS
+    src/ate.cc
+    src/relations.cc
+    src/map_comparison.cc
+    src/run_scoring.cc
+  PUBLIC_LINK twintag::mapping twintag::common)

@@ -1,0 +1,75 @@
+#pragma once
+// Scoring a localization run against ground truth: the first-fix error, ATE
+// over the poses the localizer called tracking, the time it was confidently
+// wrong, and what happened around each kidnap. Fed step by step by the
+// replay; knows nothing of how the run was produced.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "twintag/common/enum_names.h"
+#include "twintag/common/trajectory.h"
+#include "twintag/common/truth_kidnaps.h"
+
+namespace twintag::evaluation {
+
+enum class ScoringStatus {
+  kScored,   // Against the dataset's ground truth.
+  kNoTruth,  // The dataset has none.
+  kSkipped,  // It has some that cannot be read (the reason says which file).
+};
+inline constexpr EnumName<ScoringStatus> kScoringStatusNames[] = {
+    {ScoringStatus::kScored, "scored"},
+    {ScoringStatus::kNoTruth, "no_truth"},
+    {ScoringStatus::kSkipped, "skipped"},
+};
+inline const char* ScoringStatusName(ScoringStatus status) { return NameOf(kScoringStatusNames, status); }
+
+struct KidnapOutcome {
+  double t_start = 0.0;
+  double t_end = 0.0;
+  std::optional<double> detected_t;   // First lost / relocalized after t_start.
+  std::optional<double> next_fix_t;   // First ok dual/multi-tag fix after t_end.
+  std::optional<double> recovered_t;  // First tracking with error < kRecoveredM after t_end.
+};
+
+struct RunScore {
+  std::optional<double> first_fix_error_m;
+  std::optional<double> first_fix_error_deg;
+  std::optional<double> ate_rmse_m;  // Over the poses with state tracking.
+  std::optional<double> ate_max_m;
+  std::optional<double> ate_rmse_outside_kidnaps_m;  // From each pick-up until recovered.
+  std::optional<double> yaw_rmse_deg;
+  double confidently_wrong_s = 0.0;  // State tracking, error > kConfidentlyWrongM.
+  double tracking_s = 0.0;
+  std::vector<KidnapOutcome> kidnaps;
+};
+
+class RunScorer {
+ public:
+  static constexpr double kConfidentlyWrongM = 0.5;
+  static constexpr double kRecoveredM = 0.2;
+
+  RunScorer(std::vector<TimedPose2> truth, const std::vector<KidnapInterval>& kidnaps);
+
+  // The localizer started (from tags, a given pose or a converged global
+  // cloud); the first start inside the truth's span is the first fix.
+  void OnInitialized(double t, const Pose2& map_from_base);
+  // Every scan; dt is the time until the next one. map_from_base only when
+  // the localizer has a pose.
+  void OnScan(double t, double dt, bool tracking, const std::optional<Pose2>& map_from_base,
+              bool became_lost);
+  void OnTagFix(double t, bool fix_ok, bool relocalized);
+
+  // Warnings (e.g. no pose inside the truth's span) are appended.
+  RunScore Finish(std::vector<std::string>* warnings) const;
+
+ private:
+  std::vector<TimedPose2> truth_;
+  RunScore score_;
+  bool first_fix_scored_ = false;
+  std::vector<TimedPose2> tracked_;
+};
+
+}  // namespace twintag::evaluation

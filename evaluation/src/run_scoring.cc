@@ -1,0 +1,76 @@
+#include "twintag/evaluation/run_scoring.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "twintag/common/angles.h"
+#include "twintag/evaluation/ate.h"
+
+namespace twintag::evaluation {
+
+RunScorer::RunScorer(std::vector<TimedPose2> truth, const std::vector<KidnapInterval>& kidnaps)
+    : truth_(std::move(truth)) {
+  for (const KidnapInterval& k : kidnaps) score_.kidnaps.push_back({k.t_start, k.t_end, {}, {}, {}});
+}
+
+void RunScorer::OnInitialized(double t, const Pose2& map_from_base) {
+  if (first_fix_scored_) return;
+  const std::optional<Pose2> truth = InterpolatePose(truth_, t);
+  if (!truth) return;
+  score_.first_fix_error_m = std::hypot(map_from_base.x - truth->x, map_from_base.y - truth->y);
+  score_.first_fix_error_deg = DegFromRad(std::abs(NormalizeAngle(map_from_base.yaw - truth->yaw)));
+  first_fix_scored_ = true;
+}
+
+void RunScorer::OnScan(double t, double dt, bool tracking, const std::optional<Pose2>& map_from_base,
+                       bool became_lost) {
+  if (became_lost) {
+    for (KidnapOutcome& k : score_.kidnaps) {
+      if (!k.detected_t && t >= k.t_start) k.detected_t = t;
+    }
+  }
+  if (!map_from_base) return;
+  if (tracking) tracked_.push_back({t, *map_from_base});
+  const std::optional<Pose2> truth = InterpolatePose(truth_, t);
+  if (!truth || !tracking) return;
+  const double error = std::hypot(map_from_base->x - truth->x, map_from_base->y - truth->y);
+  score_.tracking_s += dt;
+  if (error > kConfidentlyWrongM) score_.confidently_wrong_s += dt;
+  for (KidnapOutcome& k : score_.kidnaps) {
+    if (!k.recovered_t && t >= k.t_end && error < kRecoveredM) k.recovered_t = t;
+  }
+}
+
+void RunScorer::OnTagFix(double t, bool fix_ok, bool relocalized) {
+  for (KidnapOutcome& k : score_.kidnaps) {
+    if (fix_ok && !k.next_fix_t && t >= k.t_end) k.next_fix_t = t;
+    if (relocalized && !k.detected_t && t >= k.t_start) k.detected_t = t;
+  }
+}
+
+RunScore RunScorer::Finish(std::vector<std::string>* warnings) const {
+  RunScore score = score_;
+  if (tracked_.empty()) return score;
+  try {
+    const AteResult ate = ComputeAte(truth_, tracked_, AteAlignment::kNone);
+    score.ate_rmse_m = ate.rmse_m;
+    score.ate_max_m = ate.max_m;
+    score.yaw_rmse_deg = ate.yaw_rmse_deg;
+    // One kidnap's few wrong scans must not hide the tracking accuracy.
+    std::vector<TimedPose2> outside;
+    for (const TimedPose2& p : tracked_) {
+      bool inside = false;
+      for (const KidnapOutcome& k : score.kidnaps) {
+        inside = inside || (p.t >= k.t_start && p.t <= (k.recovered_t ? *k.recovered_t : 1e300));
+      }
+      if (!inside) outside.push_back(p);
+    }
+    if (!outside.empty())
+      score.ate_rmse_outside_kidnaps_m = ComputeAte(truth_, outside, AteAlignment::kNone).rmse_m;
+  } catch (const std::invalid_argument&) {
+    warnings->push_back("no pose inside the ground truth's time span");
+  }
+  return score;
+}
+
+}  // namespace twintag::evaluation

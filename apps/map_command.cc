@@ -45,10 +45,6 @@ int RunMap(int argc, char** argv) {
                 s.local_matches_fallback);
     std::printf("  loop closures: %d searches, %d found, %d rejected after optimisation; %d optimisations\n",
                 s.loop_searches, s.loops_found, s.loops_rejected, s.optimizations);
-    if (s.injected_wrong > 0) {
-      std::printf("  robustness study: %d wrong closures injected, %d of them rejected\n", s.injected_wrong,
-                  s.injected_wrong_rejected);
-    }
     const mapping::OccupancyIntegrationSummary& o = exported.occupancy;
     std::printf(
         "  map %d x %d cells at %.3f m (%ld occupied, %ld free) from %d scans, octree %.1f MB, export %.1f "

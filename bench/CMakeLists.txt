@@ -19,3 +19,8 @@ if(TARGET opencv_aruco)
                                                   twintag_warnings)
   target_include_directories(calibration_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()
+
+# bench/wrong-closures: the map builder with confident wrong closures offered
+# through its ConstraintInjector (the study lives here, not in the library).
+add_executable(wrong_closures_study src/wrong_closures_study.cc src/wrong_closures.cc)
+target_link_libraries(wrong_closures_study PRIVATE twintag::mapping twintag_warnings)

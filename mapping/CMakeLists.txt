@@ -12,6 +12,9 @@ twintag_add_library(twintag_mapping
     src/ceres_scan_matcher.cc
     src/fast_correlative_matcher.cc
     src/pose_graph.cc
+    src/local_slam.cc
+    src/loop_closure_search.cc
+    src/pose_graph_backend.cc
     src/map_builder.cc
     src/map_builder_options.cc
     src/map_export.cc

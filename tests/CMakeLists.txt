@@ -27,9 +27,11 @@ twintag_add_test(sim_test
        sim/tag_rendering_test.cc sim/simulator_test.cc
   LINK twintag::sim twintag::tagdb)
 
+# The wrong-closure study's injector lives on the bench side.
 twintag_add_test(mapping_e2e_test
-  SRCS mapping/map_builder_test.cc
+  SRCS mapping/map_builder_test.cc ${PROJECT_SOURCE_DIR}/bench/src/wrong_closures.cc
   LINK twintag::mapping twintag::evaluation twintag::sim)
+target_include_directories(mapping_e2e_test PRIVATE ${PROJECT_SOURCE_DIR}/bench/src)
 
 twintag_add_test(mapping_test
   SRCS mapping/map_io_test.cc mapping/carmen_import_test.cc mapping/scan_matching_test.cc

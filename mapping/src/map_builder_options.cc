@@ -88,13 +88,6 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadDouble(n, "sequential_sigma_rotation", &o.sequential_sigma_rotation_rad);
     ReadDouble(n, "sequential_sigma_rotation_per_rad", &o.sequential_sigma_rotation_per_rad);
   });
-  Section(root, "wrong_closures", [&](const ConfigNode& n) {
-    ReadInt(n, "count", &o.wrong_closures.count);
-    ReadDouble(n, "offset", &o.wrong_closures.offset_m);
-    int seed = static_cast<int>(o.wrong_closures.seed);
-    ReadInt(n, "seed", &seed);
-    o.wrong_closures.seed = static_cast<uint64_t>(seed);
-  });
   root.CheckAllKeysUsed();
   if (const std::string why = o.Check(); !why.empty()) throw InputError({path, 0, ""}, why);
   return o;

@@ -18,6 +18,7 @@
 #include "twintag/mapping/map_export.h"
 #include "twintag/mapping/map_io.h"
 #include "twintag/sim/simulator.h"
+#include "wrong_closures.h"
 
 namespace twintag::mapping {
 namespace {
@@ -195,11 +196,13 @@ TEST(MapBuilder, DropoutsLeaveNoPhantomObstaclesAndNoFreeSpaceBeyondWalls) {
 TEST(MapBuilder, WrongClosuresAreRejectedAndLeaveTheMap) {
   TempDir dir;
   const Dataset dataset = SimulateFast("factory", dir);
-  MapBuilderOptions options;
-  options.wrong_closures.count = 50;
-  const MapBuildResult result = BuildMap(dataset, options);
-  EXPECT_EQ(result.summary.injected_wrong, 50);
-  EXPECT_EQ(result.summary.injected_wrong_rejected, 50);
+  const MapBuilderOptions options;
+  bench::WrongClosureOptions wrong;
+  wrong.count = 50;
+  bench::WrongClosures injector(wrong, options);
+  const MapBuildResult result = BuildMap(dataset, options, {}, &injector);
+  EXPECT_EQ(result.summary.injected, 50);
+  EXPECT_EQ(result.summary.injected_rejected, 50);
   const std::vector<TimedPose2> truth = TruthOf(dataset);
   EXPECT_LT(WorstAbsoluteError(result, truth, *InterpolatePose(truth, dataset.scans.front().t)),
             kMaxAbsoluteErrorM);

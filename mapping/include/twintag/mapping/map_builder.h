@@ -47,15 +47,6 @@ struct MapBuilderOptions {
   double loop_reject_sigmas = 6.0;  // Drop closures the optimised graph puts this far off.
   int matcher_cache_size = 48;      // Submap branch-and-bound stacks kept in memory.
 
-  // Robustness studies only (bench/wrong-closures): confident wrong loop
-  // closures added as if the matcher had found them, each between a node and
-  // an older one, off by `offset_m` in a random direction and up to +-0.3 rad.
-  struct WrongClosures {
-    int count = 0;
-    double offset_m = 1.0;
-    uint64_t seed = 1;
-  } wrong_closures;
-
   std::string Check() const;
 };
 
@@ -68,7 +59,7 @@ struct LoopClosure {
   int anchor_node = 0;  // The submap's first node.
   double score = 0.0;
   bool rejected = false;  // Dropped after optimisation.
-  bool injected = false;  // A wrong closure of a robustness study.
+  bool injected = false;  // Offered by a ConstraintInjector, not found by the matcher.
 };
 
 struct MapBuildSummary {
@@ -80,8 +71,8 @@ struct MapBuildSummary {
   int loop_searches = 0;
   int loops_found = 0;
   int loops_rejected = 0;
-  int injected_wrong = 0;           // Robustness studies: wrong closures added...
-  int injected_wrong_rejected = 0;  // ...and how many of them the back end dropped.
+  int injected = 0;           // Closures a ConstraintInjector added...
+  int injected_rejected = 0;  // ...and how many of them the back end dropped.
   int optimizations = 0;
   double seconds = 0.0;
   double scans_per_second = 0.0;
@@ -94,8 +85,20 @@ struct MapBuildResult {
   MapBuildSummary summary;
 };
 
+// Loop closures from outside the matcher, offered at every node after its
+// loop search and treated like found ones. Robustness studies add confident
+// wrong closures through it (bench/src/wrong_closures.h); the map builder
+// itself never injects anything.
+class ConstraintInjector {
+ public:
+  virtual ~ConstraintInjector() = default;
+  // global: the current estimate of nodes 0..node (of `nodes` in all).
+  virtual std::vector<PoseGraphEdge> At(int node, int nodes, const std::vector<Pose2>& global) = 0;
+};
+
 // Throws InputError for datasets it cannot map (no scans, no valid ranges).
 MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options,
-                        const std::function<void(long done, long total)>& progress = {});
+                        const std::function<void(long done, long total)>& progress = {},
+                        ConstraintInjector* injector = nullptr);
 
 }  // namespace twintag::mapping

@@ -1,0 +1,49 @@
+#pragma once
+// The map builder's constraint search: finished submaps near a node's
+// current estimate, nearest first, searched by branch and bound and refined
+// by Ceres; each match becomes a loop-closure edge.
+
+#include <list>
+#include <memory>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "local_slam.h"
+
+namespace twintag::mapping {
+
+// Branch-and-bound stacks for finished submaps, least recently used dropped.
+class MatcherCache {
+ public:
+  MatcherCache(int capacity, int depth) : capacity_(capacity), depth_(depth) {}
+  const FastCorrelativeMatcher& Get(int submap, const ProbabilityGrid& grid);
+
+ private:
+  using Entry = std::pair<int, std::unique_ptr<FastCorrelativeMatcher>>;
+  int capacity_, depth_;
+  std::list<Entry> order_;
+  std::unordered_map<int, std::list<Entry>::iterator> index_;
+};
+
+struct FoundClosure {
+  PoseGraphEdge edge;
+  LoopClosure closure;
+};
+
+class LoopClosureSearch {
+ public:
+  explicit LoopClosureSearch(const MapBuilderOptions& options)
+      : options_(options), cache_(options.matcher_cache_size, options.loop_search.branch_and_bound_depth) {}
+
+  // Closures for `node` against the finished submaps; global holds the
+  // current estimate of every node up to it. Counts each submap searched.
+  std::vector<FoundClosure> Search(int node, const FilteredScan& scan, const LocalSlam& local,
+                                   const std::vector<Pose2>& global, int* searches);
+
+ private:
+  const MapBuilderOptions& options_;
+  MatcherCache cache_;
+};
+
+}  // namespace twintag::mapping

@@ -78,9 +78,11 @@ std::vector<std::pair<int, int>> FindPairs(const std::vector<TagRecord>& tags, c
   return pairs;
 }
 
-SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& map_from_base,
-                       const SurveyOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+// The detector options for the dataset's family; InputError naming
+// dataset.yaml for a dataset that cannot be surveyed.
+DetectorOptions CheckSurveyInputs(const Dataset& dataset, const SurveyOptions& options) {
   if (const std::string why = options.Check(); !why.empty()) throw InputError({}, why);
   const std::string info_path = dataset.PathOf("dataset.yaml");
   if (!dataset.camera || !dataset.info.camera) {
@@ -95,33 +97,39 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
   } catch (const std::invalid_argument&) {
     throw InputError({info_path, 0, "tags.family"}, "unknown tag family '" + detector.family + "'");
   }
-  SurveyResult result;
-  SurveySummary& s = result.summary;
+  return detector;
+}
+
+// Detections placed in the map, with both IPPE solutions as map_from_tag.
+struct PlacedDetections {
+  std::vector<CornerObservation> observations;
+  std::vector<std::vector<MapFromTagCandidate>> candidates;  // Parallel to observations.
+};
+
+PlacedDetections PlaceDetections(const Dataset& dataset, const std::vector<TimedPose3>& map_from_base,
+                                 const std::vector<ImageDetections>& found, SurveySummary* s) {
   std::vector<TimedPose2> trajectory;
   trajectory.reserve(map_from_base.size());
   for (const TimedPose3& p : map_from_base) trajectory.push_back({p.t, Pose2::FromIsometry3(p.pose)});
-  const std::vector<ImageDetections> found =
-      DetectInImages(dataset, detector, options.threads, options.progress);
   const Eigen::Isometry3d base_from_camera = dataset.info.camera->base_from_camera;
   const double size = dataset.info.tags->size_m;
-  // Detections placed in the map, with both IPPE solutions as map_from_tag.
-  std::vector<CornerObservation> observations;
-  std::vector<std::vector<MapFromTagCandidate>> candidates;
+  PlacedDetections placed;
   for (size_t i = 0; i < found.size(); ++i) {
-    ++s.images;
+    ++s->images;
     if (!found[i].readable) {
-      ++s.images_unreadable;
-      if (s.images_unreadable <= 5) s.warnings.push_back("image does not decode: " + dataset.images[i].file);
+      ++s->images_unreadable;
+      if (s->images_unreadable <= 5)
+        s->warnings.push_back("image does not decode: " + dataset.images[i].file);
       continue;
     }
     const std::optional<Pose2> map_from_base_at = InterpolatePose(trajectory, dataset.images[i].t);
     if (!map_from_base_at) {
-      ++s.images_outside_trajectory;
+      ++s->images_outside_trajectory;
       continue;
     }
     const Eigen::Isometry3d map_from_camera = map_from_base_at->ToIsometry3() * base_from_camera;
     for (const TagDetection& d : found[i].detections) {
-      ++s.detections;
+      ++s->detections;
       const std::vector<CameraFromTagCandidate> c =
           EstimateCameraFromTag(d.corners_px, *dataset.camera, size);
       if (c.empty()) continue;
@@ -131,126 +139,148 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
       o.corners_px = d.corners_px;
       o.map_from_camera = map_from_camera;
       o.map_from_base = map_from_base_at->ToIsometry3();
-      observations.push_back(o);
-      std::vector<MapFromTagCandidate> placed;
-      placed.reserve(c.size());
-      for (const CameraFromTagCandidate& k : c) {
-        placed.push_back({map_from_camera * k.camera_from_tag, k.reprojection_rms_px});
-      }
-      candidates.push_back(std::move(placed));
+      placed.observations.push_back(o);
+      std::vector<MapFromTagCandidate> in_map;
+      in_map.reserve(c.size());
+      for (const CameraFromTagCandidate& k : c)
+        in_map.push_back({map_from_camera * k.camera_from_tag, k.reprojection_rms_px});
+      placed.candidates.push_back(std::move(in_map));
     }
   }
-  if (s.images_outside_trajectory > 0) {
-    s.warnings.push_back(std::to_string(s.images_outside_trajectory) +
-                         " image(s) outside the trajectory's time span were not used");
+  if (s->images_outside_trajectory > 0) {
+    s->warnings.push_back(std::to_string(s->images_outside_trajectory) +
+                          " image(s) outside the trajectory's time span were not used");
   }
-  if (s.images_outside_trajectory == s.images - s.images_unreadable && s.images > 0) {
+  if (s->images_outside_trajectory == s->images - s->images_unreadable && s->images > 0) {
     throw InputError({}, "the trajectory (" + std::to_string(trajectory.size()) +
                              " poses) does not cover any image time of the dataset");
   }
-  // Resolve IPPE's two-fold ambiguity per tag: the candidate rotation most
-  // other detections agree with wins; each detection then takes its nearer one.
-  std::map<int, std::vector<size_t>> by_tag;
-  for (size_t i = 0; i < observations.size(); ++i) by_tag[observations[i].tag_id].push_back(i);
-  std::map<int, Eigen::Isometry3d> initial;
-  std::map<int, double> sizes;
-  std::vector<CornerObservation> kept;
-  for (const auto& [id, indices] : by_tag) {
-    if (static_cast<int>(indices.size()) < options.min_detections) {
-      ++s.tags_left_out;
-      s.warnings.push_back("tag " + std::to_string(id) + " seen in " + std::to_string(indices.size()) +
-                           " image(s), fewer than min_detections " + std::to_string(options.min_detections) +
-                           ": left out");
-      continue;
-    }
-    const Eigen::Isometry3d* best = nullptr;
-    int best_support = -1;
-    double best_error = 1e18;
-    for (size_t i : indices) {
-      for (const MapFromTagCandidate& c : candidates[i]) {
-        int support = 0;
-        for (size_t j : indices) {
-          for (const MapFromTagCandidate& other : candidates[j]) {
-            if (RotationAngleDeg(c.map_from_tag.linear(), other.map_from_tag.linear()) <
-                options.ambiguity_deg) {
-              ++support;
-              break;
-            }
+  return placed;
+}
+
+// The candidate rotation most of a tag's detections agree with (ties: the
+// lower reprojection error).
+const Eigen::Isometry3d& MostSupportedRotation(
+    const std::vector<size_t>& indices, const std::vector<std::vector<MapFromTagCandidate>>& candidates,
+    double ambiguity_deg) {
+  const Eigen::Isometry3d* best = nullptr;
+  int best_support = -1;
+  double best_error = 1e18;
+  for (size_t i : indices) {
+    for (const MapFromTagCandidate& c : candidates[i]) {
+      int support = 0;
+      for (size_t j : indices) {
+        for (const MapFromTagCandidate& other : candidates[j]) {
+          if (RotationAngleDeg(c.map_from_tag.linear(), other.map_from_tag.linear()) < ambiguity_deg) {
+            ++support;
+            break;
           }
         }
-        if (support > best_support || (support == best_support && c.reprojection_rms_px < best_error)) {
-          best = &c.map_from_tag;
-          best_support = support;
-          best_error = c.reprojection_rms_px;
-        }
+      }
+      if (support > best_support || (support == best_support && c.reprojection_rms_px < best_error)) {
+        best = &c.map_from_tag;
+        best_support = support;
+        best_error = c.reprojection_rms_px;
       }
     }
-    // Start: the winning rotation, the mean position of the agreeing solutions.
+  }
+  return *best;
+}
+
+struct InitialTags {
+  std::vector<CornerObservation> kept;
+  std::map<int, Eigen::Isometry3d> map_from_tag;
+  std::map<int, double> sizes;
+};
+
+// Resolves IPPE's two-fold ambiguity per tag: the winning rotation, at the
+// mean position of the solutions that agree with it.
+InitialTags InitialTagPoses(const PlacedDetections& placed, double size, const SurveyOptions& options,
+                            SurveySummary* s) {
+  std::map<int, std::vector<size_t>> by_tag;
+  for (size_t i = 0; i < placed.observations.size(); ++i) by_tag[placed.observations[i].tag_id].push_back(i);
+  InitialTags out;
+  for (const auto& [id, indices] : by_tag) {
+    if (static_cast<int>(indices.size()) < options.min_detections) {
+      ++s->tags_left_out;
+      s->warnings.push_back("tag " + std::to_string(id) + " seen in " + std::to_string(indices.size()) +
+                            " image(s), fewer than min_detections " + std::to_string(options.min_detections) +
+                            ": left out");
+      continue;
+    }
+    const Eigen::Isometry3d& best = MostSupportedRotation(indices, placed.candidates, options.ambiguity_deg);
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     int n = 0;
     for (size_t i : indices) {
       const MapFromTagCandidate* nearest = nullptr;
       double nearest_angle = 1e18;
-      for (const MapFromTagCandidate& c : candidates[i]) {
-        const double a = RotationAngleDeg(c.map_from_tag.linear(), best->linear());
+      for (const MapFromTagCandidate& c : placed.candidates[i]) {
+        const double a = RotationAngleDeg(c.map_from_tag.linear(), best.linear());
         if (a < nearest_angle) nearest = &c, nearest_angle = a;
       }
       if (nearest_angle < options.ambiguity_deg) {
         mean += nearest->map_from_tag.translation();
         ++n;
       }
-      kept.push_back(observations[i]);
+      out.kept.push_back(placed.observations[i]);
     }
-    Eigen::Isometry3d start_pose = *best;
+    Eigen::Isometry3d start_pose = best;
     if (n > 0) start_pose.translation() = mean / n;
-    initial[id] = start_pose;
-    sizes[id] = size;
+    out.map_from_tag[id] = start_pose;
+    out.sizes[id] = size;
   }
-  BundleAdjustmentSummary bundle = AdjustTags(kept, initial, sizes, *dataset.camera, options.bundle);
-  if (bundle.status != BundleStatus::kOk && !initial.empty()) {
-    throw JobError("bundle adjustment failed: " + bundle.message);
-  }
-  // The user's pairs when given (checked against the surveyed tags), else
-  // the discovered ones.
-  const auto PairsFor = [&](const std::vector<TagRecord>& tags) {
-    if (options.pairs_file.empty()) return FindPairs(tags, options.pairs);
-    TagDatabase surveyed;
-    surveyed.tags = tags;
-    return ReadPairsFile(options.pairs_file, surveyed);
-  };
-  if (options.cameras.Any() && bundle.status == BundleStatus::kOk) {
-    s.cameras =
-        RefineCameras(kept, base_from_camera, *dataset.camera, options.bundle, options.cameras, &bundle);
-    if (!s.cameras.ran) {
-      s.warnings.push_back("camera refinement did not run: " + s.cameras.message);
+  return out;
+}
+
+// The user's pairs when given (checked against the surveyed tags), else the
+// discovered ones.
+std::vector<std::pair<int, int>> PairsFor(const std::vector<TagRecord>& tags, const SurveyOptions& options) {
+  if (options.pairs_file.empty()) return FindPairs(tags, options.pairs);
+  TagDatabase surveyed;
+  surveyed.tags = tags;
+  return ReadPairsFile(options.pairs_file, surveyed);
+}
+
+// Optional stages after the tag bundle adjustment: the cameras' poses, then
+// each face's tags sharing one plane.
+void RefineCamerasAndFaces(const Dataset& dataset, const SurveyOptions& options,
+                           std::vector<CornerObservation>* kept, BundleAdjustmentSummary* bundle,
+                           SurveySummary* s) {
+  if (options.cameras.Any() && bundle->status == BundleStatus::kOk) {
+    s->cameras = RefineCameras(*kept, dataset.info.camera->base_from_camera, *dataset.camera, options.bundle,
+                               options.cameras, bundle);
+    if (!s->cameras.ran) {
+      s->warnings.push_back("camera refinement did not run: " + s->cameras.message);
     } else {
-      for (CornerObservation& o : kept) {
-        const auto refined = s.cameras.map_from_base.find(o.image);
-        if (refined != s.cameras.map_from_base.end())
-          o.map_from_camera = refined->second * s.cameras.base_from_camera;
+      for (CornerObservation& o : *kept) {
+        const auto refined = s->cameras.map_from_base.find(o.image);
+        if (refined != s->cameras.map_from_base.end())
+          o.map_from_camera = refined->second * s->cameras.base_from_camera;
       }
     }
   }
-  if (options.face_prior && bundle.status == BundleStatus::kOk) {
+  if (options.face_prior && bundle->status == BundleStatus::kOk) {
     std::vector<TagRecord> preliminary;
-    for (const TagEstimate& e : bundle.tags) {
+    for (const TagEstimate& e : bundle->tags) {
       TagRecord r;
       r.id = e.id;
       r.map_from_tag = e.map_from_tag;
       preliminary.push_back(r);
     }
-    const FaceAdjustmentSummary faces =
-        AdjustFaces(kept, PairsFor(preliminary), *dataset.camera, options.bundle, options.faces, &bundle);
-    s.faces = faces.faces;
-    s.faces_adjusted = faces.faces_adjusted;
-    for (const std::string& note : faces.notes) s.warnings.push_back(note);
+    const FaceAdjustmentSummary faces = AdjustFaces(*kept, PairsFor(preliminary, options), *dataset.camera,
+                                                    options.bundle, options.faces, bundle);
+    s->faces = faces.faces;
+    s->faces_adjusted = faces.faces_adjusted;
+    for (const std::string& note : faces.notes) s->warnings.push_back(note);
   }
-  s.bundle_seconds = bundle.seconds;
-  s.detections_used = bundle.detections_used;
-  s.detections_rejected = bundle.detections_rejected;
-  s.rms_px = bundle.rms_px;
-  TagDatabase& db = result.database;
-  db.family = detector.family;
+}
+
+// The tag database from the adjusted tags, with a warning per tag the
+// trajectory does not agree with.
+TagDatabase DatabaseOf(const BundleAdjustmentSummary& bundle, const std::string& family,
+                       const SurveyOptions& options, SurveySummary* s) {
+  TagDatabase db;
+  db.family = family;
   for (const TagEstimate& e : bundle.tags) {
     TagRecord r;
     r.id = e.id;
@@ -260,35 +290,61 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
     r.observations = e.detections_used;
     r.reprojection_rms_px = e.rms_px;
     db.tags.push_back(r);
-    if (e.rms_px > s.worst_tag_rms_px) {
-      s.worst_tag_rms_px = e.rms_px;
-      s.worst_tag = e.id;
+    if (e.rms_px > s->worst_tag_rms_px) {
+      s->worst_tag_rms_px = e.rms_px;
+      s->worst_tag = e.id;
     }
     if (!e.has_covariance)
-      s.warnings.push_back("tag " + std::to_string(e.id) + ": no covariance (degenerate views)");
+      s->warnings.push_back("tag " + std::to_string(e.id) + ": no covariance (degenerate views)");
     if (e.rms_px > options.warn_rms_px) {
       char buffer[200];
       std::snprintf(buffer, sizeof(buffer),
                     "tag %d: %.1f px RMS over %d detections: the trajectory does not agree with the images "
                     "(a kidnap or a broken map in the recording?); `twintag validate` will fail it",
                     e.id, e.rms_px, e.detections_used);
-      s.warnings.push_back(buffer);
+      s->warnings.push_back(buffer);
     }
   }
   if (db.tags.empty())
-    throw JobError("no tag could be surveyed (" + std::to_string(s.detections) + " detections)");
-  db.pairs = PairsFor(db.tags);
+    throw JobError("no tag could be surveyed (" + std::to_string(s->detections) + " detections)");
+  db.pairs = PairsFor(db.tags, options);
   if (!options.pairs_file.empty()) {
     for (const auto& p : FindPairs(db.tags, options.pairs)) {
       if (std::find(db.pairs.begin(), db.pairs.end(), p) == db.pairs.end() &&
           std::find(db.pairs.begin(), db.pairs.end(), std::make_pair(p.second, p.first)) == db.pairs.end()) {
-        s.warnings.push_back("pair " + std::to_string(p.first) + "-" + std::to_string(p.second) +
-                             " would be discovered but is not in " + options.pairs_file);
+        s->warnings.push_back("pair " + std::to_string(p.first) + "-" + std::to_string(p.second) +
+                              " would be discovered but is not in " + options.pairs_file);
       }
     }
   }
-  s.tags = static_cast<int>(db.tags.size());
-  s.pairs = static_cast<int>(db.pairs.size());
+  return db;
+}
+
+}  // namespace
+
+SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& map_from_base,
+                       const SurveyOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const DetectorOptions detector = CheckSurveyInputs(dataset, options);
+  SurveyResult result;
+  SurveySummary& s = result.summary;
+  const std::vector<ImageDetections> found =
+      DetectInImages(dataset, detector, options.threads, options.progress);
+  const PlacedDetections placed = PlaceDetections(dataset, map_from_base, found, &s);
+  InitialTags initial = InitialTagPoses(placed, dataset.info.tags->size_m, options, &s);
+  BundleAdjustmentSummary bundle =
+      AdjustTags(initial.kept, initial.map_from_tag, initial.sizes, *dataset.camera, options.bundle);
+  if (bundle.status != BundleStatus::kOk && !initial.map_from_tag.empty()) {
+    throw JobError("bundle adjustment failed: " + bundle.message);
+  }
+  RefineCamerasAndFaces(dataset, options, &initial.kept, &bundle, &s);
+  s.bundle_seconds = bundle.seconds;
+  s.detections_used = bundle.detections_used;
+  s.detections_rejected = bundle.detections_rejected;
+  s.rms_px = bundle.rms_px;
+  result.database = DatabaseOf(bundle, detector.family, options, &s);
+  s.tags = static_cast<int>(result.database.tags.size());
+  s.pairs = static_cast<int>(result.database.pairs.size());
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -19,6 +19,6 @@ twintag_add_library(twintag_mapping
     src/map_builder_options.cc
     src/map_export.cc
   PUBLIC_LINK twintag::common
-  PRIVATE_LINK ZLIB::ZLIB pcl_common pcl_filters Ceres::ceres ${OCTOMAP_LIBRARIES}
+  PRIVATE_LINK ZLIB::ZLIB pcl_common pcl_filters twintag::ceres_costs Ceres::ceres ${OCTOMAP_LIBRARIES}
                opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(twintag_mapping SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})

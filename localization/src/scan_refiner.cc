@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "twintag/ceres_costs/grid_costs.h"
+
 namespace twintag::localization {
 namespace {
 // Cell closeness peaks below 1 so the bicubic overshoot between two obstacle
@@ -42,60 +44,6 @@ class ClosenessGrid {
  private:
   const ScanRefiner& refiner_;
 };
-
-namespace {
-
-// Residual per end point: 1 - closeness where the pose puts it. Parameters:
-// grid_from_base as (x, y, yaw) in grid metres.
-class ClosenessCost {
- public:
-  ClosenessCost(const ceres::BiCubicInterpolator<ClosenessGrid>& interpolator, double resolution,
-                const std::vector<Eigen::Vector2f>& points)
-      : interpolator_(interpolator), inv_resolution_(1.0 / resolution), points_(points) {}
-
-  template <typename T>
-  bool operator()(const T* const pose, T* residuals) const {
-    const T c = ceres::cos(pose[2]), s = ceres::sin(pose[2]);
-    for (size_t i = 0; i < points_.size(); ++i) {
-      const T px(static_cast<double>(points_[i].x())), py(static_cast<double>(points_[i].y()));
-      const T x = c * px - s * py + pose[0];
-      const T y = s * px + c * py + pose[1];
-      // Cell (col, row) has its centre at ((col + 0.5) r, (row + 0.5) r).
-      interpolator_.Evaluate(y * inv_resolution_ - 0.5, x * inv_resolution_ - 0.5, &residuals[i]);
-    }
-    return true;
-  }
-
-  static ceres::CostFunction* Create(const ceres::BiCubicInterpolator<ClosenessGrid>& interpolator,
-                                     double resolution, const std::vector<Eigen::Vector2f>& points) {
-    return new ceres::AutoDiffCostFunction<ClosenessCost, ceres::DYNAMIC, 3>(
-        new ClosenessCost(interpolator, resolution, points), static_cast<int>(points.size()));
-  }
-
- private:
-  const ceres::BiCubicInterpolator<ClosenessGrid>& interpolator_;
-  double inv_resolution_;
-  const std::vector<Eigen::Vector2f>& points_;
-};
-
-struct PriorCost {
-  template <typename T>
-  bool operator()(const T* const pose, T* residuals) const {
-    residuals[0] = T(translation_weight) * (pose[0] - T(prior[0]));
-    residuals[1] = T(translation_weight) * (pose[1] - T(prior[1]));
-    residuals[2] = T(rotation_weight) * (pose[2] - T(prior[2]));  // Unwrapped: the start is the prior.
-    return true;
-  }
-  static ceres::CostFunction* Create(const double* prior, double translation_weight, double rotation_weight) {
-    return new ceres::AutoDiffCostFunction<PriorCost, 3, 3>(
-        new PriorCost{{prior[0], prior[1], prior[2]}, translation_weight, rotation_weight});
-  }
-  double prior[3];
-  double translation_weight;
-  double rotation_weight;
-};
-
-}  // namespace
 
 ScanRefiner::ScanRefiner(const DistanceField* field, const ScanRefinerOptions& options)
     : field_(field), options_(options) {
@@ -134,14 +82,16 @@ RefineSummary ScanRefiner::Refine(const ScanBeams& beams, const Pose2& initial) 
   const ceres::BiCubicInterpolator<ClosenessGrid> interpolator(grid);
   const Pose2 start = field_->grid_from_map() * initial;
   double pose[3] = {start.x, start.y, start.yaw};
-  const double prior[3] = {start.x, start.y, start.yaw};
   ceres::Problem problem;
   const double n = static_cast<double>(beams.end_in_base.size());
-  problem.AddResidualBlock(ClosenessCost::Create(interpolator, field_->resolution(), beams.end_in_base),
+  // Residual per end point: 1 - closeness where grid_from_base puts it.
+  problem.AddResidualBlock(ceres_costs::GridPointsCost<ClosenessGrid>::Create(
+                               interpolator, field_->resolution(), beams.end_in_base, 1.0),
                            nullptr, pose);
   // Prior weights are per point so their pull does not fade with more beams.
-  problem.AddResidualBlock(PriorCost::Create(prior, options_.translation_weight * std::sqrt(n),
-                                             options_.rotation_weight * std::sqrt(n)),
+  problem.AddResidualBlock(ceres_costs::PosePriorCost::Create(start.x, start.y, start.yaw,
+                                                              options_.translation_weight * std::sqrt(n),
+                                                              options_.rotation_weight * std::sqrt(n)),
                            nullptr, pose);
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_QR;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "twintag/ceres_costs/grid_costs.h"
 #include "twintag/mapping/scan_matching.h"
 
 namespace twintag::mapping {
@@ -23,64 +24,6 @@ class CostGrid {
 
  private:
   const ProbabilityGrid& grid_;
-};
-
-// Residual per point: weight * (1 - P) at the point placed by the pose.
-// Parameter block: map_from_base as (x, y, yaw).
-class OccupiedSpaceCost {
- public:
-  OccupiedSpaceCost(const ceres::BiCubicInterpolator<CostGrid>& interpolator, double resolution,
-                    const std::vector<Eigen::Vector2f>& points, double weight)
-      : interpolator_(interpolator), inv_resolution_(1.0 / resolution), points_(points), weight_(weight) {}
-
-  template <typename T>
-  bool operator()(const T* const pose, T* residuals) const {
-    const T c = ceres::cos(pose[2]), s = ceres::sin(pose[2]);
-    for (size_t i = 0; i < points_.size(); ++i) {
-      const T px(static_cast<double>(points_[i].x())), py(static_cast<double>(points_[i].y()));
-      const T x = c * px - s * py + pose[0];
-      const T y = s * px + c * py + pose[1];
-      // Cell (i, j) has its centre at ((i + 0.5) r, (j + 0.5) r).
-      interpolator_.Evaluate(y * inv_resolution_ - 0.5, x * inv_resolution_ - 0.5, &residuals[i]);
-      residuals[i] *= T(weight_);
-    }
-    return true;
-  }
-
-  static ceres::CostFunction* Create(const ceres::BiCubicInterpolator<CostGrid>& interpolator,
-                                     double resolution, const std::vector<Eigen::Vector2f>& points,
-                                     double weight) {
-    return new ceres::AutoDiffCostFunction<OccupiedSpaceCost, ceres::DYNAMIC, 3>(
-        new OccupiedSpaceCost(interpolator, resolution, points, weight), static_cast<int>(points.size()));
-  }
-
- private:
-  const ceres::BiCubicInterpolator<CostGrid>& interpolator_;
-  double inv_resolution_;
-  const std::vector<Eigen::Vector2f>& points_;
-  double weight_;
-};
-
-// Soft prior: weighted difference to the prior pose.
-struct PriorCost {
-  template <typename T>
-  bool operator()(const T* const pose, T* residuals) const {
-    residuals[0] = T(translation_weight) * (pose[0] - T(prior.x));
-    residuals[1] = T(translation_weight) * (pose[1] - T(prior.y));
-    // Wrapped difference; the yaw stays within a small window of the prior.
-    T d = pose[2] - T(prior.yaw);
-    while (d > T(M_PI)) d -= T(2.0 * M_PI);
-    while (d < T(-M_PI)) d += T(2.0 * M_PI);
-    residuals[2] = T(rotation_weight) * d;
-    return true;
-  }
-  static ceres::CostFunction* Create(const Pose2& prior, double translation_weight, double rotation_weight) {
-    return new ceres::AutoDiffCostFunction<PriorCost, 3, 3>(
-        new PriorCost{prior, translation_weight, rotation_weight});
-  }
-  Pose2 prior;
-  double translation_weight;
-  double rotation_weight;
 };
 
 }  // namespace
@@ -105,12 +48,15 @@ MatchResult RefineMatch(const ProbabilityGrid& grid, const std::vector<Eigen::Ve
   double pose[3] = {initial.x, initial.y, initial.yaw};
   ceres::Problem::Options problem_options;
   ceres::Problem problem(problem_options);
+  // The grid's frame is the map's: the pose is map_from_base.
   problem.AddResidualBlock(
-      OccupiedSpaceCost::Create(interpolator, grid.resolution(), hits_in_base,
-                                options.occupied_weight / std::sqrt(hits_in_base.size())),
+      ceres_costs::GridPointsCost<CostGrid>::Create(interpolator, grid.resolution(), hits_in_base,
+                                                    options.occupied_weight / std::sqrt(hits_in_base.size())),
       nullptr, pose);
-  problem.AddResidualBlock(PriorCost::Create(prior, options.translation_weight, options.rotation_weight),
-                           nullptr, pose);
+  problem.AddResidualBlock(
+      ceres_costs::PosePriorCost::Create(prior.x, prior.y, prior.yaw, options.translation_weight,
+                                         options.rotation_weight),
+      nullptr, pose);
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::DENSE_QR;
   solver_options.max_num_iterations = options.max_iterations;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <functional>
 
+#include "twintag/common/plumb_bob.h"
 #include "twintag/common/angles.h"
 #include "twintag/tagdb/tag_family.h"
 
@@ -56,11 +57,8 @@ template <typename T>
 void PlumbBobResidual(const CameraModel& camera, const T* p_cam, const Eigen::Vector2d& observed,
                       T* residual) {
   const T x = p_cam[0] / p_cam[2], y = p_cam[1] / p_cam[2];
-  const T r2 = x * x + y * y;
-  const auto& d = camera.distortion;  // k1, k2, p1, p2, k3
-  const T radial = T(1.0) + T(d[0]) * r2 + T(d[1]) * r2 * r2 + T(d[4]) * r2 * r2 * r2;
-  const T xd = x * radial + T(2.0 * d[2]) * x * y + T(d[3]) * (r2 + T(2.0) * x * x);
-  const T yd = y * radial + T(d[2]) * (r2 + T(2.0) * y * y) + T(2.0 * d[3]) * x * y;
+  T xd, yd;
+  PlumbBobDistort(camera.distortion.data(), x, y, &xd, &yd);
   residual[0] = T(camera.fx) * xd + T(camera.cx) - T(observed.x());
   residual[1] = T(camera.fy) * yd + T(camera.cy) - T(observed.y());
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "twintag/common/angles.h"
 #include "twintag/mapping/carmen_import.h"
 #ifdef TWINTAG_WITH_ROS
 #include "twintag/rosbag_io/bag_import.h"
@@ -73,8 +74,8 @@ void PrintRosbagSummary(const RosbagFlags& f, const rosbag_io::RosbagImportSumma
   std::printf(
       "  beams as the bag declares them: %d, angle_min %.4f deg, increment %.6f deg (pi/%.3f), angle_max "
       "%.4f deg%s\n",
-      s.beams, s.angle_min_rad * 180.0 / M_PI, s.angle_increment_rad * 180.0 / M_PI,
-      M_PI / s.angle_increment_rad, s.angle_max_declared_rad * 180.0 / M_PI,
+      s.beams, DegFromRad(s.angle_min_rad), DegFromRad(s.angle_increment_rad), kPi / s.angle_increment_rad,
+      DegFromRad(s.angle_max_declared_rad),
       s.beam_grid_merged ? " (several angle_min: placed on one grid)" : "");
   std::printf(
       "  range %.3f..%.3f m; %ld no-return readings (+Inf, range_max or beyond), %ld invalid (NaN, -Inf, 0, "
@@ -82,7 +83,7 @@ void PrintRosbagSummary(const RosbagFlags& f, const rosbag_io::RosbagImportSumma
       s.range_min_m, s.range_max_m, s.no_return_readings, s.invalid_readings);
   std::printf("  laser frame %s in %s at (%.3f, %.3f, %.2f deg), from %s\n", s.laser_frame.c_str(),
               s.base_frame.c_str(), s.base_from_laser.x, s.base_from_laser.y,
-              s.base_from_laser.yaw * 180.0 / M_PI, s.laser_mount_source.c_str());
+              DegFromRad(s.base_from_laser.yaw), s.laser_mount_source.c_str());
   std::printf("  %d odometry samples from %s", s.odometry_samples, s.odom_source.c_str());
   if (s.odometry_lookup_failures > 0)
     std::printf(" (%d stamps outside the tf data skipped)", s.odometry_lookup_failures);

@@ -93,7 +93,7 @@ int RunSurvey(int argc, char** argv) {
                             ? std::sqrt((*t.covariance)(3, 3) + (*t.covariance)(4, 4) + (*t.covariance)(5, 5))
                             : -1.0;
       std::printf("  %4d %6d %8.3f %8.1fmm %8.1fmm %7.3fdeg\n", t.id, t.observations.value_or(0),
-                  t.reprojection_rms_px.value_or(0.0), sxy * 1e3, sz * 1e3, sr * 180.0 / kPi);
+                  t.reprojection_rms_px.value_or(0.0), sxy * 1e3, sz * 1e3, DegFromRad(sr));
     }
     std::printf("wrote:\n  %s\n", out.c_str());
     return kExitOk;

@@ -243,7 +243,7 @@ BENCHMARK(BM_TagDetectCorners)
 // 2000 detections from cameras along a loop, 0.3 px corner noise, every
 // tag started 5 cm / 3 deg off.
 void BM_BundleAdjust100Tags(benchmark::State& state) {
-  CameraModel camera = CameraFromDiagonalFov(1280, 720, 78.0 * kPi / 180.0);
+  CameraModel camera = CameraFromDiagonalFov(1280, 720, RadFromDeg(78.0));
   camera.distortion = {0.09, -0.2, 0.0008, -0.0005, 0.08};
   std::mt19937_64 rng(5);
   std::map<int, Eigen::Isometry3d> truth, initial;

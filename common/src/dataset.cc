@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "twintag/common/angles.h"
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/config.h"
 #include "twintag/common/csv.h"
@@ -22,7 +23,7 @@ std::string LaserSpec::Validate() const {
     return "angle_increment must be positive";
   }
   if (!std::isfinite(angle_min_rad)) return "angle_min must be finite";
-  if (angle_increment_rad * (beams - 1) > 2.0 * M_PI + 1e-9) return "the beams span more than 360 degrees";
+  if (angle_increment_rad * (beams - 1) > 2.0 * kPi + 1e-9) return "the beams span more than 360 degrees";
   if (!(range_min_m >= 0.0)) return "range_min must be >= 0";
   if (!(range_max_m > range_min_m) || !std::isfinite(range_max_m)) return "range_max must exceed range_min";
   if (!std::isfinite(height_m)) return "height must be finite";

@@ -3,12 +3,14 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "twintag/common/angles.h"
+
 namespace twintag {
 
 double NormalizeAngle(double angle_rad) {
-  double a = std::fmod(angle_rad + M_PI, 2.0 * M_PI);
-  if (a < 0.0) a += 2.0 * M_PI;
-  return a - M_PI;
+  double a = std::fmod(angle_rad + kPi, 2.0 * kPi);
+  if (a < 0.0) a += 2.0 * kPi;
+  return a - kPi;
 }
 
 Eigen::Matrix2d Pose2::rotation() const {

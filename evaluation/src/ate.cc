@@ -62,7 +62,7 @@ AteResult ComputeAte(const std::vector<TimedPose2>& truth, const std::vector<Tim
     yaw_sq += dyaw * dyaw;
   }
   result.rmse_m = std::sqrt(sum_sq / result.matched);
-  result.yaw_rmse_deg = std::sqrt(yaw_sq / result.matched) * 180.0 / kPi;
+  result.yaw_rmse_deg = DegFromRad(std::sqrt(yaw_sq / result.matched));
   std::vector<double> sorted = result.errors_m;
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   result.median_m = sorted[sorted.size() / 2];

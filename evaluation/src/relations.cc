@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "twintag/common/angles.h"
 #include "twintag/common/csv.h"
 #include "twintag/common/errors.h"
 
@@ -70,7 +71,7 @@ RelationsResult EvaluateRelations(const std::vector<TimedPose2>& poses,
     const Pose2 estimated = poses[a].pose.inverse() * poses[b].pose;
     const Pose2 error = r.t1_from_t2.inverse() * estimated;
     trans_errors.push_back(std::hypot(error.x, error.y));
-    rot_errors.push_back(std::abs(NormalizeAngle(error.yaw)) * 180.0 / M_PI);
+    rot_errors.push_back(DegFromRad(std::abs(NormalizeAngle(error.yaw))));
   }
   if (result.missing > 0 && !options.skip_missing) {
     char buffer[160];

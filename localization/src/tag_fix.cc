@@ -215,7 +215,7 @@ TagFix DualTagFix(const TagObservation& a, const TagObservation& b, const tagdb:
   const Eigen::Vector2d camera = 0.5 * (a.camera_in_base + b.camera_in_base).head<2>();
   const Eigen::Vector2d ray = 0.5 * (k1.in_base + k2.in_base) - camera;
   const double sin_angle = std::abs(dir.x() * ray.y() - dir.y() * ray.x()) / std::max(ray.norm(), 1e-9);
-  const bool collinear = sin_angle < std::sin(options.min_view_angle_deg * kPi / 180.0);
+  const bool collinear = sin_angle < std::sin(RadFromDeg(options.min_view_angle_deg));
   fix.map_from_base = DualClosedForm(k1.in_base, k2.in_base, k1.in_map, k2.in_map);
   // First-order propagation through the closed form (central differences).
   Eigen::Matrix<double, 8, 1> inputs;
@@ -239,7 +239,7 @@ TagFix DualTagFix(const TagObservation& a, const TagObservation& b, const tagdb:
   fix.covariance = j * input_cov * j.transpose();
   if (collinear) {
     why << "tags " << a.id << " and " << b.id << " are nearly in line with the camera ("
-        << std::asin(sin_angle) * 180.0 / kPi << " deg < " << options.min_view_angle_deg << " deg)";
+        << DegFromRad(std::asin(sin_angle)) << " deg < " << options.min_view_angle_deg << " deg)";
     fix.status = TagFixStatus::kAmbiguous;
     fix.reason = why.str();
     return fix;

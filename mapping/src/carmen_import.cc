@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 
+#include "twintag/common/angles.h"
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/csv.h"
 #include "twintag/common/dataset.h"
@@ -121,8 +122,8 @@ RawScan ParseFlaser(const std::vector<std::string_view>& t) {
                          Number(t, p + 5, "odom_theta")};
   scan.t = Number(t, p + 6, "ipc_timestamp");
   // 180 beams cover -90..+89 deg; 181 or 361 cover -90..+90.
-  scan.increment = (n % 2 == 1) ? M_PI / (n - 1) : M_PI / n;
-  scan.start_angle = -M_PI / 2;
+  scan.increment = (n % 2 == 1) ? kPi / (n - 1) : kPi / n;
+  scan.start_angle = -kPi / 2;
   return scan;
 }
 
@@ -346,7 +347,7 @@ CarmenImportSummary ImportCarmen(const std::string& log_path, const std::string&
   info.laser.range_min_m = 0.0;
   info.laser.range_max_m = range_max;
   info.laser.height_m = 0.3;  // Not in CARMEN logs; a typical mounting.
-  if (chosen == "RLASER") info.laser.base_from_laser = {0.0, 0.0, M_PI};
+  if (chosen == "RLASER") info.laser.base_from_laser = {0.0, 0.0, kPi};
   if (raw.front().base_from_laser) info.laser.base_from_laser = *raw.front().base_from_laser;
 
   AtomicDirectory out(out_dir, options.overwrite);

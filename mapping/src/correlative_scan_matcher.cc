@@ -1,13 +1,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "twintag/common/angles.h"
 #include "twintag/mapping/scan_matching.h"
 
 namespace twintag::mapping {
 
 std::string CorrelativeMatcherOptions::Check() const {
   if (!(linear_window_m >= 0.0)) return "linear_window must be >= 0";
-  if (!(angular_window_rad >= 0.0 && angular_window_rad <= M_PI)) return "angular_window must be in [0, pi]";
+  if (!(angular_window_rad >= 0.0 && angular_window_rad <= kPi)) return "angular_window must be in [0, pi]";
   if (!(angular_step_rad >= 0.0)) return "angular_step must be >= 0";
   if (!(translation_prior_sigma_m > 0.0) || !(rotation_prior_sigma_rad > 0.0))
     return "prior sigmas must be > 0";

@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "twintag/common/angles.h"
+
 namespace twintag::mapping {
 
 std::string FastMatcherOptions::Check() const {
   if (branch_and_bound_depth < 1 || branch_and_bound_depth > 12)
     return "branch_and_bound_depth must be in 1..12";
   if (!(linear_window_m >= 0.0)) return "linear_window must be >= 0";
-  if (!(angular_window_rad >= 0.0 && angular_window_rad <= M_PI)) return "angular_window must be in [0, pi]";
+  if (!(angular_window_rad >= 0.0 && angular_window_rad <= kPi)) return "angular_window must be in [0, pi]";
   if (!(min_score >= 0.0 && min_score <= 1.0)) return "min_score must be in [0, 1]";
   if (min_points < 1) return "min_points must be >= 1";
   return "";

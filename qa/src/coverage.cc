@@ -46,7 +46,7 @@ bool SeenFrom(const UsableTag& tag, const Eigen::Isometry3d& camera_from_map,
   const Eigen::Vector3d to_camera = camera_in_map - tag.centre;
   const double distance = to_camera.norm();
   if (distance > tag.range_m) return false;
-  if (tag.normal.dot(to_camera) < std::cos(options.max_view_angle_deg * kPi / 180.0) * distance) return false;
+  if (tag.normal.dot(to_camera) < std::cos(RadFromDeg(options.max_view_angle_deg)) * distance) return false;
   for (const Eigen::Vector3d& corner : tag.corners_in_map) {
     const auto px = camera.Project(camera_from_map * corner);
     if (!px || !camera.Contains(*px, options.image_margin_px)) return false;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <unordered_map>
 
+#include "twintag/common/angles.h"
 #include "twintag/common/errors.h"
 
 namespace twintag::ros_msgs {
@@ -25,9 +26,9 @@ std::string Where(const std::string& topic, const RawLaserScan& s) {
 // k pi / D for the smallest D that rounds to `angle` (see AngleFromFloat).
 double AngleSearch(float angle) {
   for (int d = 1; d <= 1440; ++d) {
-    const double k = std::round(static_cast<double>(angle) * d / M_PI);
+    const double k = std::round(static_cast<double>(angle) * d / kPi);
     if (k == 0.0) continue;
-    const double candidate = k * M_PI / d;
+    const double candidate = k * kPi / d;
     const float rounded = static_cast<float>(candidate);
     // Drivers compute in float too (e.g. (max - min) / (n - 1)): one step off.
     if (rounded == angle || std::nextafter(rounded, angle) == angle) return candidate;
@@ -121,7 +122,7 @@ ScanGrid FindScanGrid(const std::vector<RawLaserScan>& scans, const std::string&
   }
   grid.angle_min = grid_start;
   grid.beams = static_cast<int>(std::lround((grid_end - grid_start) / grid.angle_increment)) + 1;
-  if (grid.angle_increment * (grid.beams - 1) > 2.0 * M_PI + 1e-6) {
+  if (grid.angle_increment * (grid.beams - 1) > 2.0 * kPi + 1e-6) {
     throw InputError({bag, 0, "angle_increment"}, "topic " + topic +
                                                       ": the scans' beams span more than 360 degrees (" +
                                                       std::to_string(grid.beams) + " beams of " +

@@ -22,6 +22,7 @@
 #include "checked_instantiate.h"
 #include "topic_selection.h"
 #include "transform_tree.h"
+#include "twintag/common/angles.h"
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
@@ -40,7 +41,7 @@ using namespace twintag::ros_msgs;  // NOLINT: the message conversions, one owne
 namespace {
 
 // Beyond this the laser does not scan a horizontal plane.
-constexpr double kMaxScanPlaneTiltRad = 2.0 * M_PI / 180.0;
+constexpr double kMaxScanPlaneTiltRad = RadFromDeg(2.0);
 constexpr int kPngCompression = 1;  // Lossless either way; level 1 is several times faster.
 
 struct OdometryMessage {
@@ -314,9 +315,8 @@ LaserMount ResolveLaserMount(const BagContents& c, const std::string& base_frame
     if (std::abs(up) < std::cos(kMaxScanPlaneTiltRad)) {
       throw InputError({bag, 0, "/tf_static"},
                        "the laser frame " + c.laser_frame + " is tilted by " +
-                           std::to_string(std::acos(std::min(1.0, std::abs(up))) * 180.0 / M_PI) +
-                           " deg from " + base_frame +
-                           "'s horizontal plane; a 2D dataset needs a level scan");
+                           std::to_string(DegFromRad(std::acos(std::min(1.0, std::abs(up))))) + " deg from " +
+                           base_frame + "'s horizontal plane; a 2D dataset needs a level scan");
     }
     mount.mirrored = up < 0.0;
     mount.base_from_laser = Pose2::FromIsometry3(*base_from_laser);

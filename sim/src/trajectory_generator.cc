@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "twintag/common/angles.h"
 #include "twintag/common/errors.h"
 
 namespace twintag::sim {
@@ -93,7 +94,7 @@ class Controller {
   }
 
   double TimeBudget(double distance) const {
-    return 60.0 + 10.0 * distance / robot_.max_speed_mps + 10.0 * M_PI / robot_.max_yaw_rate_radps;
+    return 60.0 + 10.0 * distance / robot_.max_speed_mps + 10.0 * kPi / robot_.max_yaw_rate_radps;
   }
 
   void Drive(const Waypoint& w, bool stop) {
@@ -111,7 +112,7 @@ class Controller {
       if (stop && distance < kArrival) break;
       // A differential robot that overshot by a hair is there; do not orbit.
       if (stop && robot_.drive == DriveType::kDiff && distance < 0.05 &&
-          std::abs(NormalizeAngle(std::atan2(to_target.y(), to_target.x()) - p.yaw)) > 0.5 * M_PI) {
+          std::abs(NormalizeAngle(std::atan2(to_target.y(), to_target.x()) - p.yaw)) > 0.5 * kPi) {
         break;
       }
       // Speed that still allows stopping at the target.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "twintag/common/angles.h"
 #include "twintag/common/config.h"
 #include "twintag/tagdb/tag_family.h"
 
@@ -11,7 +12,7 @@ namespace twintag::sim {
 
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
+constexpr double kDegToRad = kRadPerDeg;
 
 Eigen::Vector2d ReadPoint(const ConfigNode& node) {
   const std::vector<double> v = node.AsDoubles(2);
@@ -110,8 +111,8 @@ void ParseLaser(const ConfigNode& node, LaserSim* laser) {
   spec.angle_increment_rad = Positive(node, "increment_deg", 0.5) * kDegToRad;
   if (fov / spec.angle_increment_rad > 20000.0) node.Fail("increment_deg", "gives more than 20000 beams");
   spec.beams = static_cast<int>(std::lround(fov / spec.angle_increment_rad)) + 1;
-  if (fov > 2.0 * M_PI + 1e-9) node.Fail("fov_deg", "must be at most 360");
-  if (fov >= 2.0 * M_PI - 1e-9) spec.beams -= 1;  // A full circle does not repeat its first beam.
+  if (fov > 2.0 * kPi + 1e-9) node.Fail("fov_deg", "must be at most 360");
+  if (fov >= 2.0 * kPi - 1e-9) spec.beams -= 1;  // A full circle does not repeat its first beam.
   spec.angle_min_rad = -0.5 * spec.angle_increment_rad * (spec.beams - 1);
   spec.range_min_m = NonNegative(node, "range_min", 0.05);
   spec.range_max_m = Positive(node, "range_max", 30.0);

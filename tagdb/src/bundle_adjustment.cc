@@ -9,8 +9,8 @@
 #include <cmath>
 #include <functional>
 
-#include "twintag/common/plumb_bob.h"
 #include "twintag/common/angles.h"
+#include "twintag/common/plumb_bob.h"
 #include "twintag/tagdb/tag_family.h"
 
 namespace twintag::tagdb {
@@ -453,7 +453,7 @@ FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observat
         problem->AddResidualBlock(
             FaceCoplanarityCost::Create(summary->tags[index.at(a)].map_from_tag,
                                         summary->tags[index.at(b)].map_from_tag, options.face_flatness_m,
-                                        options.face_parallel_deg * kPi / 180.0),
+                                        RadFromDeg(options.face_parallel_deg)),
             nullptr, delta[a].data(), delta[b].data());
       }
     };

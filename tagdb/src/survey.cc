@@ -22,7 +22,7 @@ struct MapFromTagCandidate {
 };
 
 double RotationAngleDeg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-  return Eigen::AngleAxisd(a.transpose() * b).angle() * 180.0 / kPi;
+  return DegFromRad(Eigen::AngleAxisd(a.transpose() * b).angle());
 }
 
 }  // namespace
@@ -61,7 +61,7 @@ std::vector<std::pair<int, int>> FindPairs(const std::vector<TagRecord>& tags, c
       const Eigen::Vector3d nj = tags[j].map_from_tag.linear().col(2);
       const Eigen::Vector3d cj = tags[j].map_from_tag.translation();
       const double distance = (cj - ci).norm();
-      const double angle = std::acos(std::clamp(ni.dot(nj), -1.0, 1.0)) * 180.0 / kPi;
+      const double angle = DegFromRad(std::acos(std::clamp(ni.dot(nj), -1.0, 1.0)));
       const bool coplanar = std::abs(ni.dot(cj - ci)) <= options.max_offset_m &&
                             std::abs(nj.dot(ci - cj)) <= options.max_offset_m;
       if (distance >= options.min_distance_m && distance <= options.max_distance_m &&

@@ -28,7 +28,7 @@ ParticleSpread ComputeSpread(const std::vector<Particle>& particles);
 // cloud straddling the wrap is one bin set, not two.
 struct BinSize {
   double xy_m = 0.5;
-  double yaw_rad = 10.0 * kPi / 180.0;
+  double yaw_rad = RadFromDeg(10.0);
 };
 // Packed bin key of a pose.
 long long BinKey(const Pose2& pose, const BinSize& bins);

@@ -80,9 +80,9 @@ void BM_AmclUpdate(benchmark::State& state) {
   const mapping::OccupancyGrid grid = SyntheticMap(800, 600, 1);
   const DistanceField field = DistanceField::Build(grid, 2.0);
   AmclParams params;
-  params.min_particles = params.max_particles = n;  // Fixed size: time per particle.
-  params.resample_ess_fraction = 1.0;               // Resample every update.
-  params.max_beams = 60;
+  params.filter.min_particles = params.filter.max_particles = n;  // Fixed size: time per particle.
+  params.filter.resample_ess_fraction = 1.0;                      // Resample every update.
+  params.sensor.max_beams = 60;
   ParticleFilter filter(params, RobotModelType::kDifferential, &grid, &field, 30.0);
   std::mt19937_64 rng(2);
   const Pose2 truth(20.0, 15.0, 0.3);

@@ -115,7 +115,7 @@ void LiveLocalizer::TryPoseFile() {
     return;
   }
   const double min_fit =
-      options_.pose_file_min_fit >= 0.0 ? options_.pose_file_min_fit : params_.gate_min_fit;
+      options_.pose_file_min_fit >= 0.0 ? options_.pose_file_min_fit : params_.tags.gate_min_fit;
   const double fit = stream_->localizer().FitAtLastScan(saved.map_from_base);
   if (fit < min_fit) {
     pose_file_outcome_ = PoseFileOutcome::kRejectedByScan;
@@ -125,8 +125,8 @@ void LiveLocalizer::TryPoseFile() {
   }
   // The robot has not moved since (it was off): the saved pose is at this scan.
   Eigen::Matrix3d covariance = saved.covariance;
-  const double floor_xy = params_.tag_init_min_sigma_xy * params_.tag_init_min_sigma_xy;
-  const double floor_yaw = params_.tag_init_min_sigma_yaw * params_.tag_init_min_sigma_yaw;
+  const double floor_xy = params_.tags.tag_init_min_sigma_xy * params_.tags.tag_init_min_sigma_xy;
+  const double floor_yaw = params_.tags.tag_init_min_sigma_yaw * params_.tags.tag_init_min_sigma_yaw;
   covariance(0, 0) = std::max(covariance(0, 0), floor_xy);
   covariance(1, 1) = std::max(covariance(1, 1), floor_xy);
   covariance(2, 2) = std::max(covariance(2, 2), floor_yaw);
@@ -279,8 +279,9 @@ std::string LiveLocalizer::SetInitialPose(double t, const Pose2& map_from_base,
   std::string note;
   Eigen::Matrix3d covariance = given_covariance;
   if (!covariance.allFinite() || covariance.llt().info() != Eigen::Success) {
-    covariance =
-        Eigen::Vector3d(params_.initial_cov_xx, params_.initial_cov_yy, params_.initial_cov_aa).asDiagonal();
+    covariance = Eigen::Vector3d(params_.filter.initial_cov_xx, params_.filter.initial_cov_yy,
+                                 params_.filter.initial_cov_aa)
+                     .asDiagonal();
     note = "the covariance is not finite and positive definite: initial_cov_xx/yy/aa used";
   }
   global_deadline_.reset();

@@ -39,10 +39,10 @@ Localizer::Localizer(const AmclParams& params, RobotModelType robot, const mappi
       fix_options_(fix_options),
       rng_(seed),
       filter_(params, robot, grid, field,
-              params.laser_max_range > 0.0 ? params.laser_max_range : laser.range_max_m),
+              params.sensor.laser_max_range > 0.0 ? params.sensor.laser_max_range : laser.range_max_m),
       refiner_(field, [&] {
         ScanRefinerOptions o;
-        o.sigma_m = params.refine_sigma;
+        o.sigma_m = params.refine.refine_sigma;
         return o;
       }()) {}
 
@@ -65,7 +65,7 @@ void Localizer::RefreshEstimate() {
 
 void Localizer::RefineEstimate() {
   refined_.reset();
-  if (!params_.refine_estimate || filter_.empty()) return;
+  if (!params_.refine.refine_estimate || filter_.empty()) return;
   const RefineSummary r = refiner_.Refine(refine_beams_, filter_estimate());
   refine_status_ = r.status;
   if (r.status == RefineStatus::kOk) refined_ = r.map_from_base;
@@ -74,8 +74,8 @@ void Localizer::RefineEstimate() {
 void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covariance, int count,
                               InitSource source) {
   filter_.InitGaussian(pose, covariance, count, &rng_);
-  filter_.set_min_particles(source == InitSource::kTags ? std::min(params_.min_particles, count)
-                                                        : params_.min_particles);
+  filter_.set_min_particles(source == InitSource::kTags ? std::min(params_.filter.min_particles, count)
+                                                        : params_.filter.min_particles);
   odom_at_update_ = odom_at_scan_;
   init_source_ = source;
   // Tags and a user's pose both start tracking (nav2 trusts an initial pose
@@ -90,7 +90,9 @@ void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covarian
 
 Eigen::Matrix3d Localizer::InitialCovariance() const {
   if (init_.covariance) return *init_.covariance;
-  return Eigen::Vector3d(params_.initial_cov_xx, params_.initial_cov_yy, params_.initial_cov_aa).asDiagonal();
+  return Eigen::Vector3d(params_.filter.initial_cov_xx, params_.filter.initial_cov_yy,
+                         params_.filter.initial_cov_aa)
+      .asDiagonal();
 }
 
 void Localizer::SetPose(const Pose2& map_from_base, const Eigen::Matrix3d& covariance) {
@@ -100,7 +102,7 @@ void Localizer::SetPose(const Pose2& map_from_base, const Eigen::Matrix3d& covar
     init_.covariance = covariance;
     return;
   }
-  StartFromPose(map_from_base, covariance, params_.max_particles, InitSource::kPose);
+  StartFromPose(map_from_base, covariance, params_.filter.max_particles, InitSource::kPose);
 }
 
 void Localizer::StartGlobal() {
@@ -112,8 +114,8 @@ void Localizer::StartGlobal() {
 }
 
 void Localizer::StartUniform() {
-  filter_.InitUniform(params_.max_particles, &rng_);
-  filter_.set_min_particles(params_.min_particles);
+  filter_.InitUniform(params_.filter.max_particles, &rng_);
+  filter_.set_min_particles(params_.filter.min_particles);
   odom_at_update_ = odom_at_scan_;
   init_source_ = InitSource::kGlobal;
   state_ = LocalizerState::kUninitialized;
@@ -136,21 +138,23 @@ void Localizer::Reset() {
 
 double Localizer::FitAtLastScan(const Pose2& map_from_base) const {
   if (!have_scan_) return 0.0;
-  return ScanFit(*field_, last_scan_all_, map_from_base, params_.gate_hit_distance);
+  return ScanFit(*field_, last_scan_all_, map_from_base, params_.tags.gate_hit_distance);
 }
 
 ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const Scan& scan) {
   (void)t;
   ScanResult result;
-  const double range_min = params_.laser_min_range > 0.0 ? params_.laser_min_range : laser_.range_min_m;
-  const double range_max = params_.laser_max_range > 0.0 ? params_.laser_max_range : laser_.range_max_m;
-  const ScanBeams beams = SelectBeams(scan, laser_, {params_.max_beams, range_min, range_max});
+  const double range_min =
+      params_.sensor.laser_min_range > 0.0 ? params_.sensor.laser_min_range : laser_.range_min_m;
+  const double range_max =
+      params_.sensor.laser_max_range > 0.0 ? params_.sensor.laser_max_range : laser_.range_max_m;
+  const ScanBeams beams = SelectBeams(scan, laser_, {params_.sensor.max_beams, range_min, range_max});
   last_scan_all_ = SelectBeams(scan, laser_, {0, range_min, range_max});
   odom_at_scan_ = odom_from_base;
   have_scan_ = true;
   refined_.reset();
-  if (params_.refine_estimate) {
-    refine_beams_ = SelectBeams(scan, laser_, {params_.refine_max_beams, range_min, range_max});
+  if (params_.refine.refine_estimate) {
+    refine_beams_ = SelectBeams(scan, laser_, {params_.refine.refine_max_beams, range_min, range_max});
   }
   if (!started_) {
     started_ = true;
@@ -158,13 +162,13 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
     if (init_.kind == InitMode::Kind::kGlobal) {
       StartUniform();
     } else if (init_.kind == InitMode::Kind::kPose) {
-      StartFromPose(init_.pose, InitialCovariance(), params_.max_particles, InitSource::kPose);
+      StartFromPose(init_.pose, InitialCovariance(), params_.filter.max_particles, InitSource::kPose);
     }
   }
   if (filter_.empty()) return result;
   const Pose2 delta = odom_at_update_.inverse() * odom_from_base;
-  const bool moved = std::hypot(delta.x, delta.y) >= params_.update_min_d ||
-                     std::abs(NormalizeAngle(delta.yaw)) >= params_.update_min_a;
+  const bool moved = std::hypot(delta.x, delta.y) >= params_.filter.update_min_d ||
+                     std::abs(NormalizeAngle(delta.yaw)) >= params_.filter.update_min_a;
   // Too few beams to say anything (an outage, a blinded sensor): odometry only.
   const bool usable = beams.end_in_base.size() >= 5;
   bool spread_wide = false, spread_tight = false;
@@ -181,22 +185,23 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
     // The best cluster, not the whole set: a handful of injected particles
     // across the map would otherwise read as a lost robot.
     const double cluster_var_xy = cluster_covariance_(0, 0) + cluster_covariance_(1, 1);
-    spread_wide = cluster_var_xy > params_.lost_var_xy || cluster_var_yaw_ > params_.lost_var_yaw ||
-                  cluster_weight_ < params_.lost_cluster_weight;
-    spread_tight = cluster_var_xy < params_.converged_var_xy &&
-                   cluster_var_yaw_ < params_.converged_var_yaw &&
-                   cluster_weight_ >= params_.converged_cluster_weight;
+    spread_wide = cluster_var_xy > params_.recovery.lost_var_xy ||
+                  cluster_var_yaw_ > params_.recovery.lost_var_yaw ||
+                  cluster_weight_ < params_.recovery.lost_cluster_weight;
+    spread_tight = cluster_var_xy < params_.recovery.converged_var_xy &&
+                   cluster_var_yaw_ < params_.recovery.converged_var_yaw &&
+                   cluster_weight_ >= params_.recovery.converged_cluster_weight;
   }
   RefineEstimate();
   if (!usable) return result;  // An outage says nothing about being lost.
   // The scan fit is watched on every scan, moving or not: a robot picked up
   // and put down while standing still gives no odometry to trigger an update.
-  result.fit_at_estimate = ScanFit(*field_, beams, estimate(), params_.gate_hit_distance);
-  low_fit_scans_ = result.fit_at_estimate < params_.lost_fit ? low_fit_scans_ + 1 : 0;
+  result.fit_at_estimate = ScanFit(*field_, beams, estimate(), params_.tags.gate_hit_distance);
+  low_fit_scans_ = result.fit_at_estimate < params_.recovery.lost_fit ? low_fit_scans_ + 1 : 0;
   switch (state_) {
     case LocalizerState::kUninitialized:
       if (result.updated && init_source_ != InitSource::kTags && spread_tight &&
-          result.fit_at_estimate >= params_.gate_min_fit) {
+          result.fit_at_estimate >= params_.tags.gate_min_fit) {
         state_ = LocalizerState::kTracking;
       }
       break;
@@ -204,16 +209,17 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
       // A wide cloud alone is not lost while the scan still fits the refined
       // estimate: nav2's likelihood is flat enough for the cloud to diffuse
       // over a long straight run without the pose being wrong.
-      if ((spread_wide && result.fit_at_estimate < params_.gate_min_fit) ||
-          low_fit_scans_ >= params_.lost_fit_scans) {
+      if ((spread_wide && result.fit_at_estimate < params_.tags.gate_min_fit) ||
+          low_fit_scans_ >= params_.recovery.lost_fit_scans) {
         state_ = LocalizerState::kLost;
-        lost_reason_ = low_fit_scans_ >= params_.lost_fit_scans ? LostReason::kScanFit : LostReason::kSpread;
+        lost_reason_ =
+            low_fit_scans_ >= params_.recovery.lost_fit_scans ? LostReason::kScanFit : LostReason::kSpread;
         result.became_lost = true;
       }
       break;
     case LocalizerState::kLost:
-      if (result.updated && (params_.lidar_relocalization || database_ == nullptr) && spread_tight &&
-          result.fit_at_estimate >= params_.gate_min_fit) {
+      if (result.updated && (params_.recovery.lidar_relocalization || database_ == nullptr) && spread_tight &&
+          result.fit_at_estimate >= params_.tags.gate_min_fit) {
         state_ = LocalizerState::kTracking;
         lost_reason_ = LostReason::kNone;
         low_fit_scans_ = 0;
@@ -236,32 +242,32 @@ TagSightingResult Localizer::ProcessTags(double t, const Pose2& odom_from_base,
   }
   // The fix at the last scan's time, by the odometry between the two.
   const Pose2 fix_at_scan = result.fix.map_from_base * (odom_from_base.inverse() * odom_at_scan_);
-  result.fit_at_fix = ScanFit(*field_, last_scan_all_, fix_at_scan, params_.gate_hit_distance);
-  if (result.fit_at_fix < params_.gate_min_fit) {
+  result.fit_at_fix = ScanFit(*field_, last_scan_all_, fix_at_scan, params_.tags.gate_hit_distance);
+  if (result.fit_at_fix < params_.tags.gate_min_fit) {
     result.decision = TagDecision::kGateRejected;
     return result;
   }
   // Polish the tag pose on the same scan: the tags place the robot, the
   // LiDAR removes the depth error of far tags.
   Pose2 start = fix_at_scan;
-  if (params_.refine_estimate) {
+  if (params_.refine.refine_estimate) {
     const RefineSummary polished = refiner_.Refine(refine_beams_, fix_at_scan);
     if (polished.status == RefineStatus::kOk) start = polished.map_from_base;
   }
   Eigen::Matrix3d covariance = result.fix.covariance;
-  covariance(0, 0) += params_.tag_init_min_sigma_xy * params_.tag_init_min_sigma_xy;
-  covariance(1, 1) += params_.tag_init_min_sigma_xy * params_.tag_init_min_sigma_xy;
-  covariance(2, 2) += params_.tag_init_min_sigma_yaw * params_.tag_init_min_sigma_yaw;
+  covariance(0, 0) += params_.tags.tag_init_min_sigma_xy * params_.tags.tag_init_min_sigma_xy;
+  covariance(1, 1) += params_.tags.tag_init_min_sigma_xy * params_.tags.tag_init_min_sigma_xy;
+  covariance(2, 2) += params_.tags.tag_init_min_sigma_yaw * params_.tags.tag_init_min_sigma_yaw;
   if (filter_.empty() || state_ != LocalizerState::kTracking) {
-    StartFromPose(start, covariance, params_.tag_init_particles, InitSource::kTags);
+    StartFromPose(start, covariance, params_.tags.tag_init_particles, InitSource::kTags);
     result.decision = TagDecision::kInitialized;
     return result;
   }
   const Pose2 current = estimate();
-  result.fit_at_estimate = ScanFit(*field_, last_scan_all_, current, params_.gate_hit_distance);
+  result.fit_at_estimate = ScanFit(*field_, last_scan_all_, current, params_.tags.gate_hit_distance);
   const Pose2 difference = current.inverse() * fix_at_scan;
-  const bool agrees = std::hypot(difference.x, difference.y) < params_.tag_conflict_distance &&
-                      std::abs(difference.yaw) < params_.tag_conflict_yaw;
+  const bool agrees = std::hypot(difference.x, difference.y) < params_.tags.tag_conflict_distance &&
+                      std::abs(difference.yaw) < params_.tags.tag_conflict_yaw;
   if (agrees) {
     // Fuse at the particles' own time (the last filter update).
     const Pose2 fix_at_update = result.fix.map_from_base * (odom_from_base.inverse() * odom_at_update_);
@@ -270,8 +276,8 @@ TagSightingResult Localizer::ProcessTags(double t, const Pose2& odom_from_base,
     result.decision = TagDecision::kConfirmed;
     return result;
   }
-  if (result.fit_at_fix >= result.fit_at_estimate - params_.gate_fit_margin) {
-    StartFromPose(start, covariance, params_.tag_init_particles, InitSource::kTags);
+  if (result.fit_at_fix >= result.fit_at_estimate - params_.tags.gate_fit_margin) {
+    StartFromPose(start, covariance, params_.tags.tag_init_particles, InitSource::kTags);
     result.decision = TagDecision::kRelocalized;
     return result;
   }

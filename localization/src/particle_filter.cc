@@ -12,20 +12,18 @@ namespace twintag::localization {
 ParticleFilter::ParticleFilter(const AmclParams& params, RobotModelType robot,
                                const mapping::OccupancyGrid* grid, const DistanceField* field,
                                double laser_range_max_m)
-    : params_(params), grid_(grid), min_particles_(params.min_particles) {
-  const MotionNoise noise{params.alpha1, params.alpha2, params.alpha3, params.alpha4, params.alpha5};
+    : params_(params), grid_(grid), min_particles_(params.filter.min_particles) {
+  const MotionNoise noise = params.motion.Noise();
   if (robot == RobotModelType::kOmni) {
     motion_ = std::make_unique<OmniMotionModel>(noise);
   } else {
     motion_ = std::make_unique<DiffDriveMotionModel>(noise);
   }
-  if (params.laser_model_type == LaserModelType::kBeam) {
-    beam_model_ = std::make_unique<BeamModel>(
-        grid, BeamModelParams{params.z_hit, params.z_short, params.z_max, params.z_rand, params.sigma_hit,
-                              params.lambda_short});
+  if (params.sensor.laser_model_type == LaserModelType::kBeam) {
+    beam_model_ = std::make_unique<BeamModel>(grid, params.sensor.Beam());
   } else {
-    likelihood_field_ = std::make_unique<LikelihoodFieldModel>(
-        field, LikelihoodFieldParams{params.z_hit, params.z_rand, params.sigma_hit}, laser_range_max_m);
+    likelihood_field_ =
+        std::make_unique<LikelihoodFieldModel>(field, params.sensor.LikelihoodField(), laser_range_max_m);
   }
 }
 
@@ -101,11 +99,11 @@ CorrectionSummary ParticleFilter::Correct(const ScanBeams& beams, std::mt19937_6
   // Prior weights sum to one, so `total` is the expected likelihood: unlike
   // nav2's total / N it does not change when KLD changes N.
   summary.mean_likelihood = total;
-  if (params_.recovery_alpha_slow > 0.0) {
-    w_slow_ = w_slow_ == 0.0 ? total : w_slow_ + params_.recovery_alpha_slow * (total - w_slow_);
+  if (params_.recovery.recovery_alpha_slow > 0.0) {
+    w_slow_ = w_slow_ == 0.0 ? total : w_slow_ + params_.recovery.recovery_alpha_slow * (total - w_slow_);
   }
-  if (params_.recovery_alpha_fast > 0.0) {
-    w_fast_ = w_fast_ == 0.0 ? total : w_fast_ + params_.recovery_alpha_fast * (total - w_fast_);
+  if (params_.recovery.recovery_alpha_fast > 0.0) {
+    w_fast_ = w_fast_ == 0.0 ? total : w_fast_ + params_.recovery.recovery_alpha_fast * (total - w_fast_);
   }
   summary.w_slow = w_slow_;
   summary.w_fast = w_fast_;
@@ -113,9 +111,10 @@ CorrectionSummary ParticleFilter::Correct(const ScanBeams& beams, std::mt19937_6
   for (const Particle& p : particles_) sum_sq += p.weight * p.weight;
   summary.effective_sample_size = sum_sq > 0.0 ? 1.0 / sum_sq : 0.0;
   ++corrections_;
-  const bool interval_due = corrections_ % params_.resample_interval == 0;
-  const bool ess_low = summary.effective_sample_size < params_.resample_ess_fraction * particles_.size() ||
-                       params_.resample_ess_fraction >= 1.0;
+  const bool interval_due = corrections_ % params_.filter.resample_interval == 0;
+  const bool ess_low =
+      summary.effective_sample_size < params_.filter.resample_ess_fraction * particles_.size() ||
+      params_.filter.resample_ess_fraction >= 1.0;
   const double inject = w_slow_ > 0.0 ? std::max(0.0, 1.0 - w_fast_ / w_slow_) : 0.0;
   if (interval_due && (ess_low || inject > 0.0)) {
     Resample(inject, &summary, rng);
@@ -135,8 +134,9 @@ void ParticleFilter::Resample(double inject_probability, CorrectionSummary* summ
     bins.insert(BinKey(particles_[i].map_from_base, bins_));
   }
   summary->occupied_bins = static_cast<int>(bins.size());
-  const int target = std::clamp(KldSampleCount(summary->occupied_bins, params_.pf_err, params_.pf_z),
-                                std::min(min_particles_, params_.max_particles), params_.max_particles);
+  const int target =
+      std::clamp(KldSampleCount(summary->occupied_bins, params_.filter.pf_err, params_.filter.pf_z),
+                 std::min(min_particles_, params_.filter.max_particles), params_.filter.max_particles);
   int injected = 0;
   if (inject_probability > 0.0) {
     injected = std::binomial_distribution<int>(target, std::min(1.0, inject_probability))(*rng);
@@ -177,8 +177,8 @@ void ParticleFilter::FusePose(const Pose2& mean, const Eigen::Matrix3d& covarian
     p.weight /= sum;
     sum_sq += p.weight * p.weight;
   }
-  if (1.0 / sum_sq < params_.resample_ess_fraction * particles_.size() ||
-      params_.resample_ess_fraction >= 1.0) {
+  if (1.0 / sum_sq < params_.filter.resample_ess_fraction * particles_.size() ||
+      params_.filter.resample_ess_fraction >= 1.0) {
     CorrectionSummary ignored;
     Resample(0.0, &ignored, rng);
   }

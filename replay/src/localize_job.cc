@@ -87,13 +87,13 @@ ReplayInputs LoadReplayInputs(const LocalizeOptions& options) {
     throw InputError({dataset.PathOf("scans.csv"), 0, ""}, "the dataset has no scan");
   if (dataset.odometry.empty())
     throw InputError({dataset.PathOf("odom.csv"), 0, ""}, "the dataset has no odometry");
-  if (!in.params.robot_model_type_given) {
-    in.params.robot_model_type = dataset.info.drive == DriveType::kOmni
-                                     ? localization::RobotModelType::kOmni
-                                     : localization::RobotModelType::kDifferential;
+  if (!in.params.motion.robot_model_type_given) {
+    in.params.motion.robot_model_type = dataset.info.drive == DriveType::kOmni
+                                            ? localization::RobotModelType::kOmni
+                                            : localization::RobotModelType::kDifferential;
   }
   in.grid = mapping::ReadMap(options.map_yaml);
-  in.field = localization::DistanceField::Build(in.grid, in.params.laser_likelihood_max_dist);
+  in.field = localization::DistanceField::Build(in.grid, in.params.sensor.laser_likelihood_max_dist);
   if (!options.tagdb_path.empty()) {
     in.database = tagdb::ReadTagDatabase(options.tagdb_path);
     if (dataset.info.tags && dataset.info.tags->family != in.database->family) {
@@ -164,9 +164,10 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options,
   if (truth.status == evaluation::ScoringStatus::kSkipped)
     summary.warnings.push_back("scoring skipped, unreadable truth: " + truth.skipped_reason);
 
-  localization::StreamingLocalizer stream(
-      inputs.params, inputs.params.robot_model_type, &inputs.grid, &inputs.field, inputs.dataset.info.laser,
-      inputs.tags_available ? &*inputs.database : nullptr, options.init, options.fix, options.seed);
+  localization::StreamingLocalizer stream(inputs.params, inputs.params.motion.robot_model_type, &inputs.grid,
+                                          &inputs.field, inputs.dataset.info.laser,
+                                          inputs.tags_available ? &*inputs.database : nullptr, options.init,
+                                          options.fix, options.seed);
   AtomicDirectory out(options.out_dir, options.overwrite);
   const fs::path staging = out.staging_path();
   RunRecorder recorder(inputs,

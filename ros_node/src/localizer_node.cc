@@ -121,17 +121,18 @@ void LocalizerNode::InstallMap(mapping::OccupancyGrid grid, const std::optional<
   state->grid = std::move(grid);
   const auto field_start = std::chrono::steady_clock::now();
   state->field = std::make_unique<localization::DistanceField>(
-      localization::DistanceField::Build(state->grid, config_.amcl.laser_likelihood_max_dist));
+      localization::DistanceField::Build(state->grid, config_.amcl.sensor.laser_likelihood_max_dist));
   field_build_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - field_start).count();
-  auto live = std::make_unique<live::LiveLocalizer>(config_.amcl, config_.amcl.robot_model_type, &state->grid,
-                                                    state->field.get(), database_ ? &*database_ : nullptr,
-                                                    config_.fix, config_.live, config_.seed);
+  auto live = std::make_unique<live::LiveLocalizer>(
+      config_.amcl, config_.amcl.motion.robot_model_type, &state->grid, state->field.get(),
+      database_ ? &*database_ : nullptr, config_.fix, config_.live, config_.seed);
   live_ = std::move(live);  // Before the old map goes: the old localizer points into it.
   map_ = std::move(state);
   map_from_odom_.reset();
   if (initial_pose) {
     const Eigen::Matrix3d covariance =
-        Eigen::Vector3d(config_.amcl.initial_cov_xx, config_.amcl.initial_cov_yy, config_.amcl.initial_cov_aa)
+        Eigen::Vector3d(config_.amcl.filter.initial_cov_xx, config_.amcl.filter.initial_cov_yy,
+                        config_.amcl.filter.initial_cov_aa)
             .asDiagonal();
     live_->SetInitialPose(last_scan_stamp_.toSec(), *initial_pose, covariance);
   }

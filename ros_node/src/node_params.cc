@@ -14,6 +14,12 @@ namespace twintag::ros_node {
 namespace {
 
 using localization::AmclParams;
+using localization::FilterParams;
+using localization::MotionModelParams;
+using localization::RecoveryParams;
+using localization::RefineParams;
+using localization::SensorModelParams;
+using localization::TagStartParams;
 
 class ParamReader {
  public:
@@ -62,70 +68,71 @@ AmclKeys() {
   using Setter = std::function<void(const ParamReader&, const std::string&, AmclParams*)>;
   static const auto* keys = [] {
     auto* m = new std::map<std::string, Setter>;
-    const auto d = [m](const std::string& name, double AmclParams::*field) {
-      (*m)[name] = [field](const ParamReader& r, const std::string& n, AmclParams* p) {
-        p->*field = r.Double(n, p->*field);
+    // A key sets one field of one model's parameters: (group, field).
+    const auto d = [m](const std::string& name, auto group, auto field) {
+      (*m)[name] = [group, field](const ParamReader& r, const std::string& n, AmclParams* p) {
+        (p->*group).*field = r.Double(n, (p->*group).*field);
       };
     };
-    const auto i = [m](const std::string& name, int AmclParams::*field) {
-      (*m)[name] = [field](const ParamReader& r, const std::string& n, AmclParams* p) {
-        p->*field = r.Int(n, p->*field);
+    const auto i = [m](const std::string& name, auto group, auto field) {
+      (*m)[name] = [group, field](const ParamReader& r, const std::string& n, AmclParams* p) {
+        (p->*group).*field = r.Int(n, (p->*group).*field);
       };
     };
-    const auto b = [m](const std::string& name, bool AmclParams::*field) {
-      (*m)[name] = [field](const ParamReader& r, const std::string& n, AmclParams* p) {
-        p->*field = r.Bool(n, p->*field);
+    const auto b = [m](const std::string& name, auto group, auto field) {
+      (*m)[name] = [group, field](const ParamReader& r, const std::string& n, AmclParams* p) {
+        (p->*group).*field = r.Bool(n, (p->*group).*field);
       };
     };
-    i("min_particles", &AmclParams::min_particles);
-    i("max_particles", &AmclParams::max_particles);
-    d("kld_err", &AmclParams::pf_err);
-    d("kld_z", &AmclParams::pf_z);
-    d("odom_alpha1", &AmclParams::alpha1);
-    d("odom_alpha2", &AmclParams::alpha2);
-    d("odom_alpha3", &AmclParams::alpha3);
-    d("odom_alpha4", &AmclParams::alpha4);
-    d("odom_alpha5", &AmclParams::alpha5);
-    d("laser_z_hit", &AmclParams::z_hit);
-    d("laser_z_short", &AmclParams::z_short);
-    d("laser_z_max", &AmclParams::z_max);
-    d("laser_z_rand", &AmclParams::z_rand);
-    d("laser_sigma_hit", &AmclParams::sigma_hit);
-    d("laser_lambda_short", &AmclParams::lambda_short);
-    d("laser_likelihood_max_dist", &AmclParams::laser_likelihood_max_dist);
-    d("laser_max_range", &AmclParams::laser_max_range);
-    d("laser_min_range", &AmclParams::laser_min_range);
-    i("laser_max_beams", &AmclParams::max_beams);
-    d("update_min_d", &AmclParams::update_min_d);
-    d("update_min_a", &AmclParams::update_min_a);
-    i("resample_interval", &AmclParams::resample_interval);
-    d("recovery_alpha_slow", &AmclParams::recovery_alpha_slow);
-    d("recovery_alpha_fast", &AmclParams::recovery_alpha_fast);
-    d("initial_cov_xx", &AmclParams::initial_cov_xx);
-    d("initial_cov_yy", &AmclParams::initial_cov_yy);
-    d("initial_cov_aa", &AmclParams::initial_cov_aa);
+    i("min_particles", &AmclParams::filter, &FilterParams::min_particles);
+    i("max_particles", &AmclParams::filter, &FilterParams::max_particles);
+    d("kld_err", &AmclParams::filter, &FilterParams::pf_err);
+    d("kld_z", &AmclParams::filter, &FilterParams::pf_z);
+    d("odom_alpha1", &AmclParams::motion, &MotionModelParams::alpha1);
+    d("odom_alpha2", &AmclParams::motion, &MotionModelParams::alpha2);
+    d("odom_alpha3", &AmclParams::motion, &MotionModelParams::alpha3);
+    d("odom_alpha4", &AmclParams::motion, &MotionModelParams::alpha4);
+    d("odom_alpha5", &AmclParams::motion, &MotionModelParams::alpha5);
+    d("laser_z_hit", &AmclParams::sensor, &SensorModelParams::z_hit);
+    d("laser_z_short", &AmclParams::sensor, &SensorModelParams::z_short);
+    d("laser_z_max", &AmclParams::sensor, &SensorModelParams::z_max);
+    d("laser_z_rand", &AmclParams::sensor, &SensorModelParams::z_rand);
+    d("laser_sigma_hit", &AmclParams::sensor, &SensorModelParams::sigma_hit);
+    d("laser_lambda_short", &AmclParams::sensor, &SensorModelParams::lambda_short);
+    d("laser_likelihood_max_dist", &AmclParams::sensor, &SensorModelParams::laser_likelihood_max_dist);
+    d("laser_max_range", &AmclParams::sensor, &SensorModelParams::laser_max_range);
+    d("laser_min_range", &AmclParams::sensor, &SensorModelParams::laser_min_range);
+    i("laser_max_beams", &AmclParams::sensor, &SensorModelParams::max_beams);
+    d("update_min_d", &AmclParams::filter, &FilterParams::update_min_d);
+    d("update_min_a", &AmclParams::filter, &FilterParams::update_min_a);
+    i("resample_interval", &AmclParams::filter, &FilterParams::resample_interval);
+    d("recovery_alpha_slow", &AmclParams::recovery, &RecoveryParams::recovery_alpha_slow);
+    d("recovery_alpha_fast", &AmclParams::recovery, &RecoveryParams::recovery_alpha_fast);
+    d("initial_cov_xx", &AmclParams::filter, &FilterParams::initial_cov_xx);
+    d("initial_cov_yy", &AmclParams::filter, &FilterParams::initial_cov_yy);
+    d("initial_cov_aa", &AmclParams::filter, &FilterParams::initial_cov_aa);
     // twintag's keys, as in its nav2-style file (docs/localization.md).
-    d("resample_ess_fraction", &AmclParams::resample_ess_fraction);
-    i("tag_init_particles", &AmclParams::tag_init_particles);
-    d("tag_init_min_sigma_xy", &AmclParams::tag_init_min_sigma_xy);
-    d("tag_init_min_sigma_yaw", &AmclParams::tag_init_min_sigma_yaw);
-    d("gate_hit_distance", &AmclParams::gate_hit_distance);
-    d("gate_min_fit", &AmclParams::gate_min_fit);
-    d("tag_conflict_distance", &AmclParams::tag_conflict_distance);
-    d("tag_conflict_yaw", &AmclParams::tag_conflict_yaw);
-    d("gate_fit_margin", &AmclParams::gate_fit_margin);
-    d("lost_var_xy", &AmclParams::lost_var_xy);
-    d("lost_var_yaw", &AmclParams::lost_var_yaw);
-    d("lost_cluster_weight", &AmclParams::lost_cluster_weight);
-    d("lost_fit", &AmclParams::lost_fit);
-    i("lost_fit_scans", &AmclParams::lost_fit_scans);
-    d("converged_var_xy", &AmclParams::converged_var_xy);
-    d("converged_var_yaw", &AmclParams::converged_var_yaw);
-    d("converged_cluster_weight", &AmclParams::converged_cluster_weight);
-    b("refine_estimate", &AmclParams::refine_estimate);
-    d("refine_sigma", &AmclParams::refine_sigma);
-    i("refine_max_beams", &AmclParams::refine_max_beams);
-    b("lidar_relocalization", &AmclParams::lidar_relocalization);
+    d("resample_ess_fraction", &AmclParams::filter, &FilterParams::resample_ess_fraction);
+    i("tag_init_particles", &AmclParams::tags, &TagStartParams::tag_init_particles);
+    d("tag_init_min_sigma_xy", &AmclParams::tags, &TagStartParams::tag_init_min_sigma_xy);
+    d("tag_init_min_sigma_yaw", &AmclParams::tags, &TagStartParams::tag_init_min_sigma_yaw);
+    d("gate_hit_distance", &AmclParams::tags, &TagStartParams::gate_hit_distance);
+    d("gate_min_fit", &AmclParams::tags, &TagStartParams::gate_min_fit);
+    d("tag_conflict_distance", &AmclParams::tags, &TagStartParams::tag_conflict_distance);
+    d("tag_conflict_yaw", &AmclParams::tags, &TagStartParams::tag_conflict_yaw);
+    d("gate_fit_margin", &AmclParams::tags, &TagStartParams::gate_fit_margin);
+    d("lost_var_xy", &AmclParams::recovery, &RecoveryParams::lost_var_xy);
+    d("lost_var_yaw", &AmclParams::recovery, &RecoveryParams::lost_var_yaw);
+    d("lost_cluster_weight", &AmclParams::recovery, &RecoveryParams::lost_cluster_weight);
+    d("lost_fit", &AmclParams::recovery, &RecoveryParams::lost_fit);
+    i("lost_fit_scans", &AmclParams::recovery, &RecoveryParams::lost_fit_scans);
+    d("converged_var_xy", &AmclParams::recovery, &RecoveryParams::converged_var_xy);
+    d("converged_var_yaw", &AmclParams::recovery, &RecoveryParams::converged_var_yaw);
+    d("converged_cluster_weight", &AmclParams::recovery, &RecoveryParams::converged_cluster_weight);
+    b("refine_estimate", &AmclParams::refine, &RefineParams::refine_estimate);
+    d("refine_sigma", &AmclParams::refine, &RefineParams::refine_sigma);
+    i("refine_max_beams", &AmclParams::refine, &RefineParams::refine_max_beams);
+    b("lidar_relocalization", &AmclParams::recovery, &RecoveryParams::lidar_relocalization);
     return m;
   }();
   return *keys;
@@ -221,9 +228,9 @@ NodeConfig ReadNodeConfig(const ros::NodeHandle& private_nh) {
   if (r.Has("laser_model_type")) {
     const std::string model = r.String("laser_model_type", "");
     if (model == "likelihood_field") {
-      c.amcl.laser_model_type = localization::LaserModelType::kLikelihoodField;
+      c.amcl.sensor.laser_model_type = localization::LaserModelType::kLikelihoodField;
     } else if (model == "beam") {
-      c.amcl.laser_model_type = localization::LaserModelType::kBeam;
+      c.amcl.sensor.laser_model_type = localization::LaserModelType::kBeam;
     } else {
       throw std::runtime_error(r.Name("laser_model_type") + ": '" + model +
                                "' is not supported (likelihood_field or beam; likelihood_field_prob is not)");
@@ -232,16 +239,16 @@ NodeConfig ReadNodeConfig(const ros::NodeHandle& private_nh) {
   if (r.Has("odom_model_type")) {
     const std::string model = r.String("odom_model_type", "");
     if (model == "diff" || model == "diff-corrected") {
-      c.amcl.robot_model_type = localization::RobotModelType::kDifferential;
+      c.amcl.motion.robot_model_type = localization::RobotModelType::kDifferential;
     } else if (model == "omni" || model == "omni-corrected") {
-      c.amcl.robot_model_type = localization::RobotModelType::kOmni;
+      c.amcl.motion.robot_model_type = localization::RobotModelType::kOmni;
     } else {
       throw std::runtime_error(r.Name("odom_model_type") + ": '" + model + "' is not diff or omni");
     }
-    c.amcl.robot_model_type_given = true;
+    c.amcl.motion.robot_model_type_given = true;
   }
   if (r.Has("selective_resampling")) {
-    c.amcl.resample_ess_fraction = r.Bool("selective_resampling", true) ? 0.5 : 1.0;
+    c.amcl.filter.resample_ess_fraction = r.Bool("selective_resampling", true) ? 0.5 : 1.0;
   }
   c.global_frame_id = r.String("global_frame_id", c.global_frame_id);
   c.odom_frame_id = r.String("odom_frame_id", c.odom_frame_id);

@@ -40,7 +40,7 @@ class LiveRobot {
  public:
   explicit LiveRobot(LiveOptions options = {}, bool with_tags = true)
       : grid_(twintag::testing::TinyRoom()),
-        field_(DistanceField::Build(grid_, AmclParams().laser_likelihood_max_dist)),
+        field_(DistanceField::Build(grid_, AmclParams().sensor.laser_likelihood_max_dist)),
         laser_(twintag::testing::TinyLaser()),
         tags_(twintag::testing::TinyRoomTags()),
         live_(AmclParams(), RobotModelType::kDifferential, &grid_, &field_, with_tags ? &tags_ : nullptr,
@@ -152,7 +152,7 @@ TEST(LiveLocalizer, GlobalLocalizationTriesARecentTagPairFirst) {
   const LiveStatus status = robot.live().status();
   EXPECT_EQ(status.state, LocalizerState::kTracking);
   EXPECT_EQ(status.reason, StateReason::kTrackingFromTags);
-  EXPECT_LE(status.particles, AmclParams().tag_init_particles);
+  EXPECT_LE(status.particles, AmclParams().tags.tag_init_particles);
 }
 
 TEST(LiveLocalizer, GlobalLocalizationWithoutTagsInViewFallsBackToAUniformCloud) {
@@ -173,7 +173,7 @@ TEST(LiveLocalizer, GlobalLocalizationWithoutTagsInViewFallsBackToAUniformCloud)
     ++scans;
   }
   EXPECT_NEAR(scans * kScanPeriodS, options.global_tag_wait_s, 1.5 * kScanPeriodS);
-  EXPECT_EQ(robot.live().status().particles, AmclParams().max_particles);
+  EXPECT_EQ(robot.live().status().particles, AmclParams().filter.max_particles);
   EXPECT_EQ(robot.live().status().reason, StateReason::kGlobalConverging);
 }
 
@@ -245,7 +245,7 @@ TEST(LiveLocalizer, AKidnapSaysLostAndWhyThenTheTagsRecover) {
   for (int k = 0; k < 12 && out.status.state != LocalizerState::kLost; ++k) out = robot.Step(put_down, false);
   EXPECT_EQ(out.status.state, LocalizerState::kLost);
   EXPECT_EQ(out.status.reason, StateReason::kLostScanFit);
-  EXPECT_LT(out.status.score, AmclParams().lost_fit);
+  EXPECT_LT(out.status.score, AmclParams().recovery.lost_fit);
   EXPECT_EQ(robot.live().counters().lost_events, 1);
   robot.Step(put_down);
   out = robot.Step(put_down);

@@ -58,27 +58,27 @@ TEST(AmclParams, ReadsANav2File) {
   TempDir dir;
   WriteText(dir / "amcl.yaml", kNav2File);
   const AmclParams p = ReadAmclParams(dir / "amcl.yaml");
-  EXPECT_DOUBLE_EQ(p.alpha1, 0.1);
-  EXPECT_DOUBLE_EQ(p.alpha5, 0.3);
-  EXPECT_EQ(p.max_particles, 3000);
-  EXPECT_EQ(p.min_particles, 400);
-  EXPECT_EQ(p.max_beams, 90);
-  EXPECT_EQ(p.resample_interval, 2);
-  EXPECT_EQ(p.robot_model_type, RobotModelType::kOmni);
-  EXPECT_TRUE(p.robot_model_type_given);
-  EXPECT_DOUBLE_EQ(p.recovery_alpha_fast, 0.0);
-  EXPECT_DOUBLE_EQ(p.sigma_hit, 0.15);
-  EXPECT_DOUBLE_EQ(p.laser_max_range, 20.0);
+  EXPECT_DOUBLE_EQ(p.motion.alpha1, 0.1);
+  EXPECT_DOUBLE_EQ(p.motion.alpha5, 0.3);
+  EXPECT_EQ(p.filter.max_particles, 3000);
+  EXPECT_EQ(p.filter.min_particles, 400);
+  EXPECT_EQ(p.sensor.max_beams, 90);
+  EXPECT_EQ(p.filter.resample_interval, 2);
+  EXPECT_EQ(p.motion.robot_model_type, RobotModelType::kOmni);
+  EXPECT_TRUE(p.motion.robot_model_type_given);
+  EXPECT_DOUBLE_EQ(p.recovery.recovery_alpha_fast, 0.0);
+  EXPECT_DOUBLE_EQ(p.sensor.sigma_hit, 0.15);
+  EXPECT_DOUBLE_EQ(p.sensor.laser_max_range, 20.0);
 }
 
 TEST(AmclParams, FlatFileWithOurKeys) {
   TempDir dir;
   WriteText(dir / "p.yaml", "min_particles: 100\ntwintag: {tag_init_particles: 200, gate_min_fit: 0.7}\n");
   const AmclParams p = ReadAmclParams(dir / "p.yaml");
-  EXPECT_EQ(p.min_particles, 100);
-  EXPECT_EQ(p.tag_init_particles, 200);
-  EXPECT_DOUBLE_EQ(p.gate_min_fit, 0.7);
-  EXPECT_FALSE(p.robot_model_type_given);
+  EXPECT_EQ(p.filter.min_particles, 100);
+  EXPECT_EQ(p.tags.tag_init_particles, 200);
+  EXPECT_DOUBLE_EQ(p.tags.gate_min_fit, 0.7);
+  EXPECT_FALSE(p.motion.robot_model_type_given);
 }
 
 void ExpectError(const std::string& text, const std::string& fragment, int line) {

@@ -1,8 +1,6 @@
 // The localizer's state machine driven directly through its streaming API, in
 // a tiny room (tests/testing/fixtures.h): no simulated recording, each test
 // well under a second.
-#include "twintag/localization/streaming_localizer.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,22 +10,24 @@
 
 #include "testing/fixtures.h"
 #include "twintag/localization/likelihood_field.h"
+#include "twintag/localization/streaming_localizer.h"
 
 namespace twintag::localization {
 namespace {
 
 using twintag::testing::PoseNear;
 
-constexpr double kScanPeriodS = 0.08;        // 12.5 Hz.
-constexpr double kImageOffsetS = 0.03;       // Images between scans, at their own time.
+constexpr double kScanPeriodS = 0.08;   // 12.5 Hz.
+constexpr double kImageOffsetS = 0.03;  // Images between scans, at their own time.
 // Bounds about 1.5x what these runs measure (printed), so a regression fails.
-constexpr double kFixToleranceM = 0.0035;    // Measured 2.1 mm: a 1.5 m dual fix with 4 mm tag noise, LiDAR-polished.
-constexpr double kFixToleranceRad = 0.0015;  // Measured 0.05 deg.
+constexpr double kFixToleranceM =
+    0.0035;  // Measured 2.1 mm: a 1.5 m dual fix with 4 mm tag noise, LiDAR-polished.
+constexpr double kFixToleranceRad = 0.0015;      // Measured 0.05 deg.
 constexpr double kRelocalizeToleranceM = 0.028;  // Measured 19.0 mm: the 2 m pair on the east wall.
 constexpr double kRelocalizeToleranceRad = 0.01;
-constexpr double kTrackToleranceM = 0.03;    // Measured worst 20.5 mm over the path.
-constexpr double kTrackToleranceRad = 0.011; // Measured worst 0.43 deg.
-constexpr double kLostWithinS = 0.6;         // Measured 0.40 s (lost_fit_scans = 5 scans at 12.5 Hz).
+constexpr double kTrackToleranceM = 0.03;     // Measured worst 20.5 mm over the path.
+constexpr double kTrackToleranceRad = 0.011;  // Measured worst 0.43 deg.
+constexpr double kLostWithinS = 0.6;          // Measured 0.40 s (lost_fit_scans = 5 scans at 12.5 Hz).
 constexpr uint64_t kSeed = 11;
 
 // A robot in the tiny room: the true pose drives the scans and tag views;
@@ -36,12 +36,12 @@ class RoomRobot {
  public:
   explicit RoomRobot(tagdb::TagDatabase database = twintag::testing::TinyRoomTags())
       : grid_(twintag::testing::TinyRoom()),
-        field_(DistanceField::Build(grid_, AmclParams().laser_likelihood_max_dist)),
+        field_(DistanceField::Build(grid_, AmclParams().sensor.laser_likelihood_max_dist)),
         laser_(twintag::testing::TinyLaser()),
         true_tags_(twintag::testing::TinyRoomTags()),
         database_(std::move(database)),
-        localizer_(AmclParams(), RobotModelType::kDifferential, &grid_, &field_, laser_, &database_, InitMode(),
-                   TagFixOptions(), kSeed),
+        localizer_(AmclParams(), RobotModelType::kDifferential, &grid_, &field_, laser_, &database_,
+                   InitMode(), TagFixOptions(), kSeed),
         rng_(kSeed) {}
 
   // One scan period at `truth`: odometry, the scan, and (optionally) an image.
@@ -50,7 +50,8 @@ class RoomRobot {
     if (!carried_) odom_ = odom_from_map_ * truth;
     localizer_.AddOdometry(t_, odom_);
     Scan scan = twintag::testing::SynthesizeScan(grid_, laser_, truth, t_, 0.01, &rng_);
-    if (!lidar) std::fill(scan.ranges_m.begin(), scan.ranges_m.end(), std::numeric_limits<float>::quiet_NaN());
+    if (!lidar)
+      std::fill(scan.ranges_m.begin(), scan.ranges_m.end(), std::numeric_limits<float>::quiet_NaN());
     const ScanOutput out = localizer_.AddScan(t_, scan);
     last_tags_.reset();
     if (camera) {
@@ -113,7 +114,8 @@ TEST(Localizer, TracksAlongAPathAndTheTagsConfirmIt) {
   double worst_m = 0.0, worst_rad = 0.0;
   Pose2 truth = kStart;
   for (int k = 0; k < 60; ++k) {  // 1.2 m forward, then turn left on the spot.
-    truth = k < 30 ? Pose2(kStart.x + 0.04 * k, kStart.y, 0.0) : Pose2(kStart.x + 1.16, kStart.y, 0.05 * (k - 29));
+    truth = k < 30 ? Pose2(kStart.x + 0.04 * k, kStart.y, 0.0)
+                   : Pose2(kStart.x + 1.16, kStart.y, 0.05 * (k - 29));
     const ScanOutput out = robot.Step(truth);
     ASSERT_EQ(out.state, LocalizerState::kTracking) << "scan " << k;
     ASSERT_TRUE(PoseNear(out.map_from_base, truth, kTrackToleranceM, kTrackToleranceRad)) << "scan " << k;
@@ -121,8 +123,8 @@ TEST(Localizer, TracksAlongAPathAndTheTagsConfirmIt) {
     worst_m = std::max(worst_m, std::hypot(out.map_from_base.x - truth.x, out.map_from_base.y - truth.y));
     worst_rad = std::max(worst_rad, std::abs(NormalizeAngle(out.map_from_base.yaw - truth.yaw)));
   }
-  std::printf("tracking: worst %.1f mm, %.2f deg; %d fixes confirmed\n", 1000 * worst_m, worst_rad * 180 / M_PI,
-              confirmed);
+  std::printf("tracking: worst %.1f mm, %.2f deg; %d fixes confirmed\n", 1000 * worst_m,
+              worst_rad * 180 / M_PI, confirmed);
   EXPECT_GT(confirmed, 10);
 }
 
@@ -195,7 +197,8 @@ TEST(Localizer, ALidarOutageIsCarriedByOdometryNotCalledLost) {
     ASSERT_EQ(out.state, LocalizerState::kTracking) << "scan " << k;
     EXPECT_TRUE(out.events.empty()) << "scan " << k;
   }
-  EXPECT_TRUE(PoseNear(robot.localizer().localizer().estimate(), truth, kTrackToleranceM, kTrackToleranceRad));
+  EXPECT_TRUE(
+      PoseNear(robot.localizer().localizer().estimate(), truth, kTrackToleranceM, kTrackToleranceRad));
 }
 
 TEST(StreamingLocalizer, OdometryIsInterpolatedAtEachInputsTimeAndHeldPastItsEnd) {

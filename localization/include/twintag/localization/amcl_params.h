@@ -7,20 +7,30 @@
 
 namespace twintag::localization {
 
+struct MotionNoise;
+struct LikelihoodFieldParams;
+struct BeamModelParams;
+
 enum class LaserModelType { kLikelihoodField, kBeam };
 enum class RobotModelType { kDifferential, kOmni };
 
-struct AmclParams {
-  // --- nav2 amcl keys (nav2 defaults unless noted) ---
-  int min_particles = 500;
-  int max_particles = 2000;
-  double pf_err = 0.05;  // KLD bound on the error.
-  double pf_z = 0.99;    // Used as the normal quantile itself, as nav2 does.
-  double alpha1 = 0.2;   // Rotation noise from rotation.
-  double alpha2 = 0.2;   // Rotation noise from translation.
-  double alpha3 = 0.2;   // Translation noise from translation.
-  double alpha4 = 0.2;   // Translation noise from rotation.
-  double alpha5 = 0.2;   // Strafe noise (omni only).
+// Each model's parameters, under nav2's names; AmclParams assembles them
+// from one nav2 amcl.yaml.
+
+struct MotionModelParams {
+  double alpha1 = 0.2;  // Rotation noise from rotation.
+  double alpha2 = 0.2;  // Rotation noise from translation.
+  double alpha3 = 0.2;  // Translation noise from translation.
+  double alpha4 = 0.2;  // Translation noise from rotation.
+  double alpha5 = 0.2;  // Strafe noise (omni only).
+  RobotModelType robot_model_type = RobotModelType::kDifferential;
+  bool robot_model_type_given = false;  // Else the dataset's drive decides.
+
+  MotionNoise Noise() const;
+  std::string Check() const;
+};
+
+struct SensorModelParams {
   LaserModelType laser_model_type = LaserModelType::kLikelihoodField;
   double z_hit = 0.5;
   double z_short = 0.05;
@@ -32,40 +42,39 @@ struct AmclParams {
   double laser_max_range = -1.0;  // -1: the sensor's range_max.
   double laser_min_range = -1.0;  // -1: the sensor's range_min.
   int max_beams = 60;
+
+  LikelihoodFieldParams LikelihoodField() const;
+  BeamModelParams Beam() const;
+  std::string Check() const;
+};
+
+struct FilterParams {
+  int min_particles = 500;
+  int max_particles = 2000;
+  double pf_err = 0.05;  // KLD bound on the error.
+  double pf_z = 0.99;    // Used as the normal quantile itself, as nav2 does.
   double update_min_d = 0.25;
   double update_min_a = 0.2;
   int resample_interval = 1;
-  // twintag default 0.001 / 0.1 (nav2: 0 / 0, no recovery): injection is what
-  // lets the spread grow after a kidnap, which the lost detector watches.
-  double recovery_alpha_slow = 0.001;
-  double recovery_alpha_fast = 0.1;
-  RobotModelType robot_model_type = RobotModelType::kDifferential;
-  bool robot_model_type_given = false;  // Else the dataset's drive decides.
+  // twintag: selective resampling, only when the effective sample size falls
+  // below this fraction of the particle count (1.0 = always, like nav2).
+  double resample_ess_fraction = 0.5;
   // Initial cloud for --init pose (nav2 initial_cov_xx / yy / aa).
   double initial_cov_xx = 0.25;
   double initial_cov_yy = 0.25;
   double initial_cov_aa = 0.0685;
 
-  // --- twintag keys ---
-  // Selective resampling: resample only when the effective sample size falls
-  // below this fraction of the particle count (1.0 = always, like nav2).
-  double resample_ess_fraction = 0.5;
-  // Tag start-up: particles drawn from the tag pose covariance, with floors.
-  int tag_init_particles = 300;
-  double tag_init_min_sigma_xy = 0.03;
-  double tag_init_min_sigma_yaw = 0.01;
-  // LiDAR agreement gate: share of valid beams whose end point lies within
-  // gate_hit_distance of an occupied cell at the candidate pose.
-  double gate_hit_distance = 0.15;
-  double gate_min_fit = 0.6;
-  // A tag fix differing from a tracked estimate by more than this is a
-  // conflict: it wins (re-localization) only if the scan fits it at least as
-  // well, minus gate_fit_margin.
-  double tag_conflict_distance = 0.5;
-  double tag_conflict_yaw = 0.35;
-  double gate_fit_margin = 0.05;
-  // Lost detection (the paper's Fig. 2c): the particle spread, or the scan
-  // fit at the estimate staying low for lost_fit_scans scans in a row.
+  std::string Check() const;
+};
+
+// Recovery and lost detection.
+struct RecoveryParams {
+  // twintag default 0.001 / 0.1 (nav2: 0 / 0, no recovery): injection is what
+  // lets the spread grow after a kidnap, which the lost detector watches.
+  double recovery_alpha_slow = 0.001;
+  double recovery_alpha_fast = 0.1;
+  // Lost (the paper's Fig. 2c): the particle spread, or the scan fit at the
+  // estimate staying low for lost_fit_scans scans in a row.
   double lost_var_xy = 0.25;         // m^2, var_x + var_y.
   double lost_var_yaw = 0.25;        // rad^2.
   double lost_cluster_weight = 0.5;  // Best cluster's share of the weight.
@@ -75,12 +84,48 @@ struct AmclParams {
   double converged_var_xy = 0.1;
   double converged_var_yaw = 0.05;
   double converged_cluster_weight = 0.8;
-  // Sub-cell refinement of the estimate on every scan (scan_refiner.h).
+  // Without a camera there are no tags to wait for: let LiDAR leave `lost`.
+  bool lidar_relocalization = false;
+
+  std::string Check() const;
+};
+
+// Tag start-up and the LiDAR agreement gate.
+struct TagStartParams {
+  // Particles drawn from the tag pose covariance, with floors.
+  int tag_init_particles = 300;
+  double tag_init_min_sigma_xy = 0.03;
+  double tag_init_min_sigma_yaw = 0.01;
+  // Share of valid beams whose end point lies within gate_hit_distance of an
+  // occupied cell at the candidate pose.
+  double gate_hit_distance = 0.15;
+  double gate_min_fit = 0.6;
+  // A tag fix differing from a tracked estimate by more than this is a
+  // conflict: it wins (re-localization) only if the scan fits it at least as
+  // well, minus gate_fit_margin.
+  double tag_conflict_distance = 0.5;
+  double tag_conflict_yaw = 0.35;
+  double gate_fit_margin = 0.05;
+
+  std::string Check() const;
+};
+
+// Sub-cell refinement of the estimate on every scan (scan_refiner.h).
+struct RefineParams {
   bool refine_estimate = true;
   double refine_sigma = 0.05;
   int refine_max_beams = 180;
-  // Without a camera there are no tags to wait for: let LiDAR leave `lost`.
-  bool lidar_relocalization = false;
+
+  std::string Check() const;
+};
+
+struct AmclParams {
+  MotionModelParams motion;
+  SensorModelParams sensor;
+  FilterParams filter;
+  RecoveryParams recovery;
+  TagStartParams tags;
+  RefineParams refine;
 
   std::string Check() const;  // Empty if valid, else the first bad key.
 };

@@ -79,119 +79,186 @@ Eigen::Vector2d Project(const std::array<double, 4>& k, const std::array<double,
   return r;
 }
 
-}  // namespace
+// The calibration as a state: which views and corners are in, and the
+// parameters (intrinsics k = fx, fy, cx, cy; distortion d; one pose per view).
+class Calibration {
+ public:
+  Calibration(const std::vector<BoardView>& views, const CameraCalibrationOptions& options,
+              CameraCalibrationSummary* summary)
+      : views_(views),
+        options_(options),
+        summary_(summary),
+        active_(views.size(), false),
+        inlier_(views.size()) {}
 
-CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
-                                         const CameraCalibrationOptions& options) {
-  if (const std::string why = options.Check(); !why.empty()) throw std::invalid_argument(why);
-  CameraCalibrationSummary summary;
-  summary.views.resize(views.size());
-  std::vector<bool> active(views.size(), false);
-  std::vector<std::vector<bool>> inlier(views.size());
-  for (size_t v = 0; v < views.size(); ++v) {
-    summary.views[v].file = views[v].file;
-    summary.views[v].corners = static_cast<int>(views[v].corners.size());
-    inlier[v].assign(views[v].corners.size(), true);
-    if (summary.views[v].corners < options.min_corners_per_view) {
-      summary.views[v].rejected = true;
-      summary.views[v].why = "only " + std::to_string(summary.views[v].corners) + " corners";
-    } else {
-      active[v] = true;
+  // Views with too few corners are rejected; false when fewer than kMinViews remain.
+  bool SelectViews() {
+    summary_->views.resize(views_.size());
+    for (size_t v = 0; v < views_.size(); ++v) {
+      summary_->views[v].file = views_[v].file;
+      summary_->views[v].corners = static_cast<int>(views_[v].corners.size());
+      inlier_[v].assign(views_[v].corners.size(), true);
+      if (summary_->views[v].corners < options_.min_corners_per_view) {
+        summary_->views[v].rejected = true;
+        summary_->views[v].why = "only " + std::to_string(summary_->views[v].corners) + " corners";
+      } else {
+        active_[v] = true;
+      }
     }
+    if (ActiveViews() >= kMinViews && !views_.empty()) return true;
+    Fail(CalibrationStatus::kTooFewViews, std::to_string(ActiveViews()) + " views with at least " +
+                                              std::to_string(options_.min_corners_per_view) +
+                                              " corners (need " + std::to_string(kMinViews) + ")");
+    return false;
   }
-  auto count_active = [&]() { return static_cast<int>(std::count(active.begin(), active.end(), true)); };
-  if (count_active() < kMinViews || views.empty()) {
-    summary.status = CalibrationStatus::kTooFewViews;
-    summary.message = std::to_string(count_active()) + " views with at least " +
-                      std::to_string(options.min_corners_per_view) + " corners (need " +
-                      std::to_string(kMinViews) + ")";
-    return summary;
-  }
-  const int width = views.front().width, height = views.front().height;
 
   // OpenCV's closed form + LM for the start.
-  std::vector<std::vector<cv::Point3f>> object_points;
-  std::vector<std::vector<cv::Point2f>> image_points;
-  std::vector<size_t> cv_index;
-  for (size_t v = 0; v < views.size(); ++v) {
-    if (!active[v]) continue;
-    object_points.emplace_back();
-    image_points.emplace_back();
-    for (const BoardCorner& c : views[v].corners) {
-      object_points.back().emplace_back(c.point_in_grid.x(), c.point_in_grid.y(), c.point_in_grid.z());
-      image_points.back().emplace_back(c.pixel.x(), c.pixel.y());
+  bool StartFromOpenCv() {
+    std::vector<std::vector<cv::Point3f>> object_points;
+    std::vector<std::vector<cv::Point2f>> image_points;
+    std::vector<size_t> cv_index;
+    for (size_t v = 0; v < views_.size(); ++v) {
+      if (!active_[v]) continue;
+      object_points.emplace_back();
+      image_points.emplace_back();
+      for (const BoardCorner& c : views_[v].corners) {
+        object_points.back().emplace_back(c.point_in_grid.x(), c.point_in_grid.y(), c.point_in_grid.z());
+        image_points.back().emplace_back(c.pixel.x(), c.pixel.y());
+      }
+      cv_index.push_back(v);
     }
-    cv_index.push_back(v);
-  }
-  int flags = 0;
-  if (options.model == DistortionModel::kRadTan4) flags |= cv::CALIB_FIX_K3;
-  if (options.model == DistortionModel::kNone) {
-    flags |= cv::CALIB_FIX_K1 | cv::CALIB_FIX_K2 | cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST;
-  }
-  cv::Mat k_cv, d_cv;
-  std::vector<cv::Mat> rvecs, tvecs;
-  try {
-    cv::calibrateCamera(object_points, image_points, cv::Size(width, height), k_cv, d_cv, rvecs, tvecs,
-                        flags);
-  } catch (const cv::Exception& e) {
-    summary.status = CalibrationStatus::kFailed;
-    summary.message = std::string("OpenCV's initial calibration failed: ") + e.what();
-    return summary;
-  }
-  std::array<double, 4> k = {k_cv.at<double>(0, 0), k_cv.at<double>(1, 1), k_cv.at<double>(0, 2),
-                             k_cv.at<double>(1, 2)};
-  std::array<double, 5> d{};
-  for (int i = 0; i < 5 && i < d_cv.cols * d_cv.rows; ++i) d[i] = d_cv.at<double>(i);
-  if (options.model == DistortionModel::kRadTan4) d[4] = 0.0;
-  if (options.model == DistortionModel::kNone) d.fill(0.0);
-  std::vector<std::array<double, 6>> poses(views.size(), std::array<double, 6>{0, 0, 0, 0, 0, 1});
-  for (size_t i = 0; i < cv_index.size(); ++i) {
-    for (int j = 0; j < 3; ++j) {
-      poses[cv_index[i]][j] = rvecs[i].at<double>(j);
-      poses[cv_index[i]][3 + j] = tvecs[i].at<double>(j);
+    int flags = 0;
+    if (options_.model == DistortionModel::kRadTan4) flags |= cv::CALIB_FIX_K3;
+    if (options_.model == DistortionModel::kNone) {
+      flags |= cv::CALIB_FIX_K1 | cv::CALIB_FIX_K2 | cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST;
     }
+    cv::Mat k_cv, d_cv;
+    std::vector<cv::Mat> rvecs, tvecs;
+    try {
+      cv::calibrateCamera(object_points, image_points, cv::Size(views_.front().width, views_.front().height),
+                          k_cv, d_cv, rvecs, tvecs, flags);
+    } catch (const cv::Exception& e) {
+      Fail(CalibrationStatus::kFailed, std::string("OpenCV's initial calibration failed: ") + e.what());
+      return false;
+    }
+    k_ = {k_cv.at<double>(0, 0), k_cv.at<double>(1, 1), k_cv.at<double>(0, 2), k_cv.at<double>(1, 2)};
+    for (int i = 0; i < 5 && i < d_cv.cols * d_cv.rows; ++i) d_[i] = d_cv.at<double>(i);
+    if (options_.model == DistortionModel::kRadTan4) d_[4] = 0.0;
+    if (options_.model == DistortionModel::kNone) d_.fill(0.0);
+    poses_.assign(views_.size(), std::array<double, 6>{0, 0, 0, 0, 0, 1});
+    for (size_t i = 0; i < cv_index.size(); ++i) {
+      for (int j = 0; j < 3; ++j) {
+        poses_[cv_index[i]][j] = rvecs[i].at<double>(j);
+        poses_[cv_index[i]][3 + j] = tvecs[i].at<double>(j);
+      }
+    }
+    return true;
+  }
+
+  // Rounds of bundle adjustment and rejection until nothing changes.
+  bool Refine() {
+    for (int round = 0; round < options_.max_rounds; ++round) {
+      ceres::Problem problem;
+      Build(&problem);
+      ceres::Solver::Options solver;
+      solver.linear_solver_type = ceres::SPARSE_SCHUR;
+      solver.max_num_iterations = 100;
+      solver.function_tolerance = 1e-12;
+      solver.parameter_tolerance = 1e-12;
+      ceres::Solver::Summary last;
+      ceres::Solve(solver, &problem, &last);
+      if (!last.IsSolutionUsable()) {
+        Fail(CalibrationStatus::kFailed, "the bundle adjustment failed: " + last.message);
+        return false;
+      }
+      const bool changed = RejectOutliers();
+      if (ActiveViews() < kMinViews) {
+        Fail(CalibrationStatus::kTooFewViews, "fewer than 3 views left after outlier rejection");
+        return false;
+      }
+      if (!changed) break;
+    }
+    return true;
+  }
+
+  // Per-view and overall residuals, the intrinsics' standard deviations and
+  // the camera model.
+  void Finish() {
+    double sum_sq = 0.0;
+    for (size_t v = 0; v < views_.size(); ++v) {
+      ViewResidual& out = summary_->views[v];
+      out.camera_from_grid = PoseFromParams(poses_[v]);
+      if (!active_[v]) continue;
+      double view_sq = 0.0;
+      for (size_t i = 0; i < views_[v].corners.size(); ++i) {
+        if (!inlier_[v][i]) continue;
+        const double r = Residual(v, i);
+        view_sq += r * r;
+        out.max_px = std::max(out.max_px, r);
+        ++out.used;
+      }
+      out.rms_px = std::sqrt(view_sq / out.used);
+      sum_sq += view_sq;
+      summary_->corners_used += out.used;
+      summary_->outlier_corners += out.corners - out.used;
+      ++summary_->views_used;
+    }
+    summary_->rms_px = std::sqrt(sum_sq / summary_->corners_used);
+    ComputeStddev(sum_sq);
+    CameraModel& camera = summary_->camera;
+    camera.name = options_.camera_name;
+    camera.width = views_.front().width;
+    camera.height = views_.front().height;
+    camera.fx = k_[0];
+    camera.fy = k_[1];
+    camera.cx = k_[2];
+    camera.cy = k_[3];
+    for (int i = 0; i < 5; ++i) camera.distortion[i] = d_[i];
+    summary_->status = CalibrationStatus::kConverged;
+  }
+
+ private:
+  int ActiveViews() const { return static_cast<int>(std::count(active_.begin(), active_.end(), true)); }
+
+  void Fail(CalibrationStatus status, const std::string& message) {
+    summary_->status = status;
+    summary_->message = message;
+  }
+
+  double Residual(size_t v, size_t i) const {
+    const BoardCorner& c = views_[v].corners[i];
+    return (Project(k_, d_, poses_[v], c.point_in_grid) - c.pixel).norm();
   }
 
   // Every inlier corner of every active view; the model's fixed coefficients.
-  auto build = [&](ceres::Problem* problem) {
-    for (size_t v = 0; v < views.size(); ++v) {
-      if (!active[v]) continue;
-      for (size_t i = 0; i < views[v].corners.size(); ++i) {
-        if (!inlier[v][i]) continue;
-        const BoardCorner& c = views[v].corners[i];
-        problem->AddResidualBlock(GridCornerCost::Create(c.pixel, c.point_in_grid), nullptr, k.data(),
-                                  d.data(), poses[v].data());
+  void Build(ceres::Problem* problem) {
+    for (size_t v = 0; v < views_.size(); ++v) {
+      if (!active_[v]) continue;
+      for (size_t i = 0; i < views_[v].corners.size(); ++i) {
+        if (!inlier_[v][i]) continue;
+        const BoardCorner& c = views_[v].corners[i];
+        problem->AddResidualBlock(GridCornerCost::Create(c.pixel, c.point_in_grid), nullptr, k_.data(),
+                                  d_.data(), poses_[v].data());
       }
     }
-    if (options.model == DistortionModel::kNone) {
-      problem->SetParameterBlockConstant(d.data());
-    } else if (options.model == DistortionModel::kRadTan4) {
-      problem->SetManifold(d.data(), new ceres::SubsetManifold(5, {4}));
+    if (options_.model == DistortionModel::kNone) {
+      problem->SetParameterBlockConstant(d_.data());
+    } else if (options_.model == DistortionModel::kRadTan4) {
+      problem->SetManifold(d_.data(), new ceres::SubsetManifold(5, {4}));
     }
-  };
-  ceres::Solver::Summary last;
-  for (int round = 0; round < options.max_rounds; ++round) {
-    ceres::Problem problem;
-    build(&problem);
-    ceres::Solver::Options solver;
-    solver.linear_solver_type = ceres::SPARSE_SCHUR;
-    solver.max_num_iterations = 100;
-    solver.function_tolerance = 1e-12;
-    solver.parameter_tolerance = 1e-12;
-    ceres::Solve(solver, &problem, &last);
-    if (!last.IsSolutionUsable()) {
-      summary.status = CalibrationStatus::kFailed;
-      summary.message = "the bundle adjustment failed: " + last.message;
-      return summary;
-    }
-    // Robust scale of the residuals, then outliers and bad views.
+  }
+
+  // Robust scale of the residuals, then corner outliers everywhere; of the
+  // views that fail, only the worst is rejected per round (one wrong view
+  // skews the others' residuals). True if anything changed.
+  bool RejectOutliers() {
     std::vector<double> abs_components;
-    for (size_t v = 0; v < views.size(); ++v) {
-      if (!active[v]) continue;
-      for (size_t i = 0; i < views[v].corners.size(); ++i) {
-        if (!inlier[v][i]) continue;
-        const BoardCorner& c = views[v].corners[i];
-        const Eigen::Vector2d r = Project(k, d, poses[v], c.point_in_grid) - c.pixel;
+    for (size_t v = 0; v < views_.size(); ++v) {
+      if (!active_[v]) continue;
+      for (size_t i = 0; i < views_[v].corners.size(); ++i) {
+        if (!inlier_[v][i]) continue;
+        const BoardCorner& c = views_[v].corners[i];
+        const Eigen::Vector2d r = Project(k_, d_, poses_[v], c.point_in_grid) - c.pixel;
         abs_components.push_back(std::abs(r.x()));
         abs_components.push_back(std::abs(r.y()));
       }
@@ -199,110 +266,89 @@ CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
     std::nth_element(abs_components.begin(), abs_components.begin() + abs_components.size() / 2,
                      abs_components.end());
     const double sigma = 1.4826 * abs_components[abs_components.size() / 2];
-    const double limit = std::max(options.min_outlier_px, options.outlier_sigmas * sigma);
-    // Corner outliers everywhere; of the views that fail, only the worst is
-    // rejected per round (one wrong view skews the others' residuals).
+    const double limit = std::max(options_.min_outlier_px, options_.outlier_sigmas * sigma);
     bool changed = false;
-    size_t worst = views.size();
+    size_t worst = views_.size();
     double worst_rms = 0.0;
     std::string worst_why;
-    for (size_t v = 0; v < views.size(); ++v) {
-      if (!active[v]) continue;
+    for (size_t v = 0; v < views_.size(); ++v) {
+      if (!active_[v]) continue;
       int used = 0;
       double sum_sq = 0.0;
-      for (size_t i = 0; i < views[v].corners.size(); ++i) {
-        const BoardCorner& c = views[v].corners[i];
-        const double r = (Project(k, d, poses[v], c.point_in_grid) - c.pixel).norm();
+      for (size_t i = 0; i < views_[v].corners.size(); ++i) {
+        const double r = Residual(v, i);
         const bool keep = r <= limit;
-        changed |= keep != inlier[v][i];
-        inlier[v][i] = keep;
+        changed |= keep != inlier_[v][i];
+        inlier_[v][i] = keep;
         if (keep) {
           ++used;
           sum_sq += r * r;
         }
       }
       const double rms = used > 0 ? std::sqrt(sum_sq / used) : 1e9;
-      const bool fails = used < options.min_corners_per_view || rms > options.max_view_rms_px;
+      const bool fails = used < options_.min_corners_per_view || rms > options_.max_view_rms_px;
       // Rank failing views by how much of them is lost, then by rms.
-      const double badness = (1.0 - static_cast<double>(used) / summary.views[v].corners) * 1e3 + rms;
+      const double badness = (1.0 - static_cast<double>(used) / summary_->views[v].corners) * 1e3 + rms;
       if (fails && badness > worst_rms) {
         worst = v;
         worst_rms = badness;
         char why[160];
         std::snprintf(why, sizeof(why), "%d of %d corners within %.2f px, rms %.3f px", used,
-                      summary.views[v].corners, limit, rms);
+                      summary_->views[v].corners, limit, rms);
         worst_why = why;
       }
     }
-    if (worst < views.size()) {
-      active[worst] = false;
+    if (worst < views_.size()) {
+      active_[worst] = false;
       changed = true;
-      summary.views[worst].rejected = true;
-      summary.views[worst].why = worst_why;
-      for (size_t v = 0; v < views.size(); ++v) inlier[v].assign(views[v].corners.size(), true);
+      summary_->views[worst].rejected = true;
+      summary_->views[worst].why = worst_why;
+      for (size_t v = 0; v < views_.size(); ++v) inlier_[v].assign(views_[v].corners.size(), true);
     }
-    if (count_active() < kMinViews) {
-      summary.status = CalibrationStatus::kTooFewViews;
-      summary.message = "fewer than 3 views left after outlier rejection";
-      return summary;
-    }
-    if (!changed) break;
+    return changed;
   }
 
-  // Final figures and the covariance of the intrinsics.
-  double sum_sq = 0.0;
-  for (size_t v = 0; v < views.size(); ++v) {
-    ViewResidual& out = summary.views[v];
-    out.camera_from_grid = PoseFromParams(poses[v]);
-    if (!active[v]) continue;
-    double view_sq = 0.0;
-    for (size_t i = 0; i < views[v].corners.size(); ++i) {
-      if (!inlier[v][i]) continue;
-      const BoardCorner& c = views[v].corners[i];
-      const double r = (Project(k, d, poses[v], c.point_in_grid) - c.pixel).norm();
-      view_sq += r * r;
-      out.max_px = std::max(out.max_px, r);
-      ++out.used;
-    }
-    out.rms_px = std::sqrt(view_sq / out.used);
-    sum_sq += view_sq;
-    summary.corners_used += out.used;
-    summary.outlier_corners += out.corners - out.used;
-    ++summary.views_used;
-  }
-  summary.rms_px = std::sqrt(sum_sq / summary.corners_used);
-  {
+  void ComputeStddev(double sum_sq) {
     ceres::Problem problem;
-    build(&problem);
-    const bool distortion_fixed = options.model == DistortionModel::kNone;
+    Build(&problem);
+    const bool distortion_fixed = options_.model == DistortionModel::kNone;
     ceres::Covariance::Options covariance_options;
     covariance_options.algorithm_type = ceres::DENSE_SVD;
     covariance_options.null_space_rank = -1;  // A weak direction gets a large sigma, not an error.
     ceres::Covariance covariance(covariance_options);
-    std::vector<std::pair<const double*, const double*>> blocks = {{k.data(), k.data()}};
-    if (!distortion_fixed) blocks.emplace_back(d.data(), d.data());
-    if (covariance.Compute(blocks, &problem)) {
-      const int n = 2 * summary.corners_used, p = 4 + 5 + 6 * summary.views_used;
-      const double scale = n > p ? sum_sq / (n - p) : 1.0;  // Residual variance per component.
-      double ck[16], cd[25];
-      covariance.GetCovarianceBlock(k.data(), k.data(), ck);
-      for (int i = 0; i < 4; ++i) summary.stddev[i] = std::sqrt(std::max(0.0, ck[i * 4 + i] * scale));
-      if (!distortion_fixed) {
-        covariance.GetCovarianceBlock(d.data(), d.data(), cd);
-        for (int i = 0; i < 5; ++i) summary.stddev[4 + i] = std::sqrt(std::max(0.0, cd[i * 5 + i] * scale));
-      }
+    std::vector<std::pair<const double*, const double*>> blocks = {{k_.data(), k_.data()}};
+    if (!distortion_fixed) blocks.emplace_back(d_.data(), d_.data());
+    if (!covariance.Compute(blocks, &problem)) return;
+    const int n = 2 * summary_->corners_used, p = 4 + 5 + 6 * summary_->views_used;
+    const double scale = n > p ? sum_sq / (n - p) : 1.0;  // Residual variance per component.
+    double ck[16], cd[25];
+    covariance.GetCovarianceBlock(k_.data(), k_.data(), ck);
+    for (int i = 0; i < 4; ++i) summary_->stddev[i] = std::sqrt(std::max(0.0, ck[i * 4 + i] * scale));
+    if (!distortion_fixed) {
+      covariance.GetCovarianceBlock(d_.data(), d_.data(), cd);
+      for (int i = 0; i < 5; ++i) summary_->stddev[4 + i] = std::sqrt(std::max(0.0, cd[i * 5 + i] * scale));
     }
   }
-  CameraModel& camera = summary.camera;
-  camera.name = options.camera_name;
-  camera.width = width;
-  camera.height = height;
-  camera.fx = k[0];
-  camera.fy = k[1];
-  camera.cx = k[2];
-  camera.cy = k[3];
-  for (int i = 0; i < 5; ++i) camera.distortion[i] = d[i];
-  summary.status = CalibrationStatus::kConverged;
+
+  const std::vector<BoardView>& views_;
+  const CameraCalibrationOptions& options_;
+  CameraCalibrationSummary* summary_;
+  std::vector<bool> active_;
+  std::vector<std::vector<bool>> inlier_;
+  std::array<double, 4> k_{};
+  std::array<double, 5> d_{};
+  std::vector<std::array<double, 6>> poses_;
+};
+
+}  // namespace
+
+CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
+                                         const CameraCalibrationOptions& options) {
+  if (const std::string why = options.Check(); !why.empty()) throw std::invalid_argument(why);
+  CameraCalibrationSummary summary;
+  Calibration calibration(views, options, &summary);
+  if (calibration.SelectViews() && calibration.StartFromOpenCv() && calibration.Refine())
+    calibration.Finish();
   return summary;
 }
 

@@ -117,6 +117,282 @@ double Percentile(std::vector<double> v, double p) {
   return v[k];
 }
 
+// The rig calibration as a state: which views are used, and the parameters
+// (camera mount base_from_camera, the board on its target target_from_grid,
+// and the intrinsics, fixed unless refined).
+class HandEye {
+ public:
+  HandEye(const std::vector<BoardView>& views, const CameraModel& camera, const HandEyeOptions& options,
+          HandEyeSummary* summary)
+      : views_(views),
+        camera_(camera),
+        options_(options),
+        summary_(summary),
+        camera_from_grid_(views.size()),
+        target_from_base_(views.size()),
+        inlier_(views.size()),
+        intrinsics_{camera.fx, camera.fy, camera.cx, camera.cy},
+        distortion_(camera.distortion) {}
+
+  // Views with enough corners, a rig (and board) pose at their time and a
+  // PnP board pose; false when fewer than min_views remain.
+  bool SelectViews(const std::vector<double>& view_times, const std::vector<TimedPose3>& world_from_base,
+                   const std::vector<TimedPose3>& world_from_target) {
+    summary_->views.resize(views_.size());
+    for (size_t v = 0; v < views_.size(); ++v) {
+      HandEyeView& out = summary_->views[v];
+      out.file = views_[v].file;
+      out.t = view_times[v];
+      out.corners = static_cast<int>(views_[v].corners.size());
+      out.why = Place(v, view_times[v], world_from_base, world_from_target);
+      if (!out.why.empty()) continue;
+      double sum_sq = 0.0;
+      for (const BoardCorner& c : views_[v].corners) {
+        const auto p = camera_.Project(camera_from_grid_[v] * c.point_in_grid);
+        sum_sq += p ? (*p - c.pixel).squaredNorm() : 1e6;
+      }
+      out.pnp_rms_px = std::sqrt(sum_sq / out.corners);
+      out.used = true;
+      used_.push_back(v);
+    }
+    if (static_cast<int>(used_.size()) >= options_.min_views) return true;
+    Fail(HandEyeStatus::kTooFewViews, std::to_string(used_.size()) +
+                                          " views with a board pose and a rig pose (need " +
+                                          std::to_string(options_.min_views) + ")");
+    return false;
+  }
+
+  // Park-Martin for the start ("gripper" = base in the target frame).
+  void StartParkMartin() {
+    std::vector<cv::Mat> r_base, t_base, r_grid, t_grid;
+    for (size_t v : used_) {
+      cv::Mat rb, tb, rg, tg;
+      cv::eigen2cv(Eigen::Matrix3d(target_from_base_[v].linear()), rb);
+      cv::eigen2cv(Eigen::Vector3d(target_from_base_[v].translation()), tb);
+      cv::eigen2cv(Eigen::Matrix3d(camera_from_grid_[v].linear()), rg);
+      cv::eigen2cv(Eigen::Vector3d(camera_from_grid_[v].translation()), tg);
+      r_base.push_back(rb);
+      t_base.push_back(tb);
+      r_grid.push_back(rg);
+      t_grid.push_back(tg);
+    }
+    cv::Mat r_x, t_x;
+    cv::calibrateHandEye(r_base, t_base, r_grid, t_grid, r_x, t_x, cv::CALIB_HAND_EYE_PARK);
+    Eigen::Matrix3d rx;
+    Eigen::Vector3d tx;
+    cv::cv2eigen(r_x, rx);
+    cv::cv2eigen(t_x, tx);
+    camera_q_ = Eigen::Quaterniond(rx);
+    camera_t_ = tx;
+    std::vector<Eigen::Quaterniond> grid_rotations;
+    grid_t_ = Eigen::Vector3d::Zero();
+    for (size_t v : used_) {
+      Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+      x.linear() = rx;
+      x.translation() = tx;
+      const Eigen::Isometry3d target_from_grid = target_from_base_[v] * x * camera_from_grid_[v];
+      grid_rotations.emplace_back(target_from_grid.linear());
+      grid_t_ += target_from_grid.translation();
+    }
+    grid_q_ = MeanRotation(grid_rotations);
+    grid_t_ /= static_cast<double>(used_.size());
+    for (size_t v : used_) inlier_[v].assign(views_[v].corners.size(), true);
+  }
+
+  // Rounds of adjustment and corner rejection until nothing changes.
+  bool Refine() {
+    constexpr int kRounds = 3;
+    for (int round = 0; round < kRounds; ++round) {
+      ceres::Problem problem;
+      Build(&problem);
+      ceres::Solver::Options solver;
+      solver.linear_solver_type = ceres::DENSE_QR;
+      solver.max_num_iterations = 100;
+      ceres::Solver::Summary result;
+      ceres::Solve(solver, &problem, &result);
+      if (!result.IsSolutionUsable()) {
+        Fail(HandEyeStatus::kFailed, "the adjustment failed: " + result.message);
+        return false;
+      }
+      std::vector<double> components;
+      for (size_t v : used_) {
+        for (size_t i = 0; i < views_[v].corners.size(); ++i) {
+          if (!inlier_[v][i]) continue;
+          const Eigen::Vector2d r = Residual(v, views_[v].corners[i]);
+          components.push_back(std::abs(r.x()));
+          components.push_back(std::abs(r.y()));
+        }
+      }
+      const double limit =
+          std::max(options_.min_outlier_px, options_.outlier_sigmas * 1.4826 * Percentile(components, 0.5));
+      bool changed = false;
+      for (size_t v : used_) {
+        for (size_t i = 0; i < views_[v].corners.size(); ++i) {
+          const bool keep = Residual(v, views_[v].corners[i]).norm() <= limit;
+          changed |= keep != inlier_[v][i];
+          inlier_[v][i] = keep;
+        }
+      }
+      if (!changed) break;
+    }
+    return true;
+  }
+
+  // Residuals, the solution, its uncertainty, and how the board's relative
+  // motions agree with the rig's through it.
+  void Finish() {
+    double total_sq = 0.0;
+    for (size_t v : used_) {
+      double sum_sq = 0.0;
+      int n = 0;
+      for (size_t i = 0; i < views_[v].corners.size(); ++i) {
+        if (!inlier_[v][i]) continue;
+        sum_sq += Residual(v, views_[v].corners[i]).squaredNorm();
+        ++n;
+      }
+      summary_->views[v].rms_px = n > 0 ? std::sqrt(sum_sq / n) : 0.0;
+      total_sq += sum_sq;
+      summary_->corners_used += n;
+    }
+    summary_->views_used = static_cast<int>(used_.size());
+    summary_->rms_px = std::sqrt(total_sq / std::max(1, summary_->corners_used));
+    summary_->base_from_camera.linear() = camera_q_.normalized().toRotationMatrix();
+    summary_->base_from_camera.translation() = camera_t_;
+    summary_->camera = camera_;
+    summary_->camera.fx = intrinsics_[0];
+    summary_->camera.fy = intrinsics_[1];
+    summary_->camera.cx = intrinsics_[2];
+    summary_->camera.cy = intrinsics_[3];
+    summary_->camera.distortion = distortion_;
+    summary_->target_from_grid.linear() = grid_q_.normalized().toRotationMatrix();
+    summary_->target_from_grid.translation() = grid_t_;
+    ComputeSigmas(total_sq);
+    ScorePairs();
+    summary_->status = HandEyeStatus::kSolved;
+  }
+
+ private:
+  void Fail(HandEyeStatus status, const std::string& message) {
+    summary_->status = status;
+    summary_->message = message;
+  }
+
+  // Empty if the view can be used, else why not.
+  std::string Place(size_t v, double t, const std::vector<TimedPose3>& world_from_base,
+                    const std::vector<TimedPose3>& world_from_target) {
+    if (static_cast<int>(views_[v].corners.size()) < options_.min_corners_per_view)
+      return "only " + std::to_string(views_[v].corners.size()) + " corners";
+    const auto base = InterpolatePose3(world_from_base, t, options_.max_pose_gap_s);
+    if (!base) return "no rig pose at its time";
+    Eigen::Isometry3d world_from_target_now = Eigen::Isometry3d::Identity();
+    if (!world_from_target.empty()) {
+      const auto target = InterpolatePose3(world_from_target, t, options_.max_pose_gap_s);
+      if (!target) return "no board pose at its time";
+      world_from_target_now = *target;
+    }
+    target_from_base_[v] = world_from_target_now.inverse() * *base;
+    const auto pose = BoardPose(views_[v], camera_);
+    if (!pose) return "no board pose (PnP failed)";
+    camera_from_grid_[v] = *pose;
+    return "";
+  }
+
+  Eigen::Vector2d Residual(size_t v, const BoardCorner& c) {
+    Eigen::Vector2d r;
+    RigCornerCost cost(target_from_base_[v].inverse(), c.point_in_grid, c.pixel);
+    cost(camera_q_.coeffs().data(), camera_t_.data(), grid_q_.coeffs().data(), grid_t_.data(),
+         intrinsics_.data(), distortion_.data(), r.data());
+    return r;
+  }
+
+  void Build(ceres::Problem* problem) {
+    for (size_t v : used_) {
+      const Eigen::Isometry3d base_from_target = target_from_base_[v].inverse();
+      for (size_t i = 0; i < views_[v].corners.size(); ++i) {
+        if (!inlier_[v][i]) continue;
+        const BoardCorner& c = views_[v].corners[i];
+        problem->AddResidualBlock(RigCornerCost::Create(base_from_target, c.point_in_grid, c.pixel), nullptr,
+                                  camera_q_.coeffs().data(), camera_t_.data(), grid_q_.coeffs().data(),
+                                  grid_t_.data(), intrinsics_.data(), distortion_.data());
+      }
+    }
+    if (!options_.refine_intrinsics) {
+      problem->SetParameterBlockConstant(intrinsics_.data());
+      problem->SetParameterBlockConstant(distortion_.data());
+    }
+    problem->SetManifold(camera_q_.coeffs().data(), new ceres::EigenQuaternionManifold);
+    problem->SetManifold(grid_q_.coeffs().data(), new ceres::EigenQuaternionManifold);
+  }
+
+  void ComputeSigmas(double total_sq) {
+    ceres::Problem problem;
+    Build(&problem);
+    ceres::Covariance::Options covariance_options;
+    covariance_options.algorithm_type = ceres::DENSE_SVD;
+    covariance_options.null_space_rank = -1;  // A weak direction gets a large sigma, not an error.
+    ceres::Covariance covariance(covariance_options);
+    const std::vector<std::pair<const double*, const double*>> blocks = {
+        {camera_q_.coeffs().data(), camera_q_.coeffs().data()}, {camera_t_.data(), camera_t_.data()}};
+    if (!covariance.Compute(blocks, &problem)) return;
+    const int n = 2 * summary_->corners_used, p = options_.refine_intrinsics ? 21 : 12;
+    const double scale = n > p ? total_sq / (n - p) : 1.0;
+    double cq[9], ct[9];
+    covariance.GetCovarianceBlockInTangentSpace(camera_q_.coeffs().data(), camera_q_.coeffs().data(), cq);
+    covariance.GetCovarianceBlock(camera_t_.data(), camera_t_.data(), ct);
+    for (int i = 0; i < 3; ++i) {
+      // The quaternion manifold's tangent is half the rotation vector.
+      summary_->rotation_sigma_deg[i] = DegFromRad(2.0 * std::sqrt(std::max(0.0, cq[4 * i] * scale)));
+      summary_->translation_sigma_m[i] = std::sqrt(std::max(0.0, ct[4 * i] * scale));
+    }
+  }
+
+  // Pairs: the board's relative motion against the rig's through the fit.
+  void ScorePairs() {
+    // With refined intrinsics the board's own poses are recomputed with them.
+    if (options_.refine_intrinsics) {
+      for (size_t v : used_) {
+        if (const auto pose = BoardPose(views_[v], summary_->camera, &camera_from_grid_[v]))
+          camera_from_grid_[v] = *pose;
+      }
+    }
+    const Eigen::Isometry3d& base_from_camera = summary_->base_from_camera;
+    std::vector<double> rotation_errors, translation_errors, angle_errors;
+    for (size_t a = 0; a < used_.size(); ++a) {
+      for (size_t b = a + 1; b < used_.size(); ++b) {
+        const size_t i = used_[a], j = used_[b];
+        const Eigen::Isometry3d from_board = camera_from_grid_[i] * camera_from_grid_[j].inverse();
+        const Eigen::Isometry3d from_rig =
+            (target_from_base_[i] * base_from_camera).inverse() * (target_from_base_[j] * base_from_camera);
+        rotation_errors.push_back(AngleDeg(from_board.linear().transpose() * from_rig.linear()));
+        // The angle of a relative rotation does not depend on the mounting.
+        const Eigen::Matrix3d rig_motion =
+            (target_from_base_[i].linear().transpose() * target_from_base_[j].linear());
+        angle_errors.push_back(std::abs(AngleDeg(from_board.linear()) - AngleDeg(rig_motion)));
+        translation_errors.push_back((from_board.translation() - from_rig.translation()).norm());
+      }
+    }
+    summary_->pairs = static_cast<int>(rotation_errors.size());
+    summary_->median_rotation_error_deg = Percentile(rotation_errors, 0.5);
+    summary_->p90_rotation_error_deg = Percentile(rotation_errors, 0.9);
+    summary_->median_translation_error_m = Percentile(translation_errors, 0.5);
+    summary_->median_angle_error_deg = Percentile(angle_errors, 0.5);
+  }
+
+  const std::vector<BoardView>& views_;
+  const CameraModel& camera_;
+  const HandEyeOptions& options_;
+  HandEyeSummary* summary_;
+  std::vector<size_t> used_;
+  std::vector<Eigen::Isometry3d> camera_from_grid_, target_from_base_;
+  std::vector<std::vector<bool>> inlier_;
+  Eigen::Quaterniond camera_q_ = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d camera_t_ = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond grid_q_ = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d grid_t_ = Eigen::Vector3d::Zero();
+  std::array<double, 4> intrinsics_;
+  std::array<double, 5> distortion_;
+};
+
 }  // namespace
 
 HandEyeSummary CalibrateHandEye(const std::vector<BoardView>& views, const std::vector<double>& view_times,
@@ -126,233 +402,10 @@ HandEyeSummary CalibrateHandEye(const std::vector<BoardView>& views, const std::
   if (const std::string why = options.Check(); !why.empty()) throw std::invalid_argument(why);
   if (views.size() != view_times.size()) throw std::invalid_argument("one time per view");
   HandEyeSummary summary;
-  summary.views.resize(views.size());
-  std::vector<size_t> used;
-  std::vector<Eigen::Isometry3d> camera_from_grid(views.size()), target_from_base(views.size());
-  for (size_t v = 0; v < views.size(); ++v) {
-    HandEyeView& out = summary.views[v];
-    out.file = views[v].file;
-    out.t = view_times[v];
-    out.corners = static_cast<int>(views[v].corners.size());
-    if (out.corners < options.min_corners_per_view) {
-      out.why = "only " + std::to_string(out.corners) + " corners";
-      continue;
-    }
-    const auto base = InterpolatePose3(world_from_base, view_times[v], options.max_pose_gap_s);
-    if (!base) {
-      out.why = "no rig pose at its time";
-      continue;
-    }
-    Eigen::Isometry3d world_from_target_now = Eigen::Isometry3d::Identity();
-    if (!world_from_target.empty()) {
-      const auto target = InterpolatePose3(world_from_target, view_times[v], options.max_pose_gap_s);
-      if (!target) {
-        out.why = "no board pose at its time";
-        continue;
-      }
-      world_from_target_now = *target;
-    }
-    target_from_base[v] = world_from_target_now.inverse() * *base;
-    const auto pose = BoardPose(views[v], camera);
-    if (!pose) {
-      out.why = "no board pose (PnP failed)";
-      continue;
-    }
-    camera_from_grid[v] = *pose;
-    double sum_sq = 0.0;
-    for (const BoardCorner& c : views[v].corners) {
-      const auto p = camera.Project(camera_from_grid[v] * c.point_in_grid);
-      sum_sq += p ? (*p - c.pixel).squaredNorm() : 1e6;
-    }
-    out.pnp_rms_px = std::sqrt(sum_sq / out.corners);
-    out.used = true;
-    used.push_back(v);
-  }
-  if (static_cast<int>(used.size()) < options.min_views) {
-    summary.status = HandEyeStatus::kTooFewViews;
-    summary.message = std::to_string(used.size()) + " views with a board pose and a rig pose (need " +
-                      std::to_string(options.min_views) + ")";
-    return summary;
-  }
-
-  // Park-Martin for the start ("gripper" = base in the target frame).
-  std::vector<cv::Mat> r_base, t_base, r_grid, t_grid;
-  for (size_t v : used) {
-    cv::Mat rb, tb, rg, tg;
-    cv::eigen2cv(Eigen::Matrix3d(target_from_base[v].linear()), rb);
-    cv::eigen2cv(Eigen::Vector3d(target_from_base[v].translation()), tb);
-    cv::eigen2cv(Eigen::Matrix3d(camera_from_grid[v].linear()), rg);
-    cv::eigen2cv(Eigen::Vector3d(camera_from_grid[v].translation()), tg);
-    r_base.push_back(rb);
-    t_base.push_back(tb);
-    r_grid.push_back(rg);
-    t_grid.push_back(tg);
-  }
-  cv::Mat r_x, t_x;
-  cv::calibrateHandEye(r_base, t_base, r_grid, t_grid, r_x, t_x, cv::CALIB_HAND_EYE_PARK);
-  Eigen::Matrix3d rx;
-  Eigen::Vector3d tx;
-  cv::cv2eigen(r_x, rx);
-  cv::cv2eigen(t_x, tx);
-  Eigen::Quaterniond camera_q(rx);
-  Eigen::Vector3d camera_t = tx;
-  std::vector<Eigen::Quaterniond> grid_rotations;
-  Eigen::Vector3d grid_t = Eigen::Vector3d::Zero();
-  for (size_t v : used) {
-    Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
-    x.linear() = rx;
-    x.translation() = tx;
-    const Eigen::Isometry3d target_from_grid = target_from_base[v] * x * camera_from_grid[v];
-    grid_rotations.emplace_back(target_from_grid.linear());
-    grid_t += target_from_grid.translation();
-  }
-  Eigen::Quaterniond grid_q = MeanRotation(grid_rotations);
-  grid_t /= static_cast<double>(used.size());
-
-  std::array<double, 4> intrinsics = {camera.fx, camera.fy, camera.cx, camera.cy};
-  std::array<double, 5> distortion = camera.distortion;
-  std::vector<std::vector<bool>> inlier(views.size());
-  for (size_t v : used) inlier[v].assign(views[v].corners.size(), true);
-  auto project = [&](size_t v, const BoardCorner& c) {
-    Eigen::Vector2d r;
-    RigCornerCost cost(target_from_base[v].inverse(), c.point_in_grid, c.pixel);
-    cost(camera_q.coeffs().data(), camera_t.data(), grid_q.coeffs().data(), grid_t.data(), intrinsics.data(),
-         distortion.data(), r.data());
-    return r;  // Residual.
-  };
-  auto build = [&](ceres::Problem* problem) {
-    for (size_t v : used) {
-      const Eigen::Isometry3d base_from_target = target_from_base[v].inverse();
-      for (size_t i = 0; i < views[v].corners.size(); ++i) {
-        if (!inlier[v][i]) continue;
-        const BoardCorner& c = views[v].corners[i];
-        problem->AddResidualBlock(RigCornerCost::Create(base_from_target, c.point_in_grid, c.pixel), nullptr,
-                                  camera_q.coeffs().data(), camera_t.data(), grid_q.coeffs().data(),
-                                  grid_t.data(), intrinsics.data(), distortion.data());
-      }
-    }
-    if (!options.refine_intrinsics) {
-      problem->SetParameterBlockConstant(intrinsics.data());
-      problem->SetParameterBlockConstant(distortion.data());
-    }
-    problem->SetManifold(camera_q.coeffs().data(), new ceres::EigenQuaternionManifold);
-    problem->SetManifold(grid_q.coeffs().data(), new ceres::EigenQuaternionManifold);
-  };
-  constexpr int kRounds = 3;
-  for (int round = 0; round < kRounds; ++round) {
-    ceres::Problem problem;
-    build(&problem);
-    ceres::Solver::Options solver;
-    solver.linear_solver_type = ceres::DENSE_QR;
-    solver.max_num_iterations = 100;
-    ceres::Solver::Summary result;
-    ceres::Solve(solver, &problem, &result);
-    if (!result.IsSolutionUsable()) {
-      summary.status = HandEyeStatus::kFailed;
-      summary.message = "the adjustment failed: " + result.message;
-      return summary;
-    }
-    std::vector<double> components;
-    for (size_t v : used) {
-      for (size_t i = 0; i < views[v].corners.size(); ++i) {
-        if (!inlier[v][i]) continue;
-        const Eigen::Vector2d r = project(v, views[v].corners[i]);
-        components.push_back(std::abs(r.x()));
-        components.push_back(std::abs(r.y()));
-      }
-    }
-    const double limit =
-        std::max(options.min_outlier_px, options.outlier_sigmas * 1.4826 * Percentile(components, 0.5));
-    bool changed = false;
-    for (size_t v : used) {
-      for (size_t i = 0; i < views[v].corners.size(); ++i) {
-        const bool keep = project(v, views[v].corners[i]).norm() <= limit;
-        changed |= keep != inlier[v][i];
-        inlier[v][i] = keep;
-      }
-    }
-    if (!changed) break;
-  }
-
-  double total_sq = 0.0;
-  for (size_t v : used) {
-    double sum_sq = 0.0;
-    int n = 0;
-    for (size_t i = 0; i < views[v].corners.size(); ++i) {
-      if (!inlier[v][i]) continue;
-      sum_sq += project(v, views[v].corners[i]).squaredNorm();
-      ++n;
-    }
-    summary.views[v].rms_px = n > 0 ? std::sqrt(sum_sq / n) : 0.0;
-    total_sq += sum_sq;
-    summary.corners_used += n;
-  }
-  summary.views_used = static_cast<int>(used.size());
-  summary.rms_px = std::sqrt(total_sq / std::max(1, summary.corners_used));
-  summary.base_from_camera.linear() = camera_q.normalized().toRotationMatrix();
-  summary.base_from_camera.translation() = camera_t;
-  summary.camera = camera;
-  summary.camera.fx = intrinsics[0];
-  summary.camera.fy = intrinsics[1];
-  summary.camera.cx = intrinsics[2];
-  summary.camera.cy = intrinsics[3];
-  summary.camera.distortion = distortion;
-  summary.target_from_grid.linear() = grid_q.normalized().toRotationMatrix();
-  summary.target_from_grid.translation() = grid_t;
-
-  {
-    ceres::Problem problem;
-    build(&problem);
-    ceres::Covariance::Options covariance_options;
-    covariance_options.algorithm_type = ceres::DENSE_SVD;
-    covariance_options.null_space_rank = -1;  // A weak direction gets a large sigma, not an error.
-    ceres::Covariance covariance(covariance_options);
-    const std::vector<std::pair<const double*, const double*>> blocks = {
-        {camera_q.coeffs().data(), camera_q.coeffs().data()}, {camera_t.data(), camera_t.data()}};
-    if (covariance.Compute(blocks, &problem)) {
-      const int n = 2 * summary.corners_used, p = options.refine_intrinsics ? 21 : 12;
-      const double scale = n > p ? total_sq / (n - p) : 1.0;
-      double cq[9], ct[9];
-      covariance.GetCovarianceBlockInTangentSpace(camera_q.coeffs().data(), camera_q.coeffs().data(), cq);
-      covariance.GetCovarianceBlock(camera_t.data(), camera_t.data(), ct);
-      for (int i = 0; i < 3; ++i) {
-        // The quaternion manifold's tangent is half the rotation vector.
-        summary.rotation_sigma_deg[i] = DegFromRad(2.0 * std::sqrt(std::max(0.0, cq[4 * i] * scale)));
-        summary.translation_sigma_m[i] = std::sqrt(std::max(0.0, ct[4 * i] * scale));
-      }
-    }
-  }
-
-  // With refined intrinsics the board's own poses are recomputed with them.
-  if (options.refine_intrinsics) {
-    for (size_t v : used) {
-      if (const auto pose = BoardPose(views[v], summary.camera, &camera_from_grid[v]))
-        camera_from_grid[v] = *pose;
-    }
-  }
-
-  // Pairs: the board's relative motion against the rig's through the fit.
-  std::vector<double> rotation_errors, translation_errors, angle_errors;
-  for (size_t a = 0; a < used.size(); ++a) {
-    for (size_t b = a + 1; b < used.size(); ++b) {
-      const size_t i = used[a], j = used[b];
-      const Eigen::Isometry3d from_board = camera_from_grid[i] * camera_from_grid[j].inverse();
-      const Eigen::Isometry3d from_rig = (target_from_base[i] * summary.base_from_camera).inverse() *
-                                         (target_from_base[j] * summary.base_from_camera);
-      rotation_errors.push_back(AngleDeg(from_board.linear().transpose() * from_rig.linear()));
-      // The angle of a relative rotation does not depend on the mounting.
-      const Eigen::Matrix3d rig_motion =
-          (target_from_base[i].linear().transpose() * target_from_base[j].linear());
-      angle_errors.push_back(std::abs(AngleDeg(from_board.linear()) - AngleDeg(rig_motion)));
-      translation_errors.push_back((from_board.translation() - from_rig.translation()).norm());
-    }
-  }
-  summary.pairs = static_cast<int>(rotation_errors.size());
-  summary.median_rotation_error_deg = Percentile(rotation_errors, 0.5);
-  summary.p90_rotation_error_deg = Percentile(rotation_errors, 0.9);
-  summary.median_translation_error_m = Percentile(translation_errors, 0.5);
-  summary.median_angle_error_deg = Percentile(angle_errors, 0.5);
-  summary.status = HandEyeStatus::kSolved;
+  HandEye hand_eye(views, camera, options, &summary);
+  if (!hand_eye.SelectViews(view_times, world_from_base, world_from_target)) return summary;
+  hand_eye.StartParkMartin();
+  if (hand_eye.Refine()) hand_eye.Finish();
   return summary;
 }
 

@@ -185,20 +185,14 @@ double DetectRangeMax(const std::vector<RawScan>& scans) {
   return std::ceil(static_cast<double>(largest) + 1e-3);        // No code: every reading is real.
 }
 
-}  // namespace
-
-std::string CarmenImportOptions::Check() const {
-  if (!(range_max_m >= 0.0) || !std::isfinite(range_max_m)) return "--range-max must be >= 0";
-  return "";
-}
-
-CarmenImportSummary ImportCarmen(const std::string& log_path, const std::string& out_dir,
-                                 const CarmenImportOptions& options) {
-  if (const std::string why = options.Check(); !why.empty()) throw InputError({}, why);
-  CarmenImportSummary summary;
+struct ParsedLog {
   std::vector<OdomSample> odometry;
   std::map<std::string, std::vector<RawScan>> scans_by_type;
+};
 
+ParsedLog ParseLog(const std::string& log_path, const CarmenImportOptions& options,
+                   CarmenImportSummary* summary) {
+  ParsedLog log;
   LineReader reader(log_path);
   std::string line;
   while (reader.Next(&line)) {
@@ -207,54 +201,54 @@ CarmenImportSummary ImportCarmen(const std::string& log_path, const std::string&
     const std::string type(tokens[0]);
     try {
       if (type == "ODOM") {
-        odometry.push_back(ParseOdom(tokens));
-      } else if (type == "FLASER" || type == "RLASER") {
-        RawScan scan = ParseFlaser(tokens);
+        log.odometry.push_back(ParseOdom(tokens));
+      } else if (type == "FLASER" || type == "RLASER" || type == "ROBOTLASER1") {
+        RawScan scan = type == "ROBOTLASER1" ? ParseRobotLaser(tokens) : ParseFlaser(tokens);
         scan.line = reader.line_number();
-        scans_by_type[type].push_back(std::move(scan));
-      } else if (type == "ROBOTLASER1") {
-        RawScan scan = ParseRobotLaser(tokens);
-        scan.line = reader.line_number();
-        scans_by_type[type].push_back(std::move(scan));
+        log.scans_by_type[type].push_back(std::move(scan));
       } else {
-        ++summary.ignored_lines;
+        ++summary->ignored_lines;
       }
     } catch (const BadLine& bad) {
-      if (!options.skip_bad_lines) {
-        throw InputError({log_path, reader.line_number(), type}, bad.message);
-      }
-      ++summary.skipped_lines;
-      if (summary.warnings.size() < 10) {
+      if (!options.skip_bad_lines) throw InputError({log_path, reader.line_number(), type}, bad.message);
+      ++summary->skipped_lines;
+      if (summary->warnings.size() < 10) {
         std::string warning = log_path;
         warning += ":" + std::to_string(reader.line_number()) + ": " + type + ": " + bad.message;
-        summary.warnings.push_back(std::move(warning));
+        summary->warnings.push_back(std::move(warning));
       }
     }
   }
+  return log;
+}
 
-  std::string chosen;
-  switch (options.laser) {
+std::string ChosenLaser(CarmenLaser laser, const ParsedLog& log) {
+  switch (laser) {
     case CarmenLaser::kAuto:
-      chosen = scans_by_type.count("FLASER") ? "FLASER" : "ROBOTLASER1";
-      break;
+      return log.scans_by_type.count("FLASER") ? "FLASER" : "ROBOTLASER1";
     case CarmenLaser::kFront:
-      chosen = "FLASER";
-      break;
+      return "FLASER";
     case CarmenLaser::kRear:
-      chosen = "RLASER";
-      break;
+      return "RLASER";
     case CarmenLaser::kRobotLaser:
-      chosen = "ROBOTLASER1";
-      break;
+      return "ROBOTLASER1";
   }
-  std::vector<RawScan>& raw = scans_by_type[chosen];
-  if (raw.empty()) throw InputError({log_path, 0, chosen}, "the log has no valid " + chosen + " lines");
-  summary.laser_message = chosen;
+  return "FLASER";
+}
 
-  // One beam grid for the whole log: ROBOTLASER1's start angle may change per
-  // line, so readings are placed on the union of all lines' bearings. When
-  // start angles move by a fraction of the step (a quarter, say), the grid
-  // is that fraction of the step, and each line fills every q-th beam.
+struct BeamGrid {
+  double start = 0.0;
+  double increment = 0.0;
+  int beams = 0;
+  int subdivision = 1;  // Each line fills every subdivision-th beam.
+};
+
+// One beam grid for the whole log: ROBOTLASER1's start angle may change per
+// line, so readings are placed on the union of all lines' bearings. When
+// start angles move by a fraction of the step (a quarter, say), the grid is
+// that fraction of the step.
+BeamGrid CommonBeamGrid(const std::vector<RawScan>& raw, const std::string& log_path,
+                        const std::string& chosen) {
   const double increment = raw.front().increment;
   double grid_start = raw.front().start_angle, grid_end = grid_start;
   for (const RawScan& s : raw) {
@@ -282,68 +276,107 @@ CarmenImportSummary ImportCarmen(const std::string& log_path, const std::string&
                                                       std::to_string(kMaxSubdivision) +
                                                       " of the beam step from the log's first start angle");
   }
-  const double grid_increment = increment / subdivision;
-  const int beams = static_cast<int>(std::lround((grid_end - grid_start) / grid_increment)) + 1;
-  summary.beams = beams;
-  summary.beam_subdivision = subdivision;
+  BeamGrid grid;
+  grid.start = grid_start;
+  grid.increment = increment / subdivision;
+  grid.beams = static_cast<int>(std::lround((grid_end - grid_start) / grid.increment)) + 1;
+  grid.subdivision = subdivision;
+  return grid;
+}
 
-  // Precedence: the user's value, the sensor's own (ROBOTLASER1), the log's code.
-  double range_max = options.range_max_m;
+// Precedence: the user's value, the sensor's own (ROBOTLASER1), the log's code.
+double RangeMax(const std::vector<RawScan>& raw, double user_range_max_m) {
+  double range_max = user_range_max_m;
   if (range_max <= 0.0) {
     for (const RawScan& s : raw) {
       if (s.max_range > 0.0) range_max = range_max > 0.0 ? std::min(range_max, s.max_range) : s.max_range;
     }
   }
   if (range_max <= 0.0) range_max = DetectRangeMax(raw);
-  summary.range_max_m = range_max;
+  return range_max;
+}
 
+struct ConvertedScans {
+  std::vector<Scan> scans;                // In time order.
+  std::vector<OdomSample> scan_odometry;  // The odometry logged with each.
+};
+
+// Readings placed on the grid (no returns at range_max, CARMEN's 0 invalid);
+// datasets are in time order, and the stable sort keeps file order among
+// equal timestamps.
+ConvertedScans ConvertScans(const std::vector<RawScan>& raw, const BeamGrid& grid, double range_max,
+                            CarmenImportSummary* summary) {
   std::vector<Scan> scans;
   std::vector<OdomSample> scan_odometry;
   scans.reserve(raw.size());
   for (size_t k = 0; k < raw.size(); ++k) {
     const RawScan& s = raw[k];
-    if (k > 0 && s.t < raw[k - 1].t) ++summary.out_of_order_scans;
-    const long first = std::lround((s.start_angle - grid_start) / grid_increment);
+    if (k > 0 && s.t < raw[k - 1].t) ++summary->out_of_order_scans;
+    const long first = std::lround((s.start_angle - grid.start) / grid.increment);
     Scan scan;
     scan.t = s.t;
-    scan.ranges_m.assign(beams, std::numeric_limits<float>::quiet_NaN());
+    scan.ranges_m.assign(grid.beams, std::numeric_limits<float>::quiet_NaN());
     for (size_t i = 0; i < s.ranges.size(); ++i) {
       float r = s.ranges[i];
       if (r >= range_max - 1e-3) {
         r = std::numeric_limits<float>::infinity();
-        ++summary.no_return_readings;
+        ++summary->no_return_readings;
       } else if (!(r > 0.0f)) {
         r = std::numeric_limits<float>::quiet_NaN();  // CARMEN writes 0 for an invalid reading.
       }
-      scan.ranges_m[first + static_cast<long>(i) * subdivision] = r;
+      scan.ranges_m[first + static_cast<long>(i) * grid.subdivision] = r;
     }
     scans.push_back(std::move(scan));
     scan_odometry.push_back({s.t, s.odom_from_base});
   }
-  // Datasets are in time order; the stable sort keeps file order among equal
-  // timestamps, and each scan keeps the odometry logged with it.
   std::vector<size_t> order(scans.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return scans[a].t < scans[b].t; });
-  std::vector<Scan> sorted_scans;
-  std::vector<OdomSample> sorted_scan_odometry;
+  ConvertedScans out;
   for (size_t i : order) {
-    sorted_scans.push_back(std::move(scans[i]));
-    sorted_scan_odometry.push_back(scan_odometry[i]);
+    out.scans.push_back(std::move(scans[i]));
+    out.scan_odometry.push_back(scan_odometry[i]);
   }
+  return out;
+}
+
+}  // namespace
+
+std::string CarmenImportOptions::Check() const {
+  if (!(range_max_m >= 0.0) || !std::isfinite(range_max_m)) return "--range-max must be >= 0";
+  return "";
+}
+
+CarmenImportSummary ImportCarmen(const std::string& log_path, const std::string& out_dir,
+                                 const CarmenImportOptions& options) {
+  if (const std::string why = options.Check(); !why.empty()) throw InputError({}, why);
+  CarmenImportSummary summary;
+  ParsedLog log = ParseLog(log_path, options, &summary);
+  const std::string chosen = ChosenLaser(options.laser, log);
+  const std::vector<RawScan>& raw = log.scans_by_type[chosen];
+  if (raw.empty()) throw InputError({log_path, 0, chosen}, "the log has no valid " + chosen + " lines");
+  summary.laser_message = chosen;
+  const BeamGrid grid = CommonBeamGrid(raw, log_path, chosen);
+  summary.beams = grid.beams;
+  summary.beam_subdivision = grid.subdivision;
+  const double range_max = RangeMax(raw, options.range_max_m);
+  summary.range_max_m = range_max;
+  const ConvertedScans converted = ConvertScans(raw, grid, range_max, &summary);
+
+  std::vector<OdomSample>& odometry = log.odometry;
   std::stable_sort(odometry.begin(), odometry.end(),
                    [](const OdomSample& a, const OdomSample& b) { return a.t < b.t; });
-  if (odometry.empty()) odometry = sorted_scan_odometry;  // Logs with laser lines only (CSAIL).
+  if (odometry.empty()) odometry = converted.scan_odometry;  // Logs with laser lines only (CSAIL).
   summary.odometry_lines = static_cast<int>(odometry.size());
-  summary.scans = static_cast<int>(sorted_scans.size());
-  summary.duration_s = sorted_scans.back().t - sorted_scans.front().t;
+  summary.scans = static_cast<int>(converted.scans.size());
+  summary.duration_s = converted.scans.back().t - converted.scans.front().t;
 
   DatasetInfo info;
   info.name = options.name.empty() ? fs::path(log_path).filename().string() : options.name;
   info.drive = DriveType::kDiff;
-  info.laser.beams = beams;
-  info.laser.angle_min_rad = grid_start;
-  info.laser.angle_increment_rad = grid_increment;
+  info.laser.beams = grid.beams;
+  info.laser.angle_min_rad = grid.start;
+  info.laser.angle_increment_rad = grid.increment;
   info.laser.range_min_m = 0.0;
   info.laser.range_max_m = range_max;
   info.laser.height_m = 0.3;  // Not in CARMEN logs; a typical mounting.
@@ -354,8 +387,8 @@ CarmenImportSummary ImportCarmen(const std::string& log_path, const std::string&
   const fs::path staging(out.staging_path());
   WriteDatasetInfo((staging / "dataset.yaml").string(), info);
   WriteOdometry((staging / "odom.csv").string(), odometry);
-  WriteScans((staging / "scans.csv").string(), sorted_scans, beams);
-  WriteOdometry((staging / "scan_odom.csv").string(), sorted_scan_odometry);
+  WriteScans((staging / "scans.csv").string(), converted.scans, grid.beams);
+  WriteOdometry((staging / "scan_odom.csv").string(), converted.scan_odometry);
   out.Commit();
   return summary;
 }

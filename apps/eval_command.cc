@@ -12,130 +12,155 @@
 
 namespace twintag::apps {
 
-int RunEval(int argc, char** argv) {
-  CLI::App app{"Evaluate a trajectory", "twintag eval"};
-  app.require_subcommand(1);
-  CLI::App* relations = app.add_subcommand(
-      "relations", "the SLAM benchmark metric (Kuemmerle et al. 2009) against a .relations file");
+namespace {
+
+struct AteArgs {
+  std::string truth_path, estimate_path, align = "none", json_path;
+};
+
+int EvalAte(const AteArgs& a) {
+  return GuardedRun("eval ate", [&]() {
+    const auto truth = evaluation::ToPose2(ReadTum(a.truth_path));
+    const auto estimate = evaluation::ToPose2(ReadTum(a.estimate_path));
+    evaluation::AteResult r;
+    try {
+      r = evaluation::ComputeAte(
+          truth, estimate,
+          a.align == "se2" ? evaluation::AteAlignment::kSe2 : evaluation::AteAlignment::kNone);
+    } catch (const std::invalid_argument& e) {
+      throw InputError({a.estimate_path, 0, ""}, e.what());
+    }
+    std::printf("ate   %d poses matched, %d outside the truth's time span, align %s\n", r.matched,
+                r.unmatched, a.align.c_str());
+    std::printf("%-12s %10s %10s %10s\n", "error", "rmse", "median", "max");
+    std::printf("%-12s %10.4f %10.4f %10.4f\n", "trans [m]", r.rmse_m, r.median_m, r.max_m);
+    std::printf("%-12s %10.4f\n", "yaw [deg]", r.yaw_rmse_deg);
+    char json[512];
+    std::snprintf(json, sizeof(json),
+                  "{\"matched\": %d, \"unmatched\": %d, \"align\": \"%s\", \"rmse_m\": %.6f, "
+                  "\"median_m\": %.6f, \"max_m\": %.6f, \"yaw_rmse_deg\": %.6f}",
+                  r.matched, r.unmatched, a.align.c_str(), r.rmse_m, r.median_m, r.max_m, r.yaw_rmse_deg);
+    std::printf("%s\n", json);
+    if (!a.json_path.empty()) WriteStringAtomically(a.json_path, std::string(json) + "\n");
+    return kExitOk;
+  });
+}
+
+struct MapArgs {
+  std::string map_dir, dataset_dir, json_path;
+  evaluation::MapComparisonOptions options;
+};
+
+int EvalMap(const MapArgs& a) {
+  return GuardedRun("eval map", [&]() {
+    const Dataset dataset = Dataset::Load(a.dataset_dir);
+    if (!dataset.groundtruth && !dataset.groundtruth_error.empty())
+      throw InputError({}, "unreadable ground truth: " + dataset.groundtruth_error);
+    if (!dataset.groundtruth)
+      throw InputError({a.dataset_dir, 0, "groundtruth.tum"}, "the dataset has no ground truth");
+    const auto truth = evaluation::ToPose2(*dataset.groundtruth);
+    const std::string trajectory_path = a.map_dir + "/trajectory.tum";
+    // The map frame is wherever the robot started: the trajectory's rigid 2D
+    // fit to the ground truth moves the map into the truth's frame.
+    evaluation::AteResult fit;
+    try {
+      fit = evaluation::ComputeAte(truth, evaluation::ToPose2(ReadTum(trajectory_path)),
+                                   evaluation::AteAlignment::kSe2);
+    } catch (const std::invalid_argument& e) {
+      throw InputError({trajectory_path, 0, ""}, e.what());
+    }
+    const mapping::OccupancyGrid built = mapping::ReadMap(a.map_dir + "/map.yaml");
+    const mapping::OccupancyGrid reference = mapping::ReadMap(dataset.PathOf("truth/map.yaml"));
+    const evaluation::MapComparison c = evaluation::CompareMaps(
+        built, reference, fit.truth_from_estimate, dataset.info.laser, dataset.scans, truth, a.options);
+    std::printf("map   %s against %s, tolerance %.2f m (trajectory ATE after alignment %.4f m)\n",
+                a.map_dir.c_str(), dataset.PathOf("truth/map.yaml").c_str(), a.options.tolerance_m,
+                fit.rmse_m);
+    std::printf("precision %.4f (%ld of %ld occupied map cells near a true wall)\n", c.precision,
+                c.map_near_truth, c.map_occupied);
+    std::printf("recall    %.4f (%ld of %ld true wall cells the scans hit are in the map)\n", c.recall,
+                c.truth_in_map, c.truth_observed);
+    std::printf(
+        "free      %ld cells; %ld inside an obstacle, %ld beyond the outer walls (farther than the "
+        "tolerance from the true free space)\n",
+        c.map_free, c.free_inside_obstacles, c.free_beyond_walls);
+    char json[512];
+    std::snprintf(json, sizeof(json),
+                  "{\"tolerance_m\": %.3f, \"precision\": %.6f, \"recall\": %.6f, \"map_occupied\": %ld, "
+                  "\"truth_observed\": %ld, \"map_free\": %ld, \"free_inside_obstacles\": %ld, "
+                  "\"free_beyond_walls\": %ld, \"trajectory_ate_m\": %.6f}",
+                  a.options.tolerance_m, c.precision, c.recall, c.map_occupied, c.truth_observed, c.map_free,
+                  c.free_inside_obstacles, c.free_beyond_walls, fit.rmse_m);
+    std::printf("%s\n", json);
+    if (!a.json_path.empty()) WriteStringAtomically(a.json_path, std::string(json) + "\n");
+    return kExitOk;
+  });
+}
+
+struct RelationsArgs {
   std::string poses_path, relations_path, json_path;
   evaluation::RelationsOptions options;
-  relations->add_option("--poses", poses_path, "estimated trajectory (TUM), one pose per scan")->required();
-  relations->add_option("--relations", relations_path, "reference relations (t1 t2 x y z roll pitch yaw)")
-      ->required();
-  relations->add_option("--json", json_path, "also write the result as JSON to this file");
-  relations->add_flag("--skip-missing", options.skip_missing, "evaluate the relations that have poses");
-  relations->add_option("--time-tolerance", options.time_tolerance_s, "timestamp matching tolerance, s");
-  CLI::App* ate = app.add_subcommand("ate", "absolute trajectory error against ground truth (both TUM)");
-  std::string truth_path, estimate_path, align = "none", ate_json;
-  ate->add_option("truth", truth_path, "ground truth trajectory (TUM)")->required();
-  ate->add_option("estimate", estimate_path, "estimated trajectory (TUM)")->required();
-  ate->add_option("--align", align, "none (default) or se2: rigid 2D alignment first")
-      ->check(CLI::IsMember({"none", "se2"}));
-  ate->add_option("--json", ate_json, "also write the result as JSON to this file");
-  CLI::App* map = app.add_subcommand(
-      "map",
-      "a built map against the simulator's truth map: occupied-cell precision and recall, free cells "
-      "inside obstacles or beyond the outer walls");
-  std::string map_dir, dataset_dir, map_json;
-  evaluation::MapComparisonOptions map_options;
-  map->add_option("mapdir", map_dir, "map folder written by twintag map (map.yaml, trajectory.tum)")
-      ->required();
-  map->add_option("--dataset", dataset_dir,
-                  "the simulated dataset it was built from (groundtruth.tum, truth/map.yaml)")
-      ->required();
-  map->add_option("--tolerance", map_options.tolerance_m, "distance tolerance in m (default 0.10)");
-  map->add_option("--json", map_json, "also write the result as JSON to this file");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
-  }
-  if (ate->parsed()) {
-    return GuardedRun("eval ate", [&]() {
-      const auto truth = evaluation::ToPose2(ReadTum(truth_path));
-      const auto estimate = evaluation::ToPose2(ReadTum(estimate_path));
-      evaluation::AteResult r;
-      try {
-        r = evaluation::ComputeAte(
-            truth, estimate,
-            align == "se2" ? evaluation::AteAlignment::kSe2 : evaluation::AteAlignment::kNone);
-      } catch (const std::invalid_argument& e) {
-        throw InputError({estimate_path, 0, ""}, e.what());
-      }
-      std::printf("ate   %d poses matched, %d outside the truth's time span, align %s\n", r.matched,
-                  r.unmatched, align.c_str());
-      std::printf("%-12s %10s %10s %10s\n", "error", "rmse", "median", "max");
-      std::printf("%-12s %10.4f %10.4f %10.4f\n", "trans [m]", r.rmse_m, r.median_m, r.max_m);
-      std::printf("%-12s %10.4f\n", "yaw [deg]", r.yaw_rmse_deg);
-      char json[512];
-      std::snprintf(json, sizeof(json),
-                    "{\"matched\": %d, \"unmatched\": %d, \"align\": \"%s\", \"rmse_m\": %.6f, "
-                    "\"median_m\": %.6f, \"max_m\": %.6f, \"yaw_rmse_deg\": %.6f}",
-                    r.matched, r.unmatched, align.c_str(), r.rmse_m, r.median_m, r.max_m, r.yaw_rmse_deg);
-      std::printf("%s\n", json);
-      if (!ate_json.empty()) WriteStringAtomically(ate_json, std::string(json) + "\n");
-      return kExitOk;
-    });
-  }
-  if (map->parsed()) {
-    return GuardedRun("eval map", [&]() {
-      const Dataset dataset = Dataset::Load(dataset_dir);
-      if (!dataset.groundtruth && !dataset.groundtruth_error.empty())
-        throw InputError({}, "unreadable ground truth: " + dataset.groundtruth_error);
-      if (!dataset.groundtruth)
-        throw InputError({dataset_dir, 0, "groundtruth.tum"}, "the dataset has no ground truth");
-      const auto truth = evaluation::ToPose2(*dataset.groundtruth);
-      const std::string trajectory_path = map_dir + "/trajectory.tum";
-      // The map frame is wherever the robot started: the trajectory's rigid
-      // 2D fit to the ground truth moves the map into the truth's frame.
-      evaluation::AteResult fit;
-      try {
-        fit = evaluation::ComputeAte(truth, evaluation::ToPose2(ReadTum(trajectory_path)),
-                                     evaluation::AteAlignment::kSe2);
-      } catch (const std::invalid_argument& e) {
-        throw InputError({trajectory_path, 0, ""}, e.what());
-      }
-      const mapping::OccupancyGrid built = mapping::ReadMap(map_dir + "/map.yaml");
-      const mapping::OccupancyGrid reference = mapping::ReadMap(dataset.PathOf("truth/map.yaml"));
-      const evaluation::MapComparison c = evaluation::CompareMaps(
-          built, reference, fit.truth_from_estimate, dataset.info.laser, dataset.scans, truth, map_options);
-      std::printf("map   %s against %s, tolerance %.2f m (trajectory ATE after alignment %.4f m)\n",
-                  map_dir.c_str(), dataset.PathOf("truth/map.yaml").c_str(), map_options.tolerance_m,
-                  fit.rmse_m);
-      std::printf("precision %.4f (%ld of %ld occupied map cells near a true wall)\n", c.precision,
-                  c.map_near_truth, c.map_occupied);
-      std::printf("recall    %.4f (%ld of %ld true wall cells the scans hit are in the map)\n", c.recall,
-                  c.truth_in_map, c.truth_observed);
-      std::printf(
-          "free      %ld cells; %ld inside an obstacle, %ld beyond the outer walls (farther than the "
-          "tolerance from the true free space)\n",
-          c.map_free, c.free_inside_obstacles, c.free_beyond_walls);
-      char json[512];
-      std::snprintf(json, sizeof(json),
-                    "{\"tolerance_m\": %.3f, \"precision\": %.6f, \"recall\": %.6f, \"map_occupied\": %ld, "
-                    "\"truth_observed\": %ld, \"map_free\": %ld, \"free_inside_obstacles\": %ld, "
-                    "\"free_beyond_walls\": %ld, \"trajectory_ate_m\": %.6f}",
-                    map_options.tolerance_m, c.precision, c.recall, c.map_occupied, c.truth_observed,
-                    c.map_free, c.free_inside_obstacles, c.free_beyond_walls, fit.rmse_m);
-      std::printf("%s\n", json);
-      if (!map_json.empty()) WriteStringAtomically(map_json, std::string(json) + "\n");
-      return kExitOk;
-    });
-  }
+};
+
+int EvalRelations(const RelationsArgs& a) {
   return GuardedRun("eval", [&]() {
     std::vector<TimedPose2> poses;
-    for (const TimedPose3& p : ReadTum(poses_path)) poses.push_back({p.t, Pose2::FromIsometry3(p.pose)});
-    const auto reference = evaluation::ReadRelations(relations_path);
+    for (const TimedPose3& p : ReadTum(a.poses_path)) poses.push_back({p.t, Pose2::FromIsometry3(p.pose)});
+    const auto reference = evaluation::ReadRelations(a.relations_path);
     const evaluation::RelationsResult r =
-        evaluation::EvaluateRelations(poses, reference, options, poses_path);
+        evaluation::EvaluateRelations(poses, reference, a.options, a.poses_path);
     std::printf("relations   %d evaluated, %d without poses\n", r.relations, r.missing);
     std::printf("%-12s %10s %10s %10s\n", "error", "mean", "std", "max");
     std::printf("%-12s %10.4f %10.4f %10.4f\n", "trans [m]", r.trans_mean_m, r.trans_std_m, r.trans_max_m);
     std::printf("%-12s %10.4f %10.4f %10.4f\n", "rot [deg]", r.rot_mean_deg, r.rot_std_deg, r.rot_max_deg);
     std::printf("%s\n", r.ToJson().c_str());
-    if (!json_path.empty()) WriteStringAtomically(json_path, r.ToJson() + "\n");
+    if (!a.json_path.empty()) WriteStringAtomically(a.json_path, r.ToJson() + "\n");
     return kExitOk;
   });
+}
+
+}  // namespace
+
+int RunEval(int argc, char** argv) {
+  CLI::App app{"Evaluate a trajectory", "twintag eval"};
+  app.require_subcommand(1);
+  RelationsArgs rel;
+  CLI::App* relations = app.add_subcommand(
+      "relations", "the SLAM benchmark metric (Kuemmerle et al. 2009) against a .relations file");
+  relations->add_option("--poses", rel.poses_path, "estimated trajectory (TUM), one pose per scan")
+      ->required();
+  relations->add_option("--relations", rel.relations_path, "reference relations (t1 t2 x y z roll pitch yaw)")
+      ->required();
+  relations->add_option("--json", rel.json_path, "also write the result as JSON to this file");
+  relations->add_flag("--skip-missing", rel.options.skip_missing, "evaluate the relations that have poses");
+  relations->add_option("--time-tolerance", rel.options.time_tolerance_s, "timestamp matching tolerance, s");
+  AteArgs ate_args;
+  CLI::App* ate = app.add_subcommand("ate", "absolute trajectory error against ground truth (both TUM)");
+  ate->add_option("truth", ate_args.truth_path, "ground truth trajectory (TUM)")->required();
+  ate->add_option("estimate", ate_args.estimate_path, "estimated trajectory (TUM)")->required();
+  ate->add_option("--align", ate_args.align, "none (default) or se2: rigid 2D alignment first")
+      ->check(CLI::IsMember({"none", "se2"}));
+  ate->add_option("--json", ate_args.json_path, "also write the result as JSON to this file");
+  MapArgs map_args;
+  CLI::App* map = app.add_subcommand(
+      "map",
+      "a built map against the simulator's truth map: occupied-cell precision and recall, free cells "
+      "inside obstacles or beyond the outer walls");
+  map->add_option("mapdir", map_args.map_dir, "map folder written by twintag map (map.yaml, trajectory.tum)")
+      ->required();
+  map->add_option("--dataset", map_args.dataset_dir,
+                  "the simulated dataset it was built from (groundtruth.tum, truth/map.yaml)")
+      ->required();
+  map->add_option("--tolerance", map_args.options.tolerance_m, "distance tolerance in m (default 0.10)");
+  map->add_option("--json", map_args.json_path, "also write the result as JSON to this file");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  if (ate->parsed()) return EvalAte(ate_args);
+  if (map->parsed()) return EvalMap(map_args);
+  return EvalRelations(rel);
 }
 
 }  // namespace twintag::apps

@@ -130,6 +130,134 @@ std::string ExtrinsicsYaml(const calib::HandEyeSummary& s) {
   return text;
 }
 
+struct CameraArgs {
+  std::vector<std::string> images;
+  std::string board_path, out_path, model_name = "plumb_bob", report_dir, json_path, camera_name = "camera";
+  calib::BoardDetectionOptions detection;
+  calib::CameraCalibrationOptions options;
+  bool no_completion = false;
+  int stability_subsets = 0;
+  bool quiet = false;
+};
+
+struct ExtrinsicsArgs {
+  std::vector<std::string> images;
+  std::string board, camera, trajectory, target_trajectory, out, refined_camera_out;
+  calib::HandEyeOptions hand_eye;
+  bool quiet = false;
+};
+
+void PrintExtrinsics(const calib::HandEyeSummary& s, bool refined_intrinsics, bool quiet) {
+  if (!quiet) {
+    std::printf("%-28s %7s %8s %8s  %s\n", "view", "corners", "pnp px", "rig px", "");
+    for (const calib::HandEyeView& v : s.views) {
+      std::printf("%-28s %7d %8.3f %8.3f  %s\n", std::filesystem::path(v.file).filename().string().c_str(),
+                  v.corners, v.pnp_rms_px, v.rms_px, v.used ? "" : ("not used: " + v.why).c_str());
+    }
+  }
+  std::printf("calibrate extrinsics: %s, %d views, %d corners, rms %.4f px\n",
+              calib::HandEyeStatusName(s.status), s.views_used, s.corners_used, s.rms_px);
+  if (s.status != calib::HandEyeStatus::kSolved) return;
+  const Eigen::Vector3d t = s.base_from_camera.translation();
+  std::printf(
+      "  base_from_camera t [%.4f, %.4f, %.4f] m +- [%.4f, %.4f, %.4f]; rotation +- [%.3f, %.3f, %.3f] "
+      "deg\n",
+      t.x(), t.y(), t.z(), s.translation_sigma_m.x(), s.translation_sigma_m.y(), s.translation_sigma_m.z(),
+      s.rotation_sigma_deg.x(), s.rotation_sigma_deg.y(), s.rotation_sigma_deg.z());
+  std::printf(
+      "  %d view pairs: relative rotation board vs rig median %.3f deg (90%%: %.3f), translation median "
+      "%.1f mm\n",
+      s.pairs, s.median_rotation_error_deg, s.p90_rotation_error_deg, 1e3 * s.median_translation_error_m);
+  std::printf("  rotation angles alone (independent of the mounting): median difference %.3f deg\n",
+              s.median_angle_error_deg);
+  if (refined_intrinsics) {
+    std::printf(
+        "  refined camera: fx %.3f fy %.3f cx %.3f cy %.3f  k1 %.5f k2 %.5f p1 %.6f p2 %.6f k3 %.5f\n",
+        s.camera.fx, s.camera.fy, s.camera.cx, s.camera.cy, s.camera.distortion[0], s.camera.distortion[1],
+        s.camera.distortion[2], s.camera.distortion[3], s.camera.distortion[4]);
+  }
+}
+
+int CalibrateExtrinsics(const ExtrinsicsArgs& a) {
+  return GuardedRun("calibrate extrinsics", [&]() {
+    const calib::AprilGrid grid = calib::ReadAprilGrid(a.board);
+    const CameraModel camera = ReadCameraYaml(a.camera);
+    std::vector<double> times;
+    for (const std::string& image : a.images) times.push_back(TimeFromImageName(image));
+    const std::vector<TimedPose3> base_track = ReadPoseTrack(a.trajectory);
+    const std::vector<TimedPose3> target_track =
+        a.target_trajectory.empty() ? std::vector<TimedPose3>() : ReadPoseTrack(a.target_trajectory);
+    calib::BoardDetectionOptions detection;
+    detection.progress = !a.quiet;
+    const std::vector<calib::BoardView> views = calib::DetectBoardViews(a.images, grid, detection);
+    for (const calib::BoardView& v : views) {
+      if (v.width != camera.width || v.height != camera.height) {
+        throw InputError({v.file, 0, ""}, "image is " + std::to_string(v.width) + " x " +
+                                              std::to_string(v.height) + ", the camera " +
+                                              std::to_string(camera.width) + " x " +
+                                              std::to_string(camera.height));
+      }
+    }
+    const calib::HandEyeSummary s =
+        calib::CalibrateHandEye(views, times, camera, base_track, target_track, a.hand_eye);
+    PrintExtrinsics(s, a.hand_eye.refine_intrinsics, a.quiet);
+    if (s.status != calib::HandEyeStatus::kSolved) throw JobError("no extrinsics: " + s.message);
+    WriteStringAtomically(a.out, ExtrinsicsYaml(s));
+    if (!a.refined_camera_out.empty()) WriteCameraYaml(a.refined_camera_out, s.camera);
+    return kExitOk;
+  });
+}
+
+// Leave-5-out recalibrations: how far fx, fy, cx, cy move; printed and added
+// to the JSON.
+void ReportStability(const std::vector<calib::BoardView>& views,
+                     const calib::CameraCalibrationSummary& summary, const CameraArgs& a,
+                     nlohmann::json* out_json) {
+  std::mt19937 rng(1);
+  constexpr int kLeaveOut = 5;
+  const calib::StabilitySummary st =
+      calib::LeaveOutStability(views, summary, a.options, kLeaveOut, a.stability_subsets, &rng);
+  std::printf(
+      "  leaving out %d views (%d calibrations): max change fx %.3f fy %.3f cx %.3f cy %.3f px "
+      "(rms %.3f %.3f %.3f %.3f)\n",
+      kLeaveOut, st.subsets, st.max_change_px[0], st.max_change_px[1], st.max_change_px[2],
+      st.max_change_px[3], st.rms_change_px[0], st.rms_change_px[1], st.rms_change_px[2],
+      st.rms_change_px[3]);
+  (*out_json)["stability"] = {{"leave_out", kLeaveOut},
+                              {"calibrations", st.subsets},
+                              {"max_change_px", st.max_change_px},
+                              {"rms_change_px", st.rms_change_px}};
+}
+
+int CalibrateCameraCommand(CameraArgs a) {
+  return GuardedRun("calibrate camera", [&]() {
+    try {
+      a.options.model = calib::ParseDistortionModel(a.model_name);
+    } catch (const std::invalid_argument& e) {
+      throw InputError({"", 0, "--model"}, e.what());
+    }
+    a.options.camera_name = a.camera_name;
+    const calib::AprilGrid grid = calib::ReadAprilGrid(a.board_path);
+    a.detection.board.completion.enabled = !a.no_completion;
+    a.detection.progress = !a.quiet;
+    const std::vector<calib::BoardView> views = calib::DetectBoardViews(a.images, grid, a.detection);
+    const calib::CameraCalibrationSummary summary = calib::CalibrateCamera(views, a.options);
+    if (!a.quiet) PrintCameraSummary(summary, views, grid);
+    nlohmann::json out_json = CameraSummaryJson(summary, views, grid);
+    if (a.stability_subsets > 0 && summary.status == calib::CalibrationStatus::kConverged)
+      ReportStability(views, summary, a, &out_json);
+    if (!a.report_dir.empty()) {
+      calib::WriteCalibrationReport(a.report_dir, views, grid, summary);
+      WriteStringAtomically(a.report_dir + "/summary.json", out_json.dump(1) + "\n");
+    }
+    if (!a.json_path.empty()) WriteStringAtomically(a.json_path, out_json.dump(1) + "\n");
+    if (summary.status != calib::CalibrationStatus::kConverged)
+      throw JobError("no calibration: " + summary.message);
+    WriteCameraYaml(a.out_path, summary.camera);
+    return kExitOk;
+  });
+}
+
 }  // namespace
 
 int RunCalibrate(int argc, char** argv) {
@@ -137,161 +265,58 @@ int RunCalibrate(int argc, char** argv) {
                "twintag calibrate"};
   app.require_subcommand(1);
   CLI::App* camera_cmd = app.add_subcommand("camera", "intrinsics and distortion from aprilgrid images");
-  std::vector<std::string> images;
-  std::string board_path, out_path, model_name = "plumb_bob", report_dir, json_path, camera_name = "camera";
-  calib::BoardDetectionOptions detection;
-  calib::CameraCalibrationOptions options;
-  bool no_completion = false, quiet = false;
-  camera_cmd->add_option("images", images, "images of the board (PNG, JPEG; 8/16-bit, gray or colour)")
+  CameraArgs c;
+  camera_cmd->add_option("images", c.images, "images of the board (PNG, JPEG; 8/16-bit, gray or colour)")
       ->required();
-  camera_cmd->add_option("--board", board_path, "Kalibr aprilgrid target file (aprilgrid.yaml)")->required();
-  camera_cmd->add_option("--out", out_path, "camera.yaml to write (ROS camera_info YAML, plumb_bob)")
+  camera_cmd->add_option("--board", c.board_path, "Kalibr aprilgrid target file (aprilgrid.yaml)")
       ->required();
-  camera_cmd->add_option("--model", model_name, "plumb_bob (default), radtan4 (k3 = 0) or none");
-  camera_cmd->add_option("--report", report_dir, "folder for views.csv, coverage.png and summary.json");
-  camera_cmd->add_option("--json", json_path, "write the summary as JSON");
-  camera_cmd->add_option("--name", camera_name, "camera_name in the YAML (default camera)");
-  camera_cmd->add_option("--min-corners", options.min_corners_per_view, "a view with fewer is not used (16)");
-  camera_cmd->add_option("--max-view-rms", options.max_view_rms_px,
+  camera_cmd->add_option("--out", c.out_path, "camera.yaml to write (ROS camera_info YAML, plumb_bob)")
+      ->required();
+  camera_cmd->add_option("--model", c.model_name, "plumb_bob (default), radtan4 (k3 = 0) or none");
+  camera_cmd->add_option("--report", c.report_dir, "folder for views.csv, coverage.png and summary.json");
+  camera_cmd->add_option("--json", c.json_path, "write the summary as JSON");
+  camera_cmd->add_option("--name", c.camera_name, "camera_name in the YAML (default camera)");
+  camera_cmd->add_option("--min-corners", c.options.min_corners_per_view,
+                         "a view with fewer is not used (16)");
+  camera_cmd->add_option("--max-view-rms", c.options.max_view_rms_px,
                          "a view worse than this is rejected, px (1.0)");
-  camera_cmd->add_option("--threads", detection.threads, "detection threads (default: all cores)");
-  camera_cmd->add_flag("--no-grid-completion", no_completion, "only the tags the AprilTag library decodes");
-  int stability_subsets = 0;
-  camera_cmd->add_option("--stability", stability_subsets,
+  camera_cmd->add_option("--threads", c.detection.threads, "detection threads (default: all cores)");
+  camera_cmd->add_flag("--no-grid-completion", c.no_completion, "only the tags the AprilTag library decodes");
+  camera_cmd->add_option("--stability", c.stability_subsets,
                          "also recalibrate without 5 views, N random subsets + consecutive blocks (seed 1), "
                          "and print how far fx, fy, cx, cy move");
-  camera_cmd->add_flag("--quiet", quiet, "no progress or table");
+  camera_cmd->add_flag("--quiet", c.quiet, "no progress or table");
   CLI::App* extrinsics_cmd = app.add_subcommand(
       "extrinsics",
       "the camera's mounting on a tracked rig (hand-eye) from aprilgrid images and the rig's poses");
-  std::vector<std::string> rig_images;
-  std::string rig_board, rig_camera, rig_trajectory, target_trajectory, rig_out;
-  calib::HandEyeOptions hand_eye;
-  extrinsics_cmd
-      ->add_option("images", rig_images, "images named <timestamp_ns>.<ext> (EuRoC / Kalibr layout)")
+  ExtrinsicsArgs e;
+  extrinsics_cmd->add_option("images", e.images, "images named <timestamp_ns>.<ext> (EuRoC / Kalibr layout)")
       ->required();
-  extrinsics_cmd->add_option("--board", rig_board, "Kalibr aprilgrid target file")->required();
-  extrinsics_cmd->add_option("--camera", rig_camera, "camera.yaml (e.g. from calibrate camera)")->required();
+  extrinsics_cmd->add_option("--board", e.board, "Kalibr aprilgrid target file")->required();
+  extrinsics_cmd->add_option("--camera", e.camera, "camera.yaml (e.g. from calibrate camera)")->required();
   extrinsics_cmd
       ->add_option(
-          "--trajectory", rig_trajectory,
+          "--trajectory", e.trajectory,
           "the rig's poses world_from_base: TUM, or a EuRoC/ASL CSV (timestamp [ns],x,y,z,qx,qy,qz,qw)")
       ->required();
-  extrinsics_cmd->add_option("--target-trajectory", target_trajectory,
+  extrinsics_cmd->add_option("--target-trajectory", e.target_trajectory,
                              "the board's poses world_from_target, if it was tracked too (same formats)");
-  extrinsics_cmd->add_option("--out", rig_out, "extrinsics YAML to write (base_from_camera with its sigmas)")
+  extrinsics_cmd->add_option("--out", e.out, "extrinsics YAML to write (base_from_camera with its sigmas)")
       ->required();
-  extrinsics_cmd->add_option("--max-pose-gap", hand_eye.max_pose_gap_s,
+  extrinsics_cmd->add_option("--max-pose-gap", e.hand_eye.max_pose_gap_s,
                              "interpolate rig poses only across gaps up to this, s (0.1)");
-  std::string refined_camera_out;
-  extrinsics_cmd->add_flag("--refine-intrinsics", hand_eye.refine_intrinsics,
+  extrinsics_cmd->add_flag("--refine-intrinsics", e.hand_eye.refine_intrinsics,
                            "refine the intrinsics and distortion with the rig's poses too");
-  extrinsics_cmd->add_option("--camera-out", refined_camera_out,
+  extrinsics_cmd->add_option("--camera-out", e.refined_camera_out,
                              "with --refine-intrinsics: write the refined camera.yaml");
-  extrinsics_cmd->add_flag("--quiet", quiet, "no progress or table");
+  extrinsics_cmd->add_flag("--quiet", e.quiet, "no progress or table");
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  } catch (const CLI::ParseError& error) {
+    return app.exit(error) == 0 ? kExitOk : kExitBadInput;
   }
-  if (extrinsics_cmd->parsed()) {
-    return GuardedRun("calibrate extrinsics", [&]() {
-      const calib::AprilGrid grid = calib::ReadAprilGrid(rig_board);
-      const CameraModel camera = ReadCameraYaml(rig_camera);
-      std::vector<double> times;
-      for (const std::string& image : rig_images) times.push_back(TimeFromImageName(image));
-      const std::vector<TimedPose3> base_track = ReadPoseTrack(rig_trajectory);
-      const std::vector<TimedPose3> target_track =
-          target_trajectory.empty() ? std::vector<TimedPose3>() : ReadPoseTrack(target_trajectory);
-      calib::BoardDetectionOptions rig_detection;
-      rig_detection.progress = !quiet;
-      const std::vector<calib::BoardView> views = calib::DetectBoardViews(rig_images, grid, rig_detection);
-      for (const calib::BoardView& v : views) {
-        if (v.width != camera.width || v.height != camera.height) {
-          throw InputError({v.file, 0, ""}, "image is " + std::to_string(v.width) + " x " +
-                                                std::to_string(v.height) + ", the camera " +
-                                                std::to_string(camera.width) + " x " +
-                                                std::to_string(camera.height));
-        }
-      }
-      const calib::HandEyeSummary s =
-          calib::CalibrateHandEye(views, times, camera, base_track, target_track, hand_eye);
-      if (!quiet) {
-        std::printf("%-28s %7s %8s %8s  %s\n", "view", "corners", "pnp px", "rig px", "");
-        for (const calib::HandEyeView& v : s.views) {
-          std::printf("%-28s %7d %8.3f %8.3f  %s\n",
-                      std::filesystem::path(v.file).filename().string().c_str(), v.corners, v.pnp_rms_px,
-                      v.rms_px, v.used ? "" : ("not used: " + v.why).c_str());
-        }
-      }
-      std::printf("calibrate extrinsics: %s, %d views, %d corners, rms %.4f px\n",
-                  calib::HandEyeStatusName(s.status), s.views_used, s.corners_used, s.rms_px);
-      if (s.status != calib::HandEyeStatus::kSolved) throw JobError("no extrinsics: " + s.message);
-      const Eigen::Vector3d t = s.base_from_camera.translation();
-      std::printf(
-          "  base_from_camera t [%.4f, %.4f, %.4f] m +- [%.4f, %.4f, %.4f]; rotation +- [%.3f, %.3f, %.3f] "
-          "deg\n",
-          t.x(), t.y(), t.z(), s.translation_sigma_m.x(), s.translation_sigma_m.y(),
-          s.translation_sigma_m.z(), s.rotation_sigma_deg.x(), s.rotation_sigma_deg.y(),
-          s.rotation_sigma_deg.z());
-      std::printf(
-          "  %d view pairs: relative rotation board vs rig median %.3f deg (90%%: %.3f), translation median "
-          "%.1f mm\n",
-          s.pairs, s.median_rotation_error_deg, s.p90_rotation_error_deg, 1e3 * s.median_translation_error_m);
-      std::printf("  rotation angles alone (independent of the mounting): median difference %.3f deg\n",
-                  s.median_angle_error_deg);
-      if (hand_eye.refine_intrinsics) {
-        std::printf(
-            "  refined camera: fx %.3f fy %.3f cx %.3f cy %.3f  k1 %.5f k2 %.5f p1 %.6f p2 %.6f k3 %.5f\n",
-            s.camera.fx, s.camera.fy, s.camera.cx, s.camera.cy, s.camera.distortion[0],
-            s.camera.distortion[1], s.camera.distortion[2], s.camera.distortion[3], s.camera.distortion[4]);
-      }
-      WriteStringAtomically(rig_out, ExtrinsicsYaml(s));
-      if (!refined_camera_out.empty()) WriteCameraYaml(refined_camera_out, s.camera);
-      return kExitOk;
-    });
-  }
-  return GuardedRun("calibrate camera", [&]() {
-    try {
-      options.model = calib::ParseDistortionModel(model_name);
-    } catch (const std::invalid_argument& e) {
-      throw InputError({"", 0, "--model"}, e.what());
-    }
-    options.camera_name = camera_name;
-    const calib::AprilGrid grid = calib::ReadAprilGrid(board_path);
-    detection.board.completion.enabled = !no_completion;
-    detection.progress = !quiet;
-    const std::vector<calib::BoardView> views = calib::DetectBoardViews(images, grid, detection);
-    const calib::CameraCalibrationSummary summary = calib::CalibrateCamera(views, options);
-    if (!quiet) PrintCameraSummary(summary, views, grid);
-    nlohmann::json out_json = CameraSummaryJson(summary, views, grid);
-    if (stability_subsets > 0 && summary.status == calib::CalibrationStatus::kConverged) {
-      std::mt19937 rng(1);
-      constexpr int kLeaveOut = 5;
-      const calib::StabilitySummary st =
-          calib::LeaveOutStability(views, summary, options, kLeaveOut, stability_subsets, &rng);
-      std::printf(
-          "  leaving out %d views (%d calibrations): max change fx %.3f fy %.3f cx %.3f cy %.3f px "
-          "(rms %.3f %.3f %.3f %.3f)\n",
-          kLeaveOut, st.subsets, st.max_change_px[0], st.max_change_px[1], st.max_change_px[2],
-          st.max_change_px[3], st.rms_change_px[0], st.rms_change_px[1], st.rms_change_px[2],
-          st.rms_change_px[3]);
-      out_json["stability"] = {{"leave_out", kLeaveOut},
-                               {"calibrations", st.subsets},
-                               {"max_change_px", st.max_change_px},
-                               {"rms_change_px", st.rms_change_px}};
-    }
-    if (!report_dir.empty()) {
-      calib::WriteCalibrationReport(report_dir, views, grid, summary);
-      WriteStringAtomically(report_dir + "/summary.json", out_json.dump(1) + "\n");
-    }
-    if (!json_path.empty()) WriteStringAtomically(json_path, out_json.dump(1) + "\n");
-    if (summary.status != calib::CalibrationStatus::kConverged) {
-      throw JobError("no calibration: " + summary.message);
-    }
-    WriteCameraYaml(out_path, summary.camera);
-    return kExitOk;
-  });
+  if (extrinsics_cmd->parsed()) return CalibrateExtrinsics(e);
+  return CalibrateCameraCommand(c);
 }
 
 }  // namespace twintag::apps

@@ -57,13 +57,12 @@ report::PlotSpec DistancePlot(const std::map<std::pair<std::string, int>, Errors
   return spec;
 }
 
-}  // namespace
+using Cells = std::map<std::pair<std::string, int>, Errors>;  // (method, distance) -> errors.
 
-void RunDistanceExperiment(const ExperimentOptions& options, const std::string& staging_dir,
-                           ExperimentSummary* summary) {
-  const std::string world = WorldFile(options, "distance");
-  const fs::path out(staging_dir);
-  std::map<std::pair<std::string, int>, Errors> cells;  // (method, distance) -> errors.
+// Per seed: simulate, localize on the truth, and bin every fix taken at a
+// stop by method and distance.
+Cells CollectErrors(const ExperimentOptions& options, const std::string& world, const fs::path& out) {
+  Cells cells;
   for (int seed = 1; seed <= options.seeds; ++seed) {
     const fs::path seed_dir = out / ("seed_" + std::to_string(seed));
     fs::create_directories(seed_dir);
@@ -99,8 +98,10 @@ void RunDistanceExperiment(const ExperimentOptions& options, const std::string& 
       e.yaw_deg.push_back(NormalizeAngle(f.map_from_base.yaw - stop->map_from_base.yaw) * kRadToDeg);
     }
   }
-  if (cells.empty()) throw JobError("distance experiment: no fix was taken at any stop");
+  return cells;
+}
 
+void Tabulate(const Cells& cells, ExperimentSummary* summary) {
   for (const auto& [key, e] : cells) {
     DistanceRow row;
     row.method = key.first;
@@ -114,6 +115,9 @@ void RunDistanceExperiment(const ExperimentOptions& options, const std::string& 
     row.rms_tag_rotation_deg = key.first == "single" ? row.rms_yaw_deg : std::nan("");
     summary->distance.push_back(row);
   }
+}
+
+void Plot(const Cells& cells, const std::string& staging_dir, ExperimentSummary* summary) {
   const std::vector<std::string> both = {"single", "dual"};
   PlotInto(DistancePlot(cells, "Fig. 19a: RMS error in x against distance", "RMS x error (mm)", &Errors::x,
                         1e3, both),
@@ -128,7 +132,9 @@ void RunDistanceExperiment(const ExperimentOptions& options, const std::string& 
       DistancePlot(cells, "Fig. 19d: RMS rotation error of the tag itself (what the single-tag fix inherits)",
                    "RMS tag rotation error (deg)", &Errors::yaw_deg, 1.0, {"single"}),
       staging_dir, "fig19d_tag_rotation", &summary->files);
+}
 
+void Judge(ExperimentSummary* summary) {
   // Qualitative result: dual-tag error grows less with distance than single-tag.
   const auto position = [&](const std::string& method,
                             bool nearest) -> std::optional<std::pair<int, double>> {
@@ -156,7 +162,9 @@ void RunDistanceExperiment(const ExperimentOptions& options, const std::string& 
   }
   summary->findings.push_back((holds ? "holds: " : "DOES NOT HOLD: ") + finding.str());
   if (!holds) summary->status = ExperimentStatus::kNotReproduced;
+}
 
+void WriteResults(const ExperimentOptions& options, const fs::path& out, ExperimentSummary* summary) {
   std::ostringstream md;
   md << "# Experiment distance" << (options.fast ? " (fast)" : "")
      << ": single- vs dual-tag fix against distance\n\n"
@@ -180,6 +188,19 @@ void RunDistanceExperiment(const ExperimentOptions& options, const std::string& 
      << "![tag rotation](fig19d_tag_rotation.png)\n";
   WriteStringAtomically((out / "results.md").string(), md.str());
   summary->files.push_back("results.md");
+}
+
+}  // namespace
+
+void RunDistanceExperiment(const ExperimentOptions& options, const std::string& staging_dir,
+                           ExperimentSummary* summary) {
+  const fs::path out(staging_dir);
+  const Cells cells = CollectErrors(options, WorldFile(options, "distance"), out);
+  if (cells.empty()) throw JobError("distance experiment: no fix was taken at any stop");
+  Tabulate(cells, summary);
+  Plot(cells, staging_dir, summary);
+  Judge(summary);
+  WriteResults(options, out, summary);
 }
 
 }  // namespace twintag::experiments

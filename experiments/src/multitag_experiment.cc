@@ -25,14 +25,17 @@ struct Errors {
   std::vector<double> position_m, yaw_deg;
 };
 
-}  // namespace
-
-void RunMultitagExperiment(const ExperimentOptions& options, const std::string& staging_dir,
-                           ExperimentSummary* summary) {
-  const std::string world = WorldFile(options, "multitag");
-  const fs::path out(staging_dir);
+struct Collected {
   std::map<std::string, Errors> by_method;
   std::vector<double> multi_minus_best_pair;  // Per image: position error difference.
+};
+
+// Per seed: simulate, localize on the truth with the pair baselines beside,
+// and compare each image's multi-tag fix with its pairs'.
+Collected CollectErrors(const ExperimentOptions& options, const std::string& world, const fs::path& out) {
+  Collected c;
+  std::map<std::string, Errors>& by_method = c.by_method;
+  std::vector<double>& multi_minus_best_pair = c.multi_minus_best_pair;
   for (int seed = 1; seed <= options.seeds; ++seed) {
     const fs::path seed_dir = out / ("seed_" + std::to_string(seed));
     fs::create_directories(seed_dir);
@@ -77,10 +80,19 @@ void RunMultitagExperiment(const ExperimentOptions& options, const std::string& 
       if (best_pair < 1e9) multi_minus_best_pair.push_back(error(*multi) - best_pair);
     }
   }
-  if (by_method.empty()) throw JobError("multitag experiment: no image gave a multi-tag fix");
+  return c;
+}
 
+struct Table {
   double best_pair_rms = 1e9, multi_rms = 1e9;
   std::vector<double> pair_rms;
+};
+
+Table Tabulate(const std::map<std::string, Errors>& by_method, ExperimentSummary* summary) {
+  Table t;
+  double& best_pair_rms = t.best_pair_rms;
+  double& multi_rms = t.multi_rms;
+  std::vector<double>& pair_rms = t.pair_rms;
   for (const auto& [name, e] : by_method) {
     MultitagRow row{name, static_cast<int>(e.position_m.size()), Rms(e.position_m), Rms(e.yaw_deg)};
     summary->multitag.push_back(row);
@@ -92,6 +104,10 @@ void RunMultitagExperiment(const ExperimentOptions& options, const std::string& 
     }
   }
 
+  return t;
+}
+
+void Plot(const std::string& staging_dir, ExperimentSummary* summary) {
   report::PlotSpec position, yaw;
   position.title = "Fig. 10 case: RMS position error, least squares over all tags vs each pair alone";
   position.y_label = "RMS position error (mm)";
@@ -115,18 +131,22 @@ void RunMultitagExperiment(const ExperimentOptions& options, const std::string& 
   position.x_label = yaw.x_label = "all tags in view (least squares) or one pair alone";
   PlotInto(position, staging_dir, "fig10_position", &summary->files);
   PlotInto(yaw, staging_dir, "fig10_heading", &summary->files);
+}
 
-  const double median_pair = Median(pair_rms);
-  const bool holds = multi_rms < best_pair_rms;
+void Judge(const Collected& c, const Table& t, ExperimentSummary* summary) {
+  const double median_pair = Median(t.pair_rms);
+  const bool holds = t.multi_rms < t.best_pair_rms;
   std::ostringstream finding;
-  finding << "least squares over all tags in view beats every pair alone: RMS " << Fixed(multi_rms * 1e3, 1)
-          << " mm vs best pair " << Fixed(best_pair_rms * 1e3, 1) << " mm (median pair "
+  finding << "least squares over all tags in view beats every pair alone: RMS " << Fixed(t.multi_rms * 1e3, 1)
+          << " mm vs best pair " << Fixed(t.best_pair_rms * 1e3, 1) << " mm (median pair "
           << Fixed(median_pair * 1e3, 1)
           << " mm; per image, least squares minus the best pair of that image: median "
-          << Fixed(Median(multi_minus_best_pair) * 1e3, 1) << " mm)";
+          << Fixed(Median(c.multi_minus_best_pair) * 1e3, 1) << " mm)";
   summary->findings.push_back((holds ? "holds: " : "DOES NOT HOLD: ") + finding.str());
   if (!holds) summary->status = ExperimentStatus::kNotReproduced;
+}
 
+void WriteResults(const ExperimentOptions& options, const fs::path& out, ExperimentSummary* summary) {
   std::ostringstream md;
   md << "# Experiment multitag" << (options.fast ? " (fast)" : "")
      << ": least squares over 3+ tags vs each pair\n\n"
@@ -144,6 +164,19 @@ void RunMultitagExperiment(const ExperimentOptions& options, const std::string& 
   md << "\n## Figures\n\n![position](fig10_position.png)\n\n![heading](fig10_heading.png)\n";
   WriteStringAtomically((out / "results.md").string(), md.str());
   summary->files.push_back("results.md");
+}
+
+}  // namespace
+
+void RunMultitagExperiment(const ExperimentOptions& options, const std::string& staging_dir,
+                           ExperimentSummary* summary) {
+  const fs::path out(staging_dir);
+  const Collected collected = CollectErrors(options, WorldFile(options, "multitag"), out);
+  if (collected.by_method.empty()) throw JobError("multitag experiment: no image gave a multi-tag fix");
+  const Table table = Tabulate(collected.by_method, summary);
+  Plot(staging_dir, summary);
+  Judge(collected, table, summary);
+  WriteResults(options, out, summary);
 }
 
 }  // namespace twintag::experiments

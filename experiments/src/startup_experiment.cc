@@ -194,72 +194,47 @@ std::string Summary(const StartupMethodResult& r) {
   return out.str();
 }
 
-}  // namespace
-
-void RunStartupExperiment(const ExperimentOptions& options, const std::string& staging_dir,
-                          ExperimentSummary* summary) {
-  const std::string world = WorldFile(options, options.name);
-  const fs::path out(staging_dir);
-  StartupMethodResult classic, proposed;
-  classic.method = "classic";
-  proposed.method = "proposed";
-  std::vector<std::string> first_runs;
-  for (int seed = 1; seed <= options.seeds; ++seed) {
-    const fs::path seed_dir = out / ("seed_" + std::to_string(seed));
-    fs::create_directories(seed_dir);
-    if (options.progress)
-      std::fprintf(stderr, "experiment %s: seed %d of %d\n", options.name.c_str(), seed, options.seeds);
-    const Recording rec = Simulate(options, world, seed, (seed_dir / "dataset").string());
-    std::vector<double> snapshot_times;
-    for (const PathStop& s : rec.stops) snapshot_times.push_back(ScoreTime(s));
-    for (StartupMethodResult* method : {&classic, &proposed}) {
-      LocalizeRequest request = TruthRequest(rec, method == &proposed ? "tags" : "global",
-                                             (seed_dir / method->method).string(), seed, options.threads);
-      request.snapshot_times = snapshot_times;
-      request.snapshot_every = seed == 1 ? 4 : 0;  // Seed 1 also feeds the report's video and clouds.
-      MethodRun m{Localize(request), {}, 0.0, {}};
-      const Convergence c = ConvergenceOf(m.run, rec);
-      m.convergence_s = c.t;
-      m.max_error_after_m = c.max_error_after_m;
-      m.first_sighting_s = FirstSighting(m.run, rec);
-      Accumulate(m, rec, method);
-      // A kidnap is recovered when the run is right again after the put-down.
-      method->kidnaps += static_cast<int>(rec.kidnaps.size());
-      for (const auto& kidnap : rec.kidnaps) {
-        for (const TimedPose2& p : m.run.poses) {
-          if (p.t < kidnap.second) continue;
-          const std::optional<Pose2> gt = InterpolatePose(rec.truth, p.t);
-          const replay::DiagnosticsRow* d = replay::DiagnosticsAt(m.run.diagnostics, p.t);
-          if (gt && d && d->state == localization::LocalizerState::kTracking &&
-              std::hypot(p.pose.x - gt->x, p.pose.y - gt->y) < kCorrectM) {
-            ++method->kidnaps_recovered;
-            break;
-          }
-        }
-      }
-      if (seed == 1) {
-        const mapping::OccupancyGrid grid = mapping::ReadMap(request.map_yaml);
-        const tagdb::TagDatabase truth_tags =
-            tagdb::ReadTagDatabase((fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string());
-        const std::string name = "fig_snapshots_" + method->method + ".png";
-        report::WriteBytesAtomically((out / name).string(),
-                                     SnapshotPanel(m.run, rec, grid, &truth_tags, method->method));
-        summary->files.push_back(name);
-        report::ReportOptions r;
-        r.run_dir = request.out_dir;
-        r.dataset_dir = rec.dataset_dir;
-        r.map_yaml = request.map_yaml;
-        r.tagdb_path = (fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string();
-        r.html_path = (seed_dir / (method->method + "_report.html")).string();
-        report::WriteRunReport(r);
-        summary->files.push_back("seed_1/" + method->method + "_report.html");
+// A kidnap is recovered when the run is right again after the put-down.
+void CountRecoveries(const MethodRun& m, const Recording& rec, StartupMethodResult* method) {
+  // A kidnap is recovered when the run is right again after the put-down.
+  method->kidnaps += static_cast<int>(rec.kidnaps.size());
+  for (const auto& kidnap : rec.kidnaps) {
+    for (const TimedPose2& p : m.run.poses) {
+      if (p.t < kidnap.second) continue;
+      const std::optional<Pose2> gt = InterpolatePose(rec.truth, p.t);
+      const replay::DiagnosticsRow* d = replay::DiagnosticsAt(m.run.diagnostics, p.t);
+      if (gt && d && d->state == localization::LocalizerState::kTracking &&
+          std::hypot(p.pose.x - gt->x, p.pose.y - gt->y) < kCorrectM) {
+        ++method->kidnaps_recovered;
+        break;
       }
     }
   }
-  Finish(&classic);
-  Finish(&proposed);
-  const std::vector<StartupMethodResult> methods = {classic, proposed};
-  const std::string world_title = options.name + (options.fast ? " (fast)" : "");
+}
+
+// Seed 1 also draws the particle panels and writes each method's report.
+void SeedOneFigures(const MethodRun& m, const Recording& rec, const LocalizeRequest& request,
+                    const StartupMethodResult* method, const fs::path& out, const fs::path& seed_dir,
+                    ExperimentSummary* summary) {
+  const mapping::OccupancyGrid grid = mapping::ReadMap(request.map_yaml);
+  const tagdb::TagDatabase truth_tags =
+      tagdb::ReadTagDatabase((fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string());
+  const std::string name = "fig_snapshots_" + method->method + ".png";
+  report::WriteBytesAtomically((out / name).string(),
+                               SnapshotPanel(m.run, rec, grid, &truth_tags, method->method));
+  summary->files.push_back(name);
+  report::ReportOptions r;
+  r.run_dir = request.out_dir;
+  r.dataset_dir = rec.dataset_dir;
+  r.map_yaml = request.map_yaml;
+  r.tagdb_path = (fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string();
+  r.html_path = (seed_dir / (method->method + "_report.html")).string();
+  report::WriteRunReport(r);
+  summary->files.push_back("seed_1/" + method->method + "_report.html");
+}
+
+void Plot(const std::vector<StartupMethodResult>& methods, const std::string& world_title,
+          const std::string& staging_dir, ExperimentSummary* summary) {
   PlotInto(PathPointPlot(methods, world_title + ": particle variance in x per path point (Figs. 14/17)",
                          "var x (m^2)", &PathPointResult::var_x, true),
            staging_dir, "fig_variance_x", &summary->files);
@@ -272,8 +247,11 @@ void RunStartupExperiment(const ExperimentOptions& options, const std::string& s
   PlotInto(PathPointPlot(methods, world_title + ": share of seeds right (tracking, < 0.2 m) per path point",
                          "share of seeds", &PathPointResult::correct_share, false),
            staging_dir, "fig_correct", &summary->files);
+}
 
-  // The paper's qualitative result, checked on these runs.
+// The paper's qualitative result, checked on these runs.
+void Judge(const StartupMethodResult& classic, const StartupMethodResult& proposed,
+           ExperimentSummary* summary) {
   const PathPointResult& classic_p1 = classic.path_points.front();
   const PathPointResult& proposed_p1 = proposed.path_points.front();
   const double first_sighting = Median(proposed.first_sighting_s);
@@ -301,7 +279,11 @@ void RunStartupExperiment(const ExperimentOptions& options, const std::string& s
         "right at P1: proposed in " + Fixed(100 * proposed_p1.correct_share, 0) + "% of seeds, classic in " +
             Fixed(100 * classic_p1.correct_share, 0) + "% (classic P1 variance x " +
             Fixed(classic_p1.var_x, 3) + " m^2, y " + Fixed(classic_p1.var_y, 3) + " m^2)");
+}
 
+void WriteResults(const ExperimentOptions& options, const std::string& world_title,
+                  const StartupMethodResult& classic, const StartupMethodResult& proposed,
+                  const fs::path& out, ExperimentSummary* summary) {
   std::ostringstream md;
   md << "# Experiment " << world_title << ": classic AMCL vs dual-tag start-up\n\n"
      << "Command: `twintag experiment " << options.name << " --seeds " << options.seeds
@@ -339,9 +321,50 @@ void RunStartupExperiment(const ExperimentOptions& options, const std::string& s
      << "![particles at the path points, proposed](fig_snapshots_proposed.png)\n\n"
      << "![variance x](fig_variance_x.png)\n\n![variance y](fig_variance_y.png)\n\n"
      << "![particles](fig_particles.png)\n\n![right](fig_correct.png)\n";
-  summary->startup = methods;
   WriteStringAtomically((out / "results.md").string(), md.str());
   summary->files.push_back("results.md");
+}
+
+}  // namespace
+
+void RunStartupExperiment(const ExperimentOptions& options, const std::string& staging_dir,
+                          ExperimentSummary* summary) {
+  const std::string world = WorldFile(options, options.name);
+  const fs::path out(staging_dir);
+  StartupMethodResult classic, proposed;
+  classic.method = "classic";
+  proposed.method = "proposed";
+  for (int seed = 1; seed <= options.seeds; ++seed) {
+    const fs::path seed_dir = out / ("seed_" + std::to_string(seed));
+    fs::create_directories(seed_dir);
+    if (options.progress)
+      std::fprintf(stderr, "experiment %s: seed %d of %d\n", options.name.c_str(), seed, options.seeds);
+    const Recording rec = Simulate(options, world, seed, (seed_dir / "dataset").string());
+    std::vector<double> snapshot_times;
+    for (const PathStop& s : rec.stops) snapshot_times.push_back(ScoreTime(s));
+    for (StartupMethodResult* method : {&classic, &proposed}) {
+      LocalizeRequest request = TruthRequest(rec, method == &proposed ? "tags" : "global",
+                                             (seed_dir / method->method).string(), seed, options.threads);
+      request.snapshot_times = snapshot_times;
+      request.snapshot_every = seed == 1 ? 4 : 0;  // Seed 1 also feeds the report's video and clouds.
+      MethodRun m{Localize(request), {}, 0.0, {}};
+      const Convergence c = ConvergenceOf(m.run, rec);
+      m.convergence_s = c.t;
+      m.max_error_after_m = c.max_error_after_m;
+      m.first_sighting_s = FirstSighting(m.run, rec);
+      Accumulate(m, rec, method);
+      CountRecoveries(m, rec, method);
+      if (seed == 1) SeedOneFigures(m, rec, request, method, out, seed_dir, summary);
+    }
+  }
+  Finish(&classic);
+  Finish(&proposed);
+  const std::vector<StartupMethodResult> methods = {classic, proposed};
+  const std::string world_title = options.name + (options.fast ? " (fast)" : "");
+  Plot(methods, world_title, staging_dir, summary);
+  Judge(classic, proposed, summary);
+  summary->startup = methods;
+  WriteResults(options, world_title, classic, proposed, out, summary);
 }
 
 }  // namespace twintag::experiments

@@ -49,39 +49,41 @@ class CountGrid {
   std::vector<uint16_t> hits_, misses_;
 };
 
-}  // namespace
-
-OccupancyGrid IntegrateScans(const std::vector<TimedPose2>& map_from_base,
-                             const std::vector<FilteredScan>& scans, const Pose2& base_from_laser,
-                             const OccupancyIntegrationOptions& options,
-                             OccupancyIntegrationSummary* summary_out) {
-  if (const std::string why = options.Check(); !why.empty()) throw InputError({"", 0, "map export"}, why);
-  if (map_from_base.size() != scans.size()) {
-    throw JobError("occupancy integration: " + std::to_string(map_from_base.size()) + " poses for " +
-                   std::to_string(scans.size()) + " scans");
-  }
-  OccupancyIntegrationSummary summary;
-  const double inverse_resolution = 1.0 / options.resolution_m;
-  const auto cell_of = [&](const Eigen::Vector2d& p) {
-    return Eigen::Vector2i(static_cast<int>(std::floor(p.x() * inverse_resolution)),
-                           static_cast<int>(std::floor(p.y() * inverse_resolution)));
-  };
-
-  // The scans kept by the motion filter (always the last one).
+// The scans kept by the motion filter (always the last one).
+std::vector<size_t> InsertedScans(const std::vector<TimedPose2>& map_from_base,
+                                  const OccupancyIntegrationOptions& options) {
   std::vector<size_t> inserted;
   Pose2 last_inserted;
-  for (size_t i = 0; i < scans.size(); ++i) {
+  for (size_t i = 0; i < map_from_base.size(); ++i) {
     const Pose2 since = last_inserted.inverse() * map_from_base[i].pose;
     if (!inserted.empty() && std::hypot(since.x, since.y) < options.insert_min_distance_m &&
-        std::abs(since.yaw) < options.insert_min_angle_rad && i + 1 != scans.size()) {
+        std::abs(since.yaw) < options.insert_min_angle_rad && i + 1 != map_from_base.size()) {
       continue;
     }
     inserted.push_back(i);
     last_inserted = map_from_base[i].pose;
   }
-  summary.scans_inserted = static_cast<int>(inserted.size());
+  return inserted;
+}
 
-  // Every cell a ray can reach, so the counters never grow.
+class CellIndex {
+ public:
+  explicit CellIndex(double resolution_m) : inverse_resolution_(1.0 / resolution_m) {}
+  Eigen::Vector2i operator()(const Eigen::Vector2d& p) const {
+    return Eigen::Vector2i(static_cast<int>(std::floor(p.x() * inverse_resolution_)),
+                           static_cast<int>(std::floor(p.y() * inverse_resolution_)));
+  }
+
+ private:
+  double inverse_resolution_;
+};
+
+// Every cell a ray can reach, so the counters never grow.
+std::pair<Eigen::Vector2i, Eigen::Vector2i> ReachableCells(const std::vector<size_t>& inserted,
+                                                           const std::vector<TimedPose2>& map_from_base,
+                                                           const std::vector<FilteredScan>& scans,
+                                                           const Pose2& base_from_laser,
+                                                           const CellIndex& cell_of) {
   Eigen::Vector2i lo = Eigen::Vector2i::Constant(std::numeric_limits<int>::max());
   Eigen::Vector2i hi = Eigen::Vector2i::Constant(std::numeric_limits<int>::min());
   const auto include = [&](const Eigen::Vector2i& c) {
@@ -94,20 +96,15 @@ OccupancyGrid IntegrateScans(const std::vector<TimedPose2>& map_from_base,
     for (const auto& p : scans[i].hits_in_base) include(cell_of(pose * p.cast<double>()));
     for (const auto& p : scans[i].misses_in_base) include(cell_of(pose * p.cast<double>()));
   }
-  if (inserted.empty()) {  // No scans.
-    if (summary_out) *summary_out = summary;
-    return OccupancyGrid(1, 1, options.resolution_m, Pose2());
-  }
-  constexpr double kMaxCells = 4e8;  // 1.6 GB of counters: a trajectory gone astray, not a building.
-  if (static_cast<double>(hi.x() - lo.x() + 1) * (hi.y() - lo.y() + 1) > kMaxCells) {
-    throw JobError("the map would span " + std::to_string((hi.x() - lo.x() + 1) * options.resolution_m) +
-                   " x " + std::to_string((hi.y() - lo.y() + 1) * options.resolution_m) + " m");
-  }
-  CountGrid counts(lo, hi);
+  return {lo, hi};
+}
 
-  // Returns first, from every scan, then the no-return rays against them.
+// Returns first, from every scan, then the no-return rays against them.
+void CountRays(const std::vector<size_t>& inserted, const std::vector<TimedPose2>& map_from_base,
+               const std::vector<FilteredScan>& scans, const Pose2& base_from_laser, const CellIndex& cell_of,
+               CountGrid* counts, OccupancyIntegrationSummary* summary) {
   const auto miss = [&](const Eigen::Vector2i& c) {
-    counts.AddMiss(c);
+    counts->AddMiss(c);
     return true;
   };
   for (size_t i : inserted) {
@@ -115,14 +112,14 @@ OccupancyGrid IntegrateScans(const std::vector<TimedPose2>& map_from_base,
     const Eigen::Vector2i sensor = cell_of(pose * base_from_laser.translation());
     for (const auto& p : scans[i].hits_in_base) {
       const Eigen::Vector2i end = cell_of(pose * p.cast<double>());
-      counts.AddHit(end);
+      counts->AddHit(end);
       internal::WalkRay(sensor, end, internal::Connectivity::kEight, miss);
-      ++summary.returns;
+      ++summary->returns;
     }
   }
   const auto miss_until_wall = [&](const Eigen::Vector2i& c) {
-    if (counts.hits(c) > 0) return false;
-    counts.AddMiss(c);
+    if (counts->hits(c) > 0) return false;
+    counts->AddMiss(c);
     return true;
   };
   for (size_t i : inserted) {
@@ -130,15 +127,21 @@ OccupancyGrid IntegrateScans(const std::vector<TimedPose2>& map_from_base,
     const Eigen::Vector2i sensor = cell_of(pose * base_from_laser.translation());
     for (const auto& p : scans[i].misses_in_base) {
       const Eigen::Vector2i end = cell_of(pose * p.cast<double>());
-      ++summary.no_return_rays;
+      ++summary->no_return_rays;
       if (!internal::WalkRay(sensor, end, internal::Connectivity::kFour, miss_until_wall) ||
           !miss_until_wall(end)) {
-        ++summary.no_return_rays_stopped;
+        ++summary->no_return_rays_stopped;
       }
     }
   }
+}
 
-  // Cropped to the cells with evidence (rays that stopped early reserved more).
+// The grid cropped to the cells with evidence (rays that stopped early
+// reserved more): occupied with min_hits returns, free with only misses,
+// otherwise unknown (never free).
+OccupancyGrid ToOccupancyGrid(const CountGrid& counts, const Eigen::Vector2i& lo, const Eigen::Vector2i& hi,
+                              const OccupancyIntegrationOptions& options,
+                              OccupancyIntegrationSummary* summary) {
   Eigen::Vector2i known_lo = hi, known_hi = lo;
   for (int row = 0; row < counts.height(); ++row) {
     for (int col = 0; col < counts.width(); ++col) {
@@ -148,26 +151,54 @@ OccupancyGrid IntegrateScans(const std::vector<TimedPose2>& map_from_base,
       known_hi = known_hi.cwiseMax(cell);
     }
   }
-  if (known_lo.x() > known_hi.x()) {  // No ray at all.
-    if (summary_out) *summary_out = summary;
-    return OccupancyGrid(1, 1, options.resolution_m, Pose2());
-  }
+  if (known_lo.x() > known_hi.x())
+    return OccupancyGrid(1, 1, options.resolution_m, Pose2());  // No ray at all.
   const Eigen::Vector2i size = known_hi - known_lo + Eigen::Vector2i::Ones();
   OccupancyGrid grid(size.x(), size.y(), options.resolution_m,
                      Pose2(known_lo.x() * options.resolution_m, known_lo.y() * options.resolution_m, 0.0));
   for (int row = 0; row < size.y(); ++row) {
     for (int col = 0; col < size.x(); ++col) {
       const Eigen::Vector2i cell = known_lo + Eigen::Vector2i(col, row);
-      // Fewer returns than min_hits: unknown, never free.
       if (counts.hits(cell) >= options.min_hits) {
         grid.set(col, row, kOccupied);
-        ++summary.occupied_cells;
+        ++summary->occupied_cells;
       } else if (counts.hits(cell) == 0 && counts.misses(cell) > 0) {
         grid.set(col, row, kFree);
-        ++summary.free_cells;
+        ++summary->free_cells;
       }
     }
   }
+  return grid;
+}
+
+}  // namespace
+
+OccupancyGrid IntegrateScans(const std::vector<TimedPose2>& map_from_base,
+                             const std::vector<FilteredScan>& scans, const Pose2& base_from_laser,
+                             const OccupancyIntegrationOptions& options,
+                             OccupancyIntegrationSummary* summary_out) {
+  if (const std::string why = options.Check(); !why.empty()) throw InputError({"", 0, "map export"}, why);
+  if (map_from_base.size() != scans.size()) {
+    throw JobError("occupancy integration: " + std::to_string(map_from_base.size()) + " poses for " +
+                   std::to_string(scans.size()) + " scans");
+  }
+  OccupancyIntegrationSummary summary;
+  const CellIndex cell_of(options.resolution_m);
+  const std::vector<size_t> inserted = InsertedScans(map_from_base, options);
+  summary.scans_inserted = static_cast<int>(inserted.size());
+  if (inserted.empty()) {  // No scans.
+    if (summary_out) *summary_out = summary;
+    return OccupancyGrid(1, 1, options.resolution_m, Pose2());
+  }
+  const auto [lo, hi] = ReachableCells(inserted, map_from_base, scans, base_from_laser, cell_of);
+  constexpr double kMaxCells = 4e8;  // 1.6 GB of counters: a trajectory gone astray, not a building.
+  if (static_cast<double>(hi.x() - lo.x() + 1) * (hi.y() - lo.y() + 1) > kMaxCells) {
+    throw JobError("the map would span " + std::to_string((hi.x() - lo.x() + 1) * options.resolution_m) +
+                   " x " + std::to_string((hi.y() - lo.y() + 1) * options.resolution_m) + " m");
+  }
+  CountGrid counts(lo, hi);
+  CountRays(inserted, map_from_base, scans, base_from_laser, cell_of, &counts, &summary);
+  const OccupancyGrid grid = ToOccupancyGrid(counts, lo, hi, options, &summary);
   if (summary_out) *summary_out = summary;
   return grid;
 }

@@ -290,6 +290,130 @@ ceres::CostFunction* CreateCornerCostForTest(const CornerObservation& observatio
   return CornerReprojectionCost::Create(observation, map_from_tag, size_m, camera);
 }
 
+namespace {
+
+// One tag's adjustment: with the cameras known, tags are independent, so
+// one small problem per tag (6 unknowns) is exact and scales linearly.
+class TagAdjustment {
+ public:
+  TagAdjustment(const std::vector<CornerObservation>& observations, const std::vector<size_t>& indices,
+                double size, const CameraModel& camera, const BundleAdjustmentOptions& options,
+                std::vector<bool>* rejected)
+      : observations_(observations),
+        indices_(indices),
+        size_(size),
+        camera_(camera),
+        options_(options),
+        rejected_(*rejected) {}
+
+  // A detection the start puts behind its camera cannot be evaluated (and is
+  // a wrong association or a bad camera pose): rejected up front. Returns
+  // how many are left.
+  int RejectBehindCamera(const Eigen::Isometry3d& pose) {
+    int usable = 0;
+    for (size_t i : indices_) {
+      if (DetectionRms(observations_[i], pose, size_, camera_) >= kBehindCamera) {
+        rejected_[i] = true;
+      } else {
+        ++usable;
+      }
+    }
+    return usable;
+  }
+
+  // Robust solves, each followed by rejecting the detections the solution
+  // cannot explain, until none is rejected. Empty on success, else why not.
+  std::string Solve(Eigen::Isometry3d* pose, int* rounds) {
+    for (int round = 0; round < options_.max_rounds; ++round) {
+      ++*rounds;
+      std::array<double, 6> delta{0, 0, 0, 0, 0, 0};
+      ceres::Problem problem;
+      Build(*pose, &problem, delta.data(), true);
+      const ceres::Solver::Options solver = QuietSolver(ceres::DENSE_QR, options_.max_iterations);
+      ceres::Solver::Summary ceres_summary;
+      ceres::Solve(solver, &problem, &ceres_summary);
+      if (!ceres_summary.IsSolutionUsable()) return ceres_summary.BriefReport();
+      *pose = Apply(*pose, delta.data());
+      if (!RejectOutliers(*pose)) break;
+    }
+    return "";
+  }
+
+  TagEstimate Estimate(int id, const Eigen::Isometry3d& pose, double* sum_sq) {
+    TagEstimate e;
+    e.id = id;
+    e.size_m = size_;
+    e.map_from_tag = pose;
+    double tag_sum_sq = 0.0;
+    for (size_t i : indices_) {
+      if (rejected_[i]) {
+        ++e.detections_rejected;
+        continue;
+      }
+      const double r = DetectionRms(observations_[i], pose, size_, camera_);
+      tag_sum_sq += 4.0 * r * r;
+      ++e.detections_used;
+    }
+    e.rms_px = e.detections_used > 0 ? std::sqrt(tag_sum_sq / (4.0 * e.detections_used)) : 0.0;
+    *sum_sq += tag_sum_sq;
+    if (options_.compute_covariance && e.detections_used > 0) {
+      std::array<double, 6> zero{0, 0, 0, 0, 0, 0};
+      ceres::Problem problem;
+      Build(pose, &problem, zero.data(), false);
+      ceres::Covariance::Options covariance_options;
+      covariance_options.num_threads = 1;
+      ceres::Covariance covariance(covariance_options);
+      const std::vector<std::pair<const double*, const double*>> blocks = {{zero.data(), zero.data()}};
+      if (covariance.Compute(blocks, &problem)) {
+        double c[36];
+        covariance.GetCovarianceBlock(zero.data(), zero.data(), c);
+        StoreCovariance(c, &e);
+      }
+    }
+    return e;
+  }
+
+ private:
+  void Build(const Eigen::Isometry3d& pose, ceres::Problem* problem, double* delta, bool robust) const {
+    for (size_t i : indices_) {
+      if (rejected_[i]) continue;
+      problem->AddResidualBlock(CornerReprojectionCost::Create(observations_[i], pose, size_, camera_),
+                                robust ? new ceres::HuberLoss(options_.huber_px) : nullptr, delta);
+    }
+  }
+
+  // True if a detection was rejected.
+  bool RejectOutliers(const Eigen::Isometry3d& pose) {
+    std::vector<double> rms;
+    for (size_t i : indices_) {
+      if (!rejected_[i]) rms.push_back(DetectionRms(observations_[i], pose, size_, camera_));
+    }
+    std::vector<double> sorted = rms;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double limit =
+        std::max(options_.outlier_rms_px, options_.outlier_factor * sorted[sorted.size() / 2]);
+    bool changed = false;
+    size_t k = 0;
+    for (size_t i : indices_) {
+      if (rejected_[i]) continue;
+      if (rms[k++] > limit && rms.size() > 1) {
+        rejected_[i] = true;
+        changed = true;
+      }
+    }
+    return changed;
+  }
+
+  const std::vector<CornerObservation>& observations_;
+  const std::vector<size_t>& indices_;
+  double size_;
+  const CameraModel& camera_;
+  const BundleAdjustmentOptions& options_;
+  std::vector<bool>& rejected_;
+};
+
+}  // namespace
+
 BundleAdjustmentSummary AdjustTags(const std::vector<CornerObservation>& observations,
                                    const std::map<int, Eigen::Isometry3d>& initial_map_from_tag,
                                    const std::map<int, double>& size_m, const CameraModel& camera,
@@ -297,8 +421,6 @@ BundleAdjustmentSummary AdjustTags(const std::vector<CornerObservation>& observa
   const auto start = std::chrono::steady_clock::now();
   BundleAdjustmentSummary summary;
   summary.rejected.assign(observations.size(), false);
-  // With the cameras known, tags are independent: one small problem per tag
-  // (6 unknowns) is exact and scales linearly with the number of tags.
   std::map<int, std::vector<size_t>> by_tag;
   for (size_t i = 0; i < observations.size(); ++i) {
     const int id = observations[i].tag_id;
@@ -310,104 +432,25 @@ BundleAdjustmentSummary AdjustTags(const std::vector<CornerObservation>& observa
   }
   double sum_sq = 0.0;
   int corners = 0;
-  for (const auto& entry : by_tag) {
-    // Named copies, not structured bindings: lambdas below capture them
-    // (C++17 does not allow capturing a binding; clang rejects it).
-    const int id = entry.first;
-    const std::vector<size_t>& indices = entry.second;
-    const double size = size_m.at(id);
+  for (const auto& [id, indices] : by_tag) {
+    TagAdjustment tag(observations, indices, size_m.at(id), camera, options, &summary.rejected);
     Eigen::Isometry3d pose = initial_map_from_tag.at(id);
-    // A detection the start puts behind its camera cannot be evaluated (and
-    // is a wrong association or a bad camera pose): rejected up front.
-    int usable = 0;
-    for (size_t i : indices) {
-      if (DetectionRms(observations[i], pose, size, camera) >= kBehindCamera) {
-        summary.rejected[i] = true;
-      } else {
-        ++usable;
-      }
-    }
-    if (usable == 0) {
+    if (tag.RejectBehindCamera(pose) == 0) {
       summary.status = BundleStatus::kSolverFailed;
       summary.message = "tag " + std::to_string(id) + ": its start pose is behind every camera that saw it";
       return summary;
     }
-    const auto build = [&](ceres::Problem* problem, double* delta, bool robust) {
-      for (size_t i : indices) {
-        if (summary.rejected[i]) continue;
-        problem->AddResidualBlock(CornerReprojectionCost::Create(observations[i], pose, size, camera),
-                                  robust ? new ceres::HuberLoss(options.huber_px) : nullptr, delta);
-      }
-    };
     int rounds = 0;
-    for (int round = 0; round < options.max_rounds; ++round) {
-      ++rounds;
-      std::array<double, 6> delta{0, 0, 0, 0, 0, 0};
-      ceres::Problem problem;
-      build(&problem, delta.data(), true);
-      const ceres::Solver::Options solver = QuietSolver(ceres::DENSE_QR, options.max_iterations);
-      ceres::Solver::Summary ceres_summary;
-      ceres::Solve(solver, &problem, &ceres_summary);
-      if (!ceres_summary.IsSolutionUsable()) {
-        summary.status = BundleStatus::kSolverFailed;
-        summary.message = "tag " + std::to_string(id) + ": " + ceres_summary.BriefReport();
-        return summary;
-      }
-      pose = Apply(pose, delta.data());
-      // Reject what the solution cannot explain, then solve again.
-      std::vector<double> rms;
-      for (size_t i : indices) {
-        if (!summary.rejected[i]) rms.push_back(DetectionRms(observations[i], pose, size, camera));
-      }
-      std::vector<double> sorted = rms;
-      std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-      const double limit =
-          std::max(options.outlier_rms_px, options.outlier_factor * sorted[sorted.size() / 2]);
-      bool changed = false;
-      size_t k = 0;
-      for (size_t i : indices) {
-        if (summary.rejected[i]) continue;
-        if (rms[k++] > limit && rms.size() > 1) {
-          summary.rejected[i] = true;
-          changed = true;
-        }
-      }
-      if (!changed) break;
+    if (const std::string why = tag.Solve(&pose, &rounds); !why.empty()) {
+      summary.status = BundleStatus::kSolverFailed;
+      summary.message = "tag " + std::to_string(id) + ": " + why;
+      return summary;
     }
     summary.rounds = std::max(summary.rounds, rounds);
-    TagEstimate e;
-    e.id = id;
-    e.size_m = size;
-    e.map_from_tag = pose;
-    double tag_sum_sq = 0.0;
-    for (size_t i : indices) {
-      if (summary.rejected[i]) {
-        ++e.detections_rejected;
-        continue;
-      }
-      const double r = DetectionRms(observations[i], pose, size, camera);
-      tag_sum_sq += 4.0 * r * r;
-      ++e.detections_used;
-    }
-    e.rms_px = e.detections_used > 0 ? std::sqrt(tag_sum_sq / (4.0 * e.detections_used)) : 0.0;
-    sum_sq += tag_sum_sq;
+    const TagEstimate e = tag.Estimate(id, pose, &sum_sq);
     corners += 4 * e.detections_used;
     summary.detections_used += e.detections_used;
     summary.detections_rejected += e.detections_rejected;
-    if (options.compute_covariance && e.detections_used > 0) {
-      std::array<double, 6> zero{0, 0, 0, 0, 0, 0};
-      ceres::Problem problem;
-      build(&problem, zero.data(), false);
-      ceres::Covariance::Options covariance_options;
-      covariance_options.num_threads = 1;
-      ceres::Covariance covariance(covariance_options);
-      const std::vector<std::pair<const double*, const double*>> blocks = {{zero.data(), zero.data()}};
-      if (covariance.Compute(blocks, &problem)) {
-        double c[36];
-        covariance.GetCovarianceBlock(zero.data(), zero.data(), c);
-        StoreCovariance(c, &e);
-      }
-    }
     summary.tags.push_back(e);
   }
   summary.rms_px = corners > 0 ? std::sqrt(sum_sq / corners) : 0.0;

@@ -459,14 +459,12 @@ BundleAdjustmentSummary AdjustTags(const std::vector<CornerObservation>& observa
   return summary;
 }
 
-FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observations,
-                                  const std::vector<std::pair<int, int>>& pairs, const CameraModel& camera,
-                                  const BundleAdjustmentOptions& bundle, const FaceAdjustmentOptions& options,
-                                  BundleAdjustmentSummary* summary) {
-  FaceAdjustmentSummary out;
-  std::map<int, size_t> index;
-  for (size_t k = 0; k < summary->tags.size(); ++k) index[summary->tags[k].id] = k;
-  // Connected groups of the pair graph (a face with three tags is one group).
+namespace {
+
+// Connected groups of the pair graph among the adjusted tags (a face with
+// three tags is one group), each listed by id.
+std::map<int, std::vector<int>> FaceGroups(const std::vector<std::pair<int, int>>& pairs,
+                                           const std::map<int, size_t>& index) {
   std::map<int, int> group;
   std::function<int(int)> root = [&](int id) { return group[id] == id ? id : group[id] = root(group[id]); };
   for (const auto& [a, b] : pairs) {
@@ -477,90 +475,146 @@ FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observat
   }
   std::map<int, std::vector<int>> members;
   for (const auto& entry : group) members[root(entry.first)].push_back(entry.first);
-  for (const auto& entry : members) {
-    const std::vector<int>& ids = entry.second;
-    ++out.faces;
-    std::map<int, std::array<double, 6>> delta;
-    for (int id : ids) delta[id] = {0, 0, 0, 0, 0, 0};
-    const auto build = [&](ceres::Problem* problem, bool robust) {
-      for (size_t i = 0; i < observations.size(); ++i) {
-        const auto d = delta.find(observations[i].tag_id);
-        if (d == delta.end() || summary->rejected[i]) continue;
-        const TagEstimate& t = summary->tags[index.at(observations[i].tag_id)];
-        problem->AddResidualBlock(
-            CornerReprojectionCost::Create(observations[i], t.map_from_tag, t.size_m, camera),
-            robust ? new ceres::HuberLoss(bundle.huber_px) : nullptr, d->second.data());
-      }
-      for (const auto& [a, b] : pairs) {
-        if (!delta.count(a) || !delta.count(b)) continue;
-        problem->AddResidualBlock(
-            FaceCoplanarityCost::Create(summary->tags[index.at(a)].map_from_tag,
-                                        summary->tags[index.at(b)].map_from_tag, options.face_flatness_m,
-                                        RadFromDeg(options.face_parallel_deg)),
-            nullptr, delta[a].data(), delta[b].data());
-      }
-    };
+  return members;
+}
+
+// One face: its tags' poses adjusted together with the pairs held coplanar.
+class FaceAdjustment {
+ public:
+  FaceAdjustment(const std::vector<int>& ids, const std::vector<CornerObservation>& observations,
+                 const std::vector<std::pair<int, int>>& pairs, const std::map<int, size_t>& index,
+                 const CameraModel& camera, const BundleAdjustmentOptions& bundle,
+                 const FaceAdjustmentOptions& options, BundleAdjustmentSummary* summary)
+      : ids_(ids),
+        observations_(observations),
+        pairs_(pairs),
+        index_(index),
+        camera_(camera),
+        bundle_(bundle),
+        options_(options),
+        summary_(summary) {
+    for (int id : ids) delta_[id] = {0, 0, 0, 0, 0, 0};
+  }
+
+  bool Solve() {
     ceres::Problem problem;
-    build(&problem, true);
-    const ceres::Solver::Options solver = QuietSolver(ceres::DENSE_QR, bundle.max_iterations);
+    Build(&problem, true);
+    const ceres::Solver::Options solver = QuietSolver(ceres::DENSE_QR, bundle_.max_iterations);
     ceres::Solver::Summary ceres_summary;
     ceres::Solve(solver, &problem, &ceres_summary);
-    if (!ceres_summary.IsSolutionUsable()) {
+    return ceres_summary.IsSolutionUsable();
+  }
+
+  // The face must explain the corners about as well as the tags alone:
+  // empty if it does, else which tags got worse.
+  std::string Disagreement() {
+    std::string disagreement;
+    for (int id : ids_) {
+      const TagEstimate& t = Tag(id);
+      adjusted_[id] = Apply(t.map_from_tag, delta_[id].data());
+      double sum_sq = 0.0;
+      int n = 0;
+      for (size_t i = 0; i < observations_.size(); ++i) {
+        if (observations_[i].tag_id != id || summary_->rejected[i]) continue;
+        const double r = DetectionRms(observations_[i], adjusted_[id], t.size_m, camera_);
+        sum_sq += r * r;
+        ++n;
+      }
+      rms_[id] = n > 0 ? std::sqrt(sum_sq / n) : 0.0;
+      if (rms_[id] > options_.max_rms_increase * t.rms_px + 0.01) {
+        char buffer[160];
+        std::snprintf(buffer, sizeof(buffer), "tag %d %.3f -> %.3f px", id, t.rms_px, rms_[id]);
+        disagreement += (disagreement.empty() ? "" : ", ") + std::string(buffer);
+      }
+    }
+    return disagreement;
+  }
+
+  // The adjusted poses into the summary, with their covariance if asked for.
+  void Commit() {
+    for (int id : ids_) {
+      TagEstimate& t = Tag(id);
+      t.map_from_tag = adjusted_[id];
+      t.rms_px = rms_[id];
+    }
+    if (!bundle_.compute_covariance) return;
+    for (auto& d : delta_) d.second = {0, 0, 0, 0, 0, 0};
+    ceres::Problem linear;
+    Build(&linear, false);
+    ceres::Covariance::Options covariance_options;
+    covariance_options.num_threads = 1;
+    ceres::Covariance covariance(covariance_options);
+    std::vector<std::pair<const double*, const double*>> blocks;
+    blocks.reserve(ids_.size());
+    for (int id : ids_) blocks.emplace_back(delta_[id].data(), delta_[id].data());
+    if (!covariance.Compute(blocks, &linear)) return;
+    for (int id : ids_) {
+      double c[36];
+      covariance.GetCovarianceBlock(delta_[id].data(), delta_[id].data(), c);
+      StoreCovariance(c, &Tag(id));
+    }
+  }
+
+ private:
+  TagEstimate& Tag(int id) { return summary_->tags[index_.at(id)]; }
+
+  void Build(ceres::Problem* problem, bool robust) {
+    for (size_t i = 0; i < observations_.size(); ++i) {
+      const auto d = delta_.find(observations_[i].tag_id);
+      if (d == delta_.end() || summary_->rejected[i]) continue;
+      const TagEstimate& t = Tag(observations_[i].tag_id);
+      problem->AddResidualBlock(
+          CornerReprojectionCost::Create(observations_[i], t.map_from_tag, t.size_m, camera_),
+          robust ? new ceres::HuberLoss(bundle_.huber_px) : nullptr, d->second.data());
+    }
+    for (const auto& [a, b] : pairs_) {
+      if (!delta_.count(a) || !delta_.count(b)) continue;
+      problem->AddResidualBlock(
+          FaceCoplanarityCost::Create(Tag(a).map_from_tag, Tag(b).map_from_tag, options_.face_flatness_m,
+                                      RadFromDeg(options_.face_parallel_deg)),
+          nullptr, delta_[a].data(), delta_[b].data());
+    }
+  }
+
+  const std::vector<int>& ids_;
+  const std::vector<CornerObservation>& observations_;
+  const std::vector<std::pair<int, int>>& pairs_;
+  const std::map<int, size_t>& index_;
+  const CameraModel& camera_;
+  const BundleAdjustmentOptions& bundle_;
+  const FaceAdjustmentOptions& options_;
+  BundleAdjustmentSummary* summary_;
+  std::map<int, std::array<double, 6>> delta_;
+  std::map<int, Eigen::Isometry3d> adjusted_;
+  std::map<int, double> rms_;
+};
+
+}  // namespace
+
+FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observations,
+                                  const std::vector<std::pair<int, int>>& pairs, const CameraModel& camera,
+                                  const BundleAdjustmentOptions& bundle, const FaceAdjustmentOptions& options,
+                                  BundleAdjustmentSummary* summary) {
+  FaceAdjustmentSummary out;
+  std::map<int, size_t> index;
+  for (size_t k = 0; k < summary->tags.size(); ++k) index[summary->tags[k].id] = k;
+  for (const auto& entry : FaceGroups(pairs, index)) {
+    const std::vector<int>& ids = entry.second;
+    ++out.faces;
+    FaceAdjustment face(ids, observations, pairs, index, camera, bundle, options, summary);
+    if (!face.Solve()) {
       out.notes.push_back("face of tag " + std::to_string(ids[0]) +
                           ": solver failed, kept the per-tag solution");
       continue;
     }
-    // The face must explain the corners about as well as the tags alone.
-    std::map<int, Eigen::Isometry3d> adjusted;
-    std::map<int, double> rms;
-    std::string disagreement;
-    for (int id : ids) {
-      const TagEstimate& t = summary->tags[index.at(id)];
-      adjusted[id] = Apply(t.map_from_tag, delta[id].data());
-      double sum_sq = 0.0;
-      int n = 0;
-      for (size_t i = 0; i < observations.size(); ++i) {
-        if (observations[i].tag_id != id || summary->rejected[i]) continue;
-        const double r = DetectionRms(observations[i], adjusted[id], t.size_m, camera);
-        sum_sq += r * r;
-        ++n;
-      }
-      rms[id] = n > 0 ? std::sqrt(sum_sq / n) : 0.0;
-      if (rms[id] > options.max_rms_increase * t.rms_px + 0.01) {
-        char buffer[160];
-        std::snprintf(buffer, sizeof(buffer), "tag %d %.3f -> %.3f px", id, t.rms_px, rms[id]);
-        disagreement += (disagreement.empty() ? "" : ", ") + std::string(buffer);
-      }
-    }
-    if (!disagreement.empty()) {
+    if (const std::string disagreement = face.Disagreement(); !disagreement.empty()) {
       ++out.faces_disagreeing;
       out.notes.push_back("face of tags " + std::to_string(ids.front()) + "..." + std::to_string(ids.back()) +
                           " is not flat to the data (" + disagreement + "): kept the per-tag solution");
       continue;
     }
     ++out.faces_adjusted;
-    for (int id : ids) {
-      TagEstimate& t = summary->tags[index.at(id)];
-      t.map_from_tag = adjusted[id];
-      t.rms_px = rms[id];
-    }
-    if (!bundle.compute_covariance) continue;
-    for (auto& d : delta) d.second = {0, 0, 0, 0, 0, 0};
-    ceres::Problem linear;
-    build(&linear, false);
-    ceres::Covariance::Options covariance_options;
-    covariance_options.num_threads = 1;
-    ceres::Covariance covariance(covariance_options);
-    std::vector<std::pair<const double*, const double*>> blocks;
-    blocks.reserve(ids.size());
-    for (int id : ids) blocks.emplace_back(delta[id].data(), delta[id].data());
-    if (!covariance.Compute(blocks, &linear)) continue;
-    for (int id : ids) {
-      TagEstimate& t = summary->tags[index.at(id)];
-      double c[36];
-      covariance.GetCovarianceBlock(delta[id].data(), delta[id].data(), c);
-      StoreCovariance(c, &t);
-    }
+    face.Commit();
   }
   double sum_sq = 0.0;
   int used = 0;

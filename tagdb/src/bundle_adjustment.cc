@@ -626,12 +626,160 @@ FaceAdjustmentSummary AdjustFaces(const std::vector<CornerObservation>& observat
   return out;
 }
 
+namespace {
+
+// The cameras' poses (x, y, yaw per image) and the camera mount refined with
+// the tags, each under a prior around the recorded values.
+class CameraRefinement {
+ public:
+  CameraRefinement(const std::vector<CornerObservation>& observations,
+                   const Eigen::Isometry3d& base_from_camera, const CameraModel& camera,
+                   const BundleAdjustmentOptions& bundle, const CameraRefinementOptions& options,
+                   BundleAdjustmentSummary* summary)
+      : observations_(observations),
+        base_from_camera_(base_from_camera),
+        camera_(camera),
+        bundle_(bundle),
+        options_(options),
+        summary_(summary) {
+    for (size_t k = 0; k < summary->tags.size(); ++k) index_[summary->tags[k].id] = k;
+    for (size_t i = 0; i < observations.size(); ++i) {
+      if (!Kept(i)) continue;
+      tag_delta_[observations[i].tag_id] = {0, 0, 0, 0, 0, 0};
+      pose_delta_[observations[i].image] = {0, 0, 0};
+    }
+  }
+
+  bool HasDetections() const { return !tag_delta_.empty(); }
+
+  // Empty on success, else why not.
+  std::string Solve() {
+    ceres::Problem problem;
+    Build(&problem, true);
+    const ceres::Solver::Options solver = QuietSolver(ceres::SPARSE_NORMAL_CHOLESKY, bundle_.max_iterations);
+    ceres::Solver::Summary ceres_summary;
+    ceres::Solve(solver, &problem, &ceres_summary);
+    return ceres_summary.IsSolutionUsable() ? "" : "solver failed: " + ceres_summary.BriefReport();
+  }
+
+  // The mount and the largest pose corrections.
+  void ReadCorrections(CameraRefinementSummary* out) const {
+    out->images = static_cast<int>(pose_delta_.size());
+    Eigen::Isometry3d mount_correction = Eigen::Isometry3d::Identity();
+    mount_correction.translation() = Eigen::Vector3d(mount_[0], mount_[1], mount_[2]);
+    const Eigen::Vector3d w(mount_[3], mount_[4], mount_[5]);
+    if (w.norm() > 0.0) mount_correction.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).matrix();
+    out->base_from_camera = base_from_camera_ * mount_correction;
+    out->extrinsic_shift_m = Eigen::Vector3d(mount_[0], mount_[1], mount_[2]).norm();
+    out->extrinsic_rotation_deg = w.norm() / kRadPerDeg;
+    for (const auto& [image, delta] : pose_delta_) {
+      out->max_pose_shift_m = std::max(out->max_pose_shift_m, std::hypot(delta[0], delta[1]));
+      out->max_pose_yaw_deg = std::max(out->max_pose_yaw_deg, std::abs(delta[2]) / kRadPerDeg);
+    }
+  }
+
+  // Tags and their RMS with the refined cameras.
+  void UpdateTags(CameraRefinementSummary* out) {
+    double sum_sq = 0.0;
+    int used = 0;
+    for (auto& [id, delta] : tag_delta_) {
+      TagEstimate& t = summary_->tags[index_.at(id)];
+      t.map_from_tag = Apply(t.map_from_tag, delta.data());
+      double tag_sum = 0.0;
+      int n = 0;
+      for (size_t i = 0; i < observations_.size(); ++i) {
+        const CornerObservation& o = observations_[i];
+        if (o.tag_id != id || summary_->rejected[i]) continue;
+        const auto& p = pose_delta_.at(o.image);
+        Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
+        correction.linear() = Eigen::AngleAxisd(p[2], Eigen::Vector3d::UnitZ()).matrix();
+        correction.translation() = Eigen::Vector3d(p[0], p[1], 0.0);
+        CornerObservation refined = o;
+        refined.map_from_camera = o.map_from_base * correction * out->base_from_camera;
+        out->map_from_base[o.image] = o.map_from_base * correction;
+        const double r = DetectionRms(refined, t.map_from_tag, t.size_m, camera_);
+        tag_sum += r * r;
+        ++n;
+      }
+      t.rms_px = n > 0 ? std::sqrt(tag_sum / n) : 0.0;
+      sum_sq += tag_sum;
+      used += n;
+    }
+    summary_->rms_px = used > 0 ? std::sqrt(sum_sq / used) : 0.0;
+  }
+
+  // Marginals at the solution: re-linearised there (deltas back to zero
+  // around the updated tags; cameras keep their solved corrections).
+  void ComputeCovariance() {
+    for (auto& entry : tag_delta_) entry.second = {0, 0, 0, 0, 0, 0};
+    ceres::Problem linear;
+    Build(&linear, false);
+    ceres::Covariance::Options covariance_options;
+    covariance_options.num_threads = 1;
+    covariance_options.algorithm_type = ceres::SPARSE_QR;
+    ceres::Covariance covariance(covariance_options);
+    std::vector<std::pair<const double*, const double*>> blocks;
+    blocks.reserve(tag_delta_.size());
+    for (auto& entry : tag_delta_) blocks.emplace_back(entry.second.data(), entry.second.data());
+    if (!covariance.Compute(blocks, &linear)) return;
+    for (auto& [id, delta] : tag_delta_) {
+      double c[36];
+      covariance.GetCovarianceBlock(delta.data(), delta.data(), c);
+      StoreCovariance(c, &summary_->tags[index_.at(id)]);
+    }
+  }
+
+ private:
+  bool Kept(size_t i) const { return !summary_->rejected[i] && index_.count(observations_[i].tag_id); }
+
+  void Build(ceres::Problem* problem, bool robust) {
+    for (size_t i = 0; i < observations_.size(); ++i) {
+      const CornerObservation& o = observations_[i];
+      if (!Kept(i)) continue;
+      const TagEstimate& t = summary_->tags[index_.at(o.tag_id)];
+      problem->AddResidualBlock(
+          CameraCornerCost::Create(o, t.map_from_tag, base_from_camera_, t.size_m, camera_),
+          robust ? new ceres::HuberLoss(bundle_.huber_px) : nullptr, tag_delta_[o.tag_id].data(),
+          pose_delta_[o.image].data(), mount_.data());
+    }
+    for (auto& [image, delta] : pose_delta_) {
+      if (options_.refine_poses) {
+        problem->AddResidualBlock(
+            ZeroPriorCost<3>::Create({1.0 / options_.pose_sigma_m, 1.0 / options_.pose_sigma_m,
+                                      1.0 / (options_.pose_sigma_deg * kRadPerDeg)}),
+            nullptr, delta.data());
+      } else {
+        problem->SetParameterBlockConstant(delta.data());
+      }
+    }
+    if (options_.refine_extrinsics) {
+      const double m = 1.0 / options_.extrinsic_sigma_m,
+                   r = 1.0 / (options_.extrinsic_sigma_deg * kRadPerDeg);
+      problem->AddResidualBlock(ZeroPriorCost<6>::Create({m, m, m, r, r, r}), nullptr, mount_.data());
+    } else {
+      problem->SetParameterBlockConstant(mount_.data());
+    }
+  }
+
+  const std::vector<CornerObservation>& observations_;
+  const Eigen::Isometry3d& base_from_camera_;
+  const CameraModel& camera_;
+  const BundleAdjustmentOptions& bundle_;
+  const CameraRefinementOptions& options_;
+  BundleAdjustmentSummary* summary_;
+  std::map<int, size_t> index_;
+  std::map<int, std::array<double, 6>> tag_delta_;
+  std::map<int, std::array<double, 3>> pose_delta_;
+  std::array<double, 6> mount_{0, 0, 0, 0, 0, 0};
+};
+
+}  // namespace
+
 CameraRefinementSummary RefineCameras(const std::vector<CornerObservation>& observations,
                                       const Eigen::Isometry3d& base_from_camera, const CameraModel& camera,
                                       const BundleAdjustmentOptions& bundle,
                                       const CameraRefinementOptions& options,
                                       BundleAdjustmentSummary* summary) {
-  constexpr double kDegToRad = kRadPerDeg;
   CameraRefinementSummary out;
   out.base_from_camera = base_from_camera;
   out.rms_before_px = summary->rms_px;
@@ -639,119 +787,20 @@ CameraRefinementSummary RefineCameras(const std::vector<CornerObservation>& obse
     out.message = "nothing to refine";
     return out;
   }
-  std::map<int, size_t> index;
-  for (size_t k = 0; k < summary->tags.size(); ++k) index[summary->tags[k].id] = k;
-  std::map<int, std::array<double, 6>> tag_delta;
-  std::map<int, std::array<double, 3>> pose_delta;
-  std::array<double, 6> mount{0, 0, 0, 0, 0, 0};
-  for (size_t i = 0; i < observations.size(); ++i) {
-    if (summary->rejected[i] || !index.count(observations[i].tag_id)) continue;
-    tag_delta[observations[i].tag_id] = {0, 0, 0, 0, 0, 0};
-    pose_delta[observations[i].image] = {0, 0, 0};
-  }
-  if (tag_delta.empty()) {
+  CameraRefinement refinement(observations, base_from_camera, camera, bundle, options, summary);
+  if (!refinement.HasDetections()) {
     out.message = "no detections kept";
     return out;
   }
-  const auto build = [&](ceres::Problem* problem, bool robust) {
-    for (size_t i = 0; i < observations.size(); ++i) {
-      const CornerObservation& o = observations[i];
-      if (summary->rejected[i] || !index.count(o.tag_id)) continue;
-      const TagEstimate& t = summary->tags[index.at(o.tag_id)];
-      problem->AddResidualBlock(
-          CameraCornerCost::Create(o, t.map_from_tag, base_from_camera, t.size_m, camera),
-          robust ? new ceres::HuberLoss(bundle.huber_px) : nullptr, tag_delta[o.tag_id].data(),
-          pose_delta[o.image].data(), mount.data());
-    }
-    for (auto& [image, delta] : pose_delta) {
-      if (options.refine_poses) {
-        problem->AddResidualBlock(
-            ZeroPriorCost<3>::Create({1.0 / options.pose_sigma_m, 1.0 / options.pose_sigma_m,
-                                      1.0 / (options.pose_sigma_deg * kDegToRad)}),
-            nullptr, delta.data());
-      } else {
-        problem->SetParameterBlockConstant(delta.data());
-      }
-    }
-    if (options.refine_extrinsics) {
-      const double m = 1.0 / options.extrinsic_sigma_m, r = 1.0 / (options.extrinsic_sigma_deg * kDegToRad);
-      problem->AddResidualBlock(ZeroPriorCost<6>::Create({m, m, m, r, r, r}), nullptr, mount.data());
-    } else {
-      problem->SetParameterBlockConstant(mount.data());
-    }
-  };
-  ceres::Problem problem;
-  build(&problem, true);
-  const ceres::Solver::Options solver = QuietSolver(ceres::SPARSE_NORMAL_CHOLESKY, bundle.max_iterations);
-  ceres::Solver::Summary ceres_summary;
-  ceres::Solve(solver, &problem, &ceres_summary);
-  if (!ceres_summary.IsSolutionUsable()) {
-    out.message = "solver failed: " + ceres_summary.BriefReport();
+  if (const std::string why = refinement.Solve(); !why.empty()) {
+    out.message = why;
     return out;
   }
   out.ran = true;
-  out.images = static_cast<int>(pose_delta.size());
-  Eigen::Isometry3d mount_correction = Eigen::Isometry3d::Identity();
-  mount_correction.translation() = Eigen::Vector3d(mount[0], mount[1], mount[2]);
-  const Eigen::Vector3d w(mount[3], mount[4], mount[5]);
-  if (w.norm() > 0.0) mount_correction.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).matrix();
-  out.base_from_camera = base_from_camera * mount_correction;
-  out.extrinsic_shift_m = Eigen::Vector3d(mount[0], mount[1], mount[2]).norm();
-  out.extrinsic_rotation_deg = w.norm() / kDegToRad;
-  for (const auto& [image, delta] : pose_delta) {
-    out.max_pose_shift_m = std::max(out.max_pose_shift_m, std::hypot(delta[0], delta[1]));
-    out.max_pose_yaw_deg = std::max(out.max_pose_yaw_deg, std::abs(delta[2]) / kDegToRad);
-  }
-  // Tags and their RMS with the refined cameras.
-  double sum_sq = 0.0;
-  int used = 0;
-  for (auto& [id, delta] : tag_delta) {
-    TagEstimate& t = summary->tags[index.at(id)];
-    t.map_from_tag = Apply(t.map_from_tag, delta.data());
-    double tag_sum = 0.0;
-    int n = 0;
-    for (size_t i = 0; i < observations.size(); ++i) {
-      const CornerObservation& o = observations[i];
-      if (o.tag_id != id || summary->rejected[i]) continue;
-      const auto& p = pose_delta.at(o.image);
-      Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
-      correction.linear() = Eigen::AngleAxisd(p[2], Eigen::Vector3d::UnitZ()).matrix();
-      correction.translation() = Eigen::Vector3d(p[0], p[1], 0.0);
-      CornerObservation refined = o;
-      refined.map_from_camera = o.map_from_base * correction * out.base_from_camera;
-      out.map_from_base[o.image] = o.map_from_base * correction;
-      const double r = DetectionRms(refined, t.map_from_tag, t.size_m, camera);
-      tag_sum += r * r;
-      ++n;
-    }
-    t.rms_px = n > 0 ? std::sqrt(tag_sum / n) : 0.0;
-    sum_sq += tag_sum;
-    used += n;
-  }
-  summary->rms_px = used > 0 ? std::sqrt(sum_sq / used) : 0.0;
+  refinement.ReadCorrections(&out);
+  refinement.UpdateTags(&out);
   out.rms_after_px = summary->rms_px;
-  if (bundle.compute_covariance) {
-    // Marginals at the solution: re-linearise there (deltas back to zero
-    // around the updated tags; cameras keep their solved corrections).
-    for (auto& entry : tag_delta) entry.second = {0, 0, 0, 0, 0, 0};
-    ceres::Problem linear;
-    build(&linear, false);
-    ceres::Covariance::Options covariance_options;
-    covariance_options.num_threads = 1;
-    covariance_options.algorithm_type = ceres::SPARSE_QR;
-    ceres::Covariance covariance(covariance_options);
-    std::vector<std::pair<const double*, const double*>> blocks;
-    blocks.reserve(tag_delta.size());
-    for (auto& entry : tag_delta) blocks.emplace_back(entry.second.data(), entry.second.data());
-    if (covariance.Compute(blocks, &linear)) {
-      for (auto& [id, delta] : tag_delta) {
-        TagEstimate& t = summary->tags[index.at(id)];
-        double c[36];
-        covariance.GetCovarianceBlock(delta.data(), delta.data(), c);
-        StoreCovariance(c, &t);
-      }
-    }
-  }
+  if (bundle.compute_covariance) refinement.ComputeCovariance();
   return out;
 }
 

@@ -101,17 +101,11 @@ std::string AmclParams::Check() const {
   return "";
 }
 
-AmclParams ReadAmclParams(const std::string& path) {
-  const ConfigNode root = ConfigNode::LoadFile(path);
-  if (!root.IsMap()) root.Fail("", "expected a map of AMCL parameters");
-  ConfigNode params = root;
-  if (root.Has("amcl")) {
-    const ConfigNode amcl = root.Child("amcl");
-    params = amcl.Child("ros__parameters");
-    amcl.CheckAllKeysUsed();
-    root.CheckAllKeysUsed();
-  }
-  AmclParams p;
+namespace {
+
+// nav2's keys; ROS plumbing keys (frames, topics, tf) are marked used.
+void ReadNav2Keys(const ConfigNode& params, AmclParams* out) {
+  AmclParams& p = *out;
   p.filter.min_particles = params.GetInt("min_particles", p.filter.min_particles);
   p.filter.max_particles = params.GetInt("max_particles", p.filter.max_particles);
   p.filter.pf_err = params.GetDouble("pf_err", p.filter.pf_err);
@@ -170,31 +164,51 @@ AmclParams ReadAmclParams(const std::string& path) {
                           "beam_skip_threshold", "bond_disable_heartbeat_timeout", "introspection_mode"}) {
     params.MarkUsed(key);
   }
-  if (const auto ours = params.OptionalChild("twintag")) {
-    p.filter.resample_ess_fraction = ours->GetDouble("resample_ess_fraction", p.filter.resample_ess_fraction);
-    p.tags.tag_init_particles = ours->GetInt("tag_init_particles", p.tags.tag_init_particles);
-    p.tags.tag_init_min_sigma_xy = ours->GetDouble("tag_init_min_sigma_xy", p.tags.tag_init_min_sigma_xy);
-    p.tags.tag_init_min_sigma_yaw = ours->GetDouble("tag_init_min_sigma_yaw", p.tags.tag_init_min_sigma_yaw);
-    p.tags.gate_hit_distance = ours->GetDouble("gate_hit_distance", p.tags.gate_hit_distance);
-    p.tags.gate_min_fit = ours->GetDouble("gate_min_fit", p.tags.gate_min_fit);
-    p.tags.tag_conflict_distance = ours->GetDouble("tag_conflict_distance", p.tags.tag_conflict_distance);
-    p.tags.tag_conflict_yaw = ours->GetDouble("tag_conflict_yaw", p.tags.tag_conflict_yaw);
-    p.tags.gate_fit_margin = ours->GetDouble("gate_fit_margin", p.tags.gate_fit_margin);
-    p.recovery.lost_var_xy = ours->GetDouble("lost_var_xy", p.recovery.lost_var_xy);
-    p.recovery.lost_var_yaw = ours->GetDouble("lost_var_yaw", p.recovery.lost_var_yaw);
-    p.recovery.lost_fit = ours->GetDouble("lost_fit", p.recovery.lost_fit);
-    p.recovery.lost_cluster_weight = ours->GetDouble("lost_cluster_weight", p.recovery.lost_cluster_weight);
-    p.recovery.converged_cluster_weight =
-        ours->GetDouble("converged_cluster_weight", p.recovery.converged_cluster_weight);
-    p.recovery.lost_fit_scans = ours->GetInt("lost_fit_scans", p.recovery.lost_fit_scans);
-    p.recovery.converged_var_xy = ours->GetDouble("converged_var_xy", p.recovery.converged_var_xy);
-    p.recovery.converged_var_yaw = ours->GetDouble("converged_var_yaw", p.recovery.converged_var_yaw);
-    p.refine.refine_estimate = ours->GetBool("refine_estimate", p.refine.refine_estimate);
-    p.refine.refine_sigma = ours->GetDouble("refine_sigma", p.refine.refine_sigma);
-    p.refine.refine_max_beams = ours->GetInt("refine_max_beams", p.refine.refine_max_beams);
-    p.recovery.lidar_relocalization = ours->GetBool("lidar_relocalization", p.recovery.lidar_relocalization);
-    ours->CheckAllKeysUsed();
+}
+
+// twintag's own keys, under `twintag:`.
+void ReadTwintagKeys(const ConfigNode& ours, AmclParams* out) {
+  AmclParams& p = *out;
+  p.filter.resample_ess_fraction = ours.GetDouble("resample_ess_fraction", p.filter.resample_ess_fraction);
+  p.tags.tag_init_particles = ours.GetInt("tag_init_particles", p.tags.tag_init_particles);
+  p.tags.tag_init_min_sigma_xy = ours.GetDouble("tag_init_min_sigma_xy", p.tags.tag_init_min_sigma_xy);
+  p.tags.tag_init_min_sigma_yaw = ours.GetDouble("tag_init_min_sigma_yaw", p.tags.tag_init_min_sigma_yaw);
+  p.tags.gate_hit_distance = ours.GetDouble("gate_hit_distance", p.tags.gate_hit_distance);
+  p.tags.gate_min_fit = ours.GetDouble("gate_min_fit", p.tags.gate_min_fit);
+  p.tags.tag_conflict_distance = ours.GetDouble("tag_conflict_distance", p.tags.tag_conflict_distance);
+  p.tags.tag_conflict_yaw = ours.GetDouble("tag_conflict_yaw", p.tags.tag_conflict_yaw);
+  p.tags.gate_fit_margin = ours.GetDouble("gate_fit_margin", p.tags.gate_fit_margin);
+  p.recovery.lost_var_xy = ours.GetDouble("lost_var_xy", p.recovery.lost_var_xy);
+  p.recovery.lost_var_yaw = ours.GetDouble("lost_var_yaw", p.recovery.lost_var_yaw);
+  p.recovery.lost_fit = ours.GetDouble("lost_fit", p.recovery.lost_fit);
+  p.recovery.lost_cluster_weight = ours.GetDouble("lost_cluster_weight", p.recovery.lost_cluster_weight);
+  p.recovery.converged_cluster_weight =
+      ours.GetDouble("converged_cluster_weight", p.recovery.converged_cluster_weight);
+  p.recovery.lost_fit_scans = ours.GetInt("lost_fit_scans", p.recovery.lost_fit_scans);
+  p.recovery.converged_var_xy = ours.GetDouble("converged_var_xy", p.recovery.converged_var_xy);
+  p.recovery.converged_var_yaw = ours.GetDouble("converged_var_yaw", p.recovery.converged_var_yaw);
+  p.refine.refine_estimate = ours.GetBool("refine_estimate", p.refine.refine_estimate);
+  p.refine.refine_sigma = ours.GetDouble("refine_sigma", p.refine.refine_sigma);
+  p.refine.refine_max_beams = ours.GetInt("refine_max_beams", p.refine.refine_max_beams);
+  p.recovery.lidar_relocalization = ours.GetBool("lidar_relocalization", p.recovery.lidar_relocalization);
+  ours.CheckAllKeysUsed();
+}
+
+}  // namespace
+
+AmclParams ReadAmclParams(const std::string& path) {
+  const ConfigNode root = ConfigNode::LoadFile(path);
+  if (!root.IsMap()) root.Fail("", "expected a map of AMCL parameters");
+  ConfigNode params = root;
+  if (root.Has("amcl")) {
+    const ConfigNode amcl = root.Child("amcl");
+    params = amcl.Child("ros__parameters");
+    amcl.CheckAllKeysUsed();
+    root.CheckAllKeysUsed();
   }
+  AmclParams p;
+  ReadNav2Keys(params, &p);
+  if (const auto ours = params.OptionalChild("twintag")) ReadTwintagKeys(*ours, &p);
   params.CheckAllKeysUsed();
   if (const std::string why = p.Check(); !why.empty()) {
     throw InputError({path, params.line(), ""}, why);

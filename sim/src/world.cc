@@ -303,7 +303,10 @@ Eigen::Isometry3d MapFromTag(const Box& box, const TagGroup& group, size_t index
   return map_from_tag;
 }
 
-World ReadWorld(const std::string& path, const std::string& variant) {
+namespace {
+
+// The world file with the variant merged in.
+ConfigNode LoadWorldNode(const std::string& path, const std::string& variant) {
   ConfigNode root = ConfigNode::LoadFile(path);
   if (!variant.empty()) {
     if (!root.Has("variants") || !root.Child("variants").Has(variant)) {
@@ -319,16 +322,11 @@ World ReadWorld(const std::string& path, const std::string& variant) {
     }
   }
 
-  World world;
-  world.source_file = path;
-  const std::string format = root.GetString("format");
-  if (format != "twintag-world") root.Fail("format", "expected 'twintag-world', got '" + format + "'");
-  const int version = root.GetInt("version");
-  if (version != 1) root.Fail("version", "unsupported version " + std::to_string(version));
-  world.name = root.GetString("name");
-  root.GetString("description", "");
-  world.default_seed = root.GetInt("seed", 1);
+  return root;
+}
 
+void ParseTagsAndFloor(const ConfigNode& root, World* out) {
+  World& world = *out;
   if (const auto tags = root.OptionalChild("tags")) {
     world.tags.family = tags->GetString("family", "tag36h11");
     const auto known = tagdb::TagFamily::KnownNames();
@@ -343,8 +341,10 @@ World ReadWorld(const std::string& path, const std::string& variant) {
     world.floor_shade = Shade(*floor, 0.4);
     floor->CheckAllKeysUsed();
   }
-  world.ceiling_height_m = NonNegative(root, "ceiling_height", 0.0);
+}
 
+void ParseGeometry(const ConfigNode& root, World* out) {
+  World& world = *out;
   if (root.Has("walls")) {
     for (const ConfigNode& node : root.Sequence("walls")) {
       Wall wall;
@@ -369,22 +369,10 @@ World ReadWorld(const std::string& path, const std::string& variant) {
       world.polygons.push_back(std::move(polygon));
     }
   }
+}
 
-  ParseRobot(root.Child("robot"), &world.robot);
-  if (const auto laser = root.OptionalChild("laser")) {
-    ParseLaser(*laser, &world.laser);
-  } else {
-    ParseLaser(ConfigNode::LoadString("{}", path + " (laser defaults)"), &world.laser);
-  }
-  if (const auto odometry = root.OptionalChild("odometry")) ParseOdometry(*odometry, &world.odometry);
-  if (const auto camera = root.OptionalChild("camera")) {
-    ParseCamera(*camera, &world.camera);
-  } else {
-    ParseCamera(ConfigNode::LoadString("{}", path + " (camera defaults)"), &world.camera);
-  }
-  root.CheckAllKeysUsed();
-
-  // Tag ids must be unique and exist in the family.
+// Tag ids must be unique and exist in the family.
+void CheckTagIds(const World& world, const std::string& path) {
   const auto family = tagdb::TagFamily::Create(world.tags.family);
   std::set<int> ids;
   for (const Box& box : world.boxes) {
@@ -401,6 +389,38 @@ World ReadWorld(const std::string& path, const std::string& variant) {
       }
     }
   }
+}
+
+}  // namespace
+
+World ReadWorld(const std::string& path, const std::string& variant) {
+  const ConfigNode root = LoadWorldNode(path, variant);
+  World world;
+  world.source_file = path;
+  const std::string format = root.GetString("format");
+  if (format != "twintag-world") root.Fail("format", "expected 'twintag-world', got '" + format + "'");
+  const int version = root.GetInt("version");
+  if (version != 1) root.Fail("version", "unsupported version " + std::to_string(version));
+  world.name = root.GetString("name");
+  root.GetString("description", "");
+  world.default_seed = root.GetInt("seed", 1);
+  ParseTagsAndFloor(root, &world);
+  world.ceiling_height_m = NonNegative(root, "ceiling_height", 0.0);
+  ParseGeometry(root, &world);
+  ParseRobot(root.Child("robot"), &world.robot);
+  if (const auto laser = root.OptionalChild("laser")) {
+    ParseLaser(*laser, &world.laser);
+  } else {
+    ParseLaser(ConfigNode::LoadString("{}", path + " (laser defaults)"), &world.laser);
+  }
+  if (const auto odometry = root.OptionalChild("odometry")) ParseOdometry(*odometry, &world.odometry);
+  if (const auto camera = root.OptionalChild("camera")) {
+    ParseCamera(*camera, &world.camera);
+  } else {
+    ParseCamera(ConfigNode::LoadString("{}", path + " (camera defaults)"), &world.camera);
+  }
+  root.CheckAllKeysUsed();
+  CheckTagIds(world, path);
   return world;
 }
 

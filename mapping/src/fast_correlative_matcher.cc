@@ -62,6 +62,86 @@ size_t FastCorrelativeMatcher::MemoryBytes() const {
   return bytes;
 }
 
+namespace {
+
+// The scan's cells for one rotation, relative to the initial translation.
+struct Rotation {
+  double dyaw;
+  std::vector<Eigen::Vector2i> cells;  // In level storage coordinates.
+};
+
+struct Candidate {
+  int rotation, ox, oy, level, score;
+};
+
+}  // namespace
+
+// Depth-first branch and bound over the max-pooled levels, children sorted
+// best-first; blocks whose bound cannot beat the best are pruned.
+class BranchAndBoundSearch {
+ public:
+  BranchAndBoundSearch(const FastCorrelativeMatcher& matcher, const std::vector<Rotation>& rotations,
+                       int linear_cells)
+      : levels_(matcher.levels_), rotations_(rotations), linear_cells_(linear_cells) {}
+
+  // The best leaf scoring at least min_sum; rotation -1 if none does.
+  Candidate Run(int min_sum) const {
+    const int depth = static_cast<int>(levels_.size());
+    const int top_step = 1 << (depth - 1);
+    int best_score = min_sum - 1;
+    Candidate best{-1, 0, 0, 0, 0};
+    std::vector<Candidate> stack;
+    for (int r = 0; r < static_cast<int>(rotations_.size()); ++r) {
+      for (int oy = -linear_cells_; oy <= linear_cells_; oy += top_step) {
+        for (int ox = -linear_cells_; ox <= linear_cells_; ox += top_step) {
+          stack.push_back({r, ox, oy, depth - 1, Score(r, depth - 1, ox, oy)});
+        }
+      }
+    }
+    std::sort(stack.begin(), stack.end(),
+              [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
+    while (!stack.empty()) {  // Best on top.
+      const Candidate c = stack.back();
+      stack.pop_back();
+      if (c.score <= best_score) continue;
+      if (c.level == 0) {
+        best_score = c.score;
+        best = c;
+        continue;
+      }
+      const int half = 1 << (c.level - 1);
+      Candidate children[4];
+      int k = 0;
+      for (int dy = 0; dy <= half; dy += half) {
+        for (int dx = 0; dx <= half; dx += half) {
+          const int ox = c.ox + dx, oy = c.oy + dy;
+          const bool outside = ox > linear_cells_ || oy > linear_cells_;
+          children[k++] = {c.rotation, ox, oy, c.level - 1,
+                           outside ? -1 : Score(c.rotation, c.level - 1, ox, oy)};
+        }
+      }
+      std::sort(children, children + 4,
+                [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
+      for (const Candidate& child : children) {
+        if (child.score > best_score) stack.push_back(child);
+      }
+    }
+    return best;
+  }
+
+ private:
+  int Score(int rotation, int level, int ox, int oy) const {
+    int sum = 0;
+    const FastCorrelativeMatcher::Level& l = levels_[level];
+    for (const auto& c : rotations_[rotation].cells) sum += l.at(c.x() + ox, c.y() + oy);
+    return sum;
+  }
+
+  const std::vector<FastCorrelativeMatcher::Level>& levels_;
+  const std::vector<Rotation>& rotations_;
+  int linear_cells_;
+};
+
 MatchResult FastCorrelativeMatcher::Match(const std::vector<Eigen::Vector2f>& hits_in_base,
                                           const Pose2& initial, const FastMatcherOptions& options) const {
   MatchResult result;
@@ -70,6 +150,7 @@ MatchResult FastCorrelativeMatcher::Match(const std::vector<Eigen::Vector2f>& hi
     result.status = MatchStatus::kTooFewPoints;
     return result;
   }
+  // The angular step moves the farthest point by one cell.
   double max_range = 0.0;
   for (const auto& p : hits_in_base) max_range = std::max(max_range, static_cast<double>(p.norm()));
   const double angular_step = std::max(
@@ -77,16 +158,9 @@ MatchResult FastCorrelativeMatcher::Match(const std::vector<Eigen::Vector2f>& hi
       std::acos(std::clamp(1.0 - resolution_ * resolution_ / (2.0 * max_range * max_range), -1.0, 1.0)));
   const int angular_steps = static_cast<int>(std::ceil(options.angular_window_rad / angular_step));
   const int linear_cells = static_cast<int>(std::ceil(options.linear_window_m / resolution_));
-  const int depth = static_cast<int>(levels_.size());
-  const int top_step = 1 << (depth - 1);
   const double n = static_cast<double>(hits_in_base.size());
   const int min_sum = static_cast<int>(std::ceil(options.min_score * 255.0 * n));
 
-  // The scan's cells for each rotation, relative to the initial translation.
-  struct Rotation {
-    double dyaw;
-    std::vector<Eigen::Vector2i> cells;  // In level storage coordinates.
-  };
   std::vector<Rotation> rotations;
   const double inv = 1.0 / resolution_;
   for (int a = -angular_steps; a <= angular_steps; ++a) {
@@ -101,58 +175,7 @@ MatchResult FastCorrelativeMatcher::Match(const std::vector<Eigen::Vector2f>& hi
     }
     rotations.push_back(std::move(r));
   }
-  auto score = [&](const Rotation& r, int level, int ox, int oy) {
-    int sum = 0;
-    const Level& l = levels_[level];
-    for (const auto& c : r.cells) sum += l.at(c.x() + ox, c.y() + oy);
-    return sum;
-  };
-
-  struct Candidate {
-    int rotation, ox, oy, level, score;
-  };
-  int best_score = min_sum - 1;
-  Candidate best{-1, 0, 0, 0, 0};
-  std::vector<Candidate> stack;
-  // Depth-first, children sorted best-first; prune blocks whose bound cannot beat the best.
-  std::vector<Candidate> top;
-  for (int r = 0; r < static_cast<int>(rotations.size()); ++r) {
-    for (int oy = -linear_cells; oy <= linear_cells; oy += top_step) {
-      for (int ox = -linear_cells; ox <= linear_cells; ox += top_step) {
-        top.push_back({r, ox, oy, depth - 1, score(rotations[r], depth - 1, ox, oy)});
-      }
-    }
-  }
-  std::sort(top.begin(), top.end(), [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
-  stack = std::move(top);  // Best on top.
-  while (!stack.empty()) {
-    const Candidate c = stack.back();
-    stack.pop_back();
-    if (c.score <= best_score) continue;
-    if (c.level == 0) {
-      best_score = c.score;
-      best = c;
-      continue;
-    }
-    const int half = 1 << (c.level - 1);
-    Candidate children[4];
-    int k = 0;
-    for (int dy = 0; dy <= half; dy += half) {
-      for (int dx = 0; dx <= half; dx += half) {
-        const int ox = c.ox + dx, oy = c.oy + dy;
-        if (ox > linear_cells || oy > linear_cells) {
-          children[k++] = {c.rotation, ox, oy, c.level - 1, -1};
-          continue;
-        }
-        children[k++] = {c.rotation, ox, oy, c.level - 1, score(rotations[c.rotation], c.level - 1, ox, oy)};
-      }
-    }
-    std::sort(children, children + 4,
-              [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
-    for (const Candidate& child : children) {
-      if (child.score > best_score) stack.push_back(child);
-    }
-  }
+  const Candidate best = BranchAndBoundSearch(*this, rotations, linear_cells).Run(min_sum);
   if (best.rotation < 0) {
     result.status = MatchStatus::kLowScore;
     result.message = "no candidate reached the minimum score";

@@ -34,6 +34,8 @@ class FastCorrelativeMatcher {
   size_t MemoryBytes() const;
 
  private:
+  friend class BranchAndBoundSearch;  // The search over the levels (fast_correlative_matcher.cc).
+
   struct Level {
     int width = 0, height = 0;
     uint8_t outside = 0;                   // Beyond the stored block: the grid's unknown value.

@@ -67,6 +67,77 @@ std::string CoverageOptions::Check() const {
   return "";
 }
 
+namespace {
+
+using TagPair = std::pair<const UsableTag*, const UsableTag*>;
+
+// Each tag with the range at which its cells still span min_pixels_per_cell.
+std::map<int, UsableTag> UsableTags(const tagdb::TagDatabase& database, const CameraModel& camera,
+                                    int cells_across, const CoverageOptions& options,
+                                    CoverageResult* result) {
+  std::map<int, UsableTag> tags;
+  for (const tagdb::TagRecord& t : database.tags) {
+    UsableTag u;
+    u.id = t.id;
+    u.centre = t.map_from_tag.translation();
+    u.normal = t.map_from_tag.linear().col(2);
+    const auto corners = tagdb::TagCornersInTag(t.size_m);
+    for (int k = 0; k < 4; ++k) u.corners_in_map[k] = t.map_from_tag * corners[k];
+    u.range_m = std::min(camera.fx, camera.fy) * (t.size_m / cells_across) / options.min_pixels_per_cell;
+    if (options.max_range_m > 0.0) u.range_m = std::min(u.range_m, options.max_range_m);
+    result->max_range_m = std::max(result->max_range_m, u.range_m);
+    tags[t.id] = u;
+  }
+  return tags;
+}
+
+// Per pair: can both tags be in sight from `at` at all (range, facing, line
+// of sight)? The indices of those that can.
+std::vector<size_t> CandidatePairs(const mapping::OccupancyGrid& map, const std::vector<TagPair>& pairs,
+                                   const Eigen::Vector2d& at) {
+  std::vector<size_t> candidates;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    bool ok = true;
+    for (const UsableTag* t : {pairs[k].first, pairs[k].second}) {
+      const Eigen::Vector2d to_tag = t->centre.head<2>() - at;
+      if (to_tag.norm() > t->range_m + 0.5 || t->normal.head<2>().dot(-to_tag) <= 0.0 ||
+          !LineOfSight(map, at, t->centre.head<2>())) {
+        ok = false;
+        break;
+      }
+    }
+    if (ok) candidates.push_back(k);
+  }
+  return candidates;
+}
+
+// Of options.headings robot headings at `at`, how many see both tags of some
+// pair; pair_used marks the pairs that were.
+int GoodHeadings(const Eigen::Vector2d& at, const std::vector<TagPair>& pairs,
+                 const std::vector<size_t>& candidates, const CameraModel& camera,
+                 const Eigen::Isometry3d& base_from_camera, const CoverageOptions& options,
+                 std::vector<char>* pair_used) {
+  int good_headings = 0;
+  if (candidates.empty()) return 0;
+  for (int h = 0; h < options.headings; ++h) {
+    const Pose2 map_from_base(at.x(), at.y(), 2.0 * kPi * h / options.headings);
+    const Eigen::Isometry3d map_from_camera = map_from_base.ToIsometry3() * base_from_camera;
+    const Eigen::Isometry3d camera_from_map = map_from_camera.inverse();
+    bool any = false;
+    for (size_t k : candidates) {
+      if (SeenFrom(*pairs[k].first, camera_from_map, map_from_camera.translation(), camera, options) &&
+          SeenFrom(*pairs[k].second, camera_from_map, map_from_camera.translation(), camera, options)) {
+        (*pair_used)[k] = 1;
+        any = true;
+      }
+    }
+    good_headings += any ? 1 : 0;
+  }
+  return good_headings;
+}
+
+}  // namespace
+
 CoverageResult ComputeCoverage(const mapping::OccupancyGrid& map, const tagdb::TagDatabase& database,
                                const CameraModel& camera, const Eigen::Isometry3d& base_from_camera,
                                const CoverageOptions& options) {
@@ -83,21 +154,8 @@ CoverageResult ComputeCoverage(const mapping::OccupancyGrid& map, const tagdb::T
   result.width = map.width();
   result.height = map.height();
   result.share.assign(static_cast<size_t>(map.width()) * map.height(), -1.0f);
-
-  std::map<int, UsableTag> tags;
-  for (const tagdb::TagRecord& t : database.tags) {
-    UsableTag u;
-    u.id = t.id;
-    u.centre = t.map_from_tag.translation();
-    u.normal = t.map_from_tag.linear().col(2);
-    const auto corners = tagdb::TagCornersInTag(t.size_m);
-    for (int k = 0; k < 4; ++k) u.corners_in_map[k] = t.map_from_tag * corners[k];
-    u.range_m = std::min(camera.fx, camera.fy) * (t.size_m / cells_across) / options.min_pixels_per_cell;
-    if (options.max_range_m > 0.0) u.range_m = std::min(u.range_m, options.max_range_m);
-    result.max_range_m = std::max(result.max_range_m, u.range_m);
-    tags[t.id] = u;
-  }
-  std::vector<std::pair<const UsableTag*, const UsableTag*>> pairs;
+  std::map<int, UsableTag> tags = UsableTags(database, camera, cells_across, options, &result);
+  std::vector<TagPair> pairs;
   for (const auto& [a, b] : database.pairs) {
     if (!tags.count(a) || !tags.count(b)) {
       result.warnings.push_back("pair " + std::to_string(a) + "-" + std::to_string(b) +
@@ -109,10 +167,9 @@ CoverageResult ComputeCoverage(const mapping::OccupancyGrid& map, const tagdb::T
   }
   if (pairs.empty()) result.warnings.push_back("the database has no pairs: no dual-tag start-up anywhere");
 
-  const double res = map.resolution();
+  // Blocks of cell_stride x cell_stride cells, each scored at its centre.
+  const double cell_area = map.resolution() * map.resolution();
   const int stride = options.cell_stride;
-  const double cell_area = res * res;
-  std::vector<char> visible(tags.size());
   for (int row0 = 0; row0 < map.height(); row0 += stride) {
     for (int col0 = 0; col0 < map.width(); col0 += stride) {
       const int row1 = std::min(row0 + stride, map.height()), col1 = std::min(col0 + stride, map.width());
@@ -123,38 +180,9 @@ CoverageResult ComputeCoverage(const mapping::OccupancyGrid& map, const tagdb::T
       const Eigen::Vector2d at = 0.5 * (map.CenterOf(col0, row0) + map.CenterOf(col1 - 1, row1 - 1));
       const double block_area = free_cells * cell_area;
       result.free_area_m2 += block_area;
-      // Per pair: can both tags be in sight from here at all?
-      std::vector<size_t> candidates;
-      for (size_t k = 0; k < pairs.size(); ++k) {
-        bool ok = true;
-        for (const UsableTag* t : {pairs[k].first, pairs[k].second}) {
-          const Eigen::Vector2d to_tag = t->centre.head<2>() - at;
-          if (to_tag.norm() > t->range_m + 0.5 || t->normal.head<2>().dot(-to_tag) <= 0.0 ||
-              !LineOfSight(map, at, t->centre.head<2>())) {
-            ok = false;
-            break;
-          }
-        }
-        if (ok) candidates.push_back(k);
-      }
-      int good_headings = 0;
       std::vector<char> pair_used(pairs.size(), 0);
-      if (!candidates.empty()) {
-        for (int h = 0; h < options.headings; ++h) {
-          const Pose2 map_from_base(at.x(), at.y(), 2.0 * kPi * h / options.headings);
-          const Eigen::Isometry3d map_from_camera = map_from_base.ToIsometry3() * base_from_camera;
-          const Eigen::Isometry3d camera_from_map = map_from_camera.inverse();
-          bool any = false;
-          for (size_t k : candidates) {
-            if (SeenFrom(*pairs[k].first, camera_from_map, map_from_camera.translation(), camera, options) &&
-                SeenFrom(*pairs[k].second, camera_from_map, map_from_camera.translation(), camera, options)) {
-              pair_used[k] = 1;
-              any = true;
-            }
-          }
-          good_headings += any ? 1 : 0;
-        }
-      }
+      const int good_headings = GoodHeadings(at, pairs, CandidatePairs(map, pairs, at), camera,
+                                             base_from_camera, options, &pair_used);
       const float share = static_cast<float>(good_headings) / static_cast<float>(options.headings);
       for (int r = row0; r < row1; ++r) {
         for (int c = col0; c < col1; ++c) {

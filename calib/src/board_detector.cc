@@ -199,6 +199,23 @@ struct BoardDetector::Impl {
     for (size_t i = 0; i < values.size(); ++i) wrong += (values[i] > threshold) != white[i];
     return wrong;
   }
+
+  // The library's detections of the grid's tags (an id seen twice: neither).
+  std::map<int, tagdb::TagDetection> LibraryTags(const tagdb::GrayImage& image, BoardDetection* out) const;
+  // Library tags that disagree with the prediction from the others, dropped
+  // when they are a minority (with few tags a prediction is poor).
+  void DropDisagreeing(std::map<int, Corners>* known, BoardDetection* out) const;
+  // A tag from a start within a pixel or two, kept if its cells read as the
+  // code it must carry.
+  std::optional<BoardTag> Locate(const tagdb::GrayImage& image, int id, const Corners& start,
+                                 const std::map<int, Corners>& known, double max_shift_cells) const;
+  // Tags the library merged with their corner squares, found again on the
+  // image with its white grown by a pixel.
+  void SeedFromGrownImage(const tagdb::GrayImage& image, std::map<int, Corners>* known,
+                          BoardDetection* out) const;
+  // Rounds of predicting every missing tag from the known ones.
+  void CompleteFromGrid(const tagdb::GrayImage& image, std::map<int, Corners>* known,
+                        BoardDetection* out) const;
 };
 
 BoardDetector::BoardDetector(const AprilGrid& grid, const BoardDetectorOptions& options,
@@ -227,134 +244,149 @@ BoardDetector::BoardDetector(const AprilGrid& grid, const BoardDetectorOptions& 
 
 BoardDetector::~BoardDetector() = default;
 
-BoardDetection BoardDetector::Detect(const tagdb::GrayImage& image) const {
-  const Impl& m = *impl_;
-  BoardDetection out;
+std::map<int, tagdb::TagDetection> BoardDetector::Impl::LibraryTags(const tagdb::GrayImage& image,
+                                                                    BoardDetection* out) const {
   std::map<int, tagdb::TagDetection> library;
   for (const tagdb::TagDetection& d :
-       m.detector->Detect(image.data(), image.width, image.height, image.width)) {
-    if (!m.grid.HasTag(d.id)) {
-      ++out.foreign_tags;
+       detector->Detect(image.data(), image.width, image.height, image.width)) {
+    if (!grid.HasTag(d.id)) {
+      ++out->foreign_tags;
       continue;
     }
     auto it = library.find(d.id);
     if (it == library.end()) {
       library.emplace(d.id, d);
     } else {
-      // An id twice: neither can be trusted.
-      ++out.dropped_library_tags;
+      ++out->dropped_library_tags;
       it->second.decision_margin = -1.0;
     }
   }
+  return library;
+}
+
+void BoardDetector::Impl::DropDisagreeing(std::map<int, Corners>* known, BoardDetection* out) const {
+  std::vector<int> disagreeing;
+  for (const auto& [id, corners] : *known) {
+    const auto predicted = Predict(id, *known);
+    if (!predicted) continue;
+    double offset = 0.0;
+    for (int k = 0; k < 4; ++k) offset = std::max(offset, ((*predicted)[k] - corners[k]).norm());
+    if (offset > options.completion.max_library_offset_px) disagreeing.push_back(id);
+  }
+  if (2 * disagreeing.size() < known->size()) {
+    for (int id : disagreeing) known->erase(id);
+    out->dropped_library_tags += static_cast<int>(disagreeing.size());
+  }
+}
+
+// The X-junctions first (a clipped white defeats the edge profiles), the
+// edges otherwise.
+std::optional<BoardTag> BoardDetector::Impl::Locate(const tagdb::GrayImage& image, int id,
+                                                    const Corners& start, const std::map<int, Corners>& known,
+                                                    double max_shift_cells) const {
+  Corners corners = start;
+  std::array<bool, 4> valid{true, true, true, true};
+  int placed = options.x_junctions ? PlaceOnXJunctions(image, &corners, max_shift_cells, &valid) : 0;
+  // Three junctions and the code read right: the tag is there; the fourth
+  // corner (often the board's outermost, in glare) is left out.
+  constexpr int kMinJunctions = 3;
+  if (placed == kMinJunctions) {
+    // The unplaced corner predicted again with the three placed ones, then
+    // tried once more from there.
+    std::vector<std::pair<int, Eigen::Vector2d>> own;
+    for (int k = 0; k < 4; ++k) {
+      if (valid[k]) own.emplace_back(k, corners[k]);
+    }
+    const auto again_predicted = Predict(id, known, own);
+    for (int k = 0; k < 4; ++k) {
+      if (valid[k] || !again_predicted) continue;
+      corners[k] = (*again_predicted)[k];
+      Corners again = corners;
+      std::array<bool, 4> again_valid{};
+      if (PlaceOnXJunctions(image, &again, max_shift_cells, &again_valid) > 0 && again_valid[k]) {
+        corners[k] = again[k];
+        valid[k] = true;
+        ++placed;
+      }
+    }
+  }
+  if (placed < kMinJunctions) {
+    corners = start;
+    placed = 0;
+    valid = {true, true, true, true};
+    const tagdb::CornerRefinementSummary refined = tagdb::RefineTagCorners(
+        image.data(), image.width, image.height, image.width, camera, refinement, &corners);
+    if (refined.status != tagdb::CornerRefinementStatus::kRefined) return std::nullopt;
+  }
+  double contrast = 0.0;
+  const auto wrong = WrongCells(image, id, corners, &contrast);
+  if (!wrong || *wrong > options.completion.max_wrong_cells) return std::nullopt;
+  tagdb::TagDetection d;
+  d.id = id;
+  d.hamming = *wrong;
+  d.decision_margin = 0.5 * contrast;
+  d.corners_px = corners;
+  d.center_px = 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
+  d.corner_method = tagdb::CornerMethod::kEdges;
+  return BoardTag{d, BoardTagSource::kGrid, placed, valid};
+}
+
+void BoardDetector::Impl::SeedFromGrownImage(const tagdb::GrayImage& image, std::map<int, Corners>* known,
+                                             BoardDetection* out) const {
+  // Those detections are only starts: their edges moved by the growing.
+  const cv::Mat gray(image.height, image.width, CV_8UC1, const_cast<uint8_t*>(image.data()));
+  cv::Mat grown;
+  cv::dilate(gray, grown, cv::Mat::ones(3, 3, CV_8U));
+  for (const tagdb::TagDetection& seed :
+       seed_detector->Detect(grown.data, grown.cols, grown.rows, static_cast<int>(grown.step))) {
+    if (!grid.HasTag(seed.id) || known->count(seed.id) > 0) continue;
+    if (ShortestEdge(seed.corners_px) < refinement.min_edge_px) continue;
+    // Growing the white by one pixel moved each edge one pixel inwards.
+    Corners start = seed.corners_px;
+    for (Eigen::Vector2d& corner : start) {
+      const Eigen::Vector2d out_dir = corner - seed.center_px;
+      corner += std::sqrt(2.0) * out_dir.normalized();
+    }
+    if (const auto tag = Locate(image, seed.id, start, *known, 0.5)) {
+      out->tags.push_back(*tag);
+      known->emplace(seed.id, tag->detection.corners_px);
+    }
+  }
+}
+
+void BoardDetector::Impl::CompleteFromGrid(const tagdb::GrayImage& image, std::map<int, Corners>* known,
+                                           BoardDetection* out) const {
+  for (int round = 0; round < options.completion.rounds; ++round) {
+    std::map<int, Corners> added;
+    for (int id = 0; id < grid.num_tags(); ++id) {
+      if (known->count(id) > 0) continue;
+      const auto predicted = Predict(id, *known);
+      if (!predicted || ShortestEdge(*predicted) < refinement.min_edge_px) continue;
+      if (const auto tag = Locate(image, id, *predicted, *known, 0.5)) {
+        out->tags.push_back(*tag);
+        added.emplace(id, tag->detection.corners_px);
+      }
+    }
+    if (added.empty()) break;
+    known->insert(added.begin(), added.end());
+  }
+}
+
+BoardDetection BoardDetector::Detect(const tagdb::GrayImage& image) const {
+  const Impl& m = *impl_;
+  BoardDetection out;
+  const std::map<int, tagdb::TagDetection> library = m.LibraryTags(image, &out);
   std::map<int, Corners> known;
   for (const auto& [id, d] : library) {
     if (d.decision_margin >= 0.0) known.emplace(id, d.corners_px);
   }
-  // Each library tag against the prediction from the others.
-  if (m.options.completion.enabled) {
-    std::vector<int> disagreeing;
-    for (const auto& [id, corners] : known) {
-      const auto predicted = m.Predict(id, known);
-      if (!predicted) continue;
-      double offset = 0.0;
-      for (int k = 0; k < 4; ++k) offset = std::max(offset, ((*predicted)[k] - corners[k]).norm());
-      if (offset > m.options.completion.max_library_offset_px) disagreeing.push_back(id);
-    }
-    // With few tags a prediction is poor: drop only a minority.
-    if (2 * disagreeing.size() < known.size()) {
-      for (int id : disagreeing) known.erase(id);
-      out.dropped_library_tags += static_cast<int>(disagreeing.size());
-    }
-  }
+  if (m.options.completion.enabled) m.DropDisagreeing(&known, &out);
   for (const auto& [id, corners] : known) {
     out.tags.push_back({library.at(id), BoardTagSource::kLibrary, 0, {true, true, true, true}});
   }
-  // A tag from a start within a pixel or two: the X-junctions first (a
-  // clipped white defeats the edge profiles), the edges otherwise; kept if
-  // its cells read as the code it must carry.
-  auto locate = [&](int id, const Corners& start, double max_shift_cells) -> std::optional<BoardTag> {
-    Corners corners = start;
-    std::array<bool, 4> valid{true, true, true, true};
-    int placed = m.options.x_junctions ? m.PlaceOnXJunctions(image, &corners, max_shift_cells, &valid) : 0;
-    // Three junctions and the code read right: the tag is there; the fourth
-    // corner (often the board's outermost, in glare) is left out.
-    constexpr int kMinJunctions = 3;
-    if (placed == kMinJunctions) {
-      // The unplaced corner predicted again with the three placed ones, then
-      // tried once more from there.
-      std::vector<std::pair<int, Eigen::Vector2d>> own;
-      for (int k = 0; k < 4; ++k) {
-        if (valid[k]) own.emplace_back(k, corners[k]);
-      }
-      const auto again_predicted = m.Predict(id, known, own);
-      for (int k = 0; k < 4; ++k) {
-        if (valid[k] || !again_predicted) continue;
-        corners[k] = (*again_predicted)[k];
-        Corners again = corners;
-        std::array<bool, 4> again_valid{};
-        if (m.PlaceOnXJunctions(image, &again, max_shift_cells, &again_valid) > 0 && again_valid[k]) {
-          corners[k] = again[k];
-          valid[k] = true;
-          ++placed;
-        }
-      }
-    }
-    if (placed < kMinJunctions) {
-      corners = start;
-      placed = 0;
-      valid = {true, true, true, true};
-      const tagdb::CornerRefinementSummary refined = tagdb::RefineTagCorners(
-          image.data(), image.width, image.height, image.width, m.camera, m.refinement, &corners);
-      if (refined.status != tagdb::CornerRefinementStatus::kRefined) return std::nullopt;
-    }
-    double contrast = 0.0;
-    const auto wrong = m.WrongCells(image, id, corners, &contrast);
-    if (!wrong || *wrong > m.options.completion.max_wrong_cells) return std::nullopt;
-    tagdb::TagDetection d;
-    d.id = id;
-    d.hamming = *wrong;
-    d.decision_margin = 0.5 * contrast;
-    d.corners_px = corners;
-    d.center_px = 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
-    d.corner_method = tagdb::CornerMethod::kEdges;
-    return BoardTag{d, BoardTagSource::kGrid, placed, valid};
-  };
   if (m.options.completion.enabled) {
-    // Tags seen at an angle merge with their corner squares into one dark
-    // blob; on an image whose white is grown by a pixel they come apart.
-    // Those detections are only starts: their edges moved by the growing.
-    const cv::Mat gray(image.height, image.width, CV_8UC1, const_cast<uint8_t*>(image.data()));
-    cv::Mat grown;
-    cv::dilate(gray, grown, cv::Mat::ones(3, 3, CV_8U));
-    for (const tagdb::TagDetection& seed :
-         m.seed_detector->Detect(grown.data, grown.cols, grown.rows, static_cast<int>(grown.step))) {
-      if (!m.grid.HasTag(seed.id) || known.count(seed.id) > 0) continue;
-      if (ShortestEdge(seed.corners_px) < m.refinement.min_edge_px) continue;
-      // Growing the white by one pixel moved each edge one pixel inwards.
-      Corners start = seed.corners_px;
-      for (Eigen::Vector2d& corner : start) {
-        const Eigen::Vector2d out_dir = corner - seed.center_px;
-        corner += std::sqrt(2.0) * out_dir.normalized();
-      }
-      if (const auto tag = locate(seed.id, start, 0.5)) {
-        out.tags.push_back(*tag);
-        known.emplace(seed.id, tag->detection.corners_px);
-      }
-    }
-    for (int round = 0; round < m.options.completion.rounds; ++round) {
-      std::map<int, Corners> added;
-      for (int id = 0; id < m.grid.num_tags(); ++id) {
-        if (known.count(id) > 0) continue;
-        const auto predicted = m.Predict(id, known);
-        if (!predicted || ShortestEdge(*predicted) < m.refinement.min_edge_px) continue;
-        if (const auto tag = locate(id, *predicted, 0.5)) {
-          out.tags.push_back(*tag);
-          added.emplace(id, tag->detection.corners_px);
-        }
-      }
-      if (added.empty()) break;
-      known.insert(added.begin(), added.end());
-    }
+    m.SeedFromGrownImage(image, &known, &out);
+    m.CompleteFromGrid(image, &known, &out);
   }
   if (m.options.x_junctions) {
     for (BoardTag& tag : out.tags) {

@@ -259,6 +259,125 @@ Eigen::Vector2d Apply(const Eigen::Matrix3d& h, const Eigen::Vector2d& p) {
   return (h * p.homogeneous()).hnormalized();
 }
 
+// The detection in the fit's frame: pixels relative to the start's centre
+// in cells (so the homography is well conditioned), and its tag-from-pixel
+// homography.
+struct NormalisedStart {
+  std::array<Eigen::Vector2d, 4> corners_in_tag;
+  Eigen::Vector2d centre;
+  double scale = 1.0;  // Pixels per cell.
+  Eigen::Matrix3d tag_from_pixel, pixel_from_tag;
+};
+
+std::optional<NormalisedStart> Normalise(const std::array<Eigen::Vector2d, 4>& start, int border_width) {
+  double mean_edge = 0.0;
+  for (int k = 0; k < 4; ++k) mean_edge += 0.25 * (start[(k + 1) % 4] - start[k]).norm();
+  NormalisedStart n;
+  const double b = 0.5 * border_width;
+  n.corners_in_tag = {{{-b, b}, {b, b}, {b, -b}, {-b, -b}}};
+  n.centre = 0.25 * (start[0] + start[1] + start[2] + start[3]);
+  n.scale = mean_edge / border_width;
+  std::array<Eigen::Vector2d, 4> normalised;
+  for (int k = 0; k < 4; ++k) normalised[k] = (start[k] - n.centre) / n.scale;
+  const auto tag_from_pixel = HomographyFromFour(normalised, n.corners_in_tag);
+  const auto pixel_from_tag = HomographyFromFour(n.corners_in_tag, normalised);
+  if (!tag_from_pixel || !pixel_from_tag) return std::nullopt;
+  n.tag_from_pixel = *tag_from_pixel;
+  n.pixel_from_tag = *pixel_from_tag;
+  return n;
+}
+
+struct PatternSamples {
+  std::vector<Sample> samples;
+  double dark_sum = 0.0, light_sum = 0.0;
+  int dark_count = 0, light_count = 0;
+};
+
+// The pixels whose centres fall inside the pattern, and the dark and light
+// levels of its cells as the start.
+PatternSamples SamplePattern(const uint8_t* gray, int width, int height, int stride, const Pattern& pattern,
+                             int total_width, const NormalisedStart& n, const TemplateFitOptions& options) {
+  const double limit = 0.5 * total_width - kRingUsedCells;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = Eigen::Vector2d::Constant(-1e300);
+  for (const Eigen::Vector2d& c : {Eigen::Vector2d(-limit, -limit), Eigen::Vector2d(limit, -limit),
+                                   Eigen::Vector2d(limit, limit), Eigen::Vector2d(-limit, limit)}) {
+    const Eigen::Vector2d p = Apply(n.pixel_from_tag, c) * n.scale + n.centre;
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const int x0 = std::max(0, static_cast<int>(std::floor(lo.x()))),
+            x1 = std::min(width - 1, static_cast<int>(std::ceil(hi.x())));
+  const int y0 = std::max(0, static_cast<int>(std::floor(lo.y()))),
+            y1 = std::min(height - 1, static_cast<int>(std::ceil(hi.y())));
+  PatternSamples out;
+  // A large tag is sampled on a coarser grid of pixels: its corners are
+  // already over-determined, and the cost grows with the pixels.
+  const double area = static_cast<double>(x1 - x0 + 1) * (y1 - y0 + 1);
+  const int step = std::max(1, static_cast<int>(std::ceil(std::sqrt(area / options.max_pixels))));
+  for (int y = y0; y <= y1; y += step) {
+    for (int x = x0; x <= x1; x += step) {
+      const Eigen::Vector2d p = (Eigen::Vector2d(x, y) - n.centre) / n.scale;
+      const Eigen::Vector2d t = Apply(n.tag_from_pixel, p);
+      if (!(std::abs(t.x()) <= limit && std::abs(t.y()) <= limit)) continue;
+      const double value = gray[static_cast<long>(y) * stride + x];
+      out.samples.push_back({p, value});
+      if (value >= options.clip_dn) continue;  // Not a level.
+      // Cell centres only (a third of a cell from any edge) for the start levels.
+      const double fu = t.x() + 0.5 * total_width, fv = t.y() + 0.5 * total_width;
+      const double cu = fu - std::floor(fu), cv = fv - std::floor(fv);
+      if (cu < 0.33 || cu > 0.67 || cv < 0.33 || cv > 0.67) continue;
+      const int col = std::clamp(static_cast<int>(std::floor(fu)), 0, total_width - 1);
+      const int row = std::clamp(static_cast<int>(std::floor(fv)), 0, total_width - 1);
+      if (pattern.white[row][col] != 0.0) {
+        out.light_sum += value;
+        ++out.light_count;
+      } else {
+        out.dark_sum += value;
+        ++out.dark_count;
+      }
+    }
+  }
+  return out;
+}
+
+// The fit's unknowns: the homography (8), dark and light levels with a
+// linear ramp (4), the blur and the tone curve's exponent.
+struct PatternParameters {
+  std::array<double, 8> g;
+  std::array<double, 4> levels;
+  double blur_px = kStartBlurPx;
+  double gamma = 1.0;
+};
+
+ceres::Solver::Summary SolvePattern(const Pattern& pattern, const std::vector<Sample>& samples, double scale,
+                                    double contrast0, const TemplateFitOptions& options,
+                                    PatternParameters* p) {
+  ceres::Problem problem;
+  problem.AddResidualBlock(
+      new PatternCost(pattern, samples, scale, options.clip_dn, kHuberShareOfContrast * contrast0), nullptr,
+      p->g.data(), p->levels.data(), &p->blur_px, &p->gamma);
+  problem.SetParameterLowerBound(&p->blur_px, 0, kMinBlurPx);
+  if (options.fit_gamma) {
+    problem.SetParameterLowerBound(&p->gamma, 0, kMinGamma);
+    problem.SetParameterUpperBound(&p->gamma, 0, kMaxGamma);
+  } else {
+    problem.SetParameterBlockConstant(&p->gamma);
+  }
+  problem.SetParameterUpperBound(&p->blur_px, 0, options.max_blur_px + 1.0);
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.num_threads = 1;
+  solver_options.logging_type = ceres::SILENT;
+  // The start is a few tenths of a pixel off; a step of 1e-5 in the
+  // normalised homography moves a corner by under 1e-3 px.
+  solver_options.function_tolerance = kFunctionTolerance;
+  solver_options.parameter_tolerance = kParameterTolerance;
+  ceres::Solver::Summary solve;
+  ceres::Solve(solver_options, &problem, &solve);
+  return solve;
+}
+
 }  // namespace
 
 TemplateFitSummary FitTagTemplate(const uint8_t* gray, int width, int height, int stride,
@@ -272,117 +391,33 @@ TemplateFitSummary FitTagTemplate(const uint8_t* gray, int width, int height, in
     return summary;
   }
   const std::array<Eigen::Vector2d, 4> start = *corners_px;
-  double shortest = 1e300, mean_edge = 0.0;
-  for (int k = 0; k < 4; ++k) {
-    const double edge = (start[(k + 1) % 4] - start[k]).norm();
-    shortest = std::min(shortest, edge);
-    mean_edge += 0.25 * edge;
-  }
+  double shortest = 1e300;
+  for (int k = 0; k < 4; ++k) shortest = std::min(shortest, (start[(k + 1) % 4] - start[k]).norm());
   if (!(shortest >= options.min_edge_px)) return summary;  // kOutOfRange.
-
   const Pattern pattern = MakePattern(bitmap, total_width);
-  const double b = 0.5 * border_width;
-  const std::array<Eigen::Vector2d, 4> corners_in_tag{{{-b, b}, {b, b}, {b, -b}, {-b, -b}}};
-  const Eigen::Vector2d centre = 0.25 * (start[0] + start[1] + start[2] + start[3]);
-  const double scale = mean_edge / border_width;  // Pixels per cell.
-  std::array<Eigen::Vector2d, 4> normalised;
-  for (int k = 0; k < 4; ++k) normalised[k] = (start[k] - centre) / scale;
-  const auto tag_from_pixel0 = HomographyFromFour(normalised, corners_in_tag);
-  if (!tag_from_pixel0) {
+  const std::optional<NormalisedStart> n = Normalise(start, border_width);
+  if (!n) {
     summary.status = TemplateFitStatus::kRejected;
     return summary;
   }
-  const auto pixel_from_tag0 = HomographyFromFour(corners_in_tag, normalised);
-  if (!pixel_from_tag0) {
-    summary.status = TemplateFitStatus::kRejected;
-    return summary;
-  }
-
-  // The pixels whose centres fall inside the pattern, and the dark and light
-  // levels of its cells as the start.
-  const double limit = 0.5 * total_width - kRingUsedCells;
-  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = Eigen::Vector2d::Constant(-1e300);
-  for (const Eigen::Vector2d& c : {Eigen::Vector2d(-limit, -limit), Eigen::Vector2d(limit, -limit),
-                                   Eigen::Vector2d(limit, limit), Eigen::Vector2d(-limit, limit)}) {
-    const Eigen::Vector2d p = Apply(*pixel_from_tag0, c) * scale + centre;
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const int x0 = std::max(0, static_cast<int>(std::floor(lo.x()))),
-            x1 = std::min(width - 1, static_cast<int>(std::ceil(hi.x())));
-  const int y0 = std::max(0, static_cast<int>(std::floor(lo.y()))),
-            y1 = std::min(height - 1, static_cast<int>(std::ceil(hi.y())));
-  std::vector<Sample> samples;
-  double dark_sum = 0.0, light_sum = 0.0;
-  int dark_count = 0, light_count = 0;
-  // A large tag is sampled on a coarser grid of pixels: its corners are
-  // already over-determined, and the cost grows with the pixels.
-  const double area = static_cast<double>(x1 - x0 + 1) * (y1 - y0 + 1);
-  const int step = std::max(1, static_cast<int>(std::ceil(std::sqrt(area / options.max_pixels))));
-  for (int y = y0; y <= y1; y += step) {
-    for (int x = x0; x <= x1; x += step) {
-      const Eigen::Vector2d n = (Eigen::Vector2d(x, y) - centre) / scale;
-      const Eigen::Vector2d t = Apply(*tag_from_pixel0, n);
-      if (!(std::abs(t.x()) <= limit && std::abs(t.y()) <= limit)) continue;
-      const double value = gray[static_cast<long>(y) * stride + x];
-      samples.push_back({n, value});
-      if (value >= options.clip_dn) continue;  // Not a level.
-      // Cell centres only (a third of a cell from any edge) for the start levels.
-      const double fu = t.x() + 0.5 * total_width, fv = t.y() + 0.5 * total_width;
-      const double cu = fu - std::floor(fu), cv = fv - std::floor(fv);
-      if (cu < 0.33 || cu > 0.67 || cv < 0.33 || cv > 0.67) continue;
-      const int col = std::clamp(static_cast<int>(std::floor(fu)), 0, total_width - 1);
-      const int row = std::clamp(static_cast<int>(std::floor(fv)), 0, total_width - 1);
-      if (pattern.white[row][col] != 0.0) {
-        light_sum += value;
-        ++light_count;
-      } else {
-        dark_sum += value;
-        ++dark_count;
-      }
-    }
-  }
-  summary.pixels = static_cast<int>(samples.size());
-  if (summary.pixels < kMinPixels || dark_count == 0 || light_count == 0) {
+  const PatternSamples sampled =
+      SamplePattern(gray, width, height, stride, pattern, total_width, *n, options);
+  summary.pixels = static_cast<int>(sampled.samples.size());
+  if (summary.pixels < kMinPixels || sampled.dark_count == 0 || sampled.light_count == 0) {
     summary.status = TemplateFitStatus::kTooFewPixels;
     return summary;
   }
-
-  std::array<double, 8> g;
-  const Eigen::Matrix3d& h = *tag_from_pixel0;
-  g = {h(0, 0), h(0, 1), h(0, 2), h(1, 0), h(1, 1), h(1, 2), h(2, 0), h(2, 1)};
-  std::array<double, 4> levels{dark_sum / dark_count, light_sum / light_count, 0.0, 0.0};
-  double blur_px = kStartBlurPx;
-  double gamma = 1.0;
-  const double contrast0 = levels[1] - levels[0];
+  const Eigen::Matrix3d& h = n->tag_from_pixel;
+  PatternParameters p;
+  p.g = {h(0, 0), h(0, 1), h(0, 2), h(1, 0), h(1, 1), h(1, 2), h(2, 0), h(2, 1)};
+  p.levels = {sampled.dark_sum / sampled.dark_count, sampled.light_sum / sampled.light_count, 0.0, 0.0};
+  const double contrast0 = p.levels[1] - p.levels[0];
   if (!(contrast0 >= options.min_contrast_dn)) {
     summary.status = TemplateFitStatus::kRejected;
     return summary;
   }
-
-  ceres::Problem problem;
-  problem.AddResidualBlock(
-      new PatternCost(pattern, samples, scale, options.clip_dn, kHuberShareOfContrast * contrast0), nullptr,
-      g.data(), levels.data(), &blur_px, &gamma);
-  problem.SetParameterLowerBound(&blur_px, 0, kMinBlurPx);
-  if (options.fit_gamma) {
-    problem.SetParameterLowerBound(&gamma, 0, kMinGamma);
-    problem.SetParameterUpperBound(&gamma, 0, kMaxGamma);
-  } else {
-    problem.SetParameterBlockConstant(&gamma);
-  }
-  problem.SetParameterUpperBound(&blur_px, 0, options.max_blur_px + 1.0);
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.num_threads = 1;
-  solver_options.logging_type = ceres::SILENT;
-  // The start is a few tenths of a pixel off; a step of 1e-5 in the
-  // normalised homography moves a corner by under 1e-3 px.
-  solver_options.function_tolerance = kFunctionTolerance;
-  solver_options.parameter_tolerance = kParameterTolerance;
-  ceres::Solver::Summary solve;
-  ceres::Solve(solver_options, &problem, &solve);
+  const ceres::Solver::Summary solve =
+      SolvePattern(pattern, sampled.samples, n->scale, contrast0, options, &p);
   summary.iterations = static_cast<int>(solve.iterations.size());
   if (!solve.IsSolutionUsable()) {
     summary.status = TemplateFitStatus::kNoConvergence;
@@ -390,29 +425,29 @@ TemplateFitSummary FitTagTemplate(const uint8_t* gray, int width, int height, in
   }
 
   Eigen::Matrix3d tag_from_pixel;
-  tag_from_pixel << g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], 1.0;
+  tag_from_pixel << p.g[0], p.g[1], p.g[2], p.g[3], p.g[4], p.g[5], p.g[6], p.g[7], 1.0;
   const Eigen::Matrix3d pixel_from_tag = tag_from_pixel.inverse();
   std::array<Eigen::Vector2d, 4> fitted;
   for (int k = 0; k < 4; ++k) {
-    fitted[k] = Apply(pixel_from_tag, corners_in_tag[k]) * scale + centre;
+    fitted[k] = Apply(pixel_from_tag, n->corners_in_tag[k]) * n->scale + n->centre;
     summary.max_shift_px = std::max(summary.max_shift_px, (fitted[k] - start[k]).norm());
   }
-  summary.dark_dn = levels[0];
-  summary.light_dn = levels[1];
-  summary.blur_px = blur_px;
-  summary.gamma = gamma;
+  summary.dark_dn = p.levels[0];
+  summary.light_dn = p.levels[1];
+  summary.blur_px = p.blur_px;
+  summary.gamma = p.gamma;
   // Huber keeps the cost from being 0.5 * sum of squares; recompute plainly.
   double sum_sq = 0.0;
-  for (const Sample& sample : samples) {
-    const double r = PixelResidual(pattern, sample, scale, options.clip_dn, g.data(), levels.data(), blur_px,
-                                   gamma, nullptr);
+  for (const Sample& sample : sampled.samples) {
+    const double r = PixelResidual(pattern, sample, n->scale, options.clip_dn, p.g.data(), p.levels.data(),
+                                   p.blur_px, p.gamma, nullptr);
     sum_sq += r * r;
   }
-  summary.rms_dn = std::sqrt(sum_sq / static_cast<double>(samples.size()));
-  const double contrast = levels[1] - levels[0];
+  summary.rms_dn = std::sqrt(sum_sq / static_cast<double>(sampled.samples.size()));
+  const double contrast = p.levels[1] - p.levels[0];
   const bool finite =
-      std::all_of(fitted.begin(), fitted.end(), [](const Eigen::Vector2d& p) { return p.allFinite(); });
-  if (!finite || !(contrast >= options.min_contrast_dn) || !(blur_px <= options.max_blur_px) ||
+      std::all_of(fitted.begin(), fitted.end(), [](const Eigen::Vector2d& q) { return q.allFinite(); });
+  if (!finite || !(contrast >= options.min_contrast_dn) || !(p.blur_px <= options.max_blur_px) ||
       !(summary.rms_dn <= options.max_rms_share * contrast0) ||
       !(summary.max_shift_px <= options.max_shift_px)) {
     summary.status = TemplateFitStatus::kRejected;

@@ -38,7 +38,9 @@ using twintag::testing::TempDir;
 // submap holds only two scans; elsewhere below 0.03 m (next: seed the first
 // submap before matching).
 constexpr double kMaxRelativeErrorM = 0.07;
-constexpr double kMaxAbsoluteErrorM = 0.10;  // Anywhere on the run, map frame aligned at the start.
+// Anywhere on the run, map frame aligned at the start. Measured 0.038 m
+// (factory fast and omni trap fast); the target was 0.10 m.
+constexpr double kMaxAbsoluteErrorM = 0.055;
 // Measured 1.000 / 0.9967 (factory), 1.000 / 0.9970 (trap), 1.000 / 1.000
 // (dropout room);
 // the target is 0.97. Before the free-space policy: 0.60 precision on

@@ -321,12 +321,14 @@ TEST(Survey, SimulatedFactoryRecording) {
   std::printf("factory fast, true trajectory: %zu tags, centre RMS %.1f mm, max %.1f mm, worst normal %.2f deg\n",
               r.database.tags.size(), 1e3 * std::sqrt(sum_sq / r.database.tags.size()), 1e3 * worst,
               worst_normal_deg);
-  constexpr double kNormalTargetDeg = 0.5;  // The survey issue's target.
-  EXPECT_LT(worst_normal_deg, kNormalTargetDeg);
+  // Measured 1.7 mm RMS, 3.6 mm max, 0.22 deg; bounds ~50% above (the survey
+  // issue's targets were 5 mm, 15 mm and 0.5 deg).
+  constexpr double kMaxNormalDeg = 0.33;
+  EXPECT_LT(worst_normal_deg, kMaxNormalDeg);
   const double rms = std::sqrt(sum_sq / r.database.tags.size());
-  constexpr double kRmsTarget = 0.005, kMaxTarget = 0.015;  // The survey issue's targets.
-  EXPECT_LT(rms, kRmsTarget);
-  EXPECT_LT(worst, kMaxTarget);
+  constexpr double kMaxRmsM = 0.0026, kMaxWorstM = 0.0054;
+  EXPECT_LT(rms, kMaxRmsM);
+  EXPECT_LT(worst, kMaxWorstM);
   for (const auto& p : r.database.pairs) {
     EXPECT_NE(std::find(truth.pairs.begin(), truth.pairs.end(), p), truth.pairs.end())
         << p.first << "," << p.second;

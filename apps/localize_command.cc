@@ -81,9 +81,9 @@ int RunLocalize(int argc, char** argv) {
       if (score->ate_rmse_m) {
         std::printf(
             "  truth: ATE rmse %.3f m (max %.3f m), yaw rmse %.2f deg; confidently wrong %.1f s of %.1f s "
-            "tracking\n",
+            "tracking (%.1f s above 0.2 m)\n",
             *score->ate_rmse_m, *score->ate_max_m, *score->yaw_rmse_deg, score->confidently_wrong_s,
-            score->tracking_s);
+            score->tracking_s, score->tracking_error_above_0_2m_s);
         if (!score->kidnaps.empty() && score->ate_rmse_outside_kidnaps_m) {
           std::printf("  truth: ATE rmse outside kidnaps %.3f m\n", *score->ate_rmse_outside_kidnaps_m);
         }

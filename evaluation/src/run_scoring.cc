@@ -36,6 +36,7 @@ void RunScorer::OnScan(double t, double dt, bool tracking, const std::optional<P
   const double error = std::hypot(map_from_base->x - truth->x, map_from_base->y - truth->y);
   score_.tracking_s += dt;
   if (error > kConfidentlyWrongM) score_.confidently_wrong_s += dt;
+  if (error > kStrictWrongM) score_.tracking_error_above_0_2m_s += dt;
   for (KidnapOutcome& k : score_.kidnaps) {
     if (!k.recovered_t && t >= k.t_end && error < kRecoveredM) k.recovered_t = t;
   }

@@ -84,6 +84,7 @@ nlohmann::json ScoreJson(const evaluation::RunScore& s) {
   t["yaw_rmse_deg"] = Optional(s.yaw_rmse_deg);
   t["tracking_s"] = s.tracking_s;
   t["confidently_wrong_s"] = s.confidently_wrong_s;
+  t["tracking_error_above_0_2m_s"] = s.tracking_error_above_0_2m_s;
   nlohmann::json kidnaps = nlohmann::json::array();
   for (const evaluation::KidnapOutcome& k : s.kidnaps) {
     kidnaps.push_back({{"t_start", k.t_start},
@@ -106,6 +107,7 @@ evaluation::RunScore ScoreFromJson(const nlohmann::json& t) {
   s.yaw_rmse_deg = OptionalNumber(t, "yaw_rmse_deg");
   s.tracking_s = t.value("tracking_s", 0.0);
   s.confidently_wrong_s = t.value("confidently_wrong_s", 0.0);
+  s.tracking_error_above_0_2m_s = t.value("tracking_error_above_0_2m_s", 0.0);
   if (t.contains("kidnaps")) {
     for (const nlohmann::json& k : t.at("kidnaps")) {
       s.kidnaps.push_back({k.at("t_start").get<double>(), k.at("t_end").get<double>(),

@@ -34,6 +34,7 @@ TEST(RunScorer, ScoresTheFirstFixTrackingTimeAndConfidentlyWrongTime) {
   EXPECT_NEAR(*score.first_fix_error_deg, 0.01 * 180.0 / M_PI, 1e-9);
   EXPECT_NEAR(score.tracking_s, 5.0, kTolerance);
   EXPECT_NEAR(score.confidently_wrong_s, 1.5, kTolerance);
+  EXPECT_NEAR(score.tracking_error_above_0_2m_s, 1.5, kTolerance);
   EXPECT_NEAR(*score.ate_max_m, 0.6, kTolerance);
   EXPECT_NEAR(*score.ate_rmse_m, std::sqrt(3 * 0.36 / 10), kTolerance);
 }

@@ -61,12 +61,14 @@ constexpr double kRecoveryMaxS = 1.0;
 constexpr double kConfidentlyWrongMaxS = 1.0;
 // The kidnap world's main run, about 1.5x what it measures (printed): first
 // fix 2.8 mm / 0.011 deg, ATE 2.5 mm, lost 0.20 s after the pick-up,
-// confidently wrong 0.24 s (the carry before the kidnap shows).
+// confidently wrong 0.24 s (the carry before the kidnap shows), tracking with
+// an error above 0.2 m the same 0.24 s.
 constexpr double kMeasuredFirstFixMaxM = 0.0045;
 constexpr double kMeasuredFirstFixMaxDeg = 0.017;
 constexpr double kMeasuredAteMaxM = 0.004;
 constexpr double kMeasuredLostAfterS = 0.3;
 constexpr double kMeasuredConfidentlyWrongMaxS = 0.36;
+constexpr double kMeasuredAbove02MaxS = 0.36;
 
 class LocalizeJob : public ::testing::Test {
  protected:
@@ -113,15 +115,18 @@ TEST_F(LocalizeJob, TagStartUpTracksAndRecoversFromAKidnap) {
   const KidnapOutcome& k = s.score->kidnaps[0];
   std::printf(
       "first fix %.1f mm, %.3f deg; ATE outside the kidnap %.1f mm; lost %.2f s after the pick-up, "
-      "recovered %.2f s after the next fix; confidently wrong %.2f s\n",
+      "recovered %.2f s after the next fix; confidently wrong %.2f s, tracking above 0.2 m %.2f s\n",
       1000 * *s.score->first_fix_error_m, *s.score->first_fix_error_deg,
       1000 * *s.score->ate_rmse_outside_kidnaps_m, k.detected_t ? *k.detected_t - k.t_start : -1.0,
-      k.recovered_t && k.next_fix_t ? *k.recovered_t - *k.next_fix_t : -1.0, s.score->confidently_wrong_s);
+      k.recovered_t && k.next_fix_t ? *k.recovered_t - *k.next_fix_t : -1.0, s.score->confidently_wrong_s,
+      s.score->tracking_error_above_0_2m_s);
   ASSERT_TRUE(k.detected_t.has_value());
   EXPECT_LT(*k.detected_t - k.t_start, kMeasuredLostAfterS);
   ASSERT_TRUE(k.next_fix_t && k.recovered_t);
   EXPECT_LT(*k.recovered_t - *k.next_fix_t, kRecoveryMaxS);
   EXPECT_LT(s.score->confidently_wrong_s, kMeasuredConfidentlyWrongMaxS);
+  EXPECT_LT(s.score->tracking_error_above_0_2m_s, kMeasuredAbove02MaxS);
+  EXPECT_GE(s.score->tracking_error_above_0_2m_s, s.score->confidently_wrong_s);
   EXPECT_LE(s.counts.peak_particles, 2000);
   for (const char* f : {"poses.tum", "diagnostics.csv", "tag_fixes.csv", "summary.json"}) {
     EXPECT_TRUE(fs::exists(run_dir_ / (std::string("run/") + f))) << f;

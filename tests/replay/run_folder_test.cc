@@ -56,6 +56,7 @@ void WriteSmallRun(const std::string& dir) {
   evaluation::RunScore score;
   score.ate_rmse_m = 0.012;
   score.tracking_s = 3.5;
+  score.tracking_error_above_0_2m_s = 0.25;
   score.kidnaps.push_back({2.0, 3.0, 2.4, std::nullopt, 3.7});
   summary.score = score;
   summary.warnings = {"a warning"};
@@ -89,6 +90,7 @@ TEST(RunFolder, ReadsBackWhatItsWritersWrote) {
   EXPECT_EQ(s.scoring, evaluation::ScoringStatus::kScored);
   ASSERT_TRUE(s.score);
   EXPECT_DOUBLE_EQ(*s.score->ate_rmse_m, 0.012);
+  EXPECT_DOUBLE_EQ(s.score->tracking_error_above_0_2m_s, 0.25);
   ASSERT_EQ(s.score->kidnaps.size(), 1u);
   EXPECT_DOUBLE_EQ(*s.score->kidnaps[0].detected_t, 2.4);
   EXPECT_FALSE(s.score->kidnaps[0].next_fix_t);

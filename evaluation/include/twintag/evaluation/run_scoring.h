@@ -42,6 +42,9 @@ struct RunScore {
   std::optional<double> ate_rmse_outside_kidnaps_m;  // From each pick-up until recovered.
   std::optional<double> yaw_rmse_deg;
   double confidently_wrong_s = 0.0;  // State tracking, error > kConfidentlyWrongM.
+  // The stricter honesty figure: state tracking, error > kStrictWrongM (what
+  // a navigation stack would already act wrongly on).
+  double tracking_error_above_0_2m_s = 0.0;
   double tracking_s = 0.0;
   std::vector<KidnapOutcome> kidnaps;
 };
@@ -50,6 +53,7 @@ class RunScorer {
  public:
   static constexpr double kConfidentlyWrongM = 0.5;
   static constexpr double kRecoveredM = 0.2;
+  static constexpr double kStrictWrongM = 0.2;
 
   RunScorer(std::vector<TimedPose2> truth, const std::vector<KidnapInterval>& kidnaps);
 

@@ -423,9 +423,9 @@ std::string FiguresTable(const Inputs& in) {
   row("ATE rmse / max", OrDash(score.ate_rmse_m, "%.3f m") + " / " + OrDash(score.ate_max_m, "%.3f m"));
   row("yaw rmse", OrDash(score.yaw_rmse_deg, "%.2f deg"));
   if (!in.truth.empty())
-    row("confidently wrong",
-        Format("%.1f s", score.confidently_wrong_s) + Format(" of %.1f s tracking", score.tracking_s) +
-            Format(" (%.1f s above 0.2 m)", score.tracking_error_above_0_2m_s));
+    row("confidently wrong", Format("%.1f s", score.confidently_wrong_s) +
+                                 Format(" of %.1f s tracking", score.tracking_s) +
+                                 Format(" (%.1f s above 0.2 m)", score.tracking_error_above_0_2m_s));
   row("lost events", std::to_string(f.lost_events));
   row("re-localizations", std::to_string(f.relocalizations));
   row("tag fixes ok", std::to_string(f.fixes_ok) + " (" + std::to_string(f.detections) + " detections in " +

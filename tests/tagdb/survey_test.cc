@@ -17,7 +17,6 @@
 namespace twintag::tagdb {
 namespace {
 
-
 CameraModel C920() {
   CameraModel c;
   c.width = 1280;
@@ -76,7 +75,8 @@ TEST(BundleAdjustment, GradientCheckOfTheCornerCost) {
   const Eigen::Isometry3d tag = WallTag(3.0, 0.2, 0.6);
   std::mt19937_64 rng(1);
   const CornerObservation o = Observe(0, tag, MapFromCamera(0.5, 0.0, 0.1), camera, 0.5, &rng);
-  std::unique_ptr<ceres::CostFunction> cost(CreateCornerCostForTest(o, Perturb(tag, 0.02, 0.03), 0.16, camera));
+  std::unique_ptr<ceres::CostFunction> cost(
+      CreateCornerCostForTest(o, Perturb(tag, 0.02, 0.03), 0.16, camera));
   const double delta[6] = {0.001, -0.002, 0.003, 0.01, -0.02, 0.005};
   const double* parameters[] = {delta};
   ceres::NumericDiffOptions numeric;
@@ -100,13 +100,16 @@ TEST(BundleAdjustment, FacePriorTightensTheNormalsOfAFlatFaceOnly) {
   constexpr double kNoisePx = 0.3;
   for (const double step_m : {0.0, 0.03}) {
     std::mt19937_64 rng(21);
-    std::map<int, Eigen::Isometry3d> truth = {{0, WallTag(5.0, -0.3, 0.6)}, {1, WallTag(5.0 + step_m, 0.3, 0.6)}};
+    std::map<int, Eigen::Isometry3d> truth = {{0, WallTag(5.0, -0.3, 0.6)},
+                                              {1, WallTag(5.0 + step_m, 0.3, 0.6)}};
     std::vector<CornerObservation> observations;
     for (int v = 0; v < 12; ++v) {
       // Flat: one side only. Step: views from -1.5 to +1.5 m across the face.
       const double y = step_m == 0.0 ? -0.5 + 0.02 * v : -1.5 + 0.27 * v;
-      const Eigen::Isometry3d camera_pose = MapFromCamera(2.0 + 0.1 * v, y, std::atan2(-y, 5.0 - 2.0 - 0.1 * v));
-      for (const auto& [id, pose] : truth) observations.push_back(Observe(id, pose, camera_pose, camera, kNoisePx, &rng));
+      const Eigen::Isometry3d camera_pose =
+          MapFromCamera(2.0 + 0.1 * v, y, std::atan2(-y, 5.0 - 2.0 - 0.1 * v));
+      for (const auto& [id, pose] : truth)
+        observations.push_back(Observe(id, pose, camera_pose, camera, kNoisePx, &rng));
     }
     std::map<int, Eigen::Isometry3d> initial;
     std::map<int, double> sizes;
@@ -129,8 +132,9 @@ TEST(BundleAdjustment, FacePriorTightensTheNormalsOfAFlatFaceOnly) {
     const FaceAdjustmentSummary faces = AdjustFaces(observations, {{0, 1}}, camera, {}, {}, &s);
     EXPECT_EQ(faces.faces, 1);
     const double joint = normal_error_deg(s);
-    std::printf("step %.2f m: worst normal error alone %.3f deg, with the face prior %.3f deg (%d of %d kept)\n",
-                step_m, alone, joint, faces.faces_adjusted, faces.faces);
+    std::printf(
+        "step %.2f m: worst normal error alone %.3f deg, with the face prior %.3f deg (%d of %d kept)\n",
+        step_m, alone, joint, faces.faces_adjusted, faces.faces);
     if (step_m == 0.0) {
       EXPECT_EQ(faces.faces_adjusted, 1);
       EXPECT_LT(joint, 0.25 * alone);
@@ -209,10 +213,11 @@ TEST(BundleAdjustment, RefinesAWrongCameraMounting) {
   const CameraRefinementSummary refined = RefineCameras(observations, nominal, camera, bundle, options, &s);
   ASSERT_TRUE(refined.ran) << refined.message;
   const Eigen::Vector3d mount_error = refined.base_from_camera.translation() - actual.translation();
-  std::printf("%zu detections: worst tag error %.1f mm before, %.1f mm after; mounting error (%.1f, %.1f, %.1f) mm; "
-              "RMS %.3f -> %.3f px\n",
-              observations.size(), 1e3 * before, 1e3 * worst_error(), 1e3 * mount_error.x(), 1e3 * mount_error.y(),
-              1e3 * mount_error.z(), refined.rms_before_px, refined.rms_after_px);
+  std::printf(
+      "%zu detections: worst tag error %.1f mm before, %.1f mm after; mounting error (%.1f, %.1f, %.1f) mm; "
+      "RMS %.3f -> %.3f px\n",
+      observations.size(), 1e3 * before, 1e3 * worst_error(), 1e3 * mount_error.x(), 1e3 * mount_error.y(),
+      1e3 * mount_error.z(), refined.rms_before_px, refined.rms_after_px);
   constexpr double kMountTolerance = 0.003;  // m, in the floor plane.
   EXPECT_LT(mount_error.head<2>().norm(), kMountTolerance);
   EXPECT_LT(worst_error(), 0.3 * before);
@@ -318,9 +323,10 @@ TEST(Survey, SimulatedFactoryRecording) {
     worst_normal_deg = std::max(worst_normal_deg, std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / kPi);
     EXPECT_TRUE(t.covariance.has_value());
   }
-  std::printf("factory fast, true trajectory: %zu tags, centre RMS %.1f mm, max %.1f mm, worst normal %.2f deg\n",
-              r.database.tags.size(), 1e3 * std::sqrt(sum_sq / r.database.tags.size()), 1e3 * worst,
-              worst_normal_deg);
+  std::printf(
+      "factory fast, true trajectory: %zu tags, centre RMS %.1f mm, max %.1f mm, worst normal %.2f deg\n",
+      r.database.tags.size(), 1e3 * std::sqrt(sum_sq / r.database.tags.size()), 1e3 * worst,
+      worst_normal_deg);
   // Measured 1.7 mm RMS, 3.6 mm max, 0.22 deg; bounds ~50% above (the survey
   // issue's targets were 5 mm, 15 mm and 0.5 deg).
   constexpr double kMaxNormalDeg = 0.33;

@@ -50,24 +50,21 @@ class ScoringObserver : public ReplayObserver {
  public:
   explicit ScoringObserver(evaluation::RunScorer* scorer) : scorer_(scorer) {}
 
-  void OnScan(const ScanStep& step, const localization::Localizer& localizer) override {
-    using localization::LocalizerState;
-    const LocalizerState state = localizer.state();
-    if (state == LocalizerState::kTracking && step.before == LocalizerState::kUninitialized &&
-        localizer.init_source() != localization::InitSource::kTags) {
-      scorer_->OnInitialized(step.t, localizer.estimate());
-    }
+  void OnScan(const ScanStep& step, const localization::Localizer& /*localizer*/) override {
+    const localization::ScanOutput& out = *step.output;
+    if (step.StartedWithoutTags()) scorer_->OnInitialized(step.t, out.map_from_base);
     std::optional<Pose2> pose;
-    if (localizer.has_estimate() && state != LocalizerState::kUninitialized) pose = localizer.estimate();
-    scorer_->OnScan(step.t, step.dt, state == LocalizerState::kTracking, pose, step.output->scan.became_lost);
+    if (out.has_pose) pose = out.map_from_base;
+    scorer_->OnScan(step.t, step.dt, out.state == localization::LocalizerState::kTracking, pose,
+                    out.scan.became_lost);
   }
 
-  void OnImage(const ImageStep& step, const localization::Localizer& localizer) override {
+  void OnImage(const ImageStep& step, const localization::Localizer& /*localizer*/) override {
     if (!step.output) return;
     const localization::TagSightingResult& r = step.output->sighting;
     if (r.fix.method == localization::TagFixMethod::kNone) return;
     if (r.decision == localization::TagDecision::kInitialized)
-      scorer_->OnInitialized(step.last_scan_t, localizer.estimate());
+      scorer_->OnInitialized(step.last_scan_t, step.output->map_from_base);
     scorer_->OnTagFix(step.image->t, r.fix.ok(), r.decision == localization::TagDecision::kRelocalized);
   }
 

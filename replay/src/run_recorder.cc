@@ -6,7 +6,6 @@
 namespace twintag::replay {
 
 namespace fs = std::filesystem;
-using localization::InitSource;
 using localization::LocalizerState;
 using localization::TagDecision;
 
@@ -44,9 +43,7 @@ void RunRecorder::OnScan(const ScanStep& step, const localization::Localizer& lo
   }
   if (at_time) Snapshot(SnapshotName(-1, step.index), step.t, localizer);
   if (r.became_lost) ++counts_.lost_events;
-  const LocalizerState state = localizer.state();
-  if (state == LocalizerState::kTracking && step.before == LocalizerState::kUninitialized &&
-      localizer.init_source() != InitSource::kTags) {
+  if (step.StartedWithoutTags()) {
     ++counts_.initializations;
     Started(step.t);
   }
@@ -54,8 +51,8 @@ void RunRecorder::OnScan(const ScanStep& step, const localization::Localizer& lo
 
   DiagnosticsRow row;
   row.t = step.t;
-  row.state = state;
-  row.init_source = localizer.init_source();
+  row.state = step.output->state;
+  row.init_source = step.output->init_source;
   if (localizer.has_estimate()) {
     const localization::ParticleSpread& spread = localizer.spread();
     row.particles = static_cast<int>(localizer.particle_count());
@@ -64,8 +61,7 @@ void RunRecorder::OnScan(const ScanStep& step, const localization::Localizer& lo
     row.var_yaw = spread.var_yaw;
   }
   diagnostics_.push_back(row);
-  if (localizer.has_estimate() && state != LocalizerState::kUninitialized)
-    poses_.push_back({step.t, localizer.estimate()});
+  if (step.output->has_pose) poses_.push_back({step.t, step.output->map_from_base});
 }
 
 void RunRecorder::OnImage(const ImageStep& step, const localization::Localizer& /*localizer*/) {

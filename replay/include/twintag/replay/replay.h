@@ -44,7 +44,15 @@ struct ScanStep {
   double t = 0.0;
   double dt = 0.0;  // Until the next scan (the last: since the previous one).
   localization::LocalizerState before = localization::LocalizerState::kUninitialized;
-  const localization::ScanOutput* output = nullptr;
+  const localization::ScanOutput* output = nullptr;  // State, pose and result after the scan.
+
+  // This scan started tracking from a given pose or a converged global cloud
+  // (a start from tags is an image step's kInitialized decision).
+  bool StartedWithoutTags() const {
+    return before == localization::LocalizerState::kUninitialized &&
+           output->state == localization::LocalizerState::kTracking &&
+           output->init_source != localization::InitSource::kTags;
+  }
 };
 
 struct ImageStep {

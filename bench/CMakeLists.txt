@@ -24,3 +24,8 @@ endif()
 # through its ConstraintInjector (the study lives here, not in the library).
 add_executable(wrong_closures_study src/wrong_closures_study.cc src/wrong_closures.cc)
 target_link_libraries(wrong_closures_study PRIVATE twintag::mapping twintag_warnings)
+
+# bench/tag-model: the tag measurement model against rendered views of a tag
+# pair (the views are shared with tests/localization/measurement_model_test).
+add_executable(tag_model_study src/tag_model_study.cc src/tag_pair_views.cc)
+target_link_libraries(tag_model_study PRIVATE twintag::localization twintag::sim twintag::tagdb twintag_warnings)

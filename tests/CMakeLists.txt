@@ -77,8 +77,10 @@ twintag_add_test(live_test
 
 twintag_add_test(localization_e2e_test
   SRCS replay/localize_job_test.cc replay/run_folder_test.cc qa/validation_test.cc
-       localization/measurement_model_test.cc
+       localization/measurement_model_test.cc ${PROJECT_SOURCE_DIR}/bench/src/tag_pair_views.cc
   LINK twintag::replay twintag::qa twintag::localization twintag::sim twintag::tagdb opencv_core opencv_imgcodecs)
+# The tag model's rendered pair views live on the bench side (bench/tag-model).
+target_include_directories(localization_e2e_test PRIVATE ${PROJECT_SOURCE_DIR}/bench/src)
 
 twintag_add_test(survey_test
   SRCS tagdb/survey_test.cc

@@ -163,8 +163,8 @@ const std::map<int, TagFrame>& Frames() {
       cv::Mat gray = cv::imread(dataset.PathOf(image.file), cv::IMREAD_GRAYSCALE);
       const auto detections = detector.Detect(gray.data, gray.cols, gray.rows, static_cast<int>(gray.step));
       if (detections.size() != 2) continue;
-      const auto o =
-          MeasureTags(detections, *dataset.camera, dataset.info.camera->base_from_camera, database, 0.16, {});
+      const auto o = MeasureTags(detections, *dataset.camera, dataset.info.camera->base_from_camera, database,
+                                 0.16, {}, YawRateAt(dataset.odometry, image.t));
       if (o.size() != 2) continue;
       for (const int distance : {2, 5}) {
         if (!out.count(distance) && std::abs(o[0].distance_m - distance) < 0.2) {
@@ -197,7 +197,7 @@ void BM_TagDetectAndDualFix(benchmark::State& state) {
     const auto detections =
         detector.Detect(f.gray.data, f.gray.cols, f.gray.rows, static_cast<int>(f.gray.step));
     const auto observations = MeasureTags(detections, *f.dataset.camera,
-                                          f.dataset.info.camera->base_from_camera, f.database, 0.16, {});
+                                          f.dataset.info.camera->base_from_camera, f.database, 0.16, {}, 0.0);
     const TagFix fix = BestTagFix(observations, f.database, {});
     benchmark::DoNotOptimize(fix);
     if (!fix.ok()) state.SkipWithError("no dual-tag fix");

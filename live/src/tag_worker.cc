@@ -97,7 +97,7 @@ void TagWorker::Run() {
     batch.t = frame.t;
     batch.detections = static_cast<int>(found.size());
     batch.observations = localization::MeasureTags(found, frame.camera, frame.base_from_camera, *database_,
-                                                   default_size_m_, model_);
+                                                   default_size_m_, model_, frame.yaw_rate_radps);
     batch.detect_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     std::lock_guard<std::mutex> lock(mutex_);

@@ -1,6 +1,8 @@
 #include "twintag/localization/tag_fix.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <sstream>
@@ -69,13 +71,12 @@ std::vector<KnownTag> Known(const std::vector<TagObservation>& observations,
   return out;
 }
 
-// Weighted Gauss-Newton over (x, y, yaw) from `start`; returns the covariance.
-Eigen::Matrix3d RefineRigidFit(const std::vector<KnownTag>& tags, Pose2* pose) {
-  Eigen::Matrix3d h = Eigen::Matrix3d::Identity();
+// Weighted Gauss-Newton over (x, y, yaw), in place from `pose`.
+void RefineRigidFit(const std::vector<KnownTag>& tags, Pose2* pose) {
   for (int iteration = 0; iteration < 6; ++iteration) {
     const Eigen::Matrix2d r = Rot(pose->yaw);
     const Eigen::Matrix2d dr = r * (Eigen::Matrix2d() << 0, -1, 1, 0).finished();
-    h.setZero();
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     for (const KnownTag& k : tags) {
       const Eigen::Vector2d residual = r * k.in_base + pose->translation() - k.in_map;
@@ -91,24 +92,50 @@ Eigen::Matrix3d RefineRigidFit(const std::vector<KnownTag>& tags, Pose2* pose) {
     *pose = Pose2(pose->x + step.x(), pose->y + step.y(), NormalizeAngle(pose->yaw + step.z()));
     if (step.norm() < 1e-12) break;
   }
-  return h.inverse();
+}
+
+// A fit's covariance by sigma points, not by its Jacobian: seen from far
+// away, a small yaw error swings the robot through an arc whose bow (lever
+// arm times yaw error squared) exceeds the tags' lateral precision, and a
+// first-order covariance claims that bow impossible (mean NEES 10-40 at
+// 6-9 m on rendered dual fixes, bench/tag-model). Each tag's position in
+// base_link and in the map is moved along its covariance's axes, the fit
+// solved again; the spread is taken about the estimate, so the bow counts.
+Eigen::Matrix3d SigmaPointCovariance(const std::vector<KnownTag>& tags, const Pose2& estimate,
+                                     const std::function<Pose2(const std::vector<KnownTag>&)>& solve) {
+  struct Offset {
+    size_t tag;
+    bool in_map;
+    Eigen::Vector2d step;
+  };
+  std::vector<Offset> offsets;
+  for (size_t i = 0; i < tags.size(); ++i) {
+    for (const bool in_map : {false, true}) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(in_map ? tags[i].map_cov : tags[i].base_cov);
+      for (int k = 0; k < 2; ++k) {
+        if (eigen.eigenvalues()[k] > 0.0)
+          offsets.push_back({i, in_map, std::sqrt(eigen.eigenvalues()[k]) * eigen.eigenvectors().col(k)});
+      }
+    }
+  }
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  if (offsets.empty()) return covariance;
+  const double spread_sq = static_cast<double>(offsets.size());
+  std::vector<KnownTag> moved = tags;
+  for (const Offset& o : offsets) {
+    for (const double sign : {-1.0, 1.0}) {
+      Eigen::Vector2d& point = o.in_map ? moved[o.tag].in_map : moved[o.tag].in_base;
+      const Eigen::Vector2d original = point;
+      point += sign * std::sqrt(spread_sq) * o.step;
+      const Eigen::Vector3d d = PoseDelta(solve(moved), estimate);
+      covariance += d * d.transpose();
+      point = original;
+    }
+  }
+  return covariance / (2.0 * spread_sq);
 }
 
 }  // namespace
-
-Eigen::Matrix3d TagMeasurementModel::PositionCovarianceInCamera(const Eigen::Vector3d& tag_in_camera,
-                                                                double focal_px, double size_m) const {
-  const double d = tag_in_camera.norm();
-  const Eigen::Vector3d u = tag_in_camera / std::max(d, 1e-9);
-  const double lateral = std::max(min_position_sigma_m, d * corner_sigma_px / focal_px);
-  const double depth = std::max(min_position_sigma_m, d * d * corner_sigma_px / (focal_px * size_m));
-  const Eigen::Matrix3d along = u * u.transpose();
-  return lateral * lateral * (Eigen::Matrix3d::Identity() - along) + depth * depth * along;
-}
-
-double TagMeasurementModel::RotationSigma(double distance_m, double focal_px, double size_m) const {
-  return 2.0 * corner_sigma_px * distance_m / (focal_px * size_m);
-}
 
 std::string TagFixOptions::Check() const {
   if (!(min_baseline_m > 0.0)) return "min_baseline_m must be > 0";
@@ -217,26 +244,9 @@ TagFix DualTagFix(const TagObservation& a, const TagObservation& b, const tagdb:
   const double sin_angle = std::abs(dir.x() * ray.y() - dir.y() * ray.x()) / std::max(ray.norm(), 1e-9);
   const bool collinear = sin_angle < std::sin(RadFromDeg(options.min_view_angle_deg));
   fix.map_from_base = DualClosedForm(k1.in_base, k2.in_base, k1.in_map, k2.in_map);
-  // First-order propagation through the closed form (central differences).
-  Eigen::Matrix<double, 8, 1> inputs;
-  inputs << k1.in_base, k2.in_base, k1.in_map, k2.in_map;
-  Eigen::Matrix<double, 8, 8> input_cov = Eigen::Matrix<double, 8, 8>::Zero();
-  input_cov.block<2, 2>(0, 0) = k1.base_cov;
-  input_cov.block<2, 2>(2, 2) = k2.base_cov;
-  input_cov.block<2, 2>(4, 4) = k1.map_cov;
-  input_cov.block<2, 2>(6, 6) = k2.map_cov;
-  Eigen::Matrix<double, 3, 8> j;
-  for (int i = 0; i < 8; ++i) {
-    Eigen::Matrix<double, 8, 1> plus = inputs, minus = inputs;
-    plus[i] += 1e-6;
-    minus[i] -= 1e-6;
-    const Pose2 p =
-        DualClosedForm(plus.segment<2>(0), plus.segment<2>(2), plus.segment<2>(4), plus.segment<2>(6));
-    const Pose2 m =
-        DualClosedForm(minus.segment<2>(0), minus.segment<2>(2), minus.segment<2>(4), minus.segment<2>(6));
-    j.col(i) = PoseDelta(p, m) / 2e-6;
-  }
-  fix.covariance = j * input_cov * j.transpose();
+  fix.covariance = SigmaPointCovariance({k1, k2}, fix.map_from_base, [](const std::vector<KnownTag>& t) {
+    return DualClosedForm(t[0].in_base, t[1].in_base, t[0].in_map, t[1].in_map);
+  });
   if (collinear) {
     why << "tags " << a.id << " and " << b.id << " are nearly in line with the camera ("
         << DegFromRad(std::asin(sin_angle)) << " deg < " << options.min_view_angle_deg << " deg)";
@@ -317,7 +327,12 @@ TagFix MultiTagFix(const std::vector<TagObservation>& observations, const tagdb:
   }
   Pose2 pose = DualClosedForm(inliers.front().in_base, inliers.back().in_base, inliers.front().in_map,
                               inliers.back().in_map);
-  fix.covariance = RefineRigidFit(inliers, &pose);
+  RefineRigidFit(inliers, &pose);
+  fix.covariance = SigmaPointCovariance(inliers, pose, [&pose](const std::vector<KnownTag>& t) {
+    Pose2 moved = pose;
+    RefineRigidFit(t, &moved);
+    return moved;
+  });
   fix.map_from_base = pose;
   fix.status = TagFixStatus::kOk;
   if (!fix.tags_rejected.empty()) fix.reason = "outliers rejected: " + Join(fix.tags_rejected);

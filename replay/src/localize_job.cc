@@ -38,9 +38,9 @@ std::vector<ImageTags> MeasureAllImages(const Dataset& dataset, const tagdb::Tag
   for (size_t i = 0; i < found.size(); ++i) {
     out[i].readable = found[i].readable;
     out[i].detections = static_cast<int>(found[i].detections.size());
-    out[i].observations =
-        MeasureTags(found[i].detections, *dataset.camera, dataset.info.camera->base_from_camera, database,
-                    default_size, options.measurement);
+    out[i].observations = MeasureTags(
+        found[i].detections, *dataset.camera, dataset.info.camera->base_from_camera, database, default_size,
+        options.measurement, localization::YawRateAt(dataset.odometry, dataset.images[i].t));
   }
   return out;
 }

@@ -386,6 +386,22 @@ void LocalizerNode::OnCompressedImage(const sensor_msgs::CompressedImageConstPtr
   SubmitImage(message->header, gray);
 }
 
+// The base's turn rate over the 0.1 s before an image (its motion blur
+// widens the tag model's errors); 0 when tf cannot say yet.
+double LocalizerNode::YawRateBefore(const ros::Time& stamp) const {
+  const ros::Duration window(0.1);
+  if (stamp.toSec() <= window.toSec()) return 0.0;
+  try {
+    const Pose2 at = Pose2::FromIsometry3(IsometryFromMsg(
+        tf_buffer_.lookupTransform(config_.odom_frame_id, config_.base_frame_id, stamp).transform));
+    const Pose2 before = Pose2::FromIsometry3(IsometryFromMsg(
+        tf_buffer_.lookupTransform(config_.odom_frame_id, config_.base_frame_id, stamp - window).transform));
+    return NormalizeAngle(at.yaw - before.yaw) / window.toSec();
+  } catch (const tf2::TransformException&) {
+    return 0.0;
+  }
+}
+
 void LocalizerNode::SubmitImage(const std_msgs::Header& header, const cv::Mat& image) {
   live::CameraFrame frame;
   {
@@ -405,6 +421,7 @@ void LocalizerNode::SubmitImage(const std_msgs::Header& header, const cv::Mat& i
     return;
   }
   frame.t = header.stamp.toSec();
+  frame.yaw_rate_radps = YawRateBefore(header.stamp);
   frame.width = image.cols;
   frame.height = image.rows;
   frame.gray.resize(static_cast<size_t>(image.cols) * image.rows);

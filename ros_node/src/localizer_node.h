@@ -64,6 +64,7 @@ class LocalizerNode {
   void OnCompressedImage(const sensor_msgs::CompressedImageConstPtr& message);
   void OnCameraInfo(const sensor_msgs::CameraInfoConstPtr& message);
   void SubmitImage(const std_msgs::Header& header, const cv::Mat& image);
+  double YawRateBefore(const ros::Time& stamp) const;
   bool OnGlobalLocalization(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
   bool OnNoMotionUpdate(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
   bool OnSetMap(nav_msgs::SetMap::Request& request, nav_msgs::SetMap::Response& response);

@@ -178,7 +178,8 @@ const std::set<std::string>& NodeKeys() {
                                              "seed",
                                              "tag_decimate",
                                              "tag_upsample",
-                                             "tag_corner_sigma_px",
+                                             "tag_noise_scale",
+                                             "tag_min_position_sigma",
                                              "laser_model_type",
                                              "odom_model_type",
                                              "selective_resampling"};
@@ -192,6 +193,7 @@ std::string NodeConfig::Check() const {
   if (const std::string why = live.Check(); !why.empty()) return why;
   if (const std::string why = detector.Check(); !why.empty()) return "tag detector: " + why;
   if (const std::string why = fix.Check(); !why.empty()) return "tag fix: " + why;
+  if (const std::string why = measurement.Check(); !why.empty()) return "tag measurement: " + why;
   if (!use_map_topic && map_yaml.empty()) return "~map_yaml is required unless ~use_map_topic is true";
   if (image_transport != "raw" && image_transport != "compressed")
     return "~image_transport must be raw or compressed, not " + image_transport;
@@ -274,7 +276,8 @@ NodeConfig ReadNodeConfig(const ros::NodeHandle& private_nh) {
   c.seed = static_cast<uint64_t>(r.Int("seed", 1));
   c.detector.decimate = r.Double("tag_decimate", c.detector.decimate);
   c.detector.upsample = r.Int("tag_upsample", c.detector.upsample);
-  c.measurement.corner_sigma_px = r.Double("tag_corner_sigma_px", c.measurement.corner_sigma_px);
+  c.measurement.noise_scale = r.Double("tag_noise_scale", c.measurement.noise_scale);
+  c.measurement.min_position_sigma_m = r.Double("tag_min_position_sigma", c.measurement.min_position_sigma_m);
   if (const std::string why = c.Check(); !why.empty()) throw std::runtime_error(prefix + ": " + why);
   return c;
 }

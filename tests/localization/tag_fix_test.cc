@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
+
+#include "twintag/localization/tag_measurement.h"
 
 namespace twintag::localization {
 namespace {
@@ -46,7 +49,10 @@ TagObservation Observe(const tagdb::TagRecord& tag, const Pose2& map_from_base,
   const Eigen::Vector3d in_camera = base_from_camera.inverse() * o.base_from_tag.translation();
   o.distance_m = in_camera.norm();
   const Eigen::Matrix3d r = base_from_camera.linear();
-  o.position_covariance = r * model.PositionCovarianceInCamera(in_camera, 906.0, 0.16) * r.transpose();
+  o.side_px = 906.0 * 0.16 / o.distance_m;
+  o.position_covariance =
+      r * model.PositionCovarianceInCamera(in_camera, 906.0, o.side_px, 0.0, tagdb::CornerMethod::kEdges) *
+      r.transpose();
   o.rotation_sigma_rad = model.RotationSigma(o.distance_m, 906.0, 0.16) * rotation_sigma_scale;
   if (rng) {
     const Eigen::Matrix3d l = o.position_covariance.llt().matrixL();
@@ -145,6 +151,53 @@ TEST(DualTagFix, CovarianceIsConsistentWithTheErrors) {
   // Standard error of the mean of chi2(3) over 4000 trials is 0.04.
   constexpr double kNeesTolerance = 0.25;
   EXPECT_NEAR(nees, 3.0, kNeesTolerance);
+}
+
+// Mean NEES of fixes from `trials` noisy sightings of `db` from `truth`.
+template <typename Fix>
+double MeanNees(const tagdb::TagDatabase& db, const Pose2& truth, int trials, uint64_t seed, Fix fix_of) {
+  const TagMeasurementModel model;
+  std::mt19937_64 rng(seed);
+  double nees = 0.0;
+  for (int i = 0; i < trials; ++i) {
+    std::vector<TagObservation> seen;
+    for (const tagdb::TagRecord& t : db.tags) seen.push_back(Observe(t, truth, model, &rng));
+    const TagFix fix = fix_of(seen);
+    EXPECT_TRUE(fix.ok()) << fix.reason;
+    const Eigen::Vector3d e(fix.map_from_base.x - truth.x, fix.map_from_base.y - truth.y,
+                            NormalizeAngle(fix.map_from_base.yaw - truth.yaw));
+    nees += e.dot(fix.covariance.inverse() * e);
+  }
+  return nees / trials;
+}
+
+// From 8 m a pair 0.6 m apart measures yaw to about 0.02 rad; the arc that
+// error swings the robot through bows by millimetres, far beyond the tags'
+// lateral precision (0.02 mm). The sigma-point covariance keeps it honest
+// where a first-order one does not (measured with the Jacobian instead: 30.4
+// for the pair; 2.4 for four tags over 1.8 m, whose yaw is better; sigma
+// points: 3.00 and 2.77).
+constexpr double kFarMinNees = 2.0;
+constexpr double kFarMaxNees = 4.0;
+
+TEST(DualTagFix, CovarianceStaysConsistentFromFarAway) {
+  const tagdb::TagDatabase db = Wall(8.3, {-0.3, 0.3});
+  const double nees =
+      MeanNees(db, Pose2(0.0, 0.4, 0.1), 4000, 11,
+               [&](const std::vector<TagObservation>& seen) { return DualTagFix(seen[0], seen[1], db, {}); });
+  std::printf("dual at 8 m: mean NEES %.2f\n", nees);
+  EXPECT_GT(nees, kFarMinNees);
+  EXPECT_LT(nees, kFarMaxNees);
+}
+
+TEST(MultiTagFix, CovarianceStaysConsistentFromFarAway) {
+  const tagdb::TagDatabase db = Wall(8.3, {-0.9, -0.3, 0.3, 0.9});
+  const double nees =
+      MeanNees(db, Pose2(0.0, 0.4, 0.1), 2000, 12,
+               [&](const std::vector<TagObservation>& seen) { return MultiTagFix(seen, db, {}); });
+  std::printf("multi at 8 m: mean NEES %.2f\n", nees);
+  EXPECT_GT(nees, kFarMinNees);
+  EXPECT_LT(nees, kFarMaxNees);
 }
 
 TEST(MultiTagFix, ExactMeasurementsAndOutlierRejection) {

@@ -29,6 +29,7 @@ struct CameraFrame {
   std::vector<uint8_t> gray;                                           // Row-major, width bytes per row.
   CameraModel camera;                                                  // Its camera_info.
   Eigen::Isometry3d base_from_camera = Eigen::Isometry3d::Identity();  // Optical frame.
+  double yaw_rate_radps = 0.0;  // The robot's turn rate at t (motion blur); 0 when unknown.
 };
 
 struct TagBatch {

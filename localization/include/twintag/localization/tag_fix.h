@@ -10,7 +10,8 @@
 //    from the closed-form Procrustes solution) with iterative rejection of the
 //    tag whose residual is largest in its own sigma.
 // Every result has a 3x3 covariance over (x, y, yaw) propagated from the
-// measurement model below and from the database's tag covariances.
+// observations' covariances (tag_measurement.h) and from the database's tag
+// covariances.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -31,19 +32,8 @@ struct TagObservation {
   Eigen::Vector3d camera_in_base = Eigen::Vector3d::Zero();
   double distance_m = 0.0;          // Camera to tag centre.
   double rotation_sigma_rad = 0.0;  // Of the measured tag rotation (single-tag baseline only).
+  double side_px = 0.0;             // Apparent size: square root of the corners' area.
   double reprojection_rms_px = 0.0;
-};
-
-// How good a tag position measured by the camera is: sigma_px of corner
-// noise gives sigma_lateral = d sigma_px / f across the ray and sigma_depth =
-// d^2 sigma_px / (f s) along it (depth from the apparent size).
-struct TagMeasurementModel {
-  double corner_sigma_px = 0.3;
-  double min_position_sigma_m = 0.002;  // Floor for model errors.
-  Eigen::Matrix3d PositionCovarianceInCamera(const Eigen::Vector3d& tag_in_camera, double focal_px,
-                                             double size_m) const;
-  // Rotation of a square from its corners: about 2 sigma_px / (f s / d).
-  double RotationSigma(double distance_m, double focal_px, double size_m) const;
 };
 
 struct TagFixOptions {

@@ -15,7 +15,6 @@
 #include <vector>
 
 #include "tag_pair_views.h"
-#include "twintag/localization/tag_fix.h"
 #include "twintag/localization/tag_measurement.h"
 #include "twintag/tagdb/tag_pose.h"
 
@@ -96,31 +95,6 @@ std::map<tagdb::CornerMethod, MethodSamples> CollectResiduals(const TagPairViews
   return out;
 }
 
-struct Consistency {
-  int fixes = 0;
-  double nees = 0.0;
-  double position_sq_m = 0.0;
-};
-
-std::map<double, Consistency> DualFixConsistency(const TagPairViews& views, const TagMeasurementModel& model,
-                                                 double tag_size_m) {
-  std::map<double, Consistency> out;
-  for (const TagPairView& v : views.views) {
-    const auto observations = localization::MeasureTags(v.detections, views.camera, views.base_from_camera,
-                                                        views.database, tag_size_m, model, v.yaw_rate_radps);
-    if (observations.size() != 2) continue;
-    const localization::TagFix fix = localization::BestTagFix(observations, views.database, {});
-    if (!fix.ok()) continue;
-    const Eigen::Vector3d e(fix.map_from_base.x - v.map_from_base.x, fix.map_from_base.y - v.map_from_base.y,
-                            NormalizeAngle(fix.map_from_base.yaw - v.map_from_base.yaw));
-    Consistency& c = out[v.distance_m];
-    c.fixes += 1;
-    c.nees += e.dot(fix.covariance.inverse() * e);
-    c.position_sq_m += e.head<2>().squaredNorm();
-  }
-  return out;
-}
-
 void PrintNoise(const char* name, const localization::CornerMethodNoise& noise) {
   std::printf("  %-13s = {{%.4f, %.4f, %.4f}, {%.4f, %.4f, %.4f}};  // centre, size\n", name,
               noise.centre.base_px, noise.centre.at_32px, noise.centre.smear_gain, noise.size.base_px,
@@ -155,15 +129,14 @@ int Main(int argc, char** argv) {
   PrintNoise("library", fitted.library);
 
   const TagMeasurementModel defaults;
-  const auto before = DualFixConsistency(views, defaults, options.tag_size_m);
-  const auto after = DualFixConsistency(views, fitted, options.tag_size_m);
+  const auto before = ScoreDualFixes(views, defaults, options.tag_size_m);
+  const auto after = ScoreDualFixes(views, fitted, options.tag_size_m);
   std::printf(
       "\n## Dual fixes\n\n| distance m | fixes | position RMS mm | mean NEES, defaults | mean NEES, fit |\n"
       "|---|---|---|---|---|\n");
   for (const auto& [distance, c] : before) {
-    const Consistency& f = after.at(distance);
-    std::printf("| %.0f | %d | %.1f | %.2f | %.2f |\n", distance, c.fixes,
-                1e3 * std::sqrt(c.position_sq_m / c.fixes), c.nees / c.fixes, f.nees / f.fixes);
+    std::printf("| %.0f | %d | %.1f | %.2f | %.2f |\n", distance, c.fixes, 1e3 * c.PositionRms(),
+                c.MeanNees(), after.at(distance).MeanNees());
   }
   return 0;
 }

@@ -105,9 +105,7 @@ TagPairViews RenderTagPairViews(const TagPairViewOptions& options) {
         const Eigen::Isometry3d map_from_camera = v.map_from_base.ToIsometry3() * camera.base_from_camera;
         v.yaw_rate_radps = options.max_yaw_rate_radps * unit(rng);
         const sim::ImageEffects effects = renderer.DrawEffects(v.yaw_rate_radps, rng);
-        std::vector<sim::TagProjection> truth;
-        const sim::GrayImage image = renderer.Render(map_from_camera, effects, rng, &truth);
-        for (const sim::TagProjection& p : truth) v.visible += p.visible ? 1 : 0;
+        const sim::GrayImage image = renderer.Render(map_from_camera, effects, rng);
         for (const tagdb::TagDetection& d :
              detector.Detect(image.pixels.data(), image.width, image.height, image.width)) {
           if (out.database.Find(d.id)) v.detections.push_back(d);
@@ -115,6 +113,27 @@ TagPairViews RenderTagPairViews(const TagPairViewOptions& options) {
         out.views.push_back(std::move(v));
       }
     }
+  }
+  return out;
+}
+
+std::map<double, DualFixConsistency> ScoreDualFixes(const TagPairViews& views,
+                                                    const localization::TagMeasurementModel& model,
+                                                    double default_size_m) {
+  std::map<double, DualFixConsistency> out;
+  for (const TagPairView& v : views.views) {
+    const auto observations =
+        localization::MeasureTags(v.detections, views.camera, views.base_from_camera, views.database,
+                                  default_size_m, model, v.yaw_rate_radps);
+    if (observations.size() != 2) continue;
+    const localization::TagFix fix = localization::BestTagFix(observations, views.database, {});
+    if (!fix.ok()) continue;
+    const Eigen::Vector3d e(fix.map_from_base.x - v.map_from_base.x, fix.map_from_base.y - v.map_from_base.y,
+                            NormalizeAngle(fix.map_from_base.yaw - v.map_from_base.yaw));
+    DualFixConsistency& c = out[v.distance_m];
+    c.fixes += 1;
+    c.nees_sum += e.dot(fix.covariance.inverse() * e);
+    c.position_sq_sum_m2 += e.head<2>().squaredNorm();
   }
   return out;
 }

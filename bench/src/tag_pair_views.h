@@ -6,11 +6,15 @@
 // tests/localization/measurement_model_test.cc.
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdint>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "twintag/common/camera_model.h"
 #include "twintag/common/pose2.h"
+#include "twintag/localization/tag_measurement.h"
 #include "twintag/tagdb/detector.h"
 #include "twintag/tagdb/tag_database.h"
 
@@ -35,7 +39,6 @@ struct TagPairView {
   Pose2 map_from_base;
   double yaw_rate_radps = 0.0;                  // Of the robot while the image was exposed (motion blur).
   std::vector<tagdb::TagDetection> detections;  // Of the pair's ids only.
-  int visible = 0;                              // Tags of the pair fully in view.
 };
 
 struct TagPairViews {
@@ -46,5 +49,17 @@ struct TagPairViews {
 };
 
 TagPairViews RenderTagPairViews(const TagPairViewOptions& options);
+
+// Every view's dual fix under `model` against the truth, by nominal distance.
+struct DualFixConsistency {
+  int fixes = 0;
+  double nees_sum = 0.0;  // Of (x, y, yaw): 3 per fix when consistent.
+  double position_sq_sum_m2 = 0.0;
+  double MeanNees() const { return fixes ? nees_sum / fixes : 0.0; }
+  double PositionRms() const { return fixes ? std::sqrt(position_sq_sum_m2 / fixes) : 0.0; }
+};
+std::map<double, DualFixConsistency> ScoreDualFixes(const TagPairViews& views,
+                                                    const localization::TagMeasurementModel& model,
+                                                    double default_size_m);
 
 }  // namespace twintag::bench

@@ -104,12 +104,12 @@ std::vector<TagObservation> MeasureTags(const std::vector<tagdb::TagDetection>& 
     o.base_from_tag = base_from_camera * best.camera_from_tag;
     o.camera_in_base = base_from_camera.translation();
     o.distance_m = best.camera_from_tag.translation().norm();
-    o.side_px = TagSidePx(d.corners_px);
     const Eigen::Matrix3d r = base_from_camera.linear();
-    o.position_covariance = r *
-                            model.PositionCovarianceInCamera(best.camera_from_tag.translation(), focal,
-                                                             o.side_px, smear, d.corner_method) *
-                            r.transpose();
+    o.position_covariance =
+        r *
+        model.PositionCovarianceInCamera(best.camera_from_tag.translation(), focal, TagSidePx(d.corners_px),
+                                         smear, d.corner_method) *
+        r.transpose();
     o.rotation_sigma_rad = model.RotationSigma(o.distance_m, focal, size);
     o.reprojection_rms_px = best.reprojection_rms_px;
     out.push_back(o);
@@ -118,16 +118,14 @@ std::vector<TagObservation> MeasureTags(const std::vector<tagdb::TagDetection>& 
 }
 
 double YawRateAt(const std::vector<OdomSample>& odometry, double t, double half_window_s) {
-  const auto by_time = [](const OdomSample& s, double value) { return s.t < value; };
-  auto first = std::lower_bound(odometry.begin(), odometry.end(), t - half_window_s, by_time);
-  auto last = std::lower_bound(odometry.begin(), odometry.end(), t + half_window_s, by_time);
-  if (last == odometry.end() || last->t > t + half_window_s) {
-    if (last == odometry.begin()) return 0.0;
-    --last;
-  }
-  if (first == odometry.end() || last <= first || !(last->t > first->t)) return 0.0;
-  const double turned = NormalizeAngle(last->odom_from_base.yaw - first->odom_from_base.yaw);
-  return turned / (last->t - first->t);
+  const auto before = [](const OdomSample& s, double value) { return s.t < value; };
+  const auto after = [](double value, const OdomSample& s) { return value < s.t; };
+  const auto first = std::lower_bound(odometry.begin(), odometry.end(), t - half_window_s, before);
+  const auto end = std::upper_bound(first, odometry.end(), t + half_window_s, after);
+  if (end - first < 2) return 0.0;
+  const OdomSample& last = *(end - 1);
+  if (!(last.t > first->t)) return 0.0;
+  return NormalizeAngle(last.odom_from_base.yaw - first->odom_from_base.yaw) / (last.t - first->t);
 }
 
 }  // namespace twintag::localization

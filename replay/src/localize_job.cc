@@ -22,6 +22,7 @@ std::string LocalizeOptions::Check() const {
   if (threads < 0) return "--threads must be >= 0";
   if (const std::string why = detector.Check(); !why.empty()) return "detector: " + why;
   if (const std::string why = fix.Check(); !why.empty()) return "tag fix: " + why;
+  if (const std::string why = measurement.Check(); !why.empty()) return "tag measurement: " + why;
   return "";
 }
 

@@ -7,10 +7,8 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <map>
 
 #include "tag_pair_views.h"
-#include "twintag/localization/tag_fix.h"
 #include "twintag/localization/tag_measurement.h"
 
 namespace twintag::localization {
@@ -36,26 +34,13 @@ TEST(TagMeasurementModel, DualFixesAreConsistentFromOneToNineMetres) {
   options.views_per_cell = 12;
   options.seed = kHeldOutSeed;
   const bench::TagPairViews views = bench::RenderTagPairViews(options);
-  const TagMeasurementModel model;
-  std::map<double, std::pair<double, int>> nees;  // By distance: sum, count.
-  for (const bench::TagPairView& v : views.views) {
-    const auto observations = MeasureTags(v.detections, views.camera, views.base_from_camera, views.database,
-                                          options.tag_size_m, model, v.yaw_rate_radps);
-    if (observations.size() != 2) continue;
-    const TagFix fix = BestTagFix(observations, views.database, {});
-    if (!fix.ok()) continue;
-    const Eigen::Vector3d e(fix.map_from_base.x - v.map_from_base.x, fix.map_from_base.y - v.map_from_base.y,
-                            NormalizeAngle(fix.map_from_base.yaw - v.map_from_base.yaw));
-    auto& [sum, count] = nees[v.distance_m];
-    sum += e.dot(fix.covariance.inverse() * e);
-    ++count;
-  }
+  const auto by_distance = bench::ScoreDualFixes(views, TagMeasurementModel(), options.tag_size_m);
   for (int distance = 1; distance <= kMaxDistanceM; ++distance) {
-    ASSERT_TRUE(nees.count(distance)) << distance << " m";
-    const auto [sum, count] = nees.at(distance);
-    const double mean = sum / count;
-    std::printf("%d m: %d dual fixes, mean NEES %.2f (3 = consistent)\n", distance, count, mean);
-    EXPECT_GE(count, kMinFixesPerDistance) << distance << " m";
+    ASSERT_TRUE(by_distance.count(distance)) << distance << " m";
+    const bench::DualFixConsistency& c = by_distance.at(distance);
+    const double mean = c.MeanNees();
+    std::printf("%d m: %d dual fixes, mean NEES %.2f (3 = consistent)\n", distance, c.fixes, mean);
+    EXPECT_GE(c.fixes, kMinFixesPerDistance) << distance << " m";
     EXPECT_GT(mean, kMinMeanNees) << distance << " m";
     EXPECT_LT(mean, kMaxMeanNees) << distance << " m";
   }

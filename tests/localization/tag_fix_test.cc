@@ -49,9 +49,9 @@ TagObservation Observe(const tagdb::TagRecord& tag, const Pose2& map_from_base,
   const Eigen::Vector3d in_camera = base_from_camera.inverse() * o.base_from_tag.translation();
   o.distance_m = in_camera.norm();
   const Eigen::Matrix3d r = base_from_camera.linear();
-  o.side_px = 906.0 * 0.16 / o.distance_m;
+  const double side_px = 906.0 * 0.16 / o.distance_m;
   o.position_covariance =
-      r * model.PositionCovarianceInCamera(in_camera, 906.0, o.side_px, 0.0, tagdb::CornerMethod::kEdges) *
+      r * model.PositionCovarianceInCamera(in_camera, 906.0, side_px, 0.0, tagdb::CornerMethod::kEdges) *
       r.transpose();
   o.rotation_sigma_rad = model.RotationSigma(o.distance_m, 906.0, 0.16) * rotation_sigma_scale;
   if (rng) {
@@ -130,29 +130,6 @@ TEST(DualTagFix, HandlesTheDegenerateCases) {
   }
 }
 
-// The covariance is honest: the normalized estimation error squared of
-// (x, y, yaw) averages its dimension, 3, over many noisy trials.
-TEST(DualTagFix, CovarianceIsConsistentWithTheErrors) {
-  const tagdb::TagDatabase db = Wall(5.0, {-0.4, 0.4});
-  const TagMeasurementModel model;
-  const Pose2 truth(2.5, 0.2, 0.15);
-  std::mt19937_64 rng(7);
-  constexpr int kTrials = 4000;
-  double nees = 0.0;
-  for (int i = 0; i < kTrials; ++i) {
-    const TagFix fix =
-        DualTagFix(Observe(db.tags[0], truth, model, &rng), Observe(db.tags[1], truth, model, &rng), db, {});
-    ASSERT_TRUE(fix.ok());
-    const Eigen::Vector3d e(fix.map_from_base.x - truth.x, fix.map_from_base.y - truth.y,
-                            NormalizeAngle(fix.map_from_base.yaw - truth.yaw));
-    nees += e.dot(fix.covariance.inverse() * e);
-  }
-  nees /= kTrials;
-  // Standard error of the mean of chi2(3) over 4000 trials is 0.04.
-  constexpr double kNeesTolerance = 0.25;
-  EXPECT_NEAR(nees, 3.0, kNeesTolerance);
-}
-
 // Mean NEES of fixes from `trials` noisy sightings of `db` from `truth`.
 template <typename Fix>
 double MeanNees(const tagdb::TagDatabase& db, const Pose2& truth, int trials, uint64_t seed, Fix fix_of) {
@@ -169,6 +146,18 @@ double MeanNees(const tagdb::TagDatabase& db, const Pose2& truth, int trials, ui
     nees += e.dot(fix.covariance.inverse() * e);
   }
   return nees / trials;
+}
+
+// The covariance is honest: the normalized estimation error squared of
+// (x, y, yaw) averages its dimension, 3, over many noisy trials.
+TEST(DualTagFix, CovarianceIsConsistentWithTheErrors) {
+  const tagdb::TagDatabase db = Wall(5.0, {-0.4, 0.4});
+  const double nees =
+      MeanNees(db, Pose2(2.5, 0.2, 0.15), 4000, 7,
+               [&](const std::vector<TagObservation>& seen) { return DualTagFix(seen[0], seen[1], db, {}); });
+  // Standard error of the mean of chi2(3) over 4000 trials is 0.04.
+  constexpr double kNeesTolerance = 0.25;
+  EXPECT_NEAR(nees, 3.0, kNeesTolerance);
 }
 
 // From 8 m a pair 0.6 m apart measures yaw to about 0.02 rad; the arc that

@@ -32,7 +32,6 @@ struct TagObservation {
   Eigen::Vector3d camera_in_base = Eigen::Vector3d::Zero();
   double distance_m = 0.0;          // Camera to tag centre.
   double rotation_sigma_rad = 0.0;  // Of the measured tag rotation (single-tag baseline only).
-  double side_px = 0.0;             // Apparent size: square root of the corners' area.
   double reprojection_rms_px = 0.0;
 };
 

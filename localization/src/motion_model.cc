@@ -28,25 +28,33 @@ class Normal {
 
 }  // namespace
 
-void DiffDriveMotionModel::Sample(const Pose2& before, const Pose2& after, std::vector<Particle>* particles,
-                                  std::mt19937_64* rng) const {
+DiffDriveMotionModel::Increment DiffDriveMotionModel::Decompose(const Pose2& before,
+                                                                const Pose2& after) const {
+  Increment inc;
   const double dx = after.x - before.x;
   const double dy = after.y - before.y;
-  const double trans = std::hypot(dx, dy);
+  inc.trans = std::hypot(dx, dy);
   // Below 1 cm the travel bearing is noise; attribute the motion to rotation.
-  const double rot1 = trans < 0.01 ? 0.0 : NormalizeAngle(std::atan2(dy, dx) - before.yaw);
-  const double rot2 = NormalizeAngle(after.yaw - before.yaw - rot1);
-  const double rot1_noise = RotationForNoise(rot1);
-  const double rot2_noise = RotationForNoise(rot2);
-  const double sd_rot1 = std::sqrt(noise_.alpha1 * rot1_noise * rot1_noise + noise_.alpha2 * trans * trans);
-  const double sd_trans = std::sqrt(noise_.alpha3 * trans * trans + noise_.alpha4 * rot1_noise * rot1_noise +
-                                    noise_.alpha4 * rot2_noise * rot2_noise);
-  const double sd_rot2 = std::sqrt(noise_.alpha1 * rot2_noise * rot2_noise + noise_.alpha2 * trans * trans);
+  inc.rot1 = inc.trans < 0.01 ? 0.0 : NormalizeAngle(std::atan2(dy, dx) - before.yaw);
+  inc.rot2 = NormalizeAngle(after.yaw - before.yaw - inc.rot1);
+  const double rot1_noise = RotationForNoise(inc.rot1);
+  const double rot2_noise = RotationForNoise(inc.rot2);
+  const double trans2 = inc.trans * inc.trans;
+  inc.sd_rot1 = std::sqrt(noise_.alpha1 * rot1_noise * rot1_noise + noise_.alpha2 * trans2);
+  inc.sd_trans = std::sqrt(noise_.alpha3 * trans2 + noise_.alpha4 * rot1_noise * rot1_noise +
+                           noise_.alpha4 * rot2_noise * rot2_noise);
+  inc.sd_rot2 = std::sqrt(noise_.alpha1 * rot2_noise * rot2_noise + noise_.alpha2 * trans2);
+  return inc;
+}
+
+void DiffDriveMotionModel::Sample(const Pose2& before, const Pose2& after, std::vector<Particle>* particles,
+                                  std::mt19937_64* rng) const {
+  const Increment inc = Decompose(before, after);
   Normal gaussian(rng);
   for (Particle& p : *particles) {
-    const double r1 = rot1 - gaussian(sd_rot1);
-    const double t = trans - gaussian(sd_trans);
-    const double r2 = rot2 - gaussian(sd_rot2);
+    const double r1 = inc.rot1 - gaussian(inc.sd_rot1);
+    const double t = inc.trans - gaussian(inc.sd_trans);
+    const double r2 = inc.rot2 - gaussian(inc.sd_rot2);
     Pose2& pose = p.map_from_base;
     pose.x += t * std::cos(pose.yaw + r1);
     pose.y += t * std::sin(pose.yaw + r1);
@@ -54,28 +62,56 @@ void DiffDriveMotionModel::Sample(const Pose2& before, const Pose2& after, std::
   }
 }
 
-void OmniMotionModel::Sample(const Pose2& before, const Pose2& after, std::vector<Particle>* particles,
-                             std::mt19937_64* rng) const {
+Eigen::Matrix3d DiffDriveMotionModel::Covariance(const Pose2& before, const Pose2& after,
+                                                 double heading) const {
+  const Increment inc = Decompose(before, after);
+  const double c = std::cos(heading + inc.rot1), s = std::sin(heading + inc.rot1);
+  Eigen::Matrix3d jacobian;  // d(x, y, yaw) / d(rot1, trans, rot2).
+  jacobian << -inc.trans * s, c, 0.0, inc.trans * c, s, 0.0, 1.0, 0.0, 1.0;
+  const Eigen::Vector3d variance(inc.sd_rot1 * inc.sd_rot1, inc.sd_trans * inc.sd_trans,
+                                 inc.sd_rot2 * inc.sd_rot2);
+  return jacobian * variance.asDiagonal() * jacobian.transpose();
+}
+
+OmniMotionModel::Increment OmniMotionModel::Decompose(const Pose2& before, const Pose2& after) const {
+  Increment inc;
   const double dx = after.x - before.x;
   const double dy = after.y - before.y;
-  const double trans = std::hypot(dx, dy);
-  const double rot = NormalizeAngle(after.yaw - before.yaw);
+  inc.trans = std::hypot(dx, dy);
+  inc.rot = NormalizeAngle(after.yaw - before.yaw);
   // Travel bearing relative to the heading; the particle applies it to its own.
-  const double bearing = trans < 1e-9 ? 0.0 : NormalizeAngle(std::atan2(dy, dx) - before.yaw);
-  const double sd_trans = std::sqrt(noise_.alpha3 * trans * trans + noise_.alpha1 * rot * rot);
-  const double sd_rot = std::sqrt(noise_.alpha4 * rot * rot + noise_.alpha2 * trans * trans);
-  const double sd_strafe = std::sqrt(noise_.alpha1 * rot * rot + noise_.alpha5 * trans * trans);
+  inc.bearing = inc.trans < 1e-9 ? 0.0 : NormalizeAngle(std::atan2(dy, dx) - before.yaw);
+  const double trans2 = inc.trans * inc.trans, rot2 = inc.rot * inc.rot;
+  inc.sd_trans = std::sqrt(noise_.alpha3 * trans2 + noise_.alpha1 * rot2);
+  inc.sd_rot = std::sqrt(noise_.alpha4 * rot2 + noise_.alpha2 * trans2);
+  inc.sd_strafe = std::sqrt(noise_.alpha1 * rot2 + noise_.alpha5 * trans2);
+  return inc;
+}
+
+void OmniMotionModel::Sample(const Pose2& before, const Pose2& after, std::vector<Particle>* particles,
+                             std::mt19937_64* rng) const {
+  const Increment inc = Decompose(before, after);
   Normal gaussian(rng);
   for (Particle& p : *particles) {
     Pose2& pose = p.map_from_base;
-    const double heading = pose.yaw + bearing;
+    const double heading = pose.yaw + inc.bearing;
     const double c = std::cos(heading), s = std::sin(heading);
-    const double t = trans + gaussian(sd_trans);
-    const double strafe = gaussian(sd_strafe);
+    const double t = inc.trans + gaussian(inc.sd_trans);
+    const double strafe = gaussian(inc.sd_strafe);
     pose.x += t * c - strafe * s;
     pose.y += t * s + strafe * c;
-    pose.yaw = NormalizeAngle(pose.yaw + rot + gaussian(sd_rot));
+    pose.yaw = NormalizeAngle(pose.yaw + inc.rot + gaussian(inc.sd_rot));
   }
+}
+
+Eigen::Matrix3d OmniMotionModel::Covariance(const Pose2& before, const Pose2& after, double heading) const {
+  const Increment inc = Decompose(before, after);
+  const double c = std::cos(heading + inc.bearing), s = std::sin(heading + inc.bearing);
+  Eigen::Matrix3d jacobian;  // d(x, y, yaw) / d(trans, strafe, rot).
+  jacobian << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+  const Eigen::Vector3d variance(inc.sd_trans * inc.sd_trans, inc.sd_strafe * inc.sd_strafe,
+                                 inc.sd_rot * inc.sd_rot);
+  return jacobian * variance.asDiagonal() * jacobian.transpose();
 }
 
 }  // namespace twintag::localization

@@ -4,7 +4,9 @@
 #include <ceres/ceres.h>
 #include <ceres/cubic_interpolation.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <memory>
 
 #include "twintag/ceres_costs/grid_costs.h"
 
@@ -15,6 +17,8 @@ namespace {
 // keeps its sign and the optimum is the interpolant's peak, the band's
 // middle, not the two places where the overshoot crosses 1.
 constexpr double kPeak = 0.8;
+// End points within this many closeness widths of a wall carry information.
+constexpr double kWallSigmas = 2.0;
 }  // namespace
 
 std::string ScanRefinerOptions::Check() const {
@@ -23,6 +27,7 @@ std::string ScanRefinerOptions::Check() const {
   if (!(translation_weight >= 0.0) || !(rotation_weight >= 0.0)) return "refine prior weights must be >= 0";
   if (min_points < 3) return "refine min_points must be >= 3";
   if (max_iterations < 1) return "refine max_iterations must be >= 1";
+  if (!(point_sigma_m > 0.0)) return "refine point sigma must be > 0";
   return "";
 }
 
@@ -73,6 +78,79 @@ double ScanRefiner::MeanCloseness(const ScanBeams& beams, const Pose2& map_from_
   return sum / beams.end_in_base.size();
 }
 
+double ScanRefiner::BestAlternativeAlong(const ScanBeams& beams, const Pose2& map_from_base,
+                                         const Eigen::Vector3d& direction, double half_range, double step,
+                                         double exclusion) const {
+  double best = -1.0;
+  const int steps = static_cast<int>(std::floor(half_range / step));
+  for (int i = -steps; i <= steps; ++i) {
+    const double s = i * step;
+    if (std::abs(s) <= exclusion) continue;
+    const Pose2 candidate(map_from_base.x + s * direction.x(), map_from_base.y + s * direction.y(),
+                          NormalizeAngle(map_from_base.yaw + s * direction.z()));
+    best = std::max(best, MeanCloseness(beams, candidate));
+  }
+  return best;
+}
+
+Eigen::Matrix3d ScanRefiner::Information(const ScanBeams& beams, const Pose2& map_from_base) const {
+  const int n = static_cast<int>(beams.end_in_base.size());
+  if (n < options_.min_points) return Eigen::Matrix3d::Zero();
+  const ClosenessGrid grid(*this);
+  const ceres::BiCubicInterpolator<ClosenessGrid> interpolator(grid);
+  const std::unique_ptr<ceres::CostFunction> cost(ceres_costs::GridPointsCost<ClosenessGrid>::Create(
+      interpolator, field_->resolution(), beams.end_in_base, 1.0));
+  const Pose2 start = field_->grid_from_map() * map_from_base;
+  std::vector<double> residuals(n), jacobian(3 * n);
+  // Only points on a wall inform: one far from every wall (a wall the
+  // estimate has not reached yet, the map's edge) sits on a slope whose
+  // curvature says nothing about where the pose is.
+  std::vector<char> on_wall(n);
+  {
+    const double pose[3] = {start.x, start.y, start.yaw};
+    const double* parameters[] = {pose};
+    cost->Evaluate(parameters, residuals.data(), nullptr);
+    const double max_residual = 1.0 - kPeak * std::exp(-0.5 * kWallSigmas * kWallSigmas);
+    for (int i = 0; i < n; ++i) on_wall[i] = residuals[i] <= max_residual;
+  }
+  // The gradient J^T r of 1/2 sum r^2; its central differences give the
+  // full Hessian (J^T J alone vanishes at the closeness peak).
+  const auto gradient = [&](const double* pose) {
+    const double* parameters[] = {pose};
+    double* jacobians[] = {jacobian.data()};
+    cost->Evaluate(parameters, residuals.data(), jacobians);
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) {
+      if (!on_wall[i]) continue;
+      for (int k = 0; k < 3; ++k) g[k] += jacobian[3 * i + k] * residuals[i];
+    }
+    return g;
+  };
+  const double steps[3] = {0.2 * field_->resolution(), 0.2 * field_->resolution(), 0.004};
+  Eigen::Matrix3d hessian;
+  for (int k = 0; k < 3; ++k) {
+    double plus[3] = {start.x, start.y, start.yaw}, minus[3] = {start.x, start.y, start.yaw};
+    plus[k] += steps[k];
+    minus[k] -= steps[k];
+    hessian.col(k) = (gradient(plus) - gradient(minus)) / (2.0 * steps[k]);
+  }
+  hessian = 0.5 * (hessian + hessian.transpose()).eval();
+  // A point on its wall curves the cost by kPeak (1 - kPeak) / sigma^2 per
+  // metre^2 across the wall; a measurement with point_sigma has 1 / point_sigma^2.
+  const double to_information = options_.sigma_m * options_.sigma_m /
+                                (kPeak * (1.0 - kPeak) * options_.point_sigma_m * options_.point_sigma_m);
+  // Off the optimum the Hessian can be indefinite: no information there.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(hessian);
+  const Eigen::Vector3d clamped = eigen.eigenvalues().cwiseMax(0.0);
+  const Eigen::Matrix3d in_grid =
+      to_information * eigen.eigenvectors() * clamped.asDiagonal() * eigen.eigenvectors().transpose();
+  // (x, y) in the grid = R (x, y) in the map + t.
+  const double c = std::cos(field_->grid_from_map().yaw), s = std::sin(field_->grid_from_map().yaw);
+  Eigen::Matrix3d grid_from_map_jacobian;
+  grid_from_map_jacobian << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+  return grid_from_map_jacobian.transpose() * in_grid * grid_from_map_jacobian;
+}
+
 RefineSummary ScanRefiner::Refine(const ScanBeams& beams, const Pose2& initial) const {
   RefineSummary summary;
   summary.map_from_base = initial;
@@ -115,10 +193,12 @@ RefineSummary ScanRefiner::Refine(const ScanBeams& beams, const Pose2& initial) 
   summary.closeness_after = MeanCloseness(beams, refined);
   if (!(summary.closeness_after >= summary.closeness_before)) {
     summary.status = RefineStatus::kNoImprovement;
+    summary.information = Information(beams, initial);
     return summary;
   }
   summary.status = RefineStatus::kOk;
   summary.map_from_base = refined;
+  summary.information = Information(beams, refined);
   return summary;
 }
 

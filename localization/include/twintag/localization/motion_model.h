@@ -4,6 +4,7 @@
 // between two odom_from_base poses, perturbed by noise that grows with the
 // rotation and translation of the increment.
 
+#include <Eigen/Core>
 #include <random>
 #include <vector>
 
@@ -24,6 +25,10 @@ class MotionModel {
   virtual ~MotionModel() = default;
   virtual void Sample(const Pose2& odom_from_base_before, const Pose2& odom_from_base_after,
                       std::vector<Particle>* particles, std::mt19937_64* rng) const = 0;
+  // The spread Sample gives a pose heading `heading_in_map`, to first order:
+  // what a single estimate carried by the odometry should add to its covariance.
+  virtual Eigen::Matrix3d Covariance(const Pose2& odom_from_base_before, const Pose2& odom_from_base_after,
+                                     double heading_in_map) const = 0;
 };
 
 // rotate - translate - rotate decomposition.
@@ -32,8 +37,14 @@ class DiffDriveMotionModel final : public MotionModel {
   explicit DiffDriveMotionModel(const MotionNoise& noise) : noise_(noise) {}
   void Sample(const Pose2& odom_from_base_before, const Pose2& odom_from_base_after,
               std::vector<Particle>* particles, std::mt19937_64* rng) const override;
+  Eigen::Matrix3d Covariance(const Pose2& odom_from_base_before, const Pose2& odom_from_base_after,
+                             double heading_in_map) const override;
 
  private:
+  struct Increment {
+    double rot1 = 0, trans = 0, rot2 = 0, sd_rot1 = 0, sd_trans = 0, sd_rot2 = 0;
+  };
+  Increment Decompose(const Pose2& before, const Pose2& after) const;
   MotionNoise noise_;
 };
 
@@ -43,8 +54,14 @@ class OmniMotionModel final : public MotionModel {
   explicit OmniMotionModel(const MotionNoise& noise) : noise_(noise) {}
   void Sample(const Pose2& odom_from_base_before, const Pose2& odom_from_base_after,
               std::vector<Particle>* particles, std::mt19937_64* rng) const override;
+  Eigen::Matrix3d Covariance(const Pose2& odom_from_base_before, const Pose2& odom_from_base_after,
+                             double heading_in_map) const override;
 
  private:
+  struct Increment {
+    double trans = 0, rot = 0, bearing = 0, sd_trans = 0, sd_rot = 0, sd_strafe = 0;
+  };
+  Increment Decompose(const Pose2& before, const Pose2& after) const;
   MotionNoise noise_;
 };
 

@@ -55,6 +55,7 @@ class ParticleFilter {
   bool empty() const { return particles_.empty(); }
   void Clear();
   const AmclParams& params() const { return params_; }
+  const MotionModel& motion() const { return *motion_; }
   // KLD's lower bound; a tag start-up keeps its small cloud small.
   void set_min_particles(int count) { min_particles_ = count; }
 

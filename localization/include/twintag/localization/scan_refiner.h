@@ -6,6 +6,7 @@
 // likelihood, and the likelihood of a 5 cm grid is flat within a cell; the
 // interpolated closeness peaks at the middle of a wall's occupied band.
 
+#include <Eigen/Core>
 #include <string>
 
 #include "twintag/common/enum_names.h"
@@ -22,6 +23,10 @@ struct ScanRefinerOptions {
   double rotation_weight = 0.0;     // Prior pull, per radian.
   int min_points = 20;
   int max_iterations = 15;
+  // Effective noise of one end point across its wall (laser noise, the map's
+  // cells, and the correlation of neighbouring points): scales the fit's
+  // curvature into the information of the refined pose.
+  double point_sigma_m = 0.012;
   std::string Check() const;
 };
 
@@ -39,6 +44,10 @@ struct RefineSummary {
   Pose2 map_from_base;            // The refined pose when ok, else the input.
   double closeness_before = 0.0;  // Mean closeness of the end points, in [0, 1].
   double closeness_after = 0.0;
+  // Information of map_from_base (x, y, yaw in the map frame) from the fit's
+  // curvature there: a direction the scan cannot constrain (along a
+  // corridor) has none. Zero when too few points.
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
 };
 
 class ScanRefiner {
@@ -47,6 +56,15 @@ class ScanRefiner {
   ScanRefiner(const DistanceField* field, const ScanRefinerOptions& options);
   RefineSummary Refine(const ScanBeams& beams, const Pose2& initial_map_from_base) const;
   double MeanCloseness(const ScanBeams& beams, const Pose2& map_from_base) const;
+  // The best mean closeness of the poses map_from_base + s * direction
+  // (x, y, yaw per unit s) for s in [-half_range, half_range] in steps of
+  // `step`, leaving out |s| <= exclusion: another place along a direction
+  // that fits as well. -1 when no candidate is left.
+  double BestAlternativeAlong(const ScanBeams& beams, const Pose2& map_from_base,
+                              const Eigen::Vector3d& direction, double half_range, double step,
+                              double exclusion) const;
+  // The information the beams give about a pose (see RefineSummary).
+  Eigen::Matrix3d Information(const ScanBeams& beams, const Pose2& map_from_base) const;
 
  private:
   const DistanceField* field_;

@@ -84,6 +84,14 @@ int RunLocalize(int argc, char** argv) {
             "tracking (%.1f s above 0.2 m)\n",
             *score->ate_rmse_m, *score->ate_max_m, *score->yaw_rmse_deg, score->confidently_wrong_s,
             score->tracking_s, score->tracking_error_above_0_2m_s);
+        if (score->max_error_not_degraded_m) {
+          std::printf("  truth: worst error while not degraded %.3f m; degraded %.1f s",
+                      *score->max_error_not_degraded_m, score->degraded_s);
+          if (score->position_nees_major)
+            std::printf("; position NEES %.2f major, %.2f minor axis (1 = honest)",
+                        *score->position_nees_major, *score->position_nees_minor);
+          std::printf("\n");
+        }
         if (!score->kidnaps.empty() && score->ate_rmse_outside_kidnaps_m) {
           std::printf("  truth: ATE rmse outside kidnaps %.3f m\n", *score->ate_rmse_outside_kidnaps_m);
         }

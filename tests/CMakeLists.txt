@@ -55,7 +55,7 @@ target_link_libraries(twintag_test_fixtures PUBLIC twintag::localization GTest::
 
 twintag_add_test(localization_test
   SRCS localization/tag_fix_test.cc localization/likelihood_field_test.cc localization/particle_test.cc
-       localization/amcl_params_test.cc localization/localizer_test.cc
+       localization/amcl_params_test.cc localization/localizer_test.cc localization/scan_refiner_test.cc
   LINK twintag::localization twintag_test_fixtures)
 
 # twintag_localizer against a real ROS master (roscore on 127.0.0.1, a free
@@ -76,7 +76,7 @@ twintag_add_test(live_test
   LINK twintag::live twintag_test_fixtures)
 
 twintag_add_test(localization_e2e_test
-  SRCS replay/localize_job_test.cc replay/run_folder_test.cc qa/validation_test.cc
+  SRCS replay/localize_job_test.cc replay/run_folder_test.cc replay/corridor_test.cc qa/validation_test.cc
        localization/measurement_model_test.cc ${PROJECT_SOURCE_DIR}/bench/src/tag_pair_views.cc
   LINK twintag::replay twintag::qa twintag::localization twintag::sim twintag::tagdb opencv_core opencv_imgcodecs)
 # The tag model's rendered pair views live on the bench side (bench/tag-model).

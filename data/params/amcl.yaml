@@ -53,4 +53,7 @@ amcl:
       refine_estimate: true
       refine_sigma: 0.05
       refine_max_beams: 180
+      refine_point_sigma: 0.012
+      refine_constrained_sigma: 0.012
+      degraded_sigma: 0.05
       lidar_relocalization: false

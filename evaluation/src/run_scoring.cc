@@ -1,5 +1,7 @@
 #include "twintag/evaluation/run_scoring.h"
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -23,7 +25,7 @@ void RunScorer::OnInitialized(double t, const Pose2& map_from_base) {
 }
 
 void RunScorer::OnScan(double t, double dt, bool tracking, const std::optional<Pose2>& map_from_base,
-                       bool became_lost) {
+                       bool became_lost, bool degraded, const std::optional<Eigen::Matrix3d>& covariance) {
   if (became_lost) {
     for (KidnapOutcome& k : score_.kidnaps) {
       if (!k.detected_t && t >= k.t_start) k.detected_t = t;
@@ -37,6 +39,21 @@ void RunScorer::OnScan(double t, double dt, bool tracking, const std::optional<P
   score_.tracking_s += dt;
   if (error > kConfidentlyWrongM) score_.confidently_wrong_s += dt;
   if (error > kStrictWrongM) score_.tracking_error_above_0_2m_s += dt;
+  if (degraded) {
+    score_.degraded_s += dt;
+  } else {
+    score_.max_error_not_degraded_m = std::max(score_.max_error_not_degraded_m.value_or(0.0), error);
+  }
+  if (covariance) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(covariance->topLeftCorner<2, 2>());
+    const Eigen::Vector2d error_xy(map_from_base->x - truth->x, map_from_base->y - truth->y);
+    const Eigen::Vector2d along = eigen.eigenvectors().transpose() * error_xy;
+    if (eigen.eigenvalues()[0] > 0.0) {
+      nees_minor_sum_ += along[0] * along[0] / eigen.eigenvalues()[0];
+      nees_major_sum_ += along[1] * along[1] / eigen.eigenvalues()[1];
+      ++nees_count_;
+    }
+  }
   for (KidnapOutcome& k : score_.kidnaps) {
     if (!k.recovered_t && t >= k.t_end && error < kRecoveredM) k.recovered_t = t;
   }
@@ -51,6 +68,10 @@ void RunScorer::OnTagFix(double t, bool fix_ok, bool relocalized) {
 
 RunScore RunScorer::Finish(std::vector<std::string>* warnings) const {
   RunScore score = score_;
+  if (nees_count_ > 0) {
+    score.position_nees_major = nees_major_sum_ / nees_count_;
+    score.position_nees_minor = nees_minor_sum_ / nees_count_;
+  }
   if (tracked_.empty()) return score;
   try {
     const AteResult ate = ComputeAte(truth_, tracked_, AteAlignment::kNone);

@@ -1,6 +1,7 @@
 #include "twintag/live/live_localizer.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <stdexcept>
 
@@ -330,6 +331,12 @@ LiveStatus LiveLocalizer::Status() const {
   status.state = localizer.state();
   status.particles = localizer.has_estimate() ? localizer.particle_count() : 0;
   status.score = score_;
+  if (localizer.has_estimate() && status.state != LocalizerState::kUninitialized) {
+    status.degraded = localizer.degraded() && status.state == LocalizerState::kTracking;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(
+        localizer.estimate_covariance().topLeftCorner<2, 2>());
+    status.position_sigma_m = std::sqrt(std::max(0.0, eigen.eigenvalues()[1]));
+  }
   switch (status.state) {
     case LocalizerState::kUninitialized:
       if (global_deadline_) {

@@ -90,6 +90,9 @@ std::string TagStartParams::Check() const {
 std::string RefineParams::Check() const {
   if (!Positive(refine_sigma)) return "refine_sigma must be > 0";
   if (refine_max_beams < 3) return "refine_max_beams must be >= 3";
+  if (!Positive(refine_point_sigma)) return "refine_point_sigma must be > 0";
+  if (!Positive(degraded_sigma)) return "degraded_sigma must be > 0";
+  if (!Positive(refine_constrained_sigma)) return "refine_constrained_sigma must be > 0";
   return "";
 }
 
@@ -190,6 +193,10 @@ void ReadTwintagKeys(const ConfigNode& ours, AmclParams* out) {
   p.refine.refine_estimate = ours.GetBool("refine_estimate", p.refine.refine_estimate);
   p.refine.refine_sigma = ours.GetDouble("refine_sigma", p.refine.refine_sigma);
   p.refine.refine_max_beams = ours.GetInt("refine_max_beams", p.refine.refine_max_beams);
+  p.refine.refine_point_sigma = ours.GetDouble("refine_point_sigma", p.refine.refine_point_sigma);
+  p.refine.degraded_sigma = ours.GetDouble("degraded_sigma", p.refine.degraded_sigma);
+  p.refine.refine_constrained_sigma =
+      ours.GetDouble("refine_constrained_sigma", p.refine.refine_constrained_sigma);
   p.recovery.lidar_relocalization = ours.GetBool("lidar_relocalization", p.recovery.lidar_relocalization);
   ours.CheckAllKeysUsed();
 }

@@ -1,11 +1,41 @@
 #include "twintag/localization/localizer.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 namespace twintag::localization {
+namespace {
+
+// The carried estimate and the filter disagree beyond this squared
+// Mahalanobis distance (3 dof, 99.9%): the filter has seen something the
+// carried estimate has not (a converged cloud after a corridor, a kidnap).
+constexpr double kRestartChi2 = 16.27;
+// Yaw against position when deciding which directions a scan constrains.
+constexpr double kLeverArmM = 1.0;
+// Re-acquiring a direction: candidates every 2 cm within 3 sigma of the
+// carried estimate (at most 1.5 m), more than 10 cm from the refined pose;
+// one whose mean closeness comes within 0.01 (about 2 of 180 beams on a
+// wall) of the refined pose's makes the scan ambiguous along it.
+constexpr double kAmbiguitySearchSigmas = 3.0;
+constexpr double kAmbiguitySearchMaxM = 1.5;
+constexpr double kAmbiguityStepM = 0.02;
+constexpr double kAmbiguityExclusionM = 0.1;
+constexpr double kAmbiguityMargin = 0.003;
+
+Eigen::Vector3d Difference(const Pose2& a, const Pose2& b) {
+  return Eigen::Vector3d(a.x - b.x, a.y - b.y, NormalizeAngle(a.yaw - b.yaw));
+}
+
+double LargestPositionSigma(const Eigen::Matrix3d& covariance) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(covariance.topLeftCorner<2, 2>());
+  return std::sqrt(std::max(0.0, eigen.eigenvalues()[1]));
+}
+
+}  // namespace
 
 std::optional<InitMode> ParseInitMode(const std::string& text) {
   InitMode mode;
@@ -43,6 +73,7 @@ Localizer::Localizer(const AmclParams& params, RobotModelType robot, const mappi
       refiner_(field, [&] {
         ScanRefinerOptions o;
         o.sigma_m = params.refine.refine_sigma;
+        o.point_sigma_m = params.refine.refine_point_sigma;
         return o;
       }()) {}
 
@@ -50,7 +81,7 @@ Pose2 Localizer::filter_estimate() const {
   return cluster_mean_ * (odom_at_update_.inverse() * odom_at_scan_);
 }
 
-Pose2 Localizer::estimate() const { return refined_ ? *refined_ : filter_estimate(); }
+Pose2 Localizer::estimate() const { return tracked_ ? *tracked_ : filter_estimate(); }
 
 void Localizer::RefreshEstimate() {
   spread_ = filter_.Spread();
@@ -63,12 +94,100 @@ void Localizer::RefreshEstimate() {
   }
 }
 
+void Localizer::FuseIntoTracked(const Pose2& measured, const Eigen::Matrix3d& information) {
+  // Information form: the measurement may say nothing along some directions.
+  const Eigen::Matrix3d prior_information =
+      (tracked_covariance_ + 1e-12 * Eigen::Matrix3d::Identity()).ldlt().solve(Eigen::Matrix3d::Identity());
+  Eigen::Matrix3d posterior = (prior_information + information).ldlt().solve(Eigen::Matrix3d::Identity());
+  posterior = 0.5 * (posterior + posterior.transpose()).eval();
+  const Eigen::Vector3d step = posterior * information * Difference(measured, *tracked_);
+  tracked_ = Pose2(tracked_->x + step.x(), tracked_->y + step.y(), NormalizeAngle(tracked_->yaw + step.z()));
+  tracked_covariance_ = posterior;
+}
+
+void Localizer::TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& information) {
+  // Successive scans see the same walls with the same map errors: they are
+  // not independent measurements to accumulate. Where a scan constrains the
+  // pose it replaces the carried estimate (and its covariance); where it
+  // does not (its information there is below 1 / refine_constrained_sigma^2), the
+  // carried estimate stays. Yaw is scaled by a 1 m lever arm to compare.
+  const Eigen::Vector3d scale(1.0, 1.0, 1.0 / kLeverArmM);
+  const Eigen::Matrix3d scaled = scale.asDiagonal() * information * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scaled);
+  const double min_information =
+      1.0 / (params_.refine.refine_constrained_sigma * params_.refine.refine_constrained_sigma);
+  const Eigen::Vector3d correction = scale.asDiagonal() * Difference(refined, *tracked_);
+  Eigen::Matrix3d constrained = Eigen::Matrix3d::Zero(), constrained_covariance = Eigen::Matrix3d::Zero();
+  const Eigen::Matrix3d scaled_previous = scale.asDiagonal() * previous_covariance_ * scale.asDiagonal();
+  const Eigen::Matrix3d scaled_carried = scale.asDiagonal() * tracked_covariance_ * scale.asDiagonal();
+  const Eigen::Vector3d unscale_vector = scale.cwiseInverse();
+  ambiguous_ = false;
+  for (int k = 0; k < 3; ++k) {
+    if (!(eigen.eigenvalues()[k] >= min_information)) continue;
+    const Eigen::Vector3d u = eigen.eigenvectors().col(k);
+    // A direction the last scans left to the odometry, constrained again:
+    // is this the only place along it that fits (a panel in front of an
+    // end wall fits one place too early as well as the right one)?
+    if (std::sqrt(std::max(0.0, u.dot(scaled_previous * u))) > params_.refine.degraded_sigma) {
+      const double carried_sigma = std::sqrt(std::max(0.0, u.dot(scaled_carried * u)));
+      const double fit = refiner_.MeanCloseness(refine_beams_, refined);
+      const double alternative = refiner_.BestAlternativeAlong(
+          refine_beams_, refined, unscale_vector.cwiseProduct(u),
+          std::min(kAmbiguitySearchSigmas * carried_sigma, kAmbiguitySearchMaxM), kAmbiguityStepM,
+          kAmbiguityExclusionM);
+      if (alternative >= fit - kAmbiguityMargin) {
+        ambiguous_ = true;
+        continue;
+      }
+    }
+    constrained += u * u.transpose();
+    // A move of more than 3 sigma may not have converged yet (a few
+    // iterations on a shallow slope): as uncertain as twice the move (a move
+    // of 4 cm on re-acquiring a wall 12 m away left 7 cm).
+    const double variance = 1.0 / eigen.eigenvalues()[k];
+    const double moved = u.dot(correction);
+    constrained_covariance +=
+        u * u.transpose() *
+        (moved * moved > 9.0 * variance ? std::max(variance, 4.0 * moved * moved) : variance);
+  }
+  const Eigen::Matrix3d free = Eigen::Matrix3d::Identity() - constrained;
+  const Eigen::Matrix3d unscale = scale.cwiseInverse().asDiagonal();
+  const Eigen::Vector3d step = unscale * constrained * correction;
+  tracked_ = Pose2(tracked_->x + step.x(), tracked_->y + step.y(), NormalizeAngle(tracked_->yaw + step.z()));
+  const Eigen::Matrix3d carried =
+      free * (scale.asDiagonal() * tracked_covariance_ * scale.asDiagonal()) * free;
+  tracked_covariance_ = unscale * (constrained_covariance + carried) * unscale;
+}
+
 void Localizer::RefineEstimate() {
-  refined_.reset();
-  if (!params_.refine.refine_estimate || filter_.empty()) return;
-  const RefineSummary r = refiner_.Refine(refine_beams_, filter_estimate());
+  const Eigen::Matrix3d motion = motion_covariance_;
+  motion_covariance_.setZero();
+  degraded_ = false;
+  if (!params_.refine.refine_estimate || filter_.empty()) {
+    tracked_.reset();
+    return;
+  }
+  const Pose2 from_filter = filter_estimate();
+  if (tracked_) {
+    *tracked_ = *tracked_ * (odom_at_tracked_.inverse() * odom_at_scan_);
+    tracked_covariance_ += motion;
+    const Eigen::Vector3d d = Difference(from_filter, *tracked_);
+    const Eigen::Matrix3d both = tracked_covariance_ + cluster_covariance_;
+    if (!(d.dot(both.ldlt().solve(d)) <= kRestartChi2)) tracked_.reset();
+  }
+  if (!tracked_) {
+    tracked_ = from_filter;
+    tracked_covariance_ = cluster_covariance_;
+    previous_covariance_ = cluster_covariance_;
+  }
+  odom_at_tracked_ = odom_at_scan_;
+  const RefineSummary r = refiner_.Refine(refine_beams_, *tracked_);
   refine_status_ = r.status;
-  if (r.status == RefineStatus::kOk) refined_ = r.map_from_base;
+  if (r.status == RefineStatus::kOk || r.status == RefineStatus::kNoImprovement) {
+    TakeConstrained(r.map_from_base, r.information);
+  }
+  degraded_ = LargestPositionSigma(tracked_covariance_) > params_.refine.degraded_sigma;
+  previous_covariance_ = tracked_covariance_;
 }
 
 void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covariance, int count,
@@ -84,6 +203,7 @@ void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covarian
   lost_reason_ = LostReason::kNone;
   low_fit_scans_ = 0;
   force_update_ = true;
+  tracked_.reset();
   RefreshEstimate();
   RefineEstimate();
 }
@@ -122,7 +242,8 @@ void Localizer::StartUniform() {
   lost_reason_ = LostReason::kNone;
   low_fit_scans_ = 0;
   force_update_ = true;
-  refined_.reset();
+  tracked_.reset();
+  degraded_ = false;
   RefreshEstimate();
 }
 
@@ -132,7 +253,8 @@ void Localizer::Reset() {
   init_source_ = InitSource::kNone;
   lost_reason_ = LostReason::kNone;
   low_fit_scans_ = 0;
-  refined_.reset();
+  tracked_.reset();
+  degraded_ = false;
   if (!started_) init_ = InitMode();
 }
 
@@ -152,7 +274,6 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
   last_scan_all_ = SelectBeams(scan, laser_, {0, range_min, range_max});
   odom_at_scan_ = odom_from_base;
   have_scan_ = true;
-  refined_.reset();
   if (params_.refine.refine_estimate) {
     refine_beams_ = SelectBeams(scan, laser_, {params_.refine.refine_max_beams, range_min, range_max});
   }
@@ -174,6 +295,9 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
   bool spread_wide = false, spread_tight = false;
   if ((moved || force_update_) && usable) {
     const auto start = std::chrono::steady_clock::now();
+    if (tracked_) {
+      motion_covariance_ += filter_.motion().Covariance(odom_at_update_, odom_from_base, tracked_->yaw);
+    }
     filter_.Predict(odom_at_update_, odom_from_base, &rng_);
     odom_at_update_ = odom_from_base;
     filter_.Correct(beams, &rng_);
@@ -193,6 +317,7 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
                    cluster_weight_ >= params_.recovery.converged_cluster_weight;
   }
   RefineEstimate();
+  result.degraded = degraded_;
   if (!usable) return result;  // An outage says nothing about being lost.
   // The scan fit is watched on every scan, moving or not: a robot picked up
   // and put down while standing still gives no odometry to trigger an update.
@@ -273,6 +398,11 @@ TagSightingResult Localizer::ProcessTags(double t, const Pose2& odom_from_base,
     const Pose2 fix_at_update = result.fix.map_from_base * (odom_from_base.inverse() * odom_at_update_);
     filter_.FusePose(fix_at_update, covariance, &rng_);
     RefreshEstimate();
+    if (tracked_) {
+      FuseIntoTracked(fix_at_scan, covariance.ldlt().solve(Eigen::Matrix3d::Identity()));
+      degraded_ = LargestPositionSigma(tracked_covariance_) > params_.refine.degraded_sigma;
+      previous_covariance_ = tracked_covariance_;
+    }
     result.decision = TagDecision::kConfirmed;
     return result;
   }

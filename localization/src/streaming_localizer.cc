@@ -54,6 +54,7 @@ void StreamingLocalizer::Fill(double t, LocalizerState before, Output* out) cons
   if (out->has_pose) {
     out->map_from_base = localizer_.estimate();
     out->covariance = localizer_.estimate_covariance();
+    out->degraded = localizer_.degraded() && out->state == LocalizerState::kTracking;
   }
   if (before == LocalizerState::kUninitialized && out->state == LocalizerState::kTracking) {
     out->events.push_back(LocalizerEvent::kInitialized);

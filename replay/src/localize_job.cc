@@ -56,8 +56,10 @@ class ScoringObserver : public ReplayObserver {
     if (step.StartedWithoutTags()) scorer_->OnInitialized(step.t, out.map_from_base);
     std::optional<Pose2> pose;
     if (out.has_pose) pose = out.map_from_base;
+    std::optional<Eigen::Matrix3d> covariance;
+    if (out.has_pose) covariance = out.covariance;
     scorer_->OnScan(step.t, step.dt, out.state == localization::LocalizerState::kTracking, pose,
-                    out.scan.became_lost);
+                    out.scan.became_lost, out.degraded, covariance);
   }
 
   void OnImage(const ImageStep& step, const localization::Localizer& /*localizer*/) override {

@@ -21,8 +21,9 @@ namespace {
 
 constexpr char kFormat[] = "twintag-run";
 constexpr int kVersion = 1;
-const std::vector<std::string> kDiagnosticsColumns = {"t",       "particles", "var_x",      "var_y",
-                                                      "var_yaw", "state",     "init_source"};
+const std::vector<std::string> kDiagnosticsColumns = {
+    "t",     "particles",   "var_x",       "var_y",       "var_yaw",
+    "state", "init_source", "sigma_major", "sigma_minor", "degraded"};
 const std::vector<std::string> kFixesColumns = {"t", "method", "status", "decision", "x",
                                                 "y", "yaw",    "tags",   "fit",      "reason"};
 
@@ -85,6 +86,10 @@ nlohmann::json ScoreJson(const evaluation::RunScore& s) {
   t["tracking_s"] = s.tracking_s;
   t["confidently_wrong_s"] = s.confidently_wrong_s;
   t["tracking_error_above_0_2m_s"] = s.tracking_error_above_0_2m_s;
+  t["degraded_s"] = s.degraded_s;
+  t["max_error_not_degraded_m"] = Optional(s.max_error_not_degraded_m);
+  t["position_nees_major"] = Optional(s.position_nees_major);
+  t["position_nees_minor"] = Optional(s.position_nees_minor);
   nlohmann::json kidnaps = nlohmann::json::array();
   for (const evaluation::KidnapOutcome& k : s.kidnaps) {
     kidnaps.push_back({{"t_start", k.t_start},
@@ -108,6 +113,10 @@ evaluation::RunScore ScoreFromJson(const nlohmann::json& t) {
   s.tracking_s = t.value("tracking_s", 0.0);
   s.confidently_wrong_s = t.value("confidently_wrong_s", 0.0);
   s.tracking_error_above_0_2m_s = t.value("tracking_error_above_0_2m_s", 0.0);
+  s.degraded_s = t.value("degraded_s", 0.0);
+  s.max_error_not_degraded_m = OptionalNumber(t, "max_error_not_degraded_m");
+  s.position_nees_major = OptionalNumber(t, "position_nees_major");
+  s.position_nees_minor = OptionalNumber(t, "position_nees_minor");
   if (t.contains("kidnaps")) {
     for (const nlohmann::json& k : t.at("kidnaps")) {
       s.kidnaps.push_back({k.at("t_start").get<double>(), k.at("t_end").get<double>(),
@@ -126,7 +135,8 @@ void WriteDiagnostics(const std::string& path, const std::vector<DiagnosticsRow>
     for (const DiagnosticsRow& r : rows) {
       s << Fixed(r.t, 6) << ',' << r.particles << ',' << Fixed(r.var_x, 6) << ',' << Fixed(r.var_y, 6) << ','
         << Fixed(r.var_yaw, 6) << ',' << localization::LocalizerStateName(r.state) << ','
-        << localization::InitSourceName(r.init_source) << '\n';
+        << localization::InitSourceName(r.init_source) << ',' << Fixed(r.sigma_major, 6) << ','
+        << Fixed(r.sigma_minor, 6) << ',' << (r.degraded ? 1 : 0) << '\n';
     }
   });
 }
@@ -288,6 +298,11 @@ RunFolder ReadRunFolder(const std::string& dir) {
     r.var_yaw = diagnostics.Double(4);
     r.state = ParsedOrFail(localization::kLocalizerStateNames, diagnostics, 5, "state");
     r.init_source = ParsedOrFail(localization::kInitSourceNames, diagnostics, 6, "init source");
+    r.sigma_major = diagnostics.Double(7);
+    r.sigma_minor = diagnostics.Double(8);
+    const std::string degraded = diagnostics.String(9);
+    if (degraded != "0" && degraded != "1") diagnostics.Fail(9, "degraded must be 0 or 1");
+    r.degraded = degraded == "1";
     run.diagnostics.push_back(r);
   }
 

@@ -1,6 +1,8 @@
 #include "twintag/replay/run_recorder.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 namespace twintag::replay {
@@ -59,6 +61,12 @@ void RunRecorder::OnScan(const ScanStep& step, const localization::Localizer& lo
     row.var_x = spread.var_x;
     row.var_y = spread.var_y;
     row.var_yaw = spread.var_yaw;
+  }
+  if (step.output->has_pose) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(step.output->covariance.topLeftCorner<2, 2>());
+    row.sigma_major = std::sqrt(std::max(0.0, eigen.eigenvalues()[1]));
+    row.sigma_minor = std::sqrt(std::max(0.0, eigen.eigenvalues()[0]));
+    row.degraded = step.output->degraded;
   }
   diagnostics_.push_back(row);
   if (step.output->has_pose) poses_.push_back({step.t, step.output->map_from_base});

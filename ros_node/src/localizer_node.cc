@@ -280,7 +280,7 @@ void LocalizerNode::PublishTransform(const ros::Time& stamp) {
 void LocalizerNode::PublishState(const live::LiveStatus& status) {
   std_msgs::String state;
   state.data = std::string(localization::LocalizerStateName(status.state)) + " " +
-               live::StateReasonName(status.reason);
+               live::StateReasonName(status.reason) + (status.degraded ? " degraded" : "");
   if (state.data != last_state_) {
     state_publisher_.publish(state);
     last_state_ = state.data;
@@ -433,13 +433,16 @@ void LocalizerNode::SubmitImage(const std_msgs::Header& header, const cv::Mat& i
 void LocalizerNode::Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
   const live::LiveStatus s = live_ ? live_->status() : live::LiveStatus();
   using diagnostic_msgs::DiagnosticStatus;
-  const unsigned char level = s.state == localization::LocalizerState::kTracking ? DiagnosticStatus::OK
-                              : s.state == localization::LocalizerState::kUninitialized
-                                  ? DiagnosticStatus::WARN
-                                  : DiagnosticStatus::ERROR;
-  status.summary(
-      level, std::string(localization::LocalizerStateName(s.state)) + ": " + live::StateReasonName(s.reason));
+  const unsigned char level = s.state == localization::LocalizerState::kTracking && !s.degraded
+                                  ? DiagnosticStatus::OK
+                              : s.state != localization::LocalizerState::kLost ? DiagnosticStatus::WARN
+                                                                               : DiagnosticStatus::ERROR;
+  status.summary(level, std::string(localization::LocalizerStateName(s.state)) + ": " +
+                            live::StateReasonName(s.reason) +
+                            (s.degraded ? " (degraded: the scans leave a direction to the odometry)" : ""));
   status.add("score", Fixed(s.score, 3));
+  status.add("degraded", s.degraded ? "true" : "false");
+  status.add("position sigma m", Fixed(s.position_sigma_m, 3));
   status.add("particles", s.particles);
   status.add("last scan ms", Fixed(last_scan_ms_, 3));
   for (const auto& [name, window] : {std::pair<const char*, const LatencyWindow*>{"", &scan_latency_},

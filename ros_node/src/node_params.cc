@@ -132,6 +132,9 @@ AmclKeys() {
     b("refine_estimate", &AmclParams::refine, &RefineParams::refine_estimate);
     d("refine_sigma", &AmclParams::refine, &RefineParams::refine_sigma);
     i("refine_max_beams", &AmclParams::refine, &RefineParams::refine_max_beams);
+    d("refine_point_sigma", &AmclParams::refine, &RefineParams::refine_point_sigma);
+    d("refine_constrained_sigma", &AmclParams::refine, &RefineParams::refine_constrained_sigma);
+    d("degraded_sigma", &AmclParams::refine, &RefineParams::degraded_sigma);
     b("lidar_relocalization", &AmclParams::recovery, &RecoveryParams::lidar_relocalization);
     return m;
   }();

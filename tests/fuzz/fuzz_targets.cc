@@ -166,7 +166,8 @@ void RunFolderFiles(const uint8_t* d, size_t n) {
         "{\"median\": 1}}");
   write("poses.tum", "0.5 1 2 0 0 0 0 1\n");
   write("diagnostics.csv",
-        "t,particles,var_x,var_y,var_yaw,state,init_source\n0.5,10,0.1,0.1,0.01,tracking,tags\n");
+        "t,particles,var_x,var_y,var_yaw,state,init_source,sigma_major,sigma_minor,degraded\n"
+        "0.5,10,0.1,0.1,0.01,tracking,tags,0.2,0.01,1\n");
   write("tag_fixes.csv",
         "t,method,status,decision,x,y,yaw,tags,fit,reason\n0.5,dual,ok,initialized,1,2,0,1 2,0.9,\n");
   write("snapshots/update_000001.csv", "# t=0.5\nx,y,yaw,weight\n1,2,0,0.1\n");

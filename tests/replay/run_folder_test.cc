@@ -27,9 +27,10 @@ constexpr double kWrittenTolerance = 1e-5;
 void WriteSmallRun(const std::string& dir) {
   fs::create_directories(dir);
   WriteTum(dir + "/" + kPosesFile, std::vector<TimedPose2>{{1.0, Pose2(1.0, 2.0, 0.5)}});
-  WriteDiagnostics(dir + "/" + kDiagnosticsFile,
-                   {{0.5, 0, 0, 0, 0, LocalizerState::kUninitialized, InitSource::kNone},
-                    {1.0, 300, 0.01, 0.02, 0.003, LocalizerState::kTracking, InitSource::kTags}});
+  WriteDiagnostics(
+      dir + "/" + kDiagnosticsFile,
+      {{0.5, 0, 0, 0, 0, LocalizerState::kUninitialized, InitSource::kNone},
+       {1.0, 300, 0.01, 0.02, 0.003, LocalizerState::kTracking, InitSource::kTags, 0.4, 0.002, true}});
   WriteFixes(dir + "/" + kFixesFile, {{0.9,
                                        TagFixMethod::kDual,
                                        TagFixStatus::kOk,
@@ -57,6 +58,9 @@ void WriteSmallRun(const std::string& dir) {
   score.ate_rmse_m = 0.012;
   score.tracking_s = 3.5;
   score.tracking_error_above_0_2m_s = 0.25;
+  score.degraded_s = 1.5;
+  score.max_error_not_degraded_m = 0.03;
+  score.position_nees_major = 0.8;
   score.kidnaps.push_back({2.0, 3.0, 2.4, std::nullopt, 3.7});
   summary.score = score;
   summary.warnings = {"a warning"};
@@ -75,6 +79,10 @@ TEST(RunFolder, ReadsBackWhatItsWritersWrote) {
   EXPECT_EQ(run.diagnostics[1].init_source, InitSource::kTags);
   EXPECT_EQ(run.diagnostics[1].particles, 300);
   EXPECT_NEAR(run.diagnostics[1].var_yaw, 0.003, kWrittenTolerance);
+  EXPECT_NEAR(run.diagnostics[1].sigma_major, 0.4, kWrittenTolerance);
+  EXPECT_NEAR(run.diagnostics[1].sigma_minor, 0.002, kWrittenTolerance);
+  EXPECT_TRUE(run.diagnostics[1].degraded);
+  EXPECT_FALSE(run.diagnostics[0].degraded);
   ASSERT_EQ(run.fixes.size(), 2u);
   EXPECT_EQ(run.fixes[0].method, TagFixMethod::kDual);
   EXPECT_EQ(run.fixes[0].decision, TagDecision::kInitialized);
@@ -91,6 +99,10 @@ TEST(RunFolder, ReadsBackWhatItsWritersWrote) {
   ASSERT_TRUE(s.score);
   EXPECT_DOUBLE_EQ(*s.score->ate_rmse_m, 0.012);
   EXPECT_DOUBLE_EQ(s.score->tracking_error_above_0_2m_s, 0.25);
+  EXPECT_DOUBLE_EQ(s.score->degraded_s, 1.5);
+  EXPECT_DOUBLE_EQ(*s.score->max_error_not_degraded_m, 0.03);
+  EXPECT_DOUBLE_EQ(*s.score->position_nees_major, 0.8);
+  EXPECT_FALSE(s.score->position_nees_minor);
   ASSERT_EQ(s.score->kidnaps.size(), 1u);
   EXPECT_DOUBLE_EQ(*s.score->kidnaps[0].detected_t, 2.4);
   EXPECT_FALSE(s.score->kidnaps[0].next_fix_t);
@@ -98,12 +110,30 @@ TEST(RunFolder, ReadsBackWhatItsWritersWrote) {
   EXPECT_NE(ReadText(dir + "/" + kSummaryFile).find("\"kidnaps_detected\": 1"), std::string::npos);
 }
 
+TEST(RunFolder, RefusesADegradedFlagThatIsNotZeroOrOne) {
+  TempDir tmp;
+  const std::string dir = tmp / "run";
+  WriteSmallRun(dir);
+  WriteText(dir + "/" + kDiagnosticsFile,
+            "t,particles,var_x,var_y,var_yaw,state,init_source,sigma_major,sigma_minor,degraded\n"
+            "1.0,10,0,0,0,tracking,tags,0.1,0.01,0\n1.1,10,0,0,0,tracking,tags,0.1,0.01,yes\n");
+  try {
+    ReadRunFolder(dir);
+    FAIL() << "a degraded flag 'yes' was read";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("diagnostics.csv"), std::string::npos) << what;
+    EXPECT_NE(what.find(":3"), std::string::npos) << what;
+  }
+}
+
 TEST(RunFolder, NamesTheFileAndLineOfAnUnknownState) {
   TempDir tmp;
   const std::string dir = tmp / "run";
   WriteSmallRun(dir);
   WriteText(dir + "/" + kDiagnosticsFile,
-            "t,particles,var_x,var_y,var_yaw,state,init_source\n1.0,10,0,0,0,dozing,none\n");
+            "t,particles,var_x,var_y,var_yaw,state,init_source,sigma_major,sigma_minor,degraded\n"
+            "1.0,10,0,0,0,dozing,none,0,0,0\n");
   try {
     ReadRunFolder(dir);
     FAIL() << "an unknown state was read";

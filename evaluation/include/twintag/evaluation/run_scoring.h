@@ -4,6 +4,7 @@
 // wrong, and what happened around each kidnap. Fed step by step by the
 // replay; knows nothing of how the run was produced.
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +47,14 @@ struct RunScore {
   // a navigation stack would already act wrongly on).
   double tracking_error_above_0_2m_s = 0.0;
   double tracking_s = 0.0;
+  // Tracking while the localizer said degraded (its covariance wide along
+  // some direction), and the worst error on the scans it did not.
+  double degraded_s = 0.0;
+  std::optional<double> max_error_not_degraded_m;
+  // Mean squared position error over the tracked scans' covariance, along
+  // its major and minor axes (ideal 1 each; along and across a corridor).
+  std::optional<double> position_nees_major;
+  std::optional<double> position_nees_minor;
   std::vector<KidnapOutcome> kidnaps;
 };
 
@@ -62,8 +71,9 @@ class RunScorer {
   void OnInitialized(double t, const Pose2& map_from_base);
   // Every scan; dt is the time until the next one. map_from_base only when
   // the localizer has a pose.
-  void OnScan(double t, double dt, bool tracking, const std::optional<Pose2>& map_from_base,
-              bool became_lost);
+  // covariance: of map_from_base (x, y, yaw), when the localizer gives one.
+  void OnScan(double t, double dt, bool tracking, const std::optional<Pose2>& map_from_base, bool became_lost,
+              bool degraded = false, const std::optional<Eigen::Matrix3d>& covariance = std::nullopt);
   void OnTagFix(double t, bool fix_ok, bool relocalized);
 
   // Warnings (e.g. no pose inside the truth's span) are appended.
@@ -74,6 +84,8 @@ class RunScorer {
   RunScore score_;
   bool first_fix_scored_ = false;
   std::vector<TimedPose2> tracked_;
+  double nees_major_sum_ = 0.0, nees_minor_sum_ = 0.0;
+  int nees_count_ = 0;
 };
 
 }  // namespace twintag::evaluation

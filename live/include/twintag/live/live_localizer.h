@@ -97,6 +97,10 @@ struct LiveStatus {
   // 0 without a pose.
   double score = 0.0;
   int particles = 0;
+  // Tracking, but the scans leave a direction unconstrained (a corridor):
+  // the pose is carried by the odometry there; position_sigma_m says how well.
+  bool degraded = false;
+  double position_sigma_m = 0.0;  // Along the covariance's major axis; 0 without a pose.
 };
 
 // Everything a node reports in its diagnostics.

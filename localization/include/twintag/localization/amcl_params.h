@@ -115,6 +115,15 @@ struct RefineParams {
   bool refine_estimate = true;
   double refine_sigma = 0.05;
   int refine_max_beams = 180;
+  // The refinement's effective per-point noise (ScanRefinerOptions::point_sigma_m).
+  double refine_point_sigma = 0.012;
+  // A direction the refinement pins to better than this (m; rad at 1 m) is
+  // taken from the scan; the others are carried by the odometry.
+  double refine_constrained_sigma = 0.012;
+  // The estimate is degraded while its position is less certain than this
+  // (standard deviation along its weakest direction, m): the scan stopped
+  // constraining a direction (a corridor) and the odometry carries it.
+  double degraded_sigma = 0.05;
 
   std::string Check() const;
 };

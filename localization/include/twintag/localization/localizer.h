@@ -94,6 +94,7 @@ struct ScanResult {
   double update_time_ms = 0.0;
   double fit_at_estimate = 0.0;
   bool became_lost = false;
+  bool degraded = false;  // Localizer::degraded() after this scan.
 };
 
 class Localizer {
@@ -126,13 +127,22 @@ class Localizer {
   LostReason lost_reason() const { return lost_reason_; }
   InitSource init_source() const { return init_source_; }
   bool has_estimate() const { return !filter_.empty(); }
-  // Pose at the last processed scan: the best cluster at the last filter
-  // update moved by the odometry since, refined on that scan when enabled.
+  // Pose at the last processed scan. With the refinement: the previous
+  // estimate carried by the odometry and fused with the scan's refinement
+  // by the information the scan gives (none along a corridor), restarted
+  // from the filter whenever the two disagree; without: the best cluster.
   Pose2 estimate() const;
-  // The same without the refinement.
+  // The best cluster at the last filter update moved by the odometry since.
   Pose2 filter_estimate() const;
   RefineStatus last_refine_status() const { return refine_status_; }
-  Eigen::Matrix3d estimate_covariance() const { return cluster_covariance_; }
+  // Of estimate(): the fused covariance with the refinement, else the cluster's.
+  Eigen::Matrix3d estimate_covariance() const { return tracked_ ? tracked_covariance_ : cluster_covariance_; }
+  // The estimate's position is less certain than degraded_sigma along some
+  // direction: the scans no longer constrain it and the odometry carries it.
+  bool degraded() const { return degraded_; }
+  // The last scan constrained a direction again after a degraded stretch
+  // but fit another place along it as well: it was not taken.
+  bool ambiguous() const { return ambiguous_; }
   // The whole set (the paper's spread, with injected particles) and the
   // best cluster's share of the weight; lost detection reads the cluster.
   const ParticleSpread& spread() const { return spread_; }
@@ -147,6 +157,8 @@ class Localizer {
   Eigen::Matrix3d InitialCovariance() const;
   void RefreshEstimate();
   void RefineEstimate();
+  void FuseIntoTracked(const Pose2& measured, const Eigen::Matrix3d& information);
+  void TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& information);
 
   AmclParams params_;
   const DistanceField* field_;
@@ -173,7 +185,15 @@ class Localizer {
   LostReason lost_reason_ = LostReason::kNone;
   ScanRefiner refiner_;
   ScanBeams refine_beams_;
-  std::optional<Pose2> refined_;  // For the last scan.
+  // The estimate at the last scan and its covariance (refinement on).
+  std::optional<Pose2> tracked_;
+  Eigen::Matrix3d tracked_covariance_ = Eigen::Matrix3d::Zero();
+  Pose2 odom_at_tracked_;
+  // The motion model's spread for the filter's prediction(s) since.
+  Eigen::Matrix3d motion_covariance_ = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d previous_covariance_ = Eigen::Matrix3d::Zero();  // tracked_covariance_ at the last scan.
+  bool degraded_ = false;
+  bool ambiguous_ = false;  // The last scan fit another place along a re-acquired direction as well.
   RefineStatus refine_status_ = RefineStatus::kTooFewPoints;
 };
 

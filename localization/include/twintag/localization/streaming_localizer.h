@@ -40,7 +40,9 @@ struct LocalizerOutput {
   InitSource init_source = InitSource::kNone;
   bool has_pose = false;  // A pose exists (tracking or lost).
   Pose2 map_from_base;
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // Of the best cluster (x, y, yaw).
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // Of map_from_base (x, y, yaw).
+  // Tracking, but the scans no longer constrain some direction (Localizer::degraded).
+  bool degraded = false;
   std::vector<LocalizerEvent> events;
   // How far past the newest odometry sample the input was (0 inside the
   // odometry's span): the pose is held there, not extrapolated.

@@ -33,6 +33,11 @@ struct DiagnosticsRow {
   double var_yaw = 0.0;
   localization::LocalizerState state = localization::LocalizerState::kUninitialized;
   localization::InitSource init_source = localization::InitSource::kNone;
+  // The estimate's position standard deviations along its covariance's
+  // axes (0 without a pose), and whether the localizer said degraded.
+  double sigma_major = 0.0;
+  double sigma_minor = 0.0;
+  bool degraded = false;
 };
 
 // One per tag fix the localizer took (dual or multi-tag; a single tag never

@@ -69,8 +69,8 @@ int RunLocalize(int argc, char** argv) {
         "rejected), %d not usable\n",
         s.images, s.detections, s.fixes_ok, s.confirmations, s.gate_rejections, s.conflict_rejections,
         s.fixes_not_ok);
-    std::printf("  initializations %d, re-localizations %d, lost %d times\n", s.initializations,
-                s.relocalizations, s.lost_events);
+    std::printf("  initializations %d, re-localizations %d, lost %d times, filter re-seeded %d times\n",
+                s.initializations, s.relocalizations, s.lost_events, s.filter_reseeds);
     if (s.time_to_first_fix_s)
       std::printf("  first fix %.2f s after the first scan\n", *s.time_to_first_fix_s);
     if (const std::optional<evaluation::RunScore>& score = summary.score) {

@@ -76,7 +76,7 @@ twintag_add_test(live_test
   LINK twintag::live twintag_test_fixtures)
 
 twintag_add_test(localization_e2e_test
-  SRCS replay/localize_job_test.cc replay/run_folder_test.cc replay/corridor_test.cc qa/validation_test.cc
+  SRCS replay/localize_job_test.cc replay/run_folder_test.cc replay/hard_worlds_test.cc qa/validation_test.cc
        localization/measurement_model_test.cc ${PROJECT_SOURCE_DIR}/bench/src/tag_pair_views.cc
   LINK twintag::replay twintag::qa twintag::localization twintag::sim twintag::tagdb opencv_core opencv_imgcodecs)
 # The tag model's rendered pair views live on the bench side (bench/tag-model).

@@ -159,6 +159,17 @@ void Localizer::TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& inf
   tracked_covariance_ = unscale * (constrained_covariance + carried) * unscale;
 }
 
+void Localizer::ReseedFilterAt(const Pose2& map_from_base, const Eigen::Matrix3d& covariance) {
+  Eigen::Matrix3d spread = covariance;
+  spread(0, 0) += params_.tags.tag_init_min_sigma_xy * params_.tags.tag_init_min_sigma_xy;
+  spread(1, 1) += params_.tags.tag_init_min_sigma_xy * params_.tags.tag_init_min_sigma_xy;
+  spread(2, 2) += params_.tags.tag_init_min_sigma_yaw * params_.tags.tag_init_min_sigma_yaw;
+  filter_.InitGaussian(map_from_base, spread, particle_count(), &rng_);
+  odom_at_update_ = odom_at_scan_;
+  ++reseeds_;
+  RefreshEstimate();
+}
+
 void Localizer::RefineEstimate() {
   const Eigen::Matrix3d motion = motion_covariance_;
   motion_covariance_.setZero();
@@ -173,7 +184,20 @@ void Localizer::RefineEstimate() {
     tracked_covariance_ += motion;
     const Eigen::Vector3d d = Difference(from_filter, *tracked_);
     const Eigen::Matrix3d both = tracked_covariance_ + cluster_covariance_;
-    if (!(d.dot(both.ldlt().solve(d)) <= kRestartChi2)) tracked_.reset();
+    if (!(d.dot(both.ldlt().solve(d)) <= kRestartChi2)) {
+      // The two disagree. The filter wins only where its pose fits the scan
+      // clearly better (or the carried one has stopped fitting); otherwise its
+      // best cluster has jumped to a look-alike place (random injection in a
+      // hall of identical rows) and is re-seeded at the carried estimate.
+      const double fit_tracked = FitAtLastScan(*tracked_);
+      const double fit_filter = FitAtLastScan(from_filter);
+      if (fit_filter > fit_tracked + params_.tags.gate_fit_margin ||
+          fit_tracked < params_.tags.gate_min_fit) {
+        tracked_.reset();
+      } else {
+        ReseedFilterAt(*tracked_, tracked_covariance_);
+      }
+    }
   }
   if (!tracked_) {
     tracked_ = from_filter;

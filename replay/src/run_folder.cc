@@ -182,6 +182,7 @@ void WriteRunSummary(const std::string& path, const RunSummary& summary) {
   j["initializations"] = c.initializations;
   j["reinitializations"] = c.relocalizations;
   j["lost_events"] = c.lost_events;
+  j["filter_reseeds"] = c.filter_reseeds;
   j["first_fix_t"] = Optional(c.first_fix_t);
   j["time_to_first_fix_s"] = Optional(c.time_to_first_fix_s);
   j["peak_particles"] = c.peak_particles;
@@ -259,6 +260,7 @@ RunSummary ReadRunSummary(const std::string& path) {
     c.initializations = j.value("initializations", 0);
     c.relocalizations = j.value("reinitializations", 0);
     c.lost_events = j.value("lost_events", 0);
+    c.filter_reseeds = j.value("filter_reseeds", 0);
     c.first_fix_t = OptionalNumber(j, "first_fix_t");
     c.time_to_first_fix_s = OptionalNumber(j, "time_to_first_fix_s");
     c.peak_particles = j.value("peak_particles", 0.0);

@@ -143,6 +143,9 @@ class Localizer {
   // The last scan constrained a direction again after a degraded stretch
   // but fit another place along it as well: it was not taken.
   bool ambiguous() const { return ambiguous_; }
+  // How often the filter's best cluster jumped to a place that fit the scan
+  // no better than the carried estimate, and was re-seeded there.
+  int filter_reseeds() const { return reseeds_; }
   // The whole set (the paper's spread, with injected particles) and the
   // best cluster's share of the weight; lost detection reads the cluster.
   const ParticleSpread& spread() const { return spread_; }
@@ -159,6 +162,7 @@ class Localizer {
   void RefineEstimate();
   void FuseIntoTracked(const Pose2& measured, const Eigen::Matrix3d& information);
   void TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& information);
+  void ReseedFilterAt(const Pose2& map_from_base, const Eigen::Matrix3d& covariance);
 
   AmclParams params_;
   const DistanceField* field_;
@@ -193,7 +197,8 @@ class Localizer {
   Eigen::Matrix3d motion_covariance_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d previous_covariance_ = Eigen::Matrix3d::Zero();  // tracked_covariance_ at the last scan.
   bool degraded_ = false;
-  bool ambiguous_ = false;  // The last scan fit another place along a re-acquired direction as well.
+  bool ambiguous_ = false;
+  int reseeds_ = 0;  // The last scan fit another place along a re-acquired direction as well.
   RefineStatus refine_status_ = RefineStatus::kTooFewPoints;
 };
 

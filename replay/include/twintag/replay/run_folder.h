@@ -72,6 +72,9 @@ struct RunCounts {
   int initializations = 0;
   int relocalizations = 0;
   int lost_events = 0;
+  // The filter's best cluster jumped to a look-alike place and was re-seeded
+  // at the estimate (Localizer::filter_reseeds).
+  int filter_reseeds = 0;
   std::optional<double> first_fix_t;          // When tracking first started.
   std::optional<double> time_to_first_fix_s;  // From the first scan.
   double peak_particles = 0.0;

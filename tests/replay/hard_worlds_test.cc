@@ -1,0 +1,108 @@
+// The worlds where AMCL is weakest (fast variants, LiDAR only, started at the
+// world's start pose), three seeds each:
+// - the long corridor (data/worlds/corridor.yaml): a 2D LiDAR with a 12 m
+//   range cannot tell how far along it the robot is. The localizer must say
+//   so (degraded) instead of tracking confidently, keep the error small
+//   wherever it does not, and give a covariance that is not overconfident
+//   along or across the corridor;
+// - the rack hall (data/worlds/rackhall.yaml): identical pallets at a 1.5 m
+//   pitch; no offset by a pitch, no loss (the classic filter's best cluster
+//   jumps to a look-alike aisle at the first turn).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "testing/temp_dir.h"
+#include "twintag/common/angles.h"
+#include "twintag/replay/localize_job.h"
+#include "twintag/sim/simulator.h"
+
+namespace twintag::replay {
+namespace {
+
+using twintag::testing::TempDir;
+
+LocalizeSummary SimulateAndLocalize(const TempDir& dir, const std::string& world, int seed,
+                                    const Pose2& start) {
+  sim::SimulateOptions sim_options;
+  sim_options.world_file = twintag::testing::SourceDir() + "/data/worlds/" + world + ".yaml";
+  sim_options.variant = "fast";
+  sim_options.out_dir = dir / "dataset";
+  sim_options.seed = seed;
+  sim_options.render_images = false;
+  sim_options.progress = false;
+  sim::RunSimulation(sim_options);
+  LocalizeOptions o;
+  o.dataset_dir = dir / "dataset";
+  o.map_yaml = dir / "dataset/truth/map.yaml";
+  o.out_dir = dir / "run";
+  o.progress = false;
+  o.init.kind = localization::InitMode::Kind::kPose;
+  o.init.pose = start;
+  const LocalizeSummary s = RunLocalization(o);
+  if (s.score && s.score->max_error_not_degraded_m && s.score->position_nees_major) {
+    std::printf(
+        "%s seed %d: worst error while not degraded %.3f m, degraded %.1f s of %.1f s, above 0.2 m %.1f s, "
+        "ATE %.3f m, NEES %.2f major %.2f minor, lost %d, filter re-seeded %d\n",
+        world.c_str(), seed, *s.score->max_error_not_degraded_m, s.score->degraded_s, s.score->tracking_s,
+        s.score->tracking_error_above_0_2m_s, *s.score->ate_rmse_m, *s.score->position_nees_major,
+        *s.score->position_nees_minor, s.counts.lost_events, s.counts.filter_reseeds);
+  }
+  return s;
+}
+
+// Corridor, measured over seeds 1-3 (printed): worst error while not degraded
+// 25-48 mm (the target is 5 cm), degraded 37.5-38.2 s of 67.7 s, ATE
+// 42-94 mm (the odometry's own drift over the 35 m the scans cannot see: seed
+// 2's over-reports by 2.7%), position NEES 0.32-0.38 along the corridor (the
+// nav2 alphas' spread) and 0.20-0.22 across it. The NEES bounds say the
+// covariance is neither overconfident nor uselessly wide.
+constexpr double kCorridorNotDegradedMaxErrorM = 0.05;
+constexpr double kCorridorMinDegradedS = 30.0;
+constexpr double kCorridorMaxAteM = 0.12;
+constexpr double kMaxNees = 1.0;
+constexpr double kMinNees = 0.1;
+
+class Corridor : public ::testing::TestWithParam<int> {};
+
+TEST_P(Corridor, SaysDegradedAlongTheCorridorAndIsRightElsewhere) {
+  TempDir dir;
+  const LocalizeSummary s = SimulateAndLocalize(dir, "corridor", GetParam(), Pose2(3.0, 1.2, kPi));
+  ASSERT_TRUE(s.score && s.score->max_error_not_degraded_m && s.score->position_nees_major);
+  EXPECT_LT(*s.score->max_error_not_degraded_m, kCorridorNotDegradedMaxErrorM);
+  EXPECT_GT(s.score->degraded_s, kCorridorMinDegradedS);
+  EXPECT_LT(*s.score->ate_rmse_m, kCorridorMaxAteM);
+  EXPECT_LT(*s.score->position_nees_major, kMaxNees);
+  EXPECT_LT(*s.score->position_nees_minor, kMaxNees);
+  EXPECT_GT(*s.score->position_nees_major, kMinNees);
+  EXPECT_GT(*s.score->position_nees_minor, kMinNees);
+  EXPECT_EQ(s.counts.lost_events, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, Corridor, ::testing::Values(1, 2, 3));
+
+// Rack hall, measured over seeds 1-3: ATE 3 mm, worst error 9-10 mm, never
+// degraded, never lost (the binary before the degeneracy-aware estimate: ATE
+// 107-269 mm, lost once in every seed). Bounds: the targets.
+constexpr double kRackHallMaxErrorM = 0.05;
+constexpr double kRackHallMaxAteM = 0.01;
+
+class RackHall : public ::testing::TestWithParam<int> {};
+
+TEST_P(RackHall, TracksAlongIdenticalPalletsWithoutSlippingAPitch) {
+  TempDir dir;
+  const LocalizeSummary s = SimulateAndLocalize(dir, "rackhall", GetParam(), Pose2(1.5, 6.1, 0.0));
+  ASSERT_TRUE(s.score && s.score->max_error_not_degraded_m && s.score->ate_rmse_m);
+  EXPECT_LT(*s.score->max_error_not_degraded_m, kRackHallMaxErrorM);
+  EXPECT_LT(*s.score->ate_rmse_m, kRackHallMaxAteM);
+  EXPECT_EQ(s.score->tracking_error_above_0_2m_s, 0.0);
+  EXPECT_EQ(s.counts.lost_events, 0);
+  EXPECT_LT(*s.score->position_nees_major, kMaxNees);
+  EXPECT_LT(*s.score->position_nees_minor, kMaxNees);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, RackHall, ::testing::Values(1, 2, 3));
+
+}  // namespace
+}  // namespace twintag::replay

@@ -128,9 +128,10 @@ void Localizer::TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& inf
     // A direction the last scans left to the odometry, constrained again:
     // is this the only place along it that fits (a panel in front of an
     // end wall fits one place too early as well as the right one)?
-    if (std::sqrt(std::max(0.0, u.dot(scaled_previous * u))) > params_.refine.degraded_sigma) {
+    if (u.dot(previous_free_ * u) > 0.5 &&
+        std::sqrt(std::max(0.0, u.dot(scaled_previous * u))) > params_.refine.degraded_sigma) {
       const double carried_sigma = std::sqrt(std::max(0.0, u.dot(scaled_carried * u)));
-      const double fit = refiner_.MeanCloseness(refine_beams_, refined);
+      const double fit = refiner_.CellCloseness(refine_beams_, refined);
       const double alternative = refiner_.BestAlternativeAlong(
           refine_beams_, refined, unscale_vector.cwiseProduct(u),
           std::min(kAmbiguitySearchSigmas * carried_sigma, kAmbiguitySearchMaxM), kAmbiguityStepM,
@@ -151,6 +152,7 @@ void Localizer::TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& inf
         (moved * moved > 9.0 * variance ? std::max(variance, 4.0 * moved * moved) : variance);
   }
   const Eigen::Matrix3d free = Eigen::Matrix3d::Identity() - constrained;
+  previous_free_ = free;
   const Eigen::Matrix3d unscale = scale.cwiseInverse().asDiagonal();
   const Eigen::Vector3d step = unscale * constrained * correction;
   tracked_ = Pose2(tracked_->x + step.x(), tracked_->y + step.y(), NormalizeAngle(tracked_->yaw + step.z()));
@@ -203,6 +205,7 @@ void Localizer::RefineEstimate() {
     tracked_ = from_filter;
     tracked_covariance_ = cluster_covariance_;
     previous_covariance_ = cluster_covariance_;
+    previous_free_.setIdentity();
   }
   odom_at_tracked_ = odom_at_scan_;
   const RefineSummary r = refiner_.Refine(refine_beams_, *tracked_);

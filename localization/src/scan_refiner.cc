@@ -78,6 +78,18 @@ double ScanRefiner::MeanCloseness(const ScanBeams& beams, const Pose2& map_from_
   return sum / beams.end_in_base.size();
 }
 
+double ScanRefiner::CellCloseness(const ScanBeams& beams, const Pose2& map_from_base) const {
+  if (beams.end_in_base.empty()) return 0.0;
+  const Pose2 grid_from_base = field_->grid_from_map() * map_from_base;
+  double sum = 0.0;
+  for (const Eigen::Vector2f& e : beams.end_in_base) {
+    const Eigen::Vector2d p = grid_from_base * e.cast<double>();
+    const uint16_t code = field_->CodeAtGridPoint(p.x(), p.y());
+    if (code != DistanceField::kMaxCode) sum += closeness_by_code_[code >> kShift];
+  }
+  return sum / beams.end_in_base.size();
+}
+
 double ScanRefiner::BestAlternativeAlong(const ScanBeams& beams, const Pose2& map_from_base,
                                          const Eigen::Vector3d& direction, double half_range, double step,
                                          double exclusion) const {
@@ -88,7 +100,7 @@ double ScanRefiner::BestAlternativeAlong(const ScanBeams& beams, const Pose2& ma
     if (std::abs(s) <= exclusion) continue;
     const Pose2 candidate(map_from_base.x + s * direction.x(), map_from_base.y + s * direction.y(),
                           NormalizeAngle(map_from_base.yaw + s * direction.z()));
-    best = std::max(best, MeanCloseness(beams, candidate));
+    best = std::max(best, CellCloseness(beams, candidate));
   }
   return best;
 }
@@ -98,31 +110,33 @@ Eigen::Matrix3d ScanRefiner::Information(const ScanBeams& beams, const Pose2& ma
   if (n < options_.min_points) return Eigen::Matrix3d::Zero();
   const ClosenessGrid grid(*this);
   const ceres::BiCubicInterpolator<ClosenessGrid> interpolator(grid);
-  const std::unique_ptr<ceres::CostFunction> cost(ceres_costs::GridPointsCost<ClosenessGrid>::Create(
-      interpolator, field_->resolution(), beams.end_in_base, 1.0));
   const Pose2 start = field_->grid_from_map() * map_from_base;
-  std::vector<double> residuals(n), jacobian(3 * n);
+  const double inv = 1.0 / field_->resolution();
   // Only points on a wall inform: one far from every wall (a wall the
   // estimate has not reached yet, the map's edge) sits on a slope whose
   // curvature says nothing about where the pose is.
+  const double max_residual = 1.0 - kPeak * std::exp(-0.5 * kWallSigmas * kWallSigmas);
   std::vector<char> on_wall(n);
-  {
-    const double pose[3] = {start.x, start.y, start.yaw};
-    const double* parameters[] = {pose};
-    cost->Evaluate(parameters, residuals.data(), nullptr);
-    const double max_residual = 1.0 - kPeak * std::exp(-0.5 * kWallSigmas * kWallSigmas);
-    for (int i = 0; i < n; ++i) on_wall[i] = residuals[i] <= max_residual;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d p = start * beams.end_in_base[i].cast<double>();
+    double residual = 1.0;
+    interpolator.Evaluate(p.y() * inv - 0.5, p.x() * inv - 0.5, &residual);
+    on_wall[i] = residual <= max_residual;
   }
-  // The gradient J^T r of 1/2 sum r^2; its central differences give the
-  // full Hessian (J^T J alone vanishes at the closeness peak).
+  // The gradient J^T r of 1/2 sum r^2 (r = 1 - closeness, the grid's value);
+  // its central differences give the full Hessian (J^T J alone vanishes at
+  // the closeness peak).
   const auto gradient = [&](const double* pose) {
-    const double* parameters[] = {pose};
-    double* jacobians[] = {jacobian.data()};
-    cost->Evaluate(parameters, residuals.data(), jacobians);
+    const double c = std::cos(pose[2]), s = std::sin(pose[2]);
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     for (int i = 0; i < n; ++i) {
       if (!on_wall[i]) continue;
-      for (int k = 0; k < 3; ++k) g[k] += jacobian[3 * i + k] * residuals[i];
+      const double ex = beams.end_in_base[i].x(), ey = beams.end_in_base[i].y();
+      const double x = c * ex - s * ey + pose[0], y = s * ex + c * ey + pose[1];
+      double r = 0.0, dr_drow = 0.0, dr_dcol = 0.0;
+      interpolator.Evaluate(y * inv - 0.5, x * inv - 0.5, &r, &dr_drow, &dr_dcol);
+      const double dr_dx = dr_dcol * inv, dr_dy = dr_drow * inv;
+      g += r * Eigen::Vector3d(dr_dx, dr_dy, dr_dx * (-s * ex - c * ey) + dr_dy * (c * ex - s * ey));
     }
     return g;
   };

@@ -196,6 +196,9 @@ class Localizer {
   // The motion model's spread for the filter's prediction(s) since.
   Eigen::Matrix3d motion_covariance_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d previous_covariance_ = Eigen::Matrix3d::Zero();  // tracked_covariance_ at the last scan.
+  // The directions the last scan left to the odometry (a projector, yaw
+  // scaled by the lever arm): only those are searched when constrained again.
+  Eigen::Matrix3d previous_free_ = Eigen::Matrix3d::Identity();
   bool degraded_ = false;
   bool ambiguous_ = false;
   int reseeds_ = 0;  // The last scan fit another place along a re-acquired direction as well.

@@ -56,7 +56,10 @@ class ScanRefiner {
   ScanRefiner(const DistanceField* field, const ScanRefinerOptions& options);
   RefineSummary Refine(const ScanBeams& beams, const Pose2& initial_map_from_base) const;
   double MeanCloseness(const ScanBeams& beams, const Pose2& map_from_base) const;
-  // The best mean closeness of the poses map_from_base + s * direction
+  // MeanCloseness from each end point's cell (no interpolation): 5x cheaper,
+  // for comparing places.
+  double CellCloseness(const ScanBeams& beams, const Pose2& map_from_base) const;
+  // The best CellCloseness of the poses map_from_base + s * direction
   // (x, y, yaw per unit s) for s in [-half_range, half_range] in steps of
   // `step`, leaving out |s| <= exclusion: another place along a direction
   // that fits as well. -1 when no candidate is left.

@@ -39,21 +39,18 @@ void RunScorer::OnScan(double t, double dt, bool tracking, const std::optional<P
   score_.tracking_s += dt;
   if (error > kConfidentlyWrongM) score_.confidently_wrong_s += dt;
   if (error > kStrictWrongM) score_.tracking_error_above_0_2m_s += dt;
-  if (degraded) {
-    score_.degraded_s += dt;
-  } else {
-    score_.max_error_not_degraded_m = std::max(score_.max_error_not_degraded_m.value_or(0.0), error);
-  }
+  if (degraded) score_.degraded_s += dt;
+  ScanError e{t, error, degraded, std::nullopt, std::nullopt};
   if (covariance) {
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(covariance->topLeftCorner<2, 2>());
     const Eigen::Vector2d error_xy(map_from_base->x - truth->x, map_from_base->y - truth->y);
     const Eigen::Vector2d along = eigen.eigenvectors().transpose() * error_xy;
     if (eigen.eigenvalues()[0] > 0.0) {
-      nees_minor_sum_ += along[0] * along[0] / eigen.eigenvalues()[0];
-      nees_major_sum_ += along[1] * along[1] / eigen.eigenvalues()[1];
-      ++nees_count_;
+      e.nees_minor = along[0] * along[0] / eigen.eigenvalues()[0];
+      e.nees_major = along[1] * along[1] / eigen.eigenvalues()[1];
     }
   }
+  errors_.push_back(e);
   for (KidnapOutcome& k : score_.kidnaps) {
     if (!k.recovered_t && t >= k.t_end && error < kRecoveredM) k.recovered_t = t;
   }
@@ -68,9 +65,29 @@ void RunScorer::OnTagFix(double t, bool fix_ok, bool relocalized) {
 
 RunScore RunScorer::Finish(std::vector<std::string>* warnings) const {
   RunScore score = score_;
-  if (nees_count_ > 0) {
-    score.position_nees_major = nees_major_sum_ / nees_count_;
-    score.position_nees_minor = nees_minor_sum_ / nees_count_;
+  // Outside kidnaps (from each pick-up until recovered): the carry itself is
+  // scored by the kidnap outcomes.
+  const auto inside_kidnap = [&](double t) {
+    for (const KidnapOutcome& k : score.kidnaps) {
+      if (t >= k.t_start && t <= (k.recovered_t ? *k.recovered_t : 1e300)) return true;
+    }
+    return false;
+  };
+  double nees_major_sum = 0.0, nees_minor_sum = 0.0;
+  int nees_count = 0;
+  for (const ScanError& e : errors_) {
+    if (inside_kidnap(e.t)) continue;
+    if (!e.degraded)
+      score.max_error_not_degraded_m = std::max(score.max_error_not_degraded_m.value_or(0.0), e.error_m);
+    if (e.nees_major) {
+      nees_major_sum += *e.nees_major;
+      nees_minor_sum += *e.nees_minor;
+      ++nees_count;
+    }
+  }
+  if (nees_count > 0) {
+    score.position_nees_major = nees_major_sum / nees_count;
+    score.position_nees_minor = nees_minor_sum / nees_count;
   }
   if (tracked_.empty()) return score;
   try {
@@ -81,11 +98,7 @@ RunScore RunScorer::Finish(std::vector<std::string>* warnings) const {
     // One kidnap's few wrong scans must not hide the tracking accuracy.
     std::vector<TimedPose2> outside;
     for (const TimedPose2& p : tracked_) {
-      bool inside = false;
-      for (const KidnapOutcome& k : score.kidnaps) {
-        inside = inside || (p.t >= k.t_start && p.t <= (k.recovered_t ? *k.recovered_t : 1e300));
-      }
-      if (!inside) outside.push_back(p);
+      if (!inside_kidnap(p.t)) outside.push_back(p);
     }
     if (!outside.empty())
       score.ate_rmse_outside_kidnaps_m = ComputeAte(truth_, outside, AteAlignment::kNone).rmse_m;

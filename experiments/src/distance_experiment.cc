@@ -168,7 +168,8 @@ void WriteResults(const ExperimentOptions& options, const fs::path& out, Experim
   std::ostringstream md;
   md << "# Experiment distance" << (options.fast ? " (fast)" : "")
      << ": single- vs dual-tag fix against distance\n\n"
-     << "Command: `twintag experiment distance --seeds " << options.seeds << (options.fast ? " --fast" : "")
+     << kInputsLine << "Command: `twintag experiment distance --seeds " << options.seeds
+     << (options.fast ? " --fast" : "")
      << "`. Every tag fix taken while the robot stands (truth/stops.csv), against the true pose; distance = "
         "camera "
      << "to the tag (single) or to the pair's midpoint (dual), rounded to a metre. Single = the tag's full "

@@ -15,6 +15,12 @@
 
 namespace twintag::experiments {
 
+// What every experiment's table was computed on, said in its results.md.
+inline constexpr const char* kInputsLine =
+    "Inputs: the simulator's true map (`truth/map.yaml`) and true tag database (`truth/tags.yaml`), as in "
+    "the paper; the commissioning pipeline's own (the SLAM map and the surveyed tags) are measured in "
+    "docs/measurements.md (the README demo).\n\n";
+
 struct PathStop {
   int waypoint = 0;
   double t_arrive = 0.0;

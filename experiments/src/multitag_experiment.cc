@@ -150,7 +150,8 @@ void WriteResults(const ExperimentOptions& options, const fs::path& out, Experim
   std::ostringstream md;
   md << "# Experiment multitag" << (options.fast ? " (fast)" : "")
      << ": least squares over 3+ tags vs each pair\n\n"
-     << "Command: `twintag experiment multitag --seeds " << options.seeds << (options.fast ? " --fast" : "")
+     << kInputsLine << "Command: `twintag experiment multitag --seeds " << options.seeds
+     << (options.fast ? " --fast" : "")
      << "`. Every image with a multi-tag fix; on the same images, the dual fix of every pair of the tags in "
         "view "
      << "alone. Errors against the true pose.\n\n| method | fixes | RMS position (mm) | RMS heading (deg) |\n"

@@ -286,7 +286,7 @@ void WriteResults(const ExperimentOptions& options, const std::string& world_tit
                   const fs::path& out, ExperimentSummary* summary) {
   std::ostringstream md;
   md << "# Experiment " << world_title << ": classic AMCL vs dual-tag start-up\n\n"
-     << "Command: `twintag experiment " << options.name << " --seeds " << options.seeds
+     << kInputsLine << "Command: `twintag experiment " << options.name << " --seeds " << options.seeds
      << (options.fast ? " --fast" : "")
      << "`. The same recording per seed, localized twice on the true map: classic = `--init global` without "
         "tags "

@@ -39,6 +39,23 @@ TEST(RunScorer, ScoresTheFirstFixTrackingTimeAndConfidentlyWrongTime) {
   EXPECT_NEAR(*score.ate_rmse_m, std::sqrt(3 * 0.36 / 10), kTolerance);
 }
 
+TEST(RunScorer, ScoresDegradedTimeTheWorstErrorElsewhereAndTheNeesAlongAndAcross) {
+  RunScorer scorer(StraightTruth(), {{7.0, 8.0}});
+  // Covariance: 0.2 m along x (the major axis), 0.01 m across.
+  Eigen::Matrix3d covariance = Eigen::Vector3d(0.04, 0.0001, 0.001).asDiagonal();
+  scorer.OnScan(1.0, 1.0, true, Pose2(1.02, 0.01, 0.0), false, false, covariance);  // NEES 0.01 + 1.
+  scorer.OnScan(2.0, 1.0, true, Pose2(2.4, 0.0, 0.0), false, true, covariance);     // Degraded: 4 + 0.
+  scorer.OnScan(3.0, 1.0, true, Pose2(3.0, -0.03, 0.0), false, false, covariance);  // 0 + 9.
+  scorer.OnScan(7.5, 1.0, true, Pose2(2.0, 0.0, 0.0), false, false, covariance);    // Inside the kidnap.
+  std::vector<std::string> warnings;
+  const RunScore score = scorer.Finish(&warnings);
+  EXPECT_NEAR(score.degraded_s, 1.0, kTolerance);
+  ASSERT_TRUE(score.max_error_not_degraded_m && score.position_nees_major && score.position_nees_minor);
+  EXPECT_NEAR(*score.max_error_not_degraded_m, 0.03, 1e-9);
+  EXPECT_NEAR(*score.position_nees_major, (0.01 + 4.0 + 0.0) / 3, 1e-9);
+  EXPECT_NEAR(*score.position_nees_minor, (1.0 + 0.0 + 9.0) / 3, 1e-9);
+}
+
 TEST(RunScorer, FollowsAKidnapFromDetectionToRecovery) {
   RunScorer scorer(StraightTruth(), {{4.0, 5.0}});
   scorer.OnInitialized(0.0, Pose2());

@@ -48,7 +48,8 @@ struct RunScore {
   double tracking_error_above_0_2m_s = 0.0;
   double tracking_s = 0.0;
   // Tracking while the localizer said degraded (its covariance wide along
-  // some direction), and the worst error on the scans it did not.
+  // some direction), and the worst error on the scans it did not (outside
+  // kidnaps, as the NEES below).
   double degraded_s = 0.0;
   std::optional<double> max_error_not_degraded_m;
   // Mean squared position error over the tracked scans' covariance, along
@@ -84,8 +85,13 @@ class RunScorer {
   RunScore score_;
   bool first_fix_scored_ = false;
   std::vector<TimedPose2> tracked_;
-  double nees_major_sum_ = 0.0, nees_minor_sum_ = 0.0;
-  int nees_count_ = 0;
+  struct ScanError {
+    double t = 0.0;
+    double error_m = 0.0;
+    bool degraded = false;
+    std::optional<double> nees_major, nees_minor;
+  };
+  std::vector<ScanError> errors_;  // Tracked scans inside the truth's span.
 };
 
 }  // namespace twintag::evaluation

@@ -1,7 +1,6 @@
 #include "twintag/live/live_localizer.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <stdexcept>
 
@@ -333,9 +332,7 @@ LiveStatus LiveLocalizer::Status() const {
   status.score = score_;
   if (localizer.has_estimate() && status.state != LocalizerState::kUninitialized) {
     status.degraded = localizer.degraded() && status.state == LocalizerState::kTracking;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(
-        localizer.estimate_covariance().topLeftCorner<2, 2>());
-    status.position_sigma_m = std::sqrt(std::max(0.0, eigen.eigenvalues()[1]));
+    status.position_sigma_m = localization::PositionSigmas(localizer.estimate_covariance()).major;
   }
   switch (status.state) {
     case LocalizerState::kUninitialized:

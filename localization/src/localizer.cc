@@ -18,8 +18,8 @@ constexpr double kRestartChi2 = 16.27;
 constexpr double kLeverArmM = 1.0;
 // Re-acquiring a direction: candidates every 2 cm within 3 sigma of the
 // carried estimate (at most 1.5 m), more than 10 cm from the refined pose;
-// one whose mean closeness comes within 0.01 (about 2 of 180 beams on a
-// wall) of the refined pose's makes the scan ambiguous along it.
+// one whose cell closeness comes within 0.003 (less than one of 180 beams on
+// a wall) of the refined pose's makes the scan ambiguous along it.
 constexpr double kAmbiguitySearchSigmas = 3.0;
 constexpr double kAmbiguitySearchMaxM = 1.5;
 constexpr double kAmbiguityStepM = 0.02;
@@ -30,12 +30,16 @@ Eigen::Vector3d Difference(const Pose2& a, const Pose2& b) {
   return Eigen::Vector3d(a.x - b.x, a.y - b.y, NormalizeAngle(a.yaw - b.yaw));
 }
 
-double LargestPositionSigma(const Eigen::Matrix3d& covariance) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(covariance.topLeftCorner<2, 2>());
-  return std::sqrt(std::max(0.0, eigen.eigenvalues()[1]));
+Pose2 Moved(const Pose2& pose, const Eigen::Vector3d& step) {
+  return Pose2(pose.x + step.x(), pose.y + step.y(), NormalizeAngle(pose.yaw + step.z()));
 }
 
 }  // namespace
+
+PositionSigma PositionSigmas(const Eigen::Matrix3d& covariance) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(covariance.topLeftCorner<2, 2>());
+  return {std::sqrt(std::max(0.0, eigen.eigenvalues()[1])), std::sqrt(std::max(0.0, eigen.eigenvalues()[0]))};
+}
 
 std::optional<InitMode> ParseInitMode(const std::string& text) {
   InitMode mode;
@@ -101,7 +105,7 @@ void Localizer::FuseIntoTracked(const Pose2& measured, const Eigen::Matrix3d& in
   Eigen::Matrix3d posterior = (prior_information + information).ldlt().solve(Eigen::Matrix3d::Identity());
   posterior = 0.5 * (posterior + posterior.transpose()).eval();
   const Eigen::Vector3d step = posterior * information * Difference(measured, *tracked_);
-  tracked_ = Pose2(tracked_->x + step.x(), tracked_->y + step.y(), NormalizeAngle(tracked_->yaw + step.z()));
+  tracked_ = Moved(*tracked_, step);
   tracked_covariance_ = posterior;
 }
 
@@ -121,7 +125,6 @@ void Localizer::TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& inf
   const Eigen::Matrix3d scaled_previous = scale.asDiagonal() * previous_covariance_ * scale.asDiagonal();
   const Eigen::Matrix3d scaled_carried = scale.asDiagonal() * tracked_covariance_ * scale.asDiagonal();
   const Eigen::Vector3d unscale_vector = scale.cwiseInverse();
-  ambiguous_ = false;
   for (int k = 0; k < 3; ++k) {
     if (!(eigen.eigenvalues()[k] >= min_information)) continue;
     const Eigen::Vector3d u = eigen.eigenvectors().col(k);
@@ -136,10 +139,7 @@ void Localizer::TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& inf
           refine_beams_, refined, unscale_vector.cwiseProduct(u),
           std::min(kAmbiguitySearchSigmas * carried_sigma, kAmbiguitySearchMaxM), kAmbiguityStepM,
           kAmbiguityExclusionM);
-      if (alternative >= fit - kAmbiguityMargin) {
-        ambiguous_ = true;
-        continue;
-      }
+      if (alternative >= fit - kAmbiguityMargin) continue;  // Ambiguous: left to the odometry.
     }
     constrained += u * u.transpose();
     // A move of more than 3 sigma may not have converged yet (a few
@@ -155,10 +155,8 @@ void Localizer::TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& inf
   previous_free_ = free;
   const Eigen::Matrix3d unscale = scale.cwiseInverse().asDiagonal();
   const Eigen::Vector3d step = unscale * constrained * correction;
-  tracked_ = Pose2(tracked_->x + step.x(), tracked_->y + step.y(), NormalizeAngle(tracked_->yaw + step.z()));
-  const Eigen::Matrix3d carried =
-      free * (scale.asDiagonal() * tracked_covariance_ * scale.asDiagonal()) * free;
-  tracked_covariance_ = unscale * (constrained_covariance + carried) * unscale;
+  tracked_ = Moved(*tracked_, step);
+  tracked_covariance_ = unscale * (constrained_covariance + free * scaled_carried * free) * unscale;
 }
 
 void Localizer::ReseedFilterAt(const Pose2& map_from_base, const Eigen::Matrix3d& covariance) {
@@ -175,7 +173,6 @@ void Localizer::ReseedFilterAt(const Pose2& map_from_base, const Eigen::Matrix3d
 void Localizer::RefineEstimate() {
   const Eigen::Matrix3d motion = motion_covariance_;
   motion_covariance_.setZero();
-  degraded_ = false;
   if (!params_.refine.refine_estimate || filter_.empty()) {
     tracked_.reset();
     return;
@@ -213,7 +210,6 @@ void Localizer::RefineEstimate() {
   if (r.status == RefineStatus::kOk || r.status == RefineStatus::kNoImprovement) {
     TakeConstrained(r.map_from_base, r.information);
   }
-  degraded_ = LargestPositionSigma(tracked_covariance_) > params_.refine.degraded_sigma;
   previous_covariance_ = tracked_covariance_;
 }
 
@@ -270,7 +266,6 @@ void Localizer::StartUniform() {
   low_fit_scans_ = 0;
   force_update_ = true;
   tracked_.reset();
-  degraded_ = false;
   RefreshEstimate();
 }
 
@@ -281,7 +276,6 @@ void Localizer::Reset() {
   lost_reason_ = LostReason::kNone;
   low_fit_scans_ = 0;
   tracked_.reset();
-  degraded_ = false;
   if (!started_) init_ = InitMode();
 }
 
@@ -344,7 +338,7 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const S
                    cluster_weight_ >= params_.recovery.converged_cluster_weight;
   }
   RefineEstimate();
-  result.degraded = degraded_;
+  result.degraded = degraded();
   if (!usable) return result;  // An outage says nothing about being lost.
   // The scan fit is watched on every scan, moving or not: a robot picked up
   // and put down while standing still gives no odometry to trigger an update.
@@ -427,7 +421,6 @@ TagSightingResult Localizer::ProcessTags(double t, const Pose2& odom_from_base,
     RefreshEstimate();
     if (tracked_) {
       FuseIntoTracked(fix_at_scan, covariance.ldlt().solve(Eigen::Matrix3d::Identity()));
-      degraded_ = LargestPositionSigma(tracked_covariance_) > params_.refine.degraded_sigma;
       previous_covariance_ = tracked_covariance_;
     }
     result.decision = TagDecision::kConfirmed;

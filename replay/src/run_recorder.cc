@@ -1,6 +1,5 @@
 #include "twintag/replay/run_recorder.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -64,9 +63,9 @@ void RunRecorder::OnScan(const ScanStep& step, const localization::Localizer& lo
     row.var_yaw = spread.var_yaw;
   }
   if (step.output->has_pose) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(step.output->covariance.topLeftCorner<2, 2>());
-    row.sigma_major = std::sqrt(std::max(0.0, eigen.eigenvalues()[1]));
-    row.sigma_minor = std::sqrt(std::max(0.0, eigen.eigenvalues()[0]));
+    const localization::PositionSigma sigma = localization::PositionSigmas(step.output->covariance);
+    row.sigma_major = sigma.major;
+    row.sigma_minor = sigma.minor;
     row.degraded = step.output->degraded;
   }
   diagnostics_.push_back(row);

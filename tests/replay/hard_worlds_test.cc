@@ -53,9 +53,9 @@ LocalizeSummary SimulateAndLocalize(const TempDir& dir, const std::string& world
 }
 
 // Corridor, measured over seeds 1-3 (printed): worst error while not degraded
-// 25-48 mm (the target is 5 cm), degraded 37.5-38.2 s of 67.7 s, ATE
+// 23-48 mm (the target is 5 cm), degraded 37.5-38.3 s of 67.7 s, ATE
 // 42-94 mm (the odometry's own drift over the 35 m the scans cannot see: seed
-// 2's over-reports by 2.7%), position NEES 0.32-0.38 along the corridor (the
+// 2's over-reports by 2.7%), position NEES 0.30-0.38 along the corridor (the
 // nav2 alphas' spread) and 0.20-0.22 across it. The NEES bounds say the
 // covariance is neither overconfident nor uselessly wide.
 constexpr double kCorridorNotDegradedMaxErrorM = 0.05;

@@ -82,6 +82,13 @@ inline constexpr EnumName<TagDecision> kTagDecisionNames[] = {
 };
 inline const char* TagDecisionName(TagDecision decision) { return NameOf(kTagDecisionNames, decision); }
 
+// Position standard deviations along the axes of a pose covariance's (x, y) block.
+struct PositionSigma {
+  double major = 0.0;
+  double minor = 0.0;
+};
+PositionSigma PositionSigmas(const Eigen::Matrix3d& covariance);
+
 struct TagSightingResult {
   TagDecision decision = TagDecision::kNoFix;
   TagFix fix;
@@ -139,10 +146,9 @@ class Localizer {
   Eigen::Matrix3d estimate_covariance() const { return tracked_ ? tracked_covariance_ : cluster_covariance_; }
   // The estimate's position is less certain than degraded_sigma along some
   // direction: the scans no longer constrain it and the odometry carries it.
-  bool degraded() const { return degraded_; }
-  // The last scan constrained a direction again after a degraded stretch
-  // but fit another place along it as well: it was not taken.
-  bool ambiguous() const { return ambiguous_; }
+  bool degraded() const {
+    return tracked_ && PositionSigmas(tracked_covariance_).major > params_.refine.degraded_sigma;
+  }
   // How often the filter's best cluster jumped to a place that fit the scan
   // no better than the carried estimate, and was re-seeded there.
   int filter_reseeds() const { return reseeds_; }
@@ -199,8 +205,6 @@ class Localizer {
   // The directions the last scan left to the odometry (a projector, yaw
   // scaled by the lever arm): only those are searched when constrained again.
   Eigen::Matrix3d previous_free_ = Eigen::Matrix3d::Identity();
-  bool degraded_ = false;
-  bool ambiguous_ = false;
   int reseeds_ = 0;  // The last scan fit another place along a re-acquired direction as well.
   RefineStatus refine_status_ = RefineStatus::kTooFewPoints;
 };

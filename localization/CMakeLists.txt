@@ -13,6 +13,7 @@ twintag_add_library(twintag_localization
     src/localizer.cc
     src/streaming_localizer.cc
     src/scan_refiner.cc
+    src/closeness_surface.cc
   PUBLIC_LINK twintag::mapping twintag::tagdb twintag::common
-  PRIVATE_LINK twintag::ceres_costs Ceres::ceres nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE_LINK nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(twintag_localization SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

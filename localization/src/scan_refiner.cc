@@ -1,14 +1,8 @@
-// The only file of the localizer that includes Ceres.
 #include "twintag/localization/scan_refiner.h"
 
-#include <ceres/ceres.h>
-#include <ceres/cubic_interpolation.h>
-
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
-#include <memory>
-
-#include "twintag/ceres_costs/grid_costs.h"
 
 namespace twintag::localization {
 namespace {
@@ -19,6 +13,14 @@ namespace {
 constexpr double kPeak = 0.8;
 // End points within this many closeness widths of a wall carry information.
 constexpr double kWallSigmas = 2.0;
+// Newton's method: curvature below this fraction of one wall point's is
+// treated as this much (a corridor's length); a step moves at most one
+// closeness width (yaw: at a 1 m lever arm); it has converged below 10 um /
+// 1 urad; it gives up after this many rejected steps in a row.
+constexpr double kCurvatureFloor = 1e-3;
+constexpr double kConvergedM = 1e-5;
+constexpr double kConvergedRad = 1e-6;
+constexpr int kMaxRejections = 6;
 }  // namespace
 
 std::string ScanRefinerOptions::Check() const {
@@ -31,49 +33,90 @@ std::string ScanRefinerOptions::Check() const {
   return "";
 }
 
-// 1 - closeness per cell (0 on obstacles), for ceres::BiCubicInterpolator;
-// outside the map the cost is 1.
-class ClosenessGrid {
- public:
-  enum { DATA_DIMENSION = 1 };
-  explicit ClosenessGrid(const ScanRefiner& refiner) : refiner_(refiner) {}
-  void GetValue(int row, int col, double* value) const {
-    const DistanceField& f = *refiner_.field_;
-    if (row < 0 || col < 0 || row >= f.height() || col >= f.width()) {
-      *value = 1.0;
-      return;
-    }
-    *value = 1.0 - refiner_.closeness_by_code_[f.code(col, row) >> ScanRefiner::kShift];
-  }
-
- private:
-  const ScanRefiner& refiner_;
+struct ScanRefiner::Evaluation {
+  double cost = 0.0;
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
+  // The Hessian of the points on a wall only: only they inform. One far
+  // from every wall (a wall the estimate has not reached yet, the map's
+  // edge) sits on a slope whose curvature says nothing about the pose.
+  Eigen::Matrix3d wall_hessian = Eigen::Matrix3d::Zero();
+  double mean_closeness = 0.0;
 };
 
 ScanRefiner::ScanRefiner(const DistanceField* field, const ScanRefinerOptions& options)
-    : field_(field), options_(options) {
-  const int entries = (DistanceField::kMaxCode >> kShift) + 1;
-  closeness_by_code_.resize(entries);
-  for (int i = 0; i < entries; ++i) {
-    const double d =
-        field->CodeToMetres(static_cast<uint16_t>(std::min<int>(DistanceField::kMaxCode, i << kShift)));
-    closeness_by_code_[i] =
-        static_cast<float>(kPeak * std::exp(-d * d / (2.0 * options.sigma_m * options.sigma_m)));
+    : field_(field), options_(options), surface_(field, options.sigma_m, kPeak) {}
+
+ScanRefiner::Evaluation ScanRefiner::Evaluate(const ScanBeams& beams, const Eigen::Vector3d& pose,
+                                              const Eigen::Vector3d& prior) const {
+  Evaluation e;
+  const double max_residual = 1.0 - kPeak * std::exp(-0.5 * kWallSigmas * kWallSigmas);
+  const double c = std::cos(pose.z()), s = std::sin(pose.z());
+  double residual_sum = 0.0;
+  for (const Eigen::Vector2f& point : beams.end_in_base) {
+    const double ex = point.x(), ey = point.y();
+    // The point's offset from the base, rotated, and its derivative in yaw.
+    const double rx = c * ex - s * ey, ry = s * ex + c * ey;
+    const SurfaceSample f = surface_.Sample(rx + pose.x(), ry + pose.y());
+    const double r = f.value;
+    residual_sum += r;
+    // dr/d(x, y, yaw); the point moves by (-ry, rx) per radian.
+    const Eigen::Vector3d jacobian(f.gradient.x(), f.gradient.y(),
+                                   -ry * f.gradient.x() + rx * f.gradient.y());
+    // d2r: the surface's Hessian through dp/dpose = [I | (-ry, rx)], and the
+    // point's second derivative in yaw, -(rx, ry).
+    const Eigen::Vector2d lever(-ry, rx);
+    const Eigen::Vector2d h_lever = f.hessian * lever;
+    Eigen::Matrix3d d2r;
+    d2r.topLeftCorner<2, 2>() = f.hessian;
+    d2r.block<2, 1>(0, 2) = h_lever;
+    d2r.block<1, 2>(2, 0) = h_lever.transpose();
+    d2r(2, 2) = lever.dot(h_lever) - (rx * f.gradient.x() + ry * f.gradient.y());
+    const Eigen::Matrix3d point_hessian = jacobian * jacobian.transpose() + r * d2r;
+    e.cost += 0.5 * r * r;
+    e.gradient += r * jacobian;
+    e.hessian += point_hessian;
+    if (r <= max_residual) e.wall_hessian += point_hessian;
   }
+  const double n = static_cast<double>(beams.end_in_base.size());
+  e.mean_closeness = n > 0 ? 1.0 - residual_sum / n : 0.0;
+  // Prior weights are per point so their pull does not fade with more beams.
+  const double wt = options_.translation_weight * options_.translation_weight * n;
+  const double wr = options_.rotation_weight * options_.rotation_weight * n;
+  if (wt > 0.0 || wr > 0.0) {
+    const Eigen::Vector3d d(pose.x() - prior.x(), pose.y() - prior.y(), NormalizeAngle(pose.z() - prior.z()));
+    const Eigen::Vector3d w(wt, wt, wr);
+    e.cost += 0.5 * d.dot(w.cwiseProduct(d));
+    e.gradient += w.cwiseProduct(d);
+    e.hessian += w.asDiagonal();
+  }
+  return e;
+}
+
+Eigen::Matrix3d ScanRefiner::ToMapInformation(const Eigen::Matrix3d& wall_hessian_in_grid) const {
+  // A point on its wall curves the cost by kPeak (1 - kPeak) / sigma^2 per
+  // metre^2 across the wall; a measurement with point_sigma has 1 / point_sigma^2.
+  const double to_information = options_.sigma_m * options_.sigma_m /
+                                (kPeak * (1.0 - kPeak) * options_.point_sigma_m * options_.point_sigma_m);
+  // Off the optimum the Hessian can be indefinite: no information there.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(wall_hessian_in_grid);
+  const Eigen::Vector3d clamped = eigen.eigenvalues().cwiseMax(0.0);
+  const Eigen::Matrix3d in_grid =
+      to_information * eigen.eigenvectors() * clamped.asDiagonal() * eigen.eigenvectors().transpose();
+  // (x, y) in the grid = R (x, y) in the map + t.
+  const double c = std::cos(field_->grid_from_map().yaw), s = std::sin(field_->grid_from_map().yaw);
+  Eigen::Matrix3d grid_from_map_jacobian;
+  grid_from_map_jacobian << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+  return grid_from_map_jacobian.transpose() * in_grid * grid_from_map_jacobian;
 }
 
 double ScanRefiner::MeanCloseness(const ScanBeams& beams, const Pose2& map_from_base) const {
   if (beams.end_in_base.empty()) return 0.0;
-  const ClosenessGrid grid(*this);
-  const ceres::BiCubicInterpolator<ClosenessGrid> interpolator(grid);
   const Pose2 grid_from_base = field_->grid_from_map() * map_from_base;
-  const double inv = 1.0 / field_->resolution();
   double sum = 0.0;
   for (const Eigen::Vector2f& e : beams.end_in_base) {
     const Eigen::Vector2d p = grid_from_base * e.cast<double>();
-    double cost = 1.0;
-    interpolator.Evaluate(p.y() * inv - 0.5, p.x() * inv - 0.5, &cost);
-    sum += 1.0 - cost;
+    sum += 1.0 - surface_.Value(p.x(), p.y());
   }
   return sum / beams.end_in_base.size();
 }
@@ -84,12 +127,10 @@ double ScanRefiner::CellCloseness(const ScanBeams& beams, const Pose2& map_from_
   double sum = 0.0;
   for (const Eigen::Vector2f& e : beams.end_in_base) {
     const Eigen::Vector2d p = grid_from_base * e.cast<double>();
-    const uint16_t code = field_->CodeAtGridPoint(p.x(), p.y());
-    if (code != DistanceField::kMaxCode) sum += closeness_by_code_[code >> kShift];
+    sum += surface_.CellCloseness(p.x(), p.y());
   }
   return sum / beams.end_in_base.size();
 }
-
 double ScanRefiner::BestAlternativeAlong(const ScanBeams& beams, const Pose2& map_from_base,
                                          const Eigen::Vector3d& direction, double half_range, double step,
                                          double exclusion) const {
@@ -106,113 +147,74 @@ double ScanRefiner::BestAlternativeAlong(const ScanBeams& beams, const Pose2& ma
 }
 
 Eigen::Matrix3d ScanRefiner::Information(const ScanBeams& beams, const Pose2& map_from_base) const {
-  const int n = static_cast<int>(beams.end_in_base.size());
-  if (n < options_.min_points) return Eigen::Matrix3d::Zero();
-  const ClosenessGrid grid(*this);
-  const ceres::BiCubicInterpolator<ClosenessGrid> interpolator(grid);
-  const Pose2 start = field_->grid_from_map() * map_from_base;
-  const double inv = 1.0 / field_->resolution();
-  // Only points on a wall inform: one far from every wall (a wall the
-  // estimate has not reached yet, the map's edge) sits on a slope whose
-  // curvature says nothing about where the pose is.
-  const double max_residual = 1.0 - kPeak * std::exp(-0.5 * kWallSigmas * kWallSigmas);
-  std::vector<char> on_wall(n);
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector2d p = start * beams.end_in_base[i].cast<double>();
-    double residual = 1.0;
-    interpolator.Evaluate(p.y() * inv - 0.5, p.x() * inv - 0.5, &residual);
-    on_wall[i] = residual <= max_residual;
-  }
-  // The gradient J^T r of 1/2 sum r^2 (r = 1 - closeness, the grid's value);
-  // its central differences give the full Hessian (J^T J alone vanishes at
-  // the closeness peak).
-  const auto gradient = [&](const double* pose) {
-    const double c = std::cos(pose[2]), s = std::sin(pose[2]);
-    Eigen::Vector3d g = Eigen::Vector3d::Zero();
-    for (int i = 0; i < n; ++i) {
-      if (!on_wall[i]) continue;
-      const double ex = beams.end_in_base[i].x(), ey = beams.end_in_base[i].y();
-      const double x = c * ex - s * ey + pose[0], y = s * ex + c * ey + pose[1];
-      double r = 0.0, dr_drow = 0.0, dr_dcol = 0.0;
-      interpolator.Evaluate(y * inv - 0.5, x * inv - 0.5, &r, &dr_drow, &dr_dcol);
-      const double dr_dx = dr_dcol * inv, dr_dy = dr_drow * inv;
-      g += r * Eigen::Vector3d(dr_dx, dr_dy, dr_dx * (-s * ex - c * ey) + dr_dy * (c * ex - s * ey));
-    }
-    return g;
-  };
-  const double steps[3] = {0.2 * field_->resolution(), 0.2 * field_->resolution(), 0.004};
-  Eigen::Matrix3d hessian;
-  for (int k = 0; k < 3; ++k) {
-    double plus[3] = {start.x, start.y, start.yaw}, minus[3] = {start.x, start.y, start.yaw};
-    plus[k] += steps[k];
-    minus[k] -= steps[k];
-    hessian.col(k) = (gradient(plus) - gradient(minus)) / (2.0 * steps[k]);
-  }
-  hessian = 0.5 * (hessian + hessian.transpose()).eval();
-  // A point on its wall curves the cost by kPeak (1 - kPeak) / sigma^2 per
-  // metre^2 across the wall; a measurement with point_sigma has 1 / point_sigma^2.
-  const double to_information = options_.sigma_m * options_.sigma_m /
-                                (kPeak * (1.0 - kPeak) * options_.point_sigma_m * options_.point_sigma_m);
-  // Off the optimum the Hessian can be indefinite: no information there.
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(hessian);
-  const Eigen::Vector3d clamped = eigen.eigenvalues().cwiseMax(0.0);
-  const Eigen::Matrix3d in_grid =
-      to_information * eigen.eigenvectors() * clamped.asDiagonal() * eigen.eigenvectors().transpose();
-  // (x, y) in the grid = R (x, y) in the map + t.
-  const double c = std::cos(field_->grid_from_map().yaw), s = std::sin(field_->grid_from_map().yaw);
-  Eigen::Matrix3d grid_from_map_jacobian;
-  grid_from_map_jacobian << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
-  return grid_from_map_jacobian.transpose() * in_grid * grid_from_map_jacobian;
+  if (static_cast<int>(beams.end_in_base.size()) < options_.min_points) return Eigen::Matrix3d::Zero();
+  const Pose2 grid_from_base = field_->grid_from_map() * map_from_base;
+  const Eigen::Vector3d pose(grid_from_base.x, grid_from_base.y, grid_from_base.yaw);
+  return ToMapInformation(Evaluate(beams, pose, pose).wall_hessian);
 }
 
 RefineSummary ScanRefiner::Refine(const ScanBeams& beams, const Pose2& initial) const {
   RefineSummary summary;
   summary.map_from_base = initial;
-  if (static_cast<int>(beams.end_in_base.size()) < options_.min_points) return summary;
-  summary.closeness_before = MeanCloseness(beams, initial);
-  const ClosenessGrid grid(*this);
-  const ceres::BiCubicInterpolator<ClosenessGrid> interpolator(grid);
+  const int n = static_cast<int>(beams.end_in_base.size());
+  if (n < options_.min_points) return summary;
   const Pose2 start = field_->grid_from_map() * initial;
-  double pose[3] = {start.x, start.y, start.yaw};
-  ceres::Problem problem;
-  const double n = static_cast<double>(beams.end_in_base.size());
-  // Residual per end point: 1 - closeness where grid_from_base puts it.
-  problem.AddResidualBlock(ceres_costs::GridPointsCost<ClosenessGrid>::Create(
-                               interpolator, field_->resolution(), beams.end_in_base, 1.0),
-                           nullptr, pose);
-  // Prior weights are per point so their pull does not fade with more beams.
-  problem.AddResidualBlock(ceres_costs::PosePriorCost::Create(start.x, start.y, start.yaw,
-                                                              options_.translation_weight * std::sqrt(n),
-                                                              options_.rotation_weight * std::sqrt(n)),
-                           nullptr, pose);
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.max_num_iterations = options_.max_iterations;
-  solver.num_threads = 1;
-  solver.logging_type = ceres::SILENT;
-  // 1 - closeness is quartic in the distance near the optimum: the default
-  // tolerances stop while a few centimetres remain.
-  solver.function_tolerance = 1e-12;
-  solver.gradient_tolerance = 1e-14;
-  solver.parameter_tolerance = 1e-10;
-  ceres::Solver::Summary ceres_summary;
-  ceres::Solve(solver, &problem, &ceres_summary);
-  const Pose2 refined = field_->grid_from_map().inverse() * Pose2(pose[0], pose[1], NormalizeAngle(pose[2]));
+  const Eigen::Vector3d prior(start.x, start.y, start.yaw);
+  Eigen::Vector3d pose = prior;
+  const Evaluation initial_fit = Evaluate(beams, pose, prior);
+  Evaluation fit = initial_fit;
+  summary.evaluations = 1;
+  summary.closeness_before = initial_fit.mean_closeness;
+  // Newton's method on the full Hessian: the residual 1 - closeness does not
+  // vanish at the optimum (it is quartic in the distance there), so
+  // Gauss-Newton's J^T J alone converges only linearly. Negative curvature
+  // (a point beyond its wall's inflection) is taken by its magnitude, flat
+  // directions by a floor, and a step that does not lower the cost is
+  // damped and tried again.
+  const double floor = kCurvatureFloor * n * kPeak * (1.0 - kPeak) / (options_.sigma_m * options_.sigma_m);
+  const double max_step_m = options_.sigma_m, max_step_rad = options_.sigma_m / 1.0;
+  double damping = 0.0;
+  int rejections = 0;
+  for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(fit.hessian);
+    const Eigen::Vector3d curvature = eigen.eigenvalues().cwiseAbs().cwiseMax(floor).array() + damping;
+    Eigen::Vector3d step =
+        -eigen.eigenvectors() * (eigen.eigenvectors().transpose() * fit.gradient).cwiseQuotient(curvature);
+    const double scale = std::min({1.0, max_step_m / std::max(1e-300, step.head<2>().norm()),
+                                   max_step_rad / std::max(1e-300, std::abs(step.z()))});
+    step *= scale;
+    if (step.head<2>().norm() < kConvergedM && std::abs(step.z()) < kConvergedRad) break;
+    const Eigen::Vector3d trial_pose = pose + step;
+    const Evaluation trial = Evaluate(beams, trial_pose, prior);
+    ++summary.evaluations;
+    if (trial.cost < fit.cost) {
+      pose = trial_pose;
+      fit = trial;
+      damping *= 0.1;
+      rejections = 0;
+    } else {
+      if (++rejections >= kMaxRejections) break;
+      damping =
+          damping > 0.0 ? 10.0 * damping : 0.01 * std::max(floor, eigen.eigenvalues().cwiseAbs().maxCoeff());
+    }
+  }
+  const Pose2 refined =
+      field_->grid_from_map().inverse() * Pose2(pose.x(), pose.y(), NormalizeAngle(pose.z()));
   const Pose2 correction = initial.inverse() * refined;
   if (std::hypot(correction.x, correction.y) > options_.max_correction_m ||
       std::abs(correction.yaw) > options_.max_correction_rad) {
     summary.status = RefineStatus::kTooFar;
     return summary;
   }
-  summary.closeness_after = MeanCloseness(beams, refined);
+  summary.closeness_after = fit.mean_closeness;
   if (!(summary.closeness_after >= summary.closeness_before)) {
     summary.status = RefineStatus::kNoImprovement;
-    summary.information = Information(beams, initial);
+    summary.information = ToMapInformation(initial_fit.wall_hessian);
     return summary;
   }
   summary.status = RefineStatus::kOk;
   summary.map_from_base = refined;
-  summary.information = Information(beams, refined);
+  summary.information = ToMapInformation(fit.wall_hessian);
   return summary;
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "twintag/common/enum_names.h"
+#include "twintag/localization/closeness_surface.h"
 #include "twintag/localization/likelihood_field.h"
 #include "twintag/localization/sensor_model.h"
 
@@ -44,6 +45,7 @@ struct RefineSummary {
   Pose2 map_from_base;            // The refined pose when ok, else the input.
   double closeness_before = 0.0;  // Mean closeness of the end points, in [0, 1].
   double closeness_after = 0.0;
+  int evaluations = 0;  // Passes over the points (each: cost, gradient, Hessian).
   // Information of map_from_base (x, y, yaw in the map frame) from the fit's
   // curvature there: a direction the scan cannot constrain (along a
   // corridor) has none. Zero when too few points.
@@ -70,11 +72,16 @@ class ScanRefiner {
   Eigen::Matrix3d Information(const ScanBeams& beams, const Pose2& map_from_base) const;
 
  private:
+  struct Evaluation;
+  // The cost 1/2 sum (1 - closeness)^2 (plus the prior) at a pose in grid
+  // metres, its gradient and Hessian, in one pass over the points.
+  Evaluation Evaluate(const ScanBeams& beams, const Eigen::Vector3d& grid_from_base,
+                      const Eigen::Vector3d& prior) const;
+  Eigen::Matrix3d ToMapInformation(const Eigen::Matrix3d& wall_hessian_in_grid) const;
+
   const DistanceField* field_;
   ScanRefinerOptions options_;
-  std::vector<float> closeness_by_code_;  // By code >> kShift.
-  static constexpr int kShift = 4;
-  friend class ClosenessGrid;
+  ClosenessSurface surface_;
 };
 
 }  // namespace twintag::localization

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "twintag/common/cpu_clock.h"
+
 namespace twintag::localization {
 namespace {
 
@@ -285,6 +287,13 @@ double Localizer::FitAtLastScan(const Pose2& map_from_base) const {
 }
 
 ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const Scan& scan) {
+  const double cpu_start = ThreadCpuSeconds();
+  ScanResult result = Process(t, odom_from_base, scan);
+  result.cpu_ms = 1e3 * (ThreadCpuSeconds() - cpu_start);
+  return result;
+}
+
+ScanResult Localizer::Process(double t, const Pose2& odom_from_base, const Scan& scan) {
   (void)t;
   ScanResult result;
   const double range_min =

@@ -29,6 +29,8 @@ void RunRecorder::Snapshot(const std::string& name, double t, const localization
 void RunRecorder::OnScan(const ScanStep& step, const localization::Localizer& localizer) {
   const localization::ScanResult& r = step.output->scan;
   ++counts_.scans;
+  scan_cpu_ms_sum_ += r.cpu_ms;
+  counts_.scan_cpu_ms_max = std::max(counts_.scan_cpu_ms_max, r.cpu_ms);
   if (r.updated) {
     ++counts_.updates;
     update_ms_.push_back(r.update_time_ms);
@@ -120,6 +122,7 @@ void RunRecorder::OnImage(const ImageStep& step, const localization::Localizer& 
 
 RunCounts RunRecorder::Counts() const {
   RunCounts counts = counts_;
+  if (counts.scans > 0) counts.scan_cpu_ms_mean = scan_cpu_ms_sum_ / counts.scans;
   if (update_ms_.empty()) return counts;
   double sum = 0.0;
   for (double v : update_ms_) sum += v;

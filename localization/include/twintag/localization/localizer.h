@@ -99,6 +99,7 @@ struct TagSightingResult {
 struct ScanResult {
   bool updated = false;  // The filter ran a correction on this scan.
   double update_time_ms = 0.0;
+  double cpu_ms = 0.0;  // This thread's CPU for the whole scan (filter, refinement, checks).
   double fit_at_estimate = 0.0;
   bool became_lost = false;
   bool degraded = false;  // Localizer::degraded() after this scan.
@@ -160,6 +161,7 @@ class Localizer {
   int particle_count() const { return static_cast<int>(filter_.particles().size()); }
 
  private:
+  ScanResult Process(double t, const Pose2& odom_from_base, const Scan& scan);
   void StartFromPose(const Pose2& map_from_base_at_update, const Eigen::Matrix3d& covariance, int count,
                      InitSource source);
   void StartUniform();

@@ -35,15 +35,22 @@ class DistanceField {
   double DistanceAt(const Eigen::Vector2d& point_in_map) const;
   // Code at grid-metre coordinates (already in grid_from_map), kMaxCode outside.
   uint16_t CodeAtGridPoint(double x_grid_m, double y_grid_m) const {
-    const int col = static_cast<int>(std::floor(x_grid_m * inv_resolution_));
-    const int row = static_cast<int>(std::floor(y_grid_m * inv_resolution_));
-    if (col < 0 || row < 0 || col >= width_ || row >= height_) return kMaxCode;
+    // floor() as a truncation after an offset: exact for any point less than
+    // kFloorOffset cells below the grid (the rest are outside it anyway), one
+    // instruction where baseline x86-64 has no rounding one. The sensor
+    // model's inner loop.
+    const int col = static_cast<int>(x_grid_m * inv_resolution_ + kFloorOffset) - kFloorOffset;
+    const int row = static_cast<int>(y_grid_m * inv_resolution_ + kFloorOffset) - kFloorOffset;
+    if (static_cast<unsigned>(col) >= static_cast<unsigned>(width_) ||
+        static_cast<unsigned>(row) >= static_cast<unsigned>(height_))
+      return kMaxCode;
     return codes_[static_cast<size_t>(row) * width_ + col];
   }
 
   size_t MemoryBytes() const { return codes_.capacity() * sizeof(uint16_t); }
 
  private:
+  static constexpr int kFloorOffset = 1 << 20;
   int width_ = 0;
   int height_ = 0;
   double resolution_m_ = 0.05;

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
-#include <unordered_map>
 
 #include "twintag/common/angles.h"
 
@@ -64,24 +62,73 @@ long long BinKey(const Pose2& pose, const BinSize& bins) {
   return Pack(ix, iy, iyaw);
 }
 
+namespace {
+
+// Open addressing over the occupied bins (a few hundred): the 27-neighbour
+// flood fill looks each one up often.
+class BinTable {
+ public:
+  explicit BinTable(size_t expected) {
+    size_t capacity = 16;
+    while (capacity < 2 * expected) capacity *= 2;
+    keys_.assign(capacity, kEmpty);
+    values_.assign(capacity, -1);
+    mask_ = capacity - 1;
+  }
+  // The slot of key, inserted if absent (then *inserted is set).
+  size_t Insert(long long key, bool* inserted) {
+    size_t i = Hash(key) & mask_;
+    while (keys_[i] != kEmpty && keys_[i] != key) i = (i + 1) & mask_;
+    *inserted = keys_[i] == kEmpty;
+    keys_[i] = key;
+    return i;
+  }
+  // The slot of key, or npos.
+  size_t Find(long long key) const {
+    size_t i = Hash(key) & mask_;
+    while (keys_[i] != kEmpty) {
+      if (keys_[i] == key) return i;
+      i = (i + 1) & mask_;
+    }
+    return kNone;
+  }
+  int& value(size_t slot) { return values_[slot]; }
+  long long key(size_t slot) const { return keys_[slot]; }
+  static constexpr size_t kNone = static_cast<size_t>(-1);
+
+ private:
+  static constexpr long long kEmpty = -1;  // Packed keys are non-negative.
+  static size_t Hash(long long key) {
+    return static_cast<size_t>((static_cast<unsigned long long>(key) * 0x9E3779B97F4A7C15ULL) >> 17);
+  }
+  std::vector<long long> keys_;
+  std::vector<int> values_;
+  size_t mask_ = 0;
+};
+
+}  // namespace
+
 std::vector<Cluster> FindClusters(const std::vector<Particle>& particles, const BinSize& bins) {
   const int yaw_bins = YawBins(bins);
-  std::unordered_map<long long, int> bin_label;  // Bin -> cluster (-1 unvisited).
-  bin_label.reserve(particles.size() * 2);
-  std::vector<long long> keys(particles.size());
+  // Bins in the order particles first occupy them; labels follow that order,
+  // so equal-weight clusters come out in the same order on every platform.
+  BinTable table(std::min<size_t>(particles.size(), 1 << 16));
+  std::vector<size_t> slot_of(particles.size());
+  std::vector<size_t> bins_in_order;
   for (size_t i = 0; i < particles.size(); ++i) {
-    keys[i] = BinKey(particles[i].map_from_base, bins);
-    bin_label.emplace(keys[i], -1);
+    bool inserted = false;
+    slot_of[i] = table.Insert(BinKey(particles[i].map_from_base, bins), &inserted);
+    if (inserted) bins_in_order.push_back(slot_of[i]);
   }
   int clusters = 0;
-  std::deque<long long> queue;
-  for (auto& [key, label] : bin_label) {
-    if (label >= 0) continue;
-    label = clusters;
-    queue.push_back(key);
+  std::vector<size_t> queue;
+  for (const size_t start : bins_in_order) {
+    if (table.value(start) >= 0) continue;
+    table.value(start) = clusters;
+    queue.assign(1, start);
     while (!queue.empty()) {
-      const long long k = queue.front();
-      queue.pop_front();
+      const long long k = table.key(queue.back());
+      queue.pop_back();
       const long long iyaw = k % kYawBinsMax;
       const long long iy = (k / kYawBinsMax) % kXYRange - kXYRange / 2;
       const long long ix = (k / kYawBinsMax) / kXYRange - kXYRange / 2;
@@ -89,10 +136,10 @@ std::vector<Cluster> FindClusters(const std::vector<Particle>& particles, const 
         for (int dy = -1; dy <= 1; ++dy) {
           for (int da = -1; da <= 1; ++da) {
             const long long nyaw = ((iyaw + da) % yaw_bins + yaw_bins) % yaw_bins;
-            auto it = bin_label.find(Pack(ix + dx, iy + dy, nyaw));
-            if (it != bin_label.end() && it->second < 0) {
-              it->second = clusters;
-              queue.push_back(it->first);
+            const size_t slot = table.Find(Pack(ix + dx, iy + dy, nyaw));
+            if (slot != BinTable::kNone && table.value(slot) < 0) {
+              table.value(slot) = clusters;
+              queue.push_back(slot);
             }
           }
         }
@@ -101,14 +148,15 @@ std::vector<Cluster> FindClusters(const std::vector<Particle>& particles, const 
     ++clusters;
   }
   std::vector<std::vector<Particle>> members(clusters);
-  for (size_t i = 0; i < particles.size(); ++i) members[bin_label[keys[i]]].push_back(particles[i]);
+  for (size_t i = 0; i < particles.size(); ++i) members[table.value(slot_of[i])].push_back(particles[i]);
   std::vector<Cluster> out(clusters);
   for (int c = 0; c < clusters; ++c) {
     for (const Particle& p : members[c]) out[c].weight += p.weight;
     out[c].count = static_cast<int>(members[c].size());
     out[c].spread = ComputeSpread(members[c]);
   }
-  std::sort(out.begin(), out.end(), [](const Cluster& a, const Cluster& b) { return a.weight > b.weight; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Cluster& a, const Cluster& b) { return a.weight > b.weight; });
   return out;
 }
 

@@ -20,6 +20,10 @@ constexpr double kWallSigmas = 2.0;
 constexpr double kCurvatureFloor = 1e-3;
 constexpr double kConvergedM = 1e-5;
 constexpr double kConvergedRad = 1e-6;
+// An undamped step on a positive definite Hessian this small is taken
+// without another pass: Newton's next one would be ~1e-8.
+constexpr double kFinalStepM = 1e-4;
+constexpr double kFinalStepRad = 1e-5;
 constexpr int kMaxRejections = 6;
 }  // namespace
 
@@ -184,6 +188,11 @@ RefineSummary ScanRefiner::Refine(const ScanBeams& beams, const Pose2& initial) 
                                    max_step_rad / std::max(1e-300, std::abs(step.z()))});
     step *= scale;
     if (step.head<2>().norm() < kConvergedM && std::abs(step.z()) < kConvergedRad) break;
+    if (damping == 0.0 && eigen.eigenvalues().minCoeff() > floor && step.head<2>().norm() < kFinalStepM &&
+        std::abs(step.z()) < kFinalStepRad) {
+      pose += step;
+      break;
+    }
     const Eigen::Vector3d trial_pose = pose + step;
     const Evaluation trial = Evaluate(beams, trial_pose, prior);
     ++summary.evaluations;

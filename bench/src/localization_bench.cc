@@ -1,6 +1,7 @@
 // Google Benchmark for the localizer's hot paths (issue 5 targets):
 // one AMCL update (motion + likelihood field + resampling) at 1k..100k
-// particles and 60 beams, the likelihood-field build on a 4000 x 4000 map
+// particles and 60 beams, the scan refinement of one 180-beam scan from 3 cm
+// / 1 deg off, the likelihood-field build on a 4000 x 4000 map
 // and on the real Willow Garage map, and tag detection + dual-tag fix on a
 // rendered 1280 x 720 image. Run through bench/localization.
 #include <benchmark/benchmark.h>
@@ -17,6 +18,7 @@
 #include "twintag/common/dataset.h"
 #include "twintag/localization/likelihood_field.h"
 #include "twintag/localization/particle_filter.h"
+#include "twintag/localization/scan_refiner.h"
 #include "twintag/localization/tag_fix.h"
 #include "twintag/localization/tag_measurement.h"
 #include "twintag/mapping/map_io.h"
@@ -102,6 +104,26 @@ void BM_AmclUpdate(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * n);
 }
 BENCHMARK(BM_AmclUpdate)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+// The localizer's per-scan refinement (Newton on the bicubic closeness
+// surface and the pose's information), 180 beams, from 3 cm / 1 deg off.
+void BM_ScanRefine(benchmark::State& state) {
+  const mapping::OccupancyGrid grid = SyntheticMap(800, 600, 1);
+  const DistanceField field = DistanceField::Build(grid, 2.0);
+  const ScanRefiner refiner(&field, ScanRefinerOptions());
+  const Pose2 truth(20.0, 15.0, 0.3);
+  const ScanBeams beams = SelectBeams(CastScan(grid, truth), Laser(), {180, 0.05, 30.0});
+  const Pose2 start = truth * Pose2(0.03, -0.02, 0.017);
+  int evaluations = 0;
+  for (auto _ : state) {
+    const RefineSummary r = refiner.Refine(beams, start);
+    evaluations = r.evaluations;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["beams"] = static_cast<double>(beams.end_in_base.size());
+  state.counters["passes"] = evaluations;
+}
+BENCHMARK(BM_ScanRefine)->Unit(benchmark::kMillisecond);
 
 void BM_LikelihoodFieldBuild4000(benchmark::State& state) {
   const mapping::OccupancyGrid grid = SyntheticMap(4000, 4000, 3);

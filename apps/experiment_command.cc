@@ -18,6 +18,9 @@ int RunExperimentCommand(int argc, char** argv) {
   app.add_option("--seeds", options.seeds, "repetitions with seeds 1..K (default 3)");
   app.add_option("--world", options.world_file, "world file instead of the bundled one");
   app.add_option("--threads", options.threads, "rendering and detection threads (default: all cores)");
+  app.add_option("--inputs", options.inputs,
+                 "truth (the simulator's map and tags, as the paper; default) | pipeline (end to end: each "
+                 "recording mapped and its tags surveyed first)");
   app.add_flag("--fast", options.fast, "the worlds' fast variants (what the test suite runs)");
   app.add_flag("--overwrite", options.overwrite, "replace an existing folder");
   app.add_flag("--quiet", quiet, "no progress output");

@@ -70,11 +70,11 @@ Cells CollectErrors(const ExperimentOptions& options, const std::string& world, 
     const Recording rec = Simulate(options, world, seed, (seed_dir / "dataset").string());
     const DatasetInfo info = ReadDatasetInfo((fs::path(rec.dataset_dir) / "dataset.yaml").string());
     const Eigen::Vector3d camera_in_base = info.camera->base_from_camera.translation();
-    const std::string tags_path = (fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string();
-    const tagdb::TagDatabase truth_tags = tagdb::ReadTagDatabase(tags_path);
+    // The localizer's tags (the truth's, or the surveyed ones in the map's frame).
+    const tagdb::TagDatabase truth_tags = tagdb::ReadTagDatabase(rec.tagdb_yaml);
     std::vector<BaselineFix> baselines;
     const replay::RunFolder run =
-        Localize(TruthRequest(rec, "tags", (seed_dir / "run").string(), seed, options.threads), &baselines);
+        Localize(InputsRequest(rec, "tags", (seed_dir / "run").string(), seed, options.threads), &baselines);
     // The single-tag baselines and the dual fixes the localizer took.
     std::vector<BaselineFix> fixes;
     for (const BaselineFix& f : baselines)
@@ -168,8 +168,8 @@ void WriteResults(const ExperimentOptions& options, const fs::path& out, Experim
   std::ostringstream md;
   md << "# Experiment distance" << (options.fast ? " (fast)" : "")
      << ": single- vs dual-tag fix against distance\n\n"
-     << kInputsLine << "Command: `twintag experiment distance --seeds " << options.seeds
-     << (options.fast ? " --fast" : "")
+     << InputsLine(options) << "Command: `twintag experiment distance --seeds " << options.seeds
+     << (options.fast ? " --fast" : "") << (options.inputs == "pipeline" ? " --inputs pipeline" : "")
      << "`. Every tag fix taken while the robot stands (truth/stops.csv), against the true pose; distance = "
         "camera "
      << "to the tag (single) or to the pair's midpoint (dual), rounded to a metre. Single = the tag's full "

@@ -22,6 +22,8 @@ std::string ExperimentOptions::Check() const {
   if (out_dir.empty()) return "--out is required";
   if (seeds < 1 || seeds > 100) return "--seeds must be 1-100";
   if (threads < 0) return "--threads must be >= 0";
+  if (inputs != "truth" && inputs != "pipeline")
+    return "--inputs must be truth or pipeline, not '" + inputs + "'";
   return "";
 }
 

@@ -43,7 +43,7 @@ Collected CollectErrors(const ExperimentOptions& options, const std::string& wor
     const Recording rec = Simulate(options, world, seed, (seed_dir / "dataset").string());
     std::vector<BaselineFix> baselines;
     const replay::RunFolder run =
-        Localize(TruthRequest(rec, "tags", (seed_dir / "run").string(), seed, options.threads), &baselines);
+        Localize(InputsRequest(rec, "tags", (seed_dir / "run").string(), seed, options.threads), &baselines);
     // Per image (its timestamp): the multi-tag fix the localizer took, and
     // each pair's baseline.
     std::map<double, const replay::FixRow*> multi_at;
@@ -150,8 +150,8 @@ void WriteResults(const ExperimentOptions& options, const fs::path& out, Experim
   std::ostringstream md;
   md << "# Experiment multitag" << (options.fast ? " (fast)" : "")
      << ": least squares over 3+ tags vs each pair\n\n"
-     << kInputsLine << "Command: `twintag experiment multitag --seeds " << options.seeds
-     << (options.fast ? " --fast" : "")
+     << InputsLine(options) << "Command: `twintag experiment multitag --seeds " << options.seeds
+     << (options.fast ? " --fast" : "") << (options.inputs == "pipeline" ? " --inputs pipeline" : "")
      << "`. Every image with a multi-tag fix; on the same images, the dual fix of every pair of the tags in "
         "view "
      << "alone. Errors against the true pose.\n\n| method | fixes | RMS position (mm) | RMS heading (deg) |\n"

@@ -217,8 +217,7 @@ void SeedOneFigures(const MethodRun& m, const Recording& rec, const LocalizeRequ
                     const StartupMethodResult* method, const fs::path& out, const fs::path& seed_dir,
                     ExperimentSummary* summary) {
   const mapping::OccupancyGrid grid = mapping::ReadMap(request.map_yaml);
-  const tagdb::TagDatabase truth_tags =
-      tagdb::ReadTagDatabase((fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string());
+  const tagdb::TagDatabase truth_tags = tagdb::ReadTagDatabase(rec.tagdb_yaml);
   const std::string name = "fig_snapshots_" + method->method + ".png";
   report::WriteBytesAtomically((out / name).string(),
                                SnapshotPanel(m.run, rec, grid, &truth_tags, method->method));
@@ -227,7 +226,7 @@ void SeedOneFigures(const MethodRun& m, const Recording& rec, const LocalizeRequ
   r.run_dir = request.out_dir;
   r.dataset_dir = rec.dataset_dir;
   r.map_yaml = request.map_yaml;
-  r.tagdb_path = (fs::path(rec.dataset_dir) / "truth" / "tags.yaml").string();
+  r.tagdb_path = rec.tagdb_yaml;
   r.html_path = (seed_dir / (method->method + "_report.html")).string();
   report::WriteRunReport(r);
   summary->files.push_back("seed_1/" + method->method + "_report.html");
@@ -286,9 +285,9 @@ void WriteResults(const ExperimentOptions& options, const std::string& world_tit
                   const fs::path& out, ExperimentSummary* summary) {
   std::ostringstream md;
   md << "# Experiment " << world_title << ": classic AMCL vs dual-tag start-up\n\n"
-     << kInputsLine << "Command: `twintag experiment " << options.name << " --seeds " << options.seeds
-     << (options.fast ? " --fast" : "")
-     << "`. The same recording per seed, localized twice on the true map: classic = `--init global` without "
+     << InputsLine(options) << "Command: `twintag experiment " << options.name << " --seeds " << options.seeds
+     << (options.fast ? " --fast" : "") << (options.inputs == "pipeline" ? " --inputs pipeline" : "")
+     << "`. The same recording per seed, localized twice on the same map: classic = `--init global` without "
         "tags "
      << "(uniform cloud, 500-2000 particles, KLD), proposed = `--init tags` (dual-tag fix, small cloud). "
      << "Path points are the waypoints where the robot stops (truth/stops.csv), scored just before it "
@@ -343,8 +342,8 @@ void RunStartupExperiment(const ExperimentOptions& options, const std::string& s
     std::vector<double> snapshot_times;
     for (const PathStop& s : rec.stops) snapshot_times.push_back(ScoreTime(s));
     for (StartupMethodResult* method : {&classic, &proposed}) {
-      LocalizeRequest request = TruthRequest(rec, method == &proposed ? "tags" : "global",
-                                             (seed_dir / method->method).string(), seed, options.threads);
+      LocalizeRequest request = InputsRequest(rec, method == &proposed ? "tags" : "global",
+                                              (seed_dir / method->method).string(), seed, options.threads);
       request.snapshot_times = snapshot_times;
       request.snapshot_every = seed == 1 ? 4 : 0;  // Seed 1 also feeds the report's video and clouds.
       MethodRun m{Localize(request), {}, 0.0, {}};

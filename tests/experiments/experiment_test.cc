@@ -7,7 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "testing/temp_dir.h"
 #include "twintag/common/errors.h"
@@ -24,8 +27,10 @@ namespace {
 constexpr double kProposedErrorM = 0.05;
 constexpr double kClassicUnsureVarM2 = 1.0;
 
-ex::ExperimentSummary RunFast(const std::string& name, const TempDir& dir) {
+ex::ExperimentSummary RunFast(const std::string& name, const TempDir& dir,
+                              const std::string& inputs = "truth") {
   ex::ExperimentOptions o;
+  o.inputs = inputs;
   o.name = name;
   o.out_dir = dir / "out";
   o.seeds = 1;
@@ -129,6 +134,33 @@ TEST_F(Experiment, MultitagLeastSquaresBeatsEveryPair) {
   ExpectFiles(dir_, s);
 }
 
+// End to end: the recording mapped by the map builder and its tags surveyed,
+// then the same multitag runs on those. Measured (seed 1): least squares
+// 7.6 mm RMS, best pair 14.4 mm (on the truth: 3.0 / 12.4 mm).
+constexpr double kEndToEndLeastSquaresM = 0.012;
+
+TEST_F(Experiment, EndToEndMultitagOnTheSlamMapAndSurveyedTags) {
+  const ex::ExperimentSummary s = RunFast("multitag", dir_, "pipeline");
+  EXPECT_EQ(s.status, ex::ExperimentStatus::kReproduced);
+  double lsq = 1e9, best_pair = 1e9;
+  for (const auto& r : s.multitag) {
+    if (r.method.rfind("pair", 0) == 0) {
+      best_pair = std::min(best_pair, r.rms_position_m);
+    } else {
+      lsq = r.rms_position_m;
+    }
+  }
+  std::printf("end to end: least squares %.1f mm, best pair %.1f mm\n", lsq * 1e3, best_pair * 1e3);
+  EXPECT_LT(lsq, best_pair);
+  EXPECT_LT(lsq, kEndToEndLeastSquaresM);
+  EXPECT_TRUE(fs::exists(dir_ / "out/seed_1/commissioned/map/map.yaml"));
+  EXPECT_TRUE(fs::exists(dir_ / "out/seed_1/commissioned/tags.yaml"));
+  std::ifstream results(dir_ / "out/results.md");
+  const std::string text((std::istreambuf_iterator<char>(results)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("Inputs: end to end"), std::string::npos);
+  EXPECT_NE(text.find("--inputs pipeline"), std::string::npos);
+}
+
 TEST(ExperimentOptions, RejectsUnknownNamesAndSeeds) {
   ex::ExperimentOptions o;
   o.name = "kitchen";
@@ -138,6 +170,9 @@ TEST(ExperimentOptions, RejectsUnknownNamesAndSeeds) {
   o.seeds = 0;
   EXPECT_NE(o.Check(), "");
   EXPECT_THROW(ex::RunExperiment(o), twintag::InputError);
+  o.seeds = 1;
+  o.inputs = "surveyed";
+  EXPECT_NE(o.Check().find("--inputs must be truth or pipeline"), std::string::npos);
 }
 
 }  // namespace

@@ -27,6 +27,10 @@ struct ExperimentOptions {
   bool overwrite = false;
   bool progress = true;
   int threads = 0;  // Rendering and detection threads; 0 = all cores.
+  // What the localizer runs on: "truth" (the simulator's map and tags, as
+  // the paper) or "pipeline" (end to end: each recording mapped by the map
+  // builder and its tags surveyed first; scored in the map's frame).
+  std::string inputs = "truth";
 
   std::string Check() const;  // Empty if valid.
 };

@@ -65,27 +65,32 @@ void ClosenessSurface::Neighbourhood(int col0, int row0, double p[4][4]) const {
   }
 }
 
-double ClosenessSurface::Value(double x_grid_m, double y_grid_m) const {
+ClosenessSurface::Patch ClosenessSurface::PatchAt(double x_grid_m, double y_grid_m) const {
   // Samples sit at cell centres: cell (col, row) is at ((col + 0.5) r, (row + 0.5) r).
   const double c = x_grid_m * inv_resolution_ - 0.5, r = y_grid_m * inv_resolution_ - 0.5;
   const double col_floor = std::floor(c), row_floor = std::floor(r);
-  double p[4][4];
-  Neighbourhood(static_cast<int>(col_floor), static_cast<int>(row_floor), p);
-  const SplineWeights wc(c - col_floor), wr(r - row_floor);
+  Patch patch;
+  Neighbourhood(static_cast<int>(col_floor), static_cast<int>(row_floor), patch.p);
+  patch.t_col = c - col_floor;
+  patch.t_row = r - row_floor;
+  return patch;
+}
+
+double ClosenessSurface::Value(double x_grid_m, double y_grid_m) const {
+  const Patch patch = PatchAt(x_grid_m, y_grid_m);
+  const SplineWeights wc(patch.t_col), wr(patch.t_row);
   double value = 0.0;
   for (int i = 0; i < 4; ++i) {
-    const double row = wc.w[0] * p[i][0] + wc.w[1] * p[i][1] + wc.w[2] * p[i][2] + wc.w[3] * p[i][3];
-    value += wr.w[i] * row;
+    const auto& row = patch.p[i];
+    value += wr.w[i] * (wc.w[0] * row[0] + wc.w[1] * row[1] + wc.w[2] * row[2] + wc.w[3] * row[3]);
   }
   return value;
 }
 
 SurfaceSample ClosenessSurface::Sample(double x_grid_m, double y_grid_m) const {
-  const double c = x_grid_m * inv_resolution_ - 0.5, r = y_grid_m * inv_resolution_ - 0.5;
-  const double col_floor = std::floor(c), row_floor = std::floor(r);
-  double p[4][4];
-  Neighbourhood(static_cast<int>(col_floor), static_cast<int>(row_floor), p);
-  const SplineWeights wc(c - col_floor), wr(r - row_floor);
+  const Patch patch = PatchAt(x_grid_m, y_grid_m);
+  const auto& p = patch.p;
+  const SplineWeights wc(patch.t_col), wr(patch.t_row);
   double f = 0.0, f_c = 0.0, f_r = 0.0, f_cc = 0.0, f_rr = 0.0, f_rc = 0.0;
   for (int i = 0; i < 4; ++i) {
     double row = 0.0, row_c = 0.0, row_cc = 0.0;

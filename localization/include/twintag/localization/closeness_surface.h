@@ -36,6 +36,13 @@ class ClosenessSurface {
   const DistanceField& field() const { return *field_; }
 
  private:
+  // The 4 x 4 cell values around a point, rows first, and where in its cell
+  // (between the second and third samples) the point lies.
+  struct Patch {
+    double p[4][4];
+    double t_col = 0.0, t_row = 0.0;
+  };
+  Patch PatchAt(double x_grid_m, double y_grid_m) const;
   // The 4 x 4 cell values around (col0, row0), rows first.
   void Neighbourhood(int col0, int row0, double p[4][4]) const;
 

@@ -1,9 +1,9 @@
 #pragma once
-// The Ceres cost functors scan matching shares: the mapping front end's
-// refinement on a probability grid and the localizer's on the likelihood
-// field fit a 2D pose to one scan with the same two terms. Internal to the
-// modules that link twintag::ceres_costs PRIVATE; no public header includes
-// this file.
+// The Ceres cost functors of the mapping front end's scan refinement on a
+// probability grid: a 2D pose fitted to one scan (the localizer's refinement
+// is Newton's method on its own surface, localization/closeness_surface.h).
+// Internal to the modules that link twintag::ceres_costs PRIVATE; no public
+// header includes this file.
 
 #include <ceres/ceres.h>
 #include <ceres/cubic_interpolation.h>

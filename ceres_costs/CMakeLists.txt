@@ -1,5 +1,5 @@
-# twintag_ceres_costs: header-only Ceres cost functors shared by mapping and
-# localization (scan-to-grid refinement). Linked PRIVATE: Ceres stays out of
+# twintag_ceres_costs: header-only Ceres cost functors of the mapping front end
+# (scan-to-grid refinement). Linked PRIVATE: Ceres stays out of
 # every module's public headers.
 add_library(twintag_ceres_costs INTERFACE)
 add_library(twintag::ceres_costs ALIAS twintag_ceres_costs)

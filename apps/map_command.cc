@@ -41,8 +41,28 @@ int RunMap(int argc, char** argv) {
     std::printf("mapped %s into %s\n", dataset_dir.c_str(), out.c_str());
     std::printf("  %d scans in %.1f s (%.0f scans/s), %d submaps (%.0f MB)\n", s.nodes, s.seconds,
                 s.scans_per_second, s.submaps, s.submap_memory_mb);
-    std::printf("  local matches: %d ok, %d fell back to odometry\n", s.local_matches_ok,
-                s.local_matches_fallback);
+    std::printf("  local matches: %d ok (%d by the wide search), %d fell back to odometry (%d did not fit)\n",
+                s.local_matches_ok, s.local_matches_rescued, s.local_matches_fallback, s.suspect_scans);
+    if (s.breaks > 0) {
+      std::printf("  breaks in the recording: %d; pieces (%d whole-submap searches):\n", s.breaks,
+                  s.join_searches);
+      for (size_t p = 0; p < result.pieces.size(); ++p) {
+        const mapping::TrajectoryPiece& piece = result.pieces[p];
+        std::printf("    piece %zu: scans %d-%d (t %.2f-%.2f s): ", p + 1, piece.first_scan, piece.last_scan,
+                    dataset.scans[piece.first_scan].t, dataset.scans[piece.last_scan].t);
+        switch (piece.status) {
+          case mapping::TrajectoryPiece::Status::kMap:
+            std::printf("the map\n");
+            break;
+          case mapping::TrajectoryPiece::Status::kJoined:
+            std::printf("joined at scan %d (score %.2f)\n", piece.joined_at_scan, piece.join_score);
+            break;
+          case mapping::TrajectoryPiece::Status::kApart:
+            std::printf("KEPT APART, not in the map: %s\n", piece.why.c_str());
+            break;
+        }
+      }
+    }
     std::printf("  loop closures: %d searches, %d found, %d rejected after optimisation; %d optimisations\n",
                 s.loop_searches, s.loops_found, s.loops_rejected, s.optimizations);
     const mapping::OccupancyIntegrationSummary& o = exported.occupancy;
@@ -55,6 +75,11 @@ int RunMap(int argc, char** argv) {
                 o.no_return_rays_stopped);
     std::printf("wrote:\n  %s/trajectory.tum\n  %s/map.yaml\n  %s/map.pgm\n  %s/map.bt\n  %s/map.png\n",
                 out.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str());
+    if (result.pieces.size() > 1) std::printf("  %s/pieces.csv\n", out.c_str());
+    for (size_t p = 0; p < result.pieces.size(); ++p) {
+      if (result.pieces[p].status == mapping::TrajectoryPiece::Status::kApart)
+        std::printf("  %s/piece_%zu.tum (kept apart)\n", out.c_str(), p + 1);
+    }
     return kExitOk;
   });
 }

@@ -13,6 +13,8 @@ twintag_add_library(twintag_mapping
     src/fast_correlative_matcher.cc
     src/pose_graph.cc
     src/local_slam.cc
+    src/piece_join_search.cc
+    src/recording_breaks.cc
     src/loop_closure_search.cc
     src/pose_graph_backend.cc
     src/map_builder.cc

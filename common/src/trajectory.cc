@@ -118,13 +118,14 @@ void WriteTum(const std::string& path, const std::vector<TimedPose2>& poses) {
   });
 }
 
-std::optional<Pose2> InterpolatePose(const std::vector<TimedPose2>& poses, double t) {
+std::optional<Pose2> InterpolatePose(const std::vector<TimedPose2>& poses, double t, double max_gap_s) {
   if (poses.empty() || t < poses.front().t || t > poses.back().t) return std::nullopt;
   const auto after = std::lower_bound(poses.begin(), poses.end(), t,
                                       [](const TimedPose2& p, double time) { return p.t < time; });
   if (after == poses.begin()) return after->pose;
   const auto before = after - 1;
   const double span = after->t - before->t;
+  if (span > max_gap_s) return std::nullopt;
   if (span <= 0.0) return after->pose;
   return Interpolate(before->pose, after->pose, (t - before->t) / span);
 }

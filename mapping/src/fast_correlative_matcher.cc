@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "twintag/common/angles.h"
 
@@ -74,6 +75,21 @@ struct Candidate {
   int rotation, ox, oy, level, score;
 };
 
+// Leaves near an earlier answer, skipped when looking for a second place.
+// Angles compare modulo a turn: a window of +-pi holds the same rotation at
+// both ends.
+struct Exclusion {
+  bool active = false;
+  int ox = 0, oy = 0;
+  double dyaw = 0.0;
+  int cells = 0;  // Half-widths.
+  double radians = 0.0;
+  bool Contains(const Candidate& c, double candidate_dyaw) const {
+    return active && std::abs(c.ox - ox) <= cells && std::abs(c.oy - oy) <= cells &&
+           std::abs(NormalizeAngle(candidate_dyaw - dyaw)) <= radians;
+  }
+};
+
 }  // namespace
 
 // Depth-first branch and bound over the max-pooled levels, children sorted
@@ -84,8 +100,9 @@ class BranchAndBoundSearch {
                        int linear_cells)
       : levels_(matcher.levels_), rotations_(rotations), linear_cells_(linear_cells) {}
 
-  // The best leaf scoring at least min_sum; rotation -1 if none does.
-  Candidate Run(int min_sum) const {
+  // The best leaf scoring at least min_sum outside `excluded`; rotation -1
+  // if none does.
+  Candidate Run(int min_sum, const Exclusion& excluded = {}) const {
     const int depth = static_cast<int>(levels_.size());
     const int top_step = 1 << (depth - 1);
     int best_score = min_sum - 1;
@@ -105,6 +122,7 @@ class BranchAndBoundSearch {
       stack.pop_back();
       if (c.score <= best_score) continue;
       if (c.level == 0) {
+        if (excluded.Contains(c, rotations_[c.rotation].dyaw)) continue;
         best_score = c.score;
         best = c;
         continue;
@@ -142,30 +160,50 @@ class BranchAndBoundSearch {
   int linear_cells_;
 };
 
+namespace {
+
+// One search's set-up: the scan's cells for every rotation in the window.
+struct SearchSetup {
+  std::vector<Rotation> rotations;
+  double angular_step = 0.0;
+  int linear_cells = 0;
+  int min_sum = 0;
+};
+
+}  // namespace
+
 MatchResult FastCorrelativeMatcher::Match(const std::vector<Eigen::Vector2f>& hits_in_base,
                                           const Pose2& initial, const FastMatcherOptions& options) const {
-  MatchResult result;
+  return MatchWithRunnerUp(hits_in_base, initial, options, -1.0, -1.0).best;
+}
+
+RunnerUpMatch FastCorrelativeMatcher::MatchWithRunnerUp(const std::vector<Eigen::Vector2f>& hits_in_base,
+                                                        const Pose2& initial,
+                                                        const FastMatcherOptions& options,
+                                                        double separation_m, double separation_rad) const {
+  RunnerUpMatch out;
+  MatchResult& result = out.best;
   result.map_from_base = initial;
   if (static_cast<int>(hits_in_base.size()) < options.min_points) {
     result.status = MatchStatus::kTooFewPoints;
-    return result;
+    return out;
   }
   // The angular step moves the farthest point by one cell.
   double max_range = 0.0;
   for (const auto& p : hits_in_base) max_range = std::max(max_range, static_cast<double>(p.norm()));
-  const double angular_step = std::max(
+  SearchSetup setup;
+  setup.angular_step = std::max(
       1e-3,
       std::acos(std::clamp(1.0 - resolution_ * resolution_ / (2.0 * max_range * max_range), -1.0, 1.0)));
-  const int angular_steps = static_cast<int>(std::ceil(options.angular_window_rad / angular_step));
-  const int linear_cells = static_cast<int>(std::ceil(options.linear_window_m / resolution_));
+  const int angular_steps = static_cast<int>(std::ceil(options.angular_window_rad / setup.angular_step));
+  setup.linear_cells = static_cast<int>(std::ceil(options.linear_window_m / resolution_));
   const double n = static_cast<double>(hits_in_base.size());
-  const int min_sum = static_cast<int>(std::ceil(options.min_score * 255.0 * n));
+  setup.min_sum = static_cast<int>(std::ceil(options.min_score * 255.0 * n));
 
-  std::vector<Rotation> rotations;
   const double inv = 1.0 / resolution_;
   for (int a = -angular_steps; a <= angular_steps; ++a) {
     Rotation r;
-    r.dyaw = a * angular_step;
+    r.dyaw = a * setup.angular_step;
     const Pose2 rotated(initial.x, initial.y, initial.yaw + r.dyaw);
     r.cells.reserve(hits_in_base.size());
     for (const auto& p : hits_in_base) {
@@ -173,20 +211,37 @@ MatchResult FastCorrelativeMatcher::Match(const std::vector<Eigen::Vector2f>& hi
       r.cells.emplace_back(static_cast<int>(std::floor(q.x() * inv)) - origin_.x(),
                            static_cast<int>(std::floor(q.y() * inv)) - origin_.y());
     }
-    rotations.push_back(std::move(r));
+    setup.rotations.push_back(std::move(r));
   }
-  const Candidate best = BranchAndBoundSearch(*this, rotations, linear_cells).Run(min_sum);
+  const BranchAndBoundSearch search(*this, setup.rotations, setup.linear_cells);
+  const Candidate best = search.Run(setup.min_sum);
   if (best.rotation < 0) {
     result.status = MatchStatus::kLowScore;
     result.message = "no candidate reached the minimum score";
-    return result;
+    return out;
   }
-  const double dyaw = rotations[best.rotation].dyaw;
-  result.map_from_base = Pose2(initial.x + best.ox * resolution_, initial.y + best.oy * resolution_,
-                               NormalizeAngle(initial.yaw + dyaw));
+  auto pose_of = [&](const Candidate& c) {
+    return Pose2(initial.x + c.ox * resolution_, initial.y + c.oy * resolution_,
+                 NormalizeAngle(initial.yaw + setup.rotations[c.rotation].dyaw));
+  };
+  result.map_from_base = pose_of(best);
   result.score = best.score / (255.0 * n);
   result.status = MatchStatus::kOk;
-  return result;
+  if (separation_m < 0.0 || separation_rad < 0.0) return out;
+
+  Exclusion near_best;
+  near_best.active = true;
+  near_best.ox = best.ox;
+  near_best.oy = best.oy;
+  near_best.dyaw = setup.rotations[best.rotation].dyaw;
+  near_best.cells = static_cast<int>(std::floor(separation_m / resolution_));
+  near_best.radians = separation_rad;
+  const Candidate second = search.Run(setup.min_sum, near_best);
+  if (second.rotation < 0) return out;
+  out.has_runner_up = true;
+  out.runner_up_grid_from_base = pose_of(second);
+  out.runner_up_score = second.score / (255.0 * n);
+  return out;
 }
 
 }  // namespace twintag::mapping

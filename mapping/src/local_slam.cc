@@ -16,24 +16,78 @@ std::vector<Eigen::Vector2f> Transform(const Pose2& pose, const std::vector<Eige
 }  // namespace
 
 LocalSlam::LocalSlam(const MapBuilderOptions& options, const LaserSpec& laser)
-    : options_(options), laser_in_base_(laser.base_from_laser.translation().cast<float>()) {}
+    : options_(options),
+      laser_in_base_(laser.base_from_laser.translation().cast<float>()),
+      breaks_(options.breaks) {
+  rescue_search_.branch_and_bound_depth = 4;  // Blocks of 8 cells: the window is a metre or two.
+  rescue_search_.linear_window_m =
+      std::max(options.local_search.linear_window_m, options.breaks.rescue_linear_window_m);
+  rescue_search_.angular_window_rad =
+      std::max(options.local_search.angular_window_rad, options.breaks.rescue_angular_window_rad);
+  rescue_search_.min_score = options.local_search.min_score;
+  rescue_search_.min_points = options.local_search.min_points;
+}
+
+MatchResult LocalSlam::Rescue(const ProbabilityGrid& grid, const FilteredScan& scan, const Pose2& predicted) {
+  if (!rescue_matcher_)
+    rescue_matcher_ = std::make_unique<FastCorrelativeMatcher>(grid, rescue_search_.branch_and_bound_depth);
+  const MatchResult coarse = rescue_matcher_->Match(scan.hits_in_base, predicted, rescue_search_);
+  if (coarse.status != MatchStatus::kOk) return coarse;
+  MatchResult fine =
+      RefineMatch(grid, scan.hits_in_base, coarse.map_from_base, coarse.map_from_base, options_.refine);
+  if (fine.status == MatchStatus::kOk && fine.score < rescue_search_.min_score)
+    fine.status = MatchStatus::kLowScore;
+  return fine;
+}
+
+MatchResult LocalSlam::MatchAgainst(const ProbabilityGrid& grid, const FilteredScan& scan,
+                                    const Pose2& predicted, const CorrelativeMatcherOptions& window) const {
+  const MatchResult coarse = MatchCorrelative(grid, scan.hits_in_base, predicted, window);
+  if (coarse.status != MatchStatus::kOk) return coarse;
+  MatchResult fine = RefineMatch(grid, scan.hits_in_base, coarse.map_from_base, predicted, options_.refine);
+  if (fine.status == MatchStatus::kOk && fine.score < window.min_score) fine.status = MatchStatus::kLowScore;
+  return fine;
+}
 
 LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& odom_delta) {
   const Pose2 predicted = node == 0 ? Pose2() : local_[node - 1] * odom_delta;
-  LocalNode out{predicted, false};
+  odometry_since_anchor_ = odometry_since_anchor_ * odom_delta;
+  LocalNode out{predicted};
   if (!active_.empty() && submaps_[active_.front()]->insertions >= 2) {
     const ProbabilityGrid& grid = submaps_[active_.front()]->grid;
-    const MatchResult coarse = MatchCorrelative(grid, scan.hits_in_base, predicted, options_.local_search);
-    if (coarse.status == MatchStatus::kOk) {
-      const MatchResult fine =
-          RefineMatch(grid, scan.hits_in_base, coarse.map_from_base, predicted, options_.refine);
-      if (fine.status == MatchStatus::kOk && fine.score >= options_.local_search.min_score) {
-        out.local_from_base = fine.map_from_base;
-        out.matched = true;
+    MatchResult match = MatchAgainst(grid, scan, predicted, options_.local_search);
+    bool fits = match.status == MatchStatus::kOk && !breaks_.IsSuspect(match.score);
+    if (!fits && breaks_.Ready()) {
+      // Before calling the scan a misfit, look wider: stale odometry or a
+      // fast turn put the true pose outside the small window; and from the
+      // last scan the small window matched, by the odometry since.
+      match = Rescue(grid, scan, predicted);
+      fits = match.status == MatchStatus::kOk && !breaks_.IsSuspect(match.score);
+      if (!fits && anchor_node_ >= 0 && anchor_node_ != node - 1) {
+        match = Rescue(grid, scan, local_[anchor_node_] * odometry_since_anchor_);
+        fits = match.status == MatchStatus::kOk && !breaks_.IsSuspect(match.score);
       }
+      out.rescued = fits;
+      out.suspect = !fits;
+    } else if (fits) {
+      anchor_node_ = node;
+      odometry_since_anchor_ = Pose2();
+    }
+    if (match.status == MatchStatus::kOk && !out.suspect) {
+      out.local_from_base = match.map_from_base;
+      out.matched = true;
+      out.score = match.score;
+      breaks_.Accept(match.score);
     }
   }
   local_.push_back(out.local_from_base);
+  if (out.suspect) {
+    const int run = breaks_.SuspectRun() + 1;
+    if (!breaks_.AddSuspect(scan.t, odom_delta))
+      return out;  // Kept out of the submaps: it fits nowhere near.
+    out.break_first_node = node - run + 1;
+    StartPiece();
+  }
   const Pose2 since = last_inserted_.inverse() * out.local_from_base;
   if (!inserted_any_ || std::hypot(since.x, since.y) >= options_.insert_min_distance_m ||
       std::abs(since.yaw) >= options_.insert_min_angle_rad) {
@@ -42,11 +96,23 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& od
   return out;
 }
 
+void LocalSlam::StartPiece() {
+  rescue_matcher_.reset();
+  anchor_node_ = -1;
+  for (int s : active_) submaps_[s]->grid.Finish();
+  active_.clear();
+  inserted_any_ = false;
+  breaks_.Reset();
+  ++piece_;
+}
+
 void LocalSlam::Insert(int node, const FilteredScan& scan) {
   const Pose2& pose = local_[node];
+  rescue_matcher_.reset();
   if (active_.empty() || submaps_[active_.back()]->insertions >= options_.scans_per_submap / 2) {
     submaps_.push_back(std::make_unique<Submap>(options_.grid));
     submaps_.back()->anchor_node = node;
+    submaps_.back()->piece = piece_;
     active_.push_back(static_cast<int>(submaps_.size()) - 1);
   }
   const auto hits = Transform(pose, scan.hits_in_base);

@@ -1,12 +1,16 @@
 #pragma once
 // The map builder's front end: each scan predicted by odometry and matched
 // (correlative search, then Ceres) against the older of two overlapping
-// active submaps; inserted into both when the robot has moved.
+// active submaps; inserted into both when the robot has moved. It also
+// watches for breaks in the recording (recording_breaks.h): a scan that does
+// not fit is not inserted, and a run of them starts a new piece of trajectory
+// with submaps of its own.
 
 #include <deque>
 #include <memory>
 #include <vector>
 
+#include "recording_breaks.h"
 #include "twintag/mapping/map_builder.h"
 
 namespace twintag::mapping {
@@ -15,6 +19,7 @@ struct Submap {
   ProbabilityGrid grid;
   int anchor_node = 0;  // The grid lives in the local frame; this node anchors it in the graph.
   int last_node = 0;
+  int piece = 0;  // The piece of trajectory whose scans built it.
   int insertions = 0;
   Eigen::Vector2d center_in_local = Eigen::Vector2d::Zero();
   explicit Submap(const ProbabilityGridOptions& options) : grid(options) {}
@@ -22,7 +27,11 @@ struct Submap {
 
 struct LocalNode {
   Pose2 local_from_base;
-  bool matched = false;  // False: the odometry prediction (no submap yet, or the match failed).
+  bool matched = false;       // False: the odometry prediction (no submap yet, or the match failed).
+  bool rescued = false;       // Matched by the wide search only.
+  bool suspect = false;       // Did not fit the submaps (the odometry prediction, not inserted).
+  double score = 0.0;         // The accepted match's mean probability (0 when unmatched).
+  int break_first_node = -1;  // >= 0: a break confirmed at this scan; the new piece starts there.
 };
 
 class LocalSlam {
@@ -34,17 +43,34 @@ class LocalSlam {
 
   const std::vector<std::unique_ptr<Submap>>& submaps() const { return submaps_; }
   const Pose2& local_from_base(int node) const { return local_[node]; }
+  int piece() const { return piece_; }
 
  private:
+  MatchResult MatchAgainst(const ProbabilityGrid& grid, const FilteredScan& scan, const Pose2& predicted,
+                           const CorrelativeMatcherOptions& window) const;
+  // The wide search by branch and bound: its stack is built once a run of
+  // suspect scans (nothing is inserted meanwhile).
+  MatchResult Rescue(const ProbabilityGrid& grid, const FilteredScan& scan, const Pose2& predicted);
+  void StartPiece();
   void Insert(int node, const FilteredScan& scan);
 
   const MapBuilderOptions& options_;
+  FastMatcherOptions rescue_search_;
+  std::unique_ptr<FastCorrelativeMatcher> rescue_matcher_;  // For the front submap as it is now.
   Eigen::Vector2f laser_in_base_;
   std::vector<Pose2> local_;
   std::vector<std::unique_ptr<Submap>> submaps_;
   std::deque<int> active_;  // Up to two overlapping submaps; front is the older.
   Pose2 last_inserted_;
   bool inserted_any_ = false;
+  int piece_ = 0;
+  BreakDetector breaks_;
+  // The last scan the small window matched, and the odometry since: stale
+  // odometry holds still while the wide search follows the robot, then
+  // catches up in one jump that chaining from the followed poses would count
+  // twice.
+  int anchor_node_ = -1;
+  Pose2 odometry_since_anchor_;
 };
 
 }  // namespace twintag::mapping

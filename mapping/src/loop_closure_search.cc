@@ -21,7 +21,7 @@ const FastCorrelativeMatcher& MatcherCache::Get(int submap, const ProbabilityGri
 
 std::vector<FoundClosure> LoopClosureSearch::Search(int node, const FilteredScan& scan,
                                                     const LocalSlam& local, const std::vector<Pose2>& global,
-                                                    int* searches) {
+                                                    const std::vector<int>& part_of_piece, int* searches) {
   // At most loop_max_submaps_per_node candidates: bounds the cost in dense areas.
   struct Candidate {
     double distance;
@@ -34,6 +34,7 @@ std::vector<FoundClosure> LoopClosureSearch::Search(int node, const FilteredScan
   for (size_t s = 0; s < submaps.size(); ++s) {
     const Submap& submap = *submaps[s];
     if (!submap.grid.finished() || submap.last_node > node - options_.loop_min_node_gap) continue;
+    if (part_of_piece[submap.piece] != part_of_piece[local.piece()]) continue;
     // The submap's grid frame (local at its time) placed in the map by its anchor.
     const Pose2 map_from_grid =
         global[submap.anchor_node] * local.local_from_base(submap.anchor_node).inverse();

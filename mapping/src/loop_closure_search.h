@@ -36,10 +36,15 @@ class LoopClosureSearch {
   explicit LoopClosureSearch(const MapBuilderOptions& options)
       : options_(options), cache_(options.matcher_cache_size, options.loop_search.branch_and_bound_depth) {}
 
-  // Closures for `node` against the finished submaps; global holds the
-  // current estimate of every node up to it. Counts each submap searched.
+  // Closures for `node` against the finished submaps in its part of the
+  // graph (part_of_piece: PoseGraphBackend::PartOfPiece; other parts' poses
+  // are in frames of their own); global holds the current estimate of every
+  // node up to it. Counts each submap searched.
   std::vector<FoundClosure> Search(int node, const FilteredScan& scan, const LocalSlam& local,
-                                   const std::vector<Pose2>& global, int* searches);
+                                   const std::vector<Pose2>& global, const std::vector<int>& part_of_piece,
+                                   int* searches);
+
+  MatcherCache& cache() { return cache_; }
 
  private:
   const MapBuilderOptions& options_;

@@ -6,6 +6,7 @@
 
 #include "local_slam.h"
 #include "loop_closure_search.h"
+#include "piece_join_search.h"
 #include "pose_graph_backend.h"
 #include "twintag/common/errors.h"
 
@@ -13,7 +14,7 @@ namespace twintag::mapping {
 
 std::string MapBuilderOptions::Check() const {
   for (const std::string& why : {filter.Check(), grid.Check(), local_search.Check(), refine.Check(),
-                                 loop_search.Check(), pose_graph.Check()}) {
+                                 loop_search.Check(), pose_graph.Check(), breaks.Check(), join.Check()}) {
     if (!why.empty()) return why;
   }
   if (scans_per_submap < 2) return "scans_per_submap must be >= 2";
@@ -76,6 +77,59 @@ std::vector<FilteredScan> FilterScans(const Dataset& dataset, const ScanFilterOp
 
 }  // namespace
 
+namespace {
+
+// The map is the part of the graph with the most scans (the first on a tie);
+// the other parts' pieces are kept apart, with their poses in frames of
+// their own.
+void CollectResult(const Dataset& dataset, std::vector<FilteredScan>* scans, const PoseGraphBackend& backend,
+                   const std::vector<std::string>& why_apart, const std::vector<int>& joined_at,
+                   const std::vector<double>& join_score, MapBuildResult* result) {
+  const int n = static_cast<int>(dataset.scans.size());
+  const std::vector<int> part = backend.PartOfPiece();
+  std::vector<int> scans_in_part(backend.pieces(), 0);
+  for (int i = 0; i < n; ++i) ++scans_in_part[part[backend.piece_of_node(i)]];
+  const int map_part =
+      static_cast<int>(std::max_element(scans_in_part.begin(), scans_in_part.end()) - scans_in_part.begin());
+  for (int p = 0; p < backend.pieces(); ++p) {
+    TrajectoryPiece piece;
+    piece.first_scan = backend.first_node_of_piece(p);
+    piece.last_scan = p + 1 < backend.pieces() ? backend.first_node_of_piece(p + 1) - 1 : n - 1;
+    if (part[p] != map_part) {
+      piece.status = TrajectoryPiece::Status::kApart;
+      // A piece before the map's was never searched for: the map's own
+      // search is why the two stayed apart.
+      piece.why = p < map_part
+                      ? "the map (scans from " + std::to_string(backend.first_node_of_piece(map_part)) +
+                            ") did not join it: " + why_apart[map_part]
+                      : why_apart[p];
+      for (int i = piece.first_scan; i <= piece.last_scan; ++i)
+        piece.trajectory.push_back({dataset.scans[i].t, backend.global()[i]});
+    } else if (p != map_part) {
+      piece.status = TrajectoryPiece::Status::kJoined;
+      piece.joined_at_scan = joined_at[p];
+      piece.join_score = join_score[p];
+    }
+    result->pieces.push_back(std::move(piece));
+  }
+  std::vector<int> index_in_map(n, -1);
+  for (int i = 0; i < n; ++i) {
+    if (part[backend.piece_of_node(i)] != map_part) continue;
+    index_in_map[i] = static_cast<int>(result->trajectory.size());
+    result->trajectory.push_back({dataset.scans[i].t, backend.global()[i]});
+    result->scans.push_back(std::move((*scans)[i]));
+    result->piece_of_scan.push_back(backend.piece_of_node(i));
+  }
+  for (LoopClosure lc : backend.loop_closures()) {
+    if (index_in_map[lc.node] < 0 || index_in_map[lc.anchor_node] < 0) continue;
+    lc.node = index_in_map[lc.node];
+    lc.anchor_node = index_in_map[lc.anchor_node];
+    result->loop_closures.push_back(lc);
+  }
+}
+
+}  // namespace
+
 MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options,
                         const std::function<void(long, long)>& progress, ConstraintInjector* injector) {
   if (const std::string why = options.Check(); !why.empty()) throw InputError({"", 0, "map options"}, why);
@@ -86,25 +140,55 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
   MapBuildResult result;
   MapBuildSummary& summary = result.summary;
   const std::vector<Pose2> odometry = OdometryAtScans(dataset);
-  result.scans = FilterScans(dataset, options.filter);
+  std::vector<FilteredScan> scans = FilterScans(dataset, options.filter);
   const int n = static_cast<int>(dataset.scans.size());
   LocalSlam local(options, dataset.info.laser);
   LoopClosureSearch search(options);
+  PieceJoinSearch join_search(options, &search.cache());
   PoseGraphBackend backend(options, n);
+  // Per piece: why it is not joined yet, and where it was.
+  std::vector<std::string> why_apart{""};
+  std::vector<int> joined_at{-1};
+  std::vector<double> join_score{0.0};
   int loops_since_optimization = 0;
   for (int i = 0; i < n; ++i) {
-    const FilteredScan& scan = result.scans[i];
+    const FilteredScan& scan = scans[i];
     const LocalNode node = local.AddScan(i, scan, i == 0 ? Pose2() : odometry[i - 1].inverse() * odometry[i]);
     backend.AddNode(i, node.local_from_base);
     if (i > 0) {
       ++(node.matched ? summary.local_matches_ok : summary.local_matches_fallback);
+      summary.local_matches_rescued += node.rescued;
+      summary.suspect_scans += node.suspect;
       backend.AddSequentialEdge(i, local.local_from_base(i - 1), node.local_from_base, node.matched);
     }
+    if (node.break_first_node >= 0) {
+      why_apart.back() = join_search.WhyApart();
+      backend.StartPiece(node.break_first_node);
+      join_search.StartPiece();
+      why_apart.emplace_back();
+      joined_at.push_back(-1);
+      join_score.push_back(0.0);
+      ++summary.breaks;
+    }
     if (i % options.loop_closure_every_n_nodes == 0 && scan.hits_in_base.size() >= 20) {
-      for (const FoundClosure& f : search.Search(i, scan, local, backend.global(), &summary.loop_searches)) {
+      const std::vector<int> part = backend.PartOfPiece();
+      for (const FoundClosure& f :
+           search.Search(i, scan, local, backend.global(), part, &summary.loop_searches)) {
         backend.AddLoopClosure(f.edge, f.closure);
         ++summary.loops_found;
         ++loops_since_optimization;
+      }
+    }
+    if (backend.pieces() > 1) {
+      const PieceJoin join = join_search.Search(i, scan, local, backend, &summary.join_searches);
+      if (join.joined) {
+        backend.Join(local.piece(), join.correction, join.edges, join.closures);
+        summary.loops_found += static_cast<int>(join.edges.size());
+        joined_at.back() = i;
+        join_score.back() = join.score;
+        join_search.StartPiece();
+        backend.Optimize(i, options.pose_graph.max_iterations, node.local_from_base, &summary);
+        loops_since_optimization = 0;
       }
     }
     if (injector) {
@@ -121,11 +205,13 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
     if (progress && (i % 100 == 0 || i + 1 == n)) progress(i + 1, n);
   }
   backend.Optimize(n - 1, 4 * options.pose_graph.max_iterations, local.local_from_base(n - 1), &summary);
+  why_apart.back() = join_search.WhyApart();
 
-  result.loop_closures = backend.loop_closures();
-  for (const LoopClosure& lc : result.loop_closures) summary.injected_rejected += lc.injected && lc.rejected;
-  result.trajectory.reserve(n);
-  for (int i = 0; i < n; ++i) result.trajectory.push_back({dataset.scans[i].t, backend.global()[i]});
+  CollectResult(dataset, &scans, backend, why_apart, joined_at, join_score, &result);
+  for (const LoopClosure& lc : backend.loop_closures())
+    summary.injected_rejected += lc.injected && lc.rejected;
+  for (const TrajectoryPiece& piece : result.pieces)
+    summary.pieces_apart += piece.status == TrajectoryPiece::Status::kApart;
   summary.nodes = n;
   summary.submaps = static_cast<int>(local.submaps().size());
   for (const auto& submap : local.submaps()) summary.submap_memory_mb += submap->grid.MemoryBytes() / 1e6;

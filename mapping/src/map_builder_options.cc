@@ -88,6 +88,30 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadDouble(n, "sequential_sigma_rotation", &o.sequential_sigma_rotation_rad);
     ReadDouble(n, "sequential_sigma_rotation_per_rad", &o.sequential_sigma_rotation_per_rad);
   });
+  Section(root, "breaks", [&](const ConfigNode& n) {
+    o.breaks.enabled = n.GetBool("enabled", o.breaks.enabled);
+    ReadDouble(n, "score_ratio", &o.breaks.score_ratio);
+    ReadInt(n, "history_scans", &o.breaks.history_scans);
+    ReadDouble(n, "rescue_linear_window", &o.breaks.rescue_linear_window_m);
+    ReadDouble(n, "rescue_angular_window", &o.breaks.rescue_angular_window_rad);
+    ReadInt(n, "confirm_scans", &o.breaks.confirm_scans);
+    ReadDouble(n, "confirm_travel", &o.breaks.confirm_travel_m);
+    ReadDouble(n, "confirm_turn", &o.breaks.confirm_turn_rad);
+    ReadDouble(n, "confirm_seconds", &o.breaks.confirm_seconds);
+  });
+  Section(root, "join", [&](const ConfigNode& n) {
+    ReadInt(n, "every_n_nodes", &o.join.every_n_nodes);
+    ReadInt(n, "max_every_n_nodes", &o.join.max_every_n_nodes);
+    ReadInt(n, "max_submaps_per_search", &o.join.max_submaps_per_search);
+    ReadInt(n, "max_search_points", &o.join.max_search_points);
+    ReadDouble(n, "min_score", &o.join.min_score);
+    ReadDouble(n, "ambiguity_ratio", &o.join.ambiguity_ratio);
+    ReadDouble(n, "separation", &o.join.separation_m);
+    ReadDouble(n, "separation_angle", &o.join.separation_rad);
+    ReadInt(n, "confirmations", &o.join.confirmations);
+    ReadDouble(n, "agree_translation", &o.join.agree_translation_m);
+    ReadDouble(n, "agree_rotation", &o.join.agree_rotation_rad);
+  });
   root.CheckAllKeysUsed();
   if (const std::string why = o.Check(); !why.empty()) throw InputError({path, 0, ""}, why);
   return o;

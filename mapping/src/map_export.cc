@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <opencv2/core.hpp>
@@ -47,6 +48,7 @@ void WritePreview(const std::string& path, const OccupancyGrid& grid, const MapB
              to_pixel(result.trajectory[lc.node].pose), cv::Scalar(60, 60, 230), 1, cv::LINE_AA);
   }
   for (size_t i = 1; i < result.trajectory.size(); ++i) {
+    if (result.piece_of_scan[i] != result.piece_of_scan[i - 1]) continue;  // A break, not a drive.
     cv::line(image, to_pixel(result.trajectory[i - 1].pose), to_pixel(result.trajectory[i].pose),
              cv::Scalar(220, 120, 30), std::max(1, scale / 2), cv::LINE_AA);
   }
@@ -55,6 +57,40 @@ void WritePreview(const std::string& path, const OccupancyGrid& grid, const MapB
   WriteFileAtomically(path, [&](std::ostream& out) {
     out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
   });
+}
+
+const char* StatusName(TrajectoryPiece::Status status) {
+  switch (status) {
+    case TrajectoryPiece::Status::kMap:
+      return "map";
+    case TrajectoryPiece::Status::kJoined:
+      return "joined";
+    case TrajectoryPiece::Status::kApart:
+      return "apart";
+  }
+  return "";
+}
+
+// One line a piece of the recording; the pieces kept apart also get their
+// own trajectory (piece_N.tum, N from 1, in a frame of their own).
+void WritePieces(const std::filesystem::path& dir, const Dataset& dataset, const MapBuildResult& result) {
+  WriteFileAtomically((dir / "pieces.csv").string(), [&](std::ostream& out) {
+    out << "piece,first_scan,last_scan,t_start,t_end,status,joined_at_scan,join_score,why\n";
+    for (size_t p = 0; p < result.pieces.size(); ++p) {
+      const TrajectoryPiece& piece = result.pieces[p];
+      std::string why = piece.why;
+      for (char& c : why) c = c == '"' ? '\'' : c;
+      char line[160];
+      std::snprintf(line, sizeof(line), "%zu,%d,%d,%.6f,%.6f,%s,%d,%.3f,", p + 1, piece.first_scan,
+                    piece.last_scan, dataset.scans[piece.first_scan].t, dataset.scans[piece.last_scan].t,
+                    StatusName(piece.status), piece.joined_at_scan, piece.join_score);
+      out << line << '"' << why << "\"\n";
+    }
+  });
+  for (size_t p = 0; p < result.pieces.size(); ++p) {
+    if (result.pieces[p].status == TrajectoryPiece::Status::kApart)
+      WriteTum((dir / ("piece_" + std::to_string(p + 1) + ".tum")).string(), result.pieces[p].trajectory);
+  }
 }
 
 }  // namespace
@@ -105,6 +141,7 @@ MapExportSummary WriteMapFolder(const std::string& out_dir, const Dataset& datas
     bt.Commit();
   }
   WritePreview((staging / "map.png").string(), grid, result);
+  if (result.pieces.size() > 1) WritePieces(staging, dataset, result);
   out.Commit();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;

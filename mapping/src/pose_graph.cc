@@ -64,7 +64,7 @@ double EdgeError(const std::vector<Pose2>& poses, const PoseGraphEdge& edge) {
 }
 
 PoseGraphSummary OptimizePoseGraph(std::vector<Pose2>* poses, const std::vector<PoseGraphEdge>& edges,
-                                   const PoseGraphOptions& options) {
+                                   const PoseGraphOptions& options, const std::vector<int>& fixed_nodes) {
   PoseGraphSummary out;
   if (poses->size() < 2) {
     out.status = SolveStatus::kConverged;
@@ -83,7 +83,11 @@ PoseGraphSummary OptimizePoseGraph(std::vector<Pose2>* poses, const std::vector<
     problem.AddResidualBlock(RelativePoseError::Create(edge), loss, &parameters[3 * edge.from],
                              &parameters[3 * edge.to]);
   }
-  problem.SetParameterBlockConstant(&parameters[0]);
+  for (int node : fixed_nodes) {
+    // A node no edge touches is not in the problem and keeps its pose anyway.
+    if (problem.HasParameterBlock(&parameters[3 * node]))
+      problem.SetParameterBlockConstant(&parameters[3 * node]);
+  }
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   solver.max_num_iterations = options.max_iterations;

@@ -1,11 +1,14 @@
 #include "pose_graph_backend.h"
 
 #include <cmath>
+#include <numeric>
 
 namespace twintag::mapping {
 
 void PoseGraphBackend::AddNode(int node, const Pose2& local_from_base) {
   global_[node] = global_from_local_ * local_from_base;
+  piece_of_node_.push_back(pieces() - 1);
+  sequential_edge_into_.push_back(-1);
 }
 
 void PoseGraphBackend::AddSequentialEdge(int node, const Pose2& previous_local, const Pose2& local,
@@ -23,6 +26,7 @@ void PoseGraphBackend::AddSequentialEdge(int node, const Pose2& previous_local, 
     edge.sigma_translation_m *= 3.0;
     edge.sigma_rotation_rad *= 3.0;
   }
+  sequential_edge_into_[node] = static_cast<int>(edges_.size());
   edges_.push_back(edge);
   edge_rejected_.push_back(false);
   edge_closure_.push_back(-1);
@@ -33,6 +37,50 @@ void PoseGraphBackend::AddLoopClosure(const PoseGraphEdge& edge, const LoopClosu
   edge_rejected_.push_back(false);
   edge_closure_.push_back(static_cast<int>(loop_closures_.size()));
   loop_closures_.push_back(closure);
+}
+
+void PoseGraphBackend::StartPiece(int first_node) {
+  const int piece = pieces();
+  first_node_of_piece_.push_back(first_node);
+  for (int k = first_node; k < static_cast<int>(piece_of_node_.size()); ++k) piece_of_node_[k] = piece;
+  if (first_node < static_cast<int>(sequential_edge_into_.size()) && sequential_edge_into_[first_node] >= 0)
+    edge_rejected_[sequential_edge_into_[first_node]] = true;
+  // Closures found for the new piece's first scans before the break was
+  // confirmed searched around a pose carried across it: they may not join
+  // the pieces (the join search's stricter test does).
+  for (size_t k = 0; k < edges_.size(); ++k) {
+    if (edges_[k].kind != PoseGraphEdge::Kind::kLoop || edge_rejected_[k]) continue;
+    if ((edges_[k].from < first_node) == (edges_[k].to < first_node)) continue;
+    edge_rejected_[k] = true;
+    loop_closures_[edge_closure_[k]].rejected = true;
+  }
+}
+
+std::vector<int> PoseGraphBackend::PartOfPiece() const {
+  std::vector<int> root(pieces());
+  std::iota(root.begin(), root.end(), 0);
+  auto find = [&](int p) {
+    while (root[p] != p) p = root[p] = root[root[p]];
+    return p;
+  };
+  for (size_t k = 0; k < edges_.size(); ++k) {
+    if (edge_rejected_[k] || edges_[k].kind != PoseGraphEdge::Kind::kLoop) continue;
+    const int a = find(piece_of_node_[edges_[k].from]), b = find(piece_of_node_[edges_[k].to]);
+    if (a != b) root[std::max(a, b)] = std::min(a, b);  // The lowest piece names the part.
+  }
+  for (int p = 0; p < pieces(); ++p) root[p] = find(p);
+  return root;
+}
+
+void PoseGraphBackend::Join(int piece, const Pose2& correction, const std::vector<PoseGraphEdge>& edges,
+                            const std::vector<LoopClosure>& closures) {
+  const std::vector<int> part = PartOfPiece();
+  const int moved = part[piece];
+  for (size_t k = 0; k < piece_of_node_.size(); ++k) {
+    if (part[piece_of_node_[k]] == moved) global_[k] = correction * global_[k];
+  }
+  global_from_local_ = correction * global_from_local_;
+  for (size_t e = 0; e < edges.size(); ++e) AddLoopClosure(edges[e], closures[e]);
 }
 
 void PoseGraphBackend::Optimize(int last_node, int iterations, const Pose2& last_local,
@@ -49,7 +97,13 @@ void PoseGraphBackend::Optimize(int last_node, int iterations, const Pose2& last
         ids.push_back(k);
       }
     }
-    OptimizePoseGraph(&poses, used, graph);
+    // Each part of the graph is held by the first node of its lowest piece.
+    std::vector<int> fixed;
+    const std::vector<int> part = PartOfPiece();
+    for (int p = 0; p < pieces(); ++p) {
+      if (part[p] == p && first_node_of_piece_[p] <= last_node) fixed.push_back(first_node_of_piece_[p]);
+    }
+    OptimizePoseGraph(&poses, used, graph, fixed);
     ++summary->optimizations;
     int dropped = 0;
     for (size_t u = 0; u < used.size(); ++u) {

@@ -1,7 +1,9 @@
 #pragma once
 // The map builder's back end: the pose graph over every scan node,
 // sequential and loop edges, and the optimisation that drops the closures the
-// optimised graph disagrees with and solves again.
+// optimised graph disagrees with and solves again. A recording with breaks
+// has pieces; pieces no loop edge joins are separate parts of the graph,
+// each held by its first node.
 
 #include <vector>
 
@@ -18,9 +20,23 @@ class PoseGraphBackend {
   // Sequential edge from node - 1; an odometry-only node is trusted less.
   void AddSequentialEdge(int node, const Pose2& previous_local, const Pose2& local, bool matched);
   void AddLoopClosure(const PoseGraphEdge& edge, const LoopClosure& closure);
+  // Nodes first_node.. (added so far and later) are a new piece; the
+  // sequential edge into it is cut: odometry across a break means nothing.
+  void StartPiece(int first_node);
+  // Moves the part of the graph holding `piece` by `correction` (into the
+  // frame of the part the closures join it to) and adds the closures.
+  void Join(int piece, const Pose2& correction, const std::vector<PoseGraphEdge>& edges,
+            const std::vector<LoopClosure>& closures);
 
   // Solves over nodes 0..last_node (whose local pose is given).
   void Optimize(int last_node, int iterations, const Pose2& last_local, MapBuildSummary* summary);
+
+  // The part of the graph each piece is in (the lowest piece in it), by the
+  // loop edges not rejected.
+  std::vector<int> PartOfPiece() const;
+  int pieces() const { return static_cast<int>(first_node_of_piece_.size()); }
+  int piece_of_node(int node) const { return piece_of_node_[node]; }
+  int first_node_of_piece(int piece) const { return first_node_of_piece_[piece]; }
 
   const std::vector<Pose2>& global() const { return global_; }
   const std::vector<LoopClosure>& loop_closures() const { return loop_closures_; }
@@ -29,10 +45,14 @@ class PoseGraphBackend {
   const MapBuilderOptions& options_;
   std::vector<Pose2> global_;
   Pose2 global_from_local_;
+  std::vector<int> piece_of_node_;
+  std::vector<int> first_node_of_piece_{0};
   std::vector<PoseGraphEdge> edges_;
-  // Parallel to edges_: dropped after an optimisation, and which closure an edge is (-1: none).
+  // Parallel to edges_: dropped after an optimisation (or cut at a break),
+  // and which closure an edge is (-1: none).
   std::vector<bool> edge_rejected_;
   std::vector<int> edge_closure_;
+  std::vector<int> sequential_edge_into_;  // Per node: its edge from node - 1 (-1: none).
   std::vector<LoopClosure> loop_closures_;
 };
 

@@ -46,6 +46,7 @@ std::string SurveyOptions::Check() const {
   if (!(warn_rms_px > 0.0)) return "warn_rms_px must be > 0";
   if (!(ambiguity_deg > 0.0)) return "ambiguity_deg must be > 0";
   if (threads < 0) return "threads must be >= 0";
+  if (!(max_pose_gap_s > 0.0)) return "max_pose_gap_s must be > 0";
   return "";
 }
 
@@ -107,7 +108,8 @@ struct PlacedDetections {
 };
 
 PlacedDetections PlaceDetections(const Dataset& dataset, const std::vector<TimedPose3>& map_from_base,
-                                 const std::vector<ImageDetections>& found, SurveySummary* s) {
+                                 const std::vector<ImageDetections>& found, double max_pose_gap_s,
+                                 SurveySummary* s) {
   std::vector<TimedPose2> trajectory;
   trajectory.reserve(map_from_base.size());
   for (const TimedPose3& p : map_from_base) trajectory.push_back({p.t, Pose2::FromIsometry3(p.pose)});
@@ -122,7 +124,8 @@ PlacedDetections PlaceDetections(const Dataset& dataset, const std::vector<Timed
         s->warnings.push_back("image does not decode: " + dataset.images[i].file);
       continue;
     }
-    const std::optional<Pose2> map_from_base_at = InterpolatePose(trajectory, dataset.images[i].t);
+    const std::optional<Pose2> map_from_base_at =
+        InterpolatePose(trajectory, dataset.images[i].t, max_pose_gap_s);
     if (!map_from_base_at) {
       ++s->images_outside_trajectory;
       continue;
@@ -149,7 +152,7 @@ PlacedDetections PlaceDetections(const Dataset& dataset, const std::vector<Timed
   }
   if (s->images_outside_trajectory > 0) {
     s->warnings.push_back(std::to_string(s->images_outside_trajectory) +
-                          " image(s) outside the trajectory's time span were not used");
+                          " image(s) outside the trajectory's time span (or in a gap of it) were not used");
   }
   if (s->images_outside_trajectory == s->images - s->images_unreadable && s->images > 0) {
     throw InputError({}, "the trajectory (" + std::to_string(trajectory.size()) +
@@ -330,7 +333,7 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
   SurveySummary& s = result.summary;
   const std::vector<ImageDetections> found =
       DetectInImages(dataset, detector, options.threads, options.progress);
-  const PlacedDetections placed = PlaceDetections(dataset, map_from_base, found, &s);
+  const PlacedDetections placed = PlaceDetections(dataset, map_from_base, found, options.max_pose_gap_s, &s);
   InitialTags initial = InitialTagPoses(placed, dataset.info.tags->size_m, options, &s);
   BundleAdjustmentSummary bundle =
       AdjustTags(initial.kept, initial.map_from_tag, initial.sizes, *dataset.camera, options.bundle);

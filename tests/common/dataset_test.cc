@@ -148,6 +148,9 @@ TEST(Trajectory, TumRoundTripAndInterpolation) {
   ASSERT_TRUE(mid.has_value());
   EXPECT_NEAR(mid->y, 1.0, 1e-12);
   EXPECT_FALSE(InterpolatePose(poses, 1.5).has_value());
+  // A gap wider than allowed (a piece of the recording kept out of the map).
+  EXPECT_FALSE(InterpolatePose(poses, 0.5, 0.9).has_value());
+  EXPECT_TRUE(InterpolatePose(poses, 0.5, 1.1).has_value());
   WriteText(dir / "bad.tum", "0 0 0 0 0 0 0 1\n1 0 0 0 0 0 0\n");
   EXPECT_THROW(ReadTum(dir / "bad.tum"), InputError);
 }

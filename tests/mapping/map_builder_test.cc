@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "testing/temp_dir.h"
 #include "twintag/common/errors.h"
@@ -230,6 +232,112 @@ TEST(MapBuilder, RealCsailLogBeatsGMapping) {
       r.trans_mean_m, r.trans_std_m, r.rot_mean_deg, r.rot_std_deg, r.relations, result.summary.loops_found,
       result.summary.loops_rejected, result.summary.scans_per_second);
   EXPECT_LT(r.trans_mean_m, kCsailMaxMeanErrorM);
+}
+
+// The simulator's kidnap start (truth/kidnaps.csv: one kidnap).
+double KidnapStart(const TempDir& dir) {
+  std::ifstream in(dir / "dataset/truth/kidnaps.csv");
+  std::string header, line;
+  std::getline(in, header);
+  std::getline(in, line);
+  return std::stod(line);
+}
+
+// The first scan at or after t.
+int ScanAt(const Dataset& dataset, double t) {
+  int i = 0;
+  while (i + 1 < static_cast<int>(dataset.scans.size()) && dataset.scans[i].t < t - 1e-6) ++i;
+  return i;
+}
+
+// Carried back onto mapped ground: one break, at the kidnap's first scan; the
+// second piece joined by matching; the map and every pose as good as a
+// recording without a break. Measured: break at the kidnap's scan, joined 55
+// scans later (score 0.96), precision / recall 1.000 / 1.000, ATE 4.8 mm.
+TEST(MapBuilder, KidnapInsideARecordingStartsAPieceAndJoinsIt) {
+  TempDir dir;
+  const Dataset dataset = SimulateWorld(SourceDir() + "/tests/mapping/data/kidnap_room.yaml", "", dir);
+  const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
+  ASSERT_EQ(result.summary.breaks, 1);
+  ASSERT_EQ(result.pieces.size(), 2u);
+  EXPECT_EQ(result.pieces[1].first_scan, ScanAt(dataset, KidnapStart(dir)));
+  EXPECT_EQ(result.pieces[0].status, TrajectoryPiece::Status::kMap);
+  ASSERT_EQ(result.pieces[1].status, TrajectoryPiece::Status::kJoined) << result.pieces[1].why;
+  EXPECT_GT(result.pieces[1].join_score, 0.9);
+  ASSERT_EQ(result.trajectory.size(), dataset.scans.size());  // Every scan is in the map.
+  WriteMapFolder(dir / "map", dataset, result, MapExportOptions());
+  EXPECT_TRUE(fs::exists(dir / "map/pieces.csv"));
+  const std::vector<TimedPose2> truth = TruthOf(dataset);
+  const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
+  const double worst = WorstAbsoluteError(result, truth, world_from_map);
+  const MapComparison c =
+      CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"), world_from_map,
+                  dataset.info.laser, dataset.scans, truth, MapComparisonOptions());
+  std::printf(
+      "kidnap room: joined at scan %d (score %.2f), worst absolute error %.3f m, precision %.3f, "
+      "recall %.3f\n",
+      result.pieces[1].joined_at_scan, result.pieces[1].join_score, worst, c.precision, c.recall);
+  EXPECT_LT(worst, kMaxAbsoluteErrorM);
+  EXPECT_GE(c.precision, kMinOccupiedPrecision);
+  EXPECT_GE(c.recall, kMinOccupiedRecall);
+  ExpectFreeSpaceWithinTheWorld(c);
+}
+
+// Carried into a room it never saw: the pieces cannot be joined. The map is
+// the first (larger) piece alone, the second is kept apart with its own
+// trajectory file, and the reason is given. Measured precision 1.000.
+TEST(MapBuilder, PiecesThatNeverOverlapAreKeptApartAndSaidSo) {
+  TempDir dir;
+  const Dataset dataset = SimulateWorld(SourceDir() + "/tests/mapping/data/two_rooms.yaml", "", dir);
+  const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
+  ASSERT_EQ(result.pieces.size(), 2u);
+  EXPECT_EQ(result.pieces[1].first_scan, ScanAt(dataset, KidnapStart(dir)));
+  ASSERT_EQ(result.pieces[1].status, TrajectoryPiece::Status::kApart);
+  EXPECT_FALSE(result.pieces[1].why.empty());
+  EXPECT_EQ(result.summary.pieces_apart, 1);
+  EXPECT_EQ(static_cast<int>(result.trajectory.size()), result.pieces[1].first_scan);
+  EXPECT_EQ(static_cast<int>(result.pieces[1].trajectory.size()),
+            result.pieces[1].last_scan - result.pieces[1].first_scan + 1);
+  WriteMapFolder(dir / "map", dataset, result, MapExportOptions());
+  EXPECT_TRUE(fs::exists(dir / "map/piece_2.tum"));
+  EXPECT_EQ(ReadTum(dir / "map/trajectory.tum").size(), result.trajectory.size());
+  const std::vector<TimedPose2> truth = TruthOf(dataset);
+  const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
+  const MapComparison c =
+      CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"), world_from_map,
+                  dataset.info.laser, dataset.scans, truth, MapComparisonOptions());
+  std::printf("two rooms: piece 2 apart (%s); precision %.3f\n", result.pieces[1].why.c_str(), c.precision);
+  EXPECT_GE(c.precision, kMinOccupiedPrecision);
+  EXPECT_LT(WorstAbsoluteError(result, truth, world_from_map), kMaxAbsoluteErrorM);
+  ExpectFreeSpaceWithinTheWorld(c);
+}
+
+// The full trap world: carried to a place of its 180-degree symmetric hall.
+// A LiDAR-only join has two equally good answers, so the second piece is kept
+// apart; the map is the first piece, which drove the whole ring. The issue's
+// target: precision and recall >= 0.95 (before: 0.200 / 0.174). Measured
+// 1.000 / 0.985.
+TEST(MapBuilder, FullTrapWithItsKidnapMapsTheRing) {
+  if (std::getenv("TWINTAG_SKIP_SLOW_TESTS")) GTEST_SKIP() << "TWINTAG_SKIP_SLOW_TESTS is set";
+  constexpr double kMinTrapPrecision = 0.99, kMinTrapRecall = 0.975;
+  TempDir dir;
+  const Dataset dataset = SimulateWorld(SourceDir() + "/data/worlds/trap.yaml", "", dir);
+  const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
+  ASSERT_EQ(result.pieces.size(), 2u);
+  EXPECT_EQ(result.pieces[1].first_scan, ScanAt(dataset, KidnapStart(dir)));
+  EXPECT_EQ(result.pieces[1].status, TrajectoryPiece::Status::kApart);
+  EXPECT_NE(result.pieces[1].why.find("ambiguous"), std::string::npos) << result.pieces[1].why;
+  WriteMapFolder(dir / "map", dataset, result, MapExportOptions());
+  const std::vector<TimedPose2> truth = TruthOf(dataset);
+  const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
+  const MapComparison c =
+      CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"), world_from_map,
+                  dataset.info.laser, dataset.scans, truth, MapComparisonOptions());
+  std::printf("full trap: piece 2 %s; precision %.3f, recall %.3f\n", result.pieces[1].why.c_str(),
+              c.precision, c.recall);
+  EXPECT_GE(c.precision, kMinTrapPrecision);
+  EXPECT_GE(c.recall, kMinTrapRecall);
+  ExpectFreeSpaceWithinTheWorld(c);
 }
 
 TEST(MapBuilder, RejectsDatasetsWithoutValidRanges) {

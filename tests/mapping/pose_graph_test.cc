@@ -92,6 +92,31 @@ TEST(PoseGraph, AWrongClosureIsOutvotedAndStandsOut) {
   EXPECT_LT(EdgeError(poses, edges[edges.size() - 2]), 3.0);
 }
 
+// A recording cut in two by a break: no edge joins the halves, so each is
+// held by its first node (the gauge of its part) and keeps its own frame; a
+// loop edge between them then pulls the second into the first's frame.
+TEST(PoseGraph, PartsWithoutAnEdgeBetweenThemKeepTheirFramesUntilJoined) {
+  constexpr double kHeldM = 1e-9;
+  const std::vector<Pose2> truth = SquareTruth();
+  std::vector<PoseGraphEdge> edges = DriftingChain(truth, 0.0);
+  edges.erase(edges.begin() + 19);  // The edge into node 20: the break.
+  std::vector<Pose2> poses = truth;
+  const Pose2 elsewhere(5.0, -3.0, 1.0);  // The second part's frame, unrelated.
+  for (size_t i = 20; i < poses.size(); ++i) poses[i] = elsewhere * truth[i];
+  const std::vector<Pose2> before = poses;
+  const PoseGraphSummary apart = OptimizePoseGraph(&poses, edges, PoseGraphOptions(), {0, 20});
+  EXPECT_NE(apart.status, SolveStatus::kFailed) << apart.message;
+  for (size_t i = 0; i < poses.size(); ++i)
+    EXPECT_LT((poses[i].translation() - before[i].translation()).norm(), kHeldM) << i;
+  // Joined by two closures (two, so the rotation is fixed too): node 20 is
+  // no longer held.
+  edges.push_back(Loop(truth, 0, 25));
+  edges.push_back(Loop(truth, 10, 30));
+  OptimizePoseGraph(&poses, edges, PoseGraphOptions(), {0});
+  for (size_t i = 0; i < poses.size(); ++i)
+    EXPECT_LT((poses[i].translation() - truth[i].translation()).norm(), kClosedLoopErrorM) << i;
+}
+
 TEST(PoseGraph, DefaultsAreValid) { EXPECT_EQ(PoseGraphOptions().Check(), ""); }
 
 }  // namespace

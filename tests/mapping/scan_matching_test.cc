@@ -171,6 +171,72 @@ TEST(FastCorrelativeMatcher, BranchAndBoundFindsALargeOffset) {
   EXPECT_EQ(matcher.Match(scan.hits_in_base, guess, options).status, MatchStatus::kLowScore);
 }
 
+// The whole grid at every rotation, and the best other place: in a room with
+// 180-degree symmetry the scan fits its mirror image as well as its true
+// place; in the room with the slanted panel, no second place comes close.
+TEST(FastCorrelativeMatcher, RunnerUpNamesASecondPlaceOnlyWhereThereIsOne) {
+  constexpr double kSymmetricRatio = 0.98;  // Measured 0.997.
+  // Measured 0.89: the rectangle of walls is most of the scan, and fits
+  // both ways; the pillar and the panel make the difference.
+  constexpr double kAsymmetricRatio = 0.91;
+  const Eigen::Vector2d offset(0.0123, 0.0311);
+  std::vector<Segment> symmetric = {{{0, 0}, {10, 0}}, {{10, 0}, {10, 6}}, {{10, 6}, {0, 6}},
+                                    {{0, 6}, {0, 0}},  {{2, 1}, {3, 1}},   {{3, 1}, {3, 2}},
+                                    {{7, 5}, {8, 5}},  {{7, 4}, {7, 5}}};
+  for (Segment& seg : symmetric) {
+    seg.a += offset;
+    seg.b += offset;
+  }
+  struct Case {
+    std::vector<Segment> room;
+    bool ambiguous;
+  };
+  for (const Case& c : {Case{symmetric, true}, Case{Room(offset), false}}) {
+    std::mt19937_64 rng(8);
+    LaserSpec laser;
+    const ScanFilterOptions filter;
+    ProbabilityGrid grid;
+    for (const Pose2& view : {Pose2(2.0, 3.0, 0.0), Pose2(5.0, 1.5, 1.0), Pose2(8.0, 3.0, 2.5)}) {
+      const FilteredScan s = FilterScan(ScanRoom(c.room, view, 0.005, rng, &laser), laser, filter);
+      std::vector<Eigen::Vector2f> hits;
+      for (const auto& p : s.hits_in_base) hits.push_back((view * p.cast<double>()).cast<float>());
+      for (int k = 0; k < 4; ++k) grid.InsertScan(hits, {}, view.translation().cast<float>());
+    }
+    const Pose2 truth(3.6, 2.2, 0.4);
+    const FilteredScan scan = FilterScan(ScanRoom(c.room, truth, 0.01, rng, &laser), laser, filter);
+    FastMatcherOptions whole;
+    whole.linear_window_m = 5.5;
+    whole.angular_window_rad = M_PI;
+    whole.min_score = 0.3;
+    const FastCorrelativeMatcher matcher(grid, 7);
+    const RunnerUpMatch m =
+        matcher.MatchWithRunnerUp(scan.hits_in_base, Pose2(5.0, 3.0, 0.0), whole, 1.0, 0.5);
+    ASSERT_EQ(m.best.status, MatchStatus::kOk) << m.best.message;
+    ASSERT_TRUE(m.has_runner_up);
+    const double ratio = m.runner_up_score / m.best.score;
+    std::printf("%s room: best %.3f at (%.2f, %.2f, %.2f), runner-up %.3f at (%.2f, %.2f, %.2f)\n",
+                c.ambiguous ? "symmetric" : "asymmetric", m.best.score, m.best.map_from_base.x,
+                m.best.map_from_base.y, m.best.map_from_base.yaw, m.runner_up_score,
+                m.runner_up_grid_from_base.x, m.runner_up_grid_from_base.y, m.runner_up_grid_from_base.yaw);
+    if (c.ambiguous) {
+      EXPECT_GT(ratio, kSymmetricRatio);
+      // The two places: the truth and its image by the half turn about the
+      // room's centre.
+      const Pose2 image(10.0 + 2 * offset.x() - truth.x, 6.0 + 2 * offset.y() - truth.y,
+                        NormalizeAngle(truth.yaw + M_PI));
+      for (const Pose2& place : {m.best.map_from_base, m.runner_up_grid_from_base}) {
+        const double to_truth = (place.translation() - truth.translation()).norm();
+        const double to_image = (place.translation() - image.translation()).norm();
+        EXPECT_LT(std::min(to_truth, to_image), kCoarseTranslationM * 2);
+      }
+    } else {
+      EXPECT_LT(ratio, kAsymmetricRatio);
+      EXPECT_LT((m.best.map_from_base.translation() - truth.translation()).norm(), kCoarseTranslationM);
+      EXPECT_LT(std::abs(NormalizeAngle(m.best.map_from_base.yaw - truth.yaw)), kCoarseRotationRad);
+    }
+  }
+}
+
 TEST(ScanMatching, FeaturelessInputKeepsThePrior) {
   ProbabilityGrid grid;
   const Pose2 prior(1.0, 2.0, 0.5);

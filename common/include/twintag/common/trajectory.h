@@ -2,6 +2,7 @@
 // Timed poses and the TUM trajectory format ("t x y z qx qy qz qw").
 
 #include <Eigen/Geometry>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,7 +38,9 @@ std::optional<Eigen::Isometry3d> InterpolatePose3(const std::vector<TimedPose3>&
                                                   double max_gap_s);
 
 // Pose at time t by interpolation between the two neighbours; nullopt
-// outside [front.t, back.t]. `poses` must be sorted by t.
-std::optional<Pose2> InterpolatePose(const std::vector<TimedPose2>& poses, double t);
+// outside [front.t, back.t] or when they are more than max_gap_s apart.
+// `poses` must be sorted by t.
+std::optional<Pose2> InterpolatePose(const std::vector<TimedPose2>& poses, double t,
+                                     double max_gap_s = std::numeric_limits<double>::infinity());
 
 }  // namespace twintag

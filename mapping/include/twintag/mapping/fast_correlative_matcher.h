@@ -25,12 +25,27 @@ struct FastMatcherOptions {
   std::string Check() const;
 };
 
+// The best match, and the best one at least a separation away from it (in
+// translation or in rotation): two close scores mean the scan fits two
+// places of the grid equally well.
+struct RunnerUpMatch {
+  MatchResult best;
+  bool has_runner_up = false;
+  Pose2 runner_up_grid_from_base;
+  double runner_up_score = 0.0;  // 0 when no other place reached the minimum score.
+};
+
 class FastCorrelativeMatcher {
  public:
   FastCorrelativeMatcher(const ProbabilityGrid& grid, int depth);
 
   MatchResult Match(const std::vector<Eigen::Vector2f>& hits_in_base, const Pose2& initial_grid_from_base,
                     const FastMatcherOptions& options) const;
+  // Match, then the best leaf farther than separation_m in translation or
+  // separation_rad in rotation from the best one.
+  RunnerUpMatch MatchWithRunnerUp(const std::vector<Eigen::Vector2f>& hits_in_base,
+                                  const Pose2& initial_grid_from_base, const FastMatcherOptions& options,
+                                  double separation_m, double separation_rad) const;
   size_t MemoryBytes() const;
 
  private:

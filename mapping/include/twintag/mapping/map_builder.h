@@ -21,6 +21,50 @@
 
 namespace twintag::mapping {
 
+// A break in the recording (a kidnap, a robot pushed while its odometry was
+// off): scans that fit the local submaps far worse than the scans before
+// them, even searched wide, several in a row. The scans after it start a new
+// piece of trajectory.
+struct RecordingBreakOptions {
+  bool enabled = true;
+  double score_ratio = 0.6;  // Suspect: match score below this fraction of the recent median...
+  int history_scans = 20;    // ...of this many matched scans (at least half of them seen).
+  // A suspect scan is searched again this wide around the odometry (stale
+  // odometry, a fast turn); a fit there is a match, not a break.
+  double rescue_linear_window_m = 0.6;
+  double rescue_angular_window_rad = 0.5;
+  // A break: at least confirm_scans suspect scans in a row, lasting while
+  // the odometry drove confirm_travel_m or turned confirm_turn_rad, or for
+  // confirm_seconds: a person in front of the laser, a door, stale odometry
+  // pass; a robot elsewhere goes on not fitting.
+  int confirm_scans = 5;
+  double confirm_travel_m = 1.0;
+  double confirm_turn_rad = 1.0;
+  double confirm_seconds = 10.0;
+
+  std::string Check() const;
+};
+
+// Joining a piece of trajectory to the others (piece_join_search.h): its
+// scans searched over the whole of finished submaps of the pieces it is not
+// joined to, at every rotation; a join needs agreeing matches that no other
+// place fits as well.
+struct PieceJoinOptions {
+  int every_n_nodes = 10;            // Searches while the piece is not joined, the interval...
+  int max_every_n_nodes = 80;        // ...doubled after each search that does not join, up to this.
+  int max_submaps_per_search = 6;    // Taken in turn from the candidates.
+  int max_search_points = 200;       // The scan thinned to this for the whole-submap search.
+  double min_score = 0.6;            // Mean probability at the points.
+  double ambiguity_ratio = 0.9;      // A second place scoring this fraction of the best: ambiguous.
+  double separation_m = 1.0;         // "Another place": this far in translation...
+  double separation_rad = 0.5;       // ...or in rotation.
+  int confirmations = 2;             // Agreeing unambiguous matches (from different scans) that join.
+  double agree_translation_m = 0.3;  // Agreement of two joins, at the scan's pose.
+  double agree_rotation_rad = 0.05;
+
+  std::string Check() const;
+};
+
 struct MapBuilderOptions {
   ScanFilterOptions filter;
   ProbabilityGridOptions grid;
@@ -28,6 +72,8 @@ struct MapBuilderOptions {
   CeresMatcherOptions refine;
   FastMatcherOptions loop_search;
   PoseGraphOptions pose_graph;
+  RecordingBreakOptions breaks;
+  PieceJoinOptions join;
 
   int scans_per_submap = 60;            // Insertions before a submap is finished.
   double insert_min_distance_m = 0.05;  // Motion filter for submap insertion.
@@ -63,11 +109,16 @@ struct LoopClosure {
 };
 
 struct MapBuildSummary {
-  int nodes = 0;
+  int nodes = 0;  // Every scan of the dataset, in the map or not.
   int submaps = 0;
   double submap_memory_mb = 0.0;  // Every submap's grid at the end.
   int local_matches_ok = 0;
+  int local_matches_rescued = 0;   // Of those, found only by the wide search.
   int local_matches_fallback = 0;  // Degenerate or failed: odometry used.
+  int suspect_scans = 0;           // Of those, scans that did not fit the submaps (not inserted).
+  int breaks = 0;                  // Breaks in the recording: pieces - 1.
+  int join_searches = 0;           // Whole-submap searches for pieces not yet joined.
+  int pieces_apart = 0;            // Pieces left out of the map.
   int loop_searches = 0;
   int loops_found = 0;
   int loops_rejected = 0;
@@ -78,10 +129,29 @@ struct MapBuildSummary {
   double scans_per_second = 0.0;
 };
 
+// A stretch of the recording between breaks, and how it came into the map.
+struct TrajectoryPiece {
+  enum class Status {
+    kMap,     // The first piece of the map.
+    kJoined,  // Joined to it by matching its scans against the map's submaps.
+    kApart,   // Not joined (no match, or an ambiguous one): not in the map.
+  };
+  int first_scan = 0, last_scan = 0;  // Dataset scan indices, inclusive.
+  Status status = Status::kMap;
+  int joined_at_scan = -1;  // kJoined: the scan whose match confirmed the join.
+  double join_score = 0.0;
+  std::string why;                     // kApart: why it was kept apart.
+  std::vector<TimedPose2> trajectory;  // kApart: its poses in a frame of its own.
+};
+
 struct MapBuildResult {
+  // The map's scans only (without the pieces kept apart); the loop closures'
+  // node indices index these.
   std::vector<TimedPose2> trajectory;  // map_from_base per scan, at the scan's timestamp.
   std::vector<FilteredScan> scans;     // In base_link, for building the final map.
+  std::vector<int> piece_of_scan;      // Index into pieces, per trajectory entry.
   std::vector<LoopClosure> loop_closures;
+  std::vector<TrajectoryPiece> pieces;  // One when the recording has no break.
   MapBuildSummary summary;
 };
 

@@ -2,7 +2,9 @@
 // The map folder: trajectory.tum, map.yaml + map.pgm (nav2 trinary, the
 // free-space policy of occupancy_integration.h), map.bt (OctoMap: the same
 // cells, one voxel thick at the laser height) and map.png (a preview with the
-// trajectory and the accepted loop closures).
+// trajectory and the accepted loop closures); a recording with breaks adds
+// pieces.csv (every piece, how it came into the map or why not) and
+// piece_N.tum for each piece kept apart.
 
 #include <string>
 

@@ -39,9 +39,11 @@ struct PoseGraphSummary {
   std::string message;
 };
 
-// Optimises `poses` in place; node 0 is held fixed (the gauge).
+// Optimises `poses` in place; the fixed nodes are held (the gauge: node 0,
+// and one node of every part of the graph no edge joins to it).
 PoseGraphSummary OptimizePoseGraph(std::vector<Pose2>* poses, const std::vector<PoseGraphEdge>& edges,
-                                   const PoseGraphOptions& options);
+                                   const PoseGraphOptions& options,
+                                   const std::vector<int>& fixed_nodes = {0});
 
 // Whitened residual norm of an edge at the current poses (for outlier checks).
 double EdgeError(const std::vector<Pose2>& poses, const PoseGraphEdge& edge);

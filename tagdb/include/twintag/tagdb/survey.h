@@ -45,7 +45,10 @@ struct SurveyOptions {
   double warn_rms_px = 3.0;     // A tag fitted worse than this is named in a warning.
   int min_detections = 2;       // A tag seen fewer times is left out, with a named warning.
   double ambiguity_deg = 15.0;  // IPPE solutions within this agree (resolving the mirror ambiguity).
-  int threads = 0;              // Detection threads; 0 = all cores.
+  // An image between trajectory poses further apart than this is not used:
+  // the gap is a piece of the recording the map builder kept apart.
+  double max_pose_gap_s = 1.0;
+  int threads = 0;  // Detection threads; 0 = all cores.
   bool progress = true;
   std::string Check() const;
 };

@@ -1,0 +1,228 @@
+#include "piece_join_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "twintag/common/angles.h"
+
+namespace twintag::mapping {
+
+std::string PieceJoinOptions::Check() const {
+  if (every_n_nodes < 1) return "join.every_n_nodes must be >= 1";
+  if (max_every_n_nodes < every_n_nodes) return "join.max_every_n_nodes must be >= every_n_nodes";
+  if (max_submaps_per_search < 1) return "join.max_submaps_per_search must be >= 1";
+  if (max_search_points < 10) return "join.max_search_points must be >= 10";
+  if (!(min_score > 0.0 && min_score <= 1.0)) return "join.min_score must be in (0, 1]";
+  if (!(ambiguity_ratio > 0.0 && ambiguity_ratio <= 1.0)) return "join.ambiguity_ratio must be in (0, 1]";
+  if (!(separation_m > 0.0) || !(separation_rad > 0.0)) return "join.separation must be > 0";
+  if (confirmations < 1) return "join.confirmations must be >= 1";
+  if (!(agree_translation_m > 0.0) || !(agree_rotation_rad > 0.0)) return "join.agree tolerances must be > 0";
+  return "";
+}
+
+PieceJoinSearch::PieceJoinSearch(const MapBuilderOptions& options, MatcherCache* cache)
+    : options_(options), cache_(*cache), near_(options.loop_search) {
+  near_.linear_window_m =
+      std::max(options.local_search.linear_window_m, options.breaks.rescue_linear_window_m);
+  near_.angular_window_rad =
+      std::max(options.local_search.angular_window_rad, options.breaks.rescue_angular_window_rad);
+  near_.min_score = options.local_search.min_score;
+}
+
+void PieceJoinSearch::StartPiece() {
+  evidence_.clear();
+  searched_ = 0;
+  next_node_ = 0;
+  interval_ = options_.join.every_n_nodes;
+}
+
+bool PieceJoinSearch::Agree(const Hypothesis& a, const Hypothesis& b, const Pose2& at) const {
+  const Pose2 pa = a.correction * at, pb = b.correction * at;
+  return a.part == b.part && std::hypot(pa.x - pb.x, pa.y - pb.y) <= options_.join.agree_translation_m &&
+         std::abs(NormalizeAngle(pa.yaw - pb.yaw)) <= options_.join.agree_rotation_rad;
+}
+
+bool PieceJoinSearch::Verify(const FilteredScan& scan, const LocalSlam& local,
+                             const std::vector<Pose2>& global, const std::vector<int>& part, int node,
+                             const FastMatcherOptions* near, Hypothesis* h) {
+  const auto& submaps = local.submaps();
+  const Pose2 map_from_base = h->correction * global[node];
+  const double resolution = options_.grid.resolution_m;
+  h->score = 0.0;
+  for (size_t index = 0; index < submaps.size(); ++index) {
+    const Submap* submap = submaps[index].get();
+    if (!submap->grid.finished() || part[submap->piece] != h->part) continue;
+    const Pose2 local_from_grid = local.local_from_base(submap->anchor_node);
+    const Pose2 map_from_grid = global[submap->anchor_node] * local_from_grid.inverse();
+    Pose2 grid_from_base = map_from_grid.inverse() * map_from_base;
+    // Only submaps that saw the ground the robot would stand on.
+    const Eigen::Vector2d cell = grid_from_base.translation() / resolution;
+    if ((cell.array() < submap->grid.min_cell().cast<double>().array()).any() ||
+        (cell.array() > submap->grid.max_cell().cast<double>().array()).any())
+      continue;
+    if (near) {
+      const MatchResult coarse =
+          cache_.Get(static_cast<int>(index), submap->grid).Match(scan.hits_in_base, grid_from_base, *near);
+      if (coarse.status != MatchStatus::kOk) continue;
+      grid_from_base = coarse.map_from_base;
+    } else if (ScoreMatch(submap->grid, scan.hits_in_base, grid_from_base) < 0.5 * options_.join.min_score) {
+      continue;
+    }
+    const MatchResult refined =
+        RefineMatch(submap->grid, scan.hits_in_base, grid_from_base, grid_from_base, options_.refine);
+    if (refined.status != MatchStatus::kOk || refined.score <= h->score) continue;
+    h->score = refined.score;
+    h->edge.kind = PoseGraphEdge::Kind::kLoop;
+    h->edge.from = submap->anchor_node;
+    h->edge.to = node;
+    h->edge.from_T_to = local_from_grid.inverse() * refined.map_from_base;
+    h->edge.sigma_translation_m = options_.loop_sigma_translation_m;
+    h->edge.sigma_rotation_rad = options_.loop_sigma_rotation_rad;
+    h->closure = {node, submap->anchor_node, refined.score, false, false};
+    // The hypothesis as refined on its best submap.
+    h->correction = map_from_grid * refined.map_from_base * global[node].inverse();
+  }
+  return h->score >= options_.join.min_score;
+}
+
+PieceJoin PieceJoinSearch::Search(int node, const FilteredScan& scan, const LocalSlam& local,
+                                  const PoseGraphBackend& backend, int* searches) {
+  PieceJoin out;
+  const PieceJoinOptions& o = options_.join;
+  if (interval_ == 0) interval_ = o.every_n_nodes;
+  if (node < next_node_ || static_cast<int>(scan.hits_in_base.size()) < options_.loop_search.min_points)
+    return out;
+  const std::vector<int> part = backend.PartOfPiece();
+  const int own = part[local.piece()];
+  std::vector<size_t> eligible;
+  const auto& submaps = local.submaps();
+  for (size_t s = 0; s < submaps.size(); ++s) {
+    if (submaps[s]->grid.finished() && part[submaps[s]->piece] != own) eligible.push_back(s);
+  }
+  if (eligible.empty()) return out;
+  next_node_ = node + interval_;
+  interval_ = std::min(2 * interval_, o.max_every_n_nodes);
+  const std::vector<Pose2>& global = backend.global();
+  const double resolution = options_.grid.resolution_m;
+
+  // Hypotheses: each searched submap's best place and its best other place.
+  std::vector<Hypothesis> hypotheses;
+  auto add = [&](int target_part, const Pose2& map_from_grid, const Pose2& grid_from_base) {
+    Hypothesis h;
+    h.part = target_part;
+    h.correction = map_from_grid * grid_from_base * global[node].inverse();
+    for (const Hypothesis& other : hypotheses) {
+      if (Agree(other, h, global[node])) return;
+    }
+    hypotheses.push_back(h);
+  };
+  // Every k-th point: the whole-submap search costs as its points; the
+  // verification below uses them all.
+  std::vector<Eigen::Vector2f> points;
+  const size_t stride = (scan.hits_in_base.size() + o.max_search_points - 1) / o.max_search_points;
+  for (size_t k = 0; k < scan.hits_in_base.size(); k += stride) points.push_back(scan.hits_in_base[k]);
+  const int take = std::min<int>(o.max_submaps_per_search, static_cast<int>(eligible.size()));
+  for (int k = 0; k < take; ++k) {
+    const size_t index = eligible[cursor_++ % eligible.size()];
+    const Submap& submap = *submaps[index];
+    const ProbabilityGrid& grid = submap.grid;
+    // The whole submap at every rotation: the window centred on its known cells.
+    const Eigen::Vector2d lo = grid.min_cell().cast<double>() * resolution;
+    const Eigen::Vector2d hi = (grid.max_cell().cast<double>() + Eigen::Vector2d::Ones()) * resolution;
+    FastMatcherOptions whole = options_.loop_search;
+    whole.linear_window_m = 0.5 * (hi - lo).maxCoeff();
+    whole.angular_window_rad = kPi;
+    whole.min_score = 0.5 * o.min_score;  // Verified below against the whole part.
+    const Eigen::Vector2d center = 0.5 * (lo + hi);
+    ++*searches;
+    ++searched_;
+    const RunnerUpMatch match = cache_.Get(static_cast<int>(index), grid)
+                                    .MatchWithRunnerUp(points, Pose2(center.x(), center.y(), 0.0), whole,
+                                                       o.separation_m, o.separation_rad);
+    if (match.best.status != MatchStatus::kOk) continue;
+    const Pose2 map_from_grid =
+        global[submap.anchor_node] * local.local_from_base(submap.anchor_node).inverse();
+    add(part[submap.piece], map_from_grid, match.best.map_from_base);
+    if (match.has_runner_up) add(part[submap.piece], map_from_grid, match.runner_up_grid_from_base);
+  }
+  std::vector<Hypothesis> verified;
+  for (Hypothesis& h : hypotheses) {
+    if (Verify(scan, local, global, part, node, nullptr, &h)) verified.push_back(h);
+  }
+  // No break after all (an occlusion, stale odometry that lasted): the
+  // piece's frame as the odometry carried it, searched near.
+  Hypothesis carried;
+  carried.part = part[local.piece() - 1];
+  if (carried.part != own && Verify(scan, local, global, part, node, &near_, &carried)) {
+    bool known = false;
+    for (const Hypothesis& h : verified) known = known || Agree(h, carried, global[node]);
+    if (!known) verified.push_back(carried);
+  }
+  if (verified.empty()) return out;
+  std::sort(verified.begin(), verified.end(),
+            [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
+  Evidence e;
+  e.node = node;
+  e.best = verified.front();
+  for (size_t k = 1; k < verified.size(); ++k) {
+    if (Agree(verified[k], e.best, global[node])) continue;  // Refined onto the same place.
+    e.second_score = verified[k].score;
+    break;
+  }
+  e.ambiguous = e.second_score >= o.ambiguity_ratio * e.best.score;
+  evidence_.push_back(e);
+  if (e.ambiguous) return out;
+
+  // This scan, confirmed by earlier unambiguous ones that agree with it, and
+  // contradicted by none.
+  std::vector<const Evidence*> agreeing;
+  for (const Evidence& earlier : evidence_) {
+    if (earlier.ambiguous) continue;
+    if (!Agree(earlier.best, e.best, global[node])) return out;
+    agreeing.push_back(&earlier);
+  }
+  if (static_cast<int>(agreeing.size()) < o.confirmations) return out;
+  out.joined = true;
+  out.correction = e.best.correction;
+  out.score = e.best.score;
+  for (const Evidence* a : agreeing) {
+    out.edges.push_back(a->best.edge);
+    out.closures.push_back(a->best.closure);
+  }
+  return out;
+}
+
+std::string PieceJoinSearch::WhyApart() const {
+  char text[240];
+  int unambiguous = 0, ambiguous = 0;
+  double best = 0.0, ambiguous_best = 0.0, ambiguous_second = 0.0;
+  for (const Evidence& e : evidence_) {
+    if (e.ambiguous) {
+      ++ambiguous;
+      if (e.best.score > ambiguous_best) {
+        ambiguous_best = e.best.score;
+        ambiguous_second = e.second_score;
+      }
+    } else {
+      ++unambiguous;
+      best = std::max(best, e.best.score);
+    }
+  }
+  if (evidence_.empty()) {
+    std::snprintf(text, sizeof(text), "none of its scans matched the map (%d whole-submap searches)",
+                  searched_);
+  } else if (ambiguous > 0) {
+    std::snprintf(text, sizeof(text),
+                  "ambiguous: %d of its %d matched scans fit two places of the map as well (best %.2f, other "
+                  "place %.2f)",
+                  ambiguous, ambiguous + unambiguous, ambiguous_best, ambiguous_second);
+  } else {
+    std::snprintf(text, sizeof(text),
+                  "%d of its scans matched (best %.2f), not enough agreeing ones to confirm a join",
+                  unambiguous, best);
+  }
+  return text;
+}
+
+}  // namespace twintag::mapping

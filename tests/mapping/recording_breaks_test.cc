@@ -1,0 +1,73 @@
+// The front end's break detector (mapping/src/recording_breaks.h).
+#include "recording_breaks.h"
+
+#include <gtest/gtest.h>
+
+namespace twintag::mapping {
+namespace {
+
+constexpr double kScanPeriodS = 0.1;
+
+TEST(BreakDetector, JudgesOnlyWithHistoryAndBySuddenDrops) {
+  const RecordingBreakOptions options;
+  BreakDetector detector(options);
+  EXPECT_FALSE(detector.IsSuspect(0.1));  // Nothing seen: no judgement.
+  for (int i = 0; i < options.history_scans; ++i) detector.Accept(0.8);
+  EXPECT_TRUE(detector.Ready());
+  EXPECT_FALSE(detector.IsSuspect(0.6 * 0.8 + 0.01));
+  EXPECT_TRUE(detector.IsSuspect(0.6 * 0.8 - 0.01));
+}
+
+// A run of suspect scans is a break only once it has lasted: the robot drove
+// or turned far enough, or long enough passed. A person in front of a
+// standing robot for a few scans is not one.
+TEST(BreakDetector, ARunBecomesABreakOnlyWhenItLasts) {
+  const RecordingBreakOptions options;
+  auto fill = [&](BreakDetector* d) {
+    for (int i = 0; i < options.history_scans; ++i) d->Accept(0.8);
+  };
+  {  // Standing: only time confirms.
+    BreakDetector d(options);
+    fill(&d);
+    double t = 0.0;
+    int scans = 0;
+    while (!d.AddSuspect(t, Pose2())) {
+      t += kScanPeriodS;
+      ++scans;
+    }
+    EXPECT_NEAR(t, options.confirm_seconds, kScanPeriodS + 1e-9);
+    EXPECT_EQ(d.SuspectRun(), scans + 1);
+  }
+  {  // Driving 0.25 m a scan: after 1 m, and no fewer than confirm_scans.
+    BreakDetector d(options);
+    fill(&d);
+    int scans = 1;
+    while (!d.AddSuspect(scans * kScanPeriodS, Pose2(0.25, 0.0, 0.0))) ++scans;
+    EXPECT_EQ(scans, options.confirm_scans);
+  }
+  {  // A match in between ends the run.
+    BreakDetector d(options);
+    fill(&d);
+    for (int i = 0; i < options.confirm_scans - 1; ++i) EXPECT_FALSE(d.AddSuspect(i, Pose2(0.5, 0.0, 0.0)));
+    d.Accept(0.8);
+    EXPECT_EQ(d.SuspectRun(), 0);
+    EXPECT_FALSE(d.AddSuspect(10.0, Pose2(0.5, 0.0, 0.0)));
+  }
+}
+
+TEST(BreakDetector, OptionsAreChecked) {
+  EXPECT_EQ(RecordingBreakOptions().Check(), "");
+  RecordingBreakOptions o;
+  o.score_ratio = 1.0;
+  EXPECT_NE(o.Check(), "");
+  o = RecordingBreakOptions();
+  o.confirm_seconds = 0.0;
+  EXPECT_NE(o.Check(), "");
+  EXPECT_EQ(PieceJoinOptions().Check(), "");
+  PieceJoinOptions j;
+  j.max_every_n_nodes = j.every_n_nodes - 1;
+  EXPECT_NE(j.Check(), "");
+}
+
+}  // namespace
+}  // namespace twintag::mapping

@@ -61,13 +61,20 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& od
       // Before calling the scan a misfit, look wider: stale odometry or a
       // fast turn put the true pose outside the small window; and from the
       // last scan the small window matched, by the odometry since.
-      match = Rescue(grid, scan, predicted);
-      fits = match.status == MatchStatus::kOk && !breaks_.IsSuspect(match.score);
-      if (!fits && anchor_node_ >= 0 && anchor_node_ != node - 1) {
-        match = Rescue(grid, scan, local_[anchor_node_] * odometry_since_anchor_);
-        fits = match.status == MatchStatus::kOk && !breaks_.IsSuspect(match.score);
-      }
-      out.rescued = fits;
+      const MatchResult small = match;
+      auto fits_wide = [&](const MatchResult& m) {
+        return m.status == MatchStatus::kOk && !breaks_.IsSuspect(m.score);
+      };
+      MatchResult wide = Rescue(grid, scan, predicted);
+      if (!fits_wide(wide) && anchor_node_ >= 0 && anchor_node_ != node - 1)
+        wide = Rescue(grid, scan, local_[anchor_node_] * odometry_since_anchor_);
+      fits = fits_wide(wide);
+      // A place in the wide window barely better than the predicted one (a
+      // corridor, a poor scan) is no evidence against the odometry.
+      const bool better =
+          small.status != MatchStatus::kOk || wide.score >= small.score + options_.breaks.rescue_min_gain;
+      match = fits && !better ? small : wide;
+      out.rescued = fits && better;
       out.suspect = !fits;
     } else if (fits) {
       anchor_node_ = node;

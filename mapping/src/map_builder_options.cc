@@ -94,6 +94,7 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadInt(n, "history_scans", &o.breaks.history_scans);
     ReadDouble(n, "rescue_linear_window", &o.breaks.rescue_linear_window_m);
     ReadDouble(n, "rescue_angular_window", &o.breaks.rescue_angular_window_rad);
+    ReadDouble(n, "rescue_min_gain", &o.breaks.rescue_min_gain);
     ReadInt(n, "confirm_scans", &o.breaks.confirm_scans);
     ReadDouble(n, "confirm_travel", &o.breaks.confirm_travel_m);
     ReadDouble(n, "confirm_turn", &o.breaks.confirm_turn_rad);

@@ -9,7 +9,7 @@ namespace twintag::mapping {
 std::string RecordingBreakOptions::Check() const {
   if (!(score_ratio > 0.0 && score_ratio < 1.0)) return "breaks.score_ratio must be in (0, 1)";
   if (history_scans < 2) return "breaks.history_scans must be >= 2";
-  if (!(rescue_linear_window_m >= 0.0) || !(rescue_angular_window_rad >= 0.0))
+  if (!(rescue_linear_window_m >= 0.0) || !(rescue_angular_window_rad >= 0.0) || !(rescue_min_gain >= 0.0))
     return "breaks.rescue windows must be >= 0";
   if (confirm_scans < 1) return "breaks.confirm_scans must be >= 1";
   if (!(confirm_travel_m > 0.0) || !(confirm_turn_rad > 0.0) || !(confirm_seconds > 0.0))

@@ -253,7 +253,8 @@ int ScanAt(const Dataset& dataset, double t) {
 // Carried back onto mapped ground: one break, at the kidnap's first scan; the
 // second piece joined by matching; the map and every pose as good as a
 // recording without a break. Measured: break at the kidnap's scan, joined 55
-// scans later (score 0.96), precision / recall 1.000 / 1.000, ATE 4.8 mm.
+// scans later (score 0.96), precision / recall 1.000 / 1.000, worst absolute
+// error 0.043 m (in the unjoined stretch, carried by odometry), ATE 4.8 mm.
 TEST(MapBuilder, KidnapInsideARecordingStartsAPieceAndJoinsIt) {
   TempDir dir;
   const Dataset dataset = SimulateWorld(SourceDir() + "/tests/mapping/data/kidnap_room.yaml", "", dir);

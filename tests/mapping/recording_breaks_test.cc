@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/temp_dir.h"
+#include "twintag/common/errors.h"
+
 namespace twintag::mapping {
 namespace {
 
@@ -67,6 +70,20 @@ TEST(BreakDetector, OptionsAreChecked) {
   PieceJoinOptions j;
   j.max_every_n_nodes = j.every_n_nodes - 1;
   EXPECT_NE(j.Check(), "");
+}
+
+TEST(BreakDetector, OptionsFileReadsBreaksAndJoinAndRefusesUnknownKeys) {
+  twintag::testing::TempDir dir;
+  twintag::testing::WriteText(dir / "o.yaml",
+                              "breaks: {enabled: false, confirm_travel: 2.5}\njoin: {confirmations: 3}\n");
+  const MapBuilderOptions o = ReadMapBuilderOptions(dir / "o.yaml");
+  EXPECT_FALSE(o.breaks.enabled);
+  EXPECT_EQ(o.breaks.confirm_travel_m, 2.5);
+  EXPECT_EQ(o.join.confirmations, 3);
+  twintag::testing::WriteText(dir / "bad.yaml", "join: {confirmation: 3}\n");
+  EXPECT_THROW(ReadMapBuilderOptions(dir / "bad.yaml"), InputError);
+  twintag::testing::WriteText(dir / "impossible.yaml", "breaks: {score_ratio: 1.5}\n");
+  EXPECT_THROW(ReadMapBuilderOptions(dir / "impossible.yaml"), InputError);
 }
 
 }  // namespace

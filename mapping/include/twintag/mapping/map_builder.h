@@ -33,6 +33,7 @@ struct RecordingBreakOptions {
   // odometry, a fast turn); a fit there is a match, not a break.
   double rescue_linear_window_m = 0.6;
   double rescue_angular_window_rad = 0.5;
+  double rescue_min_gain = 0.05;  // The wide search's place must beat the small window's by this.
   // A break: at least confirm_scans suspect scans in a row, lasting while
   // the odometry drove confirm_travel_m or turned confirm_turn_rad, or for
   // confirm_seconds: a person in front of the laser, a door, stale odometry

@@ -4,6 +4,7 @@
 #include <ceres/ceres.h>
 #include <ceres/cubic_interpolation.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "twintag/ceres_costs/grid_costs.h"
@@ -32,6 +33,8 @@ std::string CeresMatcherOptions::Check() const {
   if (!(occupied_weight > 0.0)) return "occupied_weight must be > 0";
   if (!(translation_weight >= 0.0) || !(rotation_weight >= 0.0)) return "prior weights must be >= 0";
   if (max_iterations < 1) return "max_iterations must be >= 1";
+  if (!(hold_degenerate_ratio >= 0.0 && hold_degenerate_ratio < 1.0))
+    return "hold_degenerate_ratio must be in [0, 1)";
   return "";
 }
 
@@ -49,7 +52,7 @@ MatchResult RefineMatch(const ProbabilityGrid& grid, const std::vector<Eigen::Ve
   ceres::Problem::Options problem_options;
   ceres::Problem problem(problem_options);
   // The grid's frame is the map's: the pose is map_from_base.
-  problem.AddResidualBlock(
+  const ceres::ResidualBlockId grid_block = problem.AddResidualBlock(
       ceres_costs::GridPointsCost<CostGrid>::Create(interpolator, grid.resolution(), hits_in_base,
                                                     options.occupied_weight / std::sqrt(hits_in_base.size())),
       nullptr, pose);
@@ -64,6 +67,32 @@ MatchResult RefineMatch(const ProbabilityGrid& grid, const std::vector<Eigen::Ve
   solver_options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
+  if (options.hold_degenerate_ratio > 0.0 && summary.IsSolutionUsable()) {
+    // The grid's information on the translation at the solution.
+    ceres::Problem::EvaluateOptions evaluate;
+    evaluate.residual_blocks = {grid_block};
+    ceres::CRSMatrix jacobian;
+    if (problem.Evaluate(evaluate, nullptr, nullptr, nullptr, &jacobian)) {
+      Eigen::Matrix2d information = Eigen::Matrix2d::Zero();
+      for (int row = 0; row < jacobian.num_rows; ++row) {
+        Eigen::Vector2d j = Eigen::Vector2d::Zero();
+        for (int k = jacobian.rows[row]; k < jacobian.rows[row + 1]; ++k) {
+          if (jacobian.cols[k] < 2) j[jacobian.cols[k]] = jacobian.values[k];
+        }
+        information += j * j.transpose();
+      }
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(information);
+      result.information_ratio =
+          eigen.eigenvalues()[1] > 0.0 ? eigen.eigenvalues()[0] / eigen.eigenvalues()[1] : 0.0;
+      if (result.information_ratio < options.hold_degenerate_ratio) {
+        const Eigen::Vector2d axis = eigen.eigenvectors().col(0);
+        const Eigen::Vector2d offset(prior.x - pose[0], prior.y - pose[1]);
+        pose[0] += axis.x() * axis.dot(offset);
+        pose[1] += axis.y() * axis.dot(offset);
+        result.held_degenerate = true;
+      }
+    }
+  }
   result.map_from_base = Pose2(pose[0], pose[1], NormalizeAngle(pose[2]));
   result.score = ScoreMatch(grid, hits_in_base, result.map_from_base);
   result.status = summary.IsSolutionUsable() ? MatchStatus::kOk : MatchStatus::kLowScore;

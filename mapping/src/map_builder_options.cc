@@ -57,6 +57,7 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadDouble(n, "translation_weight", &o.refine.translation_weight);
     ReadDouble(n, "rotation_weight", &o.refine.rotation_weight);
     ReadInt(n, "max_iterations", &o.refine.max_iterations);
+    ReadDouble(n, "hold_degenerate_ratio", &o.refine.hold_degenerate_ratio);
   });
   Section(root, "loop_search", [&](const ConfigNode& n) {
     ReadInt(n, "branch_and_bound_depth", &o.loop_search.branch_and_bound_depth);

@@ -14,6 +14,7 @@
 
 #include "testing/temp_dir.h"
 #include "twintag/common/errors.h"
+#include "twintag/evaluation/ate.h"
 #include "twintag/evaluation/map_comparison.h"
 #include "twintag/evaluation/relations.h"
 #include "twintag/mapping/carmen_import.h"
@@ -311,6 +312,37 @@ TEST(MapBuilder, PiecesThatNeverOverlapAreKeptApartAndSaidSo) {
   EXPECT_GE(c.precision, kMinOccupiedPrecision);
   EXPECT_LT(WorstAbsoluteError(result, truth, world_from_map), kMaxAbsoluteErrorM);
   ExpectFreeSpaceWithinTheWorld(c);
+}
+
+// The long corridor (fast variant): the scans say little along it, so the
+// front end holds that direction at the odometry (hold_degenerate_ratio).
+// Measured: precision 0.987, recall 0.973 (without the hold 0.941 / 0.895,
+// trajectory ATE 1.21 m; with it 0.13 m).
+TEST(MapBuilder, CorridorKeepsItsLength) {
+  if (std::getenv("TWINTAG_SKIP_SLOW_TESTS")) GTEST_SKIP() << "TWINTAG_SKIP_SLOW_TESTS is set";
+  constexpr double kMinCorridorPrecision = 0.98, kMinCorridorRecall = 0.965;
+  constexpr double kMaxCorridorAteM = 0.18;
+  // Measured 26 inside obstacles and 16 beyond the walls: the issue wants
+  // none (not met; the bound catches it getting worse).
+  constexpr long kMaxStrayFreeCells = 60;
+  TempDir dir;
+  const Dataset dataset = SimulateFast("corridor", dir);
+  const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
+  WriteMapFolder(dir / "map", dataset, result, MapExportOptions());
+  const std::vector<TimedPose2> truth = TruthOf(dataset);
+  // As `twintag eval map`: the map moved into the truth's frame by the
+  // trajectory's rigid fit (the drift along the corridor spread over it).
+  const evaluation::AteResult fit =
+      evaluation::ComputeAte(truth, result.trajectory, evaluation::AteAlignment::kSe2);
+  const MapComparison c =
+      CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"),
+                  fit.truth_from_estimate, dataset.info.laser, dataset.scans, truth, MapComparisonOptions());
+  std::printf("corridor: trajectory ATE %.3f m, precision %.3f, recall %.3f, free inside %ld, beyond %ld\n",
+              fit.rmse_m, c.precision, c.recall, c.free_inside_obstacles, c.free_beyond_walls);
+  EXPECT_LT(fit.rmse_m, kMaxCorridorAteM);
+  EXPECT_GE(c.precision, kMinCorridorPrecision);
+  EXPECT_GE(c.recall, kMinCorridorRecall);
+  EXPECT_LE(c.free_inside_obstacles + c.free_beyond_walls, kMaxStrayFreeCells);
 }
 
 // The full trap world: carried to a place of its 180-degree symmetric hall.

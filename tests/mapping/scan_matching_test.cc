@@ -237,6 +237,60 @@ TEST(FastCorrelativeMatcher, RunnerUpNamesASecondPlaceOnlyWhereThereIsOne) {
   }
 }
 
+// Two long parallel walls: the scan says nothing along the corridor. The fit
+// holds that direction at the prior (the odometry) and still finds the
+// across-corridor offset and the heading; in the room it holds nothing.
+TEST(ScanMatching, RefinementHoldsACorridorsAxisAtThePrior) {
+  constexpr double kHeldM = 1e-3;  // Along the held axis, which is x to within its estimate.
+  const std::vector<Segment> corridor = {{{-40.0, 0.0123}, {40.0, 0.0123}},
+                                         {{-40.0, 2.0311}, {40.0, 2.0311}}};
+  std::mt19937_64 rng(4);
+  LaserSpec laser;
+  const ScanFilterOptions filter;
+  ProbabilityGrid grid;
+  // Scans every 0.25 m down the corridor, near returns only: even walls, as
+  // a drive down a corridor leaves them.
+  for (double x = -6.0; x <= 6.0; x += 0.25) {
+    const Pose2 view(x, 1.0, 0.0);
+    FilteredScan s = FilterScan(ScanRoom(corridor, view, 0.005, rng, &laser), laser, filter);
+    std::vector<Eigen::Vector2f> hits;
+    for (const auto& p : s.hits_in_base) {
+      if (p.norm() < 3.0f) hits.push_back((view * p.cast<double>()).cast<float>());
+    }
+    for (int k = 0; k < 3; ++k) grid.InsertScan(hits, {}, view.translation().cast<float>());
+  }
+  const Pose2 truth(0.3, 1.1, 0.05);
+  FilteredScan scan = FilterScan(ScanRoom(corridor, truth, 0.005, rng, &laser), laser, filter);
+  std::vector<Eigen::Vector2f> near;
+  for (const auto& p : scan.hits_in_base) {
+    if (p.norm() < 6.0f) near.push_back(p);
+  }
+  const Pose2 prior = truth * Pose2(0.25, 0.0, 0.0);  // The odometry, 0.25 m ahead.
+  const Pose2 initial(prior.x, truth.y + 0.04, truth.yaw + 0.02);
+  CeresMatcherOptions options;
+  const MatchResult held = RefineMatch(grid, near, initial, prior, options);
+  ASSERT_EQ(held.status, MatchStatus::kOk) << held.message;
+  std::printf("corridor: ratio %.4f at (%.3f, %.3f, %.3f), prior (%.3f, %.3f)\n", held.information_ratio,
+              held.map_from_base.x, held.map_from_base.y, held.map_from_base.yaw, prior.x, prior.y);
+  EXPECT_TRUE(held.held_degenerate);
+  EXPECT_LT(held.information_ratio, options.hold_degenerate_ratio);
+  EXPECT_NEAR(held.map_from_base.x, prior.x, kHeldM);
+  EXPECT_NEAR(held.map_from_base.y, truth.y, kRefinedTranslationM);
+  EXPECT_NEAR(held.map_from_base.yaw, truth.yaw, kRefinedRotationRad);
+  // The room constrains both directions: nothing is held.
+  const auto room = Room(Eigen::Vector2d(0.0123, 0.0311));
+  ProbabilityGrid room_grid;
+  const Pose2 view(4.0, 3.0, 0.2);
+  const FilteredScan s = FilterScan(ScanRoom(room, view, 0.005, rng, &laser), laser, filter);
+  std::vector<Eigen::Vector2f> hits;
+  for (const auto& p : s.hits_in_base) hits.push_back((view * p.cast<double>()).cast<float>());
+  for (int k = 0; k < 4; ++k) room_grid.InsertScan(hits, {}, view.translation().cast<float>());
+  const MatchResult free =
+      RefineMatch(room_grid, s.hits_in_base, view * Pose2(0.03, -0.02, 0.01), view, options);
+  EXPECT_FALSE(free.held_degenerate);
+  EXPECT_GT(free.information_ratio, options.hold_degenerate_ratio);
+}
+
 TEST(ScanMatching, FeaturelessInputKeepsThePrior) {
   ProbabilityGrid grid;
   const Pose2 prior(1.0, 2.0, 0.5);

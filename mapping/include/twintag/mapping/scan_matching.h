@@ -30,6 +30,11 @@ struct MatchResult {
   MatchStatus status = MatchStatus::kTooFewPoints;
   Pose2 map_from_base;
   double score = 0.0;  // Mean grid probability at the matched points, in [0, 1].
+  // RefineMatch with hold_degenerate_ratio: the least over the most
+  // constrained translation direction's information, and whether the least
+  // was held at the prior.
+  double information_ratio = 1.0;
+  bool held_degenerate = false;
   std::string message;
 };
 
@@ -57,6 +62,12 @@ struct CeresMatcherOptions {
   double translation_weight = 1.0;  // Pull toward the prior, per metre.
   double rotation_weight = 4.0;     // Pull toward the prior, per radian.
   int max_iterations = 20;
+  // A translation direction the scan barely constrains (the grid's
+  // information along it below this fraction of the best-constrained one: a
+  // corridor's axis) keeps the prior's value: the fit would slide along it on
+  // noise. 0: off. The simulated 60 m corridor: ATE 1.19 -> 0.10 m, occupied
+  // precision 0.95 -> 0.998 (docs/mapping.md).
+  double hold_degenerate_ratio = 0.05;
 
   std::string Check() const;
 };

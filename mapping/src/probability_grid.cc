@@ -39,16 +39,6 @@ Eigen::Vector2f ProbabilityGrid::CenterOf(const Eigen::Vector2i& cell) const {
   return ((cell.cast<double>().array() + 0.5) * options_.resolution_m).matrix().cast<float>();
 }
 
-bool ProbabilityGrid::InStorage(const Eigen::Vector2i& cell) const {
-  const Eigen::Vector2i local = cell - offset_;
-  return local.x() >= 0 && local.y() >= 0 && local.x() < width_ && local.y() < height_;
-}
-
-size_t ProbabilityGrid::IndexOf(const Eigen::Vector2i& cell) const {
-  const Eigen::Vector2i local = cell - offset_;
-  return static_cast<size_t>(local.y()) * width_ + local.x();
-}
-
 bool ProbabilityGrid::IsKnown(const Eigen::Vector2i& cell) const {
   if (!InStorage(cell)) return false;
   return finished_ ? codes_[IndexOf(cell)] != 0 : !std::isnan(log_odds_[IndexOf(cell)]);
@@ -86,15 +76,6 @@ void ProbabilityGrid::Finish() {
 size_t ProbabilityGrid::MemoryBytes() const {
   return log_odds_.capacity() * sizeof(float) + probability_.capacity() * sizeof(float) +
          stamp_.capacity() * sizeof(uint32_t) + codes_.capacity() * sizeof(uint16_t);
-}
-
-float ProbabilityGrid::Probability(const Eigen::Vector2i& cell) const {
-  if (!InStorage(cell)) return static_cast<float>(options_.min_probability);
-  if (finished_) {
-    const uint16_t code = codes_[IndexOf(cell)];
-    return static_cast<float>(options_.min_probability) + (code == 0 ? 0.0f : (code - 1) * code_step_);
-  }
-  return probability_[IndexOf(cell)];
 }
 
 void ProbabilityGrid::GrowToInclude(const Eigen::Vector2i& cell) {

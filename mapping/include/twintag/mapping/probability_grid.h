@@ -86,4 +86,24 @@ class ProbabilityGrid {
   Eigen::Vector2i min_known_{1, 1}, max_known_{0, 0};
 };
 
+// Inline: the scan matchers read cells millions of times a second, from
+// other translation units.
+inline bool ProbabilityGrid::InStorage(const Eigen::Vector2i& cell) const {
+  const int x = cell.x() - offset_.x(), y = cell.y() - offset_.y();
+  return x >= 0 && y >= 0 && x < width_ && y < height_;
+}
+
+inline size_t ProbabilityGrid::IndexOf(const Eigen::Vector2i& cell) const {
+  return static_cast<size_t>(cell.y() - offset_.y()) * width_ + (cell.x() - offset_.x());
+}
+
+inline float ProbabilityGrid::Probability(const Eigen::Vector2i& cell) const {
+  if (!InStorage(cell)) return static_cast<float>(options_.min_probability);
+  if (finished_) {
+    const uint16_t code = codes_[IndexOf(cell)];
+    return static_cast<float>(options_.min_probability) + (code == 0 ? 0.0f : (code - 1) * code_step_);
+  }
+  return probability_[IndexOf(cell)];
+}
+
 }  // namespace twintag::mapping

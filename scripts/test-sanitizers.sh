@@ -15,4 +15,7 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # The fast variants only: real-log mapping runs in the Release suite.
 export TWINTAG_SKIP_SLOW_TESTS=1
 cd "$build_dir"
-ctest --output-on-failure --no-tests=error -j "$jobs" --timeout 1800
+# ros_node_test plays bags in real time with leak checks off (ROS 1's own
+# allocations at exit); live_test covers the node's logic under the
+# sanitizers, so the node test runs in the Release suite only.
+ctest --output-on-failure --no-tests=error -j "$jobs" --timeout 1800 -E '^ros_node_test$'

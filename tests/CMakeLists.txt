@@ -68,6 +68,9 @@ if(TARGET twintag_localizer)
     COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/ros_node/node_test.py)
   set_tests_properties(ros_node_test PROPERTIES
     TIMEOUT 900
+    # The longest test (about 6 minutes, mostly real-time playback): started
+    # first, so a fresh checkout's ctest -j2 does not end on it alone.
+    COST 1000
     SKIP_RETURN_CODE 77
     # Under the sanitizers: ROS 1's own allocations at exit are not ours to
     # report (live_test covers the node's logic with leak checks on).

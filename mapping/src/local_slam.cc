@@ -32,21 +32,21 @@ MatchResult LocalSlam::Rescue(const ProbabilityGrid& grid, const FilteredScan& s
   if (!rescue_matcher_)
     rescue_matcher_ = std::make_unique<FastCorrelativeMatcher>(grid, rescue_search_.branch_and_bound_depth);
   const MatchResult coarse = rescue_matcher_->Match(scan.hits_in_base, predicted, rescue_search_);
+  return Refine(grid, scan, coarse, coarse.map_from_base, rescue_search_.min_score);
+}
+
+MatchResult LocalSlam::Refine(const ProbabilityGrid& grid, const FilteredScan& scan,
+                              const MatchResult& coarse, const Pose2& prior, double min_score) const {
   if (coarse.status != MatchStatus::kOk) return coarse;
-  MatchResult fine =
-      RefineMatch(grid, scan.hits_in_base, coarse.map_from_base, coarse.map_from_base, options_.refine);
-  if (fine.status == MatchStatus::kOk && fine.score < rescue_search_.min_score)
-    fine.status = MatchStatus::kLowScore;
+  MatchResult fine = RefineMatch(grid, scan.hits_in_base, coarse.map_from_base, prior, options_.refine);
+  if (fine.status == MatchStatus::kOk && fine.score < min_score) fine.status = MatchStatus::kLowScore;
   return fine;
 }
 
 MatchResult LocalSlam::MatchAgainst(const ProbabilityGrid& grid, const FilteredScan& scan,
                                     const Pose2& predicted, const CorrelativeMatcherOptions& window) const {
-  const MatchResult coarse = MatchCorrelative(grid, scan.hits_in_base, predicted, window);
-  if (coarse.status != MatchStatus::kOk) return coarse;
-  MatchResult fine = RefineMatch(grid, scan.hits_in_base, coarse.map_from_base, predicted, options_.refine);
-  if (fine.status == MatchStatus::kOk && fine.score < window.min_score) fine.status = MatchStatus::kLowScore;
-  return fine;
+  return Refine(grid, scan, MatchCorrelative(grid, scan.hits_in_base, predicted, window), predicted,
+                window.min_score);
 }
 
 LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& odom_delta) {
@@ -83,7 +83,6 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& od
     if (match.status == MatchStatus::kOk && !out.suspect) {
       out.local_from_base = match.map_from_base;
       out.matched = true;
-      out.score = match.score;
       breaks_.Accept(match.score);
     }
   }

@@ -48,6 +48,9 @@ class LocalSlam {
  private:
   MatchResult MatchAgainst(const ProbabilityGrid& grid, const FilteredScan& scan, const Pose2& predicted,
                            const CorrelativeMatcherOptions& window) const;
+  // The coarse result refined (held near `prior`), below min_score a low score.
+  MatchResult Refine(const ProbabilityGrid& grid, const FilteredScan& scan, const MatchResult& coarse,
+                     const Pose2& prior, double min_score) const;
   // The wide search by branch and bound: its stack is built once a run of
   // suspect scans (nothing is inserted meanwhile).
   MatchResult Rescue(const ProbabilityGrid& grid, const FilteredScan& scan, const Pose2& predicted);

@@ -19,6 +19,23 @@ const FastCorrelativeMatcher& MatcherCache::Get(int submap, const ProbabilityGri
   return *order_.front().second;
 }
 
+Pose2 MapFromGrid(const Submap& submap, const LocalSlam& local, const std::vector<Pose2>& global) {
+  return global[submap.anchor_node] * local.local_from_base(submap.anchor_node).inverse();
+}
+
+FoundClosure ClosureOnSubmap(const Submap& submap, int node, const MatchResult& refined,
+                             const LocalSlam& local, const MapBuilderOptions& options) {
+  FoundClosure f;
+  f.edge.kind = PoseGraphEdge::Kind::kLoop;
+  f.edge.from = submap.anchor_node;
+  f.edge.to = node;
+  f.edge.from_T_to = local.local_from_base(submap.anchor_node).inverse() * refined.map_from_base;
+  f.edge.sigma_translation_m = options.loop_sigma_translation_m;
+  f.edge.sigma_rotation_rad = options.loop_sigma_rotation_rad;
+  f.closure = {node, submap.anchor_node, refined.score, false, false};
+  return f;
+}
+
 std::vector<FoundClosure> LoopClosureSearch::Search(int node, const FilteredScan& scan,
                                                     const LocalSlam& local, const std::vector<Pose2>& global,
                                                     const std::vector<int>& part_of_piece, int* searches) {
@@ -35,9 +52,7 @@ std::vector<FoundClosure> LoopClosureSearch::Search(int node, const FilteredScan
     const Submap& submap = *submaps[s];
     if (!submap.grid.finished() || submap.last_node > node - options_.loop_min_node_gap) continue;
     if (part_of_piece[submap.piece] != part_of_piece[local.piece()]) continue;
-    // The submap's grid frame (local at its time) placed in the map by its anchor.
-    const Pose2 map_from_grid =
-        global[submap.anchor_node] * local.local_from_base(submap.anchor_node).inverse();
+    const Pose2 map_from_grid = MapFromGrid(submap, local, global);
     const double distance =
         ((map_from_grid.inverse() * global[node]).translation() - submap.center_in_local).norm();
     if (distance <= options_.loop_max_distance_m) candidates.push_back({distance, s, map_from_grid});
@@ -57,15 +72,7 @@ std::vector<FoundClosure> LoopClosureSearch::Search(int node, const FilteredScan
     const MatchResult refined = RefineMatch(submap.grid, scan.hits_in_base, match.map_from_base,
                                             match.map_from_base, options_.refine);
     if (refined.status != MatchStatus::kOk || refined.score < options_.loop_search.min_score) continue;
-    FoundClosure f;
-    f.edge.kind = PoseGraphEdge::Kind::kLoop;
-    f.edge.from = submap.anchor_node;
-    f.edge.to = node;
-    f.edge.from_T_to = local.local_from_base(submap.anchor_node).inverse() * refined.map_from_base;
-    f.edge.sigma_translation_m = options_.loop_sigma_translation_m;
-    f.edge.sigma_rotation_rad = options_.loop_sigma_rotation_rad;
-    f.closure = {node, submap.anchor_node, refined.score, false, false};
-    found.push_back(f);
+    found.push_back(ClosureOnSubmap(submap, node, refined, local, options_));
   }
   return found;
 }

@@ -31,6 +31,14 @@ struct FoundClosure {
   LoopClosure closure;
 };
 
+// A finished submap's grid frame (the local frame at its time) placed in the
+// map by its anchor node's current estimate.
+Pose2 MapFromGrid(const Submap& submap, const LocalSlam& local, const std::vector<Pose2>& global);
+// `node`'s scan matched on a submap (refined.map_from_base is grid_from_base)
+// as a loop closure from the submap's anchor.
+FoundClosure ClosureOnSubmap(const Submap& submap, int node, const MatchResult& refined,
+                             const LocalSlam& local, const MapBuilderOptions& options);
+
 class LoopClosureSearch {
  public:
   explicit LoopClosureSearch(const MapBuilderOptions& options)

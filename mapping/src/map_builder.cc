@@ -82,9 +82,15 @@ namespace {
 // The map is the part of the graph with the most scans (the first on a tie);
 // the other parts' pieces are kept apart, with their poses in frames of
 // their own.
+// What the join search said of a piece: why it is not joined, or where it was.
+struct PieceOutcome {
+  std::string why_apart;
+  int joined_at = -1;
+  double join_score = 0.0;
+};
+
 void CollectResult(const Dataset& dataset, std::vector<FilteredScan>* scans, const PoseGraphBackend& backend,
-                   const std::vector<std::string>& why_apart, const std::vector<int>& joined_at,
-                   const std::vector<double>& join_score, MapBuildResult* result) {
+                   const std::vector<PieceOutcome>& outcomes, MapBuildResult* result) {
   const int n = static_cast<int>(dataset.scans.size());
   const std::vector<int> part = backend.PartOfPiece();
   std::vector<int> scans_in_part(backend.pieces(), 0);
@@ -101,14 +107,14 @@ void CollectResult(const Dataset& dataset, std::vector<FilteredScan>* scans, con
       // search is why the two stayed apart.
       piece.why = p < map_part
                       ? "the map (scans from " + std::to_string(backend.first_node_of_piece(map_part)) +
-                            ") did not join it: " + why_apart[map_part]
-                      : why_apart[p];
+                            ") did not join it: " + outcomes[map_part].why_apart
+                      : outcomes[p].why_apart;
       for (int i = piece.first_scan; i <= piece.last_scan; ++i)
         piece.trajectory.push_back({dataset.scans[i].t, backend.global()[i]});
     } else if (p != map_part) {
       piece.status = TrajectoryPiece::Status::kJoined;
-      piece.joined_at_scan = joined_at[p];
-      piece.join_score = join_score[p];
+      piece.joined_at_scan = outcomes[p].joined_at;
+      piece.join_score = outcomes[p].join_score;
     }
     result->pieces.push_back(std::move(piece));
   }
@@ -146,10 +152,7 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
   LoopClosureSearch search(options);
   PieceJoinSearch join_search(options, &search.cache());
   PoseGraphBackend backend(options, n);
-  // Per piece: why it is not joined yet, and where it was.
-  std::vector<std::string> why_apart{""};
-  std::vector<int> joined_at{-1};
-  std::vector<double> join_score{0.0};
+  std::vector<PieceOutcome> outcomes(1);
   int loops_since_optimization = 0;
   for (int i = 0; i < n; ++i) {
     const FilteredScan& scan = scans[i];
@@ -162,12 +165,10 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
       backend.AddSequentialEdge(i, local.local_from_base(i - 1), node.local_from_base, node.matched);
     }
     if (node.break_first_node >= 0) {
-      why_apart.back() = join_search.WhyApart();
+      outcomes.back().why_apart = join_search.WhyApart();
       backend.StartPiece(node.break_first_node);
       join_search.StartPiece();
-      why_apart.emplace_back();
-      joined_at.push_back(-1);
-      join_score.push_back(0.0);
+      outcomes.emplace_back();
       ++summary.breaks;
     }
     if (i % options.loop_closure_every_n_nodes == 0 && scan.hits_in_base.size() >= 20) {
@@ -182,10 +183,11 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
     if (backend.pieces() > 1) {
       const PieceJoin join = join_search.Search(i, scan, local, backend, &summary.join_searches);
       if (join.joined) {
-        backend.Join(local.piece(), join.correction, join.edges, join.closures);
-        summary.loops_found += static_cast<int>(join.edges.size());
-        joined_at.back() = i;
-        join_score.back() = join.score;
+        backend.MovePart(local.piece(), join.correction);
+        for (const FoundClosure& f : join.closures) backend.AddLoopClosure(f.edge, f.closure);
+        summary.loops_found += static_cast<int>(join.closures.size());
+        outcomes.back().joined_at = i;
+        outcomes.back().join_score = join.score;
         join_search.StartPiece();
         backend.Optimize(i, options.pose_graph.max_iterations, node.local_from_base, &summary);
         loops_since_optimization = 0;
@@ -205,9 +207,9 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
     if (progress && (i % 100 == 0 || i + 1 == n)) progress(i + 1, n);
   }
   backend.Optimize(n - 1, 4 * options.pose_graph.max_iterations, local.local_from_base(n - 1), &summary);
-  why_apart.back() = join_search.WhyApart();
+  outcomes.back().why_apart = join_search.WhyApart();
 
-  CollectResult(dataset, &scans, backend, why_apart, joined_at, join_score, &result);
+  CollectResult(dataset, &scans, backend, outcomes, &result);
   for (const LoopClosure& lc : backend.loop_closures())
     summary.injected_rejected += lc.injected && lc.rejected;
   for (const TrajectoryPiece& piece : result.pieces)

@@ -53,8 +53,7 @@ bool PieceJoinSearch::Verify(const FilteredScan& scan, const LocalSlam& local,
   for (size_t index = 0; index < submaps.size(); ++index) {
     const Submap* submap = submaps[index].get();
     if (!submap->grid.finished() || part[submap->piece] != h->part) continue;
-    const Pose2 local_from_grid = local.local_from_base(submap->anchor_node);
-    const Pose2 map_from_grid = global[submap->anchor_node] * local_from_grid.inverse();
+    const Pose2 map_from_grid = MapFromGrid(*submap, local, global);
     Pose2 grid_from_base = map_from_grid.inverse() * map_from_base;
     // Only submaps that saw the ground the robot would stand on.
     const Eigen::Vector2d cell = grid_from_base.translation() / resolution;
@@ -73,13 +72,7 @@ bool PieceJoinSearch::Verify(const FilteredScan& scan, const LocalSlam& local,
         RefineMatch(submap->grid, scan.hits_in_base, grid_from_base, grid_from_base, options_.refine);
     if (refined.status != MatchStatus::kOk || refined.score <= h->score) continue;
     h->score = refined.score;
-    h->edge.kind = PoseGraphEdge::Kind::kLoop;
-    h->edge.from = submap->anchor_node;
-    h->edge.to = node;
-    h->edge.from_T_to = local_from_grid.inverse() * refined.map_from_base;
-    h->edge.sigma_translation_m = options_.loop_sigma_translation_m;
-    h->edge.sigma_rotation_rad = options_.loop_sigma_rotation_rad;
-    h->closure = {node, submap->anchor_node, refined.score, false, false};
+    h->closure = ClosureOnSubmap(*submap, node, refined, local, options_);
     // The hypothesis as refined on its best submap.
     h->correction = map_from_grid * refined.map_from_base * global[node].inverse();
   }
@@ -141,8 +134,7 @@ PieceJoin PieceJoinSearch::Search(int node, const FilteredScan& scan, const Loca
                                     .MatchWithRunnerUp(points, Pose2(center.x(), center.y(), 0.0), whole,
                                                        o.separation_m, o.separation_rad);
     if (match.best.status != MatchStatus::kOk) continue;
-    const Pose2 map_from_grid =
-        global[submap.anchor_node] * local.local_from_base(submap.anchor_node).inverse();
+    const Pose2 map_from_grid = MapFromGrid(submap, local, global);
     add(part[submap.piece], map_from_grid, match.best.map_from_base);
     if (match.has_runner_up) add(part[submap.piece], map_from_grid, match.runner_up_grid_from_base);
   }
@@ -186,10 +178,7 @@ PieceJoin PieceJoinSearch::Search(int node, const FilteredScan& scan, const Loca
   out.joined = true;
   out.correction = e.best.correction;
   out.score = e.best.score;
-  for (const Evidence* a : agreeing) {
-    out.edges.push_back(a->best.edge);
-    out.closures.push_back(a->best.closure);
-  }
+  for (const Evidence* a : agreeing) out.closures.push_back(a->best.closure);
   return out;
 }
 

@@ -23,8 +23,7 @@ namespace twintag::mapping {
 struct PieceJoin {
   bool joined = false;
   Pose2 correction;  // Moves the piece's part of the graph into the target's frame.
-  std::vector<PoseGraphEdge> edges;
-  std::vector<LoopClosure> closures;
+  std::vector<FoundClosure> closures;
   double score = 0.0;
 };
 
@@ -47,8 +46,7 @@ class PieceJoinSearch {
     int part = 0;
     Pose2 correction;  // Target part's frame from the piece's frame.
     double score = 0.0;
-    PoseGraphEdge edge;  // The best submap's match as a closure.
-    LoopClosure closure;
+    FoundClosure closure;  // The best submap's match.
   };
   struct Evidence {
     int node = 0;

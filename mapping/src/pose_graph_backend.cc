@@ -57,6 +57,7 @@ void PoseGraphBackend::StartPiece(int first_node) {
 }
 
 std::vector<int> PoseGraphBackend::PartOfPiece() const {
+  if (pieces() == 1) return {0};  // No break: no need to walk the edges.
   std::vector<int> root(pieces());
   std::iota(root.begin(), root.end(), 0);
   auto find = [&](int p) {
@@ -72,15 +73,13 @@ std::vector<int> PoseGraphBackend::PartOfPiece() const {
   return root;
 }
 
-void PoseGraphBackend::Join(int piece, const Pose2& correction, const std::vector<PoseGraphEdge>& edges,
-                            const std::vector<LoopClosure>& closures) {
+void PoseGraphBackend::MovePart(int piece, const Pose2& correction) {
   const std::vector<int> part = PartOfPiece();
   const int moved = part[piece];
   for (size_t k = 0; k < piece_of_node_.size(); ++k) {
     if (part[piece_of_node_[k]] == moved) global_[k] = correction * global_[k];
   }
   global_from_local_ = correction * global_from_local_;
-  for (size_t e = 0; e < edges.size(); ++e) AddLoopClosure(edges[e], closures[e]);
 }
 
 void PoseGraphBackend::Optimize(int last_node, int iterations, const Pose2& last_local,

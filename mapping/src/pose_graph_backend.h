@@ -23,10 +23,9 @@ class PoseGraphBackend {
   // Nodes first_node.. (added so far and later) are a new piece; the
   // sequential edge into it is cut: odometry across a break means nothing.
   void StartPiece(int first_node);
-  // Moves the part of the graph holding `piece` by `correction` (into the
-  // frame of the part the closures join it to) and adds the closures.
-  void Join(int piece, const Pose2& correction, const std::vector<PoseGraphEdge>& edges,
-            const std::vector<LoopClosure>& closures);
+  // Moves the part of the graph holding `piece` by `correction`, into the
+  // frame of the part the closures added next join it to.
+  void MovePart(int piece, const Pose2& correction);
 
   // Solves over nodes 0..last_node (whose local pose is given).
   void Optimize(int last_node, int iterations, const Pose2& last_local, MapBuildSummary* summary);

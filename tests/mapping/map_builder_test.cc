@@ -76,6 +76,14 @@ void ExpectFreeSpaceWithinTheWorld(const MapComparison& c) {
   EXPECT_EQ(c.free_beyond_walls, 0);
 }
 
+// The map folder written to dir/map against the simulator's true map, the
+// map moved into the truth's frame by world_from_map.
+MapComparison CompareWithTruth(const TempDir& dir, const Dataset& dataset,
+                               const std::vector<TimedPose2>& truth, const Pose2& world_from_map) {
+  return CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"), world_from_map,
+                     dataset.info.laser, dataset.scans, truth, MapComparisonOptions());
+}
+
 std::vector<TimedPose2> TruthOf(const Dataset& dataset) {
   std::vector<TimedPose2> truth;
   for (const TimedPose3& p : *dataset.groundtruth) truth.push_back({p.t, Pose2::FromIsometry3(p.pose)});
@@ -162,9 +170,7 @@ TEST(MapBuilder, MapsASimulatedOmniTrapRun) {
   const std::vector<TimedPose2> truth = TruthOf(dataset);
   const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
   const double worst = WorstAbsoluteError(result, truth, world_from_map);
-  const MapComparison c =
-      CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"), world_from_map,
-                  dataset.info.laser, dataset.scans, truth, MapComparisonOptions());
+  const MapComparison c = CompareWithTruth(dir, dataset, truth, world_from_map);
   std::printf("omni trap: worst absolute error %.3f m, precision %.3f, recall %.3f\n", worst, c.precision,
               c.recall);
   EXPECT_LT(worst, kMaxAbsoluteErrorM);
@@ -182,9 +188,8 @@ TEST(MapBuilder, DropoutsLeaveNoPhantomObstaclesAndNoFreeSpaceBeyondWalls) {
   const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
   const MapExportSummary exported = WriteMapFolder(dir / "map", dataset, result, MapExportOptions());
   const std::vector<TimedPose2> truth = TruthOf(dataset);
-  const MapComparison c = CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"),
-                                      *InterpolatePose(truth, dataset.scans.front().t), dataset.info.laser,
-                                      dataset.scans, truth, MapComparisonOptions());
+  const MapComparison c =
+      CompareWithTruth(dir, dataset, truth, *InterpolatePose(truth, dataset.scans.front().t));
   std::printf(
       "dropout room: %ld no-return rays, %ld stopped at a wall; precision %.3f, recall %.3f, %ld free\n",
       exported.occupancy.no_return_rays, exported.occupancy.no_return_rays_stopped, c.precision, c.recall,
@@ -272,9 +277,7 @@ TEST(MapBuilder, KidnapInsideARecordingStartsAPieceAndJoinsIt) {
   const std::vector<TimedPose2> truth = TruthOf(dataset);
   const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
   const double worst = WorstAbsoluteError(result, truth, world_from_map);
-  const MapComparison c =
-      CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"), world_from_map,
-                  dataset.info.laser, dataset.scans, truth, MapComparisonOptions());
+  const MapComparison c = CompareWithTruth(dir, dataset, truth, world_from_map);
   std::printf(
       "kidnap room: joined at scan %d (score %.2f), worst absolute error %.3f m, precision %.3f, "
       "recall %.3f\n",
@@ -305,9 +308,7 @@ TEST(MapBuilder, PiecesThatNeverOverlapAreKeptApartAndSaidSo) {
   EXPECT_EQ(ReadTum(dir / "map/trajectory.tum").size(), result.trajectory.size());
   const std::vector<TimedPose2> truth = TruthOf(dataset);
   const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
-  const MapComparison c =
-      CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"), world_from_map,
-                  dataset.info.laser, dataset.scans, truth, MapComparisonOptions());
+  const MapComparison c = CompareWithTruth(dir, dataset, truth, world_from_map);
   std::printf("two rooms: piece 2 apart (%s); precision %.3f\n", result.pieces[1].why.c_str(), c.precision);
   EXPECT_GE(c.precision, kMinOccupiedPrecision);
   EXPECT_LT(WorstAbsoluteError(result, truth, world_from_map), kMaxAbsoluteErrorM);
@@ -334,9 +335,7 @@ TEST(MapBuilder, CorridorKeepsItsLength) {
   // trajectory's rigid fit (the drift along the corridor spread over it).
   const evaluation::AteResult fit =
       evaluation::ComputeAte(truth, result.trajectory, evaluation::AteAlignment::kSe2);
-  const MapComparison c =
-      CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"),
-                  fit.truth_from_estimate, dataset.info.laser, dataset.scans, truth, MapComparisonOptions());
+  const MapComparison c = CompareWithTruth(dir, dataset, truth, fit.truth_from_estimate);
   std::printf("corridor: trajectory ATE %.3f m, precision %.3f, recall %.3f, free inside %ld, beyond %ld\n",
               fit.rmse_m, c.precision, c.recall, c.free_inside_obstacles, c.free_beyond_walls);
   EXPECT_LT(fit.rmse_m, kMaxCorridorAteM);
@@ -363,9 +362,7 @@ TEST(MapBuilder, FullTrapWithItsKidnapMapsTheRing) {
   WriteMapFolder(dir / "map", dataset, result, MapExportOptions());
   const std::vector<TimedPose2> truth = TruthOf(dataset);
   const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
-  const MapComparison c =
-      CompareMaps(ReadMap(dir / "map/map.yaml"), ReadMap(dir / "dataset/truth/map.yaml"), world_from_map,
-                  dataset.info.laser, dataset.scans, truth, MapComparisonOptions());
+  const MapComparison c = CompareWithTruth(dir, dataset, truth, world_from_map);
   std::printf("full trap: piece 2 %s; precision %.3f, recall %.3f\n", result.pieces[1].why.c_str(),
               c.precision, c.recall);
   EXPECT_GE(c.precision, kMinTrapPrecision);

@@ -41,8 +41,11 @@ int RunMap(int argc, char** argv) {
     std::printf("mapped %s into %s\n", dataset_dir.c_str(), out.c_str());
     std::printf("  %d scans in %.1f s (%.0f scans/s), %d submaps (%.0f MB)\n", s.nodes, s.seconds,
                 s.scans_per_second, s.submaps, s.submap_memory_mb);
-    std::printf("  local matches: %d ok (%d by the wide search), %d fell back to odometry (%d did not fit)\n",
-                s.local_matches_ok, s.local_matches_rescued, s.local_matches_fallback, s.suspect_scans);
+    std::printf(
+        "  local matches: %d ok (%d by the wide search, %d held along an axis the scan did not fix), %d fell "
+        "back to odometry (%d did not fit)\n",
+        s.local_matches_ok, s.local_matches_rescued, s.local_matches_held, s.local_matches_fallback,
+        s.suspect_scans);
     if (s.breaks > 0) {
       std::printf("  breaks in the recording: %d; pieces (%d whole-submap searches):\n", s.breaks,
                   s.join_searches);
@@ -63,8 +66,11 @@ int RunMap(int argc, char** argv) {
         }
       }
     }
-    std::printf("  loop closures: %d searches, %d found, %d rejected after optimisation; %d optimisations\n",
-                s.loop_searches, s.loops_found, s.loops_rejected, s.optimizations);
+    std::printf(
+        "  loop closures: %d searches, %d found, %d rejected after optimisation; %d optimisations; %d "
+        "matches "
+        "fit two places (not used)\n",
+        s.loop_searches, s.loops_found, s.loops_rejected, s.optimizations, s.loops_ambiguous);
     const mapping::OccupancyIntegrationSummary& o = exported.occupancy;
     std::printf(
         "  map %d x %d cells at %.3f m (%ld occupied, %ld free) from %d scans, octree %.1f MB, export %.1f "

@@ -180,7 +180,8 @@ MatchResult FastCorrelativeMatcher::Match(const std::vector<Eigen::Vector2f>& hi
 RunnerUpMatch FastCorrelativeMatcher::MatchWithRunnerUp(const std::vector<Eigen::Vector2f>& hits_in_base,
                                                         const Pose2& initial,
                                                         const FastMatcherOptions& options,
-                                                        double separation_m, double separation_rad) const {
+                                                        double separation_m, double separation_rad,
+                                                        double runner_up_min_ratio) const {
   RunnerUpMatch out;
   MatchResult& result = out.best;
   result.map_from_base = initial;
@@ -236,7 +237,9 @@ RunnerUpMatch FastCorrelativeMatcher::MatchWithRunnerUp(const std::vector<Eigen:
   near_best.dyaw = setup.rotations[best.rotation].dyaw;
   near_best.cells = static_cast<int>(std::floor(separation_m / resolution_));
   near_best.radians = separation_rad;
-  const Candidate second = search.Run(setup.min_sum, near_best);
+  const int runner_up_min_sum =
+      std::max(setup.min_sum, static_cast<int>(std::ceil(runner_up_min_ratio * best.score)));
+  const Candidate second = search.Run(runner_up_min_sum, near_best);
   if (second.rotation < 0) return out;
   out.has_runner_up = true;
   out.runner_up_grid_from_base = pose_of(second);

@@ -1,5 +1,6 @@
 #include "local_slam.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace twintag::mapping {
@@ -38,24 +39,34 @@ MatchResult LocalSlam::Rescue(const ProbabilityGrid& grid, const FilteredScan& s
 MatchResult LocalSlam::Refine(const ProbabilityGrid& grid, const FilteredScan& scan,
                               const MatchResult& coarse, const Pose2& prior, double min_score) const {
   if (coarse.status != MatchStatus::kOk) return coarse;
-  MatchResult fine = RefineMatch(grid, scan.hits_in_base, coarse.map_from_base, prior, options_.refine);
+  MatchResult fine = RefineMatch(grid, scan.hits_in_base, coarse.map_from_base, prior, refine_);
   if (fine.status == MatchStatus::kOk && fine.score < min_score) fine.status = MatchStatus::kLowScore;
   return fine;
 }
 
 MatchResult LocalSlam::MatchAgainst(const ProbabilityGrid& grid, const FilteredScan& scan,
                                     const Pose2& predicted, const CorrelativeMatcherOptions& window) const {
-  return Refine(grid, scan, MatchCorrelative(grid, scan.hits_in_base, predicted, window), predicted,
-                window.min_score);
+  const MatchResult coarse = MatchCorrelative(grid, scan.hits_in_base, predicted, window);
+  return Refine(grid, scan, coarse, predicted, window.min_score);
 }
 
 LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& odom_delta) {
   const Pose2 predicted = node == 0 ? Pose2() : local_[node - 1] * odom_delta;
+  // In a fast turn the odometry's rotation lags the laser's by more than the
+  // small window (MIT CSAIL: 0.38 rad between two scans): search wider and
+  // let the scan, not the prior, set the angle.
+  const double turn = std::abs(odom_delta.yaw);
+  refine_ = options_.refine;
+  refine_.rotation_weight /= 1.0 + turn / options_.local_prior_turn_scale_rad;
+  CorrelativeMatcherOptions window = options_.local_search;
+  window.angular_window_rad =
+      std::min(options_.local_max_angular_window_rad,
+               window.angular_window_rad + options_.local_angular_window_per_rad * turn);
   odometry_since_anchor_ = odometry_since_anchor_ * odom_delta;
   LocalNode out{predicted};
   if (!active_.empty() && submaps_[active_.front()]->insertions >= 2) {
     const ProbabilityGrid& grid = submaps_[active_.front()]->grid;
-    MatchResult match = MatchAgainst(grid, scan, predicted, options_.local_search);
+    MatchResult match = MatchAgainst(grid, scan, predicted, window);
     bool fits = match.status == MatchStatus::kOk && !breaks_.IsSuspect(match.score);
     if (!fits && breaks_.Ready()) {
       // Before calling the scan a misfit, look wider: stale odometry or a
@@ -83,6 +94,7 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& od
     if (match.status == MatchStatus::kOk && !out.suspect) {
       out.local_from_base = match.map_from_base;
       out.matched = true;
+      out.degenerate = match.held_degenerate;
       breaks_.Accept(match.score);
     }
   }

@@ -30,6 +30,7 @@ struct LocalNode {
   bool matched = false;       // False: the odometry prediction (no submap yet, or the match failed).
   bool rescued = false;       // Matched by the wide search only.
   bool suspect = false;       // Did not fit the submaps (the odometry prediction, not inserted).
+  bool degenerate = false;    // Matched, but a direction (a corridor's axis) held at the prediction.
   double score = 0.0;         // The accepted match's mean probability (0 when unmatched).
   int break_first_node = -1;  // >= 0: a break confirmed at this scan; the new piece starts there.
 };
@@ -74,6 +75,7 @@ class LocalSlam {
   // twice.
   int anchor_node_ = -1;
   Pose2 odometry_since_anchor_;
+  CeresMatcherOptions refine_;  // This scan's refinement: its rotation prior eased by the odometry's turn.
 };
 
 }  // namespace twintag::mapping

@@ -1,6 +1,7 @@
 #include "loop_closure_search.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace twintag::mapping {
 
@@ -37,8 +38,9 @@ FoundClosure ClosureOnSubmap(const Submap& submap, int node, const MatchResult& 
 }
 
 std::vector<FoundClosure> LoopClosureSearch::Search(int node, const FilteredScan& scan,
-                                                    const LocalSlam& local, const std::vector<Pose2>& global,
-                                                    const std::vector<int>& part_of_piece, int* searches) {
+                                                    const LocalSlam& local, const PoseGraphBackend& backend,
+                                                    const std::vector<int>& part_of_piece,
+                                                    MapBuildSummary* summary) {
   // At most loop_max_submaps_per_node candidates: bounds the cost in dense areas.
   struct Candidate {
     double distance;
@@ -46,6 +48,7 @@ std::vector<FoundClosure> LoopClosureSearch::Search(int node, const FilteredScan
     Pose2 map_from_grid;
     bool operator<(const Candidate& other) const { return distance < other.distance; }
   };
+  const std::vector<Pose2>& global = backend.global();
   const auto& submaps = local.submaps();
   std::vector<Candidate> candidates;
   for (size_t s = 0; s < submaps.size(); ++s) {
@@ -60,19 +63,55 @@ std::vector<FoundClosure> LoopClosureSearch::Search(int node, const FilteredScan
   std::sort(candidates.begin(), candidates.end());
   if (static_cast<int>(candidates.size()) > options_.loop_max_submaps_per_node)
     candidates.resize(options_.loop_max_submaps_per_node);
+  if (candidates.empty()) return {};
+
+  // The window: as far as the estimate can have drifted since the graph last
+  // tied the node to the submap's scans. A wider one would let a repeated
+  // structure (the next aisle of identical racks) fit as well as the truth.
+  const double max_window = options_.loop_search.linear_window_m;
+  std::vector<std::pair<int, int>> ranges;
+  for (const Candidate& c : candidates)
+    ranges.emplace_back(submaps[c.submap]->anchor_node, submaps[c.submap]->last_node);
+  const double max_travel = options_.loop_window_per_m > 0.0
+                                ? (max_window - options_.loop_window_base_m) / options_.loop_window_per_m
+                                : 0.0;
+  const std::vector<double> travel =
+      max_travel > 0.0 ? backend.TravelTo(node, ranges, max_travel, options_.loop_travel_per_rad,
+                                          options_.loop_travel_unconstrained_factor)
+                       : std::vector<double>(ranges.size(), 0.0);
 
   std::vector<FoundClosure> found;
-  for (const Candidate& candidate : candidates) {
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    const Candidate& candidate = candidates[c];
     const Submap& submap = *submaps[candidate.submap];
     const Pose2 initial = candidate.map_from_grid.inverse() * global[node];
-    ++*searches;
-    const MatchResult match = cache_.Get(static_cast<int>(candidate.submap), submap.grid)
-                                  .Match(scan.hits_in_base, initial, options_.loop_search);
-    if (match.status != MatchStatus::kOk) continue;
-    const MatchResult refined = RefineMatch(submap.grid, scan.hits_in_base, match.map_from_base,
-                                            match.map_from_base, options_.refine);
+    FastMatcherOptions window = options_.loop_search;
+    window.linear_window_m =
+        std::min(max_window, options_.loop_window_base_m + options_.loop_window_per_m * travel[c]);
+    ++summary->loop_searches;
+    const bool ambiguity = options_.loop_ambiguity_ratio <= 1.0;
+    const RunnerUpMatch match =
+        cache_.Get(static_cast<int>(candidate.submap), submap.grid)
+            .MatchWithRunnerUp(
+                scan.hits_in_base, initial, window, ambiguity ? options_.loop_ambiguity_separation_m : -1.0,
+                ambiguity ? options_.loop_ambiguity_separation_rad : -1.0, options_.loop_ambiguity_ratio);
+    if (match.best.status != MatchStatus::kOk) continue;
+    if (match.has_runner_up) {
+      ++summary->loops_ambiguous;
+      continue;
+    }
+    const MatchResult refined = RefineMatch(submap.grid, scan.hits_in_base, match.best.map_from_base,
+                                            match.best.map_from_base, options_.refine);
     if (refined.status != MatchStatus::kOk || refined.score < options_.loop_search.min_score) continue;
     found.push_back(ClosureOnSubmap(submap, node, refined, local, options_));
+    if (options_.loop_window_per_m > 0.0) {
+      // Until optimised, nodes near this one are as far off as it was; a
+      // rotation error moves them by up to the search distance.
+      const Pose2 offset = initial.inverse() * refined.map_from_base;
+      found.back().unapplied_travel =
+          (std::hypot(offset.x, offset.y) + options_.loop_max_distance_m * std::abs(offset.yaw)) /
+          options_.loop_window_per_m;
+    }
   }
   return found;
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "local_slam.h"
+#include "pose_graph_backend.h"
 
 namespace twintag::mapping {
 
@@ -29,6 +30,9 @@ class MatcherCache {
 struct FoundClosure {
   PoseGraphEdge edge;
   LoopClosure closure;
+  // The travel (PoseGraphBackend::TravelTo) that explains how far the node's
+  // estimate was from the match.
+  double unapplied_travel = 0.0;
 };
 
 // A finished submap's grid frame (the local frame at its time) placed in the
@@ -46,11 +50,12 @@ class LoopClosureSearch {
 
   // Closures for `node` against the finished submaps in its part of the
   // graph (part_of_piece: PoseGraphBackend::PartOfPiece; other parts' poses
-  // are in frames of their own); global holds the current estimate of every
-  // node up to it. Counts each submap searched.
+  // are in frames of their own), each searched in a window as wide as the
+  // graph lets the node's estimate have drifted from the submap. Counts each
+  // submap searched and each match that fits two places.
   std::vector<FoundClosure> Search(int node, const FilteredScan& scan, const LocalSlam& local,
-                                   const std::vector<Pose2>& global, const std::vector<int>& part_of_piece,
-                                   int* searches);
+                                   const PoseGraphBackend& backend, const std::vector<int>& part_of_piece,
+                                   MapBuildSummary* summary);
 
   MatcherCache& cache() { return cache_; }
 

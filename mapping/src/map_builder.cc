@@ -19,6 +19,11 @@ std::string MapBuilderOptions::Check() const {
   }
   if (scans_per_submap < 2) return "scans_per_submap must be >= 2";
   if (!(insert_min_distance_m >= 0.0) || !(insert_min_angle_rad >= 0.0)) return "motion filter must be >= 0";
+  if (!(local_angular_window_per_rad >= 0.0)) return "local_search.angular_window_per_rad must be >= 0";
+  if (!(local_max_angular_window_rad >= local_search.angular_window_rad &&
+        local_max_angular_window_rad <= 3.15))
+    return "local_search.max_angular_window must be in [angular_window, pi]";
+  if (!(local_prior_turn_scale_rad > 0.0)) return "local_search.prior_turn_scale must be > 0";
   if (loop_closure_every_n_nodes < 1) return "loop_closure_every_n_nodes must be >= 1";
   if (!(loop_max_distance_m > 0.0)) return "loop_max_distance must be > 0";
   if (loop_min_node_gap < 0) return "loop_min_node_gap must be >= 0";
@@ -29,6 +34,13 @@ std::string MapBuilderOptions::Check() const {
     return "edge sigmas must be > 0";
   }
   if (!(loop_reject_sigmas > 0.0)) return "loop_reject_sigmas must be > 0";
+  if (!(loop_window_base_m > 0.0)) return "loop_search.window_base must be > 0";
+  if (!(loop_window_per_m >= 0.0) || !(loop_travel_per_rad >= 0.0) ||
+      !(loop_travel_unconstrained_factor >= 1.0))
+    return "loop_search.window_per_m and travel_per_rad must be >= 0, travel_unconstrained_factor >= 1";
+  if (!(loop_ambiguity_ratio > 0.0)) return "loop_search.ambiguity_ratio must be > 0";
+  if (!(loop_ambiguity_separation_m > 0.0) || !(loop_ambiguity_separation_rad > 0.0))
+    return "loop_search.ambiguity_separation and ambiguity_separation_angle must be > 0";
   if (matcher_cache_size < 1) return "matcher_cache_size must be >= 1";
   return "";
 }
@@ -161,8 +173,10 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
     if (i > 0) {
       ++(node.matched ? summary.local_matches_ok : summary.local_matches_fallback);
       summary.local_matches_rescued += node.rescued;
+      summary.local_matches_held += node.degenerate;
       summary.suspect_scans += node.suspect;
-      backend.AddSequentialEdge(i, local.local_from_base(i - 1), node.local_from_base, node.matched);
+      backend.AddSequentialEdge(i, local.local_from_base(i - 1), node.local_from_base, node.matched,
+                                node.matched && !node.degenerate);
     }
     if (node.break_first_node >= 0) {
       outcomes.back().why_apart = join_search.WhyApart();
@@ -173,9 +187,8 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
     }
     if (i % options.loop_closure_every_n_nodes == 0 && scan.hits_in_base.size() >= 20) {
       const std::vector<int> part = backend.PartOfPiece();
-      for (const FoundClosure& f :
-           search.Search(i, scan, local, backend.global(), part, &summary.loop_searches)) {
-        backend.AddLoopClosure(f.edge, f.closure);
+      for (const FoundClosure& f : search.Search(i, scan, local, backend, part, &summary)) {
+        backend.AddLoopClosure(f.edge, f.closure, f.unapplied_travel);
         ++summary.loops_found;
         ++loops_since_optimization;
       }

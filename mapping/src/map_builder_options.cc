@@ -51,6 +51,9 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadDouble(n, "rotation_prior_sigma", &o.local_search.rotation_prior_sigma_rad);
     ReadDouble(n, "min_score", &o.local_search.min_score);
     ReadInt(n, "min_points", &o.local_search.min_points);
+    ReadDouble(n, "angular_window_per_rad", &o.local_angular_window_per_rad);
+    ReadDouble(n, "max_angular_window", &o.local_max_angular_window_rad);
+    ReadDouble(n, "prior_turn_scale", &o.local_prior_turn_scale_rad);
   });
   Section(root, "refine", [&](const ConfigNode& n) {
     ReadDouble(n, "occupied_weight", &o.refine.occupied_weight);
@@ -72,6 +75,13 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadDouble(n, "sigma_translation", &o.loop_sigma_translation_m);
     ReadDouble(n, "sigma_rotation", &o.loop_sigma_rotation_rad);
     ReadDouble(n, "reject_sigmas", &o.loop_reject_sigmas);
+    ReadDouble(n, "window_base", &o.loop_window_base_m);
+    ReadDouble(n, "window_per_m", &o.loop_window_per_m);
+    ReadDouble(n, "travel_per_rad", &o.loop_travel_per_rad);
+    ReadDouble(n, "travel_unconstrained_factor", &o.loop_travel_unconstrained_factor);
+    ReadDouble(n, "ambiguity_ratio", &o.loop_ambiguity_ratio);
+    ReadDouble(n, "ambiguity_separation", &o.loop_ambiguity_separation_m);
+    ReadDouble(n, "ambiguity_separation_angle", &o.loop_ambiguity_separation_rad);
     ReadInt(n, "matcher_cache_size", &o.matcher_cache_size);
   });
   Section(root, "submaps", [&](const ConfigNode& n) {

@@ -1,7 +1,9 @@
 #include "pose_graph_backend.h"
 
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <queue>
 
 namespace twintag::mapping {
 
@@ -9,10 +11,13 @@ void PoseGraphBackend::AddNode(int node, const Pose2& local_from_base) {
   global_[node] = global_from_local_ * local_from_base;
   piece_of_node_.push_back(pieces() - 1);
   sequential_edge_into_.push_back(-1);
+  constrained_into_.push_back(false);
+  loop_edges_at_.emplace_back();
 }
 
 void PoseGraphBackend::AddSequentialEdge(int node, const Pose2& previous_local, const Pose2& local,
-                                         bool matched) {
+                                         bool matched, bool constrained) {
+  constrained_into_[node] = constrained;
   PoseGraphEdge edge;
   edge.from = node - 1;
   edge.to = node;
@@ -30,12 +35,17 @@ void PoseGraphBackend::AddSequentialEdge(int node, const Pose2& previous_local, 
   edges_.push_back(edge);
   edge_rejected_.push_back(false);
   edge_closure_.push_back(-1);
+  edge_unapplied_travel_.push_back(0.0);
 }
 
-void PoseGraphBackend::AddLoopClosure(const PoseGraphEdge& edge, const LoopClosure& closure) {
+void PoseGraphBackend::AddLoopClosure(const PoseGraphEdge& edge, const LoopClosure& closure,
+                                      double unapplied_travel) {
+  loop_edges_at_[edge.from].push_back(static_cast<int>(edges_.size()));
+  loop_edges_at_[edge.to].push_back(static_cast<int>(edges_.size()));
   edges_.push_back(edge);
   edge_rejected_.push_back(false);
   edge_closure_.push_back(static_cast<int>(loop_closures_.size()));
+  edge_unapplied_travel_.push_back(unapplied_travel);
   loop_closures_.push_back(closure);
 }
 
@@ -54,6 +64,57 @@ void PoseGraphBackend::StartPiece(int first_node) {
     edge_rejected_[k] = true;
     loop_closures_[edge_closure_[k]].rejected = true;
   }
+}
+
+std::vector<double> PoseGraphBackend::TravelTo(int node, const std::vector<std::pair<int, int>>& ranges,
+                                               double max_travel, double per_rad,
+                                               double unconstrained_factor) const {
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  std::vector<double> out(ranges.size(), kInfinity);
+  const int nodes = static_cast<int>(sequential_edge_into_.size());
+  std::vector<double> travel(nodes, kInfinity);
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  travel[node] = 0.0;
+  open.push({0.0, node});
+  size_t resolved = 0;
+  auto relax = [&](int to, double t) {
+    if (t < travel[to] && t <= max_travel) {
+      travel[to] = t;
+      open.push({t, to});
+    }
+  };
+  auto sequential_cost = [&](int into) {  // The edge into node `into`.
+    const Pose2& d = edges_[sequential_edge_into_[into]].from_T_to;
+    return (std::hypot(d.x, d.y) + per_rad * std::abs(d.yaw)) *
+           (constrained_into_[into] ? 1.0 : unconstrained_factor);
+  };
+  // Dijkstra, stopped once every range has its nearest node.
+  while (!open.empty() && resolved < ranges.size()) {
+    const auto [t, k] = open.top();
+    open.pop();
+    if (t > travel[k]) continue;
+    for (size_t r = 0; r < ranges.size(); ++r) {
+      if (out[r] == kInfinity && k >= ranges[r].first && k <= ranges[r].second) {
+        out[r] = t;
+        ++resolved;
+      }
+    }
+    if (const int e = sequential_edge_into_[k]; e >= 0 && !edge_rejected_[e])
+      relax(k - 1, t + sequential_cost(k));
+    if (k + 1 < nodes) {
+      if (const int e = sequential_edge_into_[k + 1]; e >= 0 && !edge_rejected_[e])
+        relax(k + 1, t + sequential_cost(k + 1));
+    }
+    for (int e : loop_edges_at_[k]) {
+      if (edge_rejected_[e]) continue;
+      // A closure the last optimisation applied ties the estimates; a newer
+      // one only says how far off they were when it was found.
+      const double cost = static_cast<size_t>(e) < optimized_edges_ ? 0.0 : edge_unapplied_travel_[e];
+      relax(edges_[e].from == k ? edges_[e].to : edges_[e].from, t + cost);
+    }
+  }
+  return out;
 }
 
 std::vector<int> PoseGraphBackend::PartOfPiece() const {
@@ -84,6 +145,7 @@ void PoseGraphBackend::MovePart(int piece, const Pose2& correction) {
 
 void PoseGraphBackend::Optimize(int last_node, int iterations, const Pose2& last_local,
                                 MapBuildSummary* summary) {
+  optimized_edges_ = edges_.size();
   std::vector<Pose2> poses(global_.begin(), global_.begin() + last_node + 1);
   PoseGraphOptions graph = options_.pose_graph;
   graph.max_iterations = iterations;

@@ -5,6 +5,7 @@
 // has pieces; pieces no loop edge joins are separate parts of the graph,
 // each held by its first node.
 
+#include <utility>
 #include <vector>
 
 #include "twintag/mapping/map_builder.h"
@@ -18,8 +19,14 @@ class PoseGraphBackend {
   // The node's estimate: its local pose carried by the last optimisation.
   void AddNode(int node, const Pose2& local_from_base);
   // Sequential edge from node - 1; an odometry-only node is trusted less.
-  void AddSequentialEdge(int node, const Pose2& previous_local, const Pose2& local, bool matched);
-  void AddLoopClosure(const PoseGraphEdge& edge, const LoopClosure& closure);
+  // `constrained`: the scan fixed the motion in every direction (matched,
+  // not held along a corridor), so it drifts at the scan matcher's rate.
+  void AddSequentialEdge(int node, const Pose2& previous_local, const Pose2& local, bool matched,
+                         bool constrained);
+  // unapplied_travel: until an optimisation applies it, the closure links
+  // its two nodes at this travel (TravelTo): the estimates are still as far
+  // off as it found them.
+  void AddLoopClosure(const PoseGraphEdge& edge, const LoopClosure& closure, double unapplied_travel = 0.0);
   // Nodes first_node.. (added so far and later) are a new piece; the
   // sequential edge into it is cut: odometry across a break means nothing.
   void StartPiece(int first_node);
@@ -29,6 +36,16 @@ class PoseGraphBackend {
 
   // Solves over nodes 0..last_node (whose local pose is given).
   void Optimize(int last_node, int iterations, const Pose2& last_local, MapBuildSummary* summary);
+
+  // Travel from `node` along the graph's edges not rejected (sequential
+  // edges: metres driven plus per_rad metres per radian turned, times
+  // unconstrained_factor where the scan did not fix the motion; loop edges
+  // the last optimisation applied: none; newer ones: their unapplied
+  // travel) to the nearest node of each [first, last] range, or infinity
+  // beyond max_travel: how far the estimate of `node` relative to that range
+  // can have drifted.
+  std::vector<double> TravelTo(int node, const std::vector<std::pair<int, int>>& ranges, double max_travel,
+                               double per_rad, double unconstrained_factor) const;
 
   // The part of the graph each piece is in (the lowest piece in it), by the
   // loop edges not rejected.
@@ -51,7 +68,11 @@ class PoseGraphBackend {
   // and which closure an edge is (-1: none).
   std::vector<bool> edge_rejected_;
   std::vector<int> edge_closure_;
-  std::vector<int> sequential_edge_into_;  // Per node: its edge from node - 1 (-1: none).
+  std::vector<double> edge_unapplied_travel_;
+  std::vector<int> sequential_edge_into_;        // Per node: its edge from node - 1 (-1: none).
+  std::vector<bool> constrained_into_;           // Per node: its scan fixed the motion from node - 1.
+  std::vector<std::vector<int>> loop_edges_at_;  // Per node: the loop edges touching it.
+  size_t optimized_edges_ = 0;                   // Edges before this one were in the last optimisation.
   std::vector<LoopClosure> loop_closures_;
 };
 

@@ -218,10 +218,11 @@ TEST(MapBuilder, WrongClosuresAreRejectedAndLeaveTheMap) {
             kMaxAbsoluteErrorM);
 }
 
-// The real MIT CSAIL log against the benchmark relations. Measured 0.0384 m
-// mean translational error (bench/mapping); GMapping scores 0.049 m, the
-// bound sits between.
-constexpr double kCsailMaxMeanErrorM = 0.045;
+// The real MIT CSAIL log against the benchmark relations. Measured 0.0287 m
+// mean translational error (0.0341 before the front end let the scan, not
+// the lagging odometry, set the angle in fast turns); GMapping scores
+// 0.049 m.
+constexpr double kCsailMaxMeanErrorM = 0.033;
 
 TEST(MapBuilder, RealCsailLogBeatsGMapping) {
   const std::string shared = twintag::testing::SharedDataDir();
@@ -367,6 +368,35 @@ TEST(MapBuilder, FullTrapWithItsKidnapMapsTheRing) {
               c.precision, c.recall);
   EXPECT_GE(c.precision, kMinTrapPrecision);
   EXPECT_GE(c.recall, kMinTrapRecall);
+  ExpectFreeSpaceWithinTheWorld(c);
+}
+
+// The full rack hall: five identical pallet rows at a 1.5 m pitch, aisles
+// 3.6 m apart that look alike. A loop search over the usual +-7 m put aisle 4
+// onto aisle 3 and scans one pitch along their aisle (before: precision
+// 0.256, recall 0.228); the window sized by the graph's travel keeps them
+// apart. Measured 1.000 / 0.988-0.995, trajectory ATE 8 mm.
+TEST(MapBuilder, RackHallKeepsItsLookAlikeAislesApart) {
+  if (std::getenv("TWINTAG_SKIP_SLOW_TESTS")) GTEST_SKIP() << "TWINTAG_SKIP_SLOW_TESTS is set";
+  constexpr double kMinRackPrecision = 0.99, kMinRackRecall = 0.98;
+  constexpr double kMaxRackAteM = 0.02;
+  TempDir dir;
+  const Dataset dataset = SimulateWorld(SourceDir() + "/data/worlds/rackhall.yaml", "", dir);
+  const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
+  EXPECT_EQ(result.summary.breaks, 0);
+  WriteMapFolder(dir / "map", dataset, result, MapExportOptions());
+  const std::vector<TimedPose2> truth = TruthOf(dataset);
+  const evaluation::AteResult fit =
+      evaluation::ComputeAte(truth, result.trajectory, evaluation::AteAlignment::kSe2);
+  const MapComparison c = CompareWithTruth(dir, dataset, truth, fit.truth_from_estimate);
+  std::printf(
+      "rack hall: trajectory ATE %.4f m, precision %.3f, recall %.3f; %d closures (%d rejected, %d fit two "
+      "places)\n",
+      fit.rmse_m, c.precision, c.recall, result.summary.loops_found, result.summary.loops_rejected,
+      result.summary.loops_ambiguous);
+  EXPECT_LT(fit.rmse_m, kMaxRackAteM);
+  EXPECT_GE(c.precision, kMinRackPrecision);
+  EXPECT_GE(c.recall, kMinRackRecall);
   ExpectFreeSpaceWithinTheWorld(c);
 }
 

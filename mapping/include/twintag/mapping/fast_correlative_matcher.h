@@ -42,10 +42,13 @@ class FastCorrelativeMatcher {
   MatchResult Match(const std::vector<Eigen::Vector2f>& hits_in_base, const Pose2& initial_grid_from_base,
                     const FastMatcherOptions& options) const;
   // Match, then the best leaf farther than separation_m in translation or
-  // separation_rad in rotation from the best one.
+  // separation_rad in rotation from the best one; only a runner-up scoring at
+  // least runner_up_min_ratio of the best is looked for (the search prunes
+  // the rest).
   RunnerUpMatch MatchWithRunnerUp(const std::vector<Eigen::Vector2f>& hits_in_base,
                                   const Pose2& initial_grid_from_base, const FastMatcherOptions& options,
-                                  double separation_m, double separation_rad) const;
+                                  double separation_m, double separation_rad,
+                                  double runner_up_min_ratio = 0.0) const;
   size_t MemoryBytes() const;
 
  private:

@@ -79,6 +79,14 @@ struct MapBuilderOptions {
   int scans_per_submap = 60;            // Insertions before a submap is finished.
   double insert_min_distance_m = 0.05;  // Motion filter for submap insertion.
   double insert_min_angle_rad = 0.02;
+  // The odometry's rotation is trusted less the more it says the robot
+  // turned since the last scan (its lag behind the laser, wheel slip): the
+  // local search's angular window grows by this much per radian (up to
+  // local_max_angular_window_rad), and the refinement's rotation prior is
+  // divided by 1 + turn / local_prior_turn_scale_rad.
+  double local_angular_window_per_rad = 0.6;
+  double local_max_angular_window_rad = 0.8;
+  double local_prior_turn_scale_rad = 0.05;
   int loop_closure_every_n_nodes = 5;
   double loop_max_distance_m = 12.0;  // Node estimate to submap centre.
   int loop_min_node_gap = 100;        // Only submaps finished this many nodes ago.
@@ -92,7 +100,23 @@ struct MapBuilderOptions {
   double loop_sigma_translation_m = 0.05;
   double loop_sigma_rotation_rad = 0.01;
   double loop_reject_sigmas = 6.0;  // Drop closures the optimised graph puts this far off.
-  int matcher_cache_size = 48;      // Submap branch-and-bound stacks kept in memory.
+  // The loop search's window around a node's estimate: base + per metre the
+  // graph travels between the node and the submap (so as far as that estimate
+  // can have drifted), at most loop_search.linear_window. A turn counts
+  // travel_per_rad metres per radian.
+  double loop_window_base_m = 1.0;
+  double loop_window_per_m = 0.05;
+  double loop_travel_per_rad = 1.0;
+  // A scan that did not fix its motion (odometry only, or a corridor's axis
+  // held at the prediction) drifts at the odometry's rate: its travel counts
+  // this many times.
+  double loop_travel_unconstrained_factor = 5.0;
+  // A match with a runner-up (a place this far from it) scoring this much of
+  // it fits two places: not a closure (> 1: never).
+  double loop_ambiguity_ratio = 0.9;
+  double loop_ambiguity_separation_m = 1.0;
+  double loop_ambiguity_separation_rad = 0.5;
+  int matcher_cache_size = 48;  // Submap branch-and-bound stacks kept in memory.
 
   std::string Check() const;
 };
@@ -115,6 +139,7 @@ struct MapBuildSummary {
   double submap_memory_mb = 0.0;  // Every submap's grid at the end.
   int local_matches_ok = 0;
   int local_matches_rescued = 0;   // Of those, found only by the wide search.
+  int local_matches_held = 0;      // Of those, held at the prediction along a direction the scan did not fix.
   int local_matches_fallback = 0;  // Degenerate or failed: odometry used.
   int suspect_scans = 0;           // Of those, scans that did not fit the submaps (not inserted).
   int breaks = 0;                  // Breaks in the recording: pieces - 1.
@@ -123,6 +148,7 @@ struct MapBuildSummary {
   int loop_searches = 0;
   int loops_found = 0;
   int loops_rejected = 0;
+  int loops_ambiguous = 0;    // Matches that fit two places of their submap equally well (not added).
   int injected = 0;           // Closures a ConstraintInjector added...
   int injected_rejected = 0;  // ...and how many of them the back end dropped.
   int optimizations = 0;

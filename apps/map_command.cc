@@ -67,9 +67,8 @@ int RunMap(int argc, char** argv) {
       }
     }
     std::printf(
-        "  loop closures: %d searches, %d found, %d rejected after optimisation; %d optimisations; %d "
-        "matches "
-        "fit two places (not used)\n",
+        "  loop closures: %d searches, %d found, %d rejected after optimisation; %d optimisations; "
+        "%d matches fit two places (not used)\n",
         s.loop_searches, s.loops_found, s.loops_rejected, s.optimizations, s.loops_ambiguous);
     const mapping::OccupancyIntegrationSummary& o = exported.occupancy;
     std::printf(

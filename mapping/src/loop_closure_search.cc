@@ -80,6 +80,7 @@ std::vector<FoundClosure> LoopClosureSearch::Search(int node, const FilteredScan
                                           options_.loop_travel_unconstrained_factor)
                        : std::vector<double>(ranges.size(), 0.0);
 
+  const bool ambiguity = options_.loop_ambiguity_ratio <= 1.0;  // > 1: no runner-up searched.
   std::vector<FoundClosure> found;
   for (size_t c = 0; c < candidates.size(); ++c) {
     const Candidate& candidate = candidates[c];
@@ -89,7 +90,6 @@ std::vector<FoundClosure> LoopClosureSearch::Search(int node, const FilteredScan
     window.linear_window_m =
         std::min(max_window, options_.loop_window_base_m + options_.loop_window_per_m * travel[c]);
     ++summary->loop_searches;
-    const bool ambiguity = options_.loop_ambiguity_ratio <= 1.0;
     const RunnerUpMatch match =
         cache_.Get(static_cast<int>(candidate.submap), submap.grid)
             .MatchWithRunnerUp(

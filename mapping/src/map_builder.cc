@@ -8,6 +8,7 @@
 #include "loop_closure_search.h"
 #include "piece_join_search.h"
 #include "pose_graph_backend.h"
+#include "twintag/common/angles.h"
 #include "twintag/common/errors.h"
 
 namespace twintag::mapping {
@@ -21,7 +22,7 @@ std::string MapBuilderOptions::Check() const {
   if (!(insert_min_distance_m >= 0.0) || !(insert_min_angle_rad >= 0.0)) return "motion filter must be >= 0";
   if (!(local_angular_window_per_rad >= 0.0)) return "local_search.angular_window_per_rad must be >= 0";
   if (!(local_max_angular_window_rad >= local_search.angular_window_rad &&
-        local_max_angular_window_rad <= 3.15))
+        local_max_angular_window_rad <= kPi))
     return "local_search.max_angular_window must be in [angular_window, pi]";
   if (!(local_prior_turn_scale_rad > 0.0)) return "local_search.prior_turn_scale must be > 0";
   if (loop_closure_every_n_nodes < 1) return "loop_closure_every_n_nodes must be >= 1";

@@ -46,8 +46,21 @@ int EvalAte(const AteArgs& a) {
   });
 }
 
+// The bad free cells' bounding box in the reference frame, so that a user
+// knows where to look.
+void PrintWhere(const char* what, const std::vector<Eigen::Vector2d>& points_in_truth) {
+  if (points_in_truth.empty()) return;
+  Eigen::Vector2d lo = points_in_truth.front(), hi = lo;
+  for (const Eigen::Vector2d& p : points_in_truth) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  std::printf("          free cells %s: x %.2f..%.2f, y %.2f..%.2f m (truth frame)\n", what, lo.x(), hi.x(),
+              lo.y(), hi.y());
+}
+
 struct MapArgs {
-  std::string map_dir, dataset_dir, json_path;
+  std::string map_dir, dataset_dir, json_path, draw_path;
   evaluation::MapComparisonOptions options;
 };
 
@@ -84,6 +97,8 @@ int EvalMap(const MapArgs& a) {
         "free      %ld cells; %ld inside an obstacle, %ld beyond the outer walls (farther than the "
         "tolerance from the true free space)\n",
         c.map_free, c.free_inside_obstacles, c.free_beyond_walls);
+    PrintWhere("inside an obstacle", c.free_inside_obstacles_in_truth);
+    PrintWhere("beyond the outer walls", c.free_beyond_walls_in_truth);
     char json[512];
     std::snprintf(json, sizeof(json),
                   "{\"tolerance_m\": %.3f, \"precision\": %.6f, \"recall\": %.6f, \"map_occupied\": %ld, "
@@ -93,6 +108,10 @@ int EvalMap(const MapArgs& a) {
                   c.free_inside_obstacles, c.free_beyond_walls, fit.rmse_m);
     std::printf("%s\n", json);
     if (!a.json_path.empty()) WriteStringAtomically(a.json_path, std::string(json) + "\n");
+    if (!a.draw_path.empty()) {
+      evaluation::WriteMapComparisonImage(a.draw_path, built, reference, fit.truth_from_estimate, c);
+      std::printf("wrote %s\n", a.draw_path.c_str());
+    }
     return kExitOk;
   });
 }
@@ -152,6 +171,9 @@ int RunEval(int argc, char** argv) {
                   "the simulated dataset it was built from (groundtruth.tum, truth/map.yaml)")
       ->required();
   map->add_option("--tolerance", map_args.options.tolerance_m, "distance tolerance in m (default 0.10)");
+  map->add_option("--draw", map_args.draw_path,
+                  "also write a PNG of the errors on the reference map (walls: black near a true wall, red "
+                  "not; missed true walls blue; free cells inside obstacles magenta, beyond the walls orange)");
   map->add_option("--json", map_args.json_path, "also write the result as JSON to this file");
   try {
     app.parse(argc, argv);

@@ -76,8 +76,9 @@ int RunMap(int argc, char** argv) {
         "s\n",
         exported.width, exported.height, export_options.occupancy.resolution_m, o.occupied_cells,
         o.free_cells, o.scans_inserted, exported.octree_memory_mb, exported.seconds);
-    std::printf("  no-return rays: %ld, %ld of them stopped at an occupied cell\n", o.no_return_rays,
-                o.no_return_rays_stopped);
+    std::printf("  no-return rays: %ld, %ld of them stopped at an occupied cell; returns whose ray went "
+                "through a wall (stopped there): %ld of %ld\n",
+                o.no_return_rays, o.no_return_rays_stopped, o.return_rays_through_walls, o.returns);
     std::printf("wrote:\n  %s/trajectory.tum\n  %s/map.yaml\n  %s/map.pgm\n  %s/map.bt\n  %s/map.png\n",
                 out.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str());
     if (result.pieces.size() > 1) std::printf("  %s/pieces.csv\n", out.c_str());

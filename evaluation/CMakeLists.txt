@@ -8,4 +8,6 @@ twintag_add_library(twintag_evaluation
     src/relations.cc
     src/map_comparison.cc
     src/run_scoring.cc
-  PUBLIC_LINK twintag::mapping twintag::common)
+  PUBLIC_LINK twintag::mapping twintag::common
+  PRIVATE_LINK opencv_core opencv_imgproc opencv_imgcodecs)
+target_include_directories(twintag_evaluation SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

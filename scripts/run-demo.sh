@@ -24,12 +24,15 @@ mkdir -p "$out"
 "$twintag" report "$out/run" --out "$out/report.html" --video "$out/run.mp4"
 "$twintag" eval ate "$out/dataset/groundtruth.tum" "$out/map/trajectory.tum" --align se2 \
   --json "$out/map_ate.json" > "$out/map_ate.txt"
+"$twintag" eval map "$out/map" --dataset "$out/dataset" --json "$out/map_eval.json" \
+  --draw "$out/map_errors.png" > "$out/map_eval.txt"
 python3 "$root/bench/survey-accuracy" "$out/tagdb.yaml" "$out/dataset" "$out/run" > "$out/survey_accuracy.txt"
 figure() { grep -o "\"$1\": [^,}]*" "$out/run/summary.json" | head -1 | sed 's/.*: //'; }
 echo
 echo "demo outputs in $out:"
 echo "  dataset/      the simulated recording and its truth"
 echo "  map/          map.yaml + map.pgm (nav2), map.bt (OctoMap), trajectory.tum, map.png"
+echo "  map_errors.png the map against the true map (map_eval.txt: precision, recall, free cells where no robot can be)"
 echo "  tagdb.yaml    the surveyed tag database"
 echo "  validate.json the QA checks of map and tag database (validate.txt: the table)"
 echo "  coverage/     coverage.png + coverage.json: where a dual-tag start-up is possible"
@@ -37,6 +40,8 @@ echo "  run/          the localization run: poses.tum, diagnostics.csv, tag_fixe
 echo "  report.html   the run's report (open it in a browser); run.mp4: the particle cloud over the map"
 printf '\n%-36s %s\n' "figure" "value"
 printf '%-36s %s\n' "map trajectory ATE vs truth (m)" "$(grep -o '"rmse_m": [^,}]*' "$out/map_ate.json" | sed 's/.*: //')"
+printf '%-36s %s\n' "map walls precision / recall" "$(grep -o '"precision": [^,}]*' "$out/map_eval.json" | sed 's/.*: //') / $(grep -o '"recall": [^,}]*' "$out/map_eval.json" | sed 's/.*: //')"
+printf '%-36s %s\n' "map free cells in obstacles / beyond" "$(grep -o '"free_inside_obstacles": [^,}]*' "$out/map_eval.json" | sed 's/.*: //') / $(grep -o '"free_beyond_walls": [^,}]*' "$out/map_eval.json" | sed 's/.*: //')"
 printf '%-36s %s\n' "tag centres vs truth" "$(grep '^tags' "$out/survey_accuracy.txt" | sed 's/^tags [0-9]*: //')"
 printf '%-36s %s\n' "validation" "$(grep -o '^[A-Z]*: [0-9]* of [0-9]* checks failed' "$out/validate.txt")"
 printf '%-36s %s\n' "dual-tag start-up area (share)" "$(grep -o '"covered_share": [^,}]*' "$out/coverage/coverage.json" | sed 's/.*: //')"

@@ -1,9 +1,14 @@
 #include "twintag/evaluation/map_comparison.h"
 
+#include <algorithm>
 #include <cmath>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <utility>
 #include <vector>
 
+#include "twintag/common/atomic_output.h"
 #include "twintag/common/errors.h"
 
 namespace twintag::evaluation {
@@ -78,11 +83,17 @@ MapComparison CompareMaps(const mapping::OccupancyGrid& map, const mapping::Occu
         const Eigen::Vector2i cell = truth.CellOf(point);
         const bool in_obstacle = truth.InBounds(cell.x(), cell.y()) && truth.IsOccupied(cell.x(), cell.y());
         ++(in_obstacle ? c.free_inside_obstacles : c.free_beyond_walls);
+        (in_obstacle ? c.free_inside_obstacles_in_truth : c.free_beyond_walls_in_truth).push_back(point);
         continue;
       }
       if (!map.IsOccupied(col, row)) continue;
       ++c.map_occupied;
-      c.map_near_truth += OccupiedNear(truth, truth_from_map * map.CenterOf(col, row), options.tolerance_m);
+      const Eigen::Vector2d point = truth_from_map * map.CenterOf(col, row);
+      if (OccupiedNear(truth, point, options.tolerance_m)) {
+        ++c.map_near_truth;
+      } else {
+        c.false_occupied_in_truth.push_back(point);
+      }
     }
   }
   // The reference walls the recording saw.
@@ -120,12 +131,54 @@ MapComparison CompareMaps(const mapping::OccupancyGrid& map, const mapping::Occu
     for (int col = 0; col < truth.width(); ++col) {
       if (!observed[static_cast<size_t>(row) * truth.width() + col]) continue;
       ++c.truth_observed;
-      c.truth_in_map += OccupiedNear(map, map_from_truth * truth.CenterOf(col, row), options.tolerance_m);
+      if (OccupiedNear(map, map_from_truth * truth.CenterOf(col, row), options.tolerance_m)) {
+        ++c.truth_in_map;
+      } else {
+        c.missed_walls_in_truth.push_back(truth.CenterOf(col, row));
+      }
     }
   }
   c.precision = c.map_occupied ? static_cast<double>(c.map_near_truth) / c.map_occupied : 0.0;
   c.recall = c.truth_observed ? static_cast<double>(c.truth_in_map) / c.truth_observed : 0.0;
   return c;
+}
+
+void WriteMapComparisonImage(const std::string& path, const mapping::OccupancyGrid& map,
+                             const mapping::OccupancyGrid& truth, const Pose2& truth_from_map,
+                             const MapComparison& comparison) {
+  const int scale = std::max(1, std::min(4, 2400 / std::max(truth.width(), truth.height())));
+  cv::Mat image(truth.height() * scale, truth.width() * scale, CV_8UC3, cv::Scalar(235, 235, 235));
+  const auto to_pixel = [&](const Eigen::Vector2d& point_in_truth) {
+    const Eigen::Vector2d local = truth.origin().inverse() * point_in_truth;
+    return cv::Point(static_cast<int>(local.x() / truth.resolution() * scale),
+                     static_cast<int>((truth.height() - local.y() / truth.resolution()) * scale));
+  };
+  const auto fill = [&](const Eigen::Vector2d& point_in_truth, const cv::Scalar& colour, int half) {
+    const cv::Point p = to_pixel(point_in_truth);
+    cv::rectangle(image, cv::Point(p.x - half, p.y - half), cv::Point(p.x + half, p.y + half), colour,
+                  cv::FILLED);
+  };
+  for (int row = 0; row < truth.height(); ++row) {
+    for (int col = 0; col < truth.width(); ++col) {
+      if (truth.IsOccupied(col, row)) fill(truth.CenterOf(col, row), cv::Scalar(170, 170, 170), scale / 2);
+    }
+  }
+  for (int row = 0; row < map.height(); ++row) {
+    for (int col = 0; col < map.width(); ++col) {
+      if (map.IsOccupied(col, row)) fill(truth_from_map * map.CenterOf(col, row), cv::Scalar(20, 20, 20), scale / 2);
+    }
+  }
+  // Errors on top, larger than a cell (BGR).
+  const int half = std::max(2, scale);
+  for (const auto& p : comparison.missed_walls_in_truth) fill(p, cv::Scalar(220, 110, 20), half);
+  for (const auto& p : comparison.false_occupied_in_truth) fill(p, cv::Scalar(30, 30, 220), half);
+  for (const auto& p : comparison.free_beyond_walls_in_truth) fill(p, cv::Scalar(0, 140, 255), half);
+  for (const auto& p : comparison.free_inside_obstacles_in_truth) fill(p, cv::Scalar(200, 0, 200), half);
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", image, png)) throw JobError("cannot encode " + path);
+  WriteFileAtomically(path, [&](std::ostream& out) {
+    out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  });
 }
 
 }  // namespace twintag::evaluation

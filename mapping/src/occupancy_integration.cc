@@ -19,7 +19,8 @@ std::string OccupancyIntegrationOptions::Check() const {
 
 namespace {
 
-// Hit and pass-through counters on a fixed window of the cell lattice.
+// Hit and pass-through counters on a fixed window of the cell lattice, and
+// whether a ray the policy trusts cleared the cell.
 class CountGrid {
  public:
   CountGrid(const Eigen::Vector2i& min_cell, const Eigen::Vector2i& max_cell)
@@ -27,12 +28,15 @@ class CountGrid {
         width_(max_cell.x() - min_cell.x() + 1),
         height_(max_cell.y() - min_cell.y() + 1),
         hits_(static_cast<size_t>(width_) * height_, 0),
-        misses_(hits_.size(), 0) {}
+        misses_(hits_.size(), 0),
+        cleared_(hits_.size(), 0) {}
 
   uint16_t hits(const Eigen::Vector2i& cell) const { return hits_[IndexOf(cell)]; }
   uint16_t misses(const Eigen::Vector2i& cell) const { return misses_[IndexOf(cell)]; }
+  bool cleared(const Eigen::Vector2i& cell) const { return cleared_[IndexOf(cell)] != 0; }
   void AddHit(const Eigen::Vector2i& cell) { Increment(&hits_[IndexOf(cell)]); }
   void AddMiss(const Eigen::Vector2i& cell) { Increment(&misses_[IndexOf(cell)]); }
+  void Clear(const Eigen::Vector2i& cell) { cleared_[IndexOf(cell)] = 1; }
   int width() const { return width_; }
   int height() const { return height_; }
 
@@ -47,6 +51,7 @@ class CountGrid {
   Eigen::Vector2i offset_;
   int width_, height_;
   std::vector<uint16_t> hits_, misses_;
+  std::vector<uint8_t> cleared_;
 };
 
 // The scans kept by the motion filter (always the last one).
@@ -99,10 +104,23 @@ std::pair<Eigen::Vector2i, Eigen::Vector2i> ReachableCells(const std::vector<siz
   return {lo, hi};
 }
 
-// Returns first, from every scan, then the no-return rays against them.
+// A return stopped this close to its end met the wall it hit.
+constexpr int kOwnWallCells = 2;
+
+// A wall: occupied, and hit at least as often as rays passed through it (a
+// person who walked by is hit a few times and crossed by many rays later).
+bool Solid(const CountGrid& counts, const Eigen::Vector2i& cell, int min_hits) {
+  const uint16_t hits = counts.hits(cell);
+  return hits >= min_hits && hits >= counts.misses(cell);
+}
+
+// Three passes: every return and the rays to it are counted; then the rays
+// clear free space, a return's only up to the first wall it crosses (one
+// that ends beyond a wall went through it: a pose a little off at a grazing
+// angle), a no-return's up to the first cell any return landed in.
 void CountRays(const std::vector<size_t>& inserted, const std::vector<TimedPose2>& map_from_base,
                const std::vector<FilteredScan>& scans, const Pose2& base_from_laser, const CellIndex& cell_of,
-               CountGrid* counts, OccupancyIntegrationSummary* summary) {
+               int min_hits, CountGrid* counts, OccupancyIntegrationSummary* summary) {
   const auto miss = [&](const Eigen::Vector2i& c) {
     counts->AddMiss(c);
     return true;
@@ -117,9 +135,35 @@ void CountRays(const std::vector<size_t>& inserted, const std::vector<TimedPose2
       ++summary->returns;
     }
   }
-  const auto miss_until_wall = [&](const Eigen::Vector2i& c) {
+  for (size_t i : inserted) {
+    const Pose2& pose = map_from_base[i].pose;
+    const Eigen::Vector2i sensor = cell_of(pose * base_from_laser.translation());
+    for (const auto& p : scans[i].hits_in_base) {
+      const Eigen::Vector2i end = cell_of(pose * p.cast<double>());
+      Eigen::Vector2i previous = sensor, stopped_at = end;
+      // Bresenham's diagonal steps could slip between two wall cells that
+      // touch at a corner: such a step stops the ray too.
+      const auto clear_until_wall = [&](const Eigen::Vector2i& c) {
+        if (Solid(*counts, c, min_hits) ||
+            (c.x() != previous.x() && c.y() != previous.y() && Solid(*counts, {c.x(), previous.y()}, min_hits) &&
+             Solid(*counts, {previous.x(), c.y()}, min_hits))) {
+          stopped_at = c;
+          return false;
+        }
+        previous = c;
+        counts->Clear(c);
+        return true;
+      };
+      // Stopped by the wall it hit (a grazing beam) is the usual case.
+      if (!internal::WalkRay(sensor, end, internal::Connectivity::kEight, clear_until_wall) &&
+          (end - stopped_at).cwiseAbs().maxCoeff() > kOwnWallCells) {
+        ++summary->return_rays_through_walls;
+      }
+    }
+  }
+  const auto clear_until_return = [&](const Eigen::Vector2i& c) {
     if (counts->hits(c) > 0) return false;
-    counts->AddMiss(c);
+    counts->Clear(c);
     return true;
   };
   for (size_t i : inserted) {
@@ -128,8 +172,8 @@ void CountRays(const std::vector<size_t>& inserted, const std::vector<TimedPose2
     for (const auto& p : scans[i].misses_in_base) {
       const Eigen::Vector2i end = cell_of(pose * p.cast<double>());
       ++summary->no_return_rays;
-      if (!internal::WalkRay(sensor, end, internal::Connectivity::kFour, miss_until_wall) ||
-          !miss_until_wall(end)) {
+      if (!internal::WalkRay(sensor, end, internal::Connectivity::kFour, clear_until_return) ||
+          !clear_until_return(end)) {
         ++summary->no_return_rays_stopped;
       }
     }
@@ -146,7 +190,7 @@ OccupancyGrid ToOccupancyGrid(const CountGrid& counts, const Eigen::Vector2i& lo
   for (int row = 0; row < counts.height(); ++row) {
     for (int col = 0; col < counts.width(); ++col) {
       const Eigen::Vector2i cell = lo + Eigen::Vector2i(col, row);
-      if (counts.hits(cell) == 0 && counts.misses(cell) == 0) continue;
+      if (counts.hits(cell) == 0 && counts.misses(cell) == 0 && !counts.cleared(cell)) continue;
       known_lo = known_lo.cwiseMin(cell);
       known_hi = known_hi.cwiseMax(cell);
     }
@@ -162,7 +206,7 @@ OccupancyGrid ToOccupancyGrid(const CountGrid& counts, const Eigen::Vector2i& lo
       if (counts.hits(cell) >= options.min_hits) {
         grid.set(col, row, kOccupied);
         ++summary->occupied_cells;
-      } else if (counts.hits(cell) == 0 && counts.misses(cell) > 0) {
+      } else if (counts.hits(cell) == 0 && counts.cleared(cell)) {
         grid.set(col, row, kFree);
         ++summary->free_cells;
       }
@@ -197,7 +241,7 @@ OccupancyGrid IntegrateScans(const std::vector<TimedPose2>& map_from_base,
                    " x " + std::to_string((hi.y() - lo.y() + 1) * options.resolution_m) + " m");
   }
   CountGrid counts(lo, hi);
-  CountRays(inserted, map_from_base, scans, base_from_laser, cell_of, &counts, &summary);
+  CountRays(inserted, map_from_base, scans, base_from_laser, cell_of, options.min_hits, &counts, &summary);
   const OccupancyGrid grid = ToOccupancyGrid(counts, lo, hi, options, &summary);
   if (summary_out) *summary_out = summary;
   return grid;

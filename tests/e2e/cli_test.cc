@@ -226,6 +226,9 @@ constexpr double kDemoTagRmsMaxMm = 4.7;
 constexpr double kDemoTagMaxMm = 7.8;
 constexpr double kDemoFirstFixMaxM = 0.0055;
 constexpr double kDemoTrackingAteMaxM = 0.0125;
+// Map walls against the true map: 1.000 / 1.000 measured (tolerance 0.1 m).
+constexpr double kDemoMapPrecisionMin = 0.995;
+constexpr double kDemoMapRecallMin = 0.995;
 
 // The README's main job, the whole pipeline on the full factory world.
 TEST(Cli, ReadmeDemoRunsTheWholePipeline) {
@@ -254,6 +257,13 @@ TEST(Cli, ReadmeDemoRunsTheWholePipeline) {
   // about 1.5x what it measures, so a regression fails here.
   const nlohmann::json map_ate = nlohmann::json::parse(ReadText(dir / "factory/map_ate.json"));
   EXPECT_LT(map_ate["rmse_m"].get<double>(), kDemoMapAteMaxM);
+  // The map against the true map: every wall, no free cell where no robot can be.
+  const nlohmann::json map_eval = nlohmann::json::parse(ReadText(dir / "factory/map_eval.json"));
+  EXPECT_GE(map_eval["precision"].get<double>(), kDemoMapPrecisionMin);
+  EXPECT_GE(map_eval["recall"].get<double>(), kDemoMapRecallMin);
+  EXPECT_EQ(map_eval["free_inside_obstacles"].get<long>(), 0);
+  EXPECT_EQ(map_eval["free_beyond_walls"].get<long>(), 0);
+  EXPECT_GT(fs::file_size(dir / "factory/map_errors.png"), 1000u);
   const nlohmann::json run = nlohmann::json::parse(summary);
   EXPECT_LT(run["truth"]["first_fix_error_m"].get<double>(), kDemoFirstFixMaxM);
   EXPECT_LT(run["truth"]["ate_rmse_m"].get<double>(), kDemoTrackingAteMaxM);

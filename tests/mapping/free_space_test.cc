@@ -138,6 +138,41 @@ TEST(OccupancyIntegration, GrazingRaysDoNotDotAWall) {
   for (double x = 0.01; x < 2.0; x += kResolutionM) EXPECT_EQ(CellAt(grid, x, 1.0), kOccupied) << x;
 }
 
+// A wall at x = 2 m seen by three scans; a fourth scan's return lands 1 m
+// behind it (a pose a little off at a grazing angle would do the same): its
+// ray stops at the wall and opens nothing behind it.
+TEST(OccupancyIntegration, AReturnBeyondAWallDoesNotOpenTheSpaceBehindIt) {
+  std::vector<Eigen::Vector2f> wall;
+  for (double y = -1.0; y <= 1.0; y += 0.02) wall.emplace_back(2.0f, static_cast<float>(y));
+  const std::vector<TimedPose2> poses = {
+      {0.0, Pose2()}, {1.0, Pose2(0.0, 0.1, 0.0)}, {2.0, Pose2(0.0, 0.2, 0.0)}, {3.0, Pose2(0.0, 0.3, 0.0)}};
+  OccupancyIntegrationOptions options;
+  options.insert_min_distance_m = 0.0;
+  OccupancyIntegrationSummary summary;
+  const OccupancyGrid grid = IntegrateScans(
+      poses, {OneScan(wall, {}), OneScan(wall, {}), OneScan(wall, {}), OneScan({{3.0f, 0.0f}}, {})}, Pose2(),
+      options, &summary);
+  EXPECT_EQ(CellAt(grid, 1.0, 0.32), kFree);
+  EXPECT_EQ(CellAt(grid, 2.0, 0.32), kOccupied);
+  EXPECT_EQ(CellAt(grid, 2.5, 0.32), kUnknown);
+  EXPECT_EQ(summary.return_rays_through_walls, 1);
+}
+
+// Where a person stood (two returns) and many rays later passed through:
+// not a wall, so the space behind it is seen as before; the cell itself
+// keeps its returns (a miss never overrides a hit).
+TEST(OccupancyIntegration, WhereAPersonStoodCastsNoShadow) {
+  const std::vector<TimedPose2> poses = {{0.0, Pose2()}, {1.0, Pose2(0.0, 0.0, 0.01)}};
+  std::vector<Eigen::Vector2f> through;
+  for (int i = 0; i < 10; ++i) through.emplace_back(4.0f, static_cast<float>(0.0005 * i));
+  OccupancyIntegrationOptions options;
+  options.insert_min_distance_m = 0.0;
+  const OccupancyGrid grid = IntegrateScans(
+      poses, {OneScan({{2.02f, 0.02f}, {2.03f, 0.03f}}, {}), OneScan(through, {})}, Pose2(), options);
+  EXPECT_EQ(CellAt(grid, 2.02, 0.02), kOccupied);
+  EXPECT_EQ(CellAt(grid, 3.0, 0.02), kFree);
+}
+
 // One return in a cell that 30 rays cross: occupied when one return is
 // enough, unknown (never free) when it takes two.
 TEST(OccupancyIntegration, ACellWithTooFewReturnsIsUnknownNeverFree) {

@@ -5,7 +5,10 @@
 // where no robot can be (inside an obstacle, beyond the outer walls), at a
 // distance tolerance, after moving the map into the reference frame.
 
+#include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "twintag/common/dataset.h"
 #include "twintag/common/trajectory.h"
@@ -29,6 +32,11 @@ struct MapComparison {
   long free_beyond_walls = 0;      // ...or where the reference is not free (beyond its outer walls).
   double precision = 0.0;
   double recall = 0.0;
+  // Where each kind of error lies, as cell centres in the reference frame.
+  std::vector<Eigen::Vector2d> false_occupied_in_truth;
+  std::vector<Eigen::Vector2d> missed_walls_in_truth;
+  std::vector<Eigen::Vector2d> free_inside_obstacles_in_truth;
+  std::vector<Eigen::Vector2d> free_beyond_walls_in_truth;
 };
 
 // `truth_from_map` moves map-frame points into the reference frame (a SLAM
@@ -39,5 +47,14 @@ struct MapComparison {
 MapComparison CompareMaps(const mapping::OccupancyGrid& map, const mapping::OccupancyGrid& truth,
                           const Pose2& truth_from_map, const LaserSpec& laser, const std::vector<Scan>& scans,
                           const std::vector<TimedPose2>& ground_truth, const MapComparisonOptions& options);
+
+// A picture of the comparison on the reference map (PNG, written
+// atomically): the reference in grey, the built map's walls near a true wall
+// in black, its other walls red, true walls it missed blue, free cells inside
+// an obstacle magenta and beyond the outer walls orange (each error drawn a
+// few pixels wide so that a single cell shows).
+void WriteMapComparisonImage(const std::string& path, const mapping::OccupancyGrid& map,
+                             const mapping::OccupancyGrid& truth, const Pose2& truth_from_map,
+                             const MapComparison& comparison);
 
 }  // namespace twintag::evaluation

@@ -4,6 +4,10 @@
 //  - a cell with min_hits returns is occupied, whatever rays crossed it later
 //    (grazing beams along a wall do not dot it); a cell with fewer returns is
 //    unknown, never free: a miss never overrides evidence of a hit;
+//  - a return's ray clears space only up to the first wall it crosses (a
+//    cell with min_hits returns, hit at least as often as crossed): a ray
+//    that ends beyond a wall went through it, from a pose a little off at a
+//    grazing angle, and must not open the space behind it;
 //  - a no-return beam marks no obstacle, and clears space only up to the
 //    first cell any return landed in (all returns are integrated before any
 //    no-return ray, so a wall seen from anywhere on the run stops it), and
@@ -36,6 +40,7 @@ struct OccupancyIntegrationOptions {
 struct OccupancyIntegrationSummary {
   int scans_inserted = 0;
   long returns = 0;
+  long return_rays_through_walls = 0;  // ...whose ray crossed a wall more than 2 cells before its end.
   long no_return_rays = 0;
   long no_return_rays_stopped = 0;  // ...that met an occupied cell before their end.
   long occupied_cells = 0, free_cells = 0;

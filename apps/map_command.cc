@@ -46,6 +46,8 @@ int RunMap(int argc, char** argv) {
         "back to odometry (%d did not fit)\n",
         s.local_matches_ok, s.local_matches_rescued, s.local_matches_held, s.local_matches_fallback,
         s.suspect_scans);
+    std::printf("  odometry distance scale learnt from the scans: %.4f (over %.0f m they fixed)\n", s.odometry_scale,
+                s.odometry_scale_travel_m);
     if (s.breaks > 0) {
       std::printf("  breaks in the recording: %d; pieces (%d whole-submap searches):\n", s.breaks,
                   s.join_searches);

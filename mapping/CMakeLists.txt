@@ -12,6 +12,7 @@ twintag_add_library(twintag_mapping
     src/ceres_scan_matcher.cc
     src/fast_correlative_matcher.cc
     src/pose_graph.cc
+    src/odometry_scale.cc
     src/local_slam.cc
     src/piece_join_search.cc
     src/recording_breaks.cc

@@ -19,7 +19,8 @@ std::vector<Eigen::Vector2f> Transform(const Pose2& pose, const std::vector<Eige
 LocalSlam::LocalSlam(const MapBuilderOptions& options, const LaserSpec& laser)
     : options_(options),
       laser_in_base_(laser.base_from_laser.translation().cast<float>()),
-      breaks_(options.breaks) {
+      breaks_(options.breaks),
+      odometry_scale_(options.odometry_scale) {
   rescue_search_.branch_and_bound_depth = 4;  // Blocks of 8 cells: the window is a metre or two.
   rescue_search_.linear_window_m =
       std::max(options.local_search.linear_window_m, options.breaks.rescue_linear_window_m);
@@ -50,7 +51,8 @@ MatchResult LocalSlam::MatchAgainst(const ProbabilityGrid& grid, const FilteredS
   return Refine(grid, scan, coarse, predicted, window.min_score);
 }
 
-LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& odom_delta) {
+LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& raw_odom_delta) {
+  const Pose2 odom_delta = odometry_scale_.Correct(raw_odom_delta);
   const Pose2 predicted = node == 0 ? Pose2() : local_[node - 1] * odom_delta;
   // In a fast turn the odometry's rotation lags the laser's by more than the
   // small window (MIT CSAIL: 0.38 rad between two scans): search wider and
@@ -98,6 +100,7 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& od
       breaks_.Accept(match.score);
     }
   }
+  odometry_scale_.AddScan(raw_odom_delta, out.local_from_base, out.matched && !out.degenerate && !out.rescued);
   local_.push_back(out.local_from_base);
   if (out.suspect) {
     const int run = breaks_.SuspectRun() + 1;
@@ -116,6 +119,7 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& od
 
 void LocalSlam::StartPiece() {
   rescue_matcher_.reset();
+  odometry_scale_.Break();
   anchor_node_ = -1;
   for (int s : active_) submaps_[s]->grid.Finish();
   active_.clear();

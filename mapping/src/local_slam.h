@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include "odometry_scale.h"
 #include "recording_breaks.h"
 #include "twintag/mapping/map_builder.h"
 
@@ -45,6 +46,7 @@ class LocalSlam {
   const std::vector<std::unique_ptr<Submap>>& submaps() const { return submaps_; }
   const Pose2& local_from_base(int node) const { return local_[node]; }
   int piece() const { return piece_; }
+  const OdometryScale& odometry_scale() const { return odometry_scale_; }
 
  private:
   MatchResult MatchAgainst(const ProbabilityGrid& grid, const FilteredScan& scan, const Pose2& predicted,
@@ -76,6 +78,7 @@ class LocalSlam {
   int anchor_node_ = -1;
   Pose2 odometry_since_anchor_;
   CeresMatcherOptions refine_;  // This scan's refinement: its rotation prior eased by the odometry's turn.
+  OdometryScale odometry_scale_;
 };
 
 }  // namespace twintag::mapping

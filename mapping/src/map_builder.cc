@@ -15,7 +15,8 @@ namespace twintag::mapping {
 
 std::string MapBuilderOptions::Check() const {
   for (const std::string& why : {filter.Check(), grid.Check(), local_search.Check(), refine.Check(),
-                                 loop_search.Check(), pose_graph.Check(), breaks.Check(), join.Check()}) {
+                                 loop_search.Check(), pose_graph.Check(), breaks.Check(), join.Check(),
+                                 odometry_scale.Check()}) {
     if (!why.empty()) return why;
   }
   if (scans_per_submap < 2) return "scans_per_submap must be >= 2";
@@ -229,6 +230,8 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
   for (const TrajectoryPiece& piece : result.pieces)
     summary.pieces_apart += piece.status == TrajectoryPiece::Status::kApart;
   summary.nodes = n;
+  summary.odometry_scale = local.odometry_scale().scale();
+  summary.odometry_scale_travel_m = local.odometry_scale().calibrated_travel_m();
   summary.submaps = static_cast<int>(local.submaps().size());
   for (const auto& submap : local.submaps()) summary.submap_memory_mb += submap->grid.MemoryBytes() / 1e6;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -124,6 +124,14 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadDouble(n, "agree_translation", &o.join.agree_translation_m);
     ReadDouble(n, "agree_rotation", &o.join.agree_rotation_rad);
   });
+  Section(root, "odometry_scale", [&](const ConfigNode& n) {
+    o.odometry_scale.enabled = n.GetBool("enabled", o.odometry_scale.enabled);
+    ReadDouble(n, "segment", &o.odometry_scale.segment_m);
+    ReadDouble(n, "max_segment_mismatch", &o.odometry_scale.max_segment_mismatch);
+    ReadDouble(n, "min_travel", &o.odometry_scale.min_travel_m);
+    ReadDouble(n, "memory", &o.odometry_scale.memory_m);
+    ReadDouble(n, "max_correction", &o.odometry_scale.max_correction);
+  });
   root.CheckAllKeysUsed();
   if (const std::string why = o.Check(); !why.empty()) throw InputError({path, 0, ""}, why);
   return o;

@@ -50,6 +50,7 @@ constexpr double kMaxAbsoluteErrorM = 0.055;
 // the dropout room.
 constexpr double kMinOccupiedPrecision = 0.99;  // Occupied cells within 0.10 m of a true wall.
 constexpr double kMinOccupiedRecall = 0.99;     // Seen true walls within 0.10 m of an occupied cell.
+constexpr double kOdometryScaleTolerance = 0.004;
 
 // A world file, LiDAR and odometry only, in dir/dataset.
 Dataset SimulateWorld(const std::string& world_file, const std::string& variant, const TempDir& dir) {
@@ -134,6 +135,11 @@ TEST(MapBuilder, MapsASimulatedFactoryRun) {
       result.summary.loops_rejected);
   EXPECT_LT(worst_absolute, kMaxAbsoluteErrorM);
   EXPECT_LT(worst_relative, kMaxRelativeErrorM);
+  // The simulator's odometry reports 1% too far (scale_bias 0.01): learnt
+  // from the scans as 0.9924 (truth 0.9901).
+  std::printf("odometry scale %.4f over %.0f m\n", result.summary.odometry_scale,
+              result.summary.odometry_scale_travel_m);
+  EXPECT_NEAR(result.summary.odometry_scale, 1.0 / 1.01, kOdometryScaleTolerance);
 
   MapExportOptions export_options;
   const MapExportSummary exported = WriteMapFolder(dir / "map", dataset, result, export_options);
@@ -324,8 +330,9 @@ TEST(MapBuilder, CorridorKeepsItsLength) {
   if (std::getenv("TWINTAG_SKIP_SLOW_TESTS")) GTEST_SKIP() << "TWINTAG_SKIP_SLOW_TESTS is set";
   constexpr double kMinCorridorPrecision = 0.98, kMinCorridorRecall = 0.965;
   constexpr double kMaxCorridorAteM = 0.18;
-  // Measured 26 inside obstacles and 16 beyond the walls: the issue wants
-  // none (not met; the bound catches it getting worse).
+  // Measured 26 inside obstacles and 14 beyond the walls, ATE 0.106 m: the
+  // issue wants none (not met: one pass, the map as long as the odometry
+  // says; the bound catches it getting worse).
   constexpr long kMaxStrayFreeCells = 60;
   TempDir dir;
   const Dataset dataset = SimulateFast("corridor", dir);

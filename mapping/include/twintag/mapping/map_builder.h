@@ -46,6 +46,24 @@ struct RecordingBreakOptions {
   std::string Check() const;
 };
 
+// The wheel odometry's distance scale, learnt from the scans that fixed
+// their own motion and used for the prediction of every scan: a wheel radius
+// 1% off (the simulator's default, and common on real robots) stretches
+// whatever the laser cannot see, the length of a featureless corridor, by as
+// much. The estimate is sum(matched . odometry) / sum(odometry . odometry)
+// over segments of travel through scans that all fixed their motion, each
+// weighted down by the travel since it.
+struct OdometryScaleOptions {
+  bool enabled = true;
+  double segment_m = 1.0;             // Odometry travel per segment.
+  double max_segment_mismatch = 0.2;  // A segment scans and odometry disagree on by more is left out.
+  double min_travel_m = 5.0;       // Calibrated travel before the estimate is used.
+  double memory_m = 300.0;         // Segments fade over this much travel after them (a wheel wears slowly).
+  double max_correction = 0.1;     // The scale stays within 1 +- this.
+
+  std::string Check() const;
+};
+
 // Joining a piece of trajectory to the others (piece_join_search.h): its
 // scans searched over the whole of finished submaps of the pieces it is not
 // joined to, at every rotation; a join needs agreeing matches that no other
@@ -75,6 +93,7 @@ struct MapBuilderOptions {
   PoseGraphOptions pose_graph;
   RecordingBreakOptions breaks;
   PieceJoinOptions join;
+  OdometryScaleOptions odometry_scale;
 
   int scans_per_submap = 60;            // Insertions before a submap is finished.
   double insert_min_distance_m = 0.05;  // Motion filter for submap insertion.
@@ -141,6 +160,8 @@ struct MapBuildSummary {
   int local_matches_rescued = 0;   // Of those, found only by the wide search.
   int local_matches_held = 0;      // Of those, held at the prediction along a direction the scan did not fix.
   int local_matches_fallback = 0;  // Degenerate or failed: odometry used.
+  double odometry_scale = 1.0;          // Learnt at the end (OdometryScaleOptions)...
+  double odometry_scale_travel_m = 0.0;  // ...over this much travel the scans fixed.
   int suspect_scans = 0;           // Of those, scans that did not fit the submaps (not inserted).
   int breaks = 0;                  // Breaks in the recording: pieces - 1.
   int join_searches = 0;           // Whole-submap searches for pieces not yet joined.

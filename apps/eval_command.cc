@@ -171,9 +171,10 @@ int RunEval(int argc, char** argv) {
                   "the simulated dataset it was built from (groundtruth.tum, truth/map.yaml)")
       ->required();
   map->add_option("--tolerance", map_args.options.tolerance_m, "distance tolerance in m (default 0.10)");
-  map->add_option("--draw", map_args.draw_path,
-                  "also write a PNG of the errors on the reference map (walls: black near a true wall, red "
-                  "not; missed true walls blue; free cells inside obstacles magenta, beyond the walls orange)");
+  map->add_option(
+      "--draw", map_args.draw_path,
+      "also write a PNG of the errors on the reference map (walls: black near a true wall, red "
+      "not; missed true walls blue; free cells inside obstacles magenta, beyond the walls orange)");
   map->add_option("--json", map_args.json_path, "also write the result as JSON to this file");
   try {
     app.parse(argc, argv);

@@ -74,6 +74,8 @@ int RunLocalize(int argc, char** argv) {
         s.fixes_not_ok);
     std::printf("  initializations %d, re-localizations %d, lost %d times, filter re-seeded %d times\n",
                 s.initializations, s.relocalizations, s.lost_events, s.filter_reseeds);
+    std::printf("  odometry distance scale %.4f at the end (started from %s; the scans fixed %.0f m)\n",
+                s.odometry_scale, summary.odometry_scale_from.c_str(), s.odometry_scale_travel_m);
     if (s.time_to_first_fix_s)
       std::printf("  first fix %.2f s after the first scan\n", *s.time_to_first_fix_s);
     if (const std::optional<evaluation::RunScore>& score = summary.score) {

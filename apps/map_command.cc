@@ -46,8 +46,8 @@ int RunMap(int argc, char** argv) {
         "back to odometry (%d did not fit)\n",
         s.local_matches_ok, s.local_matches_rescued, s.local_matches_held, s.local_matches_fallback,
         s.suspect_scans);
-    std::printf("  odometry distance scale learnt from the scans: %.4f (over %.0f m they fixed)\n", s.odometry_scale,
-                s.odometry_scale_travel_m);
+    std::printf("  odometry distance scale learnt from the scans: %.4f (over %.0f m they fixed)\n",
+                s.odometry_scale, s.odometry_scale_travel_m);
     if (s.breaks > 0) {
       std::printf("  breaks in the recording: %d; pieces (%d whole-submap searches):\n", s.breaks,
                   s.join_searches);
@@ -78,9 +78,10 @@ int RunMap(int argc, char** argv) {
         "s\n",
         exported.width, exported.height, export_options.occupancy.resolution_m, o.occupied_cells,
         o.free_cells, o.scans_inserted, exported.octree_memory_mb, exported.seconds);
-    std::printf("  no-return rays: %ld, %ld of them stopped at an occupied cell; returns whose ray went "
-                "through a wall (stopped there): %ld of %ld\n",
-                o.no_return_rays, o.no_return_rays_stopped, o.return_rays_through_walls, o.returns);
+    std::printf(
+        "  no-return rays: %ld, %ld of them stopped at an occupied cell; returns whose ray went "
+        "through a wall (stopped there): %ld of %ld\n",
+        o.no_return_rays, o.no_return_rays_stopped, o.return_rays_through_walls, o.returns);
     std::printf("wrote:\n  %s/trajectory.tum\n  %s/map.yaml\n  %s/map.pgm\n  %s/map.bt\n  %s/map.png\n",
                 out.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str());
     if (result.pieces.size() > 1) std::printf("  %s/pieces.csv\n", out.c_str());

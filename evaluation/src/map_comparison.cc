@@ -165,7 +165,8 @@ void WriteMapComparisonImage(const std::string& path, const mapping::OccupancyGr
   }
   for (int row = 0; row < map.height(); ++row) {
     for (int col = 0; col < map.width(); ++col) {
-      if (map.IsOccupied(col, row)) fill(truth_from_map * map.CenterOf(col, row), cv::Scalar(20, 20, 20), scale / 2);
+      if (map.IsOccupied(col, row))
+        fill(truth_from_map * map.CenterOf(col, row), cv::Scalar(20, 20, 20), scale / 2);
     }
   }
   // Errors on top, larger than a cell (BGR).

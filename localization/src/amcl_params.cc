@@ -1,13 +1,18 @@
 #include "twintag/localization/amcl_params.h"
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <initializer_list>
 #include <optional>
 #include <string>
 
 #include "twintag/common/config.h"
+#include "twintag/common/errors.h"
+#include "twintag/common/files.h"
 #include "twintag/localization/motion_model.h"
 #include "twintag/localization/sensor_model.h"
+#include "twintag/mapping/map_io.h"
 
 namespace twintag::localization {
 namespace {
@@ -30,6 +35,8 @@ std::string MotionModelParams::Check() const {
   for (double a : {alpha1, alpha2, alpha3, alpha4, alpha5}) {
     if (!NonNegative(a)) return "alpha1..alpha5 must be >= 0";
   }
+  if (!(odometry_scale >= 0.9 && odometry_scale <= 1.1)) return "odometry_scale must be in [0.9, 1.1]";
+  if (!(odometry_scale_prior_m >= 0.0)) return "odometry_scale_prior_m must be >= 0";
   return "";
 }
 
@@ -190,6 +197,10 @@ void ReadTwintagKeys(const ConfigNode& ours, AmclParams* out) {
   p.recovery.lost_fit_scans = ours.GetInt("lost_fit_scans", p.recovery.lost_fit_scans);
   p.recovery.converged_var_xy = ours.GetDouble("converged_var_xy", p.recovery.converged_var_xy);
   p.recovery.converged_var_yaw = ours.GetDouble("converged_var_yaw", p.recovery.converged_var_yaw);
+  p.motion.odometry_scale = ours.GetDouble("odometry_scale", p.motion.odometry_scale);
+  p.motion.odometry_scale_given = ours.Has("odometry_scale");
+  p.motion.learn_odometry_scale = ours.GetBool("learn_odometry_scale", p.motion.learn_odometry_scale);
+  p.motion.odometry_scale_prior_m = ours.GetDouble("odometry_scale_prior_m", p.motion.odometry_scale_prior_m);
   p.refine.refine_estimate = ours.GetBool("refine_estimate", p.refine.refine_estimate);
   p.refine.refine_sigma = ours.GetDouble("refine_sigma", p.refine.refine_sigma);
   p.refine.refine_max_beams = ours.GetInt("refine_max_beams", p.refine.refine_max_beams);
@@ -221,6 +232,24 @@ AmclParams ReadAmclParams(const std::string& path) {
     throw InputError({path, params.line(), ""}, why);
   }
   return p;
+}
+
+std::string ApplyMapOdometryCalibration(const std::string& map_yaml, AmclParams* params) {
+  if (params->motion.odometry_scale_given) return "";
+  const std::string path =
+      (std::filesystem::path(map_yaml).parent_path() / mapping::kOdometryCalibrationFile).string();
+  if (!IsRegularFile(path)) return "";
+  try {
+    const mapping::OdometryCalibration c = mapping::ReadOdometryCalibration(path);
+    params->motion.odometry_scale = c.distance_scale;
+    params->motion.odometry_scale_prior_m = c.calibrated_travel_m;
+    char line[256];
+    std::snprintf(line, sizeof(line), "odometry distance scale %.4f from %s (learnt over %.0f m)",
+                  c.distance_scale, path.c_str(), c.calibrated_travel_m);
+    return line;
+  } catch (const InputError& e) {
+    return std::string("ignored (the odometry scale stays 1): ") + e.what();
+  }
 }
 
 }  // namespace twintag::localization

@@ -76,12 +76,16 @@ Localizer::Localizer(const AmclParams& params, RobotModelType robot, const mappi
       rng_(seed),
       filter_(params, robot, grid, field,
               params.sensor.laser_max_range > 0.0 ? params.sensor.laser_max_range : laser.range_max_m),
-      refiner_(field, [&] {
-        ScanRefinerOptions o;
-        o.sigma_m = params.refine.refine_sigma;
-        o.point_sigma_m = params.refine.refine_point_sigma;
-        return o;
-      }()) {}
+      refiner_(field,
+               [&] {
+                 ScanRefinerOptions o;
+                 o.sigma_m = params.refine.refine_sigma;
+                 o.point_sigma_m = params.refine.refine_point_sigma;
+                 return o;
+               }()),
+      learnt_scale_(mapping::OdometryScaleOptions()) {
+  learnt_scale_.SetPrior(params.motion.odometry_scale, params.motion.odometry_scale_prior_m);
+}
 
 Pose2 Localizer::filter_estimate() const {
   return cluster_mean_ * (odom_at_update_.inverse() * odom_at_scan_);
@@ -177,6 +181,7 @@ void Localizer::RefineEstimate() {
   motion_covariance_.setZero();
   if (!params_.refine.refine_estimate || filter_.empty()) {
     tracked_.reset();
+    tracked_restarted_ = true;
     return;
   }
   const Pose2 from_filter = filter_estimate();
@@ -195,6 +200,7 @@ void Localizer::RefineEstimate() {
       if (fit_filter > fit_tracked + params_.tags.gate_fit_margin ||
           fit_tracked < params_.tags.gate_min_fit) {
         tracked_.reset();
+        tracked_restarted_ = true;
       } else {
         ReseedFilterAt(*tracked_, tracked_covariance_);
       }
@@ -229,6 +235,7 @@ void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covarian
   low_fit_scans_ = 0;
   force_update_ = true;
   tracked_.reset();
+  tracked_restarted_ = true;
   RefreshEstimate();
   RefineEstimate();
 }
@@ -268,6 +275,7 @@ void Localizer::StartUniform() {
   low_fit_scans_ = 0;
   force_update_ = true;
   tracked_.reset();
+  tracked_restarted_ = true;
   RefreshEstimate();
 }
 
@@ -278,6 +286,7 @@ void Localizer::Reset() {
   lost_reason_ = LostReason::kNone;
   low_fit_scans_ = 0;
   tracked_.reset();
+  tracked_restarted_ = true;
   if (!started_) init_ = InitMode();
 }
 
@@ -286,9 +295,30 @@ double Localizer::FitAtLastScan(const Pose2& map_from_base) const {
   return ScanFit(*field_, last_scan_all_, map_from_base, params_.tags.gate_hit_distance);
 }
 
-ScanResult Localizer::ProcessScan(double t, const Pose2& odom_from_base, const Scan& scan) {
+Pose2 Localizer::ScaledOdometry(const Pose2& raw_odom_from_base) const {
+  if (!have_raw_odom_) return raw_odom_from_base;
+  const Pose2 raw_delta = raw_odom_at_scan_.inverse() * raw_odom_from_base;
+  const double scale = odometry_scale();
+  return scaled_odom_at_scan_ * Pose2(scale * raw_delta.x, scale * raw_delta.y, raw_delta.yaw);
+}
+
+ScanResult Localizer::ProcessScan(double t, const Pose2& raw_odom_from_base, const Scan& scan) {
   const double cpu_start = ThreadCpuSeconds();
+  const Pose2 odom_from_base = ScaledOdometry(raw_odom_from_base);
+  const Pose2 raw_delta = have_raw_odom_ ? raw_odom_at_scan_.inverse() * raw_odom_from_base : Pose2();
+  tracked_restarted_ = false;
   ScanResult result = Process(t, odom_from_base, scan);
+  // A step to learn the scale from: the estimate was carried from the last
+  // scan and this scan fixed it in every direction.
+  const bool fixed =
+      tracked_ && !tracked_restarted_ && state_ == LocalizerState::kTracking &&
+      (refine_status_ == RefineStatus::kOk || refine_status_ == RefineStatus::kNoImprovement) &&
+      previous_free_.trace() < 0.5;
+  if (params_.motion.learn_odometry_scale && have_raw_odom_)
+    learnt_scale_.AddScan(raw_delta, tracked_ ? *tracked_ : Pose2(), fixed);
+  raw_odom_at_scan_ = raw_odom_from_base;
+  scaled_odom_at_scan_ = odom_from_base;
+  have_raw_odom_ = true;
   result.cpu_ms = 1e3 * (ThreadCpuSeconds() - cpu_start);
   return result;
 }
@@ -384,9 +414,10 @@ ScanResult Localizer::Process(double t, const Pose2& odom_from_base, const Scan&
   return result;
 }
 
-TagSightingResult Localizer::ProcessTags(double t, const Pose2& odom_from_base,
+TagSightingResult Localizer::ProcessTags(double t, const Pose2& raw_odom_from_base,
                                          const std::vector<TagObservation>& tags) {
   (void)t;
+  const Pose2 odom_from_base = ScaledOdometry(raw_odom_from_base);
   TagSightingResult result;
   if (database_ == nullptr) return result;
   result.fix = BestTagFix(tags, *database_, fix_options_);

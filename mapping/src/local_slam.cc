@@ -100,7 +100,8 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& ra
       breaks_.Accept(match.score);
     }
   }
-  odometry_scale_.AddScan(raw_odom_delta, out.local_from_base, out.matched && !out.degenerate && !out.rescued);
+  odometry_scale_.AddScan(raw_odom_delta, out.local_from_base,
+                          out.matched && !out.degenerate && !out.rescued);
   local_.push_back(out.local_from_base);
   if (out.suspect) {
     const int run = breaks_.SuspectRun() + 1;

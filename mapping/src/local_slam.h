@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "odometry_scale.h"
+#include "twintag/mapping/odometry_scale.h"
 #include "recording_breaks.h"
 #include "twintag/mapping/map_builder.h"
 

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -203,6 +204,30 @@ void WriteMap(const std::string& yaml_path, const OccupancyGrid& grid) {
   // The image first, so a reader never sees a YAML whose PGM is missing.
   image.Commit();
   description.Commit();
+}
+
+void WriteOdometryCalibration(const std::string& path, const OdometryCalibration& calibration) {
+  char text[320];
+  std::snprintf(text, sizeof(text),
+                "# The odometry's distance scale the map builder learnt from the scans: multiply the\n"
+                "# odometry's translation by it (twintag localize and the node start from it).\n"
+                "format: twintag-odometry\nversion: 1\ndistance_scale: %.6f\ncalibrated_travel_m: %.1f\n",
+                calibration.distance_scale, calibration.calibrated_travel_m);
+  WriteStringAtomically(path, text);
+}
+
+OdometryCalibration ReadOdometryCalibration(const std::string& path) {
+  const ConfigNode root = ConfigNode::LoadFile(path);
+  if (root.GetString("format") != "twintag-odometry") root.Fail("format", "must be twintag-odometry");
+  if (root.GetInt("version") != 1) root.Fail("version", "must be 1");
+  OdometryCalibration c;
+  c.distance_scale = root.GetDouble("distance_scale");
+  if (!(c.distance_scale >= 0.9 && c.distance_scale <= 1.1))
+    root.Fail("distance_scale", "must be in [0.9, 1.1]");
+  c.calibrated_travel_m = root.GetDouble("calibrated_travel_m", 0.0);
+  if (!(c.calibrated_travel_m >= 0.0)) root.Fail("calibrated_travel_m", "must be >= 0");
+  root.CheckAllKeysUsed();
+  return c;
 }
 
 }  // namespace twintag::mapping

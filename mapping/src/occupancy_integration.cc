@@ -144,9 +144,9 @@ void CountRays(const std::vector<size_t>& inserted, const std::vector<TimedPose2
       // Bresenham's diagonal steps could slip between two wall cells that
       // touch at a corner: such a step stops the ray too.
       const auto clear_until_wall = [&](const Eigen::Vector2i& c) {
-        if (Solid(*counts, c, min_hits) ||
-            (c.x() != previous.x() && c.y() != previous.y() && Solid(*counts, {c.x(), previous.y()}, min_hits) &&
-             Solid(*counts, {previous.x(), c.y()}, min_hits))) {
+        if (Solid(*counts, c, min_hits) || (c.x() != previous.x() && c.y() != previous.y() &&
+                                            Solid(*counts, {c.x(), previous.y()}, min_hits) &&
+                                            Solid(*counts, {previous.x(), c.y()}, min_hits))) {
           stopped_at = c;
           return false;
         }

@@ -1,4 +1,4 @@
-#include "odometry_scale.h"
+#include "twintag/mapping/odometry_scale.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,8 @@ std::string OdometryScaleOptions::Check() const {
     return "odometry_scale.max_segment_mismatch must be in (0, 1)";
   if (!(min_travel_m >= 0.0)) return "odometry_scale.min_travel must be >= 0";
   if (!(memory_m > 0.0)) return "odometry_scale.memory must be > 0";
-  if (!(max_correction >= 0.0 && max_correction < 0.5)) return "odometry_scale.max_correction must be in [0, 0.5)";
+  if (!(max_correction >= 0.0 && max_correction < 0.5))
+    return "odometry_scale.max_correction must be in [0, 0.5)";
   return "";
 }
 
@@ -42,8 +43,15 @@ void OdometryScale::AddSegment(const Eigen::Vector2d& odom, const Eigen::Vector2
   travel_m_ += odom_m;
 }
 
+void OdometryScale::SetPrior(double scale, double travel_m) {
+  // As travel_m of segments of segment_m each, all at this scale.
+  prior_m_ = travel_m;
+  odom_dot_odom_ = travel_m * options_.segment_m;
+  matched_dot_odom_ = scale * odom_dot_odom_;
+}
+
 double OdometryScale::scale() const {
-  if (!options_.enabled || travel_m_ < options_.min_travel_m || !(odom_dot_odom_ > 0.0)) return 1.0;
+  if (!options_.enabled || travel_m_ + prior_m_ < options_.min_travel_m || !(odom_dot_odom_ > 0.0)) return 1.0;
   return std::clamp(matched_dot_odom_ / odom_dot_odom_, 1.0 - options_.max_correction,
                     1.0 + options_.max_correction);
 }

@@ -93,6 +93,15 @@ ReplayInputs LoadReplayInputs(const LocalizeOptions& options) {
                                             : localization::RobotModelType::kDifferential;
   }
   in.grid = mapping::ReadMap(options.map_yaml);
+  in.odometry_scale_from = in.params.motion.odometry_scale_given ? "the parameters" : "the default (1)";
+  if (const std::string used = localization::ApplyMapOdometryCalibration(options.map_yaml, &in.params);
+      !used.empty()) {
+    if (used.rfind("ignored", 0) == 0) {
+      in.warnings.push_back("the map folder's odometry.yaml " + used);
+    } else {
+      in.odometry_scale_from = used;
+    }
+  }
   in.field = localization::DistanceField::Build(in.grid, in.params.sensor.laser_likelihood_max_dist);
   if (!options.tagdb_path.empty()) {
     in.database = tagdb::ReadTagDatabase(options.tagdb_path);
@@ -161,6 +170,7 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options,
   summary.scoring_skipped_reason = truth.skipped_reason;
   summary.map_from_truth = truth.map_from_truth;
   summary.warnings = inputs.warnings;
+  summary.odometry_scale_from = inputs.odometry_scale_from;
   if (truth.status == evaluation::ScoringStatus::kSkipped)
     summary.warnings.push_back("scoring skipped, unreadable truth: " + truth.skipped_reason);
 

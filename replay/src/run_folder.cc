@@ -184,6 +184,9 @@ void WriteRunSummary(const std::string& path, const RunSummary& summary) {
   j["reinitializations"] = c.relocalizations;
   j["lost_events"] = c.lost_events;
   j["filter_reseeds"] = c.filter_reseeds;
+  j["odometry_scale"] = c.odometry_scale;
+  j["odometry_scale_travel_m"] = c.odometry_scale_travel_m;
+  j["odometry_scale_from"] = summary.odometry_scale_from;
   j["first_fix_t"] = Optional(c.first_fix_t);
   j["time_to_first_fix_s"] = Optional(c.time_to_first_fix_s);
   j["peak_particles"] = c.peak_particles;
@@ -266,6 +269,9 @@ RunSummary ReadRunSummary(const std::string& path) {
     c.relocalizations = j.value("reinitializations", 0);
     c.lost_events = j.value("lost_events", 0);
     c.filter_reseeds = j.value("filter_reseeds", 0);
+    c.odometry_scale = j.value("odometry_scale", 1.0);
+    c.odometry_scale_travel_m = j.value("odometry_scale_travel_m", 0.0);
+    run.odometry_scale_from = j.value("odometry_scale_from", "");
     c.first_fix_t = OptionalNumber(j, "first_fix_t");
     c.time_to_first_fix_s = OptionalNumber(j, "time_to_first_fix_s");
     c.peak_particles = j.value("peak_particles", 0.0);

@@ -48,6 +48,9 @@ LocalizerNode::LocalizerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     map_metadata_publisher_ = nh_.advertise<nav_msgs::MapMetaData>("map_metadata", 1, /*latch=*/true);
     const auto load_start = std::chrono::steady_clock::now();
     mapping::OccupancyGrid grid = mapping::ReadMap(config_.map_yaml);
+    if (const std::string used = localization::ApplyMapOdometryCalibration(config_.map_yaml, &config_.amcl);
+        !used.empty())
+      ROS_INFO("%s", used.c_str());
     map_load_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
     InstallMap(std::move(grid), config_.initial_pose);
     static_map_service_ = nh_.advertiseService("static_map", &LocalizerNode::OnStaticMap, this);

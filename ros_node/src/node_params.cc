@@ -136,6 +136,9 @@ AmclKeys() {
     d("refine_constrained_sigma", &AmclParams::refine, &RefineParams::refine_constrained_sigma);
     d("degraded_sigma", &AmclParams::refine, &RefineParams::degraded_sigma);
     b("lidar_relocalization", &AmclParams::recovery, &RecoveryParams::lidar_relocalization);
+    d("odometry_scale", &AmclParams::motion, &MotionModelParams::odometry_scale);
+    b("learn_odometry_scale", &AmclParams::motion, &MotionModelParams::learn_odometry_scale);
+    d("odometry_scale_prior_m", &AmclParams::motion, &MotionModelParams::odometry_scale_prior_m);
     return m;
   }();
   return *keys;
@@ -230,6 +233,7 @@ NodeConfig ReadNodeConfig(const ros::NodeHandle& private_nh) {
   for (const auto& [name, set] : AmclKeys()) {
     if (r.Has(name)) set(r, name, &c.amcl);
   }
+  if (r.Has("odometry_scale")) c.amcl.motion.odometry_scale_given = true;
   if (r.Has("laser_model_type")) {
     const std::string model = r.String("laser_model_type", "");
     if (model == "likelihood_field") {

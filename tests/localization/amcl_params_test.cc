@@ -109,5 +109,31 @@ TEST(AmclParams, RejectsBadFiles) {
   ExpectError("sigma_hit: .nan\n", "sigma_hit", 0);
 }
 
+// The map folder's odometry.yaml gives the starting odometry scale unless
+// the parameters do; a file that does not read is reported and left out.
+TEST(AmclParams, MapFolderOdometryScaleUnlessTheParametersGiveOne) {
+  TempDir dir;
+  const std::string map_yaml = dir / "map.yaml";
+  AmclParams none;
+  EXPECT_EQ(ApplyMapOdometryCalibration(map_yaml, &none), "");
+  EXPECT_EQ(none.motion.odometry_scale, 1.0);
+  WriteText(dir / "odometry.yaml",
+            "format: twintag-odometry\nversion: 1\ndistance_scale: 0.99\ncalibrated_travel_m: 63\n");
+  AmclParams from_map;
+  EXPECT_NE(ApplyMapOdometryCalibration(map_yaml, &from_map).find("0.9900"), std::string::npos);
+  EXPECT_EQ(from_map.motion.odometry_scale, 0.99);
+  EXPECT_EQ(from_map.motion.odometry_scale_prior_m, 63.0);
+  WriteText(dir / "amcl.yaml", "twintag: {odometry_scale: 1.02}\n");
+  AmclParams given = ReadAmclParams(dir / "amcl.yaml");
+  EXPECT_EQ(ApplyMapOdometryCalibration(map_yaml, &given), "");
+  EXPECT_EQ(given.motion.odometry_scale, 1.02);
+  WriteText(dir / "odometry.yaml", "format: twintag-odometry\nversion: 1\ndistance_scale: 7\n");
+  AmclParams bad;
+  EXPECT_EQ(ApplyMapOdometryCalibration(map_yaml, &bad).rfind("ignored", 0), 0u);
+  EXPECT_EQ(bad.motion.odometry_scale, 1.0);
+  WriteText(dir / "amcl.yaml", "twintag: {odometry_scale: 1.5}\n");
+  EXPECT_THROW(ReadAmclParams(dir / "amcl.yaml"), InputError);
+}
+
 }  // namespace
 }  // namespace twintag::localization

@@ -83,6 +83,32 @@ TEST(MapIo, YamlErrorsNameTheKey) {
   expect_field("image: missing.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n", "image");
 }
 
+// The map folder's odometry.yaml: written and read back; bad files name
+// the key.
+TEST(MapIo, OdometryCalibrationRoundTripAndErrors) {
+  TempDir dir;
+  const std::string path = dir / "odometry.yaml";
+  WriteOdometryCalibration(path, {0.9927, 11.3});
+  const OdometryCalibration c = ReadOdometryCalibration(path);
+  EXPECT_NEAR(c.distance_scale, 0.9927, 1e-9);
+  EXPECT_NEAR(c.calibrated_travel_m, 11.3, 1e-9);
+  auto expect_field = [&](const std::string& yaml, const std::string& field) {
+    WriteText(path, yaml);
+    try {
+      ReadOdometryCalibration(path);
+      ADD_FAILURE() << field;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.location().field, field) << e.what();
+      EXPECT_EQ(e.location().file, path) << e.what();
+    }
+  };
+  const std::string head = "format: twintag-odometry\nversion: 1\n";
+  expect_field(head + "distance_scale: 1.5\n", "distance_scale");
+  expect_field(head + "distance_scale: 1.0\ncalibrated_travel_m: -1\n", "calibrated_travel_m");
+  expect_field(head + "distance_scale: 1.0\nwheel_base: 0.5\n", "wheel_base");
+  expect_field("format: other\nversion: 1\ndistance_scale: 1.0\n", "format");
+}
+
 TEST(MapIo, ReadsTheRealRosMaps) {
   const std::string shared = SharedDataDir();
   if (shared.empty()) GTEST_SKIP() << "../shared/data is absent; real-map check skipped";

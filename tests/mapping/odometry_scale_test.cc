@@ -1,6 +1,6 @@
 // The odometry's distance scale learnt from scans that fixed their motion.
 
-#include "odometry_scale.h"
+#include "twintag/mapping/odometry_scale.h"
 
 #include <gtest/gtest.h>
 
@@ -34,7 +34,8 @@ TEST(OdometryScale, LearnsAWheelRadiusOnePercentOffDespiteNoisySteps) {
   Pose2 pose;
   // Per step the noise is a tenth of the step: a per-step ratio would come
   // out about 1% low.
-  Drive(&scale, 2000, 0.01, 0.005, &rng, [](int) { return true; }, &pose);
+  Drive(
+      &scale, 2000, 0.01, 0.005, &rng, [](int) { return true; }, &pose);
   EXPECT_NEAR(scale.scale(), 1.0 / 1.01, kScaleTolerance);
   EXPECT_GT(scale.calibrated_travel_m(), 90.0);
 }
@@ -44,13 +45,16 @@ TEST(OdometryScale, OneUntilEnoughTravelAndWhenDisabled) {
   OdometryScale scale(options);
   std::mt19937_64 rng(1);
   Pose2 pose;
-  Drive(&scale, 60, 0.05, 0.0, &rng, [](int) { return true; }, &pose);  // 3 m.
+  Drive(
+      &scale, 60, 0.05, 0.0, &rng, [](int) { return true; }, &pose);  // 3 m.
   EXPECT_EQ(scale.scale(), 1.0);
-  Drive(&scale, 60, 0.05, 0.0, &rng, [](int) { return true; }, &pose);
+  Drive(
+      &scale, 60, 0.05, 0.0, &rng, [](int) { return true; }, &pose);
   EXPECT_NEAR(scale.scale(), 1.0 / 1.05, kScaleTolerance);
   options.enabled = false;
   OdometryScale off(options);
-  Drive(&off, 200, 0.05, 0.0, &rng, [](int) { return true; }, &pose);
+  Drive(
+      &off, 200, 0.05, 0.0, &rng, [](int) { return true; }, &pose);
   EXPECT_EQ(off.scale(), 1.0);
   EXPECT_EQ(off.Correct(Pose2(1.0, 0.5, 0.1)).x, 1.0);
 }
@@ -63,7 +67,8 @@ TEST(OdometryScale, ScansThatDidNotFixTheirMotionAreLeftOut) {
   std::mt19937_64 rng(3);
   Pose2 pose;
   for (int lap = 0; lap < 10; ++lap) {
-    Drive(&scale, 40, 0.02, 0.0, &rng, [](int) { return true; }, &pose);
+    Drive(
+        &scale, 40, 0.02, 0.0, &rng, [](int) { return true; }, &pose);
     // Held: the matched pose is the prediction, as long as the odometry says.
     for (int i = 0; i < 40; ++i) {
       const Pose2 odom(1.05 * kStepM, 0.0, 0.0);
@@ -96,7 +101,8 @@ TEST(OdometryScale, ACorrectionIsClampedAndOptionsChecked) {
   OdometryScale scale(options);
   std::mt19937_64 rng(5);
   Pose2 pose;
-  Drive(&scale, 400, 0.10, 0.0, &rng, [](int) { return true; }, &pose);
+  Drive(
+      &scale, 400, 0.10, 0.0, &rng, [](int) { return true; }, &pose);
   EXPECT_NEAR(scale.scale(), 0.98, 1e-12);
   EXPECT_NEAR(scale.Correct(Pose2(1.0, -0.5, 0.3)).y, -0.49, 1e-12);
   EXPECT_EQ(scale.Correct(Pose2(1.0, -0.5, 0.3)).yaw, 0.3);

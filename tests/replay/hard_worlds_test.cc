@@ -24,7 +24,7 @@ namespace {
 using twintag::testing::TempDir;
 
 LocalizeSummary SimulateAndLocalize(const TempDir& dir, const std::string& world, int seed,
-                                    const Pose2& start) {
+                                    const Pose2& start, const std::string& params_yaml = "") {
   sim::SimulateOptions sim_options;
   sim_options.world_file = twintag::testing::SourceDir() + "/data/worlds/" + world + ".yaml";
   sim_options.variant = "fast";
@@ -40,6 +40,10 @@ LocalizeSummary SimulateAndLocalize(const TempDir& dir, const std::string& world
   o.progress = false;
   o.init.kind = localization::InitMode::Kind::kPose;
   o.init.pose = start;
+  if (!params_yaml.empty()) {
+    o.params_path = dir / "amcl.yaml";
+    twintag::testing::WriteText(o.params_path, params_yaml);
+  }
   const LocalizeSummary s = RunLocalization(o);
   if (s.score && s.score->max_error_not_degraded_m && s.score->position_nees_major) {
     std::printf(
@@ -53,10 +57,11 @@ LocalizeSummary SimulateAndLocalize(const TempDir& dir, const std::string& world
 }
 
 // Corridor, measured over seeds 1-3 (printed): worst error while not degraded
-// 23-48 mm (the target is 5 cm), degraded 37.5-38.3 s of 67.7 s, ATE
-// 42-94 mm (the odometry's own drift over the 35 m the scans cannot see: seed
-// 2's over-reports by 2.7%), position NEES 0.30-0.38 along the corridor (the
-// nav2 alphas' spread) and 0.20-0.22 across it. The NEES bounds say the
+// 15-18 mm (the target is 5 cm), degraded 39.0 s of 67.7 s, ATE
+// 49-100 mm (the odometry's own drift over the 35 m the scans cannot see: seed
+// 2's over-reports by 2.7%; the scale learnt on the way comes too late on a
+// one-way drive), position NEES 0.28-0.32 along the corridor (the nav2
+// alphas' spread) and 0.19-0.20 across it. The NEES bounds say the
 // covariance is neither overconfident nor uselessly wide.
 constexpr double kCorridorNotDegradedMaxErrorM = 0.05;
 constexpr double kCorridorMinDegradedS = 30.0;
@@ -81,6 +86,30 @@ TEST_P(Corridor, SaysDegradedAlongTheCorridorAndIsRightElsewhere) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, Corridor, ::testing::Values(1, 2, 3));
+
+// The same corridor with the odometry's distance scale known (the simulator's
+// odometry reports 1% too far; a commissioning drive's map learns it: the
+// rack hall's 0.9896, the factory's 0.9947): the estimate carried through the
+// 35 m the scans cannot see is no longer 1% long. Measured over seeds 1-3
+// (printed): above 0.2 m 0 s in all, ATE 30-34 mm (without the scale, as
+// above: 5.0 s and 2.2 s above 0.2 m on seeds 2 and 3, ATE 49-100 mm).
+constexpr double kKnownScaleMaxAteM = 0.05;
+
+class CorridorKnownScale : public ::testing::TestWithParam<int> {};
+
+TEST_P(CorridorKnownScale, CarriesTheEstimateAtTheOdometrysTrueLength) {
+  TempDir dir;
+  const LocalizeSummary s = SimulateAndLocalize(dir, "corridor", GetParam(), Pose2(3.0, 1.2, kPi),
+                                                "twintag: {odometry_scale: 0.9901}\n");
+  ASSERT_TRUE(s.score && s.score->ate_rmse_m);
+  EXPECT_EQ(s.score->tracking_error_above_0_2m_s, 0.0);
+  EXPECT_LT(*s.score->ate_rmse_m, kKnownScaleMaxAteM);
+  EXPECT_LT(*s.score->max_error_not_degraded_m, kCorridorNotDegradedMaxErrorM);
+  EXPECT_EQ(s.counts.lost_events, 0);
+  EXPECT_NEAR(s.counts.odometry_scale, 0.9901, 0.01);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, CorridorKnownScale, ::testing::Values(1, 2, 3));
 
 // Rack hall, measured over seeds 1-3: ATE 3 mm, worst error 9-10 mm, never
 // degraded, never lost (the binary before the degeneracy-aware estimate: ATE

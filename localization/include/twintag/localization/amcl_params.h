@@ -25,6 +25,15 @@ struct MotionModelParams {
   double alpha5 = 0.2;  // Strafe noise (omni only).
   RobotModelType robot_model_type = RobotModelType::kDifferential;
   bool robot_model_type_given = false;  // Else the dataset's drive decides.
+  // twintag's: the odometry's distance scale (e.g. the one `twintag map`
+  // learnt on the commissioning drive), and whether to go on learning it from
+  // the scans that fix the robot's motion (mapping::OdometryScale): in a
+  // corridor the estimate is carried by the odometry, as far off as its scale.
+  double odometry_scale = 1.0;
+  bool odometry_scale_given = false;  // Else the map folder's odometry.yaml, if any.
+  bool learn_odometry_scale = true;
+  // What odometry_scale is worth against the segments learnt (metres of them).
+  double odometry_scale_prior_m = 20.0;
 
   MotionNoise Noise() const;
   std::string Check() const;
@@ -143,5 +152,12 @@ struct AmclParams {
 // map of the same keys. ROS plumbing keys (frames, topics, tf) are accepted
 // and ignored; any other unknown key is an InputError with its line.
 AmclParams ReadAmclParams(const std::string& path);
+
+// Unless the parameters give odometry_scale: the scale of the map folder's
+// odometry.yaml beside `map_yaml` (the commissioning drive's), worth the
+// travel it was learnt over. Returns a line for the user saying what was
+// used, empty when there is no such file; a file that does not read is
+// reported in the line and left out (the run goes on at the default scale).
+std::string ApplyMapOdometryCalibration(const std::string& map_yaml, AmclParams* params);
 
 }  // namespace twintag::localization

@@ -18,6 +18,7 @@
 #include "twintag/localization/particle_filter.h"
 #include "twintag/localization/scan_refiner.h"
 #include "twintag/localization/tag_fix.h"
+#include "twintag/mapping/odometry_scale.h"
 #include "twintag/tagdb/tag_database.h"
 
 namespace twintag::localization {
@@ -153,6 +154,12 @@ class Localizer {
   // How often the filter's best cluster jumped to a place that fit the scan
   // no better than the carried estimate, and was re-seeded there.
   int filter_reseeds() const { return reseeds_; }
+  // The odometry's distance scale in use: odometry_scale, moved by what the
+  // scans taught since (learn_odometry_scale), and the travel they taught it over.
+  double odometry_scale() const {
+    return params_.motion.learn_odometry_scale ? learnt_scale_.scale() : params_.motion.odometry_scale;
+  }
+  double odometry_scale_travel_m() const { return learnt_scale_.calibrated_travel_m(); }
   // The whole set (the paper's spread, with injected particles) and the
   // best cluster's share of the weight; lost detection reads the cluster.
   const ParticleSpread& spread() const { return spread_; }
@@ -162,6 +169,8 @@ class Localizer {
 
  private:
   ScanResult Process(double t, const Pose2& odom_from_base, const Scan& scan);
+  // The raw odometry at a time at or after the last scan, scaled since it.
+  Pose2 ScaledOdometry(const Pose2& raw_odom_from_base) const;
   void StartFromPose(const Pose2& map_from_base_at_update, const Eigen::Matrix3d& covariance, int count,
                      InitSource source);
   void StartUniform();
@@ -209,6 +218,12 @@ class Localizer {
   Eigen::Matrix3d previous_free_ = Eigen::Matrix3d::Identity();
   int reseeds_ = 0;  // The last scan fit another place along a re-acquired direction as well.
   RefineStatus refine_status_ = RefineStatus::kTooFewPoints;
+  // Everything above runs on the scaled odometry: the raw and the scaled
+  // odometry at the last scan, and the residual scale the scans teach.
+  mapping::OdometryScale learnt_scale_;
+  bool have_raw_odom_ = false;
+  Pose2 raw_odom_at_scan_, scaled_odom_at_scan_;
+  bool tracked_restarted_ = false;  // Since the last scan: no segment spans it.
 };
 
 }  // namespace twintag::localization

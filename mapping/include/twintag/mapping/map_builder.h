@@ -14,6 +14,7 @@
 #include "twintag/common/dataset.h"
 #include "twintag/common/trajectory.h"
 #include "twintag/mapping/fast_correlative_matcher.h"
+#include "twintag/mapping/odometry_scale.h"
 #include "twintag/mapping/pose_graph.h"
 #include "twintag/mapping/probability_grid.h"
 #include "twintag/mapping/scan_matching.h"
@@ -42,24 +43,6 @@ struct RecordingBreakOptions {
   double confirm_travel_m = 1.0;
   double confirm_turn_rad = 1.0;
   double confirm_seconds = 10.0;
-
-  std::string Check() const;
-};
-
-// The wheel odometry's distance scale, learnt from the scans that fixed
-// their own motion and used for the prediction of every scan: a wheel radius
-// 1% off (the simulator's default, and common on real robots) stretches
-// whatever the laser cannot see, the length of a featureless corridor, by as
-// much. The estimate is sum(matched . odometry) / sum(odometry . odometry)
-// over segments of travel through scans that all fixed their motion, each
-// weighted down by the travel since it.
-struct OdometryScaleOptions {
-  bool enabled = true;
-  double segment_m = 1.0;             // Odometry travel per segment.
-  double max_segment_mismatch = 0.2;  // A segment scans and odometry disagree on by more is left out.
-  double min_travel_m = 5.0;       // Calibrated travel before the estimate is used.
-  double memory_m = 300.0;         // Segments fade over this much travel after them (a wheel wears slowly).
-  double max_correction = 0.1;     // The scale stays within 1 +- this.
 
   std::string Check() const;
 };

@@ -1,6 +1,7 @@
 #pragma once
 // ROS map_server / nav2 map files: a YAML description plus a PGM image.
 
+#include <optional>
 #include <string>
 
 #include "twintag/mapping/occupancy_grid.h"
@@ -26,5 +27,17 @@ OccupancyGrid ReadMap(const std::string& yaml_path, MapMetadata* metadata = null
 // Writes `<stem>.yaml` and `<stem>.pgm` side by side, trinary (0 occupied,
 // 254 free, 205 unknown), atomically. `yaml_path` must end in ".yaml".
 void WriteMap(const std::string& yaml_path, const OccupancyGrid& grid);
+
+// The map folder's odometry.yaml: the odometry's distance scale the map
+// builder learnt on the recording (OdometryScale), for the localizer to start
+// from on the same robot.
+struct OdometryCalibration {
+  double distance_scale = 1.0;
+  double calibrated_travel_m = 0.0;  // The travel the scans taught it over.
+};
+inline constexpr const char* kOdometryCalibrationFile = "odometry.yaml";
+void WriteOdometryCalibration(const std::string& path, const OdometryCalibration& calibration);
+// Throws InputError naming the file and key.
+OdometryCalibration ReadOdometryCalibration(const std::string& path);
 
 }  // namespace twintag::mapping

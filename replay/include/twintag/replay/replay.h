@@ -37,6 +37,7 @@ struct ReplayInputs {
   bool tags_available = false;        // A database and a camera.
   std::vector<ImageTags> image_tags;  // Per dataset image; empty without tags.
   std::vector<std::string> warnings;
+  std::string odometry_scale_from = "parameters";  // Or the map folder's odometry.yaml.
 };
 
 struct ScanStep {

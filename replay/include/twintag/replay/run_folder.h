@@ -78,6 +78,10 @@ struct RunCounts {
   // The filter's best cluster jumped to a look-alike place and was re-seeded
   // at the estimate (Localizer::filter_reseeds).
   int filter_reseeds = 0;
+  // The odometry's distance scale at the end (Localizer::odometry_scale) and
+  // the travel the scans taught it over.
+  double odometry_scale = 1.0;
+  double odometry_scale_travel_m = 0.0;
   std::optional<double> first_fix_t;          // When tracking first started.
   std::optional<double> time_to_first_fix_s;  // From the first scan.
   double peak_particles = 0.0;
@@ -98,6 +102,7 @@ struct RunSummary {
   std::optional<evaluation::RunScore> score;  // With readable ground truth.
   std::optional<Pose2> map_from_truth;        // Truth aligned to a SLAM map (--align-truth).
   std::vector<std::string> warnings;
+  std::string odometry_scale_from;  // Where the starting odometry scale came from.
 };
 
 struct SnapshotFile {

@@ -52,7 +52,8 @@ MatchResult LocalSlam::MatchAgainst(const ProbabilityGrid& grid, const FilteredS
 }
 
 LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& raw_odom_delta) {
-  const Pose2 odom_delta = odometry_scale_.Correct(raw_odom_delta);
+  const Pose2 odom_delta =
+      options_.apply_odometry_scale ? odometry_scale_.Correct(raw_odom_delta) : raw_odom_delta;
   const Pose2 predicted = node == 0 ? Pose2() : local_[node - 1] * odom_delta;
   // In a fast turn the odometry's rotation lags the laser's by more than the
   // small window (MIT CSAIL: 0.38 rad between two scans): search wider and

@@ -131,6 +131,7 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadDouble(n, "min_travel", &o.odometry_scale.min_travel_m);
     ReadDouble(n, "memory", &o.odometry_scale.memory_m);
     ReadDouble(n, "max_correction", &o.odometry_scale.max_correction);
+    o.apply_odometry_scale = n.GetBool("apply", o.apply_odometry_scale);
   });
   root.CheckAllKeysUsed();
   if (const std::string why = o.Check(); !why.empty()) throw InputError({path, 0, ""}, why);

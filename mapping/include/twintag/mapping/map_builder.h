@@ -77,6 +77,10 @@ struct MapBuilderOptions {
   RecordingBreakOptions breaks;
   PieceJoinOptions join;
   OdometryScaleOptions odometry_scale;
+  // Scale each prediction by it as well. Off: on the Freiburg logs the maps
+  // then drift within the usual spread but ACES's is one the localizer gets
+  // lost on once (docs/mapping.md); the scale is learnt and written anyway.
+  bool apply_odometry_scale = false;
 
   int scans_per_submap = 60;            // Insertions before a submap is finished.
   double insert_min_distance_m = 0.05;  // Motion filter for submap insertion.

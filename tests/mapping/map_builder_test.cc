@@ -136,7 +136,7 @@ TEST(MapBuilder, MapsASimulatedFactoryRun) {
   EXPECT_LT(worst_absolute, kMaxAbsoluteErrorM);
   EXPECT_LT(worst_relative, kMaxRelativeErrorM);
   // The simulator's odometry reports 1% too far (scale_bias 0.01): learnt
-  // from the scans as 0.9924 (truth 0.9901).
+  // from the scans as 0.9927 (truth 0.9901).
   std::printf("odometry scale %.4f over %.0f m\n", result.summary.odometry_scale,
               result.summary.odometry_scale_travel_m);
   EXPECT_NEAR(result.summary.odometry_scale, 1.0 / 1.01, kOdometryScaleTolerance);

@@ -89,7 +89,7 @@ INSTANTIATE_TEST_SUITE_P(Seeds, Corridor, ::testing::Values(1, 2, 3));
 
 // The same corridor with the odometry's distance scale known (the simulator's
 // odometry reports 1% too far; a commissioning drive's map learns it: the
-// rack hall's 0.9896, the factory's 0.9947): the estimate carried through the
+// rack hall's 0.9896, the factory's 0.9946): the estimate carried through the
 // 35 m the scans cannot see is no longer 1% long. Measured over seeds 1-3
 // (printed): above 0.2 m 0 s in all, ATE 30-34 mm (without the scale, as
 // above: 5.0 s and 2.2 s above 0.2 m on seeds 2 and 3, ATE 49-100 mm).

@@ -10,9 +10,9 @@
 #include <memory>
 #include <vector>
 
-#include "twintag/mapping/odometry_scale.h"
 #include "recording_breaks.h"
 #include "twintag/mapping/map_builder.h"
+#include "twintag/mapping/odometry_scale.h"
 
 namespace twintag::mapping {
 

@@ -14,9 +14,9 @@
 namespace twintag::mapping {
 
 std::string MapBuilderOptions::Check() const {
-  for (const std::string& why : {filter.Check(), grid.Check(), local_search.Check(), refine.Check(),
-                                 loop_search.Check(), pose_graph.Check(), breaks.Check(), join.Check(),
-                                 odometry_scale.Check()}) {
+  for (const std::string& why :
+       {filter.Check(), grid.Check(), local_search.Check(), refine.Check(), loop_search.Check(),
+        pose_graph.Check(), breaks.Check(), join.Check(), odometry_scale.Check()}) {
     if (!why.empty()) return why;
   }
   if (scans_per_submap < 2) return "scans_per_submap must be >= 2";

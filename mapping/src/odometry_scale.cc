@@ -51,7 +51,8 @@ void OdometryScale::SetPrior(double scale, double travel_m) {
 }
 
 double OdometryScale::scale() const {
-  if (!options_.enabled || travel_m_ + prior_m_ < options_.min_travel_m || !(odom_dot_odom_ > 0.0)) return 1.0;
+  if (!options_.enabled || travel_m_ + prior_m_ < options_.min_travel_m || !(odom_dot_odom_ > 0.0))
+    return 1.0;
   return std::clamp(matched_dot_odom_ / odom_dot_odom_, 1.0 - options_.max_correction,
                     1.0 + options_.max_correction);
 }

@@ -5,10 +5,9 @@
 // where no robot can be (inside an obstacle, beyond the outer walls), at a
 // distance tolerance, after moving the map into the reference frame.
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "twintag/common/dataset.h"
 #include "twintag/common/trajectory.h"

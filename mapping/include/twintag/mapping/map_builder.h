@@ -147,12 +147,12 @@ struct MapBuildSummary {
   int local_matches_rescued = 0;   // Of those, found only by the wide search.
   int local_matches_held = 0;      // Of those, held at the prediction along a direction the scan did not fix.
   int local_matches_fallback = 0;  // Degenerate or failed: odometry used.
-  double odometry_scale = 1.0;          // Learnt at the end (OdometryScaleOptions)...
+  double odometry_scale = 1.0;     // Learnt at the end (OdometryScaleOptions)...
   double odometry_scale_travel_m = 0.0;  // ...over this much travel the scans fixed.
-  int suspect_scans = 0;           // Of those, scans that did not fit the submaps (not inserted).
-  int breaks = 0;                  // Breaks in the recording: pieces - 1.
-  int join_searches = 0;           // Whole-submap searches for pieces not yet joined.
-  int pieces_apart = 0;            // Pieces left out of the map.
+  int suspect_scans = 0;                 // Of those, scans that did not fit the submaps (not inserted).
+  int breaks = 0;                        // Breaks in the recording: pieces - 1.
+  int join_searches = 0;                 // Whole-submap searches for pieces not yet joined.
+  int pieces_apart = 0;                  // Pieces left out of the map.
   int loop_searches = 0;
   int loops_found = 0;
   int loops_rejected = 0;

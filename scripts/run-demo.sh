@@ -31,7 +31,7 @@ figure() { grep -o "\"$1\": [^,}]*" "$out/run/summary.json" | head -1 | sed 's/.
 echo
 echo "demo outputs in $out:"
 echo "  dataset/      the simulated recording and its truth"
-echo "  map/          map.yaml + map.pgm (nav2), map.bt (OctoMap), trajectory.tum, map.png"
+echo "  map/          map.yaml + map.pgm (nav2), map.bt (OctoMap), trajectory.tum, map.png, odometry.yaml"
 echo "  map_errors.png the map against the true map (map_eval.txt: precision, recall, free cells where no robot can be)"
 echo "  tagdb.yaml    the surveyed tag database"
 echo "  validate.json the QA checks of map and tag database (validate.txt: the table)"

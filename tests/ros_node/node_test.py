@@ -454,6 +454,7 @@ class NodeOnASimulatedBag(unittest.TestCase):
 SHARED = os.environ.get("TWINTAG_SHARED_DATA", os.path.join(SOURCE, "..", "shared", "data"))
 ACES_BAG = os.path.join(SHARED, "freiburg", "bags", "aces.orig.bag")
 ACES_RELATIONS = os.path.join(SHARED, "freiburg", "aces.relations")
+ACES_CARMEN = os.path.join(SHARED, "freiburg", "aces.clf.gz")
 ACES_RATE = 20           # rosbag play -r: the 1366 s log in about 70 s.
 ACES_VS_OFFLINE = 1.10   # The bound: within 10% of the offline relations error.
 
@@ -476,8 +477,14 @@ class NodeOnTheRealAcesBag(unittest.TestCase):
         work = tempfile.mkdtemp(prefix="twintag-aces-node-")
         try:
             dataset, map_dir = os.path.join(work, "aces"), os.path.join(work, "map")
+            carmen = os.path.join(work, "aces-carmen")
+            # The map from the same recording's CARMEN log: mapped from the bag's import, ACES has a
+            # false break at its 3 s gap in the scans (t = 610 s; the odometry interpolated across
+            # it), the map is the second piece and a start at the first scan's pose is lost from the
+            # start, so node and offline would be two lost runs compared.
             for argv in ([TWINTAG, "import", "rosbag", ACES_BAG, "--out", dataset, "--quiet"],
-                         [TWINTAG, "map", dataset, "--out", map_dir, "--quiet"],
+                         [TWINTAG, "import", "carmen", ACES_CARMEN, "--out", carmen],
+                         [TWINTAG, "map", carmen, "--out", map_dir, "--quiet"],
                          [TWINTAG, "localize", dataset, "--map", os.path.join(map_dir, "map.yaml"), "--init",
                           "pose:0,0,0", "--out", os.path.join(work, "offline"), "--quiet"]):
                 subprocess.run(argv, check=True, timeout=900, stdout=subprocess.DEVNULL)

@@ -297,9 +297,8 @@ double Localizer::FitAtLastScan(const Pose2& map_from_base) const {
 
 Pose2 Localizer::ScaledOdometry(const Pose2& raw_odom_from_base) const {
   if (!have_raw_odom_) return raw_odom_from_base;
-  const Pose2 raw_delta = raw_odom_at_scan_.inverse() * raw_odom_from_base;
-  const double scale = odometry_scale();
-  return scaled_odom_at_scan_ * Pose2(scale * raw_delta.x, scale * raw_delta.y, raw_delta.yaw);
+  return scaled_odom_at_scan_ *
+         mapping::ScaleTranslation(raw_odom_at_scan_.inverse() * raw_odom_from_base, odometry_scale());
 }
 
 ScanResult Localizer::ProcessScan(double t, const Pose2& raw_odom_from_base, const Scan& scan) {

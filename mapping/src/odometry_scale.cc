@@ -57,9 +57,6 @@ double OdometryScale::scale() const {
                     1.0 + options_.max_correction);
 }
 
-Pose2 OdometryScale::Correct(const Pose2& odom_delta) const {
-  const double s = scale();
-  return Pose2(s * odom_delta.x, s * odom_delta.y, odom_delta.yaw);
-}
+Pose2 OdometryScale::Correct(const Pose2& odom_delta) const { return ScaleTranslation(odom_delta, scale()); }
 
 }  // namespace twintag::mapping

@@ -29,6 +29,12 @@ struct OdometryScaleOptions {
   std::string Check() const;
 };
 
+// An odometry increment with its translation scaled (the rotation is the
+// gyro's or the wheels' difference, not a distance).
+inline Pose2 ScaleTranslation(const Pose2& odom_delta, double scale) {
+  return Pose2(scale * odom_delta.x, scale * odom_delta.y, odom_delta.yaw);
+}
+
 class OdometryScale {
  public:
   explicit OdometryScale(const OdometryScaleOptions& options) : options_(options) {}

@@ -48,6 +48,12 @@ int RunMap(int argc, char** argv) {
         s.suspect_scans);
     std::printf("  odometry distance scale learnt from the scans: %.4f (over %.0f m they fixed)\n",
                 s.odometry_scale, s.odometry_scale_travel_m);
+    if (!s.gap_restarts_t.empty()) {
+      std::printf(
+          "  gaps in the recording the odometry crossed, misfits after them, new submaps there (no break):");
+      for (double t : s.gap_restarts_t) std::printf(" t %.2f s", t);
+      std::printf("\n");
+    }
     if (s.breaks > 0) {
       std::printf("  breaks in the recording: %d; pieces (%d whole-submap searches):\n", s.breaks,
                   s.join_searches);

@@ -55,6 +55,7 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& ra
   const Pose2 odom_delta =
       options_.apply_odometry_scale ? odometry_scale_.Correct(raw_odom_delta) : raw_odom_delta;
   const Pose2 predicted = node == 0 ? Pose2() : local_[node - 1] * odom_delta;
+  breaks_.SeeScan(scan.t);
   // In a fast turn the odometry's rotation lags the laser's by more than the
   // small window (MIT CSAIL: 0.38 rad between two scans): search wider and
   // let the scan, not the prior, set the angle.
@@ -108,8 +109,13 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& ra
     const int run = breaks_.SuspectRun() + 1;
     if (!breaks_.AddSuspect(scan.t, odom_delta))
       return out;  // Kept out of the submaps: it fits nowhere near.
-    out.break_first_node = node - run + 1;
-    StartPiece();
+    if (breaks_.RunFollowsCrossedGap()) {
+      out.gap_restart = true;  // The run and the scans after it: by the odometry across the gap.
+      FinishActiveSubmaps();
+    } else {
+      out.break_first_node = node - run + 1;
+      StartPiece();
+    }
   }
   const Pose2 since = last_inserted_.inverse() * out.local_from_base;
   if (!inserted_any_ || std::hypot(since.x, since.y) >= options_.insert_min_distance_m ||
@@ -119,7 +125,7 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& ra
   return out;
 }
 
-void LocalSlam::StartPiece() {
+void LocalSlam::FinishActiveSubmaps() {
   rescue_matcher_.reset();
   odometry_scale_.Break();
   anchor_node_ = -1;
@@ -127,6 +133,10 @@ void LocalSlam::StartPiece() {
   active_.clear();
   inserted_any_ = false;
   breaks_.Reset();
+}
+
+void LocalSlam::StartPiece() {
+  FinishActiveSubmaps();
   ++piece_;
 }
 

@@ -4,7 +4,7 @@
 // active submaps; inserted into both when the robot has moved. It also
 // watches for breaks in the recording (recording_breaks.h): a scan that does
 // not fit is not inserted, and a run of them starts a new piece of trajectory
-// with submaps of its own.
+// with submaps of its own (after a gap the odometry crossed, only new submaps).
 
 #include <deque>
 #include <memory>
@@ -34,6 +34,7 @@ struct LocalNode {
   bool degenerate = false;    // Matched, but a direction (a corridor's axis) held at the prediction.
   double score = 0.0;         // The accepted match's mean probability (0 when unmatched).
   int break_first_node = -1;  // >= 0: a break confirmed at this scan; the new piece starts there.
+  bool gap_restart = false;   // A run of misfits after a gap the odometry crossed: new submaps, same piece.
 };
 
 class LocalSlam {
@@ -57,6 +58,9 @@ class LocalSlam {
   // The wide search by branch and bound: its stack is built once a run of
   // suspect scans (nothing is inserted meanwhile).
   MatchResult Rescue(const ProbabilityGrid& grid, const FilteredScan& scan, const Pose2& predicted);
+  // Fresh submaps from the next insertion on (a gap the odometry crossed);
+  // StartPiece also starts a new piece of trajectory (a break).
+  void FinishActiveSubmaps();
   void StartPiece();
   void Insert(int node, const FilteredScan& scan);
 

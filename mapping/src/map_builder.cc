@@ -180,6 +180,7 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
       backend.AddSequentialEdge(i, local.local_from_base(i - 1), node.local_from_base, node.matched,
                                 node.matched && !node.degenerate);
     }
+    if (node.gap_restart) summary.gap_restarts_t.push_back(scan.t);
     if (node.break_first_node >= 0) {
       outcomes.back().why_apart = join_search.WhyApart();
       backend.StartPiece(node.break_first_node);

@@ -110,6 +110,9 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadDouble(n, "confirm_travel", &o.breaks.confirm_travel_m);
     ReadDouble(n, "confirm_turn", &o.breaks.confirm_turn_rad);
     ReadDouble(n, "confirm_seconds", &o.breaks.confirm_seconds);
+    ReadDouble(n, "gap_seconds", &o.breaks.gap_seconds);
+    ReadDouble(n, "gap_min_travel", &o.breaks.gap_min_travel_m);
+    ReadDouble(n, "gap_min_turn", &o.breaks.gap_min_turn_rad);
   });
   Section(root, "join", [&](const ConfigNode& n) {
     ReadInt(n, "every_n_nodes", &o.join.every_n_nodes);

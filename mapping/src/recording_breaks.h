@@ -20,9 +20,14 @@ class BreakDetector {
   bool IsSuspect(double score) const;
   // A matched scan: its score joins the history, and a run of suspects ends.
   void Accept(double score);
+  // Every scan, first: the gap before a run is measured from the one before.
+  void SeeScan(double t);
   // A suspect scan at time t, odom_delta from the scan before; true when it
   // makes the run a break (recording_breaks options).
   bool AddSuspect(double t, const Pose2& odom_delta);
+  // The current run began at a gap in the recording that the odometry
+  // crossed (RecordingBreakOptions::gap_seconds): not a kidnap.
+  bool RunFollowsCrossedGap() const;
   // A new piece: nothing seen yet.
   void Reset();
   double Median() const;
@@ -33,6 +38,9 @@ class BreakDetector {
   std::deque<double> history_;
   int suspect_run_ = 0;
   double run_start_t_ = 0.0, run_travel_m_ = 0.0, run_turn_rad_ = 0.0;
+  double last_t_ = -1e300, previous_t_ = -1e300;  // This scan's time and the one before's.
+  bool run_after_gap_ = false;
+  double gap_travel_m_ = 0.0, gap_turn_rad_ = 0.0;  // The odometry over the gap and the scan after it.
 };
 
 }  // namespace twintag::mapping

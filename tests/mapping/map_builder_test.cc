@@ -322,6 +322,84 @@ TEST(MapBuilder, PiecesThatNeverOverlapAreKeptApartAndSaidSo) {
   ExpectFreeSpaceWithinTheWorld(c);
 }
 
+// A gap in the recording (a logger restarted, a bag split): scans and
+// odometry samples between t0 and t1 dropped.
+void DropRecordingBetween(Dataset* dataset, double t0, double t1) {
+  auto outside = [&](double t) { return t < t0 || t > t1; };
+  std::vector<Scan> scans;
+  for (Scan& scan : dataset->scans)
+    if (outside(scan.t)) scans.push_back(std::move(scan));
+  dataset->scans = std::move(scans);
+  std::vector<OdomSample> odometry;
+  for (const OdomSample& o : dataset->odometry)
+    if (outside(o.t)) odometry.push_back(o);
+  dataset->odometry = std::move(odometry);
+}
+
+// The recording stops for 3 s while the robot drives through the door, the
+// odometry running on. After the gap the scans see the second room, which
+// the submaps saw only through the door: they fit far worse than before, as
+// after a kidnap, but the odometry carried the robot there. The submaps
+// restart at the odometry's pose and the map is one piece. Measured: the
+// restart 2.1 s after the gap, precision / recall 1.000 / 1.000, worst
+// absolute error 0.040 m (ATE 6.6 mm by `twintag eval map`). Without the rule
+// (gap_seconds beyond the gap) the same misfits are a break: the second room
+// kept apart as ambiguous (its walls fit the first room turned half round),
+// and with the gap 0.6 s later joined there (precision 0.17).
+TEST(MapBuilder, AGapTheOdometryCrossedIsNotABreak) {
+  TempDir dir;
+  Dataset dataset = SimulateWorld(SourceDir() + "/tests/mapping/data/door_rooms.yaml", "", dir);
+  const std::vector<TimedPose2> truth = TruthOf(dataset);
+  double gap_start = 0.0;  // The robot 1 m before the door (x = 6) on its way through.
+  for (const TimedPose2& p : truth) {
+    if (p.pose.x > 5.0) {
+      gap_start = p.t;
+      break;
+    }
+  }
+  constexpr double kGapS = 3.0;
+  DropRecordingBetween(&dataset, gap_start, gap_start + kGapS);
+  const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
+  EXPECT_EQ(result.summary.breaks, 0);
+  ASSERT_EQ(result.summary.gap_restarts_t.size(), 1u);
+  EXPECT_GT(result.summary.gap_restarts_t[0], gap_start + kGapS);
+  EXPECT_LT(result.summary.gap_restarts_t[0], gap_start + kGapS + 3.0);
+  ASSERT_EQ(result.trajectory.size(), dataset.scans.size());
+  WriteMapFolder(dir / "map", dataset, result, MapExportOptions());
+  const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
+  const double worst = WorstAbsoluteError(result, truth, world_from_map);
+  const MapComparison c = CompareWithTruth(dir, dataset, truth, world_from_map);
+  std::printf(
+      "door rooms, gap at %.1f s: restart at %.2f s, worst absolute error %.3f m, precision %.3f, recall "
+      "%.3f\n",
+      gap_start, result.summary.gap_restarts_t[0], worst, c.precision, c.recall);
+  EXPECT_LT(worst, kMaxAbsoluteErrorM);
+  EXPECT_GE(c.precision, kMinOccupiedPrecision);
+  EXPECT_GE(c.recall, kMinOccupiedRecall);
+  ExpectFreeSpaceWithinTheWorld(c);
+
+  // The scenario is a misfit at all: without the rule it breaks.
+  MapBuilderOptions no_rule;
+  no_rule.breaks.gap_seconds = 1e9;
+  EXPECT_EQ(BuildMap(dataset, no_rule).summary.breaks, 1);
+}
+
+// A gap the odometry says nothing of (carried while the recording paused,
+// wheels still) is still a break: the two rooms' kidnap with the scans cut
+// around the carry. The pieces never overlap: the second is kept apart.
+TEST(MapBuilder, AGapTheOdometrySaysNothingOfStillBreaks) {
+  TempDir dir;
+  Dataset dataset = SimulateWorld(SourceDir() + "/tests/mapping/data/two_rooms.yaml", "", dir);
+  const double kidnap = KidnapStart(dir);
+  DropRecordingBetween(&dataset, kidnap - 0.5, kidnap + 2.5);
+  const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
+  EXPECT_TRUE(result.summary.gap_restarts_t.empty());
+  ASSERT_EQ(result.summary.breaks, 1);
+  ASSERT_EQ(result.pieces.size(), 2u);
+  EXPECT_EQ(result.pieces[1].first_scan, ScanAt(dataset, kidnap + 2.5));
+  EXPECT_EQ(result.pieces[1].status, TrajectoryPiece::Status::kApart);
+}
+
 // The long corridor (fast variant): the scans say little along it, so the
 // front end holds that direction at the odometry (hold_degenerate_ratio).
 // Measured: precision 0.987, recall 0.973 (without the hold 0.941 / 0.895,

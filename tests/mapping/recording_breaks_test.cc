@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "testing/temp_dir.h"
 #include "twintag/common/errors.h"
 
@@ -58,6 +60,32 @@ TEST(BreakDetector, ARunBecomesABreakOnlyWhenItLasts) {
   }
 }
 
+// A run that starts at a gap in the recording the odometry crossed is the
+// unseen motion's, not a kidnap; a gap the odometry says nothing of, or a
+// run without a gap, is judged as before.
+TEST(BreakDetector, ARunAfterAGapTheOdometryCrossedIsNotAKidnap) {
+  const RecordingBreakOptions options;
+  const double gap = options.gap_seconds + 1.0;
+  auto run_from = [&](double t_before, double t_first, const Pose2& first_step, const Pose2& second_step) {
+    auto d = std::make_unique<BreakDetector>(options);
+    for (int i = 0; i < options.history_scans; ++i) d->Accept(0.8);
+    d->SeeScan(t_before);
+    d->SeeScan(t_first);
+    d->AddSuspect(t_first, first_step);
+    d->SeeScan(t_first + kScanPeriodS);
+    d->AddSuspect(t_first + kScanPeriodS, second_step);
+    return d;
+  };
+  const Pose2 turned(0.1, 0.0, 2.0 * options.gap_min_turn_rad),
+      drove(2.0 * options.gap_min_travel_m, 0.0, 0.0);
+  EXPECT_TRUE(run_from(0.0, gap, turned, Pose2())->RunFollowsCrossedGap());
+  EXPECT_TRUE(run_from(0.0, gap, drove, Pose2())->RunFollowsCrossedGap());
+  // A log whose scans carry the odometry last received: the motion one scan late.
+  EXPECT_TRUE(run_from(0.0, gap, Pose2(), turned)->RunFollowsCrossedGap());
+  EXPECT_FALSE(run_from(0.0, gap, Pose2(), Pose2())->RunFollowsCrossedGap());  // Carried, wheels still.
+  EXPECT_FALSE(run_from(0.0, kScanPeriodS, turned, turned)->RunFollowsCrossedGap());  // No gap.
+}
+
 TEST(BreakDetector, OptionsAreChecked) {
   EXPECT_EQ(RecordingBreakOptions().Check(), "");
   RecordingBreakOptions o;
@@ -65,6 +93,9 @@ TEST(BreakDetector, OptionsAreChecked) {
   EXPECT_NE(o.Check(), "");
   o = RecordingBreakOptions();
   o.confirm_seconds = 0.0;
+  EXPECT_NE(o.Check(), "");
+  o = RecordingBreakOptions();
+  o.gap_seconds = 0.0;
   EXPECT_NE(o.Check(), "");
   EXPECT_EQ(PieceJoinOptions().Check(), "");
   PieceJoinOptions j;
@@ -74,11 +105,13 @@ TEST(BreakDetector, OptionsAreChecked) {
 
 TEST(BreakDetector, OptionsFileReadsBreaksAndJoinAndRefusesUnknownKeys) {
   twintag::testing::TempDir dir;
-  twintag::testing::WriteText(dir / "o.yaml",
-                              "breaks: {enabled: false, confirm_travel: 2.5}\njoin: {confirmations: 3}\n");
+  twintag::testing::WriteText(
+      dir / "o.yaml",
+      "breaks: {enabled: false, confirm_travel: 2.5, gap_seconds: 4}\njoin: {confirmations: 3}\n");
   const MapBuilderOptions o = ReadMapBuilderOptions(dir / "o.yaml");
   EXPECT_FALSE(o.breaks.enabled);
   EXPECT_EQ(o.breaks.confirm_travel_m, 2.5);
+  EXPECT_EQ(o.breaks.gap_seconds, 4.0);
   EXPECT_EQ(o.join.confirmations, 3);
   twintag::testing::WriteText(dir / "bad.yaml", "join: {confirmation: 3}\n");
   EXPECT_THROW(ReadMapBuilderOptions(dir / "bad.yaml"), InputError);

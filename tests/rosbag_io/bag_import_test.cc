@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -297,6 +298,34 @@ TEST(RosbagImport, RealCsailBagMatchesItsCarmenLog) {
   if (shared.empty()) GTEST_SKIP() << "../shared/data is absent; real bags skipped";
   ExpectSameAsCarmen(shared + "/freiburg/bags/mit-csail.orig.bag", shared + "/freiburg/mit-csail.clf",
                      M_PI / 360);
+}
+
+// The ACES bag has a 3 s gap in its scans at t = 610 s, across which the
+// odometry turned 1.23 rad; with the bag's own beam geometry (pi/179) the
+// scans after it fit the submaps at 0.36-0.40 against a median of 0.73, a
+// run of misfits as after a kidnap. It is a gap the odometry crossed: new
+// submaps there, no break (before: a break at 613 s, the 540 s before it
+// kept apart as ambiguous). The stretch 540-700 s, mapped in about 2 s.
+TEST(RosbagImport, RealAcesBagGapInItsScansIsNotABreak) {
+  const std::string shared = twintag::testing::SharedDataDir();
+  if (shared.empty()) GTEST_SKIP() << "../shared/data is absent; real bags skipped";
+  TempDir dir;
+  ImportRosbag(shared + "/freiburg/bags/aces.orig.bag", dir / "bag", Quiet());
+  Dataset dataset = Dataset::Load(dir / "bag");
+  constexpr double kFromS = 540.0, kToS = 700.0, kGapEndS = 613.0;
+  auto outside = [&](double t) { return t < kFromS || t > kToS; };
+  dataset.scans.erase(std::remove_if(dataset.scans.begin(), dataset.scans.end(),
+                                     [&](const Scan& scan) { return outside(scan.t); }),
+                      dataset.scans.end());
+  dataset.odometry.erase(std::remove_if(dataset.odometry.begin(), dataset.odometry.end(),
+                                        [&](const OdomSample& o) { return outside(o.t); }),
+                         dataset.odometry.end());
+  const mapping::MapBuildResult map = mapping::BuildMap(dataset, mapping::MapBuilderOptions());
+  EXPECT_EQ(map.summary.breaks, 0);
+  EXPECT_EQ(map.trajectory.size(), dataset.scans.size());
+  ASSERT_EQ(map.summary.gap_restarts_t.size(), 1u);
+  EXPECT_GT(map.summary.gap_restarts_t[0], kGapEndS);
+  EXPECT_LT(map.summary.gap_restarts_t[0], kGapEndS + 5.0);
 }
 
 // The criterion: the bag's dataset maps to the CARMEN dataset's

@@ -43,6 +43,17 @@ struct RecordingBreakOptions {
   double confirm_travel_m = 1.0;
   double confirm_turn_rad = 1.0;
   double confirm_seconds = 10.0;
+  // A gap in the recording that the odometry crossed: scans this far apart,
+  // and the odometry over the gap (and the scan after it: a log whose scans
+  // carry the odometry last received has it one scan late) moved at least
+  // gap_min_travel_m or turned gap_min_turn_rad. A run of misfits that starts
+  // there is the unseen motion's (a turn into ground the submaps have not
+  // seen, the odometry's error over seconds), not a kidnap: the submaps
+  // restart at the odometry's pose, in the same piece. A gap the odometry
+  // says nothing of (a robot carried while recording paused) still breaks.
+  double gap_seconds = 1.0;
+  double gap_min_travel_m = 0.2;
+  double gap_min_turn_rad = 0.3;
 
   std::string Check() const;
 };
@@ -151,8 +162,9 @@ struct MapBuildSummary {
   double odometry_scale_travel_m = 0.0;  // ...over this much travel the scans fixed.
   int suspect_scans = 0;                 // Of those, scans that did not fit the submaps (not inserted).
   int breaks = 0;                        // Breaks in the recording: pieces - 1.
-  int join_searches = 0;                 // Whole-submap searches for pieces not yet joined.
-  int pieces_apart = 0;                  // Pieces left out of the map.
+  std::vector<double> gap_restarts_t;  // Gaps the odometry crossed, where the submaps restarted (scan times).
+  int join_searches = 0;               // Whole-submap searches for pieces not yet joined.
+  int pieces_apart = 0;                // Pieces left out of the map.
   int loop_searches = 0;
   int loops_found = 0;
   int loops_rejected = 0;

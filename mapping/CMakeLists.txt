@@ -15,6 +15,7 @@ twintag_add_library(twintag_mapping
     src/odometry_scale.cc
     src/local_slam.cc
     src/piece_join_search.cc
+    src/ray_contradiction.cc
     src/recording_breaks.cc
     src/loop_closure_search.cc
     src/pose_graph_backend.cc

@@ -36,7 +36,7 @@ target_include_directories(mapping_e2e_test PRIVATE ${PROJECT_SOURCE_DIR}/bench/
 twintag_add_test(mapping_test
   SRCS mapping/map_io_test.cc mapping/carmen_import_test.cc mapping/scan_matching_test.cc
        mapping/pose_graph_test.cc mapping/free_space_test.cc mapping/recording_breaks_test.cc
-       mapping/pose_graph_backend_test.cc mapping/odometry_scale_test.cc
+       mapping/pose_graph_backend_test.cc mapping/odometry_scale_test.cc mapping/ray_contradiction_test.cc
   LINK twintag::mapping twintag::evaluation ZLIB::ZLIB)
 # The break detector and the back end are the map builder's own (not public): tested from its source folder.
 target_include_directories(mapping_test PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)

@@ -47,6 +47,7 @@ class LocalSlam {
   const std::vector<std::unique_ptr<Submap>>& submaps() const { return submaps_; }
   const Pose2& local_from_base(int node) const { return local_[node]; }
   int piece() const { return piece_; }
+  const Eigen::Vector2f& laser_in_base() const { return laser_in_base_; }
   const OdometryScale& odometry_scale() const { return odometry_scale_; }
 
  private:

@@ -126,6 +126,10 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadInt(n, "confirmations", &o.join.confirmations);
     ReadDouble(n, "agree_translation", &o.join.agree_translation_m);
     ReadDouble(n, "agree_rotation", &o.join.agree_rotation_rad);
+    ReadDouble(n, "max_contradicted", &o.join.max_contradicted);
+    ReadDouble(n, "wall_probability", &o.join.contradiction.wall_probability);
+    ReadDouble(n, "wall_margin", &o.join.contradiction.wall_margin_m);
+    ReadDouble(n, "free_probability", &o.join.contradiction.free_probability);
   });
   Section(root, "odometry_scale", [&](const ConfigNode& n) {
     o.odometry_scale.enabled = n.GetBool("enabled", o.odometry_scale.enabled);

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "twintag/common/angles.h"
+#include "twintag/mapping/ray_contradiction.h"
 
 namespace twintag::mapping {
 
@@ -18,6 +19,11 @@ std::string PieceJoinOptions::Check() const {
   if (!(separation_m > 0.0) || !(separation_rad > 0.0)) return "join.separation must be > 0";
   if (confirmations < 1) return "join.confirmations must be >= 1";
   if (!(agree_translation_m > 0.0) || !(agree_rotation_rad > 0.0)) return "join.agree tolerances must be > 0";
+  if (!(max_contradicted >= 0.0 && max_contradicted <= 1.0)) return "join.max_contradicted must be in [0, 1]";
+  if (!(contradiction.wall_probability > 0.5 && contradiction.wall_probability <= 1.0) ||
+      !(contradiction.free_probability >= 0.0 && contradiction.free_probability < 0.5) ||
+      !(contradiction.wall_margin_m >= 0.0))
+    return "join: wall_probability must be in (0.5, 1], free_probability in [0, 0.5), wall_margin >= 0";
   return "";
 }
 
@@ -33,6 +39,7 @@ PieceJoinSearch::PieceJoinSearch(const MapBuilderOptions& options, MatcherCache*
 void PieceJoinSearch::StartPiece() {
   evidence_.clear();
   searched_ = 0;
+  contradicted_ = 0;
   next_node_ = 0;
   interval_ = options_.join.every_n_nodes;
 }
@@ -72,11 +79,18 @@ bool PieceJoinSearch::Verify(const FilteredScan& scan, const LocalSlam& local,
         RefineMatch(submap->grid, scan.hits_in_base, grid_from_base, grid_from_base, options_.refine);
     if (refined.status != MatchStatus::kOk || refined.score <= h->score) continue;
     h->score = refined.score;
+    h->contradicted = FractionContradicted(submap->grid, scan, local.laser_in_base(), refined.map_from_base,
+                                           options_.join.contradiction);
     h->closure = ClosureOnSubmap(*submap, node, refined, local, options_);
     // The hypothesis as refined on its best submap.
     h->correction = map_from_grid * refined.map_from_base * global[node].inverse();
   }
-  return h->score >= options_.join.min_score;
+  if (h->score < options_.join.min_score) return false;
+  if (h->contradicted > options_.join.max_contradicted) {
+    ++contradicted_;
+    return false;
+  }
+  return true;
 }
 
 PieceJoin PieceJoinSearch::Search(int node, const FilteredScan& scan, const LocalSlam& local,
@@ -211,7 +225,11 @@ std::string PieceJoinSearch::WhyApart() const {
                   "%d of its scans matched (best %.2f), not enough agreeing ones to confirm a join",
                   unambiguous, best);
   }
-  return text;
+  std::string why = text;
+  if (contradicted_ > 0)
+    why += "; " + std::to_string(contradicted_) +
+           " places that fit were refused: the scans' rays contradicted what the map saw there";
+  return why;
 }
 
 }  // namespace twintag::mapping

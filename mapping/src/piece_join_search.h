@@ -46,7 +46,8 @@ class PieceJoinSearch {
     int part = 0;
     Pose2 correction;  // Target part's frame from the piece's frame.
     double score = 0.0;
-    FoundClosure closure;  // The best submap's match.
+    double contradicted = 0.0;  // Its rays' on the best submap (ray_contradiction.h).
+    FoundClosure closure;       // The best submap's match.
   };
   struct Evidence {
     int node = 0;
@@ -69,6 +70,7 @@ class PieceJoinSearch {
   int next_node_ = 0;  // The next scan due a search...
   int interval_ = 0;   // ...and the interval, doubled after each search that does not join.
   int searched_ = 0;
+  int contradicted_ = 0;  // Places that fit but the scan's rays contradicted.
 };
 
 }  // namespace twintag::mapping

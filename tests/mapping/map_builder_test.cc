@@ -384,6 +384,40 @@ TEST(MapBuilder, AGapTheOdometryCrossedIsNotABreak) {
   EXPECT_EQ(BuildMap(dataset, no_rule).summary.breaks, 1);
 }
 
+// The same door rooms with the gap 0.56 s later and the gap rule off: a break
+// whose second piece (the second room, which the first piece saw only
+// through the door) fits the first room turned half round by its walls, at
+// 0.88, better than anywhere else. What stands in the rooms differs: at that
+// place 40% of the scan's rays pass through the first room's press, more
+// return from its free floor (max_contradicted 0.3). Measured: 9 such places
+// refused, the piece kept apart, precision 1.000; without the check
+// (`join: {max_contradicted: 1.0}`) joined there, precision 0.17, ATE 3.6 m.
+TEST(MapBuilder, AJoinTheScansRaysContradictIsRefused) {
+  TempDir dir;
+  Dataset dataset = SimulateWorld(SourceDir() + "/tests/mapping/data/door_rooms.yaml", "", dir);
+  const std::vector<TimedPose2> truth = TruthOf(dataset);
+  double gap_start = 0.0;
+  for (const TimedPose2& p : truth) {
+    if (p.pose.x > 5.0) {
+      gap_start = p.t + 0.56;
+      break;
+    }
+  }
+  DropRecordingBetween(&dataset, gap_start, gap_start + 3.0);
+  MapBuilderOptions no_gap_rule;
+  no_gap_rule.breaks.gap_seconds = 1e9;
+  const MapBuildResult result = BuildMap(dataset, no_gap_rule);
+  ASSERT_EQ(result.pieces.size(), 2u);
+  ASSERT_EQ(result.pieces[1].status, TrajectoryPiece::Status::kApart);
+  EXPECT_NE(result.pieces[1].why.find("contradicted"), std::string::npos) << result.pieces[1].why;
+  WriteMapFolder(dir / "map", dataset, result, MapExportOptions());
+  const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
+  const MapComparison c = CompareWithTruth(dir, dataset, truth, world_from_map);
+  std::printf("door rooms without the gap rule: piece 2 apart (%s); precision %.3f\n",
+              result.pieces[1].why.c_str(), c.precision);
+  EXPECT_GE(c.precision, kMinOccupiedPrecision);
+}
+
 // A gap the odometry says nothing of (carried while the recording paused,
 // wheels still) is still a break: the two rooms' kidnap with the scans cut
 // around the carry. The pieces never overlap: the second is kept apart.

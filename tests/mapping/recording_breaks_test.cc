@@ -101,6 +101,12 @@ TEST(BreakDetector, OptionsAreChecked) {
   PieceJoinOptions j;
   j.max_every_n_nodes = j.every_n_nodes - 1;
   EXPECT_NE(j.Check(), "");
+  j = PieceJoinOptions();
+  j.max_contradicted = 1.5;
+  EXPECT_NE(j.Check(), "");
+  j = PieceJoinOptions();
+  j.contradiction.free_probability = 0.7;
+  EXPECT_NE(j.Check(), "");
 }
 
 TEST(BreakDetector, OptionsFileReadsBreaksAndJoinAndRefusesUnknownKeys) {

@@ -17,6 +17,7 @@
 #include "twintag/mapping/odometry_scale.h"
 #include "twintag/mapping/pose_graph.h"
 #include "twintag/mapping/probability_grid.h"
+#include "twintag/mapping/ray_contradiction.h"
 #include "twintag/mapping/scan_matching.h"
 #include "twintag/mapping/scan_preprocessing.h"
 
@@ -74,6 +75,11 @@ struct PieceJoinOptions {
   int confirmations = 2;             // Agreeing unambiguous matches (from different scans) that join.
   double agree_translation_m = 0.3;  // Agreement of two joins, at the scan's pose.
   double agree_rotation_rad = 0.05;
+  // A place where more than max_contradicted of the scan's rays contradict
+  // the submap (through a wall it is sure of, or returning from its free
+  // space) is not the scan's.
+  double max_contradicted = 0.3;
+  RayContradictionOptions contradiction;
 
   std::string Check() const;
 };

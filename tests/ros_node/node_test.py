@@ -10,6 +10,7 @@ import bisect
 import csv
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -454,7 +455,6 @@ class NodeOnASimulatedBag(unittest.TestCase):
 SHARED = os.environ.get("TWINTAG_SHARED_DATA", os.path.join(SOURCE, "..", "shared", "data"))
 ACES_BAG = os.path.join(SHARED, "freiburg", "bags", "aces.orig.bag")
 ACES_RELATIONS = os.path.join(SHARED, "freiburg", "aces.relations")
-ACES_CARMEN = os.path.join(SHARED, "freiburg", "aces.clf.gz")
 ACES_RATE = 20           # rosbag play -r: the 1366 s log in about 70 s.
 ACES_VS_OFFLINE = 1.10   # The bound: within 10% of the offline relations error.
 
@@ -477,14 +477,10 @@ class NodeOnTheRealAcesBag(unittest.TestCase):
         work = tempfile.mkdtemp(prefix="twintag-aces-node-")
         try:
             dataset, map_dir = os.path.join(work, "aces"), os.path.join(work, "map")
-            carmen = os.path.join(work, "aces-carmen")
-            # The map from the same recording's CARMEN log: mapped from the bag's import, ACES has a
-            # false break at its 3 s gap in the scans (t = 610 s; the odometry interpolated across
-            # it), the map is the second piece and a start at the first scan's pose is lost from the
-            # start, so node and offline would be two lost runs compared.
+            # Everything from the bag: its import, the map of it (one piece: the 3 s gap in its scans at
+            # t = 610 s is one the odometry crossed, not a break), and the map folder's odometry.yaml.
             for argv in ([TWINTAG, "import", "rosbag", ACES_BAG, "--out", dataset, "--quiet"],
-                         [TWINTAG, "import", "carmen", ACES_CARMEN, "--out", carmen],
-                         [TWINTAG, "map", carmen, "--out", map_dir, "--quiet"],
+                         [TWINTAG, "map", dataset, "--out", map_dir, "--quiet"],
                          [TWINTAG, "localize", dataset, "--map", os.path.join(map_dir, "map.yaml"), "--init",
                           "pose:0,0,0", "--out", os.path.join(work, "offline"), "--quiet"]):
                 subprocess.run(argv, check=True, timeout=900, stdout=subprocess.DEVNULL)
@@ -516,6 +512,12 @@ class NodeOnTheRealAcesBag(unittest.TestCase):
                  offline["translation_m"]["mean"], offline["relations"]))
             self.assertGreater(live["relations"], 0.95 * offline["relations"])
             self.assertLess(live["translation_m"]["mean"], ACES_VS_OFFLINE * offline["translation_m"]["mean"])
+            # The node started from the odometry scale the map folder holds, as the offline replay did.
+            with open(os.path.join(map_dir, "odometry.yaml")) as f:
+                scale = re.search(r"^distance_scale:\s*([0-9.]+)", f.read(), re.M)
+            self.assertIsNotNone(scale, "odometry.yaml without a scale")
+            used = "odometry distance scale %.4f from %s" % (float(scale.group(1)), os.path.join(map_dir, "odometry.yaml"))
+            self.assertIn(used, master.output("node"))
         finally:
             shutil.rmtree(work, ignore_errors=True)
 

@@ -20,10 +20,7 @@ std::string PieceJoinOptions::Check() const {
   if (confirmations < 1) return "join.confirmations must be >= 1";
   if (!(agree_translation_m > 0.0) || !(agree_rotation_rad > 0.0)) return "join.agree tolerances must be > 0";
   if (!(max_contradicted >= 0.0 && max_contradicted <= 1.0)) return "join.max_contradicted must be in [0, 1]";
-  if (!(contradiction.wall_probability > 0.5 && contradiction.wall_probability <= 1.0) ||
-      !(contradiction.free_probability >= 0.0 && contradiction.free_probability < 0.5) ||
-      !(contradiction.wall_margin_m >= 0.0))
-    return "join: wall_probability must be in (0.5, 1], free_probability in [0, 0.5), wall_margin >= 0";
+  if (const std::string why = contradiction.Check(); !why.empty()) return "join." + why;
   return "";
 }
 
@@ -57,6 +54,8 @@ bool PieceJoinSearch::Verify(const FilteredScan& scan, const LocalSlam& local,
   const Pose2 map_from_base = h->correction * global[node];
   const double resolution = options_.grid.resolution_m;
   h->score = 0.0;
+  const Submap* best = nullptr;
+  Pose2 best_grid_from_base;
   for (size_t index = 0; index < submaps.size(); ++index) {
     const Submap* submap = submaps[index].get();
     if (!submap->grid.finished() || part[submap->piece] != h->part) continue;
@@ -79,14 +78,15 @@ bool PieceJoinSearch::Verify(const FilteredScan& scan, const LocalSlam& local,
         RefineMatch(submap->grid, scan.hits_in_base, grid_from_base, grid_from_base, options_.refine);
     if (refined.status != MatchStatus::kOk || refined.score <= h->score) continue;
     h->score = refined.score;
-    h->contradicted = FractionContradicted(submap->grid, scan, local.laser_in_base(), refined.map_from_base,
-                                           options_.join.contradiction);
+    best = submap;
+    best_grid_from_base = refined.map_from_base;
     h->closure = ClosureOnSubmap(*submap, node, refined, local, options_);
     // The hypothesis as refined on its best submap.
     h->correction = map_from_grid * refined.map_from_base * global[node].inverse();
   }
   if (h->score < options_.join.min_score) return false;
-  if (h->contradicted > options_.join.max_contradicted) {
+  if (FractionContradicted(best->grid, scan, local.laser_in_base(), best_grid_from_base,
+                           options_.join.contradiction) > options_.join.max_contradicted) {
     ++contradicted_;
     return false;
   }

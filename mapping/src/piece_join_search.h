@@ -46,8 +46,7 @@ class PieceJoinSearch {
     int part = 0;
     Pose2 correction;  // Target part's frame from the piece's frame.
     double score = 0.0;
-    double contradicted = 0.0;  // Its rays' on the best submap (ray_contradiction.h).
-    FoundClosure closure;       // The best submap's match.
+    FoundClosure closure;  // The best submap's match.
   };
   struct Evidence {
     int node = 0;

@@ -8,6 +8,13 @@
 
 namespace twintag::mapping {
 
+std::string RayContradictionOptions::Check() const {
+  if (!(wall_probability > 0.5 && wall_probability <= 1.0)) return "wall_probability must be in (0.5, 1]";
+  if (!(free_probability >= 0.0 && free_probability < 0.5)) return "free_probability must be in [0, 0.5)";
+  if (!(wall_margin_m >= 0.0)) return "wall_margin must be >= 0";
+  return "";
+}
+
 double FractionContradicted(const ProbabilityGrid& grid, const FilteredScan& scan,
                             const Eigen::Vector2f& laser_in_base, const Pose2& grid_from_base,
                             const RayContradictionOptions& options) {

@@ -336,6 +336,23 @@ void DropRecordingBetween(Dataset* dataset, double t0, double t1) {
   dataset->odometry = std::move(odometry);
 }
 
+// The door rooms (tests/mapping/data/door_rooms.yaml) with 3 s cut out of
+// the recording, starting `delay_s` after the robot is 1 m before the door
+// (x = 6) on its way through; returns the cut's start.
+constexpr double kDoorGapS = 3.0;
+double DoorRoomsWithAGap(const TempDir& dir, double delay_s, Dataset* dataset) {
+  *dataset = SimulateWorld(SourceDir() + "/tests/mapping/data/door_rooms.yaml", "", dir);
+  double gap_start = 0.0;
+  for (const TimedPose3& p : *dataset->groundtruth) {
+    if (p.pose.translation().x() > 5.0) {
+      gap_start = p.t + delay_s;
+      break;
+    }
+  }
+  DropRecordingBetween(dataset, gap_start, gap_start + kDoorGapS);
+  return gap_start;
+}
+
 // The recording stops for 3 s while the robot drives through the door, the
 // odometry running on. After the gap the scans see the second room, which
 // the submaps saw only through the door: they fit far worse than before, as
@@ -345,25 +362,18 @@ void DropRecordingBetween(Dataset* dataset, double t0, double t1) {
 // absolute error 0.040 m (ATE 6.6 mm by `twintag eval map`). Without the rule
 // (gap_seconds beyond the gap) the same misfits are a break: the second room
 // kept apart as ambiguous (its walls fit the first room turned half round),
-// and with the gap 0.6 s later joined there (precision 0.17).
+// and with the gap 0.56 s later joined there before the ray check (precision
+// 0.17).
 TEST(MapBuilder, AGapTheOdometryCrossedIsNotABreak) {
   TempDir dir;
-  Dataset dataset = SimulateWorld(SourceDir() + "/tests/mapping/data/door_rooms.yaml", "", dir);
+  Dataset dataset;
+  const double gap_start = DoorRoomsWithAGap(dir, 0.0, &dataset);
   const std::vector<TimedPose2> truth = TruthOf(dataset);
-  double gap_start = 0.0;  // The robot 1 m before the door (x = 6) on its way through.
-  for (const TimedPose2& p : truth) {
-    if (p.pose.x > 5.0) {
-      gap_start = p.t;
-      break;
-    }
-  }
-  constexpr double kGapS = 3.0;
-  DropRecordingBetween(&dataset, gap_start, gap_start + kGapS);
   const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
   EXPECT_EQ(result.summary.breaks, 0);
   ASSERT_EQ(result.summary.gap_restarts_t.size(), 1u);
-  EXPECT_GT(result.summary.gap_restarts_t[0], gap_start + kGapS);
-  EXPECT_LT(result.summary.gap_restarts_t[0], gap_start + kGapS + 3.0);
+  EXPECT_GT(result.summary.gap_restarts_t[0], gap_start + kDoorGapS);
+  EXPECT_LT(result.summary.gap_restarts_t[0], gap_start + kDoorGapS + 3.0);
   ASSERT_EQ(result.trajectory.size(), dataset.scans.size());
   WriteMapFolder(dir / "map", dataset, result, MapExportOptions());
   const Pose2 world_from_map = *InterpolatePose(truth, dataset.scans.front().t);
@@ -394,16 +404,9 @@ TEST(MapBuilder, AGapTheOdometryCrossedIsNotABreak) {
 // (`join: {max_contradicted: 1.0}`) joined there, precision 0.17, ATE 3.6 m.
 TEST(MapBuilder, AJoinTheScansRaysContradictIsRefused) {
   TempDir dir;
-  Dataset dataset = SimulateWorld(SourceDir() + "/tests/mapping/data/door_rooms.yaml", "", dir);
+  Dataset dataset;
+  DoorRoomsWithAGap(dir, 0.56, &dataset);
   const std::vector<TimedPose2> truth = TruthOf(dataset);
-  double gap_start = 0.0;
-  for (const TimedPose2& p : truth) {
-    if (p.pose.x > 5.0) {
-      gap_start = p.t + 0.56;
-      break;
-    }
-  }
-  DropRecordingBetween(&dataset, gap_start, gap_start + 3.0);
   MapBuilderOptions no_gap_rule;
   no_gap_rule.breaks.gap_seconds = 1e9;
   const MapBuildResult result = BuildMap(dataset, no_gap_rule);

@@ -7,6 +7,7 @@
 // another) but not by what stands in it is contradicted.
 
 #include <Eigen/Core>
+#include <string>
 
 #include "twintag/common/pose2.h"
 #include "twintag/mapping/probability_grid.h"
@@ -18,6 +19,8 @@ struct RayContradictionOptions {
   double wall_probability = 0.65;  // A wall: a cell at least this sure...
   double wall_margin_m = 0.3;      // ...more than this before the return.
   double free_probability = 0.3;   // A known cell below this is free.
+
+  std::string Check() const;
 };
 
 double FractionContradicted(const ProbabilityGrid& grid, const FilteredScan& scan,

@@ -1,12 +1,15 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <optional>
 
 #include "commands.h"
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/dataset.h"
+#include "twintag/common/errors.h"
 #include "twintag/common/trajectory.h"
 #include "twintag/evaluation/ate.h"
 #include "twintag/evaluation/map_comparison.h"
+#include "twintag/evaluation/relation_scan_check.h"
 #include "twintag/evaluation/relations.h"
 #include "twintag/mapping/map_io.h"
 
@@ -117,9 +120,36 @@ int EvalMap(const MapArgs& a) {
 }
 
 struct RelationsArgs {
-  std::string poses_path, relations_path, json_path;
+  std::string poses_path, relations_path, json_path, dataset_dir;
   evaluation::RelationsOptions options;
+  evaluation::RelationScanCheckOptions scan_check;
 };
+
+// The reference relations against the scans (relation_scan_check.h).
+void PrintScanCheck(const evaluation::RelationScanCheckResult& c, const RelationsArgs& a) {
+  std::printf(
+      "scans       %d relations checked against %s's scans (%d farther apart than %.2f s, %d without a "
+      "scan or pose, %d barely overlapping)\n",
+      c.checked, a.dataset_dir.c_str(), c.beyond_gap, a.scan_check.max_gap_s, c.without_scan,
+      c.too_few_pairs);
+  std::printf(
+      "  point-to-line residual: reference %.4f m, trajectory %.4f m; the trajectory lays the scans on "
+      "each other better in %d of %d\n",
+      c.reference_residual_mean_m, c.trajectory_residual_mean_m, c.trajectory_fits_better, c.checked);
+  std::printf(
+      "  the two scans fitted to each other (from the trajectory's relation): residual %.4f m, error "
+      "against the reference %.4f m (the trajectory's %.4f m)\n",
+      c.fitted_residual_mean_m, c.fitted_error_mean_m, c.trajectory_error_mean_m);
+  std::printf(
+      "  trajectory's error where the reference fits the scans better: %.4f m (%d), where it does not: "
+      "%.4f m (%d)\n",
+      c.error_where_reference_fits_better_m, c.checked - c.trajectory_fits_better,
+      c.error_where_trajectory_fits_better_m, c.trajectory_fits_better);
+  if (c.reference_is_odometry >= 0) {
+    std::printf("  reference translations equal to the dataset's scan odometry (within %.4f m): %d of %d\n",
+                a.scan_check.odometry_equal_m, c.reference_is_odometry, c.checked);
+  }
+}
 
 int EvalRelations(const RelationsArgs& a) {
   return GuardedRun("eval", [&]() {
@@ -128,12 +158,26 @@ int EvalRelations(const RelationsArgs& a) {
     const auto reference = evaluation::ReadRelations(a.relations_path);
     const evaluation::RelationsResult r =
         evaluation::EvaluateRelations(poses, reference, a.options, a.poses_path);
+    std::optional<evaluation::RelationScanCheckResult> check;  // Before any output: it can fail.
+    if (!a.dataset_dir.empty()) {
+      evaluation::RelationScanCheckOptions options = a.scan_check;
+      options.time_tolerance_s = a.options.time_tolerance_s;
+      if (!(options.max_gap_s > 0.0)) throw InputError({}, "--max-gap must be > 0 s");
+      check = evaluation::CheckRelationsAgainstScans(Dataset::Load(a.dataset_dir), poses, reference, options,
+                                                     a.poses_path);
+    }
     std::printf("relations   %d evaluated, %d without poses\n", r.relations, r.missing);
     std::printf("%-12s %10s %10s %10s\n", "error", "mean", "std", "max");
     std::printf("%-12s %10.4f %10.4f %10.4f\n", "trans [m]", r.trans_mean_m, r.trans_std_m, r.trans_max_m);
     std::printf("%-12s %10.4f %10.4f %10.4f\n", "rot [deg]", r.rot_mean_deg, r.rot_std_deg, r.rot_max_deg);
-    std::printf("%s\n", r.ToJson().c_str());
-    if (!a.json_path.empty()) WriteStringAtomically(a.json_path, r.ToJson() + "\n");
+    std::string json = r.ToJson();
+    if (check) {
+      PrintScanCheck(*check, a);
+      json.pop_back();  // The closing brace: the check is one more field.
+      json += ", \"scan_check\": " + check->ToJson() + "}";
+    }
+    std::printf("%s\n", json.c_str());
+    if (!a.json_path.empty()) WriteStringAtomically(a.json_path, json + "\n");
     return kExitOk;
   });
 }
@@ -153,6 +197,13 @@ int RunEval(int argc, char** argv) {
   relations->add_option("--json", rel.json_path, "also write the result as JSON to this file");
   relations->add_flag("--skip-missing", rel.options.skip_missing, "evaluate the relations that have poses");
   relations->add_option("--time-tolerance", rel.options.time_tolerance_s, "timestamp matching tolerance, s");
+  relations->add_option(
+      "--dataset", rel.dataset_dir,
+      "also check the relations against this dataset's scans: how well the reference and the "
+      "trajectory each lay one scan on the other");
+  relations->add_option(
+      "--max-gap", rel.scan_check.max_gap_s,
+      "with --dataset: check relations between scans at most this far apart, s (default 1)");
   AteArgs ate_args;
   CLI::App* ate = app.add_subcommand("ate", "absolute trajectory error against ground truth (both TUM)");
   ate->add_option("truth", ate_args.truth_path, "ground truth trajectory (TUM)")->required();

@@ -6,6 +6,8 @@ twintag_add_library(twintag_evaluation
   SRCS
     src/ate.cc
     src/relations.cc
+    src/relation_scan_check.cc
+    src/scan_alignment.cc
     src/map_comparison.cc
     src/run_scoring.cc
   PUBLIC_LINK twintag::mapping twintag::common

@@ -42,7 +42,7 @@ twintag_add_test(mapping_test
 target_include_directories(mapping_test PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)
 
 twintag_add_test(evaluation_test
-  SRCS evaluation/relations_test.cc evaluation/run_scoring_test.cc
+  SRCS evaluation/relations_test.cc evaluation/run_scoring_test.cc evaluation/scan_alignment_test.cc
   LINK twintag::evaluation)
 
 twintag_add_test(tagdb_test

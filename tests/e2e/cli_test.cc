@@ -79,6 +79,19 @@ TEST(Cli, ImportAndEvalReportBadInputWithFileAndLine) {
   EXPECT_EQ(eval.exit_code, 0) << eval.output;
   EXPECT_NE(eval.output.find("\"relations\": 1"), std::string::npos) << eval.output;
   EXPECT_TRUE(fs::exists(dir / "r.json"));
+  // The check against the scans: the dataset has one scan (t = 5), so the
+  // relation has no second scan; nothing checkable is an error, no JSON.
+  const RunResult unchecked =
+      RunCommand(Twintag() + " eval relations --poses " + (dir / "p.tum") + " --relations " +
+                 (dir / "r.relations") + " --dataset " + (dir / "d") + " --json " + (dir / "c.json"));
+  EXPECT_EQ(unchecked.exit_code, 2) << unchecked.output;
+  EXPECT_NE(unchecked.output.find("1 without a scan or pose"), std::string::npos) << unchecked.output;
+  EXPECT_FALSE(fs::exists(dir / "c.json"));
+  const RunResult no_gap =
+      RunCommand(Twintag() + " eval relations --poses " + (dir / "p.tum") + " --relations " +
+                 (dir / "r.relations") + " --dataset " + (dir / "d") + " --max-gap 0");
+  EXPECT_EQ(no_gap.exit_code, 2);
+  EXPECT_NE(no_gap.output.find("--max-gap must be > 0"), std::string::npos) << no_gap.output;
   WriteText(dir / "r.relations", "5.0 7.0 1 0 0 0 0 0\n");
   EXPECT_EQ(RunCommand(Twintag() + " eval relations --poses " + (dir / "p.tum") + " --relations " +
                        (dir / "r.relations"))

@@ -16,6 +16,7 @@
 #include "twintag/common/errors.h"
 #include "twintag/evaluation/ate.h"
 #include "twintag/evaluation/map_comparison.h"
+#include "twintag/evaluation/relation_scan_check.h"
 #include "twintag/evaluation/relations.h"
 #include "twintag/mapping/carmen_import.h"
 #include "twintag/mapping/map_export.h"
@@ -26,11 +27,13 @@
 namespace twintag::mapping {
 namespace {
 
+using evaluation::CheckRelationsAgainstScans;
 using evaluation::CompareMaps;
 using evaluation::EvaluateRelations;
 using evaluation::MapComparison;
 using evaluation::MapComparisonOptions;
 using evaluation::ReadRelations;
+using evaluation::RelationScanCheckResult;
 using evaluation::RelationsResult;
 
 namespace fs = std::filesystem;
@@ -245,6 +248,24 @@ TEST(MapBuilder, RealCsailLogBeatsGMapping) {
       r.trans_mean_m, r.trans_std_m, r.rot_mean_deg, r.rot_std_deg, r.relations, result.summary.loops_found,
       result.summary.loops_rejected, result.summary.scans_per_second);
   EXPECT_LT(r.trans_mean_m, kCsailMaxMeanErrorM);
+
+  // What holds the figure up is the reference, not the alignment: on the
+  // relations between scans <= 1 s apart our poses lay the two scans on each
+  // other better than the reference does (measured 948 of 1040; residual
+  // 0.0071 m against 0.0112), and the two scans fitted to each other sit
+  // 0.0248 m from the reference (our poses 0.0264). 533 of those reference
+  // translations are the wheel odometry's, to 1.5 mm.
+  const RelationScanCheckResult c = CheckRelationsAgainstScans(
+      dataset, result.trajectory, ReadRelations(shared + "/freiburg/mit-csail.relations"), {});
+  std::printf(
+      "CSAIL scan check: %d of %d fit better; residual %.4f vs reference %.4f m; fitted error %.4f m\n",
+      c.trajectory_fits_better, c.checked, c.trajectory_residual_mean_m, c.reference_residual_mean_m,
+      c.fitted_error_mean_m);
+  EXPECT_GT(c.trajectory_fits_better, 0.85 * c.checked);
+  EXPECT_LT(c.trajectory_residual_mean_m, 0.008);
+  EXPECT_GT(c.reference_residual_mean_m, 0.010);
+  EXPECT_GT(c.fitted_error_mean_m, 0.022);
+  EXPECT_GT(c.reference_is_odometry, 500);
 }
 
 // The simulator's kidnap start (truth/kidnaps.csv: one kidnap).

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "twintag/mapping/ray_contradiction.h"
+
 namespace twintag::mapping {
 
 namespace {
@@ -100,6 +102,12 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& ra
       out.matched = true;
       out.degenerate = match.held_degenerate;
       breaks_.Accept(match.score);
+      // A sample is enough for a median; every scan would cost a ray walk each.
+      constexpr int kContradictionSampleEvery = 5;
+      if (accepted_++ % kContradictionSampleEvery == 0) {
+        typical_contradiction_.Add(FractionContradicted(grid, scan, laser_in_base_, match.map_from_base,
+                                                        options_.join.contradiction));
+      }
     }
   }
   odometry_scale_.AddScan(raw_odom_delta, out.local_from_base,
@@ -123,6 +131,20 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& ra
     Insert(node, scan);
   }
   return out;
+}
+
+void FractionMedian::Add(double fraction) {
+  ++bins_[static_cast<size_t>(std::lround(1000.0 * std::clamp(fraction, 0.0, 1.0)))];
+  ++count_;
+}
+
+double FractionMedian::Median() const {
+  long seen = 0;
+  for (size_t bin = 0; bin < bins_.size(); ++bin) {
+    seen += bins_[bin];
+    if (count_ > 0 && 2 * seen >= count_) return 0.001 * static_cast<double>(bin);
+  }
+  return -1.0;
 }
 
 void LocalSlam::FinishActiveSubmaps() {

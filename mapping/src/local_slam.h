@@ -6,6 +6,7 @@
 // not fit is not inserted, and a run of them starts a new piece of trajectory
 // with submaps of its own (after a gap the odometry crossed, only new submaps).
 
+#include <array>
 #include <deque>
 #include <memory>
 #include <vector>
@@ -37,6 +38,17 @@ struct LocalNode {
   bool gap_restart = false;   // A run of misfits after a gap the odometry crossed: new submaps, same piece.
 };
 
+// The median of fractions in [0, 1] to 0.001, in constant memory.
+class FractionMedian {
+ public:
+  void Add(double fraction);
+  double Median() const;  // -1 when empty.
+
+ private:
+  std::array<long, 1001> bins_{};
+  long count_ = 0;
+};
+
 class LocalSlam {
  public:
   LocalSlam(const MapBuilderOptions& options, const LaserSpec& laser);
@@ -49,6 +61,11 @@ class LocalSlam {
   int piece() const { return piece_; }
   const Eigen::Vector2f& laser_in_base() const { return laser_in_base_; }
   const OdometryScale& odometry_scale() const { return odometry_scale_; }
+  // The median fraction of rays that contradict their own submap
+  // (ray_contradiction.h) over a sample of the recording's accepted matches,
+  // every piece; -1 before the first. How much this laser in this world
+  // contradicts a right place: the yardstick for a join's.
+  double TypicalContradiction() const { return typical_contradiction_.Median(); }
 
  private:
   MatchResult MatchAgainst(const ProbabilityGrid& grid, const FilteredScan& scan, const Pose2& predicted,
@@ -84,6 +101,8 @@ class LocalSlam {
   Pose2 odometry_since_anchor_;
   CeresMatcherOptions refine_;  // This scan's refinement: its rotation prior eased by the odometry's turn.
   OdometryScale odometry_scale_;
+  FractionMedian typical_contradiction_;
+  int accepted_ = 0;
 };
 
 }  // namespace twintag::mapping

@@ -117,12 +117,30 @@ void CollectResult(const Dataset& dataset, std::vector<FilteredScan>* scans, con
     piece.last_scan = p + 1 < backend.pieces() ? backend.first_node_of_piece(p + 1) - 1 : n - 1;
     if (part[p] != map_part) {
       piece.status = TrajectoryPiece::Status::kApart;
-      // A piece before the map's was never searched for: the map's own
-      // search is why the two stayed apart.
-      piece.why = p < map_part
-                      ? "the map (scans from " + std::to_string(backend.first_node_of_piece(map_part)) +
-                            ") did not join it: " + outcomes[map_part].why_apart
-                      : outcomes[p].why_apart;
+      std::string with;  // The other pieces of its part (1-based, as printed).
+      for (int q = 0; q < backend.pieces(); ++q) {
+        if (q != p && part[q] == part[p]) with += (with.empty() ? "" : ", ") + std::to_string(q + 1);
+      }
+      if (outcomes[p].joined_at >= 0) {
+        // Its own search joined it; what it said after is of the next join.
+        piece.joined_at_scan = outcomes[p].joined_at;
+        piece.join_score = outcomes[p].join_score;
+        char text[200];
+        std::snprintf(
+            text, sizeof(text),
+            "joined to piece(s) %s at scan %d (score %.2f), a part of the recording the map did not "
+            "join",
+            with.c_str(), piece.joined_at_scan, piece.join_score);
+        piece.why = text;
+      } else {
+        // A piece before the map's was never searched for: the map's own
+        // search is why the two stayed apart.
+        piece.why = p < map_part
+                        ? "the map (scans from " + std::to_string(backend.first_node_of_piece(map_part)) +
+                              ") did not join it: " + outcomes[map_part].why_apart
+                        : outcomes[p].why_apart;
+        if (!with.empty()) piece.why = "with piece(s) " + with + " joined to it; " + piece.why;
+      }
       for (int i = piece.first_scan; i <= piece.last_scan; ++i)
         piece.trajectory.push_back({dataset.scans[i].t, backend.global()[i]});
     } else if (p != map_part) {
@@ -196,7 +214,7 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
         ++loops_since_optimization;
       }
     }
-    if (backend.pieces() > 1) {
+    if (backend.pieces() > 1 && !node.suspect) {
       const PieceJoin join = join_search.Search(i, scan, local, backend, &summary.join_searches);
       if (join.joined) {
         backend.MovePart(local.piece(), join.correction);

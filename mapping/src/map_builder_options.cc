@@ -127,6 +127,8 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadDouble(n, "agree_translation", &o.join.agree_translation_m);
     ReadDouble(n, "agree_rotation", &o.join.agree_rotation_rad);
     ReadDouble(n, "max_contradicted", &o.join.max_contradicted);
+    ReadDouble(n, "contradicted_ratio", &o.join.contradicted_ratio);
+    ReadDouble(n, "contradicted_floor", &o.join.contradicted_floor);
     ReadDouble(n, "wall_probability", &o.join.contradiction.wall_probability);
     ReadDouble(n, "wall_margin", &o.join.contradiction.wall_margin_m);
     ReadDouble(n, "free_probability", &o.join.contradiction.free_probability);

@@ -20,6 +20,9 @@ std::string PieceJoinOptions::Check() const {
   if (confirmations < 1) return "join.confirmations must be >= 1";
   if (!(agree_translation_m > 0.0) || !(agree_rotation_rad > 0.0)) return "join.agree tolerances must be > 0";
   if (!(max_contradicted >= 0.0 && max_contradicted <= 1.0)) return "join.max_contradicted must be in [0, 1]";
+  if (!(contradicted_ratio > 0.0)) return "join.contradicted_ratio must be > 0";
+  if (!(contradicted_floor >= 0.0 && contradicted_floor <= max_contradicted))
+    return "join.contradicted_floor must be in [0, max_contradicted]";
   if (const std::string why = contradiction.Check(); !why.empty()) return "join." + why;
   return "";
 }
@@ -85,12 +88,21 @@ bool PieceJoinSearch::Verify(const FilteredScan& scan, const LocalSlam& local,
     h->correction = map_from_grid * refined.map_from_base * global[node].inverse();
   }
   if (h->score < options_.join.min_score) return false;
+  const double bar = ContradictionBar(local);
   if (FractionContradicted(best->grid, scan, local.laser_in_base(), best_grid_from_base,
-                           options_.join.contradiction) > options_.join.max_contradicted) {
+                           options_.join.contradiction) > bar) {
     ++contradicted_;
+    last_bar_ = bar;
     return false;
   }
   return true;
+}
+
+double PieceJoinSearch::ContradictionBar(const LocalSlam& local) const {
+  const PieceJoinOptions& o = options_.join;
+  const double typical = local.TypicalContradiction();
+  if (typical < 0.0) return o.max_contradicted;  // No yardstick yet.
+  return std::min(o.max_contradicted, std::max(o.contradicted_floor, o.contradicted_ratio * typical));
 }
 
 PieceJoin PieceJoinSearch::Search(int node, const FilteredScan& scan, const LocalSlam& local,
@@ -228,7 +240,8 @@ std::string PieceJoinSearch::WhyApart() const {
   std::string why = text;
   if (contradicted_ > 0)
     why += "; " + std::to_string(contradicted_) +
-           " places that fit were refused: the scans' rays contradicted what the map saw there";
+           " places that fit were refused: the scans' rays contradicted what the map saw there (more than " +
+           std::to_string(static_cast<int>(std::lround(100.0 * last_bar_))) + "%)";
   return why;
 }
 

@@ -58,6 +58,8 @@ class PieceJoinSearch {
   // The hypothesis scored on every finished submap of its part that saw the
   // ground there (searched first in the window `near`, if given), and moved
   // onto its best fit; false if none fits at the minimum score.
+  // The most of a scan's rays a join's place may contradict (PieceJoinOptions).
+  double ContradictionBar(const LocalSlam& local) const;
   bool Verify(const FilteredScan& scan, const LocalSlam& local, const std::vector<Pose2>& global,
               const std::vector<int>& part, int node, const FastMatcherOptions* near, Hypothesis* h);
 
@@ -69,7 +71,8 @@ class PieceJoinSearch {
   int next_node_ = 0;  // The next scan due a search...
   int interval_ = 0;   // ...and the interval, doubled after each search that does not join.
   int searched_ = 0;
-  int contradicted_ = 0;  // Places that fit but the scan's rays contradicted.
+  int contradicted_ = 0;   // Places that fit but the scan's rays contradicted...
+  double last_bar_ = 0.0;  // ...more than this fraction (the last refusal's).
 };
 
 }  // namespace twintag::mapping

@@ -14,6 +14,7 @@
 
 #include "testing/temp_dir.h"
 #include "twintag/common/errors.h"
+#include "twintag/common/truth_kidnaps.h"
 #include "twintag/evaluation/ate.h"
 #include "twintag/evaluation/map_comparison.h"
 #include "twintag/evaluation/relation_scan_check.h"
@@ -440,6 +441,60 @@ TEST(MapBuilder, AJoinTheScansRaysContradictIsRefused) {
   std::printf("door rooms without the gap rule: piece 2 apart (%s); precision %.3f\n",
               result.pieces[1].why.c_str(), c.precision);
   EXPECT_GE(c.precision, kMinOccupiedPrecision);
+}
+
+// Poses outside the carries: a carried scan's pose is the odometry's, which
+// did not move, and nothing can know where it was.
+std::vector<TimedPose2> OutsideCarries(const std::vector<TimedPose2>& poses, const TempDir& dir) {
+  constexpr double kMarginS = 0.1;
+  const std::vector<KidnapInterval> carries = ReadKidnaps(dir / "dataset/truth/kidnaps.csv");
+  std::vector<TimedPose2> out;
+  for (const TimedPose2& p : poses) {
+    bool carried = false;
+    for (const KidnapInterval& k : carries)
+      carried |= p.t >= k.t_start - kMarginS && p.t <= k.t_end + kMarginS;
+    if (!carried) out.push_back(p);
+  }
+  return out;
+}
+
+// The faults world's room and stops (tests/mapping/data/two_stops.yaml): the
+// east stop's scans fit a west view of the room turned half round at
+// 0.64-0.81, rays through its walls and off its free floor 14-31% of them;
+// right places 1%. Joins are held to 4 times the recording's own median
+// (0.6%: 0.05). Measured: the map is the east stop's two pieces, the west
+// stop's two joined to each other and kept apart (their places in the map
+// refused as contradicted); worst error after a rigid fit, carries left out:
+// the map 0.025 m, the part kept apart 0.044 m. With a flat 30% bar (as
+// before) the east stop's first piece is joined half round into the west's:
+// 4.2 m.
+TEST(MapBuilder, ALookAlikeTurnedHalfRoundIsNotJoined) {
+  TempDir dir;
+  const Dataset dataset = SimulateWorld(SourceDir() + "/tests/mapping/data/two_stops.yaml", "", dir);
+  const std::vector<TimedPose2> truth = TruthOf(dataset);
+  const auto worst_error = [&](const std::vector<TimedPose2>& poses) {
+    return evaluation::ComputeAte(truth, OutsideCarries(poses, dir), evaluation::AteAlignment::kSe2).max_m;
+  };
+  const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
+  ASSERT_EQ(result.pieces.size(), 4u);
+  std::vector<TimedPose2> apart;  // The pieces kept apart share one frame when joined to each other.
+  for (const TrajectoryPiece& piece : result.pieces) {
+    std::printf("two stops: piece %d-%d: %s\n", piece.first_scan, piece.last_scan, piece.why.c_str());
+    if (piece.status == TrajectoryPiece::Status::kApart)
+      apart.insert(apart.end(), piece.trajectory.begin(), piece.trajectory.end());
+  }
+  EXPECT_EQ(result.pieces[2].status, TrajectoryPiece::Status::kApart);
+  EXPECT_GE(result.pieces[2].joined_at_scan, 0) << "the west stop's pieces join each other";
+  const double map_worst = worst_error(result.trajectory), apart_worst = worst_error(apart);
+  std::printf("two stops: worst error, map %.3f m, kept apart %.3f m\n", map_worst, apart_worst);
+  EXPECT_LT(map_worst, kMaxAbsoluteErrorM);
+  EXPECT_LT(apart_worst, kMaxAbsoluteErrorM);
+
+  MapBuilderOptions flat_bar;  // The check before: 30% whatever the laser.
+  flat_bar.join.contradicted_floor = flat_bar.join.max_contradicted;
+  const double flat_worst = worst_error(BuildMap(dataset, flat_bar).trajectory);
+  std::printf("two stops with a flat 30%% bar: worst error %.3f m\n", flat_worst);
+  EXPECT_GT(flat_worst, 1.0);
 }
 
 // A gap the odometry says nothing of (carried while the recording paused,

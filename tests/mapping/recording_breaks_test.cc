@@ -5,6 +5,7 @@
 
 #include <memory>
 
+#include "local_slam.h"
 #include "testing/temp_dir.h"
 #include "twintag/common/errors.h"
 
@@ -111,18 +112,34 @@ TEST(BreakDetector, OptionsAreChecked) {
 
 TEST(BreakDetector, OptionsFileReadsBreaksAndJoinAndRefusesUnknownKeys) {
   twintag::testing::TempDir dir;
-  twintag::testing::WriteText(
-      dir / "o.yaml",
-      "breaks: {enabled: false, confirm_travel: 2.5, gap_seconds: 4}\njoin: {confirmations: 3}\n");
+  twintag::testing::WriteText(dir / "o.yaml",
+                              "breaks: {enabled: false, confirm_travel: 2.5, gap_seconds: 4}\n"
+                              "join: {confirmations: 3, contradicted_ratio: 6, contradicted_floor: 0.1}\n");
   const MapBuilderOptions o = ReadMapBuilderOptions(dir / "o.yaml");
   EXPECT_FALSE(o.breaks.enabled);
   EXPECT_EQ(o.breaks.confirm_travel_m, 2.5);
   EXPECT_EQ(o.breaks.gap_seconds, 4.0);
   EXPECT_EQ(o.join.confirmations, 3);
+  EXPECT_EQ(o.join.contradicted_ratio, 6.0);
+  EXPECT_EQ(o.join.contradicted_floor, 0.1);
   twintag::testing::WriteText(dir / "bad.yaml", "join: {confirmation: 3}\n");
   EXPECT_THROW(ReadMapBuilderOptions(dir / "bad.yaml"), InputError);
   twintag::testing::WriteText(dir / "impossible.yaml", "breaks: {score_ratio: 1.5}\n");
   EXPECT_THROW(ReadMapBuilderOptions(dir / "impossible.yaml"), InputError);
+  // The least bar may not lie above the most.
+  twintag::testing::WriteText(dir / "floor.yaml", "join: {contradicted_floor: 0.5}\n");
+  EXPECT_THROW(ReadMapBuilderOptions(dir / "floor.yaml"), InputError);
+}
+
+// The recording's typical contradiction: a median to 0.001, -1 before any.
+TEST(FractionMedian, MedianOfTheSamplesToAThousandth) {
+  FractionMedian median;
+  EXPECT_EQ(median.Median(), -1.0);
+  for (double f : {0.004, 0.006, 0.3, 0.0061, 0.005}) median.Add(f);
+  EXPECT_NEAR(median.Median(), 0.006, 1e-12);
+  median.Add(2.0);   // Clamped to 1.
+  median.Add(-1.0);  // Clamped to 0.
+  EXPECT_NEAR(median.Median(), 0.006, 1e-12);
 }
 
 }  // namespace

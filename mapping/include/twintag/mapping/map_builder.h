@@ -77,8 +77,14 @@ struct PieceJoinOptions {
   double agree_rotation_rad = 0.05;
   // A place where more than max_contradicted of the scan's rays contradict
   // the submap (through a wall it is sure of, or returning from its free
-  // space) is not the scan's.
+  // space) is not the scan's; nor one contradicted more than
+  // contradicted_ratio times as much as the recording's scans contradict
+  // their own submaps (the median), with contradicted_floor as the least bar:
+  // a simulated laser contradicts a right place by ~1%, a look-alike by
+  // 14-31%; a real one its own submaps by 3-4% (median).
   double max_contradicted = 0.3;
+  double contradicted_ratio = 4.0;
+  double contradicted_floor = 0.05;
   RayContradictionOptions contradiction;
 
   std::string Check() const;
@@ -191,7 +197,9 @@ struct TrajectoryPiece {
   };
   int first_scan = 0, last_scan = 0;  // Dataset scan indices, inclusive.
   Status status = Status::kMap;
-  int joined_at_scan = -1;  // kJoined: the scan whose match confirmed the join.
+  // kJoined (or kApart, joined to other pieces kept apart): the scan whose
+  // match confirmed the join.
+  int joined_at_scan = -1;
   double join_score = 0.0;
   std::string why;                     // kApart: why it was kept apart.
   std::vector<TimedPose2> trajectory;  // kApart: its poses in a frame of its own.

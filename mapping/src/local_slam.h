@@ -66,6 +66,10 @@ class LocalSlam {
   // every piece; -1 before the first. How much this laser in this world
   // contradicts a right place: the yardstick for a join's.
   double TypicalContradiction() const { return typical_contradiction_.Median(); }
+  // The scans since the last that fitted, if they may be a break (not the
+  // misfits after a gap the odometry crossed): the recording's end can cut a
+  // break short of its confirmation.
+  int UnconfirmedBreakRun() const { return breaks_.RunFollowsCrossedGap() ? 0 : breaks_.SuspectRun(); }
 
  private:
   MatchResult MatchAgainst(const ProbabilityGrid& grid, const FilteredScan& scan, const Pose2& predicted,

@@ -497,6 +497,30 @@ TEST(MapBuilder, ALookAlikeTurnedHalfRoundIsNotJoined) {
   EXPECT_GT(flat_worst, 1.0);
 }
 
+// The recording cut 1.5 s after the second carry: too short to confirm the
+// break, the run of misfits it ends in is kept apart (as the faults world's
+// last carry: its map went from precision 0.14 to 1.000 with it), the map's
+// poses stay right. Measured: 32 scans (2.5 s) kept apart; worst error 0.015 m.
+TEST(MapBuilder, ARecordingThatEndsInAKidnapKeepsItsLastScansApart) {
+  TempDir dir;
+  Dataset dataset = SimulateWorld(SourceDir() + "/tests/mapping/data/two_stops.yaml", "", dir);
+  const std::vector<KidnapInterval> carries = ReadKidnaps(dir / "dataset/truth/kidnaps.csv");
+  ASSERT_GE(carries.size(), 2u);
+  DropRecordingBetween(&dataset, carries[1].t_end + 1.5, 1e9);
+  const MapBuildResult result = BuildMap(dataset, MapBuilderOptions());
+  ASSERT_GE(result.pieces.size(), 3u);
+  const TrajectoryPiece& last = result.pieces.back();
+  std::printf("ends in a kidnap: last piece %d-%d: %s\n", last.first_scan, last.last_scan, last.why.c_str());
+  ASSERT_EQ(last.status, TrajectoryPiece::Status::kApart);
+  EXPECT_NE(last.why.find("recording ended"), std::string::npos) << last.why;
+  EXPECT_NEAR(dataset.scans[last.first_scan].t, carries[1].t_start, 0.3);
+  const double worst = evaluation::ComputeAte(TruthOf(dataset), OutsideCarries(result.trajectory, dir),
+                                              evaluation::AteAlignment::kSe2)
+                           .max_m;
+  std::printf("ends in a kidnap: map's worst error %.3f m\n", worst);
+  EXPECT_LT(worst, kMaxAbsoluteErrorM);
+}
+
 // A gap the odometry says nothing of (carried while the recording paused,
 // wheels still) is still a break: the two rooms' kidnap with the scans cut
 // around the carry. The pieces never overlap: the second is kept apart.

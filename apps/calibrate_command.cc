@@ -1,6 +1,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -12,6 +13,7 @@
 #include "twintag/calib/hand_eye.h"
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/camera_model.h"
+#include "twintag/common/image_times.h"
 #include "twintag/common/trajectory.h"
 
 namespace twintag::apps {
@@ -142,7 +144,7 @@ struct CameraArgs {
 
 struct ExtrinsicsArgs {
   std::vector<std::string> images;
-  std::string board, camera, trajectory, target_trajectory, out, refined_camera_out;
+  std::string board, camera, trajectory, target_trajectory, out, refined_camera_out, image_times;
   calib::HandEyeOptions hand_eye;
   bool quiet = false;
 };
@@ -183,7 +185,12 @@ int CalibrateExtrinsics(const ExtrinsicsArgs& a) {
     const calib::AprilGrid grid = calib::ReadAprilGrid(a.board);
     const CameraModel camera = ReadCameraYaml(a.camera);
     std::vector<double> times;
-    for (const std::string& image : a.images) times.push_back(TimeFromImageName(image));
+    if (a.image_times.empty()) {
+      for (const std::string& image : a.images) times.push_back(TimeFromImageName(image));
+    } else {
+      const std::map<std::string, double> listed = ReadImageTimes(a.image_times);
+      for (const std::string& image : a.images) times.push_back(ImageTime(listed, a.image_times, image));
+    }
     const std::vector<TimedPose3> base_track = ReadPoseTrack(a.trajectory);
     const std::vector<TimedPose3> target_track =
         a.target_trajectory.empty() ? std::vector<TimedPose3>() : ReadPoseTrack(a.target_trajectory);
@@ -290,8 +297,15 @@ int RunCalibrate(int argc, char** argv) {
       "extrinsics",
       "the camera's mounting on a tracked rig (hand-eye) from aprilgrid images and the rig's poses");
   ExtrinsicsArgs e;
-  extrinsics_cmd->add_option("images", e.images, "images named <timestamp_ns>.<ext> (EuRoC / Kalibr layout)")
+  extrinsics_cmd
+      ->add_option(
+          "images", e.images,
+          "images named <timestamp_ns>.<ext> (EuRoC / Kalibr layout), or any names with --image-times")
       ->required();
+  extrinsics_cmd->add_option(
+      "--image-times", e.image_times,
+      "the images' times from an index: a twintag dataset's images.csv (t,file; s) or a EuRoC data.csv "
+      "(#timestamp [ns],filename); matched by name without folder and extension");
   extrinsics_cmd->add_option("--board", e.board, "Kalibr aprilgrid target file")->required();
   extrinsics_cmd->add_option("--camera", e.camera, "camera.yaml (e.g. from calibrate camera)")->required();
   extrinsics_cmd

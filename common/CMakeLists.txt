@@ -16,5 +16,6 @@ twintag_add_library(twintag_common
     src/files.cc
     src/parallel.cc
     src/truth_kidnaps.cc
+    src/image_times.cc
   PUBLIC_LINK Eigen3::Eigen
   PRIVATE_LINK yaml-cpp Threads::Threads)

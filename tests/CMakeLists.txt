@@ -19,7 +19,7 @@ target_compile_definitions(twintag_testing PRIVATE
 
 twintag_add_test(common_test
   SRCS common/pose2_test.cc common/config_test.cc common/csv_test.cc common/dataset_test.cc
-       common/camera_model_test.cc common/atomic_output_test.cc
+       common/camera_model_test.cc common/atomic_output_test.cc common/image_times_test.cc
   LINK twintag::common)
 
 twintag_add_test(sim_test

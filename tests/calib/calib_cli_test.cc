@@ -87,6 +87,16 @@ TEST(CalibrateCommand, ExtrinsicsNeedsTimeStampedImageNames) {
   EXPECT_NE(r.output.find("view.png"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("nanoseconds"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "ext.yaml"));
+  // With an index the names are free, but every image must be listed.
+  testing::WriteText(dir / "images.csv", "t,file\n1.0,images/other.png\n");
+  const auto unlisted = testing::RunCommand(
+      testing::TwintagBinary() + " calibrate extrinsics " + image + " --board " + (dir / "grid.yaml") +
+      " --camera " + (dir / "camera.yaml") + " --trajectory " + (dir / "rig.csv") + " --image-times " +
+      (dir / "images.csv") + " --out " + (dir / "ext.yaml"));
+  EXPECT_EQ(unlisted.exit_code, 2) << unlisted.output;
+  EXPECT_NE(unlisted.output.find("view.png"), std::string::npos) << unlisted.output;
+  EXPECT_NE(unlisted.output.find("not listed in"), std::string::npos) << unlisted.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "ext.yaml"));
 }
 
 }  // namespace

@@ -123,7 +123,7 @@ twintag_add_test(fuzz_regressions_test
   LINK twintag_fuzz_targets)
 
 if(TWINTAG_BUILD_FUZZERS)
-  foreach(target world dataset_yaml odom_csv scans_csv images_csv camera_yaml tagdb map carmen tum relations amcl_params pairs validate_options run_folder ${twintag_ros_fuzz_targets})
+  foreach(target world dataset_yaml odom_csv scans_csv images_csv camera_yaml tagdb map carmen tum relations image_times amcl_params pairs validate_options run_folder ${twintag_ros_fuzz_targets})
     add_executable(fuzz_${target} fuzz/fuzz_main.cc)
     target_compile_definitions(fuzz_${target} PRIVATE TWINTAG_FUZZ_TARGET="${target}")
     target_link_libraries(fuzz_${target} PRIVATE twintag_fuzz_targets)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <unordered_map>
 
 namespace twintag::evaluation {
@@ -36,11 +37,14 @@ namespace {
 class PointHash {
  public:
   PointHash(const std::vector<Eigen::Vector2d>& points, double cell) : points_(points), cell_(cell) {
-    for (int i = 0; i < static_cast<int>(points.size()); ++i) cells_[Key(Cell(points[i]))].push_back(i);
+    for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+      if (Hashable(points[i])) cells_[Key(Cell(points[i]))].push_back(i);
+    }
   }
 
   // Index of the nearest point within max_distance, or -1.
   int Nearest(const Eigen::Vector2d& p, double max_distance) const {
+    if (!Hashable(p)) return -1;
     const Eigen::Vector2i c = Cell(p);
     int best = -1;
     double best_sq = max_distance * max_distance;
@@ -58,16 +62,22 @@ class PointHash {
   }
 
  private:
+  // Far off any cell (a wild relation, a diverged fit) has no neighbour, and
+  // no cell index that overflows an int.
+  bool Hashable(const Eigen::Vector2d& p) const {
+    constexpr double kMaxCoordinateCells = 1e8;
+    return p.allFinite() && (p.array().abs() / cell_ <= kMaxCoordinateCells).all();
+  }
   Eigen::Vector2i Cell(const Eigen::Vector2d& p) const {
     return {static_cast<int>(std::floor(p.x() / cell_)), static_cast<int>(std::floor(p.y() / cell_))};
   }
-  static long long Key(const Eigen::Vector2i& c) {
-    return (static_cast<long long>(c.x()) << 32) ^ static_cast<unsigned int>(c.y());
+  static uint64_t Key(const Eigen::Vector2i& c) {
+    return (static_cast<uint64_t>(static_cast<uint32_t>(c.x())) << 32) | static_cast<uint32_t>(c.y());
   }
 
   const std::vector<Eigen::Vector2d>& points_;
   double cell_;
-  std::unordered_map<long long, std::vector<int>> cells_;
+  std::unordered_map<uint64_t, std::vector<int>> cells_;
 };
 
 // The unit normal of the line through point i of a and its beam neighbours

@@ -134,6 +134,7 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& ra
 }
 
 void FractionMedian::Add(double fraction) {
+  if (std::isnan(fraction)) return;
   ++bins_[static_cast<size_t>(std::lround(1000.0 * std::clamp(fraction, 0.0, 1.0)))];
   ++count_;
 }

@@ -8,6 +8,7 @@
 #include "twintag/common/camera_model.h"
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
+#include "twintag/common/image_times.h"
 #include "twintag/common/trajectory.h"
 #include "twintag/evaluation/relations.h"
 #include "twintag/localization/amcl_params.h"
@@ -120,6 +121,14 @@ void Tum(const uint8_t* d, size_t n) {
   ExpectOnlyInputErrors([&] { ReadTum(path); });
 }
 
+void ImageTimes(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("image_times.csv", d, n);
+  ExpectOnlyInputErrors([&] {
+    const auto times = ReadImageTimes(path);
+    ImageTime(times, path, "images/000000.png");
+  });
+}
+
 void Relations(const uint8_t* d, size_t n) {
   const std::string path = WriteInput("r.relations", d, n);
   ExpectOnlyInputErrors([&] {
@@ -208,6 +217,7 @@ const std::vector<NamedTarget>& AllTargets() {
       {"carmen", &Carmen},
       {"tum", &Tum},
       {"relations", &Relations},
+      {"image_times", &ImageTimes},
       {"amcl_params", &AmclParamsFile},
       {"pairs", &PairsFile},
       {"validate_options", &ValidateOptionsFile},

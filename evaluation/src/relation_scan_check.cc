@@ -1,11 +1,10 @@
 #include "twintag/evaluation/relation_scan_check.h"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <utility>
 
+#include "time_index.h"
 #include "twintag/common/errors.h"
 
 namespace twintag::evaluation {
@@ -19,26 +18,6 @@ std::string RelationScanCheckOptions::Check() const {
   return "";
 }
 
-namespace {
-
-// Index of the entry at time t within the tolerance, or -1; `sorted` holds (t, index).
-long FindTime(const std::vector<std::pair<double, size_t>>& sorted, double t, double tolerance) {
-  const auto it = std::lower_bound(sorted.begin(), sorted.end(), std::make_pair(t - tolerance, size_t{0}));
-  if (it == sorted.end() || it->first > t + tolerance) return -1;
-  return static_cast<long>(it->second);
-}
-
-template <typename T, typename TimeOf>
-std::vector<std::pair<double, size_t>> ByTime(const std::vector<T>& items, TimeOf time_of) {
-  std::vector<std::pair<double, size_t>> sorted;
-  sorted.reserve(items.size());
-  for (size_t i = 0; i < items.size(); ++i) sorted.emplace_back(time_of(items[i]), i);
-  std::sort(sorted.begin(), sorted.end());
-  return sorted;
-}
-
-}  // namespace
-
 RelationScanCheckResult CheckRelationsAgainstScans(const Dataset& dataset,
                                                    const std::vector<TimedPose2>& poses,
                                                    const std::vector<Relation>& relations,
@@ -46,15 +25,18 @@ RelationScanCheckResult CheckRelationsAgainstScans(const Dataset& dataset,
                                                    const std::string& poses_file) {
   const std::string error = options.Check();
   if (!error.empty()) throw InputError({poses_file, 0, ""}, "relation scan check: " + error);
-  const auto scans_by_time = ByTime(dataset.scans, [](const Scan& s) { return s.t; });
-  const auto poses_by_time = ByTime(poses, [](const TimedPose2& p) { return p.t; });
+  const TimeIndex scans_by_time(dataset.scans, [](const Scan& s) { return s.t; });
+  const TimeIndex poses_by_time(poses, [](const TimedPose2& p) { return p.t; });
   const bool has_odometry = dataset.scan_odometry.has_value();
 
-  std::map<long, ScanPoints> points;  // Per scan index, made once.
-  const auto points_of = [&](long scan) -> const ScanPoints& {
-    auto it = points.find(scan);
-    if (it == points.end()) {
-      it = points.emplace(scan, ScanPointsInBase(dataset.scans[scan], dataset.info.laser, options.alignment))
+  std::map<long, AlignmentTarget> targets;  // Per scan index, made once.
+  const auto target_of = [&](long scan) -> const AlignmentTarget& {
+    auto it = targets.find(scan);
+    if (it == targets.end()) {
+      it = targets
+               .emplace(scan, AlignmentTarget(ScanPointsInBase(dataset.scans[scan], dataset.info.laser,
+                                                               options.alignment),
+                                              options.alignment))
                .first;
     }
     return it->second;
@@ -70,19 +52,19 @@ RelationScanCheckResult CheckRelationsAgainstScans(const Dataset& dataset,
       ++result.beyond_gap;
       continue;
     }
-    const long scan_a = FindTime(scans_by_time, r.t1, options.time_tolerance_s);
-    const long scan_b = FindTime(scans_by_time, r.t2, options.time_tolerance_s);
-    const long pose_a = FindTime(poses_by_time, r.t1, options.time_tolerance_s);
-    const long pose_b = FindTime(poses_by_time, r.t2, options.time_tolerance_s);
+    const long scan_a = scans_by_time.Find(r.t1, options.time_tolerance_s);
+    const long scan_b = scans_by_time.Find(r.t2, options.time_tolerance_s);
+    const long pose_a = poses_by_time.Find(r.t1, options.time_tolerance_s);
+    const long pose_b = poses_by_time.Find(r.t2, options.time_tolerance_s);
     if (scan_a < 0 || scan_b < 0 || pose_a < 0 || pose_b < 0) {
       ++result.without_scan;
       continue;
     }
     const Pose2 estimated = poses[pose_a].pose.inverse() * poses[pose_b].pose;
-    const ScanAlignment by_reference =
-        AlignmentResidual(points_of(scan_a), points_of(scan_b), r.t1_from_t2, options.alignment);
-    const ScanAlignment by_trajectory =
-        AlignmentResidual(points_of(scan_a), points_of(scan_b), estimated, options.alignment);
+    const AlignmentTarget& a = target_of(scan_a);
+    const ScanPoints& b = target_of(scan_b).points();
+    const ScanAlignment by_reference = a.Residual(b, r.t1_from_t2);
+    const ScanAlignment by_trajectory = a.Residual(b, estimated);
     if (!by_reference.Valid(options.alignment) || !by_trajectory.Valid(options.alignment)) {
       ++result.too_few_pairs;
       continue;
@@ -91,9 +73,8 @@ RelationScanCheckResult CheckRelationsAgainstScans(const Dataset& dataset,
     sum_reference += by_reference.trimmed_mean_m;
     sum_trajectory += by_trajectory.trimmed_mean_m;
     const double translation_error = (r.t1_from_t2.inverse() * estimated).translation().norm();
-    const Pose2 fitted = FitAlignment(points_of(scan_a), points_of(scan_b), estimated, options.alignment);
-    sum_fitted +=
-        AlignmentResidual(points_of(scan_a), points_of(scan_b), fitted, options.alignment).trimmed_mean_m;
+    const Pose2 fitted = a.Fit(b, estimated);
+    sum_fitted += a.Residual(b, fitted).trimmed_mean_m;
     sum_fitted_error += (r.t1_from_t2.inverse() * fitted).translation().norm();
     sum_error += translation_error;
     if (by_trajectory.trimmed_mean_m < by_reference.trimmed_mean_m) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "time_index.h"
 #include "twintag/common/angles.h"
 #include "twintag/common/csv.h"
 #include "twintag/common/errors.h"
@@ -29,13 +30,6 @@ std::vector<Relation> ReadRelations(const std::string& path) {
 
 namespace {
 
-// Index of the pose at time t, or -1. `sorted` holds (t, index) by t.
-long Find(const std::vector<std::pair<double, size_t>>& sorted, double t, double tolerance) {
-  const auto it = std::lower_bound(sorted.begin(), sorted.end(), std::make_pair(t - tolerance, size_t{0}));
-  if (it == sorted.end() || it->first > t + tolerance) return -1;
-  return static_cast<long>(it->second);
-}
-
 void MeanStdMax(const std::vector<double>& values, double* mean, double* std_dev, double* max) {
   double sum = 0.0, sum_sq = 0.0;
   *max = 0.0;
@@ -54,16 +48,13 @@ void MeanStdMax(const std::vector<double>& values, double* mean, double* std_dev
 RelationsResult EvaluateRelations(const std::vector<TimedPose2>& poses,
                                   const std::vector<Relation>& relations, const RelationsOptions& options,
                                   const std::string& poses_file) {
-  std::vector<std::pair<double, size_t>> sorted;
-  sorted.reserve(poses.size());
-  for (size_t i = 0; i < poses.size(); ++i) sorted.emplace_back(poses[i].t, i);
-  std::sort(sorted.begin(), sorted.end());
+  const TimeIndex by_time(poses, [](const TimedPose2& p) { return p.t; });
 
   RelationsResult result;
   std::vector<double> trans_errors, rot_errors;
   for (const Relation& r : relations) {
-    const long a = Find(sorted, r.t1, options.time_tolerance_s);
-    const long b = Find(sorted, r.t2, options.time_tolerance_s);
+    const long a = by_time.Find(r.t1, options.time_tolerance_s);
+    const long b = by_time.Find(r.t2, options.time_tolerance_s);
     if (a < 0 || b < 0) {
       if (result.missing++ == 0) result.first_missing_t = a < 0 ? r.t1 : r.t2;
       continue;

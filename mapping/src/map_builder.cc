@@ -244,24 +244,19 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
   // very end): their poses are the odometry's from before it, not the
   // map's. Kept apart as a piece of their own.
   const int unconfirmed = options.breaks.enabled ? local.UnconfirmedBreakRun() : 0;
+  outcomes.back().why_apart = join_search.WhyApart();
   if (unconfirmed >= options.breaks.confirm_scans) {
-    outcomes.back().why_apart = join_search.WhyApart();
     backend.StartPiece(n - unconfirmed);
-    outcomes.emplace_back();
     ++summary.breaks;
-  }
-  backend.Optimize(n - 1, 4 * options.pose_graph.max_iterations, local.local_from_base(n - 1), &summary);
-  if (unconfirmed >= options.breaks.confirm_scans) {
     char text[200];
     std::snprintf(
         text, sizeof(text),
         "the recording ended %d scans (%.1f s) into a run of scans that fit no submap: a break it did "
         "not last to confirm",
         unconfirmed, dataset.scans[n - 1].t - dataset.scans[n - unconfirmed].t);
-    outcomes.back().why_apart = text;
-  } else {
-    outcomes.back().why_apart = join_search.WhyApart();
+    outcomes.push_back({text});
   }
+  backend.Optimize(n - 1, 4 * options.pose_graph.max_iterations, local.local_from_base(n - 1), &summary);
 
   CollectResult(dataset, &scans, backend, outcomes, &result);
   for (const LoopClosure& lc : backend.loop_closures())

@@ -70,18 +70,18 @@ const Pose2 kRoomFromB(-0.6, 0.4, 0.3);
 TEST(ScanAlignment, TheTrueRelationLaysOneScanOnTheOtherAndAnOffsetOneDoesNot) {
   const LaserSpec laser = Laser();
   const ScanAlignmentOptions options;
-  const ScanPoints a = ScanPointsInBase(ScanFrom(kRoomFromA, laser, 0.0), laser, options);
+  const AlignmentTarget a(ScanPointsInBase(ScanFrom(kRoomFromA, laser, 0.0), laser, options), options);
   const ScanPoints b = ScanPointsInBase(ScanFrom(kRoomFromB, laser, 0.1), laser, options);
   const Pose2 a_from_b = kRoomFromA.inverse() * kRoomFromB;
-  const ScanAlignment exact = AlignmentResidual(a, b, a_from_b, options);
+  const ScanAlignment exact = a.Residual(b, a_from_b);
   ASSERT_TRUE(exact.Valid(options));
   EXPECT_LT(exact.trimmed_mean_m, kExactM);
 
-  const ScanAlignment off = AlignmentResidual(a, b, a_from_b * Pose2(0.02, 0.0, 0.0), options);
+  const ScanAlignment off = a.Residual(b, a_from_b * Pose2(0.02, 0.0, 0.0));
   ASSERT_TRUE(off.Valid(options));
   EXPECT_GT(off.trimmed_mean_m, 0.008);  // Measured 0.0096: the walls across the 2 cm, after the trim.
 
-  const Pose2 fitted = FitAlignment(a, b, a_from_b * Pose2(0.05, -0.04, 0.03), options);
+  const Pose2 fitted = a.Fit(b, a_from_b * Pose2(0.05, -0.04, 0.03));
   EXPECT_NEAR(fitted.x, a_from_b.x, kFitToleranceM);
   EXPECT_NEAR(fitted.y, a_from_b.y, kFitToleranceM);
   EXPECT_NEAR(fitted.yaw, a_from_b.yaw, kFitToleranceM);

@@ -34,7 +34,7 @@ struct RelationScanCheckResult {
   double reference_residual_mean_m = 0.0;   // Mean over the checked relations...
   double trajectory_residual_mean_m = 0.0;  // ...of the trimmed point-to-line residual.
   int trajectory_fits_better = 0;           // Relations where the trajectory's residual is the smaller.
-  // The two scans fitted to each other (FitAlignment, from the trajectory's
+  // The two scans fitted to each other (AlignmentTarget::Fit, from the trajectory's
   // relation): their residual, and that fit's relation error against the
   // reference beside the trajectory's (translation, m, mean over the checked).
   double fitted_residual_mean_m = 0.0;

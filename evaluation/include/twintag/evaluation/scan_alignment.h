@@ -6,7 +6,10 @@
 // a benchmark's reference included.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "twintag/common/dataset.h"
@@ -37,18 +40,38 @@ struct ScanAlignment {
   bool Valid(const ScanAlignmentOptions& options) const { return pairs >= options.min_pairs; }
 };
 
-ScanAlignment AlignmentResidual(const ScanPoints& a, const ScanPoints& b, const Pose2& a_from_b,
-                                const ScanAlignmentOptions& options);
-
-// The relative pose that lays b best on a, by point-to-line Gauss-Newton
-// (Huber-weighted at 2 cm) from `initial_a_from_b`: what the two scans alone
-// say of their relation.
+// Fitting b onto a (AlignmentTarget::Fit): point-to-line Gauss-Newton,
+// Huber-weighted at huber_m.
 struct ScanAlignmentFitOptions {
   int max_iterations = 30;
   double huber_m = 0.02;
   double converged_step = 1e-6;  // m and rad.
 };
-Pose2 FitAlignment(const ScanPoints& a, const ScanPoints& b, const Pose2& initial_a_from_b,
-                   const ScanAlignmentOptions& options, const ScanAlignmentFitOptions& fit = {});
+
+// Scan a made ready to lay other scans on, once: its points hashed into cells
+// of the pairing distance, and the normal of its line at each point.
+class AlignmentTarget {
+ public:
+  AlignmentTarget(ScanPoints a, const ScanAlignmentOptions& options);
+
+  const ScanPoints& points() const { return a_; }
+  ScanAlignment Residual(const ScanPoints& b, const Pose2& a_from_b) const;
+  // The relative pose that lays b best on a, from `initial_a_from_b`: what
+  // the two scans alone say of their relation.
+  Pose2 Fit(const ScanPoints& b, const Pose2& initial_a_from_b,
+            const ScanAlignmentFitOptions& fit = {}) const;
+
+ private:
+  // (index in b, index in a) for every point of b with a line of a near it.
+  std::vector<std::pair<int, int>> PairWithLines(const ScanPoints& b, const Pose2& a_from_b) const;
+  int Nearest(const Eigen::Vector2d& p) const;  // Index in a, or -1.
+  bool Hashable(const Eigen::Vector2d& p) const;
+  Eigen::Vector2i Cell(const Eigen::Vector2d& p) const;
+
+  ScanPoints a_;
+  ScanAlignmentOptions options_;
+  std::unordered_map<uint64_t, std::vector<int>> cells_;
+  std::vector<Eigen::Vector2d> normals_;  // Zero where the point has no line.
+};
 
 }  // namespace twintag::evaluation

@@ -11,6 +11,7 @@
 #include "twintag/calib/calibration_report.h"
 #include "twintag/calib/camera_calibration.h"
 #include "twintag/calib/hand_eye.h"
+#include "twintag/calib/mounting_file.h"
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/camera_model.h"
 #include "twintag/common/image_times.h"
@@ -92,46 +93,6 @@ nlohmann::json CameraSummaryJson(const calib::CameraCalibrationSummary& s,
   return j;
 }
 
-// EuRoC / Kalibr image names are their time stamp in nanoseconds.
-double TimeFromImageName(const std::string& path) {
-  const std::string stem = std::filesystem::path(path).stem().string();
-  constexpr size_t kMinDigits = 10;
-  if (stem.size() < kMinDigits || stem.find_first_not_of("0123456789") != std::string::npos) {
-    throw InputError({path, 0, ""},
-                     "the image's name is not its time stamp in nanoseconds (EuRoC/Kalibr layout: "
-                     "<timestamp_ns>.jpg)");
-  }
-  return std::stod(stem) * 1e-9;
-}
-
-std::string PoseList(const Eigen::Isometry3d& pose) {
-  const Eigen::Quaterniond q(pose.linear());
-  const Eigen::Vector3d t = pose.translation();
-  char text[256];
-  std::snprintf(text, sizeof(text), "[%.6f, %.6f, %.6f, %.9f, %.9f, %.9f, %.9f]", t.x(), t.y(), t.z(), q.x(),
-                q.y(), q.z(), q.w());
-  return text;
-}
-
-std::string ExtrinsicsYaml(const calib::HandEyeSummary& s) {
-  char text[2048];
-  std::snprintf(
-      text, sizeof(text),
-      "# twintag calibrate extrinsics: where the camera's optical frame sits on the rig.\n"
-      "# base_from_camera is a dataset's camera.base_from_camera (x y z qx qy qz qw).\n"
-      "base_from_camera: %s\n"
-      "base_from_camera_sigma:\n  translation_m: [%.6f, %.6f, %.6f]\n  rotation_deg: [%.4f, %.4f, %.4f]\n"
-      "target_from_grid: %s\n"
-      "rms_px: %.4f\nviews_used: %d\ncorners_used: %d\n"
-      "pairs: %d\nmedian_rotation_error_deg: %.4f\np90_rotation_error_deg: %.4f\n"
-      "median_translation_error_m: %.5f\n",
-      PoseList(s.base_from_camera).c_str(), s.translation_sigma_m.x(), s.translation_sigma_m.y(),
-      s.translation_sigma_m.z(), s.rotation_sigma_deg.x(), s.rotation_sigma_deg.y(), s.rotation_sigma_deg.z(),
-      PoseList(s.target_from_grid).c_str(), s.rms_px, s.views_used, s.corners_used, s.pairs,
-      s.median_rotation_error_deg, s.p90_rotation_error_deg, s.median_translation_error_m);
-  return text;
-}
-
 struct CameraArgs {
   std::vector<std::string> images;
   std::string board_path, out_path, model_name = "plumb_bob", report_dir, json_path, camera_name = "camera";
@@ -184,13 +145,7 @@ int CalibrateExtrinsics(const ExtrinsicsArgs& a) {
   return GuardedRun("calibrate extrinsics", [&]() {
     const calib::AprilGrid grid = calib::ReadAprilGrid(a.board);
     const CameraModel camera = ReadCameraYaml(a.camera);
-    std::vector<double> times;
-    if (a.image_times.empty()) {
-      for (const std::string& image : a.images) times.push_back(TimeFromImageName(image));
-    } else {
-      const std::map<std::string, double> listed = ReadImageTimes(a.image_times);
-      for (const std::string& image : a.images) times.push_back(ImageTime(listed, a.image_times, image));
-    }
+    const std::vector<double> times = ImageTimesOf(a.images, a.image_times);
     const std::vector<TimedPose3> base_track = ReadPoseTrack(a.trajectory);
     const std::vector<TimedPose3> target_track =
         a.target_trajectory.empty() ? std::vector<TimedPose3>() : ReadPoseTrack(a.target_trajectory);
@@ -209,7 +164,7 @@ int CalibrateExtrinsics(const ExtrinsicsArgs& a) {
         calib::CalibrateHandEye(views, times, camera, base_track, target_track, a.hand_eye);
     PrintExtrinsics(s, a.hand_eye.refine_intrinsics, a.quiet);
     if (s.status != calib::HandEyeStatus::kSolved) throw JobError("no extrinsics: " + s.message);
-    WriteStringAtomically(a.out, ExtrinsicsYaml(s));
+    calib::WriteMountingFile(a.out, s);
     if (!a.refined_camera_out.empty()) WriteCameraYaml(a.refined_camera_out, s.camera);
     return kExitOk;
   });

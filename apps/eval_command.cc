@@ -1,8 +1,11 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "commands.h"
+#include "twintag/calib/aprilgrid.h"
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
@@ -11,7 +14,9 @@
 #include "twintag/evaluation/map_comparison.h"
 #include "twintag/evaluation/relation_scan_check.h"
 #include "twintag/evaluation/relations.h"
+#include "twintag/evaluation/tag_layout.h"
 #include "twintag/mapping/map_io.h"
+#include "twintag/tagdb/tag_database.h"
 
 namespace twintag::apps {
 
@@ -182,6 +187,67 @@ int EvalRelations(const RelationsArgs& a) {
   });
 }
 
+struct TagsArgs {
+  std::string surveyed_path, board_path, layout_path, json_path;
+};
+
+// Every tag of a Kalibr grid in the grid frame (its corners' centre; the
+// tag's x, y along the grid's, z out of the board).
+std::map<int, Eigen::Isometry3d> GridFromTags(const calib::AprilGrid& grid) {
+  std::map<int, Eigen::Isometry3d> out;
+  for (int id = 0; id < grid.num_tags(); ++id) {
+    Eigen::Isometry3d grid_from_tag = Eigen::Isometry3d::Identity();
+    grid_from_tag.translation() = 0.5 * (grid.CornerInGrid(id, 0) + grid.CornerInGrid(id, 2));
+    out[id] = grid_from_tag;
+  }
+  return out;
+}
+
+int EvalTags(const TagsArgs& a) {
+  return GuardedRun("eval tags", [&]() {
+    if (a.board_path.empty() == a.layout_path.empty())
+      throw InputError({"", 0, "--board"}, "give exactly one of --board GRID and --layout TAGDB");
+    const tagdb::TagDatabase surveyed = tagdb::ReadTagDatabase(a.surveyed_path);
+    std::map<int, Eigen::Isometry3d> layout;
+    if (!a.board_path.empty()) {
+      layout = GridFromTags(calib::ReadAprilGrid(a.board_path));
+    } else {
+      for (const tagdb::TagRecord& t : tagdb::ReadTagDatabase(a.layout_path).tags)
+        layout[t.id] = t.map_from_tag;
+    }
+    const evaluation::TagLayoutScore r = evaluation::ScoreAgainstLayout(surveyed, layout);
+    if (r.status != evaluation::TagLayoutStatus::kScored) {
+      throw InputError({a.surveyed_path, 0, ""},
+                       std::to_string(r.matched) + " of its tags are in the layout: at least 3 are needed");
+    }
+    std::printf("eval tags: %d of the layout's %d tags surveyed (%zu missing, %zu not in the layout)\n",
+                r.matched, r.layout_tags, r.missing.size(), r.not_in_layout.size());
+    std::printf("  centres after a rigid fit: RMS %.2f mm, max %.2f mm (tag %d)\n", 1e3 * r.centre_rms_m,
+                1e3 * r.centre_max_m, r.worst_tag);
+    std::printf("  with a scale: %.5f, RMS %.2f mm\n", r.scale, 1e3 * r.centre_rms_scaled_m);
+    std::printf("  normals: board %.3f deg; tags RMS %.3f deg, max %.3f deg\n", r.board_normal_deg,
+                r.normal_rms_deg, r.normal_max_deg);
+    nlohmann::json tags = nlohmann::json::array();
+    for (const evaluation::TagLayoutError& e : r.tags)
+      tags.push_back({{"id", e.id}, {"centre_m", e.centre_m}, {"normal_deg", e.normal_deg}});
+    const nlohmann::json j = {{"matched", r.matched},
+                              {"layout_tags", r.layout_tags},
+                              {"missing", r.missing},
+                              {"not_in_layout", r.not_in_layout},
+                              {"centre_rms_m", r.centre_rms_m},
+                              {"centre_max_m", r.centre_max_m},
+                              {"worst_tag", r.worst_tag},
+                              {"scale", r.scale},
+                              {"centre_rms_scaled_m", r.centre_rms_scaled_m},
+                              {"board_normal_deg", r.board_normal_deg},
+                              {"normal_rms_deg", r.normal_rms_deg},
+                              {"normal_max_deg", r.normal_max_deg},
+                              {"tags", tags}};
+    if (!a.json_path.empty()) WriteStringAtomically(a.json_path, j.dump(1) + "\n");
+    return kExitOk;
+  });
+}
+
 }  // namespace
 
 int RunEval(int argc, char** argv) {
@@ -227,12 +293,21 @@ int RunEval(int argc, char** argv) {
       "also write a PNG of the errors on the reference map (walls: black near a true wall, red "
       "not; missed true walls blue; free cells inside obstacles magenta, beyond the walls orange)");
   map->add_option("--json", map_args.json_path, "also write the result as JSON to this file");
+  TagsArgs tags_args;
+  CLI::App* tags = app.add_subcommand(
+      "tags", "a surveyed tag database against a known layout: a Kalibr aprilgrid or a tag database");
+  tags->add_option("surveyed", tags_args.surveyed_path, "tag database of `twintag survey`")->required();
+  tags->add_option("--board", tags_args.board_path, "the layout: a Kalibr aprilgrid file (aprilgrid.yaml)");
+  tags->add_option("--layout", tags_args.layout_path,
+                   "the layout: a tag database (drawings, the simulator's truth)");
+  tags->add_option("--json", tags_args.json_path, "also write the result as JSON to this file");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
   if (ate->parsed()) return EvalAte(ate_args);
+  if (tags->parsed()) return EvalTags(tags_args);
   if (map->parsed()) return EvalMap(map_args);
   return EvalRelations(rel);
 }

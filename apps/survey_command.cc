@@ -1,25 +1,162 @@
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "commands.h"
+#include "twintag/calib/aprilgrid.h"
+#include "twintag/calib/board_views.h"
+#include "twintag/calib/mounting_file.h"
 #include "twintag/common/angles.h"
+#include "twintag/common/camera_model.h"
 #include "twintag/common/dataset.h"
 #include "twintag/common/files.h"
+#include "twintag/common/image_times.h"
 #include "twintag/common/trajectory.h"
 #include "twintag/tagdb/survey.h"
+#include "twintag/tagdb/tag_family.h"
 
 namespace twintag::apps {
+namespace {
+
+struct SurveyInputArgs {
+  std::string dataset_dir, map_dir, trajectory_file;
+  std::vector<std::string> images;
+  std::string image_times, camera_file, extrinsics_file, family;
+  double tag_size = 0.0;
+};
+
+// Exactly one source of base poses: a map folder's trajectory or a file.
+std::string TrajectoryPathOf(const SurveyInputArgs& a) {
+  if (a.map_dir.empty() == a.trajectory_file.empty())
+    throw InputError({"", 0, "--map"}, "give exactly one of --map MAP and --trajectory FILE");
+  if (a.trajectory_file.empty()) {
+    const std::string path = a.map_dir + "/trajectory.tum";
+    if (!IsRegularFile(path))
+      throw InputError({path, 0, ""}, "no trajectory.tum in the map folder (run `twintag map` first)");
+    return path;
+  }
+  return a.trajectory_file;
+}
+
+// The dataset, or a camera-only recording from --images, with the camera,
+// mounting and tags the flags give.
+Dataset SurveyedRecording(const SurveyInputArgs& a, const calib::AprilGrid* grid) {
+  if (a.dataset_dir.empty() == a.images.empty())
+    throw InputError({"", 0, "--images"}, "give a dataset folder or --images, not both or neither");
+  if (!a.image_times.empty() && a.images.empty())
+    throw InputError({"", 0, "--image-times"}, "--image-times goes with --images (a dataset has images.csv)");
+  if (!a.family.empty()) {
+    try {
+      tagdb::TagFamily::Create(a.family);
+    } catch (const std::invalid_argument&) {
+      throw InputError({"", 0, "--tag-family"}, "unknown tag family '" + a.family + "'");
+    }
+  }
+  if (a.tag_size != 0.0 && !(a.tag_size > 0.0 && std::isfinite(a.tag_size)))
+    throw InputError({"", 0, "--tag-size"}, "must be > 0 m");
+  Dataset dataset;
+  if (!a.dataset_dir.empty()) {
+    dataset = Dataset::Load(a.dataset_dir);
+  } else {
+    for (const auto& [flag, value] : {std::pair<const char*, bool>{"--camera", !a.camera_file.empty()},
+                                      {"--extrinsics", !a.extrinsics_file.empty()},
+                                      {"--tag-size", a.tag_size > 0.0 || grid != nullptr}}) {
+      if (!value) throw InputError({"", 0, flag}, std::string("a recording of --images needs ") + flag);
+    }
+    const std::vector<double> times = ImageTimesOf(a.images, a.image_times);
+    for (size_t i = 0; i < a.images.size(); ++i) {
+      if (!IsRegularFile(a.images[i])) throw InputError({a.images[i], 0, ""}, "no such image");
+      dataset.images.push_back({times[i], a.images[i]});
+    }
+    dataset.info.name = "images";
+    dataset.info.camera = CameraMount();
+    dataset.info.tags = TagSpec();
+  }
+  if (!a.camera_file.empty()) {
+    dataset.camera = ReadCameraYaml(a.camera_file);
+    if (!dataset.info.camera) dataset.info.camera = CameraMount();
+    dataset.info.camera->intrinsics_file = a.camera_file;
+  }
+  if (!a.extrinsics_file.empty()) {
+    if (!dataset.info.camera)
+      throw InputError({"", 0, "--extrinsics"}, "the dataset has no camera to mount (give --camera too)");
+    dataset.info.camera->base_from_camera = calib::ReadBaseFromCamera(a.extrinsics_file);
+  }
+  if (grid) {
+    if (!dataset.info.tags) dataset.info.tags = TagSpec();
+    dataset.info.tags->family = grid->family;
+    dataset.info.tags->size_m = grid->tag_size_m;
+  }
+  if (!a.family.empty() || a.tag_size > 0.0) {
+    if (!dataset.info.tags) dataset.info.tags = TagSpec();
+    if (!a.family.empty()) dataset.info.tags->family = a.family;
+    if (a.tag_size > 0.0) dataset.info.tags->size_m = a.tag_size;
+  }
+  return dataset;
+}
+
+// A calibration board's tags by its own detector: every tag of the grid
+// with all four corners placed.
+std::vector<tagdb::ImageDetections> BoardDetections(const Dataset& dataset, const calib::AprilGrid& grid,
+                                                    const tagdb::SurveyOptions& options) {
+  std::vector<std::string> files;
+  for (const ImageRecord& image : dataset.images) files.push_back(dataset.PathOf(image.file));
+  calib::BoardDetectionOptions detection;
+  detection.threads = options.threads;
+  detection.progress = options.progress;
+  const std::vector<calib::BoardView> views = calib::DetectBoardViews(files, grid, detection);
+  std::vector<tagdb::ImageDetections> out(views.size());
+  for (size_t v = 0; v < views.size(); ++v) {
+    std::map<int, std::vector<const calib::BoardCorner*>> by_tag;
+    for (const calib::BoardCorner& c : views[v].corners) by_tag[c.tag_id].push_back(&c);
+    for (const auto& [id, corners] : by_tag) {
+      if (corners.size() != 4) continue;
+      tagdb::TagDetection d;
+      d.id = id;
+      for (const calib::BoardCorner* c : corners) d.corners_px[c->corner] = c->pixel;
+      d.center_px = 0.25 * (d.corners_px[0] + d.corners_px[1] + d.corners_px[2] + d.corners_px[3]);
+      out[v].detections.push_back(d);
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 int RunSurvey(int argc, char** argv) {
   CLI::App app{"Survey the AprilTags of a recording into a tag database (Ceres bundle adjustment)",
                "twintag survey"};
-  std::string dataset_dir, map_dir, out;
+  std::string dataset_dir, map_dir, trajectory_file, out, camera_file, extrinsics_file, image_times, family,
+      board;
+  std::vector<std::string> images;
+  double tag_size = 0.0;
   tagdb::SurveyOptions options;
   bool quiet = false;
-  app.add_option("dataset", dataset_dir, "dataset folder (with a camera)")->required();
-  app.add_option("--map", map_dir, "map folder of `twintag map` (its trajectory.tum places the camera)")
-      ->required();
+  app.add_option("dataset", dataset_dir, "dataset folder (with a camera); or give --images");
+  app.add_option("--map", map_dir, "map folder of `twintag map` (its trajectory.tum places the camera)");
+  app.add_option("--trajectory", trajectory_file,
+                 "the base's poses instead of a map's (TUM, or EuRoC/ASL CSV as motion capture writes)");
+  app.add_option("--images", images,
+                 "a camera-only recording: these images (times from their names in ns, or --image-times)");
+  app.add_option("--image-times", image_times,
+                 "with --images: the images' times (a dataset's images.csv or a EuRoC data.csv)");
+  app.add_option("--camera", camera_file, "intrinsics (camera.yaml); replaces the dataset's");
+  app.add_option(
+      "--extrinsics", extrinsics_file,
+      "the mounting from `twintag calibrate extrinsics` (base_from_camera); replaces the dataset's");
+  app.add_option("--tag-family", family,
+                 "tag family (e.g. tag36h11b2 for a Kalibr aprilgrid); replaces the dataset's");
+  app.add_option("--tag-size", tag_size, "tag size, m (the black square's edge); replaces the dataset's");
+  app.add_option("--board", board,
+                 "a Kalibr aprilgrid file: its tags found by the board detector (grid completion, corners on "
+                 "their X-junctions); family and size from it unless given");
   app.add_option("--out", out, "tag database to write (YAML)")->required();
   app.add_option("--min-detections", options.min_detections,
                  "a tag seen fewer times is left out (default 2)");
@@ -49,18 +186,26 @@ int RunSurvey(int argc, char** argv) {
     options.progress = !quiet;
     options.detector.refine_corners = !library_corners;
     options.face_prior = !no_face_prior;
-    const std::string trajectory_path = map_dir + "/trajectory.tum";
-    if (!IsRegularFile(trajectory_path)) {
-      throw InputError({trajectory_path, 0, ""},
-                       "no trajectory.tum in the map folder (run `twintag map` first)");
-    }
-    const std::vector<TimedPose3> trajectory = ReadTum(trajectory_path);
-    const Dataset dataset = Dataset::Load(dataset_dir);
-    const tagdb::SurveyResult result = tagdb::RunSurvey(dataset, trajectory, options);
+    const SurveyInputArgs input{dataset_dir, map_dir,         trajectory_file, images,  image_times,
+                                camera_file, extrinsics_file, family,          tag_size};
+    const std::string trajectory_path = TrajectoryPathOf(input);
+    const std::vector<TimedPose3> trajectory =
+        map_dir.empty() ? ReadPoseTrack(trajectory_path) : ReadTum(trajectory_path);
+    std::optional<calib::AprilGrid> grid;
+    if (!board.empty()) grid = calib::ReadAprilGrid(board);
+    const Dataset dataset = SurveyedRecording(input, grid ? &*grid : nullptr);
+    const auto start = std::chrono::steady_clock::now();
+    tagdb::SurveyResult result =
+        grid ? tagdb::RunSurvey(dataset, trajectory, options, BoardDetections(dataset, *grid, options))
+             : tagdb::RunSurvey(dataset, trajectory, options);
+    result.summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     tagdb::WriteTagDatabase(out, result.database);
     const tagdb::SurveySummary& s = result.summary;
     for (const std::string& w : s.warnings) std::fprintf(stderr, "twintag survey: warning: %s\n", w.c_str());
-    std::printf("surveyed %s with %s into %s\n", dataset_dir.c_str(), trajectory_path.c_str(), out.c_str());
+    std::printf(
+        "surveyed %s with %s into %s\n",
+        dataset_dir.empty() ? (std::to_string(images.size()) + " images").c_str() : dataset_dir.c_str(),
+        trajectory_path.c_str(), out.c_str());
     std::printf("  %d images (%d unreadable, %d outside the trajectory), %d detections\n", s.images,
                 s.images_unreadable, s.images_outside_trajectory, s.detections);
     std::printf(

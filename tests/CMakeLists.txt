@@ -43,6 +43,7 @@ target_include_directories(mapping_test PRIVATE ${PROJECT_SOURCE_DIR}/mapping/sr
 
 twintag_add_test(evaluation_test
   SRCS evaluation/relations_test.cc evaluation/run_scoring_test.cc evaluation/scan_alignment_test.cc
+       evaluation/tag_layout_test.cc
   LINK twintag::evaluation)
 
 twintag_add_test(tagdb_test
@@ -143,6 +144,6 @@ twintag_add_test(experiments_test
 
 twintag_add_test(calib_test
   SRCS calib/aprilgrid_test.cc calib/board_detector_test.cc calib/camera_calibration_test.cc
-       calib/calib_cli_test.cc calib/hand_eye_test.cc calib/grid_rendering.cc
+       calib/calib_cli_test.cc calib/hand_eye_test.cc calib/survey_on_rig_test.cc calib/grid_rendering.cc
   LINK twintag::calib twintag::tagdb opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_include_directories(calib_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -37,6 +37,8 @@ Pose2 ReadPose2(const ConfigNode& node, const std::string& key) {
   return {v[0], v[1], v[2]};
 }
 
+}  // namespace
+
 Eigen::Isometry3d ReadPose3(const ConfigNode& node, const std::string& key) {
   const std::vector<double> v = node.GetDoubles(key, 7);
   try {
@@ -45,8 +47,6 @@ Eigen::Isometry3d ReadPose3(const ConfigNode& node, const std::string& key) {
     node.Fail(key, "quaternion has zero norm");
   }
 }
-
-}  // namespace
 
 DatasetInfo ReadDatasetInfo(const std::string& path) {
   const ConfigNode root = ConfigNode::LoadFile(path);

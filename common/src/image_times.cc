@@ -66,4 +66,27 @@ double ImageTime(const std::map<std::string, double>& times, const std::string& 
   return it->second;
 }
 
+double TimeFromImageName(const std::string& image) {
+  const std::string stem = Stem(image);
+  constexpr size_t kMinDigits = 10;
+  if (stem.size() < kMinDigits || stem.find_first_not_of("0123456789") != std::string::npos) {
+    throw InputError({image, 0, ""},
+                     "the image's name is not its time stamp in nanoseconds (EuRoC/Kalibr layout: "
+                     "<timestamp_ns>.jpg; or give an index with --image-times)");
+  }
+  return std::stod(stem) * 1e-9;
+}
+
+std::vector<double> ImageTimesOf(const std::vector<std::string>& images, const std::string& times_path) {
+  std::vector<double> times;
+  times.reserve(images.size());
+  if (times_path.empty()) {
+    for (const std::string& image : images) times.push_back(TimeFromImageName(image));
+    return times;
+  }
+  const std::map<std::string, double> listed = ReadImageTimes(times_path);
+  for (const std::string& image : images) times.push_back(ImageTime(listed, times_path, image));
+  return times;
+}
+
 }  // namespace twintag

@@ -110,9 +110,6 @@ struct PlacedDetections {
 PlacedDetections PlaceDetections(const Dataset& dataset, const std::vector<TimedPose3>& map_from_base,
                                  const std::vector<ImageDetections>& found, double max_pose_gap_s,
                                  SurveySummary* s) {
-  std::vector<TimedPose2> trajectory;
-  trajectory.reserve(map_from_base.size());
-  for (const TimedPose3& p : map_from_base) trajectory.push_back({p.t, Pose2::FromIsometry3(p.pose)});
   const Eigen::Isometry3d base_from_camera = dataset.info.camera->base_from_camera;
   const double size = dataset.info.tags->size_m;
   PlacedDetections placed;
@@ -124,13 +121,14 @@ PlacedDetections PlaceDetections(const Dataset& dataset, const std::vector<Timed
         s->warnings.push_back("image does not decode: " + dataset.images[i].file);
       continue;
     }
-    const std::optional<Pose2> map_from_base_at =
-        InterpolatePose(trajectory, dataset.images[i].t, max_pose_gap_s);
+    // In 3D: a robot's planar trajectory as well as a hand-held or tracked rig's.
+    const std::optional<Eigen::Isometry3d> map_from_base_at =
+        InterpolatePose3(map_from_base, dataset.images[i].t, max_pose_gap_s);
     if (!map_from_base_at) {
       ++s->images_outside_trajectory;
       continue;
     }
-    const Eigen::Isometry3d map_from_camera = map_from_base_at->ToIsometry3() * base_from_camera;
+    const Eigen::Isometry3d map_from_camera = *map_from_base_at * base_from_camera;
     for (const TagDetection& d : found[i].detections) {
       ++s->detections;
       const std::vector<CameraFromTagCandidate> c =
@@ -141,7 +139,7 @@ PlacedDetections PlaceDetections(const Dataset& dataset, const std::vector<Timed
       o.image = static_cast<int>(i);
       o.corners_px = d.corners_px;
       o.map_from_camera = map_from_camera;
-      o.map_from_base = map_from_base_at->ToIsometry3();
+      o.map_from_base = *map_from_base_at;
       placed.observations.push_back(o);
       std::vector<MapFromTagCandidate> in_map;
       in_map.reserve(c.size());
@@ -155,7 +153,7 @@ PlacedDetections PlaceDetections(const Dataset& dataset, const std::vector<Timed
                           " image(s) outside the trajectory's time span (or in a gap of it) were not used");
   }
   if (s->images_outside_trajectory == s->images - s->images_unreadable && s->images > 0) {
-    throw InputError({}, "the trajectory (" + std::to_string(trajectory.size()) +
+    throw InputError({}, "the trajectory (" + std::to_string(map_from_base.size()) +
                              " poses) does not cover any image time of the dataset");
   }
   return placed;
@@ -329,10 +327,20 @@ SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& ma
                        const SurveyOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const DetectorOptions detector = CheckSurveyInputs(dataset, options);
+  SurveyResult result = RunSurvey(dataset, map_from_base, options,
+                                  DetectInImages(dataset, detector, options.threads, options.progress));
+  result.summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& map_from_base,
+                       const SurveyOptions& options, const std::vector<ImageDetections>& found) {
+  const auto start = std::chrono::steady_clock::now();
+  const DetectorOptions detector = CheckSurveyInputs(dataset, options);
+  if (found.size() != dataset.images.size())
+    throw std::invalid_argument("RunSurvey: one ImageDetections per image of the dataset");
   SurveyResult result;
   SurveySummary& s = result.summary;
-  const std::vector<ImageDetections> found =
-      DetectInImages(dataset, detector, options.threads, options.progress);
   const PlacedDetections placed = PlaceDetections(dataset, map_from_base, found, options.max_pose_gap_s, &s);
   InitialTags initial = InitialTagPoses(placed, dataset.info.tags->size_m, options, &s);
   BundleAdjustmentSummary bundle =

@@ -66,6 +66,11 @@ struct ImageRecord {
   std::string file;  // Relative to the dataset folder.
 };
 
+class ConfigNode;
+// A pose written as [x, y, z, qx, qy, qz, qw] under `key` (the dataset's
+// base_from_camera); InputError naming the key for a zero quaternion.
+Eigen::Isometry3d ReadPose3(const ConfigNode& node, const std::string& key);
+
 // Readers throw InputError naming the file, line and field.
 DatasetInfo ReadDatasetInfo(const std::string& dataset_yaml_path);
 std::vector<OdomSample> ReadOdometry(const std::string& path);

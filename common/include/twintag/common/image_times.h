@@ -7,6 +7,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 namespace twintag {
 
@@ -18,5 +19,13 @@ std::map<std::string, double> ReadImageTimes(const std::string& path);
 // image and `times_path` when it is not listed.
 double ImageTime(const std::map<std::string, double>& times, const std::string& times_path,
                  const std::string& image);
+
+// EuRoC / Kalibr image names are their time stamp in nanoseconds
+// (<timestamp_ns>.jpg); InputError naming the image otherwise.
+double TimeFromImageName(const std::string& image);
+
+// Every image's time: from `times_path` (ReadImageTimes) when given, else
+// from its name.
+std::vector<double> ImageTimesOf(const std::vector<std::string>& images, const std::string& times_path);
 
 }  // namespace twintag

@@ -12,6 +12,7 @@
 #include "twintag/common/trajectory.h"
 #include "twintag/tagdb/bundle_adjustment.h"
 #include "twintag/tagdb/detector.h"
+#include "twintag/tagdb/image_detection.h"
 #include "twintag/tagdb/tag_database.h"
 
 namespace twintag::tagdb {
@@ -84,5 +85,11 @@ struct SurveyResult {
 // covering no image) or JobError (no tag could be surveyed).
 SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& map_from_base,
                        const SurveyOptions& options);
+
+// The same on detections found elsewhere (a calibration board's detector),
+// one ImageDetections per image of the dataset, in its order; the summary's
+// seconds leave out that detection.
+SurveyResult RunSurvey(const Dataset& dataset, const std::vector<TimedPose3>& map_from_base,
+                       const SurveyOptions& options, const std::vector<ImageDetections>& detections);
 
 }  // namespace twintag::tagdb

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "twintag/calib/aprilgrid.h"
+#include "twintag/calib/mounting_file.h"
 #include "twintag/common/camera_model.h"
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
@@ -129,6 +131,19 @@ void ImageTimes(const uint8_t* d, size_t n) {
   });
 }
 
+void AprilGridFile(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("aprilgrid.yaml", d, n);
+  ExpectOnlyInputErrors([&] {
+    const calib::AprilGrid grid = calib::ReadAprilGrid(path);
+    for (int id = 0; id < grid.num_tags(); ++id) grid.CornerInGrid(id, 2);
+  });
+}
+
+void MountingFile(const uint8_t* d, size_t n) {
+  const std::string path = WriteInput("extrinsics.yaml", d, n);
+  ExpectOnlyInputErrors([&] { calib::ReadBaseFromCamera(path); });
+}
+
 void Relations(const uint8_t* d, size_t n) {
   const std::string path = WriteInput("r.relations", d, n);
   ExpectOnlyInputErrors([&] {
@@ -218,6 +233,8 @@ const std::vector<NamedTarget>& AllTargets() {
       {"tum", &Tum},
       {"relations", &Relations},
       {"image_times", &ImageTimes},
+      {"aprilgrid", &AprilGridFile},
+      {"mounting", &MountingFile},
       {"amcl_params", &AmclParamsFile},
       {"pairs", &PairsFile},
       {"validate_options", &ValidateOptionsFile},

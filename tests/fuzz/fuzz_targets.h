@@ -22,7 +22,7 @@ struct NamedTarget {
 };
 
 // All targets: world, dataset_yaml, odom_csv, scans_csv, images_csv,
-// camera_yaml, tagdb, map, carmen, tum, relations, image_times, amcl_params, pairs,
+// camera_yaml, tagdb, map, carmen, tum, relations, image_times, aprilgrid, mounting, amcl_params, pairs,
 // validate_options, run_folder, and rosbag when built with ROS 1.
 const std::vector<NamedTarget>& AllTargets();
 FuzzTarget FindTarget(const std::string& name);

@@ -50,6 +50,7 @@ void PrintCameraSummary(const calib::CameraCalibrationSummary& s, const std::vec
               c.fy, s.stddev[1], c.cx, s.stddev[2], c.cy, s.stddev[3]);
   std::printf("  k1 %.5f  k2 %.5f  p1 %.6f  p2 %.6f  k3 %.5f\n", c.distortion[0], c.distortion[1],
               c.distortion[2], c.distortion[3], c.distortion[4]);
+  std::printf("  the corners reach %.0f%% of the image's cells\n", 100.0 * s.coverage);
 }
 
 nlohmann::json CameraSummaryJson(const calib::CameraCalibrationSummary& s,
@@ -62,6 +63,7 @@ nlohmann::json CameraSummaryJson(const calib::CameraCalibrationSummary& s,
   j["views_used"] = s.views_used;
   j["corners_used"] = s.corners_used;
   j["outlier_corners"] = s.outlier_corners;
+  j["coverage"] = s.coverage;
   j["width"] = c.width;
   j["height"] = c.height;
   j["fx"] = c.fx;
@@ -199,6 +201,7 @@ int CalibrateCameraCommand(CameraArgs a) {
       throw InputError({"", 0, "--model"}, e.what());
     }
     a.options.camera_name = a.camera_name;
+    if (const std::string why = a.options.Check(); !why.empty()) throw InputError({"", 0, "options"}, why);
     const calib::AprilGrid grid = calib::ReadAprilGrid(a.board_path);
     a.detection.board.completion.enabled = !a.no_completion;
     a.detection.progress = !a.quiet;
@@ -213,6 +216,16 @@ int CalibrateCameraCommand(CameraArgs a) {
       WriteStringAtomically(a.report_dir + "/summary.json", out_json.dump(1) + "\n");
     }
     if (!a.json_path.empty()) WriteStringAtomically(a.json_path, out_json.dump(1) + "\n");
+    if (summary.status == calib::CalibrationStatus::kTooFewViews ||
+        summary.status == calib::CalibrationStatus::kPoorCoverage) {
+      // The images cannot calibrate a camera: bad input, named.
+      std::string rejected;
+      for (const calib::ViewResidual& v : summary.views) {
+        if (v.rejected && rejected.size() < 400)
+          rejected += "; " + std::filesystem::path(v.file).filename().string() + ": " + v.why;
+      }
+      throw InputError({"", 0, "images"}, "no calibration: " + summary.message + rejected);
+    }
     if (summary.status != calib::CalibrationStatus::kConverged)
       throw JobError("no calibration: " + summary.message);
     WriteCameraYaml(a.out_path, summary.camera);
@@ -242,6 +255,8 @@ int RunCalibrate(int argc, char** argv) {
                          "a view with fewer is not used (16)");
   camera_cmd->add_option("--max-view-rms", c.options.max_view_rms_px,
                          "a view worse than this is rejected, px (1.0)");
+  camera_cmd->add_option("--min-coverage", c.options.min_coverage,
+                         "the share of the image's 4 x 4 cells the corners must reach (0.5)");
   camera_cmd->add_option("--threads", c.detection.threads, "detection threads (default: all cores)");
   camera_cmd->add_flag("--no-grid-completion", c.no_completion, "only the tags the AprilTag library decodes");
   camera_cmd->add_option("--stability", c.stability_subsets,

@@ -26,6 +26,8 @@ std::string CameraCalibrationOptions::Check() const {
   if (!(min_outlier_px > 0.0)) return "min_outlier_px must be > 0";
   if (!(max_view_rms_px > 0.0)) return "max_view_rms_px must be > 0";
   if (max_rounds < 1) return "max_rounds must be >= 1";
+  if (coverage_grid < 1 || coverage_grid > 64) return "coverage_grid must be in 1..64";
+  if (!(min_coverage >= 0.0 && min_coverage <= 1.0)) return "min_coverage must be in [0, 1]";
   return "";
 }
 
@@ -109,6 +111,41 @@ class Calibration {
     Fail(CalibrationStatus::kTooFewViews, std::to_string(ActiveViews()) + " views with at least " +
                                               std::to_string(options_.min_corners_per_view) +
                                               " corners (need " + std::to_string(kMinViews) + ")");
+    return false;
+  }
+
+  // The share of the image's cells the active views' corners fell in; false
+  // (and why, naming the bare cells) below min_coverage.
+  bool CheckCoverage() {
+    const int n = options_.coverage_grid;
+    const int width = views_.front().width, height = views_.front().height;
+    std::vector<bool> hit(n * n, false);
+    for (size_t v = 0; v < views_.size(); ++v) {
+      if (!active_[v]) continue;
+      for (const BoardCorner& c : views_[v].corners) {
+        const int col = std::clamp(static_cast<int>(c.pixel.x() * n / std::max(1, width)), 0, n - 1);
+        const int row = std::clamp(static_cast<int>(c.pixel.y() * n / std::max(1, height)), 0, n - 1);
+        hit[row * n + col] = true;
+      }
+    }
+    const int covered = static_cast<int>(std::count(hit.begin(), hit.end(), true));
+    summary_->coverage = static_cast<double>(covered) / (n * n);
+    if (summary_->coverage >= options_.min_coverage) return true;
+    std::string bare;
+    for (int row = 0; row < n; ++row) {
+      for (int col = 0; col < n; ++col) {
+        if (hit[row * n + col]) continue;
+        bare += (bare.empty() ? "" : ", ") + std::string("x ") + std::to_string(col * width / n) + "-" +
+                std::to_string((col + 1) * width / n) + " y " + std::to_string(row * height / n) + "-" +
+                std::to_string((row + 1) * height / n);
+      }
+    }
+    Fail(CalibrationStatus::kPoorCoverage,
+         "the views' corners fall in " + std::to_string(covered) + " of the image's " +
+             std::to_string(n * n) + " cells (need " +
+             std::to_string(static_cast<int>(std::ceil(options_.min_coverage * n * n))) +
+             "): the distortion would be extrapolated; add views with the board in the bare cells (" + bare +
+             " px)");
     return false;
   }
 
@@ -347,7 +384,8 @@ CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,
   if (const std::string why = options.Check(); !why.empty()) throw std::invalid_argument(why);
   CameraCalibrationSummary summary;
   Calibration calibration(views, options, &summary);
-  if (calibration.SelectViews() && calibration.StartFromOpenCv() && calibration.Refine())
+  if (calibration.SelectViews() && calibration.CheckCoverage() && calibration.StartFromOpenCv() &&
+      calibration.Refine())
     calibration.Finish();
   return summary;
 }

@@ -63,9 +63,14 @@ TEST(CalibrateCommand, TooFewViewsFailsWithoutWritingTheCamera) {
   const std::string image = WriteRenderedView(dir, "view.png");
   const auto r = testing::RunCommand(testing::TwintagBinary() + " calibrate camera " + image + " --board " +
                                      (dir / "grid.yaml") + " --out " + (dir / "camera.yaml") + " --quiet");
-  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output;  // Bad input: the images cannot calibrate a camera.
   EXPECT_NE(r.output.find("views"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "camera.yaml"));
+  const auto range = testing::RunCommand(testing::TwintagBinary() + " calibrate camera " + image +
+                                         " --board " + (dir / "grid.yaml") + " --out " +
+                                         (dir / "camera.yaml") + " --min-coverage 2 --quiet");
+  EXPECT_EQ(range.exit_code, 2) << range.output;
+  EXPECT_NE(range.output.find("min_coverage"), std::string::npos) << range.output;
   testing::WriteText(dir / "checker.yaml", "target_type: checkerboard\n");
   const auto bad = testing::RunCommand(testing::TwintagBinary() + " calibrate camera " + image + " --board " +
                                        (dir / "checker.yaml") + " --out " + (dir / "camera.yaml"));

@@ -81,6 +81,28 @@ TEST(CameraCalibration, NamesViewsItCannotUse) {
   EXPECT_EQ(none.status, CalibrationStatus::kTooFewViews);
 }
 
+// Corners only in the middle of the image leave the distortion out there
+// to extrapolation: refused, naming the bare cells.
+TEST(CameraCalibration, ViewsThatDoNotSpanTheImageAreRefused) {
+  const AprilGrid grid;
+  std::vector<BoardView> views = RenderedViews(grid, testing::TestCamera());
+  const CameraCalibrationSummary full = CalibrateCamera(views, CameraCalibrationOptions{});
+  ASSERT_EQ(full.status, CalibrationStatus::kConverged) << full.message;
+  EXPECT_GE(full.coverage, 0.5);
+  const Eigen::Vector2d centre(320.0, 240.0);
+  for (BoardView& v : views) {
+    for (BoardCorner& c : v.corners) c.pixel = centre + 0.3 * (c.pixel - centre);
+  }
+  const CameraCalibrationSummary s = CalibrateCamera(views, CameraCalibrationOptions{});
+  EXPECT_EQ(s.status, CalibrationStatus::kPoorCoverage);
+  EXPECT_EQ(s.coverage, 4.0 / 16.0);
+  EXPECT_NE(s.message.find("4 of the image's 16 cells"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("x 0-160 y 0-120"), std::string::npos) << s.message;
+  CameraCalibrationOptions lenient;
+  lenient.min_coverage = 0.25;
+  EXPECT_NE(CalibrateCamera(views, lenient).status, CalibrationStatus::kPoorCoverage);
+}
+
 std::vector<std::string> RealFrames(const std::string& dir) {
   std::vector<std::string> files;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) files.push_back(entry.path().string());

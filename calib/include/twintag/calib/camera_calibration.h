@@ -33,14 +33,20 @@ struct CameraCalibrationOptions {
   double min_outlier_px = 0.5;    // ...but never one closer than this.
   double max_view_rms_px = 1.0;   // A view worse than this after the outliers is rejected.
   int max_rounds = 4;             // Solve, remove outliers, solve again.
+  // The views' corners must reach min_coverage of the cells of a
+  // coverage_grid x coverage_grid division of the image: where no corner
+  // fell, the distortion is extrapolated.
+  int coverage_grid = 4;
+  double min_coverage = 0.5;
   std::string camera_name = "camera";
   std::string Check() const;
 };
 
-enum class CalibrationStatus { kConverged, kTooFewViews, kFailed };
+enum class CalibrationStatus { kConverged, kTooFewViews, kPoorCoverage, kFailed };
 inline constexpr EnumName<CalibrationStatus> kCalibrationStatusNames[] = {
     {CalibrationStatus::kConverged, "converged"},
     {CalibrationStatus::kTooFewViews, "too_few_views"},
+    {CalibrationStatus::kPoorCoverage, "poor_coverage"},
     {CalibrationStatus::kFailed, "failed"},
 };
 inline const char* CalibrationStatusName(CalibrationStatus status) {
@@ -69,6 +75,7 @@ struct CameraCalibrationSummary {
   // 1-sigma of fx, fy, cx, cy, k1, k2, p1, p2, k3 (0 for fixed ones).
   std::array<double, 9> stddev{};
   std::vector<ViewResidual> views;  // One per input view, in order.
+  double coverage = 0.0;             // Of the image's cells, those a corner of a usable view fell in.
 };
 
 CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,

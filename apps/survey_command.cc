@@ -114,6 +114,8 @@ std::vector<tagdb::ImageDetections> BoardDetections(const Dataset& dataset, cons
   const std::vector<calib::BoardView> views = calib::DetectBoardViews(files, grid, detection);
   std::vector<tagdb::ImageDetections> out(views.size());
   for (size_t v = 0; v < views.size(); ++v) {
+    out[v].width = views[v].width;
+    out[v].height = views[v].height;
     std::map<int, std::vector<const calib::BoardCorner*>> by_tag;
     for (const calib::BoardCorner& c : views[v].corners) by_tag[c.tag_id].push_back(&c);
     for (const auto& [id, corners] : by_tag) {

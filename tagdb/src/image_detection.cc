@@ -24,6 +24,8 @@ std::vector<ImageDetections> DetectInImages(const Dataset& dataset, const Detect
       if (gray.empty()) {
         out[i].readable = false;
       } else {
+        out[i].width = gray.cols;
+        out[i].height = gray.rows;
         out[i].detections = detector->Detect(gray.data, gray.cols, gray.rows, static_cast<int>(gray.step));
       }
       ++done;

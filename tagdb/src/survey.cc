@@ -121,6 +121,13 @@ PlacedDetections PlaceDetections(const Dataset& dataset, const std::vector<Timed
         s->warnings.push_back("image does not decode: " + dataset.images[i].file);
       continue;
     }
+    const CameraModel& camera = *dataset.camera;
+    if (camera.width > 0 && (found[i].width != camera.width || found[i].height != camera.height)) {
+      throw InputError({dataset.PathOf(dataset.images[i].file), 0, ""},
+                       "image is " + std::to_string(found[i].width) + " x " +
+                           std::to_string(found[i].height) + ", the camera " + std::to_string(camera.width) +
+                           " x " + std::to_string(camera.height) + " (another camera's calibration?)");
+    }
     // In 3D: a robot's planar trajectory as well as a hand-held or tracked rig's.
     const std::optional<Eigen::Isometry3d> map_from_base_at =
         InterpolatePose3(map_from_base, dataset.images[i].t, max_pose_gap_s);

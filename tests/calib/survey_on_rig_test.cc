@@ -193,6 +193,15 @@ TEST(SurveyOnARig, BadInputIsNamed) {
   EXPECT_NE(r.output.find("bad.yaml"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("rms"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "tags.yaml"));
+  // An image of another size than the camera's.
+  cv::imwrite(dir / "1000500000000.png", cv::Mat(80, 100, CV_8UC1, cv::Scalar(128)));
+  r = testing::RunCommand(base + " --images " + (dir / "1000500000000.png") + " --camera " +
+                          (dir / "camera.yaml") + " --extrinsics " + (dir / "extrinsics.yaml") +
+                          " --tag-size 0.088 --trajectory " + (dir / "rig.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("1000500000000.png"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("image is 100 x 80, the camera 640 x 480"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "tags.yaml"));
   // eval tags: no layout, too few tags in common.
   testing::WriteText(dir / "grid.yaml", kGridYaml);
   testing::WriteText(dir / "one.yaml",

@@ -165,6 +165,16 @@ int CalibrateExtrinsics(const ExtrinsicsArgs& a) {
     const calib::HandEyeSummary s =
         calib::CalibrateHandEye(views, times, camera, base_track, target_track, a.hand_eye);
     PrintExtrinsics(s, a.hand_eye.refine_intrinsics, a.quiet);
+    if (s.status == calib::HandEyeStatus::kTooFewViews) {
+      // The images and the trajectory cannot place a camera (a trajectory
+      // that does not cover them, views without a board): bad input, named.
+      std::string unused;
+      for (const calib::HandEyeView& v : s.views) {
+        if (!v.used && unused.size() < 400)
+          unused += "; " + std::filesystem::path(v.file).filename().string() + ": " + v.why;
+      }
+      throw InputError({a.trajectory, 0, ""}, "no extrinsics: " + s.message + unused);
+    }
     if (s.status != calib::HandEyeStatus::kSolved) throw JobError("no extrinsics: " + s.message);
     calib::WriteMountingFile(a.out, s);
     if (!a.refined_camera_out.empty()) WriteCameraYaml(a.refined_camera_out, s.camera);

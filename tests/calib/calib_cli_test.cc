@@ -102,6 +102,17 @@ TEST(CalibrateCommand, ExtrinsicsNeedsTimeStampedImageNames) {
   EXPECT_NE(unlisted.output.find("view.png"), std::string::npos) << unlisted.output;
   EXPECT_NE(unlisted.output.find("not listed in"), std::string::npos) << unlisted.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "ext.yaml"));
+  // A trajectory that does not cover the images: bad input, each view named.
+  testing::WriteText(dir / "listed.csv", "t,file\n500.0,view.png\n");
+  const auto uncovered = testing::RunCommand(
+      testing::TwintagBinary() + " calibrate extrinsics " + image + " --board " + (dir / "grid.yaml") +
+      " --camera " + (dir / "camera.yaml") + " --trajectory " + (dir / "rig.csv") + " --image-times " +
+      (dir / "listed.csv") + " --out " + (dir / "ext.yaml") + " --quiet");
+  EXPECT_EQ(uncovered.exit_code, 2) << uncovered.output;
+  EXPECT_NE(uncovered.output.find("rig.csv"), std::string::npos) << uncovered.output;
+  EXPECT_NE(uncovered.output.find("view.png: no rig pose at its time"), std::string::npos)
+      << uncovered.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "ext.yaml"));
 }
 
 }  // namespace

@@ -124,4 +124,14 @@ CameraModel TestCamera() {
   return camera;
 }
 
+Eigen::Isometry3d RigPose(double x, double y, double z, double roll, double pitch, double yaw) {
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.linear() =
+      (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
+  p.translation() = Eigen::Vector3d(x, y, z);
+  return p;
+}
+
 }  // namespace twintag::testing

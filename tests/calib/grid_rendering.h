@@ -28,6 +28,11 @@ tagdb::GrayImage RenderGrid(const calib::AprilGrid& grid, const CameraModel& cam
 Eigen::Isometry3d LookAtGrid(const calib::AprilGrid& grid, double distance_m, double roll, double pitch,
                              double yaw, const Eigen::Vector2d& offset_m = Eigen::Vector2d::Zero());
 
-CameraModel TestCamera();  // 640 x 480, fx 600, fy 602, a mild plumb_bob distortion.
+CameraModel TestCamera();
+
+// A pose from x, y, z (m) and roll, pitch, yaw (rad; applied z-y-x): a rig's
+// or a board's in the rendered hand-eye and survey tests.
+Eigen::Isometry3d RigPose(double x, double y, double z, double roll, double pitch,
+                          double yaw);  // 640 x 480, fx 600, fy 602, a mild plumb_bob distortion.
 
 }  // namespace twintag::testing

@@ -21,20 +21,10 @@ constexpr double kRealPairRotationDeg = 0.27;      // Measured 0.238-0.243 (refi
 constexpr double kRealAngleDeg = 0.10;             // Measured 0.089.
 constexpr double kRealRmsPx = 0.90;                // Measured 0.851.
 
-Eigen::Isometry3d Pose(double x, double y, double z, double roll, double pitch, double yaw) {
-  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-  p.linear() =
-      (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-       Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-          .toRotationMatrix();
-  p.translation() = Eigen::Vector3d(x, y, z);
-  return p;
-}
-
 TEST(HandEye, RecoversTheMountingOfARenderedRig) {
   const AprilGrid grid;
   const CameraModel camera = testing::TestCamera();
-  const Eigen::Isometry3d base_from_camera = Pose(0.10, 0.02, -0.09, 0.3, -1.2, 2.0);
+  const Eigen::Isometry3d base_from_camera = testing::RigPose(0.10, 0.02, -0.09, 0.3, -1.2, 2.0);
   std::vector<BoardView> views;
   std::vector<double> times;
   std::vector<TimedPose3> rig;
@@ -43,7 +33,7 @@ TEST(HandEye, RecoversTheMountingOfARenderedRig) {
                              {1.25, 0.0, 0.5, 1.0},  {1.3, 0.1, -0.5, 2.0}, {1.4, 0.3, 0.3, -1.0},
                              {1.1, -0.2, -0.3, 0.5}, {1.4, 0.6, -0.2, 2.5}};
   // world_from_grid fixed; each view's camera pose chosen, the rig's follows.
-  const Eigen::Isometry3d world_from_grid = Pose(1.3, -0.4, 0.03, 0.0, 0.0, 0.2);
+  const Eigen::Isometry3d world_from_grid = testing::RigPose(1.3, -0.4, 0.03, 0.0, 0.0, 0.2);
   double t = 100.0;
   for (const auto& l : looks) {
     const Eigen::Isometry3d camera_from_grid = testing::LookAtGrid(grid, l[0], l[1], l[2], l[3]);

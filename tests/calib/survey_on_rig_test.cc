@@ -31,16 +31,6 @@ constexpr double kRealScaleOff = 0.001;           // Measured 1.00046.
 
 const char* kGridYaml = "target_type: 'aprilgrid'\ntagCols: 6\ntagRows: 6\ntagSize: 0.088\ntagSpacing: 0.3\n";
 
-Eigen::Isometry3d Pose(double x, double y, double z, double roll, double pitch, double yaw) {
-  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-  p.linear() =
-      (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-       Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-          .toRotationMatrix();
-  p.translation() = Eigen::Vector3d(x, y, z);
-  return p;
-}
-
 void WriteAslPose(std::ofstream& out, long long ns, const Eigen::Isometry3d& pose) {
   const Eigen::Quaterniond q(pose.linear());
   const Eigen::Vector3d t = pose.translation();
@@ -67,9 +57,9 @@ TEST(SurveyOnARig, RenderedRigPutsEveryTagOnTheLayout) {
   const CameraModel camera = testing::TestCamera();
   WriteCameraYaml(dir / "camera.yaml", camera);
   HandEyeSummary mounting;
-  mounting.base_from_camera = Pose(0.10, 0.02, -0.09, 0.3, -1.2, 2.0);
+  mounting.base_from_camera = testing::RigPose(0.10, 0.02, -0.09, 0.3, -1.2, 2.0);
   WriteMountingFile(dir / "extrinsics.yaml", mounting);
-  const Eigen::Isometry3d world_from_grid = Pose(1.3, -0.4, 0.03, 0.0, 0.0, 0.2);
+  const Eigen::Isometry3d world_from_grid = testing::RigPose(1.3, -0.4, 0.03, 0.0, 0.0, 0.2);
   const double looks[][4] = {{1.2, 0.0, 0.0, 0.0},   {1.3, 0.5, 0.0, 0.3},  {1.3, -0.5, 0.1, -0.2},
                              {1.25, 0.0, 0.5, 1.0},  {1.3, 0.1, -0.5, 2.0}, {1.4, 0.3, 0.3, -1.0},
                              {1.1, -0.2, -0.3, 0.5}, {1.4, 0.6, -0.2, 2.5}};

@@ -95,6 +95,18 @@ nlohmann::json CameraSummaryJson(const calib::CameraCalibrationSummary& s,
   return j;
 }
 
+// "; file: why" for each view `unused` says was not used (the first ones,
+// up to a few lines): what a user needs to fix the input.
+template <typename View, typename Unused>
+std::string WhyNotUsed(const std::vector<View>& views, Unused unused) {
+  std::string out;
+  for (const View& v : views) {
+    if (unused(v) && out.size() < 400)
+      out += "; " + std::filesystem::path(v.file).filename().string() + ": " + v.why;
+  }
+  return out;
+}
+
 struct CameraArgs {
   std::vector<std::string> images;
   std::string board_path, out_path, model_name = "plumb_bob", report_dir, json_path, camera_name = "camera";
@@ -168,12 +180,8 @@ int CalibrateExtrinsics(const ExtrinsicsArgs& a) {
     if (s.status == calib::HandEyeStatus::kTooFewViews) {
       // The images and the trajectory cannot place a camera (a trajectory
       // that does not cover them, views without a board): bad input, named.
-      std::string unused;
-      for (const calib::HandEyeView& v : s.views) {
-        if (!v.used && unused.size() < 400)
-          unused += "; " + std::filesystem::path(v.file).filename().string() + ": " + v.why;
-      }
-      throw InputError({a.trajectory, 0, ""}, "no extrinsics: " + s.message + unused);
+      throw InputError({a.trajectory, 0, ""}, "no extrinsics: " + s.message +
+                                                  WhyNotUsed(s.views, [](const auto& v) { return !v.used; }));
     }
     if (s.status != calib::HandEyeStatus::kSolved) throw JobError("no extrinsics: " + s.message);
     calib::WriteMountingFile(a.out, s);
@@ -229,12 +237,9 @@ int CalibrateCameraCommand(CameraArgs a) {
     if (summary.status == calib::CalibrationStatus::kTooFewViews ||
         summary.status == calib::CalibrationStatus::kPoorCoverage) {
       // The images cannot calibrate a camera: bad input, named.
-      std::string rejected;
-      for (const calib::ViewResidual& v : summary.views) {
-        if (v.rejected && rejected.size() < 400)
-          rejected += "; " + std::filesystem::path(v.file).filename().string() + ": " + v.why;
-      }
-      throw InputError({"", 0, "images"}, "no calibration: " + summary.message + rejected);
+      throw InputError({"", 0, "images"},
+                       "no calibration: " + summary.message +
+                           WhyNotUsed(summary.views, [](const auto& v) { return v.rejected; }));
     }
     if (summary.status != calib::CalibrationStatus::kConverged)
       throw JobError("no calibration: " + summary.message);

@@ -135,27 +135,25 @@ std::vector<tagdb::ImageDetections> BoardDetections(const Dataset& dataset, cons
 int RunSurvey(int argc, char** argv) {
   CLI::App app{"Survey the AprilTags of a recording into a tag database (Ceres bundle adjustment)",
                "twintag survey"};
-  std::string dataset_dir, map_dir, trajectory_file, out, camera_file, extrinsics_file, image_times, family,
-      board;
-  std::vector<std::string> images;
-  double tag_size = 0.0;
+  SurveyInputArgs in;
+  std::string out, board;
   tagdb::SurveyOptions options;
   bool quiet = false;
-  app.add_option("dataset", dataset_dir, "dataset folder (with a camera); or give --images");
-  app.add_option("--map", map_dir, "map folder of `twintag map` (its trajectory.tum places the camera)");
-  app.add_option("--trajectory", trajectory_file,
+  app.add_option("dataset", in.dataset_dir, "dataset folder (with a camera); or give --images");
+  app.add_option("--map", in.map_dir, "map folder of `twintag map` (its trajectory.tum places the camera)");
+  app.add_option("--trajectory", in.trajectory_file,
                  "the base's poses instead of a map's (TUM, or EuRoC/ASL CSV as motion capture writes)");
-  app.add_option("--images", images,
+  app.add_option("--images", in.images,
                  "a camera-only recording: these images (times from their names in ns, or --image-times)");
-  app.add_option("--image-times", image_times,
+  app.add_option("--image-times", in.image_times,
                  "with --images: the images' times (a dataset's images.csv or a EuRoC data.csv)");
-  app.add_option("--camera", camera_file, "intrinsics (camera.yaml); replaces the dataset's");
+  app.add_option("--camera", in.camera_file, "intrinsics (camera.yaml); replaces the dataset's");
   app.add_option(
-      "--extrinsics", extrinsics_file,
+      "--extrinsics", in.extrinsics_file,
       "the mounting from `twintag calibrate extrinsics` (base_from_camera); replaces the dataset's");
-  app.add_option("--tag-family", family,
+  app.add_option("--tag-family", in.family,
                  "tag family (e.g. tag36h11b2 for a Kalibr aprilgrid); replaces the dataset's");
-  app.add_option("--tag-size", tag_size, "tag size, m (the black square's edge); replaces the dataset's");
+  app.add_option("--tag-size", in.tag_size, "tag size, m (the black square's edge); replaces the dataset's");
   app.add_option("--board", board,
                  "a Kalibr aprilgrid file: its tags found by the board detector (grid completion, corners on "
                  "their X-junctions); family and size from it unless given");
@@ -188,26 +186,30 @@ int RunSurvey(int argc, char** argv) {
     options.progress = !quiet;
     options.detector.refine_corners = !library_corners;
     options.face_prior = !no_face_prior;
-    const SurveyInputArgs input{dataset_dir, map_dir,         trajectory_file, images,  image_times,
-                                camera_file, extrinsics_file, family,          tag_size};
-    const std::string trajectory_path = TrajectoryPathOf(input);
+    const std::string trajectory_path = TrajectoryPathOf(in);
     const std::vector<TimedPose3> trajectory =
-        map_dir.empty() ? ReadPoseTrack(trajectory_path) : ReadTum(trajectory_path);
+        in.map_dir.empty() ? ReadPoseTrack(trajectory_path) : ReadTum(trajectory_path);
     std::optional<calib::AprilGrid> grid;
     if (!board.empty()) grid = calib::ReadAprilGrid(board);
-    const Dataset dataset = SurveyedRecording(input, grid ? &*grid : nullptr);
-    const auto start = std::chrono::steady_clock::now();
-    tagdb::SurveyResult result =
-        grid ? tagdb::RunSurvey(dataset, trajectory, options, BoardDetections(dataset, *grid, options))
-             : tagdb::RunSurvey(dataset, trajectory, options);
-    result.summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const Dataset dataset = SurveyedRecording(in, grid ? &*grid : nullptr);
+    tagdb::SurveyResult result;
+    if (grid) {
+      const auto start = std::chrono::steady_clock::now();
+      const std::vector<tagdb::ImageDetections> found = BoardDetections(dataset, *grid, options);
+      result = tagdb::RunSurvey(dataset, trajectory, options, found);
+      // The survey's own seconds leave out the board's detection.
+      result.summary.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    } else {
+      result = tagdb::RunSurvey(dataset, trajectory, options);
+    }
     tagdb::WriteTagDatabase(out, result.database);
     const tagdb::SurveySummary& s = result.summary;
     for (const std::string& w : s.warnings) std::fprintf(stderr, "twintag survey: warning: %s\n", w.c_str());
-    std::printf(
-        "surveyed %s with %s into %s\n",
-        dataset_dir.empty() ? (std::to_string(images.size()) + " images").c_str() : dataset_dir.c_str(),
-        trajectory_path.c_str(), out.c_str());
+    std::printf("surveyed %s with %s into %s\n",
+                in.dataset_dir.empty() ? (std::to_string(in.images.size()) + " images").c_str()
+                                       : in.dataset_dir.c_str(),
+                trajectory_path.c_str(), out.c_str());
     std::printf("  %d images (%d unreadable, %d outside the trajectory), %d detections\n", s.images,
                 s.images_unreadable, s.images_outside_trajectory, s.detections);
     std::printf(

@@ -111,6 +111,7 @@ PlacedDetections PlaceDetections(const Dataset& dataset, const std::vector<Timed
                                  const std::vector<ImageDetections>& found, double max_pose_gap_s,
                                  SurveySummary* s) {
   const Eigen::Isometry3d base_from_camera = dataset.info.camera->base_from_camera;
+  const CameraModel& camera = *dataset.camera;
   const double size = dataset.info.tags->size_m;
   PlacedDetections placed;
   for (size_t i = 0; i < found.size(); ++i) {
@@ -121,7 +122,6 @@ PlacedDetections PlaceDetections(const Dataset& dataset, const std::vector<Timed
         s->warnings.push_back("image does not decode: " + dataset.images[i].file);
       continue;
     }
-    const CameraModel& camera = *dataset.camera;
     if (camera.width > 0 && (found[i].width != camera.width || found[i].height != camera.height)) {
       throw InputError({dataset.PathOf(dataset.images[i].file), 0, ""},
                        "image is " + std::to_string(found[i].width) + " x " +
@@ -138,8 +138,7 @@ PlacedDetections PlaceDetections(const Dataset& dataset, const std::vector<Timed
     const Eigen::Isometry3d map_from_camera = *map_from_base_at * base_from_camera;
     for (const TagDetection& d : found[i].detections) {
       ++s->detections;
-      const std::vector<CameraFromTagCandidate> c =
-          EstimateCameraFromTag(d.corners_px, *dataset.camera, size);
+      const std::vector<CameraFromTagCandidate> c = EstimateCameraFromTag(d.corners_px, camera, size);
       if (c.empty()) continue;
       CornerObservation o;
       o.tag_id = d.id;

@@ -75,7 +75,7 @@ struct CameraCalibrationSummary {
   // 1-sigma of fx, fy, cx, cy, k1, k2, p1, p2, k3 (0 for fixed ones).
   std::array<double, 9> stddev{};
   std::vector<ViewResidual> views;  // One per input view, in order.
-  double coverage = 0.0;             // Of the image's cells, those a corner of a usable view fell in.
+  double coverage = 0.0;            // Of the image's cells, those a corner of a usable view fell in.
 };
 
 CameraCalibrationSummary CalibrateCamera(const std::vector<BoardView>& views,

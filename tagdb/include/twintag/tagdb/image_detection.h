@@ -11,7 +11,7 @@
 namespace twintag::tagdb {
 
 struct ImageDetections {
-  bool readable = true;  // False: the file did not decode (named by the caller).
+  bool readable = true;       // False: the file did not decode (named by the caller).
   int width = 0, height = 0;  // Of the image, when it decoded.
   std::vector<TagDetection> detections;
 };

@@ -76,6 +76,8 @@ int RunLocalize(int argc, char** argv) {
                 s.initializations, s.relocalizations, s.lost_events, s.filter_reseeds);
     std::printf("  odometry distance scale %.4f at the end (started from %s; the scans fixed %.0f m)\n",
                 s.odometry_scale, summary.odometry_scale_from.c_str(), s.odometry_scale_travel_m);
+    std::printf("  the estimate carried where the scans do not fix it grew by %s\n",
+                summary.covariance_growth.c_str());
     if (s.time_to_first_fix_s)
       std::printf("  first fix %.2f s after the first scan\n", *s.time_to_first_fix_s);
     if (const std::optional<evaluation::RunScore>& score = summary.score) {

@@ -6,6 +6,7 @@ twintag_add_library(twintag_localization
     src/amcl_params.cc
     src/particle.cc
     src/motion_model.cc
+    src/odometry_error_model.cc
     src/sensor_model.cc
     src/particle_filter.cc
     src/tag_fix.cc

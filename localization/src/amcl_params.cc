@@ -1,5 +1,6 @@
 #include "twintag/localization/amcl_params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -37,6 +38,14 @@ std::string MotionModelParams::Check() const {
   }
   if (!(odometry_scale >= 0.9 && odometry_scale <= 1.1)) return "odometry_scale must be in [0.9, 1.1]";
   if (!(odometry_scale_prior_m >= 0.0)) return "odometry_scale_prior_m must be >= 0";
+  if (!(odometry_scale_sigma > 0.0 && odometry_scale_sigma < 0.5))
+    return "odometry_scale_sigma must be in (0, 0.5)";
+  for (double sigma :
+       {odometry_along_sigma, odometry_lateral_sigma, odometry_yaw_sigma_per_m, odometry_yaw_sigma_per_rad}) {
+    if (!(sigma >= 0.0 && sigma < 1.0)) return "odometry_*_sigma must be in [0, 1)";
+  }
+  if (odometry_noise_given && !(odometry_along_sigma > 0.0))
+    return "odometry_along_sigma must be > 0 when the odometry's noise is given";
   return "";
 }
 
@@ -201,6 +210,17 @@ void ReadTwintagKeys(const ConfigNode& ours, AmclParams* out) {
   p.motion.odometry_scale_given = ours.Has("odometry_scale");
   p.motion.learn_odometry_scale = ours.GetBool("learn_odometry_scale", p.motion.learn_odometry_scale);
   p.motion.odometry_scale_prior_m = ours.GetDouble("odometry_scale_prior_m", p.motion.odometry_scale_prior_m);
+  p.motion.odometry_scale_sigma = ours.GetDouble("odometry_scale_sigma", p.motion.odometry_scale_sigma);
+  for (const char* key : {"odometry_along_sigma", "odometry_lateral_sigma", "odometry_yaw_sigma_per_m",
+                          "odometry_yaw_sigma_per_rad"}) {
+    p.motion.odometry_noise_given = p.motion.odometry_noise_given || ours.Has(key);
+  }
+  p.motion.odometry_along_sigma = ours.GetDouble("odometry_along_sigma", p.motion.odometry_along_sigma);
+  p.motion.odometry_lateral_sigma = ours.GetDouble("odometry_lateral_sigma", p.motion.odometry_lateral_sigma);
+  p.motion.odometry_yaw_sigma_per_m =
+      ours.GetDouble("odometry_yaw_sigma_per_m", p.motion.odometry_yaw_sigma_per_m);
+  p.motion.odometry_yaw_sigma_per_rad =
+      ours.GetDouble("odometry_yaw_sigma_per_rad", p.motion.odometry_yaw_sigma_per_rad);
   p.refine.refine_estimate = ours.GetBool("refine_estimate", p.refine.refine_estimate);
   p.refine.refine_sigma = ours.GetDouble("refine_sigma", p.refine.refine_sigma);
   p.refine.refine_max_beams = ours.GetInt("refine_max_beams", p.refine.refine_max_beams);
@@ -235,17 +255,38 @@ AmclParams ReadAmclParams(const std::string& path) {
 }
 
 std::string ApplyMapOdometryCalibration(const std::string& map_yaml, AmclParams* params) {
-  if (params->motion.odometry_scale_given) return "";
+  MotionModelParams& motion = params->motion;
+  if (motion.odometry_scale_given && motion.odometry_noise_given) return "";
   const std::string path =
       (std::filesystem::path(map_yaml).parent_path() / mapping::kOdometryCalibrationFile).string();
   if (!IsRegularFile(path)) return "";
   try {
     const mapping::OdometryCalibration c = mapping::ReadOdometryCalibration(path);
-    params->motion.odometry_scale = c.distance_scale;
-    params->motion.odometry_scale_prior_m = c.calibrated_travel_m;
-    char line[256];
-    std::snprintf(line, sizeof(line), "odometry distance scale %.4f from %s (learnt over %.0f m)",
-                  c.distance_scale, path.c_str(), c.calibrated_travel_m);
+    std::string line;
+    char part[256];
+    if (!motion.odometry_scale_given) {
+      motion.odometry_scale = c.distance_scale;
+      motion.odometry_scale_prior_m = c.calibrated_travel_m;
+      std::snprintf(part, sizeof(part), "odometry distance scale %.4f from %s (learnt over %.0f m)",
+                    c.distance_scale, path.c_str(), c.calibrated_travel_m);
+      line = part;
+      // The scale's error, as far as the drive's own noise lets it be known.
+      if (c.noise.known() && c.calibrated_travel_m > 0.0)
+        motion.odometry_scale_sigma =
+            std::clamp(c.noise.along_per_sqrt_m / std::sqrt(c.calibrated_travel_m), 1e-4, 0.49);
+    }
+    if (!motion.odometry_noise_given && c.noise.known()) {
+      motion.odometry_along_sigma = c.noise.along_per_sqrt_m;
+      motion.odometry_lateral_sigma = c.noise.lateral_per_sqrt_m;
+      motion.odometry_yaw_sigma_per_m = c.noise.yaw_per_sqrt_m;
+      motion.odometry_yaw_sigma_per_rad = c.noise.yaw_per_sqrt_rad;
+      std::snprintf(part, sizeof(part),
+                    "%sits noise (%.4f m along, %.4f m sideways, %.4f rad per sqrt m, %.4f rad per sqrt rad)",
+                    line.empty() ? ("odometry noise from " + path + ": ").c_str() : "; ",
+                    c.noise.along_per_sqrt_m, c.noise.lateral_per_sqrt_m, c.noise.yaw_per_sqrt_m,
+                    c.noise.yaw_per_sqrt_rad);
+      line += part;
+    }
     return line;
   } catch (const InputError& e) {
     return std::string("ignored (the odometry scale stays 1): ") + e.what();

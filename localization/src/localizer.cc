@@ -83,6 +83,8 @@ Localizer::Localizer(const AmclParams& params, RobotModelType robot, const mappi
                  o.point_sigma_m = params.refine.refine_point_sigma;
                  return o;
                }()),
+      odometry_error_({params.motion.odometry_along_sigma, params.motion.odometry_lateral_sigma,
+                       params.motion.odometry_yaw_sigma_per_m, params.motion.odometry_yaw_sigma_per_rad}),
       learnt_scale_(mapping::OdometryScaleOptions()) {
   learnt_scale_.SetPrior(params.motion.odometry_scale, params.motion.odometry_scale_prior_m);
 }
@@ -113,6 +115,7 @@ void Localizer::FuseIntoTracked(const Pose2& measured, const Eigen::Matrix3d& in
   const Eigen::Vector3d step = posterior * information * Difference(measured, *tracked_);
   tracked_ = Moved(*tracked_, step);
   tracked_covariance_ = posterior;
+  tracked_with_scale_ = posterior * prior_information * tracked_with_scale_;
 }
 
 void Localizer::TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& information) {
@@ -163,6 +166,16 @@ void Localizer::TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& inf
   const Eigen::Vector3d step = unscale * constrained * correction;
   tracked_ = Moved(*tracked_, step);
   tracked_covariance_ = unscale * (constrained_covariance + free * scaled_carried * free) * unscale;
+  // What the scan fixed no longer depends on the odometry's scale.
+  tracked_with_scale_ = unscale * free * scale.asDiagonal() * tracked_with_scale_;
+}
+
+double Localizer::ScaleVariance() const {
+  const double prior = params_.motion.odometry_scale_sigma * params_.motion.odometry_scale_sigma;
+  if (!params_.motion.learn_odometry_scale) return prior;
+  // Each metre of segments taught the scale as much as the noise over a metre allows.
+  const double along = params_.motion.odometry_along_sigma;
+  return 1.0 / (1.0 / prior + learnt_scale_.calibrated_travel_m() / (along * along));
 }
 
 void Localizer::ReseedFilterAt(const Pose2& map_from_base, const Eigen::Matrix3d& covariance) {
@@ -186,8 +199,16 @@ void Localizer::RefineEstimate() {
   }
   const Pose2 from_filter = filter_estimate();
   if (tracked_) {
-    *tracked_ = *tracked_ * (odom_at_tracked_.inverse() * odom_at_scan_);
-    tracked_covariance_ += motion;
+    const Pose2 odom_step = odom_at_tracked_.inverse() * odom_at_scan_;
+    if (params_.motion.odometry_noise_known()) {
+      CarriedUncertainty carried{tracked_covariance_, tracked_with_scale_};
+      odometry_error_.Carry(odom_step, odometry_scale(), ScaleVariance(), &*tracked_, &carried);
+      tracked_covariance_ = carried.covariance;
+      tracked_with_scale_ = carried.with_scale;
+    } else {
+      *tracked_ = *tracked_ * odom_step;
+      tracked_covariance_ += motion;
+    }
     const Eigen::Vector3d d = Difference(from_filter, *tracked_);
     const Eigen::Matrix3d both = tracked_covariance_ + cluster_covariance_;
     if (!(d.dot(both.ldlt().solve(d)) <= kRestartChi2)) {
@@ -209,6 +230,7 @@ void Localizer::RefineEstimate() {
   if (!tracked_) {
     tracked_ = from_filter;
     tracked_covariance_ = cluster_covariance_;
+    tracked_with_scale_.setZero();
     previous_covariance_ = cluster_covariance_;
     previous_free_.setIdentity();
   }

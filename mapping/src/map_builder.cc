@@ -266,6 +266,7 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
   summary.nodes = n;
   summary.odometry_scale = local.odometry_scale().scale();
   summary.odometry_scale_travel_m = local.odometry_scale().calibrated_travel_m();
+  summary.odometry_noise = local.odometry_scale().noise();
   summary.submaps = static_cast<int>(local.submaps().size());
   for (const auto& submap : local.submaps()) summary.submap_memory_mb += submap->grid.MemoryBytes() / 1e6;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

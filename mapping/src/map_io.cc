@@ -207,12 +207,24 @@ void WriteMap(const std::string& yaml_path, const OccupancyGrid& grid) {
 }
 
 void WriteOdometryCalibration(const std::string& path, const OdometryCalibration& calibration) {
-  char text[320];
-  std::snprintf(text, sizeof(text),
-                "# The odometry's distance scale the map builder learnt from the scans: multiply the\n"
-                "# odometry's translation by it (twintag localize and the node start from it).\n"
-                "format: twintag-odometry\nversion: 1\ndistance_scale: %.6f\ncalibrated_travel_m: %.1f\n",
-                calibration.distance_scale, calibration.calibrated_travel_m);
+  char text[1024];
+  int n =
+      std::snprintf(text, sizeof(text),
+                    "# The odometry's distance scale the map builder learnt from the scans: multiply the\n"
+                    "# odometry's translation by it (twintag localize and the node start from it).\n"
+                    "format: twintag-odometry\nversion: 1\ndistance_scale: %.6f\ncalibrated_travel_m: %.1f\n",
+                    calibration.distance_scale, calibration.calibrated_travel_m);
+  const OdometryNoise& noise = calibration.noise;
+  if (noise.known()) {
+    std::snprintf(text + n, sizeof(text) - n,
+                  "# Its noise once scaled, standard deviations over 1 m driven or 1 rad turned (random\n"
+                  "# walks), fitted on %d segments of the drive: what the localizer grows a pose the\n"
+                  "# scans cannot fix by.\n"
+                  "noise: {along_per_sqrt_m: %.6f, lateral_per_sqrt_m: %.6f, yaw_per_sqrt_m: %.6f, "
+                  "yaw_per_sqrt_rad: %.6f, segments: %d}\n",
+                  noise.segments, noise.along_per_sqrt_m, noise.lateral_per_sqrt_m, noise.yaw_per_sqrt_m,
+                  noise.yaw_per_sqrt_rad, noise.segments);
+  }
   WriteStringAtomically(path, text);
 }
 
@@ -226,6 +238,22 @@ OdometryCalibration ReadOdometryCalibration(const std::string& path) {
     root.Fail("distance_scale", "must be in [0.9, 1.1]");
   c.calibrated_travel_m = root.GetDouble("calibrated_travel_m", 0.0);
   if (!(c.calibrated_travel_m >= 0.0)) root.Fail("calibrated_travel_m", "must be >= 0");
+  if (root.Has("noise")) {
+    const ConfigNode n = root.Child("noise");
+    OdometryNoise& noise = c.noise;
+    const auto sigma = [&](const char* key) {
+      const double v = n.GetDouble(key);
+      if (!(v >= 0.0 && v < 1.0)) n.Fail(key, "must be in [0, 1)");
+      return v;
+    };
+    noise.along_per_sqrt_m = sigma("along_per_sqrt_m");
+    if (!(noise.along_per_sqrt_m > 0.0)) n.Fail("along_per_sqrt_m", "must be > 0");
+    noise.lateral_per_sqrt_m = sigma("lateral_per_sqrt_m");
+    noise.yaw_per_sqrt_m = sigma("yaw_per_sqrt_m");
+    noise.yaw_per_sqrt_rad = sigma("yaw_per_sqrt_rad");
+    noise.segments = n.GetInt("segments", 0);
+    n.CheckAllKeysUsed();
+  }
   root.CheckAllKeysUsed();
   return c;
 }

@@ -1,5 +1,7 @@
 #include "twintag/replay/localize_job.h"
 
+#include <cstdio>
+
 #include <chrono>
 #include <filesystem>
 
@@ -102,6 +104,18 @@ ReplayInputs LoadReplayInputs(const LocalizeOptions& options) {
       in.odometry_scale_from = used;
     }
   }
+  const localization::MotionModelParams& motion = in.params.motion;
+  if (motion.odometry_noise_known()) {
+    char growth[256];
+    std::snprintf(growth, sizeof(growth),
+                  "the odometry's noise (%.4f m along, %.4f m sideways per sqrt m; %.4f rad per sqrt m, %.4f "
+                  "per sqrt rad) and its scale's error (%.4f)",
+                  motion.odometry_along_sigma, motion.odometry_lateral_sigma, motion.odometry_yaw_sigma_per_m,
+                  motion.odometry_yaw_sigma_per_rad, motion.odometry_scale_sigma);
+    in.covariance_growth = growth;
+  } else {
+    in.covariance_growth = "the motion model's alphas (the odometry's noise unknown)";
+  }
   in.field = localization::DistanceField::Build(in.grid, in.params.sensor.laser_likelihood_max_dist);
   if (!options.tagdb_path.empty()) {
     in.database = tagdb::ReadTagDatabase(options.tagdb_path);
@@ -171,6 +185,7 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options,
   summary.map_from_truth = truth.map_from_truth;
   summary.warnings = inputs.warnings;
   summary.odometry_scale_from = inputs.odometry_scale_from;
+  summary.covariance_growth = inputs.covariance_growth;
   if (truth.status == evaluation::ScoringStatus::kSkipped)
     summary.warnings.push_back("scoring skipped, unreadable truth: " + truth.skipped_reason);
 

@@ -187,6 +187,7 @@ void WriteRunSummary(const std::string& path, const RunSummary& summary) {
   j["odometry_scale"] = c.odometry_scale;
   j["odometry_scale_travel_m"] = c.odometry_scale_travel_m;
   j["odometry_scale_from"] = summary.odometry_scale_from;
+  j["covariance_growth"] = summary.covariance_growth;
   j["first_fix_t"] = Optional(c.first_fix_t);
   j["time_to_first_fix_s"] = Optional(c.time_to_first_fix_s);
   j["peak_particles"] = c.peak_particles;
@@ -272,6 +273,7 @@ RunSummary ReadRunSummary(const std::string& path) {
     c.odometry_scale = j.value("odometry_scale", 1.0);
     c.odometry_scale_travel_m = j.value("odometry_scale_travel_m", 0.0);
     run.odometry_scale_from = j.value("odometry_scale_from", "");
+    run.covariance_growth = j.value("covariance_growth", "");
     c.first_fix_t = OptionalNumber(j, "first_fix_t");
     c.time_to_first_fix_s = OptionalNumber(j, "time_to_first_fix_s");
     c.peak_particles = j.value("peak_particles", 0.0);

@@ -111,6 +111,36 @@ TEST(AmclParams, RejectsBadFiles) {
 
 // The map folder's odometry.yaml gives the starting odometry scale unless
 // the parameters do; a file that does not read is reported and left out.
+// The odometry's noise the commissioning drive learnt: taken from the map
+// folder unless the parameters give it, and with it the scale's own error
+// (its noise over the travel it was learnt on).
+TEST(AmclParams, MapFolderOdometryNoiseUnlessTheParametersGiveIt) {
+  TempDir dir;
+  const std::string map_yaml = dir / "map.yaml";
+  WriteText(dir / "odometry.yaml",
+            "format: twintag-odometry\nversion: 1\ndistance_scale: 0.99\ncalibrated_travel_m: 100\n"
+            "noise: {along_per_sqrt_m: 0.02, lateral_per_sqrt_m: 0.003, yaw_per_sqrt_m: 0.005, "
+            "yaw_per_sqrt_rad: 0.01, segments: 90}\n");
+  AmclParams from_map;
+  EXPECT_FALSE(from_map.motion.odometry_noise_known());
+  const std::string line = ApplyMapOdometryCalibration(map_yaml, &from_map);
+  EXPECT_NE(line.find("0.0200 m along"), std::string::npos) << line;
+  EXPECT_TRUE(from_map.motion.odometry_noise_known());
+  EXPECT_EQ(from_map.motion.odometry_lateral_sigma, 0.003);
+  EXPECT_EQ(from_map.motion.odometry_yaw_sigma_per_m, 0.005);
+  EXPECT_EQ(from_map.motion.odometry_yaw_sigma_per_rad, 0.01);
+  EXPECT_NEAR(from_map.motion.odometry_scale_sigma, 0.002, 1e-12);  // 0.02 / sqrt(100 m).
+  WriteText(dir / "amcl.yaml", "twintag: {odometry_along_sigma: 0.05}\n");
+  AmclParams given = ReadAmclParams(dir / "amcl.yaml");
+  EXPECT_NE(ApplyMapOdometryCalibration(map_yaml, &given).find("0.9900"), std::string::npos);
+  EXPECT_EQ(given.motion.odometry_along_sigma, 0.05);
+  EXPECT_EQ(given.motion.odometry_lateral_sigma, 0.0);
+  WriteText(dir / "amcl.yaml", "twintag: {odometry_lateral_sigma: 0.01}\n");
+  EXPECT_THROW(ReadAmclParams(dir / "amcl.yaml"), InputError);  // Along must be given with it.
+  WriteText(dir / "amcl.yaml", "twintag: {odometry_scale_sigma: 0}\n");
+  EXPECT_THROW(ReadAmclParams(dir / "amcl.yaml"), InputError);
+}
+
 TEST(AmclParams, MapFolderOdometryScaleUnlessTheParametersGiveOne) {
   TempDir dir;
   const std::string map_yaml = dir / "map.yaml";
@@ -127,6 +157,7 @@ TEST(AmclParams, MapFolderOdometryScaleUnlessTheParametersGiveOne) {
   AmclParams given = ReadAmclParams(dir / "amcl.yaml");
   EXPECT_EQ(ApplyMapOdometryCalibration(map_yaml, &given), "");
   EXPECT_EQ(given.motion.odometry_scale, 1.02);
+  EXPECT_FALSE(given.motion.odometry_noise_known());  // The file had no noise.
   WriteText(dir / "odometry.yaml", "format: twintag-odometry\nversion: 1\ndistance_scale: 7\n");
   AmclParams bad;
   EXPECT_EQ(ApplyMapOdometryCalibration(map_yaml, &bad).rfind("ignored", 0), 0u);

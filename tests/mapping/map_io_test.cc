@@ -92,6 +92,20 @@ TEST(MapIo, OdometryCalibrationRoundTripAndErrors) {
   const OdometryCalibration c = ReadOdometryCalibration(path);
   EXPECT_NEAR(c.distance_scale, 0.9927, 1e-9);
   EXPECT_NEAR(c.calibrated_travel_m, 11.3, 1e-9);
+  EXPECT_FALSE(c.noise.known());  // Too few segments: not written.
+  OdometryNoise noise;
+  noise.along_per_sqrt_m = 0.0189;
+  noise.lateral_per_sqrt_m = 0.0024;
+  noise.yaw_per_sqrt_m = 0.0051;
+  noise.yaw_per_sqrt_rad = 0.0908;
+  noise.segments = 12;
+  WriteOdometryCalibration(path, {0.9927, 11.3, noise});
+  const OdometryCalibration with_noise = ReadOdometryCalibration(path);
+  EXPECT_NEAR(with_noise.noise.along_per_sqrt_m, 0.0189, 1e-9);
+  EXPECT_NEAR(with_noise.noise.lateral_per_sqrt_m, 0.0024, 1e-9);
+  EXPECT_NEAR(with_noise.noise.yaw_per_sqrt_m, 0.0051, 1e-9);
+  EXPECT_NEAR(with_noise.noise.yaw_per_sqrt_rad, 0.0908, 1e-9);
+  EXPECT_EQ(with_noise.noise.segments, 12);
   auto expect_field = [&](const std::string& yaml, const std::string& field) {
     WriteText(path, yaml);
     try {
@@ -106,6 +120,20 @@ TEST(MapIo, OdometryCalibrationRoundTripAndErrors) {
   expect_field(head + "distance_scale: 1.5\n", "distance_scale");
   expect_field(head + "distance_scale: 1.0\ncalibrated_travel_m: -1\n", "calibrated_travel_m");
   expect_field(head + "distance_scale: 1.0\nwheel_base: 0.5\n", "wheel_base");
+  const std::string noise_head = head + "distance_scale: 1.0\nnoise: {";
+  expect_field(
+      noise_head + "along_per_sqrt_m: 0, lateral_per_sqrt_m: 0, yaw_per_sqrt_m: 0, yaw_per_sqrt_rad: 0}\n",
+      "noise.along_per_sqrt_m");
+  expect_field(
+      noise_head +
+          "along_per_sqrt_m: 0.02, lateral_per_sqrt_m: -1, yaw_per_sqrt_m: 0, yaw_per_sqrt_rad: 0}\n",
+      "noise.lateral_per_sqrt_m");
+  expect_field(noise_head + "along_per_sqrt_m: 0.02, lateral_per_sqrt_m: 0, yaw_per_sqrt_m: 0}\n",
+               "noise.yaw_per_sqrt_rad");
+  expect_field(noise_head +
+                   "along_per_sqrt_m: 0.02, lateral_per_sqrt_m: 0, yaw_per_sqrt_m: 0, yaw_per_sqrt_rad: 0, "
+                   "slip: 1}\n",
+               "noise.slip");
   expect_field("format: other\nversion: 1\ndistance_scale: 1.0\n", "format");
 }
 

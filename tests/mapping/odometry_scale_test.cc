@@ -114,5 +114,46 @@ TEST(OdometryScale, ACorrectionIsClampedAndOptionsChecked) {
   EXPECT_NE(options.Check(), "");
 }
 
+// The noise about the scale, from the same segments: a drive whose odometry
+// random-walks as the simulator's does (variances linear in the motion),
+// 1% long, turning now and then. Each standard deviation comes back within
+// kNoiseTolerance of what the odometry was given.
+TEST(OdometryScale, LearnsTheOdometrysNoiseAboutTheScale) {
+  constexpr double kAlong = 0.02, kLateral = 0.01, kYawPerM = 0.005, kYawPerRad = 0.02;
+  constexpr double kNoiseTolerance = 0.2;  // Relative, over ~400 segments.
+  OdometryScale scale{OdometryScaleOptions()};
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  Pose2 pose;
+  for (int i = 0; i < 8000; ++i) {
+    const double turn = (i / 100) % 3 == 0 ? 0.02 : 0.0;  // Every third metre-ish a bend.
+    const Pose2 truth_step(kStepM, 0.0, turn);
+    pose = pose * truth_step;
+    const Pose2 odom(
+        1.01 * kStepM + kAlong * std::sqrt(kStepM) * unit(rng), kLateral * std::sqrt(kStepM) * unit(rng),
+        turn + std::sqrt(kYawPerM * kYawPerM * kStepM + kYawPerRad * kYawPerRad * turn) * unit(rng));
+    scale.AddScan(odom, pose, true);
+  }
+  const OdometryNoise noise = scale.noise();
+  ASSERT_TRUE(noise.known());
+  EXPECT_GT(noise.segments, 300);
+  EXPECT_NEAR(noise.along_per_sqrt_m, kAlong, kNoiseTolerance * kAlong);
+  // Sideways also holds the heading's random walk over each segment (3 mm
+  // over 1 m), a few per cent of the given.
+  EXPECT_NEAR(noise.lateral_per_sqrt_m, kLateral, kNoiseTolerance * kLateral);
+  EXPECT_NEAR(noise.yaw_per_sqrt_m, kYawPerM, kNoiseTolerance * kYawPerM);
+  EXPECT_NEAR(noise.yaw_per_sqrt_rad, kYawPerRad, kNoiseTolerance * kYawPerRad);
+}
+
+TEST(OdometryScale, NoiseUnknownOnTooFewSegments) {
+  OdometryScale scale{OdometryScaleOptions()};
+  Pose2 pose;
+  for (int i = 0; i < 20 * (OdometryScale::kMinNoiseSegments - 1); ++i) {
+    pose = pose * Pose2(kStepM, 0.0, 0.0);
+    scale.AddScan(Pose2(kStepM, 0.0, 0.0), pose, true);
+  }
+  EXPECT_FALSE(scale.noise().known());
+}
+
 }  // namespace
 }  // namespace twintag::mapping

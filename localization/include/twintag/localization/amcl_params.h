@@ -34,6 +34,21 @@ struct MotionModelParams {
   bool learn_odometry_scale = true;
   // What odometry_scale is worth against the segments learnt (metres of them).
   double odometry_scale_prior_m = 20.0;
+  // The scale's own standard deviation before the scans teach it: a tyre's
+  // wear when nothing calibrated it; the commissioning drive's sets it from
+  // its noise and travel.
+  double odometry_scale_sigma = 0.01;
+  // The odometry's noise once scaled (mapping::OdometryNoise: standard
+  // deviations over 1 m driven or 1 rad turned), what the estimate carried
+  // where the scans do not fix it grows by, with the scale's error. From the
+  // parameters or the map folder's odometry.yaml; unknown (along 0): nav2's
+  // alphas, far wider than most wheels drift.
+  double odometry_along_sigma = 0.0;
+  double odometry_lateral_sigma = 0.0;
+  double odometry_yaw_sigma_per_m = 0.0;
+  double odometry_yaw_sigma_per_rad = 0.0;
+  bool odometry_noise_given = false;  // Else the map folder's, if it has one.
+  bool odometry_noise_known() const { return odometry_along_sigma > 0.0; }
 
   MotionNoise Noise() const;
   std::string Check() const;

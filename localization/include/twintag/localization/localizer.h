@@ -15,6 +15,7 @@
 #include "twintag/common/enum_names.h"
 #include "twintag/localization/amcl_params.h"
 #include "twintag/localization/likelihood_field.h"
+#include "twintag/localization/odometry_error_model.h"
 #include "twintag/localization/particle_filter.h"
 #include "twintag/localization/scan_refiner.h"
 #include "twintag/localization/tag_fix.h"
@@ -180,6 +181,8 @@ class Localizer {
   void FuseIntoTracked(const Pose2& measured, const Eigen::Matrix3d& information);
   void TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& information);
   void ReseedFilterAt(const Pose2& map_from_base, const Eigen::Matrix3d& covariance);
+  // The odometry's scale variance now: its prior's, less what the scans taught.
+  double ScaleVariance() const;
 
   AmclParams params_;
   const DistanceField* field_;
@@ -209,6 +212,9 @@ class Localizer {
   // The estimate at the last scan and its covariance (refinement on).
   std::optional<Pose2> tracked_;
   Eigen::Matrix3d tracked_covariance_ = Eigen::Matrix3d::Zero();
+  // With the odometry's noise known, its covariance with the odometry's scale.
+  Eigen::Vector3d tracked_with_scale_ = Eigen::Vector3d::Zero();
+  OdometryErrorModel odometry_error_;
   Pose2 odom_at_tracked_;
   // The motion model's spread for the filter's prediction(s) since.
   Eigen::Matrix3d motion_covariance_ = Eigen::Matrix3d::Zero();

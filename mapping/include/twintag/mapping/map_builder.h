@@ -171,7 +171,8 @@ struct MapBuildSummary {
   int local_matches_held = 0;      // Of those, held at the prediction along a direction the scan did not fix.
   int local_matches_fallback = 0;  // Degenerate or failed: odometry used.
   double odometry_scale = 1.0;     // Learnt at the end (OdometryScaleOptions)...
-  double odometry_scale_travel_m = 0.0;  // ...over this much travel the scans fixed.
+  double odometry_scale_travel_m = 0.0;  // ...over this much travel the scans fixed...
+  OdometryNoise odometry_noise;          // ...and the noise about it (unknown on too few segments).
   int suspect_scans = 0;                 // Of those, scans that did not fit the submaps (not inserted).
   int breaks = 0;                        // Breaks in the recording: pieces - 1.
   std::vector<double> gap_restarts_t;  // Gaps the odometry crossed, where the submaps restarted (scan times).

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "twintag/mapping/occupancy_grid.h"
+#include "twintag/mapping/odometry_scale.h"
 
 namespace twintag::mapping {
 
@@ -29,11 +30,12 @@ OccupancyGrid ReadMap(const std::string& yaml_path, MapMetadata* metadata = null
 void WriteMap(const std::string& yaml_path, const OccupancyGrid& grid);
 
 // The map folder's odometry.yaml: the odometry's distance scale the map
-// builder learnt on the recording (OdometryScale), for the localizer to start
-// from on the same robot.
+// builder learnt on the recording (OdometryScale) and its noise about it,
+// for the localizer to start from on the same robot.
 struct OdometryCalibration {
   double distance_scale = 1.0;
   double calibrated_travel_m = 0.0;  // The travel the scans taught it over.
+  OdometryNoise noise;               // Unknown (not written) on too few segments.
 };
 inline constexpr const char* kOdometryCalibrationFile = "odometry.yaml";
 void WriteOdometryCalibration(const std::string& path, const OdometryCalibration& calibration);

@@ -35,6 +35,20 @@ inline Pose2 ScaleTranslation(const Pose2& odom_delta, double scale) {
   return Pose2(scale * odom_delta.x, scale * odom_delta.y, odom_delta.yaw);
 }
 
+// The odometry's random-walk noise once scaled, from the same segments: each
+// a standard deviation over one unit of motion (variances grow linearly with
+// it). What the localizer needs to grow an estimate carried by the odometry
+// as the odometry really drifts, rather than as nav2's generic alphas say.
+struct OdometryNoise {
+  double along_per_sqrt_m = 0.0;    // Distance error along the travel.
+  double lateral_per_sqrt_m = 0.0;  // Sideways (a heading error, a wheel's slip).
+  double yaw_per_sqrt_m = 0.0;      // Heading error per metre driven...
+  double yaw_per_sqrt_rad = 0.0;    // ...and per radian turned.
+  int segments = 0;                 // How many segments it was fitted on.
+
+  bool known() const { return along_per_sqrt_m > 0.0; }
+};
+
 class OdometryScale {
  public:
   explicit OdometryScale(const OdometryScaleOptions& options) : options_(options) {}
@@ -57,9 +71,13 @@ class OdometryScale {
   // Whether a segment is under way (its first scan fixed its motion).
   bool anchored() const { return anchored_; }
   double calibrated_travel_m() const { return travel_m_; }
+  // The noise about scale() over every segment (not faded: the noise is the
+  // wheels' and the floor's, not a wear); unknown below kMinNoiseSegments.
+  OdometryNoise noise() const;
+  static constexpr int kMinNoiseSegments = 10;
 
  private:
-  void AddSegment(const Eigen::Vector2d& odom, const Eigen::Vector2d& matched);
+  void AddSegment(const Pose2& odom, const Pose2& matched);
 
   OdometryScaleOptions options_;
   bool anchored_ = false;  // The segment's first scan...
@@ -68,6 +86,13 @@ class OdometryScale {
   double matched_dot_odom_ = 0.0, odom_dot_odom_ = 0.0;  // Faded sums.
   double travel_m_ = 0.0;
   double prior_m_ = 0.0;
+  // Per segment i with odometry length b_i along unit u_i and matched motion
+  // m_i: a_i = m_i . u_i, the sums that give sum (a_i - k b_i)^2 for any k.
+  double sum_aa_ = 0.0, sum_ab_ = 0.0, sum_bb_ = 0.0, sum_b_ = 0.0;
+  double sum_lateral2_ = 0.0;
+  // The heading residuals' squares regressed on length and turn.
+  double yaw_dd_ = 0.0, yaw_dt_ = 0.0, yaw_tt_ = 0.0, yaw_rd_ = 0.0, yaw_rt_ = 0.0;
+  int segments_ = 0;
 };
 
 }  // namespace twintag::mapping

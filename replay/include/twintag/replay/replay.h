@@ -38,6 +38,8 @@ struct ReplayInputs {
   std::vector<ImageTags> image_tags;  // Per dataset image; empty without tags.
   std::vector<std::string> warnings;
   std::string odometry_scale_from = "parameters";  // Or the map folder's odometry.yaml.
+  // What the estimate carried by the odometry grows by: its noise, or the alphas.
+  std::string covariance_growth;
 };
 
 struct ScanStep {

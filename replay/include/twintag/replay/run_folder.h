@@ -103,6 +103,7 @@ struct RunSummary {
   std::optional<Pose2> map_from_truth;        // Truth aligned to a SLAM map (--align-truth).
   std::vector<std::string> warnings;
   std::string odometry_scale_from;  // Where the starting odometry scale came from.
+  std::string covariance_growth;    // What the carried estimate's covariance grew by.
 };
 
 struct SnapshotFile {

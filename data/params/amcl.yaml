@@ -55,5 +55,12 @@ amcl:
       refine_max_beams: 180
       refine_point_sigma: 0.012
       refine_constrained_sigma: 0.012
-      degraded_sigma: 0.05
+      degraded_sigma: 0.025
       lidar_relocalization: false
+      learn_odometry_scale: true
+      odometry_scale_prior_m: 20.0
+      odometry_scale_sigma: 0.01
+      # odometry_scale (1) and the odometry's noise (odometry_along_sigma,
+      # odometry_lateral_sigma, odometry_yaw_sigma_per_m,
+      # odometry_yaw_sigma_per_rad) default to the map folder's odometry.yaml;
+      # a key given here overrides it.

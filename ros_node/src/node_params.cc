@@ -139,6 +139,11 @@ AmclKeys() {
     d("odometry_scale", &AmclParams::motion, &MotionModelParams::odometry_scale);
     b("learn_odometry_scale", &AmclParams::motion, &MotionModelParams::learn_odometry_scale);
     d("odometry_scale_prior_m", &AmclParams::motion, &MotionModelParams::odometry_scale_prior_m);
+    d("odometry_scale_sigma", &AmclParams::motion, &MotionModelParams::odometry_scale_sigma);
+    d("odometry_along_sigma", &AmclParams::motion, &MotionModelParams::odometry_along_sigma);
+    d("odometry_lateral_sigma", &AmclParams::motion, &MotionModelParams::odometry_lateral_sigma);
+    d("odometry_yaw_sigma_per_m", &AmclParams::motion, &MotionModelParams::odometry_yaw_sigma_per_m);
+    d("odometry_yaw_sigma_per_rad", &AmclParams::motion, &MotionModelParams::odometry_yaw_sigma_per_rad);
     return m;
   }();
   return *keys;
@@ -234,6 +239,10 @@ NodeConfig ReadNodeConfig(const ros::NodeHandle& private_nh) {
     if (r.Has(name)) set(r, name, &c.amcl);
   }
   if (r.Has("odometry_scale")) c.amcl.motion.odometry_scale_given = true;
+  for (const char* key : {"odometry_along_sigma", "odometry_lateral_sigma", "odometry_yaw_sigma_per_m",
+                          "odometry_yaw_sigma_per_rad"}) {
+    if (r.Has(key)) c.amcl.motion.odometry_noise_given = true;
+  }
   if (r.Has("laser_model_type")) {
     const std::string model = r.String("laser_model_type", "");
     if (model == "likelihood_field") {

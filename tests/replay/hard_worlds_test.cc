@@ -111,6 +111,58 @@ TEST_P(CorridorKnownScale, CarriesTheEstimateAtTheOdometrysTrueLength) {
 
 INSTANTIATE_TEST_SUITE_P(Seeds, CorridorKnownScale, ::testing::Values(1, 2, 3));
 
+// The same corridor with the odometry's calibration a commissioning drive
+// gives: what `twintag map` wrote into odometry.yaml on the full variant of
+// each seed (its round trip: the scale, the travel it was learnt over, the
+// noise about it). Its estimate grows by the odometry's noise and its scale's
+// error, not by nav2's alphas, so the covariance along the corridor is
+// honest. Measured over seeds 1-3 (printed): NEES along 0.51-1.13 (with the
+// alphas 0.27-0.32), across 0.18-0.33 (the scan's information, unchanged);
+// worst error while not degraded 15-32 mm, degraded 34-37 s (39 s with the
+// alphas). Seed 2's drive learnt a scale 0.9% off (1.5 of its sigmas): 3.0 s
+// above 0.2 m, every second of it flagged degraded.
+struct Commissioned {
+  int seed;
+  const char* params;
+};
+
+class CorridorCommissioned : public ::testing::TestWithParam<Commissioned> {};
+
+constexpr double kHonestMinNees = 0.3;
+constexpr double kHonestMaxNees = 2.5;
+
+TEST_P(CorridorCommissioned, CovarianceAlongTheCorridorIsHonest) {
+  TempDir dir;
+  const LocalizeSummary s =
+      SimulateAndLocalize(dir, "corridor", GetParam().seed, Pose2(3.0, 1.2, kPi), GetParam().params);
+  ASSERT_TRUE(s.score && s.score->max_error_not_degraded_m && s.score->position_nees_major);
+  EXPECT_GT(*s.score->position_nees_major, kHonestMinNees);
+  EXPECT_LT(*s.score->position_nees_major, kHonestMaxNees);
+  EXPECT_GT(*s.score->position_nees_minor, kMinNees);
+  EXPECT_LT(*s.score->position_nees_minor, kMaxNees);
+  EXPECT_LT(*s.score->max_error_not_degraded_m, kCorridorNotDegradedMaxErrorM);
+  EXPECT_EQ(s.counts.lost_events, 0);
+}
+
+// odometry_scale_sigma: the along noise over the square root of the travel
+// (what localize derives from the map folder's file).
+INSTANTIATE_TEST_SUITE_P(
+    Seeds, CorridorCommissioned,
+    ::testing::Values(
+        Commissioned{1,
+                     "twintag: {odometry_scale: 0.990162, odometry_scale_prior_m: 12.3, odometry_scale_sigma: "
+                     "0.005377, odometry_along_sigma: 0.018857, odometry_lateral_sigma: 0.002448, "
+                     "odometry_yaw_sigma_per_m: 0.0, odometry_yaw_sigma_per_rad: 0.090843}\n"},
+        Commissioned{2,
+                     "twintag: {odometry_scale: 0.999296, odometry_scale_prior_m: 11.3, odometry_scale_sigma: "
+                     "0.006263, odometry_along_sigma: 0.021053, odometry_lateral_sigma: 0.003180, "
+                     "odometry_yaw_sigma_per_m: 0.0, odometry_yaw_sigma_per_rad: 0.085559}\n"},
+        Commissioned{3,
+                     "twintag: {odometry_scale: 0.995911, odometry_scale_prior_m: 15.5, odometry_scale_sigma: "
+                     "0.006662, odometry_along_sigma: 0.026229, odometry_lateral_sigma: 0.002602, "
+                     "odometry_yaw_sigma_per_m: 0.0, odometry_yaw_sigma_per_rad: 0.086481}\n"}),
+    [](const ::testing::TestParamInfo<Commissioned>& info) { return std::to_string(info.param.seed); });
+
 // Rack hall, measured over seeds 1-3: ATE 3 mm, worst error 9-10 mm, never
 // degraded, never lost (the binary before the degeneracy-aware estimate: ATE
 // 107-269 mm, lost once in every seed). Bounds: the targets.

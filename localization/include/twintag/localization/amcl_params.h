@@ -146,8 +146,10 @@ struct RefineParams {
   double refine_constrained_sigma = 0.012;
   // The estimate is degraded while its position is less certain than this
   // (standard deviation along its weakest direction, m): the scan stopped
-  // constraining a direction (a corridor) and the odometry carries it.
-  double degraded_sigma = 0.05;
+  // constraining a direction (a corridor) and the odometry carries it. Twice
+  // it is the 5 cm a navigation stack's tracking tolerance asks of a pose
+  // that is not flagged (95% with an honest covariance).
+  double degraded_sigma = 0.025;
 
   std::string Check() const;
 };

@@ -1,8 +1,7 @@
 #include "twintag/replay/localize_job.h"
 
-#include <cstdio>
-
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 
 #include "twintag/common/atomic_output.h"

@@ -88,7 +88,7 @@ TEST(MapIo, YamlErrorsNameTheKey) {
 TEST(MapIo, OdometryCalibrationRoundTripAndErrors) {
   TempDir dir;
   const std::string path = dir / "odometry.yaml";
-  WriteOdometryCalibration(path, {0.9927, 11.3});
+  WriteOdometryCalibration(path, {0.9927, 11.3, {}});
   const OdometryCalibration c = ReadOdometryCalibration(path);
   EXPECT_NEAR(c.distance_scale, 0.9927, 1e-9);
   EXPECT_NEAR(c.calibrated_travel_m, 11.3, 1e-9);

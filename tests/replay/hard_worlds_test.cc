@@ -149,19 +149,24 @@ TEST_P(CorridorCommissioned, CovarianceAlongTheCorridorIsHonest) {
 INSTANTIATE_TEST_SUITE_P(
     Seeds, CorridorCommissioned,
     ::testing::Values(
-        Commissioned{1,
-                     "twintag: {odometry_scale: 0.990162, odometry_scale_prior_m: 12.3, odometry_scale_sigma: "
-                     "0.005377, odometry_along_sigma: 0.018857, odometry_lateral_sigma: 0.002448, "
-                     "odometry_yaw_sigma_per_m: 0.0, odometry_yaw_sigma_per_rad: 0.090843}\n"},
-        Commissioned{2,
-                     "twintag: {odometry_scale: 0.999296, odometry_scale_prior_m: 11.3, odometry_scale_sigma: "
-                     "0.006263, odometry_along_sigma: 0.021053, odometry_lateral_sigma: 0.003180, "
-                     "odometry_yaw_sigma_per_m: 0.0, odometry_yaw_sigma_per_rad: 0.085559}\n"},
-        Commissioned{3,
-                     "twintag: {odometry_scale: 0.995911, odometry_scale_prior_m: 15.5, odometry_scale_sigma: "
-                     "0.006662, odometry_along_sigma: 0.026229, odometry_lateral_sigma: 0.002602, "
-                     "odometry_yaw_sigma_per_m: 0.0, odometry_yaw_sigma_per_rad: 0.086481}\n"}),
-    [](const ::testing::TestParamInfo<Commissioned>& info) { return std::to_string(info.param.seed); });
+        Commissioned{
+            1,
+            "twintag: {odometry_scale: 0.990162, odometry_scale_prior_m: 12.3, odometry_scale_sigma: "
+            "0.005377, odometry_along_sigma: 0.018857, odometry_lateral_sigma: 0.002448, "
+            "odometry_yaw_sigma_per_m: 0.0, odometry_yaw_sigma_per_rad: 0.090843}\n"},
+        Commissioned{
+            2,
+            "twintag: {odometry_scale: 0.999296, odometry_scale_prior_m: 11.3, odometry_scale_sigma: "
+            "0.006263, odometry_along_sigma: 0.021053, odometry_lateral_sigma: 0.003180, "
+            "odometry_yaw_sigma_per_m: 0.0, odometry_yaw_sigma_per_rad: 0.085559}\n"},
+        Commissioned{
+            3,
+            "twintag: {odometry_scale: 0.995911, odometry_scale_prior_m: 15.5, odometry_scale_sigma: "
+            "0.006662, odometry_along_sigma: 0.026229, odometry_lateral_sigma: 0.002602, "
+            "odometry_yaw_sigma_per_m: 0.0, odometry_yaw_sigma_per_rad: 0.086481}\n"}),
+    [](const ::testing::TestParamInfo<Commissioned>& seed_info) {
+      return std::to_string(seed_info.param.seed);
+    });
 
 // Rack hall, measured over seeds 1-3: ATE 3 mm, worst error 9-10 mm, never
 // degraded, never lost (the binary before the degeneracy-aware estimate: ATE

@@ -211,8 +211,7 @@ void ReadTwintagKeys(const ConfigNode& ours, AmclParams* out) {
   p.motion.learn_odometry_scale = ours.GetBool("learn_odometry_scale", p.motion.learn_odometry_scale);
   p.motion.odometry_scale_prior_m = ours.GetDouble("odometry_scale_prior_m", p.motion.odometry_scale_prior_m);
   p.motion.odometry_scale_sigma = ours.GetDouble("odometry_scale_sigma", p.motion.odometry_scale_sigma);
-  for (const char* key : {"odometry_along_sigma", "odometry_lateral_sigma", "odometry_yaw_sigma_per_m",
-                          "odometry_yaw_sigma_per_rad"}) {
+  for (const char* key : kOdometryNoiseKeys) {
     p.motion.odometry_noise_given = p.motion.odometry_noise_given || ours.Has(key);
   }
   p.motion.odometry_along_sigma = ours.GetDouble("odometry_along_sigma", p.motion.odometry_along_sigma);

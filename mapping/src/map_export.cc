@@ -141,9 +141,9 @@ MapExportSummary WriteMapFolder(const std::string& out_dir, const Dataset& datas
     bt.Commit();
   }
   WritePreview((staging / "map.png").string(), grid, result);
-  WriteOdometryCalibration((staging / kOdometryCalibrationFile).string(),
-                           {result.summary.odometry_scale, result.summary.odometry_scale_travel_m,
-                            result.summary.odometry_noise});
+  WriteOdometryCalibration(
+      (staging / kOdometryCalibrationFile).string(),
+      {result.summary.odometry_scale, result.summary.odometry_scale_travel_m, result.summary.odometry_noise});
   if (result.pieces.size() > 1) WritePieces(staging, dataset, result);
   out.Commit();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

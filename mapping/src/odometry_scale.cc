@@ -48,41 +48,39 @@ void OdometryScale::AddSegment(const Pose2& odom_motion, const Pose2& matched_mo
   sum_aa_ += a * a;
   sum_ab_ += a * odom_m;
   sum_bb_ += odom_m * odom_m;
-  sum_b_ += odom_m;
   sum_lateral2_ += lateral * lateral;
   const double yaw_error = NormalizeAngle(matched_motion.yaw - odom_motion.yaw);
   const double turn = std::abs(NormalizeAngle(odom_motion.yaw));
   const double r2 = yaw_error * yaw_error;
-  yaw_dd_ += odom_m * odom_m;
-  yaw_dt_ += odom_m * turn;
+  yaw_bt_ += odom_m * turn;
   yaw_tt_ += turn * turn;
-  yaw_rd_ += r2 * odom_m;
+  yaw_rb_ += r2 * odom_m;
   yaw_rt_ += r2 * turn;
   ++segments_;
 }
 
 OdometryNoise OdometryScale::noise() const {
   OdometryNoise n;
-  if (segments_ < kMinNoiseSegments || !(sum_b_ > 0.0)) return n;
+  if (segments_ < kMinNoiseSegments || !(travel_m_ > 0.0)) return n;
   const double k = scale();
   // Variance per metre: the residuals' squares over the length they span.
   // The scan matches' own errors at both ends are in them too (a few mm):
   // the estimate errs on the large side.
-  const double along2 = std::max(0.0, sum_aa_ - 2.0 * k * sum_ab_ + k * k * sum_bb_) / sum_b_;
+  const double along2 = std::max(0.0, sum_aa_ - 2.0 * k * sum_ab_ + k * k * sum_bb_) / travel_m_;
   n.along_per_sqrt_m = std::sqrt(along2);
-  n.lateral_per_sqrt_m = std::sqrt(sum_lateral2_ / sum_b_);
+  n.lateral_per_sqrt_m = std::sqrt(sum_lateral2_ / travel_m_);
   // r^2 ~ q_m d + q_rad |turn|, least squares with both >= 0.
   double q_m = 0.0, q_rad = 0.0;
-  const double det = yaw_dd_ * yaw_tt_ - yaw_dt_ * yaw_dt_;
-  if (det > 1e-9 * yaw_dd_ * yaw_tt_ && det > 0.0) {
-    q_m = (yaw_rd_ * yaw_tt_ - yaw_rt_ * yaw_dt_) / det;
-    q_rad = (yaw_rt_ * yaw_dd_ - yaw_rd_ * yaw_dt_) / det;
+  const double det = sum_bb_ * yaw_tt_ - yaw_bt_ * yaw_bt_;
+  if (det > 1e-9 * sum_bb_ * yaw_tt_ && det > 0.0) {
+    q_m = (yaw_rb_ * yaw_tt_ - yaw_rt_ * yaw_bt_) / det;
+    q_rad = (yaw_rt_ * sum_bb_ - yaw_rb_ * yaw_bt_) / det;
   }
   if (!(q_m >= 0.0 && q_rad >= 0.0)) {
     // One term alone: the one that fits the better.
-    const double only_m = yaw_rd_ / yaw_dd_;
+    const double only_m = yaw_rb_ / sum_bb_;
     const double only_rad = yaw_tt_ > 0.0 ? yaw_rt_ / yaw_tt_ : 0.0;
-    const double left_m = -only_m * yaw_rd_, left_rad = -only_rad * yaw_rt_;  // Change in the residual.
+    const double left_m = -only_m * yaw_rb_, left_rad = -only_rad * yaw_rt_;  // Change in the residual.
     if (left_m <= left_rad) {
       q_m = only_m, q_rad = 0.0;
     } else {

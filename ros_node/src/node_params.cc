@@ -239,8 +239,7 @@ NodeConfig ReadNodeConfig(const ros::NodeHandle& private_nh) {
     if (r.Has(name)) set(r, name, &c.amcl);
   }
   if (r.Has("odometry_scale")) c.amcl.motion.odometry_scale_given = true;
-  for (const char* key : {"odometry_along_sigma", "odometry_lateral_sigma", "odometry_yaw_sigma_per_m",
-                          "odometry_yaw_sigma_per_rad"}) {
+  for (const char* key : localization::kOdometryNoiseKeys) {
     if (r.Has(key)) c.amcl.motion.odometry_noise_given = true;
   }
   if (r.Has("laser_model_type")) {

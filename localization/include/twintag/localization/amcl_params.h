@@ -17,6 +17,11 @@ enum class RobotModelType { kDifferential, kOmni };
 // Each model's parameters, under nav2's names; AmclParams assembles them
 // from one nav2 amcl.yaml.
 
+// The keys of MotionModelParams' odometry noise, in a file or as the node's parameters.
+inline constexpr const char* kOdometryNoiseKeys[] = {"odometry_along_sigma", "odometry_lateral_sigma",
+                                                     "odometry_yaw_sigma_per_m",
+                                                     "odometry_yaw_sigma_per_rad"};
+
 struct MotionModelParams {
   double alpha1 = 0.2;  // Rotation noise from rotation.
   double alpha2 = 0.2;  // Rotation noise from translation.
@@ -47,7 +52,8 @@ struct MotionModelParams {
   double odometry_lateral_sigma = 0.0;
   double odometry_yaw_sigma_per_m = 0.0;
   double odometry_yaw_sigma_per_rad = 0.0;
-  bool odometry_noise_given = false;  // Else the map folder's, if it has one.
+  bool odometry_noise_given =
+      false;  // Else the map folder's, if it has one: any of kOdometryNoiseKeys given.
   bool odometry_noise_known() const { return odometry_along_sigma > 0.0; }
 
   MotionNoise Noise() const;

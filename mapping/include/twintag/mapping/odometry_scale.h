@@ -87,11 +87,13 @@ class OdometryScale {
   double travel_m_ = 0.0;
   double prior_m_ = 0.0;
   // Per segment i with odometry length b_i along unit u_i and matched motion
-  // m_i: a_i = m_i . u_i, the sums that give sum (a_i - k b_i)^2 for any k.
-  double sum_aa_ = 0.0, sum_ab_ = 0.0, sum_bb_ = 0.0, sum_b_ = 0.0;
+  // m_i: a_i = m_i . u_i, the unfaded sums that give sum (a_i - k b_i)^2 for
+  // any k (sum b_i is travel_m_).
+  double sum_aa_ = 0.0, sum_ab_ = 0.0, sum_bb_ = 0.0;
   double sum_lateral2_ = 0.0;
-  // The heading residuals' squares regressed on length and turn.
-  double yaw_dd_ = 0.0, yaw_dt_ = 0.0, yaw_tt_ = 0.0, yaw_rd_ = 0.0, yaw_rt_ = 0.0;
+  // The heading residuals' squares r_i^2 regressed on length b_i (sum b_i^2 is
+  // sum_bb_) and turn t_i.
+  double yaw_bt_ = 0.0, yaw_tt_ = 0.0, yaw_rb_ = 0.0, yaw_rt_ = 0.0;
   int segments_ = 0;
 };
 

@@ -72,8 +72,10 @@ int RunLocalize(int argc, char** argv) {
         "rejected), %d not usable\n",
         s.images, s.detections, s.fixes_ok, s.confirmations, s.gate_rejections, s.conflict_rejections,
         s.fixes_not_ok);
-    std::printf("  initializations %d, re-localizations %d, lost %d times, filter re-seeded %d times\n",
-                s.initializations, s.relocalizations, s.lost_events, s.filter_reseeds);
+    std::printf(
+        "  initializations %d, re-localizations %d, lost %d times, doubtful %d times, filter re-seeded %d "
+        "times\n",
+        s.initializations, s.relocalizations, s.lost_events, s.doubtful_events, s.filter_reseeds);
     std::printf("  odometry distance scale %.4f at the end (started from %s; the scans fixed %.0f m)\n",
                 s.odometry_scale, summary.odometry_scale_from.c_str(), s.odometry_scale_travel_m);
     std::printf("  the estimate carried where the scans do not fix it grew by %s\n",
@@ -88,9 +90,10 @@ int RunLocalize(int argc, char** argv) {
       if (score->ate_rmse_m) {
         std::printf(
             "  truth: ATE rmse %.3f m (max %.3f m), yaw rmse %.2f deg; confidently wrong %.1f s of %.1f s "
-            "tracking (%.1f s above 0.2 m)\n",
+            "tracking (%.1f s above 0.2 m); doubtful %.1f s (%.1f s of it above 0.2 m)\n",
             *score->ate_rmse_m, *score->ate_max_m, *score->yaw_rmse_deg, score->confidently_wrong_s,
-            score->tracking_s, score->tracking_error_above_0_2m_s);
+            score->tracking_s, score->tracking_error_above_0_2m_s, score->doubtful_s,
+            score->doubtful_error_above_0_2m_s);
         if (score->max_error_not_degraded_m) {
           std::printf("  truth: worst error while not degraded %.3f m; degraded %.1f s",
                       *score->max_error_not_degraded_m, score->degraded_s);

@@ -47,6 +47,7 @@ amcl:
       lost_cluster_weight: 0.5
       lost_fit: 0.5
       lost_fit_scans: 5
+      doubtful_sigma: 0.1
       converged_var_xy: 0.1
       converged_var_yaw: 0.05
       converged_cluster_weight: 0.8

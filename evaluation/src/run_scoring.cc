@@ -24,21 +24,27 @@ void RunScorer::OnInitialized(double t, const Pose2& map_from_base) {
   first_fix_scored_ = true;
 }
 
-void RunScorer::OnScan(double t, double dt, bool tracking, const std::optional<Pose2>& map_from_base,
-                       bool became_lost, bool degraded, const std::optional<Eigen::Matrix3d>& covariance) {
+void RunScorer::OnScan(double t, double dt, bool followed, const std::optional<Pose2>& map_from_base,
+                       bool became_lost, bool degraded, const std::optional<Eigen::Matrix3d>& covariance,
+                       bool doubtful) {
   if (became_lost) {
     for (KidnapOutcome& k : score_.kidnaps) {
       if (!k.detected_t && t >= k.t_start) k.detected_t = t;
     }
   }
   if (!map_from_base) return;
-  if (tracking) tracked_.push_back({t, *map_from_base});
+  if (followed) tracked_.push_back({t, *map_from_base});
   const std::optional<Pose2> truth = InterpolatePose(truth_, t);
-  if (!truth || !tracking) return;
+  if (!truth || !followed) return;
   const double error = std::hypot(map_from_base->x - truth->x, map_from_base->y - truth->y);
-  score_.tracking_s += dt;
-  if (error > kConfidentlyWrongM) score_.confidently_wrong_s += dt;
-  if (error > kStrictWrongM) score_.tracking_error_above_0_2m_s += dt;
+  if (doubtful) {
+    score_.doubtful_s += dt;
+    if (error > kStrictWrongM) score_.doubtful_error_above_0_2m_s += dt;
+  } else {
+    score_.tracking_s += dt;
+    if (error > kConfidentlyWrongM) score_.confidently_wrong_s += dt;
+    if (error > kStrictWrongM) score_.tracking_error_above_0_2m_s += dt;
+  }
   if (degraded) score_.degraded_s += dt;
   ScanError e{t, error, degraded, std::nullopt, std::nullopt};
   if (covariance) {

@@ -331,7 +331,7 @@ LiveStatus LiveLocalizer::Status() const {
   status.particles = localizer.has_estimate() ? localizer.particle_count() : 0;
   status.score = score_;
   if (localizer.has_estimate() && status.state != LocalizerState::kUninitialized) {
-    status.degraded = localizer.degraded() && status.state == LocalizerState::kTracking;
+    status.degraded = localizer.degraded() && localizer.following();
     status.position_sigma_m = localization::PositionSigmas(localizer.estimate_covariance()).major;
   }
   switch (status.state) {
@@ -357,6 +357,11 @@ LiveStatus LiveLocalizer::Status() const {
               started_from_pose_file_ ? StateReason::kTrackingFromPoseFile : StateReason::kTrackingFromPose;
           break;
       }
+      break;
+    case LocalizerState::kDoubtful:
+      status.reason = localizer.doubt_reason() == localization::DoubtReason::kScanFit
+                          ? StateReason::kDoubtfulScanFit
+                          : StateReason::kDoubtfulSigma;
       break;
     case LocalizerState::kLost:
       status.reason = localizer.lost_reason() == LostReason::kScanFit ? StateReason::kLostScanFit

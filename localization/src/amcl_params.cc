@@ -87,6 +87,7 @@ std::string RecoveryParams::Check() const {
     return "lost_cluster_weight and converged_cluster_weight must be in [0, 1]";
   }
   if (lost_fit_scans < 1) return "lost_fit_scans must be >= 1";
+  if (!(doubtful_sigma >= 0.0)) return "doubtful_sigma must be >= 0 (0: never doubtful on the sigma)";
   if (!Positive(converged_var_xy) || !Positive(converged_var_yaw)) return "converged_var_* must be > 0";
   return "";
 }
@@ -204,6 +205,7 @@ void ReadTwintagKeys(const ConfigNode& ours, AmclParams* out) {
   p.recovery.converged_cluster_weight =
       ours.GetDouble("converged_cluster_weight", p.recovery.converged_cluster_weight);
   p.recovery.lost_fit_scans = ours.GetInt("lost_fit_scans", p.recovery.lost_fit_scans);
+  p.recovery.doubtful_sigma = ours.GetDouble("doubtful_sigma", p.recovery.doubtful_sigma);
   p.recovery.converged_var_xy = ours.GetDouble("converged_var_xy", p.recovery.converged_var_xy);
   p.recovery.converged_var_yaw = ours.GetDouble("converged_var_yaw", p.recovery.converged_var_yaw);
   p.motion.odometry_scale = ours.GetDouble("odometry_scale", p.motion.odometry_scale);

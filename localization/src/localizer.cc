@@ -254,6 +254,7 @@ void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covarian
   // too); a wide cloud is then not lost while the scan fits.
   state_ = LocalizerState::kTracking;
   lost_reason_ = LostReason::kNone;
+  doubt_reason_ = DoubtReason::kNone;
   low_fit_scans_ = 0;
   force_update_ = true;
   tracked_.reset();
@@ -294,6 +295,7 @@ void Localizer::StartUniform() {
   init_source_ = InitSource::kGlobal;
   state_ = LocalizerState::kUninitialized;
   lost_reason_ = LostReason::kNone;
+  doubt_reason_ = DoubtReason::kNone;
   low_fit_scans_ = 0;
   force_update_ = true;
   tracked_.reset();
@@ -306,6 +308,7 @@ void Localizer::Reset() {
   state_ = LocalizerState::kUninitialized;
   init_source_ = InitSource::kNone;
   lost_reason_ = LostReason::kNone;
+  doubt_reason_ = DoubtReason::kNone;
   low_fit_scans_ = 0;
   tracked_.reset();
   tracked_restarted_ = true;
@@ -332,7 +335,7 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& raw_odom_from_base, con
   // A step to learn the scale from: the estimate was carried from the last
   // scan and this scan fixed it in every direction.
   const bool fixed =
-      tracked_ && !tracked_restarted_ && state_ == LocalizerState::kTracking &&
+      tracked_ && !tracked_restarted_ && following() &&
       (refine_status_ == RefineStatus::kOk || refine_status_ == RefineStatus::kNoImprovement) &&
       previous_free_.trace() < 0.5;
   if (params_.motion.learn_odometry_scale && have_raw_odom_)
@@ -412,17 +415,31 @@ ScanResult Localizer::Process(double t, const Pose2& odom_from_base, const Scan&
       }
       break;
     case LocalizerState::kTracking:
+    case LocalizerState::kDoubtful: {
       // A wide cloud alone is not lost while the scan still fits the refined
       // estimate: nav2's likelihood is flat enough for the cloud to diffuse
       // over a long straight run without the pose being wrong.
       if ((spread_wide && result.fit_at_estimate < params_.tags.gate_min_fit) ||
           low_fit_scans_ >= params_.recovery.lost_fit_scans) {
         state_ = LocalizerState::kLost;
+        doubt_reason_ = DoubtReason::kNone;
         lost_reason_ =
             low_fit_scans_ >= params_.recovery.lost_fit_scans ? LostReason::kScanFit : LostReason::kSpread;
         result.became_lost = true;
+        break;
       }
+      // Doubt at once, act (lost) only if it lasts: one scan that does not fit
+      // is as often a crowd in front of the laser as a kidnap.
+      const bool sigma_wide = params_.recovery.doubtful_sigma > 0.0 &&
+                              PositionSigmas(estimate_covariance()).major > params_.recovery.doubtful_sigma;
+      doubt_reason_ = low_fit_scans_ > 0 ? DoubtReason::kScanFit
+                      : sigma_wide       ? DoubtReason::kSigma
+                                         : DoubtReason::kNone;
+      const LocalizerState before = state_;
+      state_ = doubt_reason_ == DoubtReason::kNone ? LocalizerState::kTracking : LocalizerState::kDoubtful;
+      result.became_doubtful = before == LocalizerState::kTracking && state_ == LocalizerState::kDoubtful;
       break;
+    }
     case LocalizerState::kLost:
       if (result.updated && (params_.recovery.lidar_relocalization || database_ == nullptr) && spread_tight &&
           result.fit_at_estimate >= params_.tags.gate_min_fit) {
@@ -465,7 +482,7 @@ TagSightingResult Localizer::ProcessTags(double t, const Pose2& raw_odom_from_ba
   covariance(0, 0) += params_.tags.tag_init_min_sigma_xy * params_.tags.tag_init_min_sigma_xy;
   covariance(1, 1) += params_.tags.tag_init_min_sigma_xy * params_.tags.tag_init_min_sigma_xy;
   covariance(2, 2) += params_.tags.tag_init_min_sigma_yaw * params_.tags.tag_init_min_sigma_yaw;
-  if (filter_.empty() || state_ != LocalizerState::kTracking) {
+  if (filter_.empty() || !following()) {
     StartFromPose(start, covariance, params_.tags.tag_init_particles, InitSource::kTags);
     result.decision = TagDecision::kInitialized;
     return result;
@@ -487,7 +504,9 @@ TagSightingResult Localizer::ProcessTags(double t, const Pose2& raw_odom_from_ba
     result.decision = TagDecision::kConfirmed;
     return result;
   }
-  if (result.fit_at_fix >= result.fit_at_estimate - params_.tags.gate_fit_margin) {
+  // A doubtful estimate does not argue with tags the scan fits.
+  if (state_ == LocalizerState::kDoubtful ||
+      result.fit_at_fix >= result.fit_at_estimate - params_.tags.gate_fit_margin) {
     StartFromPose(start, covariance, params_.tags.tag_init_particles, InitSource::kTags);
     result.decision = TagDecision::kRelocalized;
     return result;

@@ -54,7 +54,7 @@ void StreamingLocalizer::Fill(double t, LocalizerState before, Output* out) cons
   if (out->has_pose) {
     out->map_from_base = localizer_.estimate();
     out->covariance = localizer_.estimate_covariance();
-    out->degraded = localizer_.degraded() && out->state == LocalizerState::kTracking;
+    out->degraded = localizer_.degraded() && localizer_.following();
   }
   if (before == LocalizerState::kUninitialized && out->state == LocalizerState::kTracking) {
     out->events.push_back(LocalizerEvent::kInitialized);
@@ -81,6 +81,7 @@ ScanOutput StreamingLocalizer::AddScan(double t, const Scan& scan, const Pose2& 
   out.scan = localizer_.ProcessScan(t, odom_from_base, scan);
   odom_at_last_scan_ = odom_from_base;
   Fill(t, before, &out);
+  if (out.scan.became_doubtful) out.events.push_back(LocalizerEvent::kBecameDoubtful);
   if (out.scan.became_lost) out.events.push_back(LocalizerEvent::kBecameLost);
   Trim(t);
   return out;

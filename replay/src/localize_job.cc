@@ -59,8 +59,9 @@ class ScoringObserver : public ReplayObserver {
     if (out.has_pose) pose = out.map_from_base;
     std::optional<Eigen::Matrix3d> covariance;
     if (out.has_pose) covariance = out.covariance;
-    scorer_->OnScan(step.t, step.dt, out.state == localization::LocalizerState::kTracking, pose,
-                    out.scan.became_lost, out.degraded, covariance);
+    const bool doubtful = out.state == localization::LocalizerState::kDoubtful;
+    scorer_->OnScan(step.t, step.dt, out.state == localization::LocalizerState::kTracking || doubtful, pose,
+                    out.scan.became_lost, out.degraded, covariance, doubtful);
   }
 
   void OnImage(const ImageStep& step, const localization::Localizer& /*localizer*/) override {

@@ -86,6 +86,8 @@ nlohmann::json ScoreJson(const evaluation::RunScore& s) {
   t["tracking_s"] = s.tracking_s;
   t["confidently_wrong_s"] = s.confidently_wrong_s;
   t["tracking_error_above_0_2m_s"] = s.tracking_error_above_0_2m_s;
+  t["doubtful_s"] = s.doubtful_s;
+  t["doubtful_error_above_0_2m_s"] = s.doubtful_error_above_0_2m_s;
   t["degraded_s"] = s.degraded_s;
   t["max_error_not_degraded_m"] = Optional(s.max_error_not_degraded_m);
   t["position_nees_major"] = Optional(s.position_nees_major);
@@ -113,6 +115,8 @@ evaluation::RunScore ScoreFromJson(const nlohmann::json& t) {
   s.tracking_s = t.value("tracking_s", 0.0);
   s.confidently_wrong_s = t.value("confidently_wrong_s", 0.0);
   s.tracking_error_above_0_2m_s = t.value("tracking_error_above_0_2m_s", 0.0);
+  s.doubtful_s = t.value("doubtful_s", 0.0);
+  s.doubtful_error_above_0_2m_s = t.value("doubtful_error_above_0_2m_s", 0.0);
   s.degraded_s = t.value("degraded_s", 0.0);
   s.max_error_not_degraded_m = OptionalNumber(t, "max_error_not_degraded_m");
   s.position_nees_major = OptionalNumber(t, "position_nees_major");
@@ -183,6 +187,7 @@ void WriteRunSummary(const std::string& path, const RunSummary& summary) {
   j["initializations"] = c.initializations;
   j["reinitializations"] = c.relocalizations;
   j["lost_events"] = c.lost_events;
+  j["doubtful_events"] = c.doubtful_events;
   j["filter_reseeds"] = c.filter_reseeds;
   j["odometry_scale"] = c.odometry_scale;
   j["odometry_scale_travel_m"] = c.odometry_scale_travel_m;
@@ -269,6 +274,7 @@ RunSummary ReadRunSummary(const std::string& path) {
     c.initializations = j.value("initializations", 0);
     c.relocalizations = j.value("reinitializations", 0);
     c.lost_events = j.value("lost_events", 0);
+    c.doubtful_events = j.value("doubtful_events", 0);
     c.filter_reseeds = j.value("filter_reseeds", 0);
     c.odometry_scale = j.value("odometry_scale", 1.0);
     c.odometry_scale_travel_m = j.value("odometry_scale_travel_m", 0.0);

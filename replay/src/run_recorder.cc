@@ -46,6 +46,7 @@ void RunRecorder::OnScan(const ScanStep& step, const localization::Localizer& lo
   }
   if (at_time) Snapshot(SnapshotName(-1, step.index), step.t, localizer);
   if (r.became_lost) ++counts_.lost_events;
+  if (r.became_doubtful) ++counts_.doubtful_events;
   counts_.filter_reseeds = localizer.filter_reseeds();
   counts_.odometry_scale = localizer.odometry_scale();
   counts_.odometry_scale_travel_m = localizer.odometry_scale_travel_m();

@@ -114,7 +114,7 @@ Inputs ReadInputs(const ReportOptions& options, std::vector<std::string>* warnin
   return in;
 }
 
-// Shaded intervals: lost (red), uninitialized (grey), kidnaps (purple).
+// Shaded intervals: lost (red), doubtful (orange), uninitialized (grey), kidnaps (purple).
 std::vector<PlotBand> StateBands(const Inputs& in) {
   std::vector<PlotBand> bands;
   const auto& d = in.run.diagnostics;
@@ -123,6 +123,7 @@ std::vector<PlotBand> StateBands(const Inputs& in) {
     while (j + 1 < d.size() && d[j + 1].state == d[i].state) ++j;
     const double end = j + 1 < d.size() ? d[j + 1].t : d[j].t;
     if (d[i].state == LocalizerState::kLost) bands.push_back({d[i].t, end, "#e04040"});
+    if (d[i].state == LocalizerState::kDoubtful) bands.push_back({d[i].t, end, "#f0a030"});
     if (d[i].state == LocalizerState::kUninitialized) bands.push_back({d[i].t, end, "#a0a0a0"});
     i = j + 1;
   }
@@ -207,7 +208,8 @@ class ReportBuilder {
         state.x.push_back(r.t - t0);
         state.y.push_back(r.state == LocalizerState::kUninitialized ? 0
                           : r.state == LocalizerState::kTracking    ? 1
-                                                                    : 2);
+                          : r.state == LocalizerState::kDoubtful    ? 2
+                                                                    : 3);
       }
       PlotSpec spec;
       spec.title = "Particles in the filter";
@@ -224,10 +226,10 @@ class ReportBuilder {
         plots.push_back(Render(spec, "spread", "Particle spread over time"));
       }
       spec = PlotSpec();
-      spec.title = "State timeline: 0 uninitialized, 1 tracking, 2 lost (purple: kidnap)";
+      spec.title = "State timeline: 0 uninitialized, 1 tracking, 2 doubtful, 3 lost (purple: kidnap)";
       spec.x_label = "time since the first scan (s)";
       spec.y_label = "state";
-      spec.y_range = std::make_pair(-0.2, 2.2);
+      spec.y_range = std::make_pair(-0.2, 3.2);
       spec.height_px = 200;
       spec.series = {state};
       for (const auto& [a, b] : in_.kidnaps) spec.bands.push_back({a - t0, b - t0, "#9050d0"});
@@ -426,6 +428,9 @@ std::string FiguresTable(const Inputs& in) {
     row("confidently wrong", Format("%.1f s", score.confidently_wrong_s) +
                                  Format(" of %.1f s tracking", score.tracking_s) +
                                  Format(" (%.1f s above 0.2 m)", score.tracking_error_above_0_2m_s));
+  if (!in.truth.empty())
+    row("doubtful", Format("%.1f s", score.doubtful_s) +
+                        Format(" (%.1f s of it above 0.2 m)", score.doubtful_error_above_0_2m_s));
   row("lost events", std::to_string(f.lost_events));
   row("re-localizations", std::to_string(f.relocalizations));
   row("tag fixes ok", std::to_string(f.fixes_ok) + " (" + std::to_string(f.detections) + " detections in " +

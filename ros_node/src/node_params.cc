@@ -126,6 +126,7 @@ AmclKeys() {
     d("lost_cluster_weight", &AmclParams::recovery, &RecoveryParams::lost_cluster_weight);
     d("lost_fit", &AmclParams::recovery, &RecoveryParams::lost_fit);
     i("lost_fit_scans", &AmclParams::recovery, &RecoveryParams::lost_fit_scans);
+    d("doubtful_sigma", &AmclParams::recovery, &RecoveryParams::doubtful_sigma);
     d("converged_var_xy", &AmclParams::recovery, &RecoveryParams::converged_var_xy);
     d("converged_var_yaw", &AmclParams::recovery, &RecoveryParams::converged_var_yaw);
     d("converged_cluster_weight", &AmclParams::recovery, &RecoveryParams::converged_cluster_weight);

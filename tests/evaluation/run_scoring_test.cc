@@ -39,6 +39,23 @@ TEST(RunScorer, ScoresTheFirstFixTrackingTimeAndConfidentlyWrongTime) {
   EXPECT_NEAR(*score.ate_rmse_m, std::sqrt(3 * 0.36 / 10), kTolerance);
 }
 
+TEST(RunScorer, ADoubtfulPoseIsScoredForAccuracyNotAsAClaim) {
+  RunScorer scorer(StraightTruth(), {});
+  for (int i = 0; i < 10; ++i) {
+    const double t = 1.0 + 0.5 * i;
+    // The last four 0.3 m off, three of them while the localizer said doubtful.
+    const double error = i >= 6 ? 0.3 : 0.0;
+    scorer.OnScan(t, 0.5, true, Pose2(t, error, 0.0), false, false, std::nullopt, /*doubtful=*/i >= 7);
+  }
+  std::vector<std::string> warnings;
+  const RunScore score = scorer.Finish(&warnings);
+  EXPECT_NEAR(score.tracking_s, 3.5, kTolerance);
+  EXPECT_NEAR(score.tracking_error_above_0_2m_s, 0.5, kTolerance);
+  EXPECT_NEAR(score.doubtful_s, 1.5, kTolerance);
+  EXPECT_NEAR(score.doubtful_error_above_0_2m_s, 1.5, kTolerance);
+  EXPECT_NEAR(*score.ate_rmse_m, std::sqrt(4 * 0.09 / 10), kTolerance);  // Over every followed pose.
+}
+
 TEST(RunScorer, ScoresDegradedTimeTheWorstErrorElsewhereAndTheNeesAlongAndAcross) {
   RunScorer scorer(StraightTruth(), {{7.0, 8.0}});
   // Covariance: 0.2 m along x (the major axis), 0.01 m across.

@@ -241,7 +241,10 @@ TEST(LiveLocalizer, AKidnapSaysLostAndWhyThenTheTagsRecover) {
   for (int k = 0; k < 5; ++k) robot.Step(kStart);
   const Pose2 put_down(8.0, 2.2, 0.0);  // East wall tags 3, 4 ahead.
   robot.Teleport(put_down);
-  LiveScanOutput out;
+  LiveScanOutput out = robot.Step(put_down, false);
+  EXPECT_EQ(out.status.state, LocalizerState::kDoubtful);  // At once: the scan does not fit.
+  EXPECT_EQ(out.status.reason, StateReason::kDoubtfulScanFit);
+  EXPECT_TRUE(out.has_pose);
   for (int k = 0; k < 12 && out.status.state != LocalizerState::kLost; ++k) out = robot.Step(put_down, false);
   EXPECT_EQ(out.status.state, LocalizerState::kLost);
   EXPECT_EQ(out.status.reason, StateReason::kLostScanFit);

@@ -34,14 +34,15 @@ constexpr uint64_t kSeed = 11;
 // perfect odometry in a frame of its own (odom != map).
 class RoomRobot {
  public:
-  explicit RoomRobot(tagdb::TagDatabase database = twintag::testing::TinyRoomTags())
+  explicit RoomRobot(tagdb::TagDatabase database = twintag::testing::TinyRoomTags(),
+                     const AmclParams& params = AmclParams())
       : grid_(twintag::testing::TinyRoom()),
         field_(DistanceField::Build(grid_, AmclParams().sensor.laser_likelihood_max_dist)),
         laser_(twintag::testing::TinyLaser()),
         true_tags_(twintag::testing::TinyRoomTags()),
         database_(std::move(database)),
-        localizer_(AmclParams(), RobotModelType::kDifferential, &grid_, &field_, laser_, &database_,
-                   InitMode(), TagFixOptions(), kSeed),
+        localizer_(params, RobotModelType::kDifferential, &grid_, &field_, laser_, &database_, InitMode(),
+                   TagFixOptions(), kSeed),
         rng_(kSeed) {}
 
   // One scan period at `truth`: odometry, the scan, and (optionally) an image.
@@ -142,6 +143,13 @@ TEST(Localizer, AKidnapIsDetectedAndTheNextTagPairRelocalizes) {
     if (std::find(out.events.begin(), out.events.end(), LocalizerEvent::kBecameLost) != out.events.end()) {
       lost_at = out.t;
       EXPECT_EQ(out.state, LocalizerState::kLost);
+    } else {
+      // Doubted from the first scan that does not fit, lost only if it lasts.
+      EXPECT_EQ(out.state, LocalizerState::kDoubtful) << "scan " << k;
+      EXPECT_EQ(robot.localizer().localizer().doubt_reason(), DoubtReason::kScanFit);
+      EXPECT_EQ(std::count(out.events.begin(), out.events.end(), LocalizerEvent::kBecameDoubtful),
+                k == 0 ? 1 : 0)
+          << "scan " << k;
     }
   }
   ASSERT_GT(lost_at, 0.0) << "never detected lost";
@@ -158,6 +166,40 @@ TEST(Localizer, AKidnapIsDetectedAndTheNextTagPairRelocalizes) {
   EXPECT_TRUE(PoseNear(fix.map_from_base, put_down, kRelocalizeToleranceM, kRelocalizeToleranceRad));
   const ScanOutput after = robot.Step(put_down);
   EXPECT_EQ(after.state, LocalizerState::kTracking);
+}
+
+TEST(Localizer, ADoubtfulEstimateYieldsToTheNextTagPair) {
+  RoomRobot robot;
+  robot.Step(kStart);
+  for (int k = 0; k < 10; ++k) robot.Step(kStart);
+  robot.Carry();
+  const Pose2 put_down(8.0, 2.2, 0.0);
+  robot.PutDown(put_down);
+  ASSERT_EQ(robot.Step(put_down, /*camera=*/false).state, LocalizerState::kDoubtful);
+  robot.Step(put_down);  // The pair arrives before the doubt has lasted lost_fit_scans scans.
+  ASSERT_TRUE(robot.last_tags().has_value());
+  const TagOutput& fix = *robot.last_tags();
+  EXPECT_EQ(fix.sighting.decision, TagDecision::kRelocalized);
+  EXPECT_EQ(fix.state, LocalizerState::kTracking);
+  EXPECT_TRUE(PoseNear(fix.map_from_base, put_down, kRelocalizeToleranceM, kRelocalizeToleranceRad));
+  EXPECT_EQ(robot.Step(put_down).state, LocalizerState::kTracking);
+}
+
+TEST(Localizer, ACovarianceWiderThanDoubtfulSigmaIsDoubtfulNotLost) {
+  for (const double doubtful_sigma : {0.0, 1e-4}) {
+    AmclParams params;
+    params.recovery.doubtful_sigma = doubtful_sigma;  // 1e-4: below any covariance the tiny room leaves.
+    RoomRobot robot(twintag::testing::TinyRoomTags(), params);
+    robot.Step(kStart);
+    for (int k = 0; k < 20; ++k) {
+      const ScanOutput out = robot.Step(Pose2(kStart.x + 0.02 * k, kStart.y, 0.0), /*camera=*/false);
+      ASSERT_EQ(out.state, doubtful_sigma > 0.0 ? LocalizerState::kDoubtful : LocalizerState::kTracking)
+          << "doubtful_sigma " << doubtful_sigma << ", scan " << k;
+      ASSERT_EQ(robot.localizer().localizer().doubt_reason(),
+                doubtful_sigma > 0.0 ? DoubtReason::kSigma : DoubtReason::kNone);
+      ASSERT_TRUE(out.has_pose);  // Still followed and published.
+    }
+  }
 }
 
 TEST(Localizer, AMovedPairIsRejectedByTheLidarGate) {

@@ -38,7 +38,7 @@ struct KidnapOutcome {
 struct RunScore {
   std::optional<double> first_fix_error_m;
   std::optional<double> first_fix_error_deg;
-  std::optional<double> ate_rmse_m;  // Over the poses with state tracking.
+  std::optional<double> ate_rmse_m;  // Over the poses followed (state tracking or doubtful).
   std::optional<double> ate_max_m;
   std::optional<double> ate_rmse_outside_kidnaps_m;  // From each pick-up until recovered.
   std::optional<double> yaw_rmse_deg;
@@ -47,7 +47,11 @@ struct RunScore {
   // a navigation stack would already act wrongly on).
   double tracking_error_above_0_2m_s = 0.0;
   double tracking_s = 0.0;
-  // Tracking while the localizer said degraded (its covariance wide along
+  // State doubtful (followed, not claimed): how long, and how long of it the
+  // error was above kStrictWrongM (what the doubt caught).
+  double doubtful_s = 0.0;
+  double doubtful_error_above_0_2m_s = 0.0;
+  // Followed while the localizer said degraded (its covariance wide along
   // some direction), and the worst error on the scans it did not (outside
   // kidnaps, as the NEES below).
   double degraded_s = 0.0;
@@ -73,8 +77,11 @@ class RunScorer {
   // Every scan; dt is the time until the next one. map_from_base only when
   // the localizer has a pose.
   // covariance: of map_from_base (x, y, yaw), when the localizer gives one.
-  void OnScan(double t, double dt, bool tracking, const std::optional<Pose2>& map_from_base, bool became_lost,
-              bool degraded = false, const std::optional<Eigen::Matrix3d>& covariance = std::nullopt);
+  // followed: state tracking or doubtful (doubtful: the localizer does not
+  // claim the pose; scored for accuracy, not for the honesty times).
+  void OnScan(double t, double dt, bool followed, const std::optional<Pose2>& map_from_base, bool became_lost,
+              bool degraded = false, const std::optional<Eigen::Matrix3d>& covariance = std::nullopt,
+              bool doubtful = false);
   void OnTagFix(double t, bool fix_ok, bool relocalized);
 
   // Warnings (e.g. no pose inside the truth's span) are appended.

@@ -50,8 +50,10 @@ enum class StateReason {
   kTrackingFromPose,      // initialpose (or a configured pose).
   kTrackingFromPoseFile,  // The saved pose, confirmed by the first scan.
   kTrackingFromGlobal,
-  kLostSpread,   // The cloud spread out and the scan stopped fitting.
-  kLostScanFit,  // The scan has not fit for several scans (a kidnap?).
+  kDoubtfulScanFit,  // The last scan does not fit the estimate (lost if it lasts).
+  kDoubtfulSigma,    // The covariance has grown past doubtful_sigma (the odometry carries it).
+  kLostSpread,       // The cloud spread out and the scan stopped fitting.
+  kLostScanFit,      // The scan has not fit for several scans (a kidnap?).
 };
 inline constexpr EnumName<StateReason> kStateReasonNames[] = {
     {StateReason::kWaitingForScan, "waiting_for_scan"},
@@ -63,6 +65,8 @@ inline constexpr EnumName<StateReason> kStateReasonNames[] = {
     {StateReason::kTrackingFromPose, "from_pose"},
     {StateReason::kTrackingFromPoseFile, "from_pose_file"},
     {StateReason::kTrackingFromGlobal, "from_global"},
+    {StateReason::kDoubtfulScanFit, "doubtful_scan_fit"},
+    {StateReason::kDoubtfulSigma, "doubtful_sigma"},
     {StateReason::kLostSpread, "lost_spread"},
     {StateReason::kLostScanFit, "lost_scan_fit"},
 };

@@ -110,6 +110,11 @@ struct RecoveryParams {
   double lost_cluster_weight = 0.5;  // Best cluster's share of the weight.
   double lost_fit = 0.5;
   int lost_fit_scans = 5;
+  // Doubtful (still followed, not trusted): from the first scan whose fit is
+  // below lost_fit, or while the estimate's position sigma along its major
+  // axis exceeds doubtful_sigma (m; 0: never on the sigma). 0.1 m: twice it
+  // is the 0.2 m a navigation stack's tolerance usually allows.
+  double doubtful_sigma = 0.1;
   // Global start: tracking once the spread falls below these.
   double converged_var_xy = 0.1;
   double converged_var_yaw = 0.05;

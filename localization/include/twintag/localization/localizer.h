@@ -24,14 +24,21 @@
 
 namespace twintag::localization {
 
-enum class LocalizerState { kUninitialized, kTracking, kLost };
+// kDoubtful: between tracking and lost. The estimate is still followed and
+// published, but a navigation stack should not trust it to tracking's
+// precision: the last scan stopped fitting it (lost if that lasts
+// lost_fit_scans scans), or its covariance has grown past doubtful_sigma.
+enum class LocalizerState { kUninitialized, kTracking, kDoubtful, kLost };
 enum class InitSource { kNone, kTags, kGlobal, kPose };
 // Why the state is lost: the cloud spread out while the scan stopped
 // fitting, or the scan fit stayed low for lost_fit_scans scans.
 enum class LostReason { kNone, kSpread, kScanFit };
+// Why the state is doubtful (the scan fit wins when both hold).
+enum class DoubtReason { kNone, kScanFit, kSigma };
 inline constexpr EnumName<LocalizerState> kLocalizerStateNames[] = {
     {LocalizerState::kUninitialized, "uninitialized"},
     {LocalizerState::kTracking, "tracking"},
+    {LocalizerState::kDoubtful, "doubtful"},
     {LocalizerState::kLost, "lost"},
 };
 inline const char* LocalizerStateName(LocalizerState state) { return NameOf(kLocalizerStateNames, state); }
@@ -48,6 +55,12 @@ inline constexpr EnumName<LostReason> kLostReasonNames[] = {
     {LostReason::kScanFit, "scan_fit"},
 };
 inline const char* LostReasonName(LostReason reason) { return NameOf(kLostReasonNames, reason); }
+inline constexpr EnumName<DoubtReason> kDoubtReasonNames[] = {
+    {DoubtReason::kNone, "none"},
+    {DoubtReason::kScanFit, "scan_fit"},
+    {DoubtReason::kSigma, "sigma"},
+};
+inline const char* DoubtReasonName(DoubtReason reason) { return NameOf(kDoubtReasonNames, reason); }
 
 struct InitMode {
   enum class Kind { kTags, kGlobal, kPose } kind = Kind::kTags;
@@ -104,7 +117,8 @@ struct ScanResult {
   double cpu_ms = 0.0;  // This thread's CPU for the whole scan (filter, refinement, checks).
   double fit_at_estimate = 0.0;
   bool became_lost = false;
-  bool degraded = false;  // Localizer::degraded() after this scan.
+  bool became_doubtful = false;  // Tracking -> doubtful on this scan.
+  bool degraded = false;         // Localizer::degraded() after this scan.
 };
 
 class Localizer {
@@ -135,6 +149,11 @@ class Localizer {
 
   LocalizerState state() const { return state_; }
   LostReason lost_reason() const { return lost_reason_; }
+  DoubtReason doubt_reason() const { return doubt_reason_; }
+  // Tracking or doubtful: an estimate that is followed scan by scan.
+  bool following() const {
+    return state_ == LocalizerState::kTracking || state_ == LocalizerState::kDoubtful;
+  }
   InitSource init_source() const { return init_source_; }
   bool has_estimate() const { return !filter_.empty(); }
   // Pose at the last processed scan. With the refinement: the previous
@@ -207,6 +226,7 @@ class Localizer {
   ParticleSpread spread_;
   int low_fit_scans_ = 0;
   LostReason lost_reason_ = LostReason::kNone;
+  DoubtReason doubt_reason_ = DoubtReason::kNone;
   ScanRefiner refiner_;
   ScanBeams refine_beams_;
   // The estimate at the last scan and its covariance (refinement on).

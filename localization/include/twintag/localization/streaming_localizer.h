@@ -19,17 +19,22 @@
 namespace twintag::localization {
 
 enum class LocalizerEvent {
-  kInitialized,   // Started: from tags, a given pose, or a converged global cloud.
-  kBecameLost,    // The scan stopped fitting (a kidnap, or a wrong estimate).
-  kRecovered,     // Lost -> tracking from the LiDAR alone.
-  kRelocalized,   // A tag fix overruled the tracked pose.
-  kFixConfirmed,  // A tag fix agreed and was fused.
-  kFixRejected,   // A tag fix failed the LiDAR gate or lost to the tracked pose.
+  kInitialized,     // Started: from tags, a given pose, or a converged global cloud.
+  kBecameDoubtful,  // Tracking -> doubtful: a scan that does not fit, or a grown covariance.
+  kBecameLost,      // The scan stopped fitting (a kidnap, or a wrong estimate).
+  kRecovered,       // Lost -> tracking from the LiDAR alone.
+  kRelocalized,     // A tag fix overruled the tracked pose.
+  kFixConfirmed,    // A tag fix agreed and was fused.
+  kFixRejected,     // A tag fix failed the LiDAR gate or lost to the tracked pose.
 };
 inline constexpr EnumName<LocalizerEvent> kLocalizerEventNames[] = {
-    {LocalizerEvent::kInitialized, "initialized"},    {LocalizerEvent::kBecameLost, "became_lost"},
-    {LocalizerEvent::kRecovered, "recovered"},        {LocalizerEvent::kRelocalized, "relocalized"},
-    {LocalizerEvent::kFixConfirmed, "fix_confirmed"}, {LocalizerEvent::kFixRejected, "fix_rejected"},
+    {LocalizerEvent::kInitialized, "initialized"},
+    {LocalizerEvent::kBecameLost, "became_lost"},
+    {LocalizerEvent::kRecovered, "recovered"},
+    {LocalizerEvent::kRelocalized, "relocalized"},
+    {LocalizerEvent::kFixConfirmed, "fix_confirmed"},
+    {LocalizerEvent::kFixRejected, "fix_rejected"},
+    {LocalizerEvent::kBecameDoubtful, "became_doubtful"},
 };
 inline const char* LocalizerEventName(LocalizerEvent event) { return NameOf(kLocalizerEventNames, event); }
 

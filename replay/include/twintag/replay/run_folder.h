@@ -75,6 +75,7 @@ struct RunCounts {
   int initializations = 0;
   int relocalizations = 0;
   int lost_events = 0;
+  int doubtful_events = 0;  // Tracking -> doubtful.
   // The filter's best cluster jumped to a look-alike place and was re-seeded
   // at the estimate (Localizer::filter_reseeds).
   int filter_reseeds = 0;

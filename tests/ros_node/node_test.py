@@ -301,11 +301,13 @@ class NodeOnASimulatedBag(unittest.TestCase):
         log("ATE %.2f mm over %d poses outside the kidnap" % (1000 * ate, len(outside)))
         self.assertLess(ate, ATE_M)
 
-        # What the state topic said: tracking, lost after the kidnap, tracking again.
+        # What the state topic said: tracking, doubtful at the kidnap's first scan,
+        # lost when it lasted, tracking again.
         self.assertEqual(states[0], "uninitialized waiting_for_scan")
         self.assertIn("tracking from_tags", states)
         lost = [i for i, s in enumerate(states) if s.startswith("lost")]
         self.assertTrue(lost, "the state never said lost: %s" % states)
+        self.assertEqual(states[lost[0] - 1], "doubtful doubtful_scan_fit", states)
         self.assertTrue(any(s.startswith("tracking") for s in states[lost[0]:]), states)
 
     def test_compressed_images_start_it_too(self):

@@ -59,6 +59,7 @@ amcl:
       degraded_sigma: 0.025
       lidar_relocalization: false
       learn_odometry_scale: true
+      learn_odometry_noise: true
       odometry_scale_prior_m: 20.0
       odometry_scale_sigma: 0.01
       # odometry_scale (1) and the odometry's noise (odometry_along_sigma,

@@ -211,6 +211,7 @@ void ReadTwintagKeys(const ConfigNode& ours, AmclParams* out) {
   p.motion.odometry_scale = ours.GetDouble("odometry_scale", p.motion.odometry_scale);
   p.motion.odometry_scale_given = ours.Has("odometry_scale");
   p.motion.learn_odometry_scale = ours.GetBool("learn_odometry_scale", p.motion.learn_odometry_scale);
+  p.motion.learn_odometry_noise = ours.GetBool("learn_odometry_noise", p.motion.learn_odometry_noise);
   p.motion.odometry_scale_prior_m = ours.GetDouble("odometry_scale_prior_m", p.motion.odometry_scale_prior_m);
   p.motion.odometry_scale_sigma = ours.GetDouble("odometry_scale_sigma", p.motion.odometry_scale_sigma);
   for (const char* key : kOdometryNoiseKeys) {

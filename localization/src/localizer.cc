@@ -83,10 +83,24 @@ Localizer::Localizer(const AmclParams& params, RobotModelType robot, const mappi
                  o.point_sigma_m = params.refine.refine_point_sigma;
                  return o;
                }()),
-      odometry_error_({params.motion.odometry_along_sigma, params.motion.odometry_lateral_sigma,
-                       params.motion.odometry_yaw_sigma_per_m, params.motion.odometry_yaw_sigma_per_rad}),
+      noise_source_(params.motion.odometry_noise_known() ? NoiseSource::kGiven : NoiseSource::kAlphas),
+      noise_({params.motion.odometry_along_sigma, params.motion.odometry_lateral_sigma,
+              params.motion.odometry_yaw_sigma_per_m, params.motion.odometry_yaw_sigma_per_rad}),
+      odometry_error_(noise_),
       learnt_scale_(mapping::OdometryScaleOptions()) {
   learnt_scale_.SetPrior(params.motion.odometry_scale, params.motion.odometry_scale_prior_m);
+}
+
+void Localizer::UpdateLearntNoise() {
+  if (noise_source_ == NoiseSource::kGiven || !params_.motion.learn_odometry_noise) return;
+  const mapping::OdometryNoise learnt = learnt_scale_.noise();
+  if (!learnt.known() || learnt.segments == noise_segments_) return;
+  if (noise_source_ == NoiseSource::kAlphas) noise_learnt_at_m_ = learnt_scale_.calibrated_travel_m();
+  noise_source_ = NoiseSource::kLearnt;
+  noise_segments_ = learnt.segments;
+  noise_ = {learnt.along_per_sqrt_m, learnt.lateral_per_sqrt_m, learnt.yaw_per_sqrt_m,
+            learnt.yaw_per_sqrt_rad};
+  odometry_error_ = OdometryErrorModel(noise_);
 }
 
 Pose2 Localizer::filter_estimate() const {
@@ -174,7 +188,7 @@ double Localizer::ScaleVariance() const {
   const double prior = params_.motion.odometry_scale_sigma * params_.motion.odometry_scale_sigma;
   if (!params_.motion.learn_odometry_scale) return prior;
   // Each metre of segments taught the scale as much as the noise over a metre allows.
-  const double along = params_.motion.odometry_along_sigma;
+  const double along = noise_.along_per_sqrt_m;
   return 1.0 / (1.0 / prior + learnt_scale_.calibrated_travel_m() / (along * along));
 }
 
@@ -200,7 +214,7 @@ void Localizer::RefineEstimate() {
   const Pose2 from_filter = filter_estimate();
   if (tracked_) {
     const Pose2 odom_step = odom_at_tracked_.inverse() * odom_at_scan_;
-    if (params_.motion.odometry_noise_known()) {
+    if (noise_source_ != NoiseSource::kAlphas) {
       CarriedUncertainty carried{tracked_covariance_, tracked_with_scale_};
       odometry_error_.Carry(odom_step, odometry_scale(), ScaleVariance(), &*tracked_, &carried);
       tracked_covariance_ = carried.covariance;
@@ -338,8 +352,10 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& raw_odom_from_base, con
       tracked_ && !tracked_restarted_ && following() &&
       (refine_status_ == RefineStatus::kOk || refine_status_ == RefineStatus::kNoImprovement) &&
       previous_free_.trace() < 0.5;
-  if (params_.motion.learn_odometry_scale && have_raw_odom_)
+  if ((params_.motion.learn_odometry_scale || params_.motion.learn_odometry_noise) && have_raw_odom_) {
     learnt_scale_.AddScan(raw_delta, tracked_ ? *tracked_ : Pose2(), fixed);
+    UpdateLearntNoise();
+  }
   raw_odom_at_scan_ = raw_odom_from_base;
   scaled_odom_at_scan_ = odom_from_base;
   have_raw_odom_ = true;

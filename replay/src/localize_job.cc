@@ -114,7 +114,11 @@ ReplayInputs LoadReplayInputs(const LocalizeOptions& options) {
                   motion.odometry_yaw_sigma_per_rad, motion.odometry_scale_sigma);
     in.covariance_growth = growth;
   } else {
-    in.covariance_growth = "the motion model's alphas (the odometry's noise unknown)";
+    in.covariance_growth =
+        motion.learn_odometry_noise
+            ? "the motion model's alphas (the odometry's noise unknown, and the scans fixed "
+              "too little travel to learn it)"
+            : "the motion model's alphas (the odometry's noise unknown)";
   }
   in.field = localization::DistanceField::Build(in.grid, in.params.sensor.laser_likelihood_max_dist);
   if (!options.tagdb_path.empty()) {
@@ -209,6 +213,19 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options,
   Replay(inputs, &stream, observers, options.progress);
 
   summary.counts = recorder.Counts();
+  const localization::Localizer& localizer = stream.localizer();
+  if (localizer.odometry_noise_source() == localization::Localizer::NoiseSource::kLearnt) {
+    const localization::OdometryErrorParams& n = localizer.odometry_noise();
+    char growth[320];
+    std::snprintf(
+        growth, sizeof(growth),
+        "the motion model's alphas for the first %.0f m the scans fixed, then the odometry's noise "
+        "learnt from them (at the end: %.4f m along, %.4f m sideways per sqrt m; %.4f rad per sqrt m, "
+        "%.4f per sqrt rad) and its scale's error",
+        localizer.odometry_noise_learnt_at_m(), n.along_per_sqrt_m, n.lateral_per_sqrt_m, n.yaw_per_sqrt_m,
+        n.yaw_per_sqrt_rad);
+    summary.covariance_growth = growth;
+  }
   summary.warnings.insert(summary.warnings.end(), recorder.warnings().begin(), recorder.warnings().end());
   if (scorer) summary.score = scorer->Finish(&summary.warnings);
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

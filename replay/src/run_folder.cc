@@ -191,6 +191,7 @@ void WriteRunSummary(const std::string& path, const RunSummary& summary) {
   j["filter_reseeds"] = c.filter_reseeds;
   j["odometry_scale"] = c.odometry_scale;
   j["odometry_scale_travel_m"] = c.odometry_scale_travel_m;
+  j["odometry_along_sigma"] = c.odometry_along_sigma;
   j["odometry_scale_from"] = summary.odometry_scale_from;
   j["covariance_growth"] = summary.covariance_growth;
   j["first_fix_t"] = Optional(c.first_fix_t);
@@ -278,6 +279,7 @@ RunSummary ReadRunSummary(const std::string& path) {
     c.filter_reseeds = j.value("filter_reseeds", 0);
     c.odometry_scale = j.value("odometry_scale", 1.0);
     c.odometry_scale_travel_m = j.value("odometry_scale_travel_m", 0.0);
+    c.odometry_along_sigma = j.value("odometry_along_sigma", 0.0);
     run.odometry_scale_from = j.value("odometry_scale_from", "");
     run.covariance_growth = j.value("covariance_growth", "");
     c.first_fix_t = OptionalNumber(j, "first_fix_t");

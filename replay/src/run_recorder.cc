@@ -50,6 +50,10 @@ void RunRecorder::OnScan(const ScanStep& step, const localization::Localizer& lo
   counts_.filter_reseeds = localizer.filter_reseeds();
   counts_.odometry_scale = localizer.odometry_scale();
   counts_.odometry_scale_travel_m = localizer.odometry_scale_travel_m();
+  counts_.odometry_along_sigma =
+      localizer.odometry_noise_source() == localization::Localizer::NoiseSource::kAlphas
+          ? 0.0
+          : localizer.odometry_noise().along_per_sqrt_m;
   if (step.StartedWithoutTags()) {
     ++counts_.initializations;
     Started(step.t);

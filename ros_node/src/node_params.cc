@@ -139,6 +139,7 @@ AmclKeys() {
     b("lidar_relocalization", &AmclParams::recovery, &RecoveryParams::lidar_relocalization);
     d("odometry_scale", &AmclParams::motion, &MotionModelParams::odometry_scale);
     b("learn_odometry_scale", &AmclParams::motion, &MotionModelParams::learn_odometry_scale);
+    b("learn_odometry_noise", &AmclParams::motion, &MotionModelParams::learn_odometry_noise);
     d("odometry_scale_prior_m", &AmclParams::motion, &MotionModelParams::odometry_scale_prior_m);
     d("odometry_scale_sigma", &AmclParams::motion, &MotionModelParams::odometry_scale_sigma);
     d("odometry_along_sigma", &AmclParams::motion, &MotionModelParams::odometry_along_sigma);

@@ -47,11 +47,14 @@ LocalizeSummary SimulateAndLocalize(const TempDir& dir, const std::string& world
   const LocalizeSummary s = RunLocalization(o);
   if (s.score && s.score->max_error_not_degraded_m && s.score->position_nees_major) {
     std::printf(
-        "%s seed %d: worst error while not degraded %.3f m, degraded %.1f s of %.1f s, above 0.2 m %.1f s, "
-        "ATE %.3f m, NEES %.2f major %.2f minor, lost %d, filter re-seeded %d\n",
-        world.c_str(), seed, *s.score->max_error_not_degraded_m, s.score->degraded_s, s.score->tracking_s,
-        s.score->tracking_error_above_0_2m_s, *s.score->ate_rmse_m, *s.score->position_nees_major,
-        *s.score->position_nees_minor, s.counts.lost_events, s.counts.filter_reseeds);
+        "%s seed %d: worst error while not degraded %.3f m, degraded %.1f s of %.1f s, above 0.2 m %.1f s "
+        "tracking, doubtful %.1f s (%.1f s above 0.2 m), ATE %.3f m, NEES %.2f major %.2f minor, lost %d, "
+        "filter re-seeded %d, odometry noise %.4f m per sqrt m\n",
+        world.c_str(), seed, *s.score->max_error_not_degraded_m, s.score->degraded_s,
+        s.score->tracking_s + s.score->doubtful_s, s.score->tracking_error_above_0_2m_s, s.score->doubtful_s,
+        s.score->doubtful_error_above_0_2m_s, *s.score->ate_rmse_m, *s.score->position_nees_major,
+        *s.score->position_nees_minor, s.counts.lost_events, s.counts.filter_reseeds,
+        s.counts.odometry_along_sigma);
   }
   return s;
 }
@@ -61,11 +64,15 @@ LocalizeSummary SimulateAndLocalize(const TempDir& dir, const std::string& world
 // 49-100 mm (the odometry's own drift over the 35 m the scans cannot see: seed
 // 2's over-reports by 2.7%; the scale learnt on the way comes too late on a
 // one-way drive), position NEES 0.28-0.32 along the corridor (the nav2
-// alphas' spread) and 0.19-0.20 across it. The NEES bounds say the
-// covariance is neither overconfident nor uselessly wide.
+// alphas' spread: the scans fix under 10 m before the corridor, too little to
+// learn the odometry's noise on a one-way drive) and 0.19-0.20 across it. The
+// NEES bounds say the covariance is neither overconfident nor uselessly wide.
+// Above 0.2 m while tracking: 0 s; doubtful 38.4-38.6 s, all of seeds 2 and
+// 3's 5.0 and 2.2 s above 0.2 m in it.
 constexpr double kCorridorNotDegradedMaxErrorM = 0.05;
 constexpr double kCorridorMinDegradedS = 30.0;
 constexpr double kCorridorMaxAteM = 0.12;
+constexpr double kCorridorMinDoubtfulS = 30.0;
 constexpr double kMaxNees = 1.0;
 constexpr double kMinNees = 0.1;
 
@@ -77,6 +84,8 @@ TEST_P(Corridor, SaysDegradedAlongTheCorridorAndIsRightElsewhere) {
   ASSERT_TRUE(s.score && s.score->max_error_not_degraded_m && s.score->position_nees_major);
   EXPECT_LT(*s.score->max_error_not_degraded_m, kCorridorNotDegradedMaxErrorM);
   EXPECT_GT(s.score->degraded_s, kCorridorMinDegradedS);
+  EXPECT_EQ(s.score->tracking_error_above_0_2m_s, 0.0);
+  EXPECT_GT(s.score->doubtful_s, kCorridorMinDoubtfulS);
   EXPECT_LT(*s.score->ate_rmse_m, kCorridorMaxAteM);
   EXPECT_LT(*s.score->position_nees_major, kMaxNees);
   EXPECT_LT(*s.score->position_nees_minor, kMaxNees);
@@ -170,9 +179,13 @@ INSTANTIATE_TEST_SUITE_P(
 
 // Rack hall, measured over seeds 1-3: ATE 3 mm, worst error 9-10 mm, never
 // degraded, never lost (the binary before the degeneracy-aware estimate: ATE
-// 107-269 mm, lost once in every seed). Bounds: the targets.
+// 107-269 mm, lost once in every seed). Bounds: the targets. The
+// truth map has no odometry.yaml: the odometry's noise is learnt on the way
+// (the simulator's 0.02 m per sqrt m; measured 0.0202-0.0217).
 constexpr double kRackHallMaxErrorM = 0.05;
 constexpr double kRackHallMaxAteM = 0.01;
+constexpr double kTrueOdometryAlongSigma = 0.02;
+constexpr double kLearntNoiseTolerance = 0.15;  // Relative.
 
 class RackHall : public ::testing::TestWithParam<int> {};
 
@@ -186,6 +199,9 @@ TEST_P(RackHall, TracksAlongIdenticalPalletsWithoutSlippingAPitch) {
   EXPECT_EQ(s.counts.lost_events, 0);
   EXPECT_LT(*s.score->position_nees_major, kMaxNees);
   EXPECT_LT(*s.score->position_nees_minor, kMaxNees);
+  EXPECT_NEAR(s.counts.odometry_along_sigma, kTrueOdometryAlongSigma,
+              kLearntNoiseTolerance * kTrueOdometryAlongSigma);
+  EXPECT_NE(s.covariance_growth.find("learnt from them"), std::string::npos) << s.covariance_growth;
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, RackHall, ::testing::Values(1, 2, 3));

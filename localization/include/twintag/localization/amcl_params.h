@@ -55,6 +55,10 @@ struct MotionModelParams {
   bool odometry_noise_given =
       false;  // Else the map folder's, if it has one: any of kOdometryNoiseKeys given.
   bool odometry_noise_known() const { return odometry_along_sigma > 0.0; }
+  // Unknown from both (another tool's map): learnt from the same segments as
+  // the scale, once mapping::OdometryScale::kMinNoiseSegments are in; the
+  // alphas until then.
+  bool learn_odometry_noise = true;
 
   MotionNoise Noise() const;
   std::string Check() const;

@@ -180,6 +180,14 @@ class Localizer {
     return params_.motion.learn_odometry_scale ? learnt_scale_.scale() : params_.motion.odometry_scale;
   }
   double odometry_scale_travel_m() const { return learnt_scale_.calibrated_travel_m(); }
+  // What the carried estimate's covariance grows by now: the odometry's noise
+  // given (parameters, map folder), learnt from this run's scans
+  // (learn_odometry_noise), or nav2's alphas while neither is known.
+  enum class NoiseSource { kAlphas, kGiven, kLearnt };
+  NoiseSource odometry_noise_source() const { return noise_source_; }
+  // In use unless kAlphas; and for kLearnt the calibrated travel it was first learnt at.
+  const OdometryErrorParams& odometry_noise() const { return noise_; }
+  double odometry_noise_learnt_at_m() const { return noise_learnt_at_m_; }
   // The whole set (the paper's spread, with injected particles) and the
   // best cluster's share of the weight; lost detection reads the cluster.
   const ParticleSpread& spread() const { return spread_; }
@@ -202,6 +210,8 @@ class Localizer {
   void ReseedFilterAt(const Pose2& map_from_base, const Eigen::Matrix3d& covariance);
   // The odometry's scale variance now: its prior's, less what the scans taught.
   double ScaleVariance() const;
+  // learn_odometry_noise: the noise the segments give, once they give one.
+  void UpdateLearntNoise();
 
   AmclParams params_;
   const DistanceField* field_;
@@ -234,7 +244,11 @@ class Localizer {
   Eigen::Matrix3d tracked_covariance_ = Eigen::Matrix3d::Zero();
   // With the odometry's noise known, its covariance with the odometry's scale.
   Eigen::Vector3d tracked_with_scale_ = Eigen::Vector3d::Zero();
+  NoiseSource noise_source_ = NoiseSource::kAlphas;
+  OdometryErrorParams noise_;
   OdometryErrorModel odometry_error_;
+  int noise_segments_ = 0;  // Of the learnt noise in use.
+  double noise_learnt_at_m_ = 0.0;
   Pose2 odom_at_tracked_;
   // The motion model's spread for the filter's prediction(s) since.
   Eigen::Matrix3d motion_covariance_ = Eigen::Matrix3d::Zero();

@@ -83,6 +83,9 @@ struct RunCounts {
   // the travel the scans taught it over.
   double odometry_scale = 1.0;
   double odometry_scale_travel_m = 0.0;
+  // The odometry's noise along the travel the carried covariance grew by at
+  // the end (given or learnt; 0: nav2's alphas).
+  double odometry_along_sigma = 0.0;
   std::optional<double> first_fix_t;          // When tracking first started.
   std::optional<double> time_to_first_fix_s;  // From the first scan.
   double peak_particles = 0.0;

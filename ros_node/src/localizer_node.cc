@@ -156,7 +156,7 @@ void LocalizerNode::OnMap(const nav_msgs::OccupancyGridConstPtr& message) {
   if (config_.first_map_only && map_received_) return;
   try {
     std::optional<Pose2> keep;
-    if (live_ && live_->status().state == localization::LocalizerState::kTracking && map_from_odom_) {
+    if (live_ && live_->stream() && live_->stream()->localizer().following() && map_from_odom_) {
       keep = live_->stream()->localizer().estimate();
     } else {
       keep = config_.initial_pose;

@@ -105,6 +105,10 @@ int RunLocalize(int argc, char** argv) {
         if (!score->kidnaps.empty() && score->ate_rmse_outside_kidnaps_m) {
           std::printf("  truth: ATE rmse outside kidnaps %.3f m\n", *score->ate_rmse_outside_kidnaps_m);
         }
+        if (score->ate_rmse_tracking_only_m && score->doubtful_s > 0.0) {
+          std::printf("  truth: ATE rmse over the poses claimed (tracking, not doubtful) %.3f m\n",
+                      *score->ate_rmse_tracking_only_m);
+        }
       }
       for (const evaluation::KidnapOutcome& k : score->kidnaps) {
         std::printf("  kidnap %.1f-%.1f s: detected %s, next tag fix %s, recovered %s\n", k.t_start, k.t_end,

@@ -34,6 +34,7 @@ void RunScorer::OnScan(double t, double dt, bool followed, const std::optional<P
   }
   if (!map_from_base) return;
   if (followed) tracked_.push_back({t, *map_from_base});
+  if (followed && !doubtful) claimed_.push_back({t, *map_from_base});
   const std::optional<Pose2> truth = InterpolatePose(truth_, t);
   if (!truth || !followed) return;
   const double error = std::hypot(map_from_base->x - truth->x, map_from_base->y - truth->y);
@@ -108,6 +109,12 @@ RunScore RunScorer::Finish(std::vector<std::string>* warnings) const {
     }
     if (!outside.empty())
       score.ate_rmse_outside_kidnaps_m = ComputeAte(truth_, outside, AteAlignment::kNone).rmse_m;
+    std::vector<TimedPose2> claimed;
+    for (const TimedPose2& p : claimed_) {
+      if (!inside_kidnap(p.t)) claimed.push_back(p);
+    }
+    if (!claimed.empty())
+      score.ate_rmse_tracking_only_m = ComputeAte(truth_, claimed, AteAlignment::kNone).rmse_m;
   } catch (const std::invalid_argument&) {
     warnings->push_back("no pose inside the ground truth's time span");
   }

@@ -82,6 +82,7 @@ nlohmann::json ScoreJson(const evaluation::RunScore& s) {
   t["ate_rmse_m"] = Optional(s.ate_rmse_m);
   t["ate_max_m"] = Optional(s.ate_max_m);
   t["ate_rmse_outside_kidnaps_m"] = Optional(s.ate_rmse_outside_kidnaps_m);
+  t["ate_rmse_tracking_only_m"] = Optional(s.ate_rmse_tracking_only_m);
   t["yaw_rmse_deg"] = Optional(s.yaw_rmse_deg);
   t["tracking_s"] = s.tracking_s;
   t["confidently_wrong_s"] = s.confidently_wrong_s;
@@ -111,6 +112,7 @@ evaluation::RunScore ScoreFromJson(const nlohmann::json& t) {
   s.ate_rmse_m = OptionalNumber(t, "ate_rmse_m");
   s.ate_max_m = OptionalNumber(t, "ate_max_m");
   s.ate_rmse_outside_kidnaps_m = OptionalNumber(t, "ate_rmse_outside_kidnaps_m");
+  s.ate_rmse_tracking_only_m = OptionalNumber(t, "ate_rmse_tracking_only_m");
   s.yaw_rmse_deg = OptionalNumber(t, "yaw_rmse_deg");
   s.tracking_s = t.value("tracking_s", 0.0);
   s.confidently_wrong_s = t.value("confidently_wrong_s", 0.0);

@@ -54,6 +54,7 @@ TEST(RunScorer, ADoubtfulPoseIsScoredForAccuracyNotAsAClaim) {
   EXPECT_NEAR(score.doubtful_s, 1.5, kTolerance);
   EXPECT_NEAR(score.doubtful_error_above_0_2m_s, 1.5, kTolerance);
   EXPECT_NEAR(*score.ate_rmse_m, std::sqrt(4 * 0.09 / 10), kTolerance);  // Over every followed pose.
+  EXPECT_NEAR(*score.ate_rmse_tracking_only_m, std::sqrt(0.09 / 7), kTolerance);
 }
 
 TEST(RunScorer, ScoresDegradedTimeTheWorstErrorElsewhereAndTheNeesAlongAndAcross) {

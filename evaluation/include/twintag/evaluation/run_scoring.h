@@ -41,6 +41,8 @@ struct RunScore {
   std::optional<double> ate_rmse_m;  // Over the poses followed (state tracking or doubtful).
   std::optional<double> ate_max_m;
   std::optional<double> ate_rmse_outside_kidnaps_m;  // From each pick-up until recovered.
+  // Over the poses claimed (state tracking, not doubtful), outside kidnaps.
+  std::optional<double> ate_rmse_tracking_only_m;
   std::optional<double> yaw_rmse_deg;
   double confidently_wrong_s = 0.0;  // State tracking, error > kConfidentlyWrongM.
   // The stricter honesty figure: state tracking, error > kStrictWrongM (what
@@ -92,6 +94,7 @@ class RunScorer {
   RunScore score_;
   bool first_fix_scored_ = false;
   std::vector<TimedPose2> tracked_;
+  std::vector<TimedPose2> claimed_;  // State tracking only.
   struct ScanError {
     double t = 0.0;
     double error_m = 0.0;

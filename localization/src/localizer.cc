@@ -84,9 +84,8 @@ Localizer::Localizer(const AmclParams& params, RobotModelType robot, const mappi
                  return o;
                }()),
       noise_source_(params.motion.odometry_noise_known() ? NoiseSource::kGiven : NoiseSource::kAlphas),
-      noise_({params.motion.odometry_along_sigma, params.motion.odometry_lateral_sigma,
-              params.motion.odometry_yaw_sigma_per_m, params.motion.odometry_yaw_sigma_per_rad}),
-      odometry_error_(noise_),
+      odometry_error_({params.motion.odometry_along_sigma, params.motion.odometry_lateral_sigma,
+                       params.motion.odometry_yaw_sigma_per_m, params.motion.odometry_yaw_sigma_per_rad}),
       learnt_scale_(mapping::OdometryScaleOptions()) {
   learnt_scale_.SetPrior(params.motion.odometry_scale, params.motion.odometry_scale_prior_m);
 }
@@ -98,9 +97,8 @@ void Localizer::UpdateLearntNoise() {
   if (noise_source_ == NoiseSource::kAlphas) noise_learnt_at_m_ = learnt_scale_.calibrated_travel_m();
   noise_source_ = NoiseSource::kLearnt;
   noise_segments_ = learnt.segments;
-  noise_ = {learnt.along_per_sqrt_m, learnt.lateral_per_sqrt_m, learnt.yaw_per_sqrt_m,
-            learnt.yaw_per_sqrt_rad};
-  odometry_error_ = OdometryErrorModel(noise_);
+  odometry_error_ = OdometryErrorModel(
+      {learnt.along_per_sqrt_m, learnt.lateral_per_sqrt_m, learnt.yaw_per_sqrt_m, learnt.yaw_per_sqrt_rad});
 }
 
 Pose2 Localizer::filter_estimate() const {
@@ -188,7 +186,7 @@ double Localizer::ScaleVariance() const {
   const double prior = params_.motion.odometry_scale_sigma * params_.motion.odometry_scale_sigma;
   if (!params_.motion.learn_odometry_scale) return prior;
   // Each metre of segments taught the scale as much as the noise over a metre allows.
-  const double along = noise_.along_per_sqrt_m;
+  const double along = odometry_error_.params().along_per_sqrt_m;
   return 1.0 / (1.0 / prior + learnt_scale_.calibrated_travel_m() / (along * along));
 }
 

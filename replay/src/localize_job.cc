@@ -1,8 +1,10 @@
 #include "twintag/replay/localize_job.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/files.h"
@@ -77,6 +79,15 @@ class ScoringObserver : public ReplayObserver {
   evaluation::RunScorer* scorer_;
 };
 
+// The odometry's four noise figures as summary.json's covariance_growth words them.
+std::string NoiseText(const localization::OdometryErrorParams& n) {
+  char text[160];
+  std::snprintf(text, sizeof(text),
+                "%.4f m along, %.4f m sideways per sqrt m; %.4f rad per sqrt m, %.4f per sqrt rad",
+                n.along_per_sqrt_m, n.lateral_per_sqrt_m, n.yaw_per_sqrt_m, n.yaw_per_sqrt_rad);
+  return text;
+}
+
 }  // namespace
 
 ReplayInputs LoadReplayInputs(const LocalizeOptions& options) {
@@ -106,13 +117,12 @@ ReplayInputs LoadReplayInputs(const LocalizeOptions& options) {
   }
   const localization::MotionModelParams& motion = in.params.motion;
   if (motion.odometry_noise_known()) {
-    char growth[256];
-    std::snprintf(growth, sizeof(growth),
-                  "the odometry's noise (%.4f m along, %.4f m sideways per sqrt m; %.4f rad per sqrt m, %.4f "
-                  "per sqrt rad) and its scale's error (%.4f)",
-                  motion.odometry_along_sigma, motion.odometry_lateral_sigma, motion.odometry_yaw_sigma_per_m,
-                  motion.odometry_yaw_sigma_per_rad, motion.odometry_scale_sigma);
-    in.covariance_growth = growth;
+    char scale_sigma[32];
+    std::snprintf(scale_sigma, sizeof(scale_sigma), "%.4f", motion.odometry_scale_sigma);
+    in.covariance_growth = "the odometry's noise (" +
+                           NoiseText({motion.odometry_along_sigma, motion.odometry_lateral_sigma,
+                                      motion.odometry_yaw_sigma_per_m, motion.odometry_yaw_sigma_per_rad}) +
+                           ") and its scale's error (" + scale_sigma + ")";
   } else {
     in.covariance_growth =
         motion.learn_odometry_noise
@@ -215,16 +225,11 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options,
   summary.counts = recorder.Counts();
   const localization::Localizer& localizer = stream.localizer();
   if (localizer.odometry_noise_source() == localization::Localizer::NoiseSource::kLearnt) {
-    const localization::OdometryErrorParams& n = localizer.odometry_noise();
-    char growth[320];
-    std::snprintf(
-        growth, sizeof(growth),
-        "the motion model's alphas for the first %.0f m the scans fixed, then the odometry's noise "
-        "learnt from them (at the end: %.4f m along, %.4f m sideways per sqrt m; %.4f rad per sqrt m, "
-        "%.4f per sqrt rad) and its scale's error",
-        localizer.odometry_noise_learnt_at_m(), n.along_per_sqrt_m, n.lateral_per_sqrt_m, n.yaw_per_sqrt_m,
-        n.yaw_per_sqrt_rad);
-    summary.covariance_growth = growth;
+    summary.covariance_growth =
+        "the motion model's alphas for the first " +
+        std::to_string(static_cast<int>(std::lround(localizer.odometry_noise_learnt_at_m()))) +
+        " m the scans fixed, then the odometry's noise learnt from them (at the end: " +
+        NoiseText(localizer.odometry_noise()) + ") and its scale's error";
   }
   summary.warnings.insert(summary.warnings.end(), recorder.warnings().begin(), recorder.warnings().end());
   if (scorer) summary.score = scorer->Finish(&summary.warnings);

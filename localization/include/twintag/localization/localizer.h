@@ -186,7 +186,7 @@ class Localizer {
   enum class NoiseSource { kAlphas, kGiven, kLearnt };
   NoiseSource odometry_noise_source() const { return noise_source_; }
   // In use unless kAlphas; and for kLearnt the calibrated travel it was first learnt at.
-  const OdometryErrorParams& odometry_noise() const { return noise_; }
+  const OdometryErrorParams& odometry_noise() const { return odometry_error_.params(); }
   double odometry_noise_learnt_at_m() const { return noise_learnt_at_m_; }
   // The whole set (the paper's spread, with injected particles) and the
   // best cluster's share of the weight; lost detection reads the cluster.
@@ -245,7 +245,6 @@ class Localizer {
   // With the odometry's noise known, its covariance with the odometry's scale.
   Eigen::Vector3d tracked_with_scale_ = Eigen::Vector3d::Zero();
   NoiseSource noise_source_ = NoiseSource::kAlphas;
-  OdometryErrorParams noise_;
   OdometryErrorModel odometry_error_;
   int noise_segments_ = 0;  // Of the learnt noise in use.
   double noise_learnt_at_m_ = 0.0;

@@ -31,6 +31,8 @@ class OdometryErrorModel {
  public:
   explicit OdometryErrorModel(const OdometryErrorParams& params) : params_(params) {}
 
+  const OdometryErrorParams& params() const { return params_; }
+
   // Moves `map_from_base` by `scaled_step` (the odometry's increment in the
   // base frame, already multiplied by `scale`) and grows `uncertainty` to
   // first order; `scale_variance` is the scale's variance now.

@@ -84,8 +84,9 @@ MatchResult RefineMatch(const ProbabilityGrid& grid, const std::vector<Eigen::Ve
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(information);
       result.information_ratio =
           eigen.eigenvalues()[1] > 0.0 ? eigen.eigenvalues()[0] / eigen.eigenvalues()[1] : 0.0;
+      const Eigen::Vector2d axis = eigen.eigenvectors().col(0);
+      result.weak_axis_yaw = std::atan2(axis.y(), axis.x());
       if (result.information_ratio < options.hold_degenerate_ratio) {
-        const Eigen::Vector2d axis = eigen.eigenvectors().col(0);
         const Eigen::Vector2d offset(prior.x - pose[0], prior.y - pose[1]);
         pose[0] += axis.x() * axis.dot(offset);
         pose[1] += axis.y() * axis.dot(offset);

@@ -33,6 +33,16 @@ FoundClosure ClosureOnSubmap(const Submap& submap, int node, const MatchResult& 
   f.edge.from_T_to = local.local_from_base(submap.anchor_node).inverse() * refined.map_from_base;
   f.edge.sigma_translation_m = options.loop_sigma_translation_m;
   f.edge.sigma_rotation_rad = options.loop_sigma_rotation_rad;
+  if (options.loop_max_weak_sigma_factor > 1.0) {
+    const double factor =
+        refined.information_ratio > 0.0
+            ? std::min(options.loop_max_weak_sigma_factor, 1.0 / std::sqrt(refined.information_ratio))
+            : options.loop_max_weak_sigma_factor;
+    if (factor > 1.0) {
+      f.edge.sigma_weak_translation_m = factor * options.loop_sigma_translation_m;
+      f.edge.weak_axis_yaw = NormalizeAngle(refined.weak_axis_yaw - refined.map_from_base.yaw);
+    }
+  }
   f.closure = {node, submap.anchor_node, refined.score, false, false};
   return f;
 }

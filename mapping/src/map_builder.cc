@@ -35,6 +35,7 @@ std::string MapBuilderOptions::Check() const {
       !(loop_sigma_translation_m > 0.0) || !(loop_sigma_rotation_rad > 0.0)) {
     return "edge sigmas must be > 0";
   }
+  if (!(loop_max_weak_sigma_factor >= 1.0)) return "loop_search.max_weak_sigma_factor must be >= 1";
   if (!(loop_reject_sigmas > 0.0)) return "loop_reject_sigmas must be > 0";
   if (!(loop_window_base_m > 0.0)) return "loop_search.window_base must be > 0";
   if (!(loop_window_per_m >= 0.0) || !(loop_travel_per_rad >= 0.0) ||
@@ -256,7 +257,8 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
         unconfirmed, dataset.scans[n - 1].t - dataset.scans[n - unconfirmed].t);
     outcomes.push_back({text});
   }
-  backend.Optimize(n - 1, 4 * options.pose_graph.max_iterations, local.local_from_base(n - 1), &summary);
+  backend.Optimize(n - 1, 4 * options.pose_graph.max_iterations, local.local_from_base(n - 1), &summary,
+                   /*last=*/true);
 
   CollectResult(dataset, &scans, backend, outcomes, &result);
   for (const LoopClosure& lc : backend.loop_closures())

@@ -74,6 +74,7 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
     ReadInt(n, "max_submaps_per_node", &o.loop_max_submaps_per_node);
     ReadDouble(n, "sigma_translation", &o.loop_sigma_translation_m);
     ReadDouble(n, "sigma_rotation", &o.loop_sigma_rotation_rad);
+    ReadDouble(n, "max_weak_sigma_factor", &o.loop_max_weak_sigma_factor);
     ReadDouble(n, "reject_sigmas", &o.loop_reject_sigmas);
     ReadDouble(n, "window_base", &o.loop_window_base_m);
     ReadDouble(n, "window_per_m", &o.loop_window_per_m);
@@ -91,6 +92,7 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
   });
   Section(root, "pose_graph", [&](const ConfigNode& n) {
     ReadDouble(n, "loop_loss_scale", &o.pose_graph.loop_loss_scale);
+    ReadDouble(n, "final_loop_loss_scale", &o.pose_graph.final_loop_loss_scale);
     ReadInt(n, "max_iterations", &o.pose_graph.max_iterations);
     ReadInt(n, "threads", &o.pose_graph.threads);
     ReadInt(n, "optimize_every_n_nodes", &o.optimize_every_n_nodes);

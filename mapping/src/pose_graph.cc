@@ -18,8 +18,13 @@ T WrapAngle(T a) {
 // Residual: (a^-1 * b) (-) measured, divided by the sigmas.
 class RelativePoseError {
  public:
-  RelativePoseError(const Pose2& measured, double sigma_translation, double sigma_rotation)
-      : measured_(measured), inv_sigma_t_(1.0 / sigma_translation), inv_sigma_r_(1.0 / sigma_rotation) {}
+  RelativePoseError(const Pose2& measured, double sigma_translation, double sigma_weak_translation,
+                    double weak_axis_yaw, double sigma_rotation)
+      : measured_(measured),
+        inv_sigma_t_(1.0 / sigma_translation),
+        inv_sigma_weak_t_(1.0 / (sigma_weak_translation > 0.0 ? sigma_weak_translation : sigma_translation)),
+        weak_axis_yaw_(sigma_weak_translation > 0.0 ? weak_axis_yaw : 0.0),
+        inv_sigma_r_(1.0 / sigma_rotation) {}
 
   template <typename T>
   bool operator()(const T* const a, const T* const b, T* residual) const {
@@ -28,10 +33,12 @@ class RelativePoseError {
     // b in a's frame.
     const T rel_x = c * dx + s * dy;
     const T rel_y = -s * dx + c * dy;
-    // Error expressed in the measured frame.
-    const T mc = T(std::cos(measured_.yaw)), ms = T(std::sin(measured_.yaw));
+    // Error expressed along the weak axis and across it, in the measured
+    // `to` frame (with no weak axis: that frame's x and y).
+    const double axis = measured_.yaw + weak_axis_yaw_;
+    const T mc = T(std::cos(axis)), ms = T(std::sin(axis));
     const T ex = rel_x - T(measured_.x), ey = rel_y - T(measured_.y);
-    residual[0] = (mc * ex + ms * ey) * T(inv_sigma_t_);
+    residual[0] = (mc * ex + ms * ey) * T(inv_sigma_weak_t_);
     residual[1] = (-ms * ex + mc * ey) * T(inv_sigma_t_);
     residual[2] = WrapAngle(b[2] - a[2] - T(measured_.yaw)) * T(inv_sigma_r_);
     return true;
@@ -39,18 +46,20 @@ class RelativePoseError {
 
   static ceres::CostFunction* Create(const PoseGraphEdge& edge) {
     return new ceres::AutoDiffCostFunction<RelativePoseError, 3, 3, 3>(
-        new RelativePoseError(edge.from_T_to, edge.sigma_translation_m, edge.sigma_rotation_rad));
+        new RelativePoseError(edge.from_T_to, edge.sigma_translation_m, edge.sigma_weak_translation_m,
+                              edge.weak_axis_yaw, edge.sigma_rotation_rad));
   }
 
  private:
   Pose2 measured_;
-  double inv_sigma_t_, inv_sigma_r_;
+  double inv_sigma_t_, inv_sigma_weak_t_, weak_axis_yaw_, inv_sigma_r_;
 };
 
 }  // namespace
 
 std::string PoseGraphOptions::Check() const {
   if (!(loop_loss_scale > 0.0)) return "loop_loss_scale must be > 0";
+  if (!(final_loop_loss_scale >= 0.0)) return "final_loop_loss_scale must be >= 0";
   if (max_iterations < 1) return "max_iterations must be >= 1";
   if (threads < 1) return "threads must be >= 1";
   return "";
@@ -58,7 +67,14 @@ std::string PoseGraphOptions::Check() const {
 
 double EdgeError(const std::vector<Pose2>& poses, const PoseGraphEdge& edge) {
   const Pose2 error = edge.from_T_to.inverse() * (poses[edge.from].inverse() * poses[edge.to]);
-  const double et = std::hypot(error.x, error.y) / edge.sigma_translation_m;
+  // error is in the measured `to` frame, as the residual.
+  double along = 0.0, across = std::hypot(error.x, error.y);
+  if (edge.sigma_weak_translation_m > 0.0) {
+    const double c = std::cos(edge.weak_axis_yaw), s = std::sin(edge.weak_axis_yaw);
+    along = (c * error.x + s * error.y) / edge.sigma_weak_translation_m;
+    across = (-s * error.x + c * error.y);
+  }
+  const double et = std::hypot(along, across / edge.sigma_translation_m);
   const double er = std::abs(error.yaw) / edge.sigma_rotation_rad;
   return std::hypot(et, er);
 }
@@ -76,10 +92,13 @@ PoseGraphSummary OptimizePoseGraph(std::vector<Pose2>* poses, const std::vector<
     parameters[3 * i + 1] = (*poses)[i].y;
     parameters[3 * i + 2] = (*poses)[i].yaw;
   }
-  ceres::Problem problem;
+  // One loss for every loop edge, so that the second solve can tighten it.
+  ceres::LossFunctionWrapper loop_loss(new ceres::CauchyLoss(options.loop_loss_scale), ceres::TAKE_OWNERSHIP);
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
   for (const PoseGraphEdge& edge : edges) {
-    ceres::LossFunction* loss =
-        edge.kind == PoseGraphEdge::Kind::kLoop ? new ceres::CauchyLoss(options.loop_loss_scale) : nullptr;
+    ceres::LossFunction* loss = edge.kind == PoseGraphEdge::Kind::kLoop ? &loop_loss : nullptr;
     problem.AddResidualBlock(RelativePoseError::Create(edge), loss, &parameters[3 * edge.from],
                              &parameters[3 * edge.to]);
   }
@@ -96,9 +115,16 @@ PoseGraphSummary OptimizePoseGraph(std::vector<Pose2>* poses, const std::vector<
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
   out.initial_cost = summary.initial_cost;
-  out.final_cost = summary.final_cost;
   out.iterations = static_cast<int>(summary.iterations.size());
   out.seconds = summary.total_time_in_seconds;
+  if (summary.IsSolutionUsable() && options.final_loop_loss_scale > 0.0 &&
+      options.final_loop_loss_scale < options.loop_loss_scale) {
+    loop_loss.Reset(new ceres::CauchyLoss(options.final_loop_loss_scale), ceres::TAKE_OWNERSHIP);
+    ceres::Solve(solver, &problem, &summary);
+    out.iterations += static_cast<int>(summary.iterations.size());
+    out.seconds += summary.total_time_in_seconds;
+  }
+  out.final_cost = summary.final_cost;
   out.message = summary.BriefReport();
   if (!summary.IsSolutionUsable()) {
     out.status = SolveStatus::kFailed;

@@ -117,6 +117,72 @@ TEST(PoseGraph, PartsWithoutAnEdgeBetweenThemKeepTheirFramesUntilJoined) {
     EXPECT_LT((poses[i].translation() - truth[i].translation()).norm(), kClosedLoopErrorM) << i;
 }
 
+// A closure matched in a corridor knows little along it: with its sigma
+// there ten times the one across, a closure 0.5 m short along the chain
+// barely moves the chain's end (Gaussian fusion: 0.5 m x 0.0225 / (0.0225 +
+// 0.25) = 0.04 m), while the same closure with a round sigma pulls it most
+// of the way (0.45 m) and the weak one still pulls across.
+TEST(PoseGraph, AClosureAlongItsWeakAxisBarelyPullsTheChain) {
+  constexpr double kWeakPullM = 0.06;
+  constexpr double kRoundPullM = 0.35;
+  constexpr double kAcrossPulledM = 0.2;
+  std::vector<Pose2> truth;
+  for (int k = 0; k < 10; ++k) truth.emplace_back(k, 0.0, 0.0);
+  std::vector<PoseGraphEdge> chain = DriftingChain(truth, 0.0);
+  PoseGraphOptions gaussian;
+  gaussian.loop_loss_scale = 1e3;  // The loss out of the way: the sigmas alone.
+  gaussian.final_loop_loss_scale = 0.0;
+  auto end_after = [&](const PoseGraphEdge& closure) {
+    std::vector<PoseGraphEdge> edges = chain;
+    edges.push_back(closure);
+    std::vector<Pose2> poses = truth;
+    OptimizePoseGraph(&poses, edges, gaussian);
+    return poses.back();
+  };
+  PoseGraphEdge short_closure = Loop(truth, 0, 9);
+  short_closure.from_T_to = Pose2(8.5, 0.3, 0.0);  // 0.5 m short along, 0.3 m off across.
+  short_closure.sigma_rotation_rad = 0.02;
+  const Pose2 round = end_after(short_closure);
+  short_closure.sigma_weak_translation_m = 10.0 * short_closure.sigma_translation_m;
+  short_closure.weak_axis_yaw = 0.0;  // Along the chain, in node 9's frame.
+  const Pose2 weak = end_after(short_closure);
+  EXPECT_GT(9.0 - round.x, kRoundPullM);
+  EXPECT_LT(9.0 - weak.x, kWeakPullM);
+  EXPECT_GT(weak.y, kAcrossPulledM);
+  // The whitened error weighs the axes as the residual does.
+  std::vector<Pose2> poses = truth;
+  EXPECT_NEAR(EdgeError(poses, short_closure), std::hypot(0.5 / 0.5, 0.3 / 0.05), 1e-9);
+}
+
+// The tighter second solve: the closure that two others outvote counts for
+// less, so the graph ends nearer the truth than after one loose solve.
+TEST(PoseGraph, TheTighterFinalLossLetsAWrongClosureCountForLess) {
+  constexpr double kTightenedShare = 0.5;
+  const auto truth = SquareTruth();
+  auto edges = DriftingChain(truth, 0.0);
+  // Two matches of the same pair agree; a third, wrong one disagrees.
+  edges.push_back(Loop(truth, 0, 39));
+  edges.push_back(Loop(truth, 2, 22));
+  edges.push_back(Loop(truth, 2, 22));
+  PoseGraphEdge wrong = Loop(truth, 2, 22);
+  wrong.from_T_to = wrong.from_T_to * Pose2(0.15, -0.1, 0.02);  // Wrong, but near enough to pull.
+  edges.push_back(wrong);
+  auto worst_after = [&](const PoseGraphOptions& options) {
+    std::vector<Pose2> poses = Integrate(DriftingChain(truth, 0.0));
+    OptimizePoseGraph(&poses, edges, options);
+    double worst = 0.0;
+    for (size_t i = 0; i < truth.size(); ++i)
+      worst = std::max(worst, (poses[i].translation() - truth[i].translation()).norm());
+    return worst;
+  };
+  PoseGraphOptions one_solve;
+  one_solve.final_loop_loss_scale = 0.0;
+  const double loose = worst_after(one_solve);
+  const double tight = worst_after(PoseGraphOptions());
+  std::printf("worst node error: one loose solve %.4f m, then tightened %.4f m\n", loose, tight);
+  EXPECT_LT(tight, kTightenedShare * loose);  // Measured 3.7 -> 1.0 mm.
+}
+
 TEST(PoseGraph, DefaultsAreValid) { EXPECT_EQ(PoseGraphOptions().Check(), ""); }
 
 }  // namespace

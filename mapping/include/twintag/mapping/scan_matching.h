@@ -34,6 +34,7 @@ struct MatchResult {
   // constrained translation direction's information, and whether the least
   // was held at the prior.
   double information_ratio = 1.0;
+  double weak_axis_yaw = 0.0;  // The least constrained translation direction, in the grid's frame.
   bool held_degenerate = false;
   std::string message;
 };

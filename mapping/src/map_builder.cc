@@ -257,8 +257,7 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
         unconfirmed, dataset.scans[n - 1].t - dataset.scans[n - unconfirmed].t);
     outcomes.push_back({text});
   }
-  backend.Optimize(n - 1, 4 * options.pose_graph.max_iterations, local.local_from_base(n - 1), &summary,
-                   /*last=*/true);
+  backend.Optimize(n - 1, 4 * options.pose_graph.max_iterations, local.local_from_base(n - 1), &summary);
 
   CollectResult(dataset, &scans, backend, outcomes, &result);
   for (const LoopClosure& lc : backend.loop_closures())

@@ -92,7 +92,6 @@ MapBuilderOptions ReadMapBuilderOptions(const std::string& path) {
   });
   Section(root, "pose_graph", [&](const ConfigNode& n) {
     ReadDouble(n, "loop_loss_scale", &o.pose_graph.loop_loss_scale);
-    ReadDouble(n, "final_loop_loss_scale", &o.pose_graph.final_loop_loss_scale);
     ReadInt(n, "max_iterations", &o.pose_graph.max_iterations);
     ReadInt(n, "threads", &o.pose_graph.threads);
     ReadInt(n, "optimize_every_n_nodes", &o.optimize_every_n_nodes);

@@ -59,7 +59,6 @@ class RelativePoseError {
 
 std::string PoseGraphOptions::Check() const {
   if (!(loop_loss_scale > 0.0)) return "loop_loss_scale must be > 0";
-  if (!(final_loop_loss_scale >= 0.0)) return "final_loop_loss_scale must be >= 0";
   if (max_iterations < 1) return "max_iterations must be >= 1";
   if (threads < 1) return "threads must be >= 1";
   return "";
@@ -92,13 +91,10 @@ PoseGraphSummary OptimizePoseGraph(std::vector<Pose2>* poses, const std::vector<
     parameters[3 * i + 1] = (*poses)[i].y;
     parameters[3 * i + 2] = (*poses)[i].yaw;
   }
-  // One loss for every loop edge, so that the second solve can tighten it.
-  ceres::LossFunctionWrapper loop_loss(new ceres::CauchyLoss(options.loop_loss_scale), ceres::TAKE_OWNERSHIP);
-  ceres::Problem::Options problem_options;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
+  ceres::Problem problem;
   for (const PoseGraphEdge& edge : edges) {
-    ceres::LossFunction* loss = edge.kind == PoseGraphEdge::Kind::kLoop ? &loop_loss : nullptr;
+    ceres::LossFunction* loss =
+        edge.kind == PoseGraphEdge::Kind::kLoop ? new ceres::CauchyLoss(options.loop_loss_scale) : nullptr;
     problem.AddResidualBlock(RelativePoseError::Create(edge), loss, &parameters[3 * edge.from],
                              &parameters[3 * edge.to]);
   }
@@ -117,13 +113,6 @@ PoseGraphSummary OptimizePoseGraph(std::vector<Pose2>* poses, const std::vector<
   out.initial_cost = summary.initial_cost;
   out.iterations = static_cast<int>(summary.iterations.size());
   out.seconds = summary.total_time_in_seconds;
-  if (summary.IsSolutionUsable() && options.final_loop_loss_scale > 0.0 &&
-      options.final_loop_loss_scale < options.loop_loss_scale) {
-    loop_loss.Reset(new ceres::CauchyLoss(options.final_loop_loss_scale), ceres::TAKE_OWNERSHIP);
-    ceres::Solve(solver, &problem, &summary);
-    out.iterations += static_cast<int>(summary.iterations.size());
-    out.seconds += summary.total_time_in_seconds;
-  }
   out.final_cost = summary.final_cost;
   out.message = summary.BriefReport();
   if (!summary.IsSolutionUsable()) {

@@ -144,12 +144,11 @@ void PoseGraphBackend::MovePart(int piece, const Pose2& correction) {
 }
 
 void PoseGraphBackend::Optimize(int last_node, int iterations, const Pose2& last_local,
-                                MapBuildSummary* summary, bool last) {
+                                MapBuildSummary* summary) {
   optimized_edges_ = edges_.size();
   std::vector<Pose2> poses(global_.begin(), global_.begin() + last_node + 1);
   PoseGraphOptions graph = options_.pose_graph;
   graph.max_iterations = iterations;
-  if (!last) graph.final_loop_loss_scale = 0.0;
   for (int round = 0; round < 3; ++round) {
     std::vector<PoseGraphEdge> used;
     std::vector<size_t> ids;

@@ -35,11 +35,7 @@ class PoseGraphBackend {
   void MovePart(int piece, const Pose2& correction);
 
   // Solves over nodes 0..last_node (whose local pose is given).
-  // `last`: the map's final solve, the only one that tightens the loop loss
-  // (PoseGraphOptions::final_loop_loss_scale); on every other the loose
-  // loss is enough to steer the search, at half the cost.
-  void Optimize(int last_node, int iterations, const Pose2& last_local, MapBuildSummary* summary,
-                bool last = false);
+  void Optimize(int last_node, int iterations, const Pose2& last_local, MapBuildSummary* summary);
 
   // Travel from `node` along the graph's edges not rejected (sequential
   // edges: metres driven plus per_rad metres per radian turned, times

@@ -98,7 +98,7 @@ TEST(PoseGraphBackendOptions, WindowAndTurnKeysAreReadAndChecked) {
       dir / "o.yaml",
       "loop_search: {window_base: 0.5, window_per_m: 0.02, travel_unconstrained_factor: 3,"
       " ambiguity_ratio: 2, max_weak_sigma_factor: 4}\nlocal_search: {prior_turn_scale: 0.1}\n"
-      "pose_graph: {final_loop_loss_scale: 0}\n");
+      "");
   const MapBuilderOptions o = ReadMapBuilderOptions(dir / "o.yaml");
   EXPECT_EQ(o.loop_window_base_m, 0.5);
   EXPECT_EQ(o.loop_window_per_m, 0.02);
@@ -106,12 +106,10 @@ TEST(PoseGraphBackendOptions, WindowAndTurnKeysAreReadAndChecked) {
   EXPECT_EQ(o.loop_ambiguity_ratio, 2.0);  // > 1: no ambiguity test.
   EXPECT_EQ(o.local_prior_turn_scale_rad, 0.1);
   EXPECT_EQ(o.loop_max_weak_sigma_factor, 4.0);
-  EXPECT_EQ(o.pose_graph.final_loop_loss_scale, 0.0);  // One solve.
   for (const char* bad :
        {"loop_search: {window_bas: 1}\n", "loop_search: {window_base: 0}\n",
         "loop_search: {travel_unconstrained_factor: 0.5}\n", "local_search: {max_angular_window: 0.1}\n",
-        "local_search: {prior_turn_scale: -1}\n", "loop_search: {max_weak_sigma_factor: 0.5}\n",
-        "pose_graph: {final_loop_loss_scale: -1}\n"}) {
+        "local_search: {prior_turn_scale: -1}\n", "loop_search: {max_weak_sigma_factor: 0.5}\n"}) {
     twintag::testing::WriteText(dir / "bad.yaml", bad);
     EXPECT_THROW(ReadMapBuilderOptions(dir / "bad.yaml"), InputError) << bad;
   }

@@ -131,7 +131,6 @@ TEST(PoseGraph, AClosureAlongItsWeakAxisBarelyPullsTheChain) {
   std::vector<PoseGraphEdge> chain = DriftingChain(truth, 0.0);
   PoseGraphOptions gaussian;
   gaussian.loop_loss_scale = 1e3;  // The loss out of the way: the sigmas alone.
-  gaussian.final_loop_loss_scale = 0.0;
   auto end_after = [&](const PoseGraphEdge& closure) {
     std::vector<PoseGraphEdge> edges = chain;
     edges.push_back(closure);
@@ -152,35 +151,6 @@ TEST(PoseGraph, AClosureAlongItsWeakAxisBarelyPullsTheChain) {
   // The whitened error weighs the axes as the residual does.
   std::vector<Pose2> poses = truth;
   EXPECT_NEAR(EdgeError(poses, short_closure), std::hypot(0.5 / 0.5, 0.3 / 0.05), 1e-9);
-}
-
-// The tighter second solve: the closure that two others outvote counts for
-// less, so the graph ends nearer the truth than after one loose solve.
-TEST(PoseGraph, TheTighterFinalLossLetsAWrongClosureCountForLess) {
-  constexpr double kTightenedShare = 0.5;
-  const auto truth = SquareTruth();
-  auto edges = DriftingChain(truth, 0.0);
-  // Two matches of the same pair agree; a third, wrong one disagrees.
-  edges.push_back(Loop(truth, 0, 39));
-  edges.push_back(Loop(truth, 2, 22));
-  edges.push_back(Loop(truth, 2, 22));
-  PoseGraphEdge wrong = Loop(truth, 2, 22);
-  wrong.from_T_to = wrong.from_T_to * Pose2(0.15, -0.1, 0.02);  // Wrong, but near enough to pull.
-  edges.push_back(wrong);
-  auto worst_after = [&](const PoseGraphOptions& options) {
-    std::vector<Pose2> poses = Integrate(DriftingChain(truth, 0.0));
-    OptimizePoseGraph(&poses, edges, options);
-    double worst = 0.0;
-    for (size_t i = 0; i < truth.size(); ++i)
-      worst = std::max(worst, (poses[i].translation() - truth[i].translation()).norm());
-    return worst;
-  };
-  PoseGraphOptions one_solve;
-  one_solve.final_loop_loss_scale = 0.0;
-  const double loose = worst_after(one_solve);
-  const double tight = worst_after(PoseGraphOptions());
-  std::printf("worst node error: one loose solve %.4f m, then tightened %.4f m\n", loose, tight);
-  EXPECT_LT(tight, kTightenedShare * loose);  // Measured 3.7 -> 1.0 mm.
 }
 
 TEST(PoseGraph, DefaultsAreValid) { EXPECT_EQ(PoseGraphOptions().Check(), ""); }

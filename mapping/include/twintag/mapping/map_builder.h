@@ -127,9 +127,9 @@ struct MapBuilderOptions {
   double sequential_sigma_rotation_rad = 0.002;
   double sequential_sigma_rotation_per_rad = 0.02;
   // A closure's match is as precise as the front end's (its grid holds the
-  // same scans): half the sigmas it had, and the Cauchy loss (pose_graph)
-  // at half a sigma so that a wrong one still cannot pull (Intel 0.0154 ->
-  // 0.0149 m, ACES and CSAIL unchanged: docs/mapping.md).
+  // same scans): half the sigmas it had, and closures the optimised graph
+  // puts 3 of them off dropped (7.5 cm, was 6 x 0.05 = 30 cm): Intel 0.0154
+  // -> 0.0149 m, ACES and CSAIL unchanged (docs/mapping.md).
   double loop_sigma_translation_m = 0.025;
   double loop_sigma_rotation_rad = 0.005;
   // A closure's translation sigma along the direction its match constrains
@@ -137,7 +137,7 @@ struct MapBuilderOptions {
   // most this many times loop_sigma_translation (a corridor's axis cannot
   // pull the graph as its walls do). 1: isotropic.
   double loop_max_weak_sigma_factor = 10.0;
-  double loop_reject_sigmas = 6.0;  // Drop closures the optimised graph puts this far off.
+  double loop_reject_sigmas = 3.0;  // Drop closures the optimised graph puts this far off.
   // The loop search's window around a node's estimate: base + per metre the
   // graph travels between the node and the submap (so as far as that estimate
   // can have drifted), at most loop_search.linear_window. A turn counts

@@ -27,12 +27,6 @@ struct PoseGraphEdge {
 
 struct PoseGraphOptions {
   double loop_loss_scale = 1.0;  // Cauchy scale on the whitened loop residual (in sigmas).
-  // Then solved again from there with this tighter scale: closures that
-  // still disagree by more than it count for less. The first solve's scale
-  // lets a closure far from a drifted estimate pull it in; a tight scale
-  // from the start would not (the Cauchy's pull falls as scale^2 / residual).
-  // 0 or >= loop_loss_scale: one solve.
-  double final_loop_loss_scale = 0.5;
   int max_iterations = 50;
   int threads = 1;  // More threads change the summation order: results would vary run to run.
 
@@ -44,8 +38,8 @@ enum class SolveStatus { kConverged, kNoConvergence, kFailed };
 struct PoseGraphSummary {
   SolveStatus status = SolveStatus::kFailed;
   double initial_cost = 0.0;
-  double final_cost = 0.0;  // Under the final loss (final_loop_loss_scale when a second solve ran).
-  int iterations = 0;       // Of both solves.
+  double final_cost = 0.0;
+  int iterations = 0;
   double seconds = 0.0;
   std::string message;
 };

@@ -67,8 +67,9 @@ MatchResult RefineMatch(const ProbabilityGrid& grid, const std::vector<Eigen::Ve
   solver_options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
-  if (options.hold_degenerate_ratio > 0.0 && summary.IsSolutionUsable()) {
-    // The grid's information on the translation at the solution.
+  if (summary.IsSolutionUsable()) {
+    // The grid's information on the translation at the solution: for the
+    // hold, and for the weak axis a loop closure's sigma follows.
     ceres::Problem::EvaluateOptions evaluate;
     evaluate.residual_blocks = {grid_block};
     ceres::CRSMatrix jacobian;

@@ -18,13 +18,13 @@ T WrapAngle(T a) {
 // Residual: (a^-1 * b) (-) measured, divided by the sigmas.
 class RelativePoseError {
  public:
-  RelativePoseError(const Pose2& measured, double sigma_translation, double sigma_weak_translation,
-                    double weak_axis_yaw, double sigma_rotation)
-      : measured_(measured),
-        inv_sigma_t_(1.0 / sigma_translation),
-        inv_sigma_weak_t_(1.0 / (sigma_weak_translation > 0.0 ? sigma_weak_translation : sigma_translation)),
-        weak_axis_yaw_(sigma_weak_translation > 0.0 ? weak_axis_yaw : 0.0),
-        inv_sigma_r_(1.0 / sigma_rotation) {}
+  explicit RelativePoseError(const PoseGraphEdge& edge)
+      : measured_(edge.from_T_to),
+        inv_sigma_t_(1.0 / edge.sigma_translation_m),
+        inv_sigma_weak_t_(1.0 / (edge.sigma_weak_translation_m > 0.0 ? edge.sigma_weak_translation_m
+                                                                     : edge.sigma_translation_m)),
+        weak_axis_yaw_(edge.sigma_weak_translation_m > 0.0 ? edge.weak_axis_yaw : 0.0),
+        inv_sigma_r_(1.0 / edge.sigma_rotation_rad) {}
 
   template <typename T>
   bool operator()(const T* const a, const T* const b, T* residual) const {
@@ -45,9 +45,7 @@ class RelativePoseError {
   }
 
   static ceres::CostFunction* Create(const PoseGraphEdge& edge) {
-    return new ceres::AutoDiffCostFunction<RelativePoseError, 3, 3, 3>(
-        new RelativePoseError(edge.from_T_to, edge.sigma_translation_m, edge.sigma_weak_translation_m,
-                              edge.weak_axis_yaw, edge.sigma_rotation_rad));
+    return new ceres::AutoDiffCostFunction<RelativePoseError, 3, 3, 3>(new RelativePoseError(edge));
   }
 
  private:
@@ -65,17 +63,14 @@ std::string PoseGraphOptions::Check() const {
 }
 
 double EdgeError(const std::vector<Pose2>& poses, const PoseGraphEdge& edge) {
-  const Pose2 error = edge.from_T_to.inverse() * (poses[edge.from].inverse() * poses[edge.to]);
-  // error is in the measured `to` frame, as the residual.
-  double along = 0.0, across = std::hypot(error.x, error.y);
-  if (edge.sigma_weak_translation_m > 0.0) {
-    const double c = std::cos(edge.weak_axis_yaw), s = std::sin(edge.weak_axis_yaw);
-    along = (c * error.x + s * error.y) / edge.sigma_weak_translation_m;
-    across = (-s * error.x + c * error.y);
-  }
-  const double et = std::hypot(along, across / edge.sigma_translation_m);
-  const double er = std::abs(error.yaw) / edge.sigma_rotation_rad;
-  return std::hypot(et, er);
+  // The residual the solver sees, so both whiten the same way.
+  const Pose2& from = poses[edge.from];
+  const Pose2& to = poses[edge.to];
+  const double a[3] = {from.x, from.y, from.yaw}, b[3] = {to.x, to.y, to.yaw};
+  double residual[3];
+  const RelativePoseError whitened(edge);
+  whitened(a, b, residual);
+  return std::sqrt(residual[0] * residual[0] + residual[1] * residual[1] + residual[2] * residual[2]);
 }
 
 PoseGraphSummary OptimizePoseGraph(std::vector<Pose2>* poses, const std::vector<PoseGraphEdge>& edges,
@@ -111,9 +106,9 @@ PoseGraphSummary OptimizePoseGraph(std::vector<Pose2>* poses, const std::vector<
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
   out.initial_cost = summary.initial_cost;
+  out.final_cost = summary.final_cost;
   out.iterations = static_cast<int>(summary.iterations.size());
   out.seconds = summary.total_time_in_seconds;
-  out.final_cost = summary.final_cost;
   out.message = summary.BriefReport();
   if (!summary.IsSolutionUsable()) {
     out.status = SolveStatus::kFailed;

@@ -97,8 +97,7 @@ TEST(PoseGraphBackendOptions, WindowAndTurnKeysAreReadAndChecked) {
   twintag::testing::WriteText(
       dir / "o.yaml",
       "loop_search: {window_base: 0.5, window_per_m: 0.02, travel_unconstrained_factor: 3,"
-      " ambiguity_ratio: 2, max_weak_sigma_factor: 4}\nlocal_search: {prior_turn_scale: 0.1}\n"
-      "");
+      " ambiguity_ratio: 2, max_weak_sigma_factor: 4}\nlocal_search: {prior_turn_scale: 0.1}\n");
   const MapBuilderOptions o = ReadMapBuilderOptions(dir / "o.yaml");
   EXPECT_EQ(o.loop_window_base_m, 0.5);
   EXPECT_EQ(o.loop_window_per_m, 0.02);

@@ -30,9 +30,9 @@ struct MatchResult {
   MatchStatus status = MatchStatus::kTooFewPoints;
   Pose2 map_from_base;
   double score = 0.0;  // Mean grid probability at the matched points, in [0, 1].
-  // RefineMatch with hold_degenerate_ratio: the least over the most
-  // constrained translation direction's information, and whether the least
-  // was held at the prior.
+  // RefineMatch: the least over the most constrained translation
+  // direction's information, and whether the least was held at the prior
+  // (hold_degenerate_ratio).
   double information_ratio = 1.0;
   double weak_axis_yaw = 0.0;  // The least constrained translation direction, in the grid's frame.
   bool held_degenerate = false;

@@ -135,6 +135,8 @@ struct Commissioned {
   const char* params;
 };
 
+void PrintTo(const Commissioned& c, std::ostream* os) { *os << "seed_" << c.seed; }
+
 class CorridorCommissioned : public ::testing::TestWithParam<Commissioned> {};
 
 constexpr double kHonestMinNees = 0.3;

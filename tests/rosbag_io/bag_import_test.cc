@@ -133,6 +133,9 @@ struct BadBag {
   std::vector<std::string> message_parts;
 };
 
+// gtest would print the struct's bytes into every test's name in ctest's output.
+void PrintTo(const BadBag& c, std::ostream* os) { *os << c.name; }
+
 class RosbagBadInput : public ::testing::TestWithParam<BadBag> {};
 
 TEST_P(RosbagBadInput, ExitsTwoNamingBagAndTopicAndWritesNothing) {
@@ -329,9 +332,10 @@ TEST(RosbagImport, RealAcesBagGapInItsScansIsNotABreak) {
 }
 
 // The criterion: the bag's dataset maps to the CARMEN dataset's
-// relations error within 2%. Measured: 0.0360 vs 0.0358 m (+0.7%); the map
-// builder is deterministic, so this does not flicker, but it is sensitive:
-// the bag's float beam angles taken literally (2e-8 rad off) gave 0.0363.
+// relations error within 2%. Measured: 0.0288 vs 0.0288 m (2026-12-24; it
+// was 0.0360 vs 0.0358 before the mapper's later changes); the map builder is
+// deterministic, so this does not flicker, but it is sensitive: the bag's
+// float beam angles taken literally (2e-8 rad off) once moved it by 1%.
 constexpr double kSameMappingRelativeTolerance = 0.02;
 
 TEST(RosbagImport, RealCsailBagMapsLikeItsCarmenLog) {
@@ -349,7 +353,7 @@ TEST(RosbagImport, RealCsailBagMapsLikeItsCarmenLog) {
         mapping::BuildMap(Dataset::Load(dir / names[i]), mapping::MapBuilderOptions());
     error_m[i] = evaluation::EvaluateRelations(map.trajectory, relations, {}).trans_mean_m;
   }
-  std::printf("CSAIL relations error: bag %.4f m, CARMEN %.4f m (%+.1f%%)\n", error_m[0], error_m[1],
+  std::printf("CSAIL relations error: bag %.5f m, CARMEN %.5f m (%+.2f%%)\n", error_m[0], error_m[1],
               100.0 * (error_m[0] / error_m[1] - 1.0));
   EXPECT_NEAR(error_m[0], error_m[1], kSameMappingRelativeTolerance * error_m[1]);
 }

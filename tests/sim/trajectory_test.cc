@@ -4,6 +4,12 @@
 
 #include "twintag/sim/trajectory_generator.h"
 
+namespace twintag {
+// In DriveType's namespace, where gtest's lookup finds it: the test names get
+// the drive's name, not its bytes.
+static void PrintTo(DriveType drive, std::ostream* os) { *os << DriveTypeName(drive); }
+}  // namespace twintag
+
 namespace twintag::sim {
 namespace {
 

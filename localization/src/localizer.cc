@@ -260,19 +260,23 @@ void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covarian
   filter_.InitGaussian(pose, covariance, count, &rng_);
   filter_.set_min_particles(source == InitSource::kTags ? std::min(params_.filter.min_particles, count)
                                                         : params_.filter.min_particles);
-  odom_at_update_ = odom_at_scan_;
-  init_source_ = source;
   // Tags and a user's pose both start tracking (nav2 trusts an initial pose
   // too); a wide cloud is then not lost while the scan fits.
-  state_ = LocalizerState::kTracking;
+  RestartWith(source, LocalizerState::kTracking);
+  RefreshEstimate();
+  RefineEstimate();
+}
+
+void Localizer::RestartWith(InitSource source, LocalizerState state) {
+  odom_at_update_ = odom_at_scan_;
+  init_source_ = source;
+  state_ = state;
   lost_reason_ = LostReason::kNone;
   doubt_reason_ = DoubtReason::kNone;
   low_fit_scans_ = 0;
   force_update_ = true;
   tracked_.reset();
   tracked_restarted_ = true;
-  RefreshEstimate();
-  RefineEstimate();
 }
 
 Eigen::Matrix3d Localizer::InitialCovariance() const {
@@ -303,15 +307,7 @@ void Localizer::StartGlobal() {
 void Localizer::StartUniform() {
   filter_.InitUniform(params_.filter.max_particles, &rng_);
   filter_.set_min_particles(params_.filter.min_particles);
-  odom_at_update_ = odom_at_scan_;
-  init_source_ = InitSource::kGlobal;
-  state_ = LocalizerState::kUninitialized;
-  lost_reason_ = LostReason::kNone;
-  doubt_reason_ = DoubtReason::kNone;
-  low_fit_scans_ = 0;
-  force_update_ = true;
-  tracked_.reset();
-  tracked_restarted_ = true;
+  RestartWith(InitSource::kGlobal, LocalizerState::kUninitialized);
   RefreshEstimate();
 }
 

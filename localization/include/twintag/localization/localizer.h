@@ -202,6 +202,8 @@ class Localizer {
   void StartFromPose(const Pose2& map_from_base_at_update, const Eigen::Matrix3d& covariance, int count,
                      InitSource source);
   void StartUniform();
+  // What a new cloud forgets of the old: its state, reasons and tracked estimate.
+  void RestartWith(InitSource source, LocalizerState state);
   Eigen::Matrix3d InitialCovariance() const;
   void RefreshEstimate();
   void RefineEstimate();

@@ -11,44 +11,17 @@ largest position error, in the map frame (no alignment: the localizer's
 frame is the map's). Issue 17's "ATE while tracking" is the `tracking` group;
 `tracking/degraded` is the stretch the odometry carries a direction.
 """
-import bisect
-import csv
 import math
 import os
 import sys
 
-
-def read_tum(path):
-    times, xy = [], []
-    with open(path) as f:
-        for line in f:
-            if line.startswith('#') or not line.strip():
-                continue
-            v = line.split()
-            times.append(float(v[0]))
-            xy.append((float(v[1]), float(v[2])))
-    return times, xy
+from state_deviation import deviations_by_state, read_tum
 
 
-def errors_by_state(run):
-    dataset = run[:-len('-run')] if run.endswith('-run') else run
-    truth_t, truth_xy = read_tum(os.path.join(dataset, 'groundtruth.tum'))
-    pose_t, pose_xy = read_tum(os.path.join(run, 'poses.tum'))
-    poses = {round(t, 4): p for t, p in zip(pose_t, pose_xy)}
-    groups = {}
-    with open(os.path.join(run, 'diagnostics.csv')) as f:
-        for row in csv.DictReader(f):
-            if row['state'] not in ('tracking', 'doubtful'):
-                continue
-            t = float(row['t'])
-            pose = poses.get(round(t, 4))
-            i = bisect.bisect_left(truth_t, t - 1e-6)
-            if pose is None or i >= len(truth_t) or abs(truth_t[i] - t) > 1e-3:
-                continue
-            error = math.hypot(pose[0] - truth_xy[i][0], pose[1] - truth_xy[i][1])
-            key = row['state'] + ('/degraded' if row['degraded'] == '1' else '')
-            groups.setdefault(key, []).append(error)
-    return groups
+def group(row):
+    if row['state'] not in ('tracking', 'doubtful'):
+        return None
+    return row['state'] + ('/degraded' if row['degraded'] == '1' else '')
 
 
 def main():
@@ -56,17 +29,19 @@ def main():
         print(__doc__, file=sys.stderr)
         return 2
     for run in sys.argv[1:]:
+        run = run.rstrip('/')
+        dataset = run[:-len('-run')] if run.endswith('-run') else run
         try:
-            groups = errors_by_state(run.rstrip('/'))
+            groups = deviations_by_state(run, read_tum(os.path.join(dataset, 'groundtruth.tum')), group)
         except (OSError, KeyError, ValueError, IndexError) as e:
             print(f'{run}: {e}', file=sys.stderr)
             return 1
         parts = []
         for key in sorted(groups):
-            e = groups[key]
+            e = [d for d, _ in groups[key]]
             rms = math.sqrt(sum(x * x for x in e) / len(e))
             parts.append(f'{key} {len(e)} scans, ATE {rms:.4f} m, max {max(e):.4f} m')
-        print(f'{os.path.basename(run.rstrip("/"))}: ' + '; '.join(parts))
+        print(f'{os.path.basename(run)}: ' + '; '.join(parts))
     return 0
 
 

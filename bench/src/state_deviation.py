@@ -11,8 +11,12 @@ reference (mean, median, 95th percentile, share above 0.2 m) and the mean
 position sigma the localizer gave.
 """
 import bisect
+import csv
 import math
+import os
 import sys
+
+MATCH_S = 1e-3  # A reference pose this near a scan's stamp is that scan's.
 
 
 def read_tum(path):
@@ -26,26 +30,30 @@ def read_tum(path):
     return poses
 
 
+def deviations_by_state(run, reference, group):
+    """{group(row): [(distance from the reference, diagnostics row)]} over the
+    run's poses that have a reference pose; a row group() names None is left out."""
+    poses = read_tum(os.path.join(run, 'poses.tum'))
+    with open(os.path.join(run, 'diagnostics.csv')) as f:
+        rows = {round(float(r['t']), 4): r for r in csv.DictReader(f)}
+    times = sorted(reference)
+    groups = {}
+    for t, (x, y) in poses.items():
+        i = bisect.bisect_left(times, t - MATCH_S)
+        if t not in rows or i >= len(times) or abs(times[i] - t) > MATCH_S:
+            continue
+        name = group(rows[t])
+        if name is None:
+            continue
+        rx, ry = reference[times[i]]
+        groups.setdefault(name, []).append((math.hypot(x - rx, y - ry), rows[t]))
+    return groups
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
-    run, reference = sys.argv[1], read_tum(sys.argv[2])
-    poses = read_tum(run + '/poses.tum')
-    state = {}
-    with open(run + '/diagnostics.csv') as f:
-        header = f.readline().strip().split(',')
-        column, sigma_column = header.index('state'), header.index('sigma_major')
-        for line in f:
-            v = line.strip().split(',')
-            state[round(float(v[0]), 4)] = (v[column], float(v[sigma_column]))
-    times = sorted(reference)
-    by_state = {}
-    for t, (x, y) in poses.items():
-        i = bisect.bisect_left(times, t - 1e-3)
-        if t not in state or i >= len(times) or abs(times[i] - t) > 1e-3:
-            continue
-        rx, ry = reference[times[i]]
-        by_state.setdefault(state[t][0], []).append((math.hypot(x - rx, y - ry), state[t][1]))
+    by_state = deviations_by_state(sys.argv[1], read_tum(sys.argv[2]), lambda row: row['state'])
     total = sum(len(v) for v in by_state.values())
     for name in sorted(by_state):
         rows = by_state[name]
@@ -53,7 +61,8 @@ def main():
         print('%-9s %6d scans (%5.1f%%)  from the reference: mean %.3f, median %.3f, p95 %.3f m, above 0.2 m '
               '%4.1f%%; sigma mean %.3f m' % (
                   name, len(d), 100.0 * len(d) / total, sum(d) / len(d), d[len(d) // 2], d[int(0.95 * len(d))],
-                  100.0 * sum(1 for e in d if e > 0.2) / len(d), sum(s for _, s in rows) / len(rows)))
+                  100.0 * sum(1 for e in d if e > 0.2) / len(d),
+                  sum(float(r['sigma_major']) for _, r in rows) / len(rows)))
 
 
 if __name__ == '__main__':

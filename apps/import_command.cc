@@ -8,13 +8,10 @@
 #include "commands.h"
 #include "twintag/common/angles.h"
 #include "twintag/mapping/carmen_import.h"
-#ifdef TWINTAG_WITH_ROS
 #include "twintag/rosbag_io/bag_import.h"
-#endif
 
 namespace twintag::apps {
 
-#ifdef TWINTAG_WITH_ROS
 namespace {
 
 struct RosbagFlags {
@@ -27,9 +24,11 @@ struct RosbagFlags {
 
 void AddRosbagCommand(CLI::App& app, RosbagFlags* f) {
   CLI::App* rosbag = app.add_subcommand(
-      "rosbag", "ROS 1 bag: LaserScan, Odometry or tf, tf_static, Image/CompressedImage, CameraInfo");
+      "rosbag",
+      "ROS 1 bag, rosbag2 folder, .mcap or .db3: LaserScan, Odometry or tf, tf_static, Image/CompressedImage, "
+      "CameraInfo");
   rosbag_io::RosbagImportOptions& o = f->options;
-  rosbag->add_option("bag", f->bag, "the .bag file")->required();
+  rosbag->add_option("bag", f->bag, "the recording: a ROS 1 .bag, a rosbag2 folder, a .mcap or a .db3")->required();
   rosbag->add_option("--out", f->out, "dataset folder to write")->required();
   rosbag->add_option("--scan-topic", o.scan_topic, "sensor_msgs/LaserScan topic (default: the only one)");
   rosbag->add_option("--odom-topic", o.odom_topic,
@@ -65,7 +64,7 @@ void AddRosbagCommand(CLI::App& app, RosbagFlags* f) {
 }
 
 void PrintRosbagSummary(const RosbagFlags& f, const rosbag_io::RosbagImportSummary& s) {
-  std::printf("imported %s into %s\n  topics:\n", f.bag.c_str(), f.out.c_str());
+  std::printf("imported %s (%s) into %s\n  topics:\n", f.bag.c_str(), s.format.c_str(), f.out.c_str());
   for (const rosbag_io::BagTopic& t : s.topics) {
     std::printf("    %-32s %-28s %7ld  %s\n", t.topic.c_str(), t.type.c_str(), t.messages, t.use.c_str());
   }
@@ -102,7 +101,6 @@ void PrintRosbagSummary(const RosbagFlags& f, const rosbag_io::RosbagImportSumma
 }
 
 }  // namespace
-#endif
 
 int RunImport(int argc, char** argv) {
   CLI::App app{"Import a recording into a twintag dataset", "twintag import"};
@@ -122,19 +120,13 @@ int RunImport(int argc, char** argv) {
                      "readings at or above this are no return (default: detect)");
   carmen->add_option("--name", options.name, "dataset name (default: the log's file name)");
   carmen->add_flag("--overwrite", options.overwrite, "replace an existing output folder");
-#ifdef TWINTAG_WITH_ROS
   RosbagFlags bag_flags;
   AddRosbagCommand(app, &bag_flags);
-#else
-  app.add_subcommand("rosbag", "ROS 1 bag (this build has no ROS 1: install Debian's ROS packages, rebuild)")
-      ->allow_extras();
-#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
-#ifdef TWINTAG_WITH_ROS
   if (app.got_subcommand("rosbag")) {
     RosbagFlags& f = bag_flags;
     if (!f.base_from_laser.empty())
@@ -154,15 +146,6 @@ int RunImport(int argc, char** argv) {
       return kExitOk;
     });
   }
-#else
-  if (app.got_subcommand("rosbag")) {
-    std::fprintf(
-        stderr,
-        "twintag import: error: this twintag was built without ROS 1; install Debian's ROS 1 packages "
-        "(scripts/install-deps.sh) and rebuild\n");
-    return kExitBadInput;
-  }
-#endif
   if (laser == "front") options.laser = mapping::CarmenLaser::kFront;
   if (laser == "rear") options.laser = mapping::CarmenLaser::kRear;
   if (laser == "robotlaser") options.laser = mapping::CarmenLaser::kRobotLaser;

@@ -7,6 +7,7 @@ packages=(
   build-essential cmake pkg-config ccache git
   libeigen3-dev libceres-dev libpcl-dev liboctomap-dev libapriltag-dev
   libopencv-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
+  libzstd-dev liblz4-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox chromium python3
 )

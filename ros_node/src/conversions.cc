@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "twintag/ros_msgs/scan_grid.h"
+#include "twintag/rosmsg/scan_grid.h"
 
 namespace twintag::ros_node {
 
@@ -68,14 +68,14 @@ std::string ScanFromMsg(const sensor_msgs::LaserScan& message, const Eigen::Isom
     return "angle_min or angle_increment is not a usable number";
   if (!(message.range_max > 0.0f) || !std::isfinite(message.range_max)) return "range_max is not positive";
   const bool mirrored = base_from_laser.linear()(2, 2) < 0.0;
-  double angle_min = ros_msgs::AngleFromFloat(message.angle_min);
-  double increment = ros_msgs::AngleFromFloat(message.angle_increment);
+  double angle_min = rosmsg::AngleFromFloat(message.angle_min);
+  double increment = rosmsg::AngleFromFloat(message.angle_increment);
   if (increment < 0.0) return "angle_increment is negative";
-  ros_msgs::RangeCounts counts;
+  rosmsg::RangeCounts counts;
   scan->ranges_m.resize(beams);
   for (int i = 0; i < beams; ++i) {
     scan->ranges_m[i] =
-        ros_msgs::ConvertRange(message.ranges[i], message.range_min, message.range_max, &counts);
+        rosmsg::ConvertRange(message.ranges[i], message.range_min, message.range_max, &counts);
   }
   if (mirrored) {
     // Upside down: bearing b in the laser is -b about the base's up axis.
@@ -88,8 +88,8 @@ std::string ScanFromMsg(const sensor_msgs::LaserScan& message, const Eigen::Isom
   laser->angle_min_rad = angle_min;
   laser->angle_increment_rad = increment;
   laser->beams = beams;
-  laser->range_min_m = ros_msgs::FloatAsDecimal(message.range_min);
-  laser->range_max_m = ros_msgs::FloatAsDecimal(message.range_max);
+  laser->range_min_m = rosmsg::FloatAsDecimal(message.range_min);
+  laser->range_max_m = rosmsg::FloatAsDecimal(message.range_max);
   return "";
 }
 

@@ -14,7 +14,8 @@
 
 #include "conversions.h"
 #include "twintag/mapping/map_io.h"
-#include "twintag/ros_msgs/camera_info_conversion.h"
+#include "twintag/ros_msgs/ros1_conversion.h"
+#include "twintag/rosmsg/camera_info_conversion.h"
 
 namespace twintag::ros_node {
 
@@ -354,7 +355,7 @@ bool LocalizerNode::OnStaticMap(nav_msgs::GetMap::Request&, nav_msgs::GetMap::Re
 
 void LocalizerNode::OnCameraInfo(const sensor_msgs::CameraInfoConstPtr& message) {
   std::string why;
-  const CameraModel camera = ros_msgs::CameraFromInfo(*message, &why);
+  const CameraModel camera = rosmsg::CameraFromInfo(ros_msgs::FromRos1(*message), &why);
   std::lock_guard<std::mutex> lock(camera_mutex_);
   if (!why.empty()) {
     camera_.reset();

@@ -1,14 +1,5 @@
 #include "twintag/rosbag_io/bag_import.h"
 
-#include <nav_msgs/Odometry.h>
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
-#include <sensor_msgs/CameraInfo.h>
-#include <sensor_msgs/CompressedImage.h>
-#include <sensor_msgs/Image.h>
-#include <sensor_msgs/LaserScan.h>
-#include <tf2_msgs/TFMessage.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -18,8 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
-#include "bag_preflight.h"
-#include "checked_instantiate.h"
+#include "message_source.h"
 #include "topic_selection.h"
 #include "transform_tree.h"
 #include "twintag/common/angles.h"
@@ -28,15 +18,15 @@
 #include "twintag/common/errors.h"
 #include "twintag/common/progress.h"
 #include "twintag/common/trajectory.h"
-#include "twintag/ros_msgs/camera_info_conversion.h"
-#include "twintag/ros_msgs/image_conversion.h"
-#include "twintag/ros_msgs/scan_grid.h"
+#include "twintag/rosmsg/camera_info_conversion.h"
+#include "twintag/rosmsg/image_conversion.h"
+#include "twintag/rosmsg/scan_grid.h"
 #include "work_pool.h"
 
 namespace twintag::rosbag_io {
 
 namespace fs = std::filesystem;
-using namespace twintag::ros_msgs;  // NOLINT: the message conversions, one owner.
+using namespace twintag::rosmsg;  // NOLINT: the message conversions, one owner.
 
 namespace {
 
@@ -62,20 +52,20 @@ struct BagContents {
   std::string laser_frame;
   std::vector<OdometryMessage> odometry;
   std::vector<TimedPose3> groundtruth;
-  std::unique_ptr<TransformTree> tree;
-  std::optional<sensor_msgs::CameraInfo> camera_info;
+  TransformTree tree;
+  std::optional<CameraInfo> camera_info;
   int camera_info_changes = 0;
   std::vector<ImageEntry> images;
   std::string image_encoding;
   int zero_stamps = 0;
 };
 
-double StampOf(const std_msgs::Header& header, const rosbag::MessageInstance& m, int* zero_stamps) {
-  if (header.stamp.isZero()) {  // Some drivers leave it unset: the recording time is all there is.
+double StampOf(const Header& header, const SourceMessage& m, int* zero_stamps) {
+  if (header.stamp.IsZero()) {  // Some drivers leave it unset: the recording time is all there is.
     ++*zero_stamps;
-    return m.getTime().toSec();
+    return m.record_time.Seconds();
   }
-  return header.stamp.toSec();
+  return header.stamp.Seconds();
 }
 
 std::string MessageWhere(const std::string& topic, long index, double t) {
@@ -84,82 +74,71 @@ std::string MessageWhere(const std::string& topic, long index, double t) {
   return "topic " + topic + ", message " + std::to_string(index) + " (t=" + buffer + ")";
 }
 
-void ReadScan(const rosbag::MessageInstance& m, long index, const std::string& bag, BagContents* c) {
-  const auto scan = InstantiateChecked<sensor_msgs::LaserScan_>(m);
-  if (!scan) throw InputError({bag, 0, ""}, "topic " + m.getTopic() + ": not a sensor_msgs/LaserScan");
+void ReadScan(const SourceMessage& m, BagContents* c) {
+  const auto& scan = std::get<LaserScan>(m.message);
   RawLaserScan raw;
-  raw.t = StampOf(scan->header, m, &c->zero_stamps);
-  raw.angle_min = AngleFromFloat(scan->angle_min);
-  raw.angle_max = AngleFromFloat(scan->angle_max);
-  raw.angle_increment = AngleFromFloat(scan->angle_increment);
-  raw.range_min = scan->range_min;
-  raw.range_max = scan->range_max;
-  raw.ranges = scan->ranges;
-  raw.message_index = index;
-  const std::string frame = StripSlash(scan->header.frame_id);
+  raw.t = StampOf(scan.header, m, &c->zero_stamps);
+  raw.angle_min = AngleFromFloat(scan.angle_min);
+  raw.angle_max = AngleFromFloat(scan.angle_max);
+  raw.angle_increment = AngleFromFloat(scan.angle_increment);
+  raw.range_min = scan.range_min;
+  raw.range_max = scan.range_max;
+  raw.ranges = scan.ranges;
+  raw.message_index = m.index;
+  const std::string frame = StripSlash(scan.header.frame_id);
   if (c->scans.empty()) {
     c->laser_frame = frame;
   } else if (frame != c->laser_frame) {
-    throw InputError({bag, 0, "header.frame_id"}, MessageWhere(m.getTopic(), index, raw.t) + ": frame '" +
-                                                      frame + "' differs from the first scan's '" +
-                                                      c->laser_frame + "'");
+    throw InputError({"", 0, "header.frame_id"}, MessageWhere(*m.topic, m.index, raw.t) + ": frame '" + frame +
+                                                     "' differs from the first scan's '" + c->laser_frame + "'");
   }
   c->scans.push_back(std::move(raw));
 }
 
-void ReadOdometry(const rosbag::MessageInstance& m, const std::string& bag, std::vector<OdometryMessage>* out,
-                  int* zero_stamps) {
-  const auto odom = InstantiateChecked<nav_msgs::Odometry_>(m);
-  if (!odom) throw InputError({bag, 0, ""}, "topic " + m.getTopic() + ": not a nav_msgs/Odometry");
+OdometryMessage ReadOdometry(const SourceMessage& m, int* zero_stamps) {
+  const auto& odom = std::get<Odometry>(m.message);
   OdometryMessage o;
-  o.t = StampOf(odom->header, m, zero_stamps);
-  const auto& p = odom->pose.pose;
+  o.t = StampOf(odom.header, m, zero_stamps);
+  const auto& p = odom.pose.pose;
   o.odom_from_child.setIdentity();
   o.odom_from_child.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
   const Eigen::Quaterniond q(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
   if (!(q.norm() > 1e-6) || !o.odom_from_child.translation().allFinite()) {
-    throw InputError({bag, 0, "pose"}, MessageWhere(m.getTopic(), static_cast<long>(out->size()), o.t) +
-                                           ": the pose is not finite or has a zero quaternion");
+    throw InputError({"", 0, "pose"},
+                     MessageWhere(*m.topic, m.index, o.t) + ": the pose is not finite or has a zero quaternion");
   }
   o.odom_from_child.linear() = q.normalized().toRotationMatrix();
-  o.frame = StripSlash(odom->header.frame_id);
-  o.child = StripSlash(odom->child_frame_id);
-  out->push_back(std::move(o));
+  o.frame = StripSlash(odom.header.frame_id);
+  o.child = StripSlash(odom.child_frame_id);
+  return o;
 }
 
-void ReadTf(const rosbag::MessageInstance& m, const std::string& bag, BagContents* c) {
-  const auto tf = InstantiateChecked<tf2_msgs::TFMessage_>(m);
-  if (!tf) throw InputError({bag, 0, ""}, "topic " + m.getTopic() + ": not a tf2_msgs/TFMessage");
-  const bool is_static = m.getTopic() == "/tf_static";
-  for (const geometry_msgs::TransformStamped& t : tf->transforms) c->tree->Add(t, is_static);
+void ReadTf(const SourceMessage& m, BagContents* c) {
+  const bool is_static = *m.topic == "/tf_static";
+  for (const TransformStamped& t : std::get<TFMessage>(m.message).transforms) c->tree.Add(t, is_static);
 }
 
-void ReadCameraInfo(const rosbag::MessageInstance& m, const std::string& bag, BagContents* c) {
-  const auto info = InstantiateChecked<sensor_msgs::CameraInfo_>(m);
-  if (!info) throw InputError({bag, 0, ""}, "topic " + m.getTopic() + ": not a sensor_msgs/CameraInfo");
+void ReadCameraInfo(SourceMessage& m, BagContents* c) {
+  auto& info = std::get<CameraInfo>(m.message);
   if (!c->camera_info) {
-    c->camera_info = *info;
-  } else if (info->K != c->camera_info->K || info->D != c->camera_info->D) {
+    c->camera_info = std::move(info);
+  } else if (info.k != c->camera_info->k || info.d != c->camera_info->d) {
     ++c->camera_info_changes;
   }
 }
 
 // Raw images are encoded (PNG) by the pool; compressed ones are checked by
 // decoding and written as recorded, byte for byte.
-void ReadImage(const rosbag::MessageInstance& m, bool compressed, const std::string& staging, WorkPool* pool,
-               BagContents* c) {
+void ReadImage(SourceMessage& m, const std::string& staging, WorkPool* pool, BagContents* c) {
   const long index = static_cast<long>(c->images.size());
   char name[32];
   ImageEntry entry;
-  if (!compressed) {
-    const auto image = InstantiateChecked<sensor_msgs::Image_>(m);
-    if (!image) throw InputError({"", 0, ""}, "topic " + m.getTopic() + ": not a sensor_msgs/Image");
+  if (auto* image = std::get_if<Image>(&m.message)) {
     entry.t = StampOf(image->header, m, &c->zero_stamps);
     entry.frame = StripSlash(image->header.frame_id);
     std::string why;
     cv::Mat pixels = ImageFromMessage(*image, &why);
-    if (pixels.empty())
-      throw InputError({"", 0, "encoding"}, MessageWhere(m.getTopic(), index, entry.t) + ": " + why);
+    if (pixels.empty()) throw InputError({"", 0, "encoding"}, MessageWhere(*m.topic, index, entry.t) + ": " + why);
     if (c->image_encoding.empty()) c->image_encoding = image->encoding;
     std::snprintf(name, sizeof(name), "images/%06ld.png", index);
     entry.file = name;
@@ -171,23 +150,20 @@ void ReadImage(const rosbag::MessageInstance& m, bool compressed, const std::str
       return {};
     });
   } else {
-    const auto image = InstantiateChecked<sensor_msgs::CompressedImage_>(m);
-    if (!image)
-      throw InputError({"", 0, ""}, "topic " + m.getTopic() + ": not a sensor_msgs/CompressedImage");
-    entry.t = StampOf(image->header, m, &c->zero_stamps);
-    entry.frame = StripSlash(image->header.frame_id);
-    const CompressedFormat format = DetectCompressedFormat(image->data);
+    auto& compressed = std::get<CompressedImage>(m.message);
+    entry.t = StampOf(compressed.header, m, &c->zero_stamps);
+    entry.frame = StripSlash(compressed.header.frame_id);
+    const CompressedFormat format = DetectCompressedFormat(compressed.data);
     if (format == CompressedFormat::kUnknown) {
-      throw InputError({"", 0, "format"}, MessageWhere(m.getTopic(), index, entry.t) + ": format '" +
-                                              image->format +
+      throw InputError({"", 0, "format"}, MessageWhere(*m.topic, index, entry.t) + ": format '" + compressed.format +
                                               "' is not JPEG or PNG data (supported: jpeg, png)");
     }
     if (c->image_encoding.empty()) c->image_encoding = format == CompressedFormat::kPng ? "png" : "jpeg";
     std::snprintf(name, sizeof(name), "images/%06ld.%s", index, FileExtension(format));
     entry.file = name;
     const std::string path = staging + "/" + entry.file;
-    const std::string where = MessageWhere(m.getTopic(), index, entry.t);
-    pool->Submit([data = image->data, path, where]() -> WorkPool::Failure {
+    const std::string where = MessageWhere(*m.topic, index, entry.t);
+    pool->Submit([data = std::move(compressed.data), path, where]() -> WorkPool::Failure {
       const cv::Mat decoded = cv::imdecode(data, cv::IMREAD_UNCHANGED);
       if (decoded.empty()) return {true, where + ": the compressed image does not decode"};
       std::ofstream out(path, std::ios::binary);
@@ -199,93 +175,44 @@ void ReadImage(const rosbag::MessageInstance& m, bool compressed, const std::str
   c->images.push_back(std::move(entry));
 }
 
-BagContents ReadBag(rosbag::Bag& bag, const std::string& bag_path, const TopicChoice& choice,
+BagContents ReadBag(MessageSource& source, const std::string& bag_path, const TopicChoice& choice,
                     const std::string& staging, const RosbagImportOptions& options) {
-  std::vector<std::string> topics = choice.tf;
-  topics.push_back(choice.scan);
-  if (!choice.odometry.empty()) topics.push_back(choice.odometry);
-  if (!choice.groundtruth.empty()) topics.push_back(choice.groundtruth);
-  if (!choice.image.empty()) topics.push_back(choice.image);
-  if (!choice.camera_info.empty()) topics.push_back(choice.camera_info);
-  rosbag::View view(bag, rosbag::TopicQuery(topics));
+  std::map<std::string, MessageKind> topics;
+  for (const std::string& tf : choice.tf) topics[tf] = MessageKind::kTf;
+  topics[choice.scan] = MessageKind::kLaserScan;
+  if (!choice.odometry.empty()) topics[choice.odometry] = MessageKind::kOdometry;
+  if (!choice.groundtruth.empty()) topics[choice.groundtruth] = MessageKind::kOdometry;
+  if (!choice.image.empty()) {
+    topics[choice.image] = choice.image_compressed ? MessageKind::kCompressedImage : MessageKind::kImage;
+  }
+  if (!choice.camera_info.empty()) topics[choice.camera_info] = MessageKind::kCameraInfo;
   BagContents c;
-  c.tree = std::make_unique<TransformTree>((view.getEndTime() - view.getBeginTime()).toSec() + 60.0);
   if (!choice.image.empty()) fs::create_directories(fs::path(staging) / "images");
   WorkPool pool(options.threads);
-  Progress progress("import", static_cast<long>(view.size()), options.progress);
-  long done = 0, scan_index = 0;
-  for (const rosbag::MessageInstance& m : view) {
-    const std::string& topic = m.getTopic();
-    try {
-      if (topic == choice.scan) {
-        ReadScan(m, scan_index++, bag_path, &c);
-      } else if (topic == choice.odometry) {
-        ReadOdometry(m, bag_path, &c.odometry, &c.zero_stamps);
-      } else if (topic == choice.groundtruth) {
-        std::vector<OdometryMessage> one;
-        ReadOdometry(m, bag_path, &one, &c.zero_stamps);
-        c.groundtruth.push_back({one.front().t, one.front().odom_from_child});
-      } else if (topic == choice.image) {
-        ReadImage(m, choice.image_compressed, staging, &pool, &c);
-      } else if (topic == choice.camera_info) {
-        ReadCameraInfo(m, bag_path, &c);
-      } else {
-        ReadTf(m, bag_path, &c);
-      }
-    } catch (const InputError& e) {
-      throw InputError({bag_path, 0, e.location().field}, e.bare_message());
-    } catch (const ros::Exception& e) {  // A message whose bytes do not deserialise.
-      throw InputError({bag_path, 0, ""}, "topic " + topic + ": unreadable message: " + e.what());
+  Progress progress("import", source.MessageCount(topics), options.progress);
+  long done = 0;
+  source.Read(topics, [&](SourceMessage& m) {
+    if (pool.failed()) return;  // The pool's failure is reported below.
+    const std::string& topic = *m.topic;
+    if (topic == choice.scan) {
+      ReadScan(m, &c);
+    } else if (topic == choice.odometry) {
+      c.odometry.push_back(ReadOdometry(m, &c.zero_stamps));
+    } else if (topic == choice.groundtruth) {
+      const OdometryMessage o = ReadOdometry(m, &c.zero_stamps);
+      c.groundtruth.push_back({o.t, o.odom_from_child});
+    } else if (topic == choice.image) {
+      ReadImage(m, staging, &pool, &c);
+    } else if (topic == choice.camera_info) {
+      ReadCameraInfo(m, &c);
+    } else {
+      ReadTf(m, &c);
     }
-    if (pool.failed()) break;
     progress.Update(++done);
-  }
+  });
   pool.Finish(bag_path);
   progress.Finish();
   return c;
-}
-
-std::vector<BagTopic> ListTopics(rosbag::Bag& bag, const std::string& bag_path) {
-  std::map<std::string, std::string> type_of;
-  rosbag::View all(bag);
-  for (const rosbag::ConnectionInfo* c : all.getConnections()) {
-    auto [it, inserted] = type_of.emplace(c->topic, c->datatype);
-    if (!inserted && it->second != c->datatype) {
-      throw InputError({bag_path, 0, ""},
-                       "topic " + c->topic + " carries two types: " + it->second + " and " + c->datatype);
-    }
-  }
-  std::vector<BagTopic> topics;
-  for (const auto& [topic, type] : type_of) {
-    rosbag::View one(bag, rosbag::TopicQuery(topic));
-    topics.push_back({topic, type, static_cast<long>(one.size()), ""});
-  }
-  return topics;
-}
-
-// librosbag reports a damaged chunk or record while iterating: bad input.
-template <typename F>
-auto BagErrorsAsInput(const std::string& bag, F&& read) {
-  try {
-    return read();
-  } catch (const ros::Exception& e) {
-    throw InputError({bag, 0, ""}, std::string("damaged bag: ") + e.what());
-  } catch (const std::length_error& e) {  // A record length no bag can have.
-    throw InputError({bag, 0, ""}, std::string("damaged bag: ") + e.what());
-  }
-}
-
-void OpenBag(rosbag::Bag* bag, const std::string& path) {
-  if (!fs::is_regular_file(path)) throw InputError({path, 0, ""}, "cannot open file");
-  CheckBagRecordLengths(path);
-  try {
-    bag->open(path, rosbag::bagmode::Read);
-  } catch (const rosbag::BagUnindexedException&) {
-    throw InputError({path, 0, ""},
-                     "the bag has no index (a recording cut short?): `rosbag reindex` repairs it");
-  } catch (const ros::Exception& e) {
-    throw InputError({path, 0, ""}, std::string("not a readable ROS 1 bag: ") + e.what());
-  }
 }
 
 struct LaserMount {
@@ -304,11 +231,11 @@ LaserMount ResolveLaserMount(const BagContents& c, const std::string& base_frame
     mount.source = "flag";
   } else {
     std::string why;
-    const auto base_from_laser = c.tree->Latest(base_frame, c.laser_frame, &why);
+    const auto base_from_laser = c.tree.Latest(base_frame, c.laser_frame, &why);
     if (!base_from_laser) {
       throw InputError({bag, 0, "--base-from-laser"},
                        "no transform " + base_frame + " -> " + c.laser_frame + " (the frame of " +
-                           scan_topic + ") in /tf_static or /tf (frames: " + c.tree->FrameList() +
+                           scan_topic + ") in /tf_static or /tf (frames: " + c.tree.FrameList() +
                            "): give it with --base-from-laser X,Y,YAW, or the base with --base-frame");
     }
     const double up = base_from_laser->linear().col(2).z();
@@ -334,11 +261,11 @@ std::vector<OdomSample> OdometryFromTopic(const BagContents& c, const std::strin
   Eigen::Isometry3d child_from_base = Eigen::Isometry3d::Identity();
   if (first.child != base_frame) {
     std::string why;
-    const auto found = c.tree->Latest(first.child, base_frame, &why);
+    const auto found = c.tree.Latest(first.child, base_frame, &why);
     if (!found) {
       throw InputError({bag, 0, "--base-frame"}, "topic " + topic + " moves '" + first.child +
                                                      "' and there is no transform to the base frame '" +
-                                                     base_frame + "' (frames: " + c.tree->FrameList() + ")");
+                                                     base_frame + "' (frames: " + c.tree.FrameList() + ")");
     }
     child_from_base = *found;
   }
@@ -365,7 +292,7 @@ std::vector<OdomSample> OdometryFromTf(const BagContents& c, const std::string& 
                                        const std::string& base_frame, const std::string& bag,
                                        RosbagImportSummary* summary) {
   std::string why;
-  const std::vector<double> stamps = c.tree->ChainStamps(odom_frame, base_frame, &why);
+  const std::vector<double> stamps = c.tree.ChainStamps(odom_frame, base_frame, &why);
   if (stamps.empty()) {
     throw InputError({bag, 0, "--odom-frame"}, "no odometry: the bag has no nav_msgs/Odometry topic and " +
                                                    why +
@@ -374,7 +301,7 @@ std::vector<OdomSample> OdometryFromTf(const BagContents& c, const std::string& 
   std::vector<OdomSample> out;
   out.reserve(stamps.size());
   for (double t : stamps) {
-    const auto odom_from_base = c.tree->At(odom_frame, base_frame, t);
+    const auto odom_from_base = c.tree.At(odom_frame, base_frame, t);
     if (!odom_from_base) {
       ++summary->odometry_lookup_failures;
       continue;
@@ -425,11 +352,11 @@ CameraResult ResolveCamera(const BagContents& c, const TopicChoice& choice, cons
     summary->camera_mount_source = "flag";
   } else {
     std::string why;
-    const auto base_from_camera = c.tree->Latest(base_frame, frame, &why);
+    const auto base_from_camera = c.tree.Latest(base_frame, frame, &why);
     if (!base_from_camera) {
       throw InputError({bag, 0, "--base-from-camera"},
                        "no transform " + base_frame + " -> " + frame + " (the frame of " + choice.image +
-                           ") in /tf_static or /tf (frames: " + c.tree->FrameList() +
+                           ") in /tf_static or /tf (frames: " + c.tree.FrameList() +
                            "): give it with --base-from-camera X,Y,Z,QX,QY,QZ,QW");
     }
     out.mount.base_from_camera = *base_from_camera;
@@ -472,6 +399,13 @@ void FillScanSummary(const ScanGrid& grid, const LaserMount& mount, const std::v
     s->warnings.push_back("the laser is mounted upside down: beams reversed into the base frame");
 }
 
+// "survey" for survey.bag, survey.mcap, survey/ and survey/survey_0.db3's folder.
+std::string BagName(const std::string& path) {
+  fs::path p = fs::path(path).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return fs::is_directory(p) ? p.filename().string() : p.stem().string();
+}
+
 void MarkTopicUses(const TopicChoice& choice, RosbagImportSummary* s) {
   for (BagTopic& t : s->topics) {
     if (t.topic == choice.scan)
@@ -496,17 +430,17 @@ void MarkTopicUses(const TopicChoice& choice, RosbagImportSummary* s) {
 RosbagImportSummary ImportRosbag(const std::string& bag_path, const std::string& out_dir,
                                  const RosbagImportOptions& options) {
   if (const std::string why = options.Check(); !why.empty()) throw InputError({}, why);
-  rosbag::Bag bag;
-  OpenBag(&bag, bag_path);
+  const std::unique_ptr<MessageSource> source = OpenMessageSource(bag_path);
   RosbagImportSummary summary;
-  summary.topics = BagErrorsAsInput(bag_path, [&] { return ListTopics(bag, bag_path); });
+  summary.format = source->FormatName();
+  summary.topics = source->Topics();
   const TopicChoice choice = ChooseTopics(summary.topics, options, bag_path);
   MarkTopicUses(choice, &summary);
 
   AtomicDirectory out(out_dir, options.overwrite);
   const std::string staging = out.staging_path();
-  BagContents c =
-      BagErrorsAsInput(bag_path, [&] { return ReadBag(bag, bag_path, choice, staging, options); });
+  BagContents c = ReadBag(*source, bag_path, choice, staging, options);
+  for (const std::string& w : source->Warnings()) summary.warnings.push_back(w);
   summary.zero_stamps = c.zero_stamps;
 
   const ScanGrid grid = FindScanGrid(c.scans, bag_path, choice.scan);
@@ -534,7 +468,7 @@ RosbagImportSummary ImportRosbag(const std::string& bag_path, const std::string&
   summary.odometry_samples = static_cast<int>(odometry.size());
 
   DatasetInfo info;
-  info.name = options.name.empty() ? fs::path(bag_path).stem().string() : options.name;
+  info.name = options.name.empty() ? BagName(bag_path) : options.name;
   info.drive = DriveType::kDiff;
   const ScanGrid dataset_grid = mount.mirrored ? MirrorGrid(grid) : grid;
   info.laser = {mount.base_from_laser,        mount.height_m,     dataset_grid.angle_min,

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "twintag/common/errors.h"
+#include "twintag/rosmsg/type_support.h"
 
 namespace twintag::rosbag_io {
 
@@ -48,10 +49,16 @@ const BagTopic& Named(const std::vector<BagTopic>& topics, const std::string& na
 
 }  // namespace
 
-bool IsTfType(const std::string& type) { return type == "tf2_msgs/TFMessage" || type == "tf/tfMessage"; }
+bool IsTfType(const std::string& bag_type) {
+  const std::string type = rosmsg::Ros1Name(bag_type);
+  return type == "tf2_msgs/TFMessage" || type == "tf/tfMessage";
+}
 
-TopicChoice ChooseTopics(const std::vector<BagTopic>& topics, const RosbagImportOptions& options,
+TopicChoice ChooseTopics(const std::vector<BagTopic>& bag_topics, const RosbagImportOptions& options,
                          const std::string& bag) {
+  // ROS 2 spells sensor_msgs/msg/LaserScan: one name per type from here on.
+  std::vector<BagTopic> topics = bag_topics;
+  for (BagTopic& t : topics) t.type = rosmsg::Ros1Name(t.type);
   TopicChoice choice;
   if (!options.scan_topic.empty()) {
     choice.scan = Named(topics, options.scan_topic, {kLaserScanType}, "--scan-topic", bag).topic;

@@ -1,9 +1,10 @@
 #pragma once
-// `twintag import rosbag`: a ROS 1 bag (read with Debian's librosbag) to a
-// twintag dataset: LaserScan -> scans.csv, Odometry or the tf chain
-// odom -> base -> odom.csv, /tf_static -> the laser and camera mounts,
-// Image / CompressedImage -> images/, CameraInfo -> camera.yaml.
-// See docs/formats.md ("ROS 1 bags"). No ROS header is needed to use it.
+// `twintag import rosbag`: a ROS 1 bag (Debian's librosbag, in builds with
+// ROS 1) or a ROS 2 recording (a rosbag2 folder, a .mcap or a .db3; no ROS
+// needed) to a twintag dataset: LaserScan -> scans.csv, Odometry or the tf
+// chain odom -> base -> odom.csv, /tf_static -> the laser and camera mounts,
+// Image / CompressedImage -> images/, CameraInfo -> camera.yaml. The format
+// is found from the content. See docs/formats.md ("ROS bags").
 
 #include <Eigen/Geometry>
 #include <optional>
@@ -56,6 +57,7 @@ struct BagTopic {
 };
 
 struct RosbagImportSummary {
+  std::string format;  // "ROS 1 bag", "rosbag2 (mcap, 1 file)", ...
   std::vector<BagTopic> topics;
   std::string scan_topic, odom_source, image_topic, camera_info_topic, groundtruth_topic;
   std::string base_frame, laser_frame, camera_frame;

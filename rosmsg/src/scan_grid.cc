@@ -1,4 +1,4 @@
-#include "twintag/ros_msgs/scan_grid.h"
+#include "twintag/rosmsg/scan_grid.h"
 
 #include <charconv>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "twintag/common/angles.h"
 #include "twintag/common/errors.h"
 
-namespace twintag::ros_msgs {
+namespace twintag::rosmsg {
 
 namespace {
 
@@ -156,4 +156,4 @@ std::vector<Scan> PlaceOnGrid(const std::vector<RawLaserScan>& scans, const Scan
   return out;
 }
 
-}  // namespace twintag::ros_msgs
+}  // namespace twintag::rosmsg

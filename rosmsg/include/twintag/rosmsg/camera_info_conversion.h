@@ -1,19 +1,19 @@
 #pragma once
 // sensor_msgs/CameraInfo <-> CameraModel (plumb_bob).
 
-#include <sensor_msgs/CameraInfo.h>
+#include "twintag/rosmsg/messages.h"
 
 #include <string>
 
 #include "twintag/common/camera_model.h"
 
-namespace twintag::ros_msgs {
+namespace twintag::rosmsg {
 
 // Sets *why (and returns a default model) for what a CameraModel cannot hold:
 // no calibration (K zero), a distortion model other than plumb_bob (a
 // rational_polynomial with k4..k6 = 0 is plumb_bob exactly), binning or a ROI.
-CameraModel CameraFromInfo(const sensor_msgs::CameraInfo& info, std::string* why);
+CameraModel CameraFromInfo(const CameraInfo& info, std::string* why);
 
-void CameraToInfo(const CameraModel& camera, sensor_msgs::CameraInfo* info);
+void CameraToInfo(const CameraModel& camera, CameraInfo* info);
 
-}  // namespace twintag::ros_msgs
+}  // namespace twintag::rosmsg

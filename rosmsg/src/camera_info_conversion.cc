@@ -1,22 +1,22 @@
-#include "twintag/ros_msgs/camera_info_conversion.h"
+#include "twintag/rosmsg/camera_info_conversion.h"
 
-namespace twintag::ros_msgs {
+namespace twintag::rosmsg {
 
-CameraModel CameraFromInfo(const sensor_msgs::CameraInfo& info, std::string* why) {
+CameraModel CameraFromInfo(const CameraInfo& info, std::string* why) {
   CameraModel camera;
   camera.width = static_cast<int>(info.width);
   camera.height = static_cast<int>(info.height);
   camera.name = info.header.frame_id.empty() ? "camera" : info.header.frame_id;
-  camera.fx = info.K[0];
-  camera.fy = info.K[4];
-  camera.cx = info.K[2];
-  camera.cy = info.K[5];
+  camera.fx = info.k[0];
+  camera.fy = info.k[4];
+  camera.cx = info.k[2];
+  camera.cy = info.k[5];
   if (camera.fx == 0.0 && camera.fy == 0.0) {
     *why = "K is zero: the camera is not calibrated (calibrate it, or give --camera-yaml)";
     return camera;
   }
-  if (info.K[1] != 0.0) {
-    *why = "K has skew " + std::to_string(info.K[1]) + " (plumb_bob intrinsics have none)";
+  if (info.k[1] != 0.0) {
+    *why = "K has skew " + std::to_string(info.k[1]) + " (plumb_bob intrinsics have none)";
     return camera;
   }
   if (info.binning_x > 1 || info.binning_y > 1) {
@@ -29,7 +29,7 @@ CameraModel CameraFromInfo(const sensor_msgs::CameraInfo& info, std::string* why
     return camera;
   }
   const std::string& model = info.distortion_model;
-  const std::vector<double>& d = info.D;
+  const std::vector<double>& d = info.d;
   const bool all_zero = [&] {
     for (double v : d) {
       if (v != 0.0) return false;
@@ -59,14 +59,14 @@ CameraModel CameraFromInfo(const sensor_msgs::CameraInfo& info, std::string* why
   return camera;
 }
 
-void CameraToInfo(const CameraModel& camera, sensor_msgs::CameraInfo* info) {
+void CameraToInfo(const CameraModel& camera, CameraInfo* info) {
   info->width = static_cast<uint32_t>(camera.width);
   info->height = static_cast<uint32_t>(camera.height);
   info->distortion_model = "plumb_bob";
-  info->D.assign(camera.distortion.begin(), camera.distortion.end());
-  info->K = {camera.fx, 0.0, camera.cx, 0.0, camera.fy, camera.cy, 0.0, 0.0, 1.0};
-  info->R = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
-  info->P = {camera.fx, 0.0, camera.cx, 0.0, 0.0, camera.fy, camera.cy, 0.0, 0.0, 0.0, 1.0, 0.0};
+  info->d.assign(camera.distortion.begin(), camera.distortion.end());
+  info->k = {camera.fx, 0.0, camera.cx, 0.0, camera.fy, camera.cy, 0.0, 0.0, 1.0};
+  info->r = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+  info->p = {camera.fx, 0.0, camera.cx, 0.0, 0.0, camera.fy, camera.cy, 0.0, 0.0, 0.0, 1.0, 0.0};
 }
 
-}  // namespace twintag::ros_msgs
+}  // namespace twintag::rosmsg

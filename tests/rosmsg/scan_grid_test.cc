@@ -1,4 +1,4 @@
-#include "twintag/ros_msgs/scan_grid.h"
+#include "twintag/rosmsg/scan_grid.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "twintag/common/errors.h"
 
-namespace twintag::ros_msgs {
+namespace twintag::rosmsg {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -97,4 +97,4 @@ TEST(ScanGrid, AnUpsideDownLaserIsMirrored) {
 }
 
 }  // namespace
-}  // namespace twintag::ros_msgs
+}  // namespace twintag::rosmsg

@@ -2,20 +2,20 @@
 
 #include "topic_selection.h"
 #include "twintag/common/errors.h"
-#include "twintag/ros_msgs/camera_info_conversion.h"
-#include "twintag/ros_msgs/image_conversion.h"
+#include "twintag/rosmsg/camera_info_conversion.h"
+#include "twintag/rosmsg/image_conversion.h"
 
 namespace twintag::rosbag_io {
-using namespace twintag::ros_msgs;  // NOLINT: the conversions under test.
+using namespace twintag::rosmsg;  // NOLINT: the conversions under test.
 namespace {
 
-sensor_msgs::CameraInfo Info(const std::string& model, std::vector<double> d) {
-  sensor_msgs::CameraInfo info;
+rosmsg::CameraInfo Info(const std::string& model, std::vector<double> d) {
+  rosmsg::CameraInfo info;
   info.width = 640;
   info.height = 480;
-  info.K = {500.0, 0.0, 319.5, 0.0, 501.0, 239.5, 0.0, 0.0, 1.0};
+  info.k = {500.0, 0.0, 319.5, 0.0, 501.0, 239.5, 0.0, 0.0, 1.0};
   info.distortion_model = model;
-  info.D = std::move(d);
+  info.d = std::move(d);
   return info;
 }
 
@@ -40,19 +40,19 @@ TEST(CameraInfoConversion, WhatACameraModelCannotHoldIsRefusedByName) {
   CameraFromInfo(Info("rational_polynomial", {0.1, 0, 0, 0, 0, 0.5, 0, 0}), &why);
   EXPECT_NE(why.find("k4..k6"), std::string::npos);
   why.clear();
-  sensor_msgs::CameraInfo zero = Info("plumb_bob", {0, 0, 0, 0, 0});
-  zero.K = {};
+  rosmsg::CameraInfo zero = Info("plumb_bob", {0, 0, 0, 0, 0});
+  zero.k = {};
   CameraFromInfo(zero, &why);
   EXPECT_NE(why.find("not calibrated"), std::string::npos);
   why.clear();
-  sensor_msgs::CameraInfo binned = Info("plumb_bob", {0, 0, 0, 0, 0});
+  rosmsg::CameraInfo binned = Info("plumb_bob", {0, 0, 0, 0, 0});
   binned.binning_x = 2;
   CameraFromInfo(binned, &why);
   EXPECT_NE(why.find("binning"), std::string::npos);
 }
 
 TEST(ImageConversion, EncodingsRowPaddingAndByteOrder) {
-  sensor_msgs::Image m;
+  rosmsg::Image m;
   m.width = 3;
   m.height = 2;
   m.encoding = "rgb8";

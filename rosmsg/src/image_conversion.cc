@@ -1,9 +1,9 @@
-#include "twintag/ros_msgs/image_conversion.h"
+#include "twintag/rosmsg/image_conversion.h"
 
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 
-namespace twintag::ros_msgs {
+namespace twintag::rosmsg {
 
 namespace {
 
@@ -22,7 +22,7 @@ EncodingInfo Lookup(const std::string& encoding) {
 
 }  // namespace
 
-cv::Mat ImageFromMessage(const sensor_msgs::Image& message, std::string* why) {
+cv::Mat ImageFromMessage(const Image& message, std::string* why) {
   const EncodingInfo info = Lookup(message.encoding);
   if (info.type < 0) {
     *why = "unsupported encoding '" + message.encoding + "' (supported: mono8, bgr8, rgb8, mono16)";
@@ -58,7 +58,7 @@ cv::Mat ImageFromMessage(const sensor_msgs::Image& message, std::string* why) {
   return image;
 }
 
-void ImageToMessage(const cv::Mat& image, sensor_msgs::Image* message) {
+void ImageToMessage(const cv::Mat& image, Image* message) {
   message->height = static_cast<uint32_t>(image.rows);
   message->width = static_cast<uint32_t>(image.cols);
   message->encoding = image.type() == CV_16UC1 ? "mono16" : image.channels() == 3 ? "bgr8" : "mono8";
@@ -87,4 +87,4 @@ std::string CompressedFormatString(CompressedFormat format, int channels) {
   return encoding + "; " + (format == CompressedFormat::kPng ? "png" : "jpeg") + " compressed " + encoding;
 }
 
-}  // namespace twintag::ros_msgs
+}  // namespace twintag::rosmsg

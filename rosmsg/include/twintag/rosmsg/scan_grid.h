@@ -8,7 +8,7 @@
 
 #include "twintag/common/dataset.h"
 
-namespace twintag::ros_msgs {
+namespace twintag::rosmsg {
 
 // One LaserScan message as read from the bag.
 struct RawLaserScan {
@@ -69,4 +69,4 @@ std::vector<Scan> PlaceOnGrid(const std::vector<RawLaserScan>& scans, const Scan
 // The grid as seen after mirroring.
 ScanGrid MirrorGrid(const ScanGrid& grid);
 
-}  // namespace twintag::ros_msgs
+}  // namespace twintag::rosmsg

@@ -1,0 +1,290 @@
+// `twintag export rosbag --format mcap|sqlite3` -> `twintag import rosbag`
+// gives the dataset back, for every storage, compression and distro; split
+// bags, lone files and bad input.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "testing/temp_dir.h"
+#include "twintag/common/dataset.h"
+#include "twintag/common/errors.h"
+#include "twintag/rosbag2/bag2.h"
+#include "twintag/rosbag2/mcap.h"
+#include "twintag/rosbag_io/bag_export.h"
+#include "twintag/rosbag_io/bag_import.h"
+#include "twintag/rosmsg/cdr_messages.h"
+#include "twintag/rosmsg/type_support.h"
+
+namespace twintag::rosbag_io {
+namespace {
+
+namespace fs = std::filesystem;
+using twintag::testing::ReadText;
+using twintag::testing::TempDir;
+
+constexpr double kPoseTolerance = 1e-9;
+
+const char* kWorld = R"(format: twintag-world
+version: 1
+name: roundtrip2
+tags: {family: tag36h11, size: 0.16}
+walls: [{points: [[0, 0], [6, 0], [6, 5], [0, 5]], closed: true, height: 3}]
+boxes:
+  - {name: a, center: [4, 2.5], size: [0.4, 1.6], height: 1.5,
+     tags: [{face: back, ids: [1, 2], offsets: [-0.3, 0.3], height: 0.6}]}
+robot:
+  drive: diff
+  start: [1.5, 2.5, 0.0]
+  max_speed: 0.5
+  path:
+    - {to: [2.3, 2.5], yaw_deg: 0, stop: 1}
+laser: {rate: 12.5}
+camera: {rate: 3}
+)";
+
+class Ros2RoundTrip : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    twintag::testing::WriteText(*dir_ / "world.yaml", kWorld);
+    const auto sim = twintag::testing::RunCommand("'" + twintag::testing::TwintagBinary() + "' simulate '" +
+                                                  (*dir_ / "world.yaml") + "' --out '" + (*dir_ / "sim") + "' --quiet");
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static RosbagImportSummary Import(const std::string& bag, const std::string& out) {
+    RosbagImportOptions options;
+    options.progress = false;
+    return ImportRosbag(bag, out, options);
+  }
+  static RosbagExportSummary Export(const std::string& out, BagFormat format, BagDistro distro,
+                                    std::optional<BagCompression> compression = std::nullopt,
+                                    bool compressed_images = false) {
+    RosbagExportOptions options;
+    options.progress = false;
+    options.format = format;
+    options.distro = distro;
+    options.compressed_images = compressed_images;
+    if (compression) {
+      options.compression = *compression;
+      options.compression_given = true;
+    }
+    return ExportRosbag(*dir_ / "sim", out, options);
+  }
+  static TempDir* dir_;
+};
+TempDir* Ros2RoundTrip::dir_ = nullptr;
+
+void ExpectSameDataset(const std::string& original_dir, const std::string& copy_dir) {
+  EXPECT_EQ(ReadText(original_dir + "/scans.csv"), ReadText(copy_dir + "/scans.csv"));  // Ranges bit-identical.
+  EXPECT_EQ(ReadText(original_dir + "/odom.csv"), ReadText(copy_dir + "/odom.csv"));
+  const Dataset a = Dataset::Load(original_dir), b = Dataset::Load(copy_dir);
+  EXPECT_EQ(a.info.laser.beams, b.info.laser.beams);
+  EXPECT_EQ(a.info.laser.angle_min_rad, b.info.laser.angle_min_rad);
+  EXPECT_EQ(a.info.laser.angle_increment_rad, b.info.laser.angle_increment_rad);
+  EXPECT_NEAR(a.info.laser.base_from_laser.x, b.info.laser.base_from_laser.x, kPoseTolerance);
+  EXPECT_NEAR(a.info.laser.height_m, b.info.laser.height_m, kPoseTolerance);
+  ASSERT_TRUE(b.info.camera.has_value());
+  EXPECT_TRUE(a.info.camera->base_from_camera.isApprox(b.info.camera->base_from_camera, kPoseTolerance));
+  EXPECT_EQ(a.camera->fx, b.camera->fx);
+  EXPECT_EQ(a.camera->distortion, b.camera->distortion);
+  ASSERT_TRUE(b.groundtruth.has_value());
+  ASSERT_EQ(a.groundtruth->size(), b.groundtruth->size());
+  for (size_t i = 0; i < a.groundtruth->size(); ++i) {
+    ASSERT_TRUE((*a.groundtruth)[i].pose.isApprox((*b.groundtruth)[i].pose, 1e-8)) << i;
+  }
+  ASSERT_EQ(a.images.size(), b.images.size());
+  for (size_t i = 0; i < a.images.size(); ++i) {
+    ASSERT_EQ(a.images[i].t, b.images[i].t);
+    const cv::Mat pa = cv::imread(a.PathOf(a.images[i].file), cv::IMREAD_UNCHANGED);
+    const cv::Mat pb = cv::imread(b.PathOf(b.images[i].file), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(pa.size(), pb.size());
+    ASSERT_EQ(cv::norm(pa, pb, cv::NORM_INF), 0.0) << a.images[i].file;  // Pixel-identical.
+  }
+}
+
+TEST_F(Ros2RoundTrip, McapEveryCompression) {
+  for (auto [name, compression] : {std::pair{"zstd", BagCompression::kZstd}, std::pair{"lz4", BagCompression::kLz4},
+                                   std::pair{"none", BagCompression::kNone}}) {
+    const std::string bag = *dir_ / (std::string("mcap_") + name);
+    const RosbagExportSummary s = Export(bag, BagFormat::kMcap, BagDistro::kJazzy, compression);
+    EXPECT_TRUE(fs::exists(bag + "/metadata.yaml"));
+    EXPECT_TRUE(fs::exists(bag + "/mcap_" + name + "_0.mcap")) << s.files[0];
+    const RosbagImportSummary back = Import(bag, *dir_ / (std::string("back_") + name));
+    EXPECT_EQ(back.format, "rosbag2 (mcap, 1 file)");
+    EXPECT_EQ(back.groundtruth_topic, "/ground_truth");
+    EXPECT_EQ(back.image_encoding, "mono8");
+    ExpectSameDataset(*dir_ / "sim", *dir_ / (std::string("back_") + name));
+  }
+}
+
+TEST_F(Ros2RoundTrip, SqliteHumbleAndJazzyAndCompressedImages) {
+  Export(*dir_ / "humble", BagFormat::kSqlite3, BagDistro::kHumble);
+  Export(*dir_ / "jazzy", BagFormat::kSqlite3, BagDistro::kJazzy, std::nullopt, /*compressed_images=*/true);
+  ExpectSameDataset(*dir_ / "sim", (Import(*dir_ / "humble", *dir_ / "back_humble"), *dir_ / "back_humble"));
+  const RosbagImportSummary jazzy = Import(*dir_ / "jazzy/jazzy_0.db3", *dir_ / "back_jazzy");  // A lone .db3.
+  EXPECT_EQ(jazzy.image_topic, "/camera/image_raw/compressed");
+  ExpectSameDataset(*dir_ / "sim", *dir_ / "back_jazzy");
+  const std::string humble_meta = ReadText(*dir_ / "humble/metadata.yaml");
+  EXPECT_NE(humble_meta.find("version: 5"), std::string::npos);
+  EXPECT_EQ(humble_meta.find("type_description_hash"), std::string::npos);  // Iron and later.
+  const std::string jazzy_meta = ReadText(*dir_ / "jazzy/metadata.yaml");
+  EXPECT_NE(jazzy_meta.find("version: 9"), std::string::npos);
+  EXPECT_NE(jazzy_meta.find(*rosmsg::TypeHash("sensor_msgs/msg/LaserScan")), std::string::npos);
+  EXPECT_NE(jazzy_meta.find("durability: transient_local"), std::string::npos);  // /tf_static
+}
+
+TEST_F(Ros2RoundTrip, SplitBagsAndFoldersWithoutMetadata) {
+  Export(*dir_ / "split", BagFormat::kMcap, BagDistro::kJazzy);
+  // Split the one file in two by topic halves: scans in file 1, the rest in file 0.
+  rosbag2::McapReader reader(*dir_ / "split/split_0.mcap");
+  const auto channels = reader.channels();
+  const auto schemas = reader.schemas();
+  rosbag2::McapWriterOptions options;
+  options.compression = rosbag2::McapCompression::kLz4;
+  {
+    rosbag2::McapWriter first(*dir_ / "split/split_0.tmp", options), second(*dir_ / "split/split_1.mcap", options);
+    std::map<uint16_t, uint16_t> s1, s2, c1, c2;
+    for (const auto& [id, s] : schemas) {
+      s1[id] = first.AddSchema(s.name, s.encoding, s.data);
+      s2[id] = second.AddSchema(s.name, s.encoding, s.data);
+    }
+    for (const auto& [id, c] : channels) {
+      c1[id] = first.AddChannel(s1[c.schema_id], c.topic, c.message_encoding, c.metadata);
+      c2[id] = second.AddChannel(s2[c.schema_id], c.topic, c.message_encoding, c.metadata);
+    }
+    long n = 0, half = reader.message_counts().size();
+    for (const auto& [id, count] : reader.message_counts()) n += count;
+    half = n / 2;
+    long i = 0;
+    reader.ForEach([&](const rosbag2::McapMessage& m) {
+      if (i++ < half) {
+        first.Write(c1[m.channel_id], m.log_time, m.publish_time, m.data, m.size);
+      } else {
+        second.Write(c2[m.channel_id], m.log_time, m.publish_time, m.data, m.size);
+      }
+    });
+    first.Close();
+    second.Close();
+  }
+  fs::rename(*dir_ / "split/split_0.tmp", *dir_ / "split/split_0.mcap");
+  // metadata.yaml still lists one file: rewrite it as rosbag2 would for a split bag.
+  std::string meta = ReadText(*dir_ / "split/metadata.yaml");
+  const std::string listed = "relative_file_paths:\n    - split_0.mcap";
+  ASSERT_NE(meta.find(listed), std::string::npos) << meta;
+  meta.replace(meta.find(listed), listed.size(), listed + "\n    - split_1.mcap");
+  twintag::testing::WriteText(*dir_ / "split/metadata.yaml", meta);
+  const RosbagImportSummary back = Import(*dir_ / "split", *dir_ / "back_split");
+  EXPECT_EQ(back.format, "rosbag2 (mcap, 2 files)");
+  ExpectSameDataset(*dir_ / "sim", *dir_ / "back_split");
+  // Without metadata.yaml the files are found by content, in name order.
+  fs::remove(*dir_ / "split/metadata.yaml");
+  Import(*dir_ / "split", *dir_ / "back_split_nometa");
+  ExpectSameDataset(*dir_ / "sim", *dir_ / "back_split_nometa");
+}
+
+std::string ImportError(const std::string& bag, const std::string& out) {
+  try {
+    RosbagImportOptions options;
+    options.progress = false;
+    ImportRosbag(bag, out, options);
+  } catch (const InputError& e) {
+    EXPECT_FALSE(fs::exists(out)) << "a refused import wrote " << out;
+    return e.what();
+  }
+  return "";
+}
+
+TEST_F(Ros2RoundTrip, BadInputIsRefusedNamingTheFileTopicAndMessage) {
+  Export(*dir_ / "bad", BagFormat::kMcap, BagDistro::kJazzy, BagCompression::kNone);
+  // metadata.yaml that lists a file that is not there.
+  fs::copy(*dir_ / "bad", *dir_ / "missing", fs::copy_options::recursive);
+  fs::remove(*dir_ / "missing/bad_0.mcap");
+  const std::string missing = ImportError(*dir_ / "missing", *dir_ / "out_missing");
+  EXPECT_NE(missing.find("metadata.yaml"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("bad_0.mcap"), std::string::npos) << missing;
+
+  // A scan whose ranges' count lies: the file, the topic and the message are named.
+  rosbag2::McapReader reader(*dir_ / "bad/bad_0.mcap");
+  uint16_t scan_channel = 0;
+  for (const auto& [id, c] : reader.channels()) {
+    if (c.topic == "/scan") scan_channel = id;
+  }
+  {
+    rosbag2::McapWriter out(*dir_ / "lie.mcap", {});
+    std::map<uint16_t, uint16_t> schemas, channels;
+    for (const auto& [id, s] : reader.schemas()) schemas[id] = out.AddSchema(s.name, s.encoding, s.data);
+    for (const auto& [id, c] : reader.channels()) {
+      channels[id] = out.AddChannel(schemas[c.schema_id], c.topic, c.message_encoding, c.metadata);
+    }
+    // An unknown type on its own topic: skipped and listed.
+    const uint16_t other = out.AddSchema("std_msgs/msg/String", "ros2msg", "string data\n");
+    const uint16_t chatter = out.AddChannel(other, "/chatter", "cdr", {});
+    const uint8_t hello[] = {0, 1, 0, 0, 6, 0, 0, 0, 'h', 'e', 'l', 'l', 'o', 0};
+    out.Write(chatter, 1, 1, hello, sizeof(hello));
+    long scans = 0;
+    reader.ForEach([&](const rosbag2::McapMessage& m) {
+      std::vector<uint8_t> data(m.data, m.data + m.size);
+      if (m.channel_id == scan_channel && scans++ == 5) {
+        rosmsg::LaserScan scan = rosmsg::DecodeCdr<rosmsg::LaserScan>(data);
+        data = rosmsg::EncodeCdr(scan);
+        const size_t count_at = 4 + 8 + 4 + scan.header.frame_id.size() + 1;
+        const size_t aligned = 4 + ((count_at - 4 + 3) / 4) * 4 + 7 * 4;
+        data[aligned + 3] = 0x40;  // ranges: a count of 2^30 and some.
+      }
+      out.Write(channels[m.channel_id], m.log_time, m.publish_time, data.data(), data.size());
+    });
+    out.Close();
+  }
+  const std::string lie = ImportError(*dir_ / "lie.mcap", *dir_ / "out_lie");
+  EXPECT_NE(lie.find("lie.mcap"), std::string::npos) << lie;
+  EXPECT_NE(lie.find("topic /scan, message 5"), std::string::npos) << lie;
+  EXPECT_NE(lie.find("field ranges"), std::string::npos) << lie;
+
+  // Not a bag at all.
+  twintag::testing::WriteText(*dir_ / "notes.mcap", "these are notes, not a bag\n");
+  EXPECT_NE(ImportError(*dir_ / "notes.mcap", *dir_ / "out_notes").find("not a bag"), std::string::npos);
+}
+
+TEST_F(Ros2RoundTrip, UnknownTypesAreSkippedAndListed) {
+  Export(*dir_ / "plain", BagFormat::kMcap, BagDistro::kJazzy);
+  rosbag2::McapReader reader(*dir_ / "plain/plain_0.mcap");
+  {
+    rosbag2::McapWriter out(*dir_ / "extra.mcap", {});
+    std::map<uint16_t, uint16_t> schemas, channels;
+    for (const auto& [id, s] : reader.schemas()) schemas[id] = out.AddSchema(s.name, s.encoding, s.data);
+    for (const auto& [id, c] : reader.channels()) {
+      channels[id] = out.AddChannel(schemas[c.schema_id], c.topic, c.message_encoding, c.metadata);
+    }
+    const uint16_t other = out.AddSchema("std_msgs/msg/String", "ros2msg", "string data\n");
+    const uint16_t chatter = out.AddChannel(other, "/chatter", "cdr", {});
+    const uint8_t hello[] = {0, 1, 0, 0, 6, 0, 0, 0, 'h', 'e', 'l', 'l', 'o', 0};
+    out.Write(chatter, 1, 1, hello, sizeof(hello));
+    reader.ForEach([&](const rosbag2::McapMessage& m) {
+      out.Write(channels[m.channel_id], m.log_time, m.publish_time, m.data, m.size);
+    });
+    out.Close();
+  }
+  const RosbagImportSummary s = Import(*dir_ / "extra.mcap", *dir_ / "out_extra");
+  bool listed = false;
+  for (const BagTopic& t : s.topics) {
+    if (t.topic == "/chatter") {
+      listed = true;
+      EXPECT_EQ(t.type, "std_msgs/msg/String");
+      EXPECT_EQ(t.use, "skipped");
+      EXPECT_EQ(t.messages, 1);
+    }
+  }
+  EXPECT_TRUE(listed);
+  ExpectSameDataset(*dir_ / "sim", *dir_ / "out_extra");
+}
+
+}  // namespace
+}  // namespace twintag::rosbag_io

@@ -23,6 +23,12 @@ if [ "${TWINTAG_NO_ROS:-0}" != 1 ]; then
              python3-diagnostic-msgs)
 fi
 
+# Node.js for the ROS 2 bag cross-check against Foxglove's libraries
+# (tools/ros2-interop); a node already on PATH (any >= 18) is used as is.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
@@ -32,12 +38,24 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The interop tool's packages, from its lock file (skipped when they are in
+# place for this lock file; the tests that need them skip without them).
+interop="$(dirname "$0")/../tools/ros2-interop"
+lock_sum="$(sha256sum "$interop/package-lock.json" | cut -d' ' -f1)"
+if [ "$(cat "$interop/node_modules/.twintag-lock-sha256" 2>/dev/null)" != "$lock_sum" ]; then
+  if (cd "$interop" && npm ci --no-audit --no-fund --loglevel=error); then
+    echo "$lock_sum" > "$interop/node_modules/.twintag-lock-sha256"
+    echo "install-deps: tools/ros2-interop packages installed (npm ci)"
+  else
+    echo "install-deps: warning: npm ci failed in tools/ros2-interop; the ROS 2 interop tests will skip" >&2
+  fi
+fi

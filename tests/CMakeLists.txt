@@ -124,10 +124,9 @@ add_dependencies(e2e_test twintag)
 # Parser fuzz targets: replayed in the normal suite (saved inputs), and built
 # as libFuzzer binaries with -DTWINTAG_BUILD_FUZZERS=ON (see bench/fuzz).
 add_library(twintag_fuzz_targets STATIC fuzz/fuzz_targets.cc)
-target_link_libraries(twintag_fuzz_targets PUBLIC twintag::sim twintag::report twintag::replay twintag::qa twintag::evaluation twintag::localization twintag::calib twintag::mapping twintag::tagdb twintag::common
+target_link_libraries(twintag_fuzz_targets PUBLIC twintag::sim twintag::report twintag::replay twintag::qa twintag::evaluation twintag::localization twintag::calib twintag::mapping twintag::tagdb twintag::rosbag_io twintag::rosmsg twintag::common
                                            PRIVATE twintag_warnings)
 if(TWINTAG_WITH_ROS)
-  target_link_libraries(twintag_fuzz_targets PUBLIC twintag::rosbag_io)
   target_compile_definitions(twintag_fuzz_targets PRIVATE TWINTAG_WITH_ROS=1)
   set(twintag_ros_fuzz_targets rosbag)
 endif()
@@ -136,7 +135,7 @@ twintag_add_test(fuzz_regressions_test
   LINK twintag_fuzz_targets)
 
 if(TWINTAG_BUILD_FUZZERS)
-  foreach(target world dataset_yaml odom_csv scans_csv images_csv camera_yaml tagdb map carmen tum relations image_times aprilgrid mounting amcl_params pairs validate_options run_folder ${twintag_ros_fuzz_targets})
+  foreach(target world dataset_yaml odom_csv scans_csv images_csv camera_yaml tagdb map carmen tum relations image_times aprilgrid mounting amcl_params pairs validate_options run_folder mcap sqlite cdr ${twintag_ros_fuzz_targets})
     add_executable(fuzz_${target} fuzz/fuzz_main.cc)
     target_compile_definitions(fuzz_${target} PRIVATE TWINTAG_FUZZ_TARGET="${target}")
     target_link_libraries(fuzz_${target} PRIVATE twintag_fuzz_targets)

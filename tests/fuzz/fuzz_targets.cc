@@ -20,9 +20,8 @@
 #include "twintag/replay/run_folder.h"
 #include "twintag/sim/world.h"
 #include "twintag/tagdb/tag_database.h"
-#ifdef TWINTAG_WITH_ROS
 #include "twintag/rosbag_io/bag_import.h"
-#endif
+#include "twintag/rosmsg/cdr_messages.h"
 
 namespace twintag::fuzz {
 
@@ -204,6 +203,45 @@ void RunFolderFiles(const uint8_t* d, size_t n) {
   });
 }
 
+// The bytes as a ROS 2 recording through the whole import: MCAP records,
+// chunks (none, zstd, lz4), CRCs, then every CDR message decoded.
+void RosbagImport(const std::string& file, const uint8_t* d, size_t n) {
+  const std::string path = WriteInput(file, d, n);
+  rosbag_io::RosbagImportOptions options;
+  options.progress = false;
+  options.overwrite = true;
+  options.threads = 1;
+  ExpectOnlyInputErrors([&] { rosbag_io::ImportRosbag(path, (Scratch() / "bag2-out").string(), options); });
+}
+void Mcap(const uint8_t* d, size_t n) { RosbagImport("in.mcap", d, n); }
+// A .db3 through sqlite3 and the import: a damaged database, a missing
+// table, a topic id without its topic, a lying CDR length.
+void Sqlite(const uint8_t* d, size_t n) { RosbagImport("in.db3", d, n); }
+
+// The bytes as each message type's CDR: a CdrError or a message, never a
+// crash, a read past the buffer or a huge allocation. The first byte picks
+// the type.
+void Cdr(const uint8_t* d, size_t n) {
+  if (n < 1) return;
+  const uint8_t* m = d + 1;
+  const size_t size = n - 1;
+  try {
+    switch (d[0] % 10) {
+      case 0: rosmsg::DecodeCdr<rosmsg::LaserScan>(m, size); break;
+      case 1: rosmsg::DecodeCdr<rosmsg::Image>(m, size); break;
+      case 2: rosmsg::DecodeCdr<rosmsg::CompressedImage>(m, size); break;
+      case 3: rosmsg::DecodeCdr<rosmsg::CameraInfo>(m, size); break;
+      case 4: rosmsg::DecodeCdr<rosmsg::Odometry>(m, size); break;
+      case 5: rosmsg::DecodeCdr<rosmsg::OccupancyGrid>(m, size); break;
+      case 6: rosmsg::DecodeCdr<rosmsg::TFMessage>(m, size); break;
+      case 7: rosmsg::DecodeCdr<rosmsg::TransformStamped>(m, size); break;
+      case 8: rosmsg::DecodeCdr<rosmsg::PoseStamped>(m, size); break;
+      default: rosmsg::DecodeCdr<rosmsg::PoseWithCovarianceStamped>(m, size); break;
+    }
+  } catch (const rosmsg::CdrError&) {
+  }
+}
+
 #ifdef TWINTAG_WITH_ROS
 // The bytes as a bag file through the whole import (Debian's librosbag
 // parses the records; twintag handles every message it hands back).
@@ -239,6 +277,9 @@ const std::vector<NamedTarget>& AllTargets() {
       {"pairs", &PairsFile},
       {"validate_options", &ValidateOptionsFile},
       {"run_folder", &RunFolderFiles},
+      {"mcap", &Mcap},
+      {"sqlite", &Sqlite},
+      {"cdr", &Cdr},
 #ifdef TWINTAG_WITH_ROS
       {"rosbag", &Rosbag},
 #endif

@@ -93,7 +93,7 @@ TEST_P(SharedBagsAsRos2, ImportLikeTheRos1Bag) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Freiburg, SharedBagsAsRos2, ::testing::Values("mit-csail", "aces"),
-                         [](const auto& info) { return std::string(info.param) == "aces" ? "Aces" : "Csail"; });
+                         [](const auto& p) { return std::string(p.param) == "aces" ? "Aces" : "Csail"; });
 
 const char* kWorld = R"(format: twintag-world
 version: 1

@@ -60,7 +60,7 @@ class Ros2Source : public MessageSource {
         char t[32];
         std::snprintf(t, sizeof(t), "%.6f", s.record_time.Seconds());
         throw InputError({*m.file, 0, ""}, "topic " + m.topic->name + ", message " + std::to_string(m.index) +
-                                               " (t=" + t + "): not a " + m.topic->type + ": " + e.what());
+                                               " (t=" + t + "): does not decode as " + m.topic->type + ": " + e.what());
       }
       try {
         on_message(s);

@@ -286,5 +286,37 @@ TEST_F(Ros2RoundTrip, UnknownTypesAreSkippedAndListed) {
   ExpectSameDataset(*dir_ / "sim", *dir_ / "out_extra");
 }
 
+TEST_F(Ros2RoundTrip, TheCommandLineExitsTwoOnBadInputAndImportsARecordingCutShort) {
+  const std::string twintag = "'" + twintag::testing::TwintagBinary() + "'";
+  twintag::testing::WriteText(*dir_ / "notes.txt", "not a bag\n");
+  const auto not_a_bag = twintag::testing::RunCommand(twintag + " import rosbag '" + (*dir_ / "notes.txt") +
+                                                      "' --out '" + (*dir_ / "cli_notes") + "' --quiet");
+  EXPECT_EQ(not_a_bag.exit_code, 2) << not_a_bag.output;
+  EXPECT_NE(not_a_bag.output.find("notes.txt"), std::string::npos) << not_a_bag.output;
+  EXPECT_FALSE(fs::exists(*dir_ / "cli_notes"));
+
+  const auto wrong = twintag::testing::RunCommand(twintag + " export rosbag '" + (*dir_ / "sim") + "' --out '" +
+                                                  (*dir_ / "cli_db3") + "' --format sqlite3 --compression zstd --quiet");
+  EXPECT_EQ(wrong.exit_code, 2) << wrong.output;
+  EXPECT_NE(wrong.output.find("sqlite3 bag is not compressed"), std::string::npos) << wrong.output;
+  EXPECT_FALSE(fs::exists(*dir_ / "cli_db3"));
+
+  // A recording cut short by a crash: no summary, no footer, half a chunk.
+  const auto exported = twintag::testing::RunCommand(twintag + " export rosbag '" + (*dir_ / "sim") + "' --out '" +
+                                                     (*dir_ / "cli_cut") + "' --format mcap --quiet");
+  ASSERT_EQ(exported.exit_code, 0) << exported.output;
+  const std::string file = *dir_ / "cli_cut/cli_cut_0.mcap";
+  fs::resize_file(file, fs::file_size(file) * 6 / 10);
+  fs::remove(*dir_ / "cli_cut/metadata.yaml");  // A crash leaves none either.
+  const auto cut = twintag::testing::RunCommand(twintag + " import rosbag '" + (*dir_ / "cli_cut") + "' --out '" +
+                                                (*dir_ / "cli_cut_out") + "' --quiet");
+  EXPECT_EQ(cut.exit_code, 0) << cut.output;
+  EXPECT_NE(cut.output.find("warning: "), std::string::npos) << cut.output;
+  EXPECT_NE(cut.output.find("bytes after byte"), std::string::npos) << cut.output;
+  const Dataset whole = Dataset::Load(*dir_ / "sim"), part = Dataset::Load(*dir_ / "cli_cut_out");
+  EXPECT_GT(part.scans.size(), whole.scans.size() / 3);
+  EXPECT_LT(part.scans.size(), whole.scans.size());
+}
+
 }  // namespace
 }  // namespace twintag::rosbag_io

@@ -4,7 +4,9 @@
 // twintag's, to check twintag's against.
 //
 //   bagtool.mjs convert ROS1.bag OUT --storage mcap|sqlite3 [--compression zstd|lz4|none] [--distro humble|jazzy]
-//       A ROS 1 bag as `ros2 bag record` would have recorded the same messages.
+//                       [--limit N]
+//       A ROS 1 bag as `ros2 bag record` would have recorded the same messages
+//       (the first N with --limit: small bags, e.g. to seed a fuzzer).
 //   bagtool.mjs check BAG --json OUT.json
 //       Reads a rosbag2 folder, .mcap (@mcap/core's indexed reader) or .db3
 //       (sql.js), decodes every message with @foxglove/rosmsg2-serialization,
@@ -197,6 +199,7 @@ async function convert(args) {
   const storage = args.flags.storage ?? "mcap";
   const distro = args.flags.distro ?? (storage === "sqlite3" ? "humble" : "jazzy");
   const compression = args.flags.compression ?? "zstd";
+  const limit = args.flags.limit ? Number(args.flags.limit) : Infinity;
   if (!bagPath || !out) fail("usage: convert ROS1.bag OUT --storage mcap|sqlite3");
   const version = distro === "humble" ? 5 : 9;
   const { bag, readers, types } = await readRos1(bagPath);
@@ -290,6 +293,7 @@ async function convert(args) {
   }
 
   for await (const event of bag.messageIterator({ topics: topics.map((t) => t.name) })) {
+    if (count >= limit) break;
     const value = toRos2(readers.get(event.connectionId).readMessage(event.data));
     const data = writers.get(event.topic).writeMessage(value);
     const time = BigInt(event.timestamp.sec) * 1000000000n + BigInt(event.timestamp.nsec);

@@ -64,6 +64,11 @@ class CdrReader {
     pos_ += sizeof(T);
   }
   void Read(std::string& value);
+  void Read(bool& value) {  // Any byte but 0 is true; a bool never holds another value.
+    uint8_t byte = 0;
+    Read(byte);
+    value = byte != 0;
+  }
   template <typename T>
   void Read(std::vector<T>& values) {
     uint32_t count = 0;

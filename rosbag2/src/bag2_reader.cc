@@ -50,7 +50,7 @@ class McapStorage : public StorageReader {
     return topics;
   }
 
-  void ForEach(const std::function<void(const StoredMessage&)>& on_message) override {
+  void ForEach(const std::set<std::string>&, const std::function<void(const StoredMessage&)>& on_message) override {
     const auto& channels = reader_.channels();
     const McapReadSummary summary = reader_.ForEach([&](const McapMessage& m) {
       StoredMessage s;
@@ -167,7 +167,7 @@ void Bag2Reader::ForEach(const std::set<std::string>& topics,
     if (topics.empty() || topics.count(t.name)) wanted[t.name] = {&t, 0};
   }
   for (size_t i = 0; i < readers_.size(); ++i) {
-    readers_[i]->ForEach([&](const StoredMessage& s) {
+    readers_[i]->ForEach(topics, [&](const StoredMessage& s) {
       const auto it = wanted.find(*s.topic);
       if (it == wanted.end()) return;
       Bag2Message m;

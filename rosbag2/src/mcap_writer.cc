@@ -123,6 +123,19 @@ class McapWriter::Impl {
     if (chunk_.size() >= options_.chunk_size) FlushChunk();
   }
 
+  void AddMetadata(const std::string& name, const std::map<std::string, std::string>& metadata) {
+    FlushChunk();  // Outside chunks, as every MCAP writer puts them.
+    Bytes r;
+    r.String(name);
+    r.Map(metadata);
+    Bytes index;
+    index.U64(offset_);
+    index.U64(9 + r.size());
+    index.String(name);
+    EmitRecord(kOpMetadata, r);
+    metadata_indexes_.push_back(std::move(index));
+  }
+
   void Close() {
     FlushChunk();
     Bytes data_end;
@@ -146,7 +159,7 @@ class McapWriter::Impl {
     statistics.U16(static_cast<uint16_t>(schema_records_.size()));
     statistics.U32(static_cast<uint32_t>(channel_records_.size()));
     statistics.U32(0);  // attachments
-    statistics.U32(0);  // metadata
+    statistics.U32(static_cast<uint32_t>(metadata_indexes_.size()));
     statistics.U32(static_cast<uint32_t>(chunks_.size()));
     statistics.U64(start_time_);
     statistics.U64(end_time_);
@@ -179,6 +192,7 @@ class McapWriter::Impl {
       chunk_records.push_back(std::move(r));
     }
     group(kOpChunkIndex, chunk_records);
+    group(kOpMetadataIndex, metadata_indexes_);
     const uint64_t summary_offset_start = offset_;
     for (const auto& [op, range] : groups) {
       Bytes r;
@@ -281,6 +295,7 @@ class McapWriter::Impl {
   uint64_t chunk_start_ = 0, chunk_end_ = 0;
   std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>> chunk_index_;
   std::vector<ChunkIndex> chunks_;
+  std::vector<Bytes> metadata_indexes_;
 };
 
 McapWriter::McapWriter(const std::string& path, const McapWriterOptions& options)
@@ -296,6 +311,9 @@ uint16_t McapWriter::AddChannel(uint16_t schema_id, const std::string& topic, co
 void McapWriter::Write(uint16_t channel_id, uint64_t log_time, uint64_t publish_time, const uint8_t* data,
                        size_t size) {
   impl_->Write(channel_id, log_time, publish_time, data, size);
+}
+void McapWriter::AddMetadata(const std::string& name, const std::map<std::string, std::string>& metadata) {
+  impl_->AddMetadata(name, metadata);
 }
 void McapWriter::Close() { impl_->Close(); }
 

@@ -98,9 +98,10 @@ std::optional<BagMetadata> ReadMetadata(const std::string& folder) {
   return m;
 }
 
-std::string MetadataYaml(const BagMetadata& m) {
+std::string MetadataYaml(const BagMetadata& m, bool wrapped) {
   YAML::Emitter out;
-  out << YAML::BeginMap << YAML::Key << "rosbag2_bagfile_information" << YAML::Value << YAML::BeginMap;
+  if (wrapped) out << YAML::BeginMap << YAML::Key << "rosbag2_bagfile_information" << YAML::Value;
+  out << YAML::BeginMap;
   out << YAML::Key << "version" << YAML::Value << m.version;
   out << YAML::Key << "storage_identifier" << YAML::Value << m.storage_identifier;
   out << YAML::Key << "duration" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds" << YAML::Value
@@ -148,7 +149,8 @@ std::string MetadataYaml(const BagMetadata& m) {
     out << YAML::Key << "custom_data" << YAML::Value << YAML::Null;
   }
   if (m.version >= 8) out << YAML::Key << "ros_distro" << YAML::Value << m.ros_distro;
-  out << YAML::EndMap << YAML::EndMap;
+  out << YAML::EndMap;
+  if (wrapped) out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
 

@@ -83,10 +83,19 @@ class SqliteReader : public StorageReader {
     return topics;
   }
 
-  void ForEach(const std::function<void(const StoredMessage&)>& on_message) override {
+  void ForEach(const std::set<std::string>& topics,
+               const std::function<void(const StoredMessage&)>& on_message) override {
     if (names_.empty()) Topics();
+    // Only the wanted topics' rows: a recording's images are most of its bytes.
+    std::string where;
+    for (const auto& [id, name] : names_) {
+      if (!topics.empty() && topics.count(name) == 0) {
+        where += (where.empty() ? " WHERE topic_id NOT IN (" : ", ") + std::to_string(id);
+      }
+    }
+    if (!where.empty()) where += ")";
     // rosbag2's own read order: by time, then by row.
-    Statement s(db_, "SELECT topic_id, timestamp, data FROM messages ORDER BY timestamp, id", path_);
+    Statement s(db_, "SELECT topic_id, timestamp, data FROM messages" + where + " ORDER BY timestamp, id", path_);
     long row = 0;
     while (Step(s.get())) {
       const int64_t topic_id = sqlite3_column_int64(s.get(), 0);

@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,10 @@ class StorageReader {
  public:
   virtual ~StorageReader() = default;
   virtual std::vector<Bag2Topic> Topics() = 0;  // With their message counts.
-  virtual void ForEach(const std::function<void(const StoredMessage&)>& on_message) = 0;
+  // The messages of `topics` (all if empty); a storage may also hand over
+  // others (MCAP's chunks hold every topic), which the caller skips.
+  virtual void ForEach(const std::set<std::string>& topics,
+                       const std::function<void(const StoredMessage&)>& on_message) = 0;
   virtual std::vector<std::string> Warnings() const { return {}; }
 };
 

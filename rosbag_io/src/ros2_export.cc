@@ -17,6 +17,7 @@
 namespace twintag::rosbag_io {
 
 namespace fs = std::filesystem;
+using rosbag2::BagMetadata;
 
 namespace {
 
@@ -39,7 +40,7 @@ class Storage {
   virtual ~Storage() = default;
   virtual void AddTopic(const OutTopic& topic, const std::string& qos, const std::string& hash) = 0;
   virtual void Write(int topic, int64_t t, const std::vector<uint8_t>& data) = 0;
-  virtual void Close(const std::string& metadata_yaml, int metadata_version) = 0;
+  virtual void Close(const BagMetadata& metadata) = 0;
 };
 
 class McapStorage : public Storage {
@@ -63,7 +64,14 @@ class McapStorage : public Storage {
   void Write(int topic, int64_t t, const std::vector<uint8_t>& data) override {
     writer_->Write(channels_[topic], static_cast<uint64_t>(t), static_cast<uint64_t>(t), data.data(), data.size());
   }
-  void Close(const std::string&, int) override { writer_->Close(); }
+  void Close(const BagMetadata& metadata) override {
+    // rosbag2 from Iron on keeps the bag's metadata in the file itself.
+    if (metadata.version >= 9) {
+      writer_->AddMetadata("rosbag2", {{"serialized_metadata", rosbag2::MetadataYaml(metadata, false)},
+                                       {"ROS_DISTRO", metadata.ros_distro}});
+    }
+    writer_->Close();
+  }
 
  private:
   std::unique_ptr<rosbag2::McapWriter> writer_;
@@ -81,7 +89,9 @@ class SqliteStorage : public Storage {
   void Write(int topic, int64_t t, const std::vector<uint8_t>& data) override {
     writer_.Write(ids_[topic], t, data.data(), data.size());
   }
-  void Close(const std::string& metadata_yaml, int version) override { writer_.Close(version, metadata_yaml); }
+  void Close(const BagMetadata& metadata) override {
+    writer_.Close(metadata.version, rosbag2::MetadataYaml(metadata));
+  }
 
  private:
   rosbag2::SqliteBagWriter writer_;
@@ -150,7 +160,7 @@ RosbagExportSummary ExportRos2(const std::string& dataset_dir, const std::string
   metadata.starting_time_ns = Nanoseconds(messages.start_s());
   metadata.duration_ns = Nanoseconds(messages.end_s()) - metadata.starting_time_ns;
   const std::string yaml = rosbag2::MetadataYaml(metadata);
-  storage->Close(yaml, metadata.version);
+  storage->Close(metadata);
   storage.reset();
   {
     std::ofstream meta((fs::path(out.staging_path()) / "metadata.yaml").string());

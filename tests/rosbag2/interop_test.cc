@@ -155,6 +155,11 @@ TEST(TwintagBagsReadByFoxglove, EveryMessageDecodesToWhatWentIn) {
       EXPECT_EQ(j["topics"]["/tf_static"]["qos"].get<std::string>().find("durability: ") != std::string::npos, true);
       if (v.distro == BagDistro::kJazzy) {
         EXPECT_EQ(j["topics"]["/scan"]["hash"], *rosmsg::TypeHash("sensor_msgs/msg/LaserScan")) << v.name;
+        // Iron and later keep metadata.yaml's content in the file ("rosbag2" record, without its top key).
+        const std::string stored = j["mcap_metadata"]["rosbag2"]["serialized_metadata"].get<std::string>();
+        EXPECT_EQ(stored.rfind("version: 9\nstorage_identifier: mcap\n", 0), 0u) << stored;
+      } else {
+        EXPECT_FALSE(j.contains("mcap_metadata")) << v.name;  // Humble's plugin writes none.
       }
     }
     // The first scan's ranges, bit for bit.
@@ -162,6 +167,13 @@ TEST(TwintagBagsReadByFoxglove, EveryMessageDecodesToWhatWentIn) {
     ASSERT_EQ(ranges.size(), d.scans.front().ranges_m.size());
     for (size_t i = 0; i < ranges.size(); ++i) {
       ASSERT_EQ(ranges[i].get<std::string>(), FloatHex(d.scans.front().ranges_m[i])) << v.name << " beam " << i;
+    }
+    // Every scan's ranges, bit for bit.
+    ASSERT_EQ(j["scans"].size(), d.scans.size());
+    for (size_t i = 0; i < d.scans.size(); ++i) {
+      const std::vector<float>& r = d.scans[i].ranges_m;
+      const std::string bytes(reinterpret_cast<const char*>(r.data()), r.size() * sizeof(float));  // x86: little-endian.
+      ASSERT_EQ(j["scans"][i]["ranges_sha256"].get<std::string>(), rosmsg::Sha256Hex(bytes)) << v.name << " scan " << i;
     }
     // The mounts in /tf_static and the intrinsics.
     const auto& mounts = j["first"]["/tf_static"]["transforms"];

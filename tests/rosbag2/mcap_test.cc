@@ -96,7 +96,9 @@ TEST(Mcap, EveryCompressionChunkedOrNotReadsBackEveryMessage) {
       EXPECT_TRUE(s.has_summary);
       EXPECT_FALSE(s.cut_short);
       EXPECT_EQ(s.profile, "ros2");
-      if (chunked) EXPECT_GT(s.chunks, 3);
+      if (chunked) {
+        EXPECT_GT(s.chunks, 3);
+      }
       sizes[std::string(McapCompressionName(c)) + (chunked ? "_chunked" : "")] = fs::file_size(path);
     }
   }

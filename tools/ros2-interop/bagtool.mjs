@@ -340,6 +340,9 @@ async function* storageMessages(file) {
       readable: new FileHandleReadable(handle),
       decompressHandlers: await loadDecompressHandlers(),
     });
+    for await (const record of reader.readMetadata()) {
+      yield { metadataRecord: record.name, entries: Object.fromEntries(record.metadata) };
+    }
     for await (const m of reader.readMessages()) {
       const channel = reader.channelsById.get(m.channelId);
       const schema = reader.schemasById.get(channel.schemaId);
@@ -379,12 +382,16 @@ async function check(args) {
   const [bagPath] = args.positional;
   const distro = args.flags.distro ?? "jazzy";
   if (!bagPath || !args.flags.json) fail("usage: check BAG --json OUT.json");
-  const summary = { files: [], topics: {}, reencoded_identical: 0, reencoded_different: [], first: {}, images: [] };
+  const summary = { files: [], topics: {}, reencoded_identical: 0, reencoded_different: [], first: {}, images: [], scans: [] };
   const readers = new Map();
   const writers = new Map();
   for (const file of storageFiles(bagPath)) {
     summary.files.push(file);
     for await (const m of storageMessages(file)) {
+      if (m.metadataRecord) {
+        (summary.mcap_metadata ??= {})[m.metadataRecord] = m.entries;
+        continue;
+      }
       if (!readers.has(m.type)) {
         // The bag's own definition when it has one (MCAP), else the distro's.
         const definitions = m.definition
@@ -406,6 +413,13 @@ async function check(args) {
         if (m.type.endsWith("Odometry")) Object.assign(first, { position: value.pose.pose.position, orientation: value.pose.pose.orientation, child_frame_id: value.child_frame_id });
         if (m.type.endsWith("TFMessage")) Object.assign(first, { transforms: value.transforms.map((x) => ({ parent: x.header.frame_id, child: x.child_frame_id, translation: x.transform.translation, rotation: x.transform.rotation })) });
         summary.first[m.topic] = first;
+      }
+      if (m.type.endsWith("LaserScan")) {
+        // Each scan's ranges as float32 little-endian bytes, hashed: bit for bit.
+        const bytes = new Uint8Array(value.ranges.length * 4);
+        const view = new DataView(bytes.buffer);
+        value.ranges.forEach((r, i) => view.setFloat32(4 * i, r, true));
+        summary.scans.push({ stamp: [value.header.stamp.sec, value.header.stamp.nanosec], ranges_sha256: sha256(bytes) });
       }
       if (m.type.endsWith("/Image") || m.type.endsWith("CompressedImage")) {
         summary.images.push({ stamp: [value.header.stamp.sec, value.header.stamp.nanosec], encoding: value.encoding ?? value.format, width: value.width ?? 0, height: value.height ?? 0, step: value.step ?? 0, sha256: sha256(value.data) });

@@ -103,6 +103,9 @@ class McapWriter {
   uint16_t AddChannel(uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
                       const std::map<std::string, std::string>& metadata);
   void Write(uint16_t channel_id, uint64_t log_time, uint64_t publish_time, const uint8_t* data, size_t size);
+  // A Metadata record (rosbag2 from Iron on keeps metadata.yaml's content in
+  // one named "rosbag2"), indexed in the summary.
+  void AddMetadata(const std::string& name, const std::map<std::string, std::string>& metadata);
   void Close();  // Throws JobError if the file cannot be written.
 
  private:

@@ -33,8 +33,10 @@ struct BagMetadata {
 // and the field when it is not one.
 std::optional<BagMetadata> ReadMetadata(const std::string& folder);
 
-// The text of metadata.yaml (also stored in a .db3's metadata table).
-std::string MetadataYaml(const BagMetadata& metadata);
+// The text of metadata.yaml (also stored in a .db3's metadata table); without
+// the top-level rosbag2_bagfile_information key with `wrapped` false, as
+// rosbag2 stores it in an MCAP's "rosbag2" Metadata record.
+std::string MetadataYaml(const BagMetadata& metadata, bool wrapped = true);
 
 // offered_qos_profiles as rosbag2 stores it for one publisher with `qos`:
 // integers before version 9, names from 9 on.

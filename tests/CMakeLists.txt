@@ -94,6 +94,12 @@ twintag_add_test(survey_test
   SRCS tagdb/survey_test.cc
   LINK twintag::tagdb twintag::sim Ceres::ceres)
 
+# Bag round trips share a small simulated recording and its check.
+add_library(twintag_round_trip_testing STATIC testing/round_trip.cc)
+target_link_libraries(twintag_round_trip_testing PUBLIC twintag_testing PRIVATE twintag::common GTest::gtest
+                      opencv_core opencv_imgcodecs twintag_warnings)
+target_include_directories(twintag_round_trip_testing SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
 # ROS 2 messages, storage and bags: no ROS needed, built always.
 twintag_add_test(rosmsg_test
   SRCS rosmsg/cdr_test.cc rosmsg/cdr_golden_test.cc rosmsg/type_support_test.cc rosmsg/scan_grid_test.cc
@@ -102,7 +108,7 @@ twintag_add_test(rosbag2_test
   SRCS rosmsg/conversion_test.cc rosbag2/mcap_test.cc rosbag2/sqlite_test.cc rosbag2/ros2_bag_test.cc
        rosbag2/transform_tree_test.cc rosbag2/interop_test.cc
   LINK twintag::rosbag_io twintag::rosbag2 twintag::rosmsg twintag::mapping twintag::evaluation twintag::sim
-       nlohmann_json::nlohmann_json
+       twintag_round_trip_testing nlohmann_json::nlohmann_json
        SQLite::SQLite3 opencv_core opencv_imgcodecs)
 target_include_directories(rosbag2_test PRIVATE ${PROJECT_SOURCE_DIR}/rosbag_io/src ${PROJECT_SOURCE_DIR}/rosbag2/src)
 add_dependencies(rosbag2_test twintag)
@@ -110,7 +116,7 @@ add_dependencies(rosbag2_test twintag)
 if(TWINTAG_WITH_ROS)
   twintag_add_test(rosbag_io_test
     SRCS rosbag_io/bag_import_test.cc rosbag_io/bag_export_test.cc rosbag_io/bag_fixture.cc
-    LINK twintag::rosbag_io twintag::ros_msgs twintag::mapping twintag::evaluation ROS1::bag opencv_core opencv_imgcodecs)
+    LINK twintag::rosbag_io twintag::ros_msgs twintag_round_trip_testing twintag::mapping twintag::evaluation ROS1::bag opencv_core opencv_imgcodecs)
   # The message conversions are private to the module; their tests reach in.
   target_include_directories(rosbag_io_test PRIVATE ${PROJECT_SOURCE_DIR}/rosbag_io/src)
   add_dependencies(rosbag_io_test twintag)

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "testing/round_trip.h"
 #include "testing/temp_dir.h"
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
@@ -95,24 +96,6 @@ TEST_P(SharedBagsAsRos2, ImportLikeTheRos1Bag) {
 INSTANTIATE_TEST_SUITE_P(Freiburg, SharedBagsAsRos2, ::testing::Values("mit-csail", "aces"),
                          [](const auto& p) { return std::string(p.param) == "aces" ? "Aces" : "Csail"; });
 
-const char* kWorld = R"(format: twintag-world
-version: 1
-name: interop
-tags: {family: tag36h11, size: 0.16}
-walls: [{points: [[0, 0], [6, 0], [6, 5], [0, 5]], closed: true, height: 3}]
-boxes:
-  - {name: a, center: [4, 2.5], size: [0.4, 1.6], height: 1.5,
-     tags: [{face: back, ids: [1, 2], offsets: [-0.3, 0.3], height: 0.6}]}
-robot:
-  drive: diff
-  start: [1.5, 2.5, 0.0]
-  max_speed: 0.5
-  path:
-    - {to: [2.3, 2.5], yaw_deg: 0, stop: 1}
-laser: {rate: 12.5}
-camera: {rate: 3}
-)";
-
 std::string FloatHex(float v) {
   uint32_t bits = 0;
   std::memcpy(&bits, &v, 4);
@@ -124,10 +107,7 @@ std::string FloatHex(float v) {
 TEST(TwintagBagsReadByFoxglove, EveryMessageDecodesToWhatWentIn) {
   if (const std::string why = ToolMissing(); !why.empty()) GTEST_SKIP() << why;
   TempDir dir;
-  twintag::testing::WriteText(dir / "world.yaml", kWorld);
-  const auto sim = RunCommand("'" + twintag::testing::TwintagBinary() + "' simulate '" + (dir / "world.yaml") +
-                              "' --out '" + (dir / "sim") + "' --quiet");
-  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  twintag::testing::SimulateRoundTripRecording(dir.path(), dir / "sim");
   const Dataset d = Dataset::Load(dir / "sim");
   struct Variant {
     BagFormat format;

@@ -5,10 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <fstream>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
+#include "testing/round_trip.h"
 #include "testing/temp_dir.h"
 #include "twintag/common/dataset.h"
 #include "twintag/common/errors.h"
@@ -23,37 +24,15 @@ namespace twintag::rosbag_io {
 namespace {
 
 namespace fs = std::filesystem;
+using twintag::testing::ExpectSameDataset;
 using twintag::testing::ReadText;
 using twintag::testing::TempDir;
-
-constexpr double kPoseTolerance = 1e-9;
-
-const char* kWorld = R"(format: twintag-world
-version: 1
-name: roundtrip2
-tags: {family: tag36h11, size: 0.16}
-walls: [{points: [[0, 0], [6, 0], [6, 5], [0, 5]], closed: true, height: 3}]
-boxes:
-  - {name: a, center: [4, 2.5], size: [0.4, 1.6], height: 1.5,
-     tags: [{face: back, ids: [1, 2], offsets: [-0.3, 0.3], height: 0.6}]}
-robot:
-  drive: diff
-  start: [1.5, 2.5, 0.0]
-  max_speed: 0.5
-  path:
-    - {to: [2.3, 2.5], yaw_deg: 0, stop: 1}
-laser: {rate: 12.5}
-camera: {rate: 3}
-)";
 
 class Ros2RoundTrip : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir();
-    twintag::testing::WriteText(*dir_ / "world.yaml", kWorld);
-    const auto sim = twintag::testing::RunCommand("'" + twintag::testing::TwintagBinary() + "' simulate '" +
-                                                  (*dir_ / "world.yaml") + "' --out '" + (*dir_ / "sim") + "' --quiet");
-    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    twintag::testing::SimulateRoundTripRecording(dir_->path(), *dir_ / "sim");
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -81,34 +60,6 @@ class Ros2RoundTrip : public ::testing::Test {
   static TempDir* dir_;
 };
 TempDir* Ros2RoundTrip::dir_ = nullptr;
-
-void ExpectSameDataset(const std::string& original_dir, const std::string& copy_dir) {
-  EXPECT_EQ(ReadText(original_dir + "/scans.csv"), ReadText(copy_dir + "/scans.csv"));  // Ranges bit-identical.
-  EXPECT_EQ(ReadText(original_dir + "/odom.csv"), ReadText(copy_dir + "/odom.csv"));
-  const Dataset a = Dataset::Load(original_dir), b = Dataset::Load(copy_dir);
-  EXPECT_EQ(a.info.laser.beams, b.info.laser.beams);
-  EXPECT_EQ(a.info.laser.angle_min_rad, b.info.laser.angle_min_rad);
-  EXPECT_EQ(a.info.laser.angle_increment_rad, b.info.laser.angle_increment_rad);
-  EXPECT_NEAR(a.info.laser.base_from_laser.x, b.info.laser.base_from_laser.x, kPoseTolerance);
-  EXPECT_NEAR(a.info.laser.height_m, b.info.laser.height_m, kPoseTolerance);
-  ASSERT_TRUE(b.info.camera.has_value());
-  EXPECT_TRUE(a.info.camera->base_from_camera.isApprox(b.info.camera->base_from_camera, kPoseTolerance));
-  EXPECT_EQ(a.camera->fx, b.camera->fx);
-  EXPECT_EQ(a.camera->distortion, b.camera->distortion);
-  ASSERT_TRUE(b.groundtruth.has_value());
-  ASSERT_EQ(a.groundtruth->size(), b.groundtruth->size());
-  for (size_t i = 0; i < a.groundtruth->size(); ++i) {
-    ASSERT_TRUE((*a.groundtruth)[i].pose.isApprox((*b.groundtruth)[i].pose, 1e-8)) << i;
-  }
-  ASSERT_EQ(a.images.size(), b.images.size());
-  for (size_t i = 0; i < a.images.size(); ++i) {
-    ASSERT_EQ(a.images[i].t, b.images[i].t);
-    const cv::Mat pa = cv::imread(a.PathOf(a.images[i].file), cv::IMREAD_UNCHANGED);
-    const cv::Mat pb = cv::imread(b.PathOf(b.images[i].file), cv::IMREAD_UNCHANGED);
-    ASSERT_EQ(pa.size(), pb.size());
-    ASSERT_EQ(cv::norm(pa, pb, cv::NORM_INF), 0.0) << a.images[i].file;  // Pixel-identical.
-  }
-}
 
 TEST_F(Ros2RoundTrip, McapEveryCompression) {
   for (auto [name, compression] : {std::pair{"zstd", BagCompression::kZstd}, std::pair{"lz4", BagCompression::kLz4},
@@ -190,6 +141,29 @@ TEST_F(Ros2RoundTrip, SplitBagsAndFoldersWithoutMetadata) {
   ExpectSameDataset(*dir_ / "sim", *dir_ / "back_split_nometa");
 }
 
+// A copy of an MCAP file with one extra topic of a type twintag does not
+// read (/chatter, std_msgs/String), each message passed through `edit`.
+void CopyMcapWithChatter(const std::string& from, const std::string& to,
+                         const std::function<void(uint16_t channel, std::vector<uint8_t>*)>& edit) {
+  rosbag2::McapReader reader(from);
+  rosbag2::McapWriter out(to, {});
+  std::map<uint16_t, uint16_t> schemas, channels;
+  for (const auto& [id, s] : reader.schemas()) schemas[id] = out.AddSchema(s.name, s.encoding, s.data);
+  for (const auto& [id, c] : reader.channels()) {
+    channels[id] = out.AddChannel(schemas[c.schema_id], c.topic, c.message_encoding, c.metadata);
+  }
+  const uint16_t other = out.AddSchema("std_msgs/msg/String", "ros2msg", "string data\n");
+  const uint16_t chatter = out.AddChannel(other, "/chatter", "cdr", {});
+  const uint8_t hello[] = {0, 1, 0, 0, 6, 0, 0, 0, 'h', 'e', 'l', 'l', 'o', 0};
+  out.Write(chatter, 1, 1, hello, sizeof(hello));
+  reader.ForEach([&](const rosbag2::McapMessage& m) {
+    std::vector<uint8_t> data(m.data, m.data + m.size);
+    edit(m.channel_id, &data);
+    out.Write(channels[m.channel_id], m.log_time, m.publish_time, data.data(), data.size());
+  });
+  out.Close();
+}
+
 std::string ImportError(const std::string& bag, const std::string& out) {
   try {
     RosbagImportOptions options;
@@ -217,32 +191,14 @@ TEST_F(Ros2RoundTrip, BadInputIsRefusedNamingTheFileTopicAndMessage) {
   for (const auto& [id, c] : reader.channels()) {
     if (c.topic == "/scan") scan_channel = id;
   }
-  {
-    rosbag2::McapWriter out(*dir_ / "lie.mcap", {});
-    std::map<uint16_t, uint16_t> schemas, channels;
-    for (const auto& [id, s] : reader.schemas()) schemas[id] = out.AddSchema(s.name, s.encoding, s.data);
-    for (const auto& [id, c] : reader.channels()) {
-      channels[id] = out.AddChannel(schemas[c.schema_id], c.topic, c.message_encoding, c.metadata);
-    }
-    // An unknown type on its own topic: skipped and listed.
-    const uint16_t other = out.AddSchema("std_msgs/msg/String", "ros2msg", "string data\n");
-    const uint16_t chatter = out.AddChannel(other, "/chatter", "cdr", {});
-    const uint8_t hello[] = {0, 1, 0, 0, 6, 0, 0, 0, 'h', 'e', 'l', 'l', 'o', 0};
-    out.Write(chatter, 1, 1, hello, sizeof(hello));
-    long scans = 0;
-    reader.ForEach([&](const rosbag2::McapMessage& m) {
-      std::vector<uint8_t> data(m.data, m.data + m.size);
-      if (m.channel_id == scan_channel && scans++ == 5) {
-        rosmsg::LaserScan scan = rosmsg::DecodeCdr<rosmsg::LaserScan>(data);
-        data = rosmsg::EncodeCdr(scan);
-        const size_t count_at = 4 + 8 + 4 + scan.header.frame_id.size() + 1;
-        const size_t aligned = 4 + ((count_at - 4 + 3) / 4) * 4 + 7 * 4;
-        data[aligned + 3] = 0x40;  // ranges: a count of 2^30 and some.
-      }
-      out.Write(channels[m.channel_id], m.log_time, m.publish_time, data.data(), data.size());
-    });
-    out.Close();
-  }
+  long scans = 0;
+  CopyMcapWithChatter(*dir_ / "bad/bad_0.mcap", *dir_ / "lie.mcap", [&](uint16_t channel, std::vector<uint8_t>* data) {
+    if (channel != scan_channel || scans++ != 5) return;
+    const rosmsg::LaserScan scan = rosmsg::DecodeCdr<rosmsg::LaserScan>(*data);
+    const size_t count_at = 4 + 8 + 4 + scan.header.frame_id.size() + 1;
+    const size_t aligned = 4 + ((count_at - 4 + 3) / 4) * 4 + 7 * 4;
+    (*data)[aligned + 3] = 0x40;  // ranges: a count of 2^30 and some.
+  });
   const std::string lie = ImportError(*dir_ / "lie.mcap", *dir_ / "out_lie");
   EXPECT_NE(lie.find("lie.mcap"), std::string::npos) << lie;
   EXPECT_NE(lie.find("topic /scan, message 5"), std::string::npos) << lie;
@@ -255,23 +211,7 @@ TEST_F(Ros2RoundTrip, BadInputIsRefusedNamingTheFileTopicAndMessage) {
 
 TEST_F(Ros2RoundTrip, UnknownTypesAreSkippedAndListed) {
   Export(*dir_ / "plain", BagFormat::kMcap, BagDistro::kJazzy);
-  rosbag2::McapReader reader(*dir_ / "plain/plain_0.mcap");
-  {
-    rosbag2::McapWriter out(*dir_ / "extra.mcap", {});
-    std::map<uint16_t, uint16_t> schemas, channels;
-    for (const auto& [id, s] : reader.schemas()) schemas[id] = out.AddSchema(s.name, s.encoding, s.data);
-    for (const auto& [id, c] : reader.channels()) {
-      channels[id] = out.AddChannel(schemas[c.schema_id], c.topic, c.message_encoding, c.metadata);
-    }
-    const uint16_t other = out.AddSchema("std_msgs/msg/String", "ros2msg", "string data\n");
-    const uint16_t chatter = out.AddChannel(other, "/chatter", "cdr", {});
-    const uint8_t hello[] = {0, 1, 0, 0, 6, 0, 0, 0, 'h', 'e', 'l', 'l', 'o', 0};
-    out.Write(chatter, 1, 1, hello, sizeof(hello));
-    reader.ForEach([&](const rosbag2::McapMessage& m) {
-      out.Write(channels[m.channel_id], m.log_time, m.publish_time, m.data, m.size);
-    });
-    out.Close();
-  }
+  CopyMcapWithChatter(*dir_ / "plain/plain_0.mcap", *dir_ / "extra.mcap", [](uint16_t, std::vector<uint8_t>*) {});
   const RosbagImportSummary s = Import(*dir_ / "extra.mcap", *dir_ / "out_extra");
   bool listed = false;
   for (const BagTopic& t : s.topics) {

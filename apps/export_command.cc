@@ -3,9 +3,9 @@
 #include <string>
 
 #include "commands.h"
+#include "twintag/rosbag_io/bag_export.h"
 #include "twintag/tagdb/apriltag_ros_export.h"
 #include "twintag/tagdb/tag_database.h"
-#include "twintag/rosbag_io/bag_export.h"
 
 namespace twintag::apps {
 
@@ -39,14 +39,16 @@ int RunExport(int argc, char** argv) {
   bool compressed_images = false, overwrite = false, quiet = false;
   rosbag->add_option("dataset", dataset, "dataset folder")->required();
   rosbag->add_option("--out", bag, "bag file (ros1) or rosbag2 folder (mcap, sqlite3) to write")->required();
-  rosbag->add_option("--format", format, "ros1 (default), mcap (Jazzy's default storage) or sqlite3 (Humble's)")
+  rosbag
+      ->add_option("--format", format, "ros1 (default), mcap (Jazzy's default storage) or sqlite3 (Humble's)")
       ->check(CLI::IsMember({"ros1", "mcap", "sqlite3"}));
   rosbag->add_option("--distro", distro, "ROS 2 distro to play it: jazzy (default; type hashes) or humble")
       ->check(CLI::IsMember({"humble", "jazzy"}));
   rosbag->add_flag("--compressed-images", compressed_images,
                    "/camera/image_raw/compressed with the image files' bytes instead of raw images");
-  rosbag->add_option("--compression", compression,
-                     "chunk compression: ros1 none (default), lz4, bz2; mcap zstd (default), lz4, none")
+  rosbag
+      ->add_option("--compression", compression,
+                   "chunk compression: ros1 none (default), lz4, bz2; mcap zstd (default), lz4, none")
       ->check(CLI::IsMember({"none", "lz4", "bz2", "zstd"}));
   rosbag->add_flag("--overwrite", overwrite, "replace an existing bag");
   rosbag->add_flag("--quiet", quiet, "no progress bar");
@@ -81,8 +83,8 @@ int RunExport(int argc, char** argv) {
   if (compression == "zstd") options.compression = rosbag_io::BagCompression::kZstd;
   return GuardedRun("export", [&]() {
     const rosbag_io::RosbagExportSummary s = rosbag_io::ExportRosbag(dataset, bag, options);
-    std::printf("exported %s into %s (%s, %.1f MB, %.3f..%.3f s)\n", dataset.c_str(), bag.c_str(), format.c_str(),
-                s.bytes / 1e6, s.start_s, s.end_s);
+    std::printf("exported %s into %s (%s, %.1f MB, %.3f..%.3f s)\n", dataset.c_str(), bag.c_str(),
+                format.c_str(), s.bytes / 1e6, s.start_s, s.end_s);
     for (const auto& t : s.topics)
       std::printf("  %-32s %-28s %7ld\n", t.topic.c_str(), t.type.c_str(), t.messages);
     return kExitOk;

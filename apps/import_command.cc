@@ -23,12 +23,13 @@ struct RosbagFlags {
 };
 
 void AddRosbagCommand(CLI::App& app, RosbagFlags* f) {
-  CLI::App* rosbag = app.add_subcommand(
-      "rosbag",
-      "ROS 1 bag, rosbag2 folder, .mcap or .db3: LaserScan, Odometry or tf, tf_static, Image/CompressedImage, "
-      "CameraInfo");
+  CLI::App* rosbag = app.add_subcommand("rosbag",
+                                        "ROS 1 bag, rosbag2 folder, .mcap or .db3: LaserScan, Odometry or "
+                                        "tf, tf_static, Image/CompressedImage, "
+                                        "CameraInfo");
   rosbag_io::RosbagImportOptions& o = f->options;
-  rosbag->add_option("bag", f->bag, "the recording: a ROS 1 .bag, a rosbag2 folder, a .mcap or a .db3")->required();
+  rosbag->add_option("bag", f->bag, "the recording: a ROS 1 .bag, a rosbag2 folder, a .mcap or a .db3")
+      ->required();
   rosbag->add_option("--out", f->out, "dataset folder to write")->required();
   rosbag->add_option("--scan-topic", o.scan_topic, "sensor_msgs/LaserScan topic (default: the only one)");
   rosbag->add_option("--odom-topic", o.odom_topic,

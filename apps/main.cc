@@ -20,8 +20,11 @@ struct Command {
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"simulate", "simulate a world file into a dataset with its truth", &twintag::apps::RunSimulate},
-      {"import", "import a recording (CARMEN log; ROS 2 bag: rosbag2 folder, .mcap, .db3; ROS 1 bag) into a dataset", &twintag::apps::RunImport},
-      {"export", "a dataset as a ROS 2 (MCAP, sqlite3) or ROS 1 bag; a tag database for apriltag_ros", &twintag::apps::RunExport},
+      {"import",
+       "import a recording (CARMEN log; ROS 2 bag: rosbag2 folder, .mcap, .db3; ROS 1 bag) into a dataset",
+       &twintag::apps::RunImport},
+      {"export", "a dataset as a ROS 2 (MCAP, sqlite3) or ROS 1 bag; a tag database for apriltag_ros",
+       &twintag::apps::RunExport},
       {"map", "build the occupancy map of a dataset (2D graph SLAM)", &twintag::apps::RunMap},
       {"detect", "detect AprilTags or an aprilgrid in images (sub-pixel corners, JSON, drawings)",
        &twintag::apps::RunDetect},

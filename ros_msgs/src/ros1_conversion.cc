@@ -94,7 +94,8 @@ rosmsg::Odometry FromRos1(const nav_msgs::Odometry& odometry) {
   out.pose.pose = FromPose(odometry.pose.pose);
   CopyArray(odometry.pose.covariance, &out.pose.covariance);
   const auto& t = odometry.twist.twist;
-  out.twist.twist = {FromXyz(t.linear.x, t.linear.y, t.linear.z), FromXyz(t.angular.x, t.angular.y, t.angular.z)};
+  out.twist.twist = {FromXyz(t.linear.x, t.linear.y, t.linear.z),
+                     FromXyz(t.angular.x, t.angular.y, t.angular.z)};
   CopyArray(odometry.twist.covariance, &out.twist.covariance);
   return out;
 }

@@ -32,11 +32,13 @@ class McapStorage : public StorageReader {
       if (auto q = channel.metadata.find("offered_qos_profiles"); q != channel.metadata.end()) {
         t.offered_qos_profiles = q->second;
       }
-      if (auto h = channel.metadata.find("topic_type_hash"); h != channel.metadata.end()) t.type_hash = h->second;
+      if (auto h = channel.metadata.find("topic_type_hash"); h != channel.metadata.end())
+        t.type_hash = h->second;
       t.messages = counts.count(id) ? counts.at(id) : 0;
       // rosbag2 makes one channel per topic; a topic on several channels is
       // one topic here, its counts summed.
-      auto same = std::find_if(topics.begin(), topics.end(), [&](const Bag2Topic& o) { return o.name == t.name; });
+      auto same =
+          std::find_if(topics.begin(), topics.end(), [&](const Bag2Topic& o) { return o.name == t.name; });
       if (same != topics.end()) {
         if (same->type != t.type) {
           throw InputError({reader_.path(), 0, ""},
@@ -50,7 +52,8 @@ class McapStorage : public StorageReader {
     return topics;
   }
 
-  void ForEach(const std::set<std::string>&, const std::function<void(const StoredMessage&)>& on_message) override {
+  void ForEach(const std::set<std::string>&,
+               const std::function<void(const StoredMessage&)>& on_message) override {
     const auto& channels = reader_.channels();
     const McapReadSummary summary = reader_.ForEach([&](const McapMessage& m) {
       StoredMessage s;
@@ -82,7 +85,9 @@ std::vector<std::string> StorageFilesIn(const std::string& folder) {
 
 }  // namespace
 
-std::unique_ptr<StorageReader> OpenMcapStorage(const std::string& path) { return std::make_unique<McapStorage>(path); }
+std::unique_ptr<StorageReader> OpenMcapStorage(const std::string& path) {
+  return std::make_unique<McapStorage>(path);
+}
 
 StorageFormat DetectStorageFormat(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
@@ -97,10 +102,14 @@ StorageFormat DetectStorageFormat(const std::string& file) {
 
 const char* StorageName(StorageFormat format) {
   switch (format) {
-    case StorageFormat::kRos1: return "ros1";
-    case StorageFormat::kMcap: return "mcap";
-    case StorageFormat::kSqlite3: return "sqlite3";
-    default: return "unknown";
+    case StorageFormat::kRos1:
+      return "ros1";
+    case StorageFormat::kMcap:
+      return "mcap";
+    case StorageFormat::kSqlite3:
+      return "sqlite3";
+    default:
+      return "unknown";
   }
 }
 
@@ -130,26 +139,31 @@ Bag2Reader::Bag2Reader(const std::string& path) {
   for (const std::string& file : files_) {
     const StorageFormat f = DetectStorageFormat(file);
     if (f != StorageFormat::kMcap && f != StorageFormat::kSqlite3) {
-      throw InputError({file, 0, ""}, f == StorageFormat::kRos1 ? "a ROS 1 bag inside a rosbag2 folder"
-                                                                : "not a bag: neither ROS 1, MCAP nor sqlite3");
+      throw InputError({file, 0, ""}, f == StorageFormat::kRos1
+                                          ? "a ROS 1 bag inside a rosbag2 folder"
+                                          : "not a bag: neither ROS 1, MCAP nor sqlite3");
     }
     if (format_ != StorageFormat::kUnknown && f != format_) {
-      throw InputError({file, 0, ""}, std::string("is ") + StorageName(f) + ", the first file is " + StorageName(format_));
+      throw InputError({file, 0, ""},
+                       std::string("is ") + StorageName(f) + ", the first file is " + StorageName(format_));
     }
     format_ = f;
     readers_.push_back(f == StorageFormat::kMcap ? OpenMcapStorage(file) : OpenSqliteStorage(file));
     for (const Bag2Topic& t : readers_.back()->Topics()) {
-      auto same = std::find_if(topics_.begin(), topics_.end(), [&](const Bag2Topic& o) { return o.name == t.name; });
+      auto same =
+          std::find_if(topics_.begin(), topics_.end(), [&](const Bag2Topic& o) { return o.name == t.name; });
       if (same == topics_.end()) {
         topics_.push_back(t);
       } else if (same->type != t.type) {
-        throw InputError({file, 0, ""}, "topic " + t.name + " is " + t.type + " here, " + same->type + " before");
+        throw InputError({file, 0, ""},
+                         "topic " + t.name + " is " + t.type + " here, " + same->type + " before");
       } else {
         same->messages += t.messages;
       }
     }
   }
-  std::sort(topics_.begin(), topics_.end(), [](const Bag2Topic& a, const Bag2Topic& b) { return a.name < b.name; });
+  std::sort(topics_.begin(), topics_.end(),
+            [](const Bag2Topic& a, const Bag2Topic& b) { return a.name < b.name; });
 }
 
 Bag2Reader::~Bag2Reader() = default;

@@ -27,7 +27,8 @@ std::string Decompress(const std::string& compression, const uint8_t* data, size
     const size_t n = ZSTD_decompress(out->data(), out->size(), data, size);
     if (ZSTD_isError(n)) return std::string("zstd: ") + ZSTD_getErrorName(n);
     if (n != uncompressed_size) {
-      return "zstd gave " + std::to_string(n) + " bytes, the chunk declares " + std::to_string(uncompressed_size);
+      return "zstd gave " + std::to_string(n) + " bytes, the chunk declares " +
+             std::to_string(uncompressed_size);
     }
     return "";
   }
@@ -38,7 +39,8 @@ std::string Decompress(const std::string& compression, const uint8_t* data, size
     std::string why;
     while (in_pos < size) {
       size_t in_left = size - in_pos, out_left = out->size() - out_pos;
-      const size_t hint = LZ4F_decompress(context, out->data() + out_pos, &out_left, data + in_pos, &in_left, nullptr);
+      const size_t hint =
+          LZ4F_decompress(context, out->data() + out_pos, &out_left, data + in_pos, &in_left, nullptr);
       if (LZ4F_isError(hint)) {
         why = std::string("lz4: ") + LZ4F_getErrorName(hint);
         break;
@@ -54,7 +56,8 @@ std::string Decompress(const std::string& compression, const uint8_t* data, size
     LZ4F_freeDecompressionContext(context);
     if (!why.empty()) return why;
     if (out_pos != uncompressed_size) {
-      return "lz4 gave " + std::to_string(out_pos) + " bytes, the chunk declares " + std::to_string(uncompressed_size);
+      return "lz4 gave " + std::to_string(out_pos) + " bytes, the chunk declares " +
+             std::to_string(uncompressed_size);
     }
     return "";
   }

@@ -20,22 +20,38 @@ constexpr uint64_t kFooterRecordBytes = 1 + 8 + 20;
 
 std::string OpName(uint8_t op) {
   switch (op) {
-    case kOpHeader: return "Header";
-    case kOpFooter: return "Footer";
-    case kOpSchema: return "Schema";
-    case kOpChannel: return "Channel";
-    case kOpMessage: return "Message";
-    case kOpChunk: return "Chunk";
-    case kOpMessageIndex: return "MessageIndex";
-    case kOpChunkIndex: return "ChunkIndex";
-    case kOpAttachment: return "Attachment";
-    case kOpAttachmentIndex: return "AttachmentIndex";
-    case kOpStatistics: return "Statistics";
-    case kOpMetadata: return "Metadata";
-    case kOpMetadataIndex: return "MetadataIndex";
-    case kOpSummaryOffset: return "SummaryOffset";
-    case kOpDataEnd: return "DataEnd";
-    default: return "record 0x" + std::to_string(op);
+    case kOpHeader:
+      return "Header";
+    case kOpFooter:
+      return "Footer";
+    case kOpSchema:
+      return "Schema";
+    case kOpChannel:
+      return "Channel";
+    case kOpMessage:
+      return "Message";
+    case kOpChunk:
+      return "Chunk";
+    case kOpMessageIndex:
+      return "MessageIndex";
+    case kOpChunkIndex:
+      return "ChunkIndex";
+    case kOpAttachment:
+      return "Attachment";
+    case kOpAttachmentIndex:
+      return "AttachmentIndex";
+    case kOpStatistics:
+      return "Statistics";
+    case kOpMetadata:
+      return "Metadata";
+    case kOpMetadataIndex:
+      return "MetadataIndex";
+    case kOpSummaryOffset:
+      return "SummaryOffset";
+    case kOpDataEnd:
+      return "DataEnd";
+    default:
+      return "record 0x" + std::to_string(op);
   }
 }
 
@@ -93,9 +109,12 @@ void ParseChannel(ByteCursor& c, std::map<uint16_t, McapChannel>* channels) {
 
 const char* McapCompressionName(McapCompression compression) {
   switch (compression) {
-    case McapCompression::kZstd: return "zstd";
-    case McapCompression::kLz4: return "lz4";
-    default: return "";
+    case McapCompression::kZstd:
+      return "zstd";
+    case McapCompression::kLz4:
+      return "lz4";
+    default:
+      return "";
   }
 }
 
@@ -136,7 +155,8 @@ void McapReader::Scan() {
       throw InputError({path_, 0, ""}, "cannot read the summary section");
     }
     if (footer.summary_crc != 0 && Crc32(0, summary.data(), summary.size()) != footer.summary_crc) {
-      throw InputError({path_, 0, ""}, "the summary section's CRC does not match the footer's (damaged file)");
+      throw InputError({path_, 0, ""},
+                       "the summary section's CRC does not match the footer's (damaged file)");
     }
     ByteCursor c(summary.data(), end - footer.summary_start, path_, "summary", footer.summary_start);
     bool have_statistics = false;
@@ -144,7 +164,8 @@ void McapReader::Scan() {
     while (c.remaining() > 0) {
       const uint8_t op = c.U8();
       const uint64_t length = c.U64();
-      ByteCursor r(c.Bytes(length, "summary record"), length, path_, OpName(op), footer.summary_start + c.pos() - length);
+      ByteCursor r(c.Bytes(length, "summary record"), length, path_, OpName(op),
+                   footer.summary_start + c.pos() - length);
       if (op == kOpSchema) ParseSchema(r, &schemas_);
       if (op == kOpChannel) ParseChannel(r, &channels_);
       if (op == kOpStatistics) {
@@ -225,14 +246,16 @@ McapReadSummary McapReader::Pass(const std::function<void(const McapMessage&)>* 
       break;
     }
     uint8_t head[9];
-    if (!ReadAt(in, pos, head, 9)) throw InputError({path_, 0, ""}, "cannot read at byte " + std::to_string(pos));
+    if (!ReadAt(in, pos, head, 9))
+      throw InputError({path_, 0, ""}, "cannot read at byte " + std::to_string(pos));
     const uint8_t op = head[0];
     uint64_t length = 0;
     for (int i = 0; i < 8; ++i) length |= uint64_t{head[1 + i]} << (8 * i);
     if (length > left - 9) {
       if (footer.present) {
-        throw InputError({path_, 0, ""}, OpName(op) + " record at byte " + std::to_string(pos) + " declares " +
-                                             std::to_string(length) + " bytes, past the end of the file (" +
+        throw InputError({path_, 0, ""}, OpName(op) + " record at byte " + std::to_string(pos) +
+                                             " declares " + std::to_string(length) +
+                                             " bytes, past the end of the file (" +
                                              std::to_string(file_size_) + " bytes)");
       }
       summary.cut_short = true;
@@ -243,14 +266,16 @@ McapReadSummary McapReader::Pass(const std::function<void(const McapMessage&)>* 
     if (op == kOpDataEnd) {
       uint8_t value[4] = {0, 0, 0, 0};
       if (length >= 4) ReadAt(in, pos + 9, value, 4);
-      const uint32_t declared = uint32_t{value[0]} | uint32_t{value[1]} << 8 | uint32_t{value[2]} << 16 |
-                                uint32_t{value[3]} << 24;
+      const uint32_t declared =
+          uint32_t{value[0]} | uint32_t{value[1]} << 8 | uint32_t{value[2]} << 16 | uint32_t{value[3]} << 24;
       if (!counting && declared != 0 && declared != crc) {
-        throw InputError({path_, 0, ""}, "the data section's CRC does not match its DataEnd record (damaged file)");
+        throw InputError({path_, 0, ""},
+                         "the data section's CRC does not match its DataEnd record (damaged file)");
       }
       break;
     }
-    const bool wanted = op == kOpHeader || op == kOpSchema || op == kOpChannel || op == kOpMessage || op == kOpChunk;
+    const bool wanted =
+        op == kOpHeader || op == kOpSchema || op == kOpChannel || op == kOpMessage || op == kOpChunk;
     if (!wanted) {  // Indexes, attachments, metadata: only the CRC needs their bytes.
       if (!counting) {
         record.resize(9 + length);
@@ -262,7 +287,8 @@ McapReadSummary McapReader::Pass(const std::function<void(const McapMessage&)>* 
     }
     if (length > kMaxChunkBytes) {
       throw InputError({path_, 0, ""}, OpName(op) + " record at byte " + std::to_string(pos) + " of " +
-                                           std::to_string(length) + " bytes is larger than any recording writes");
+                                           std::to_string(length) +
+                                           " bytes is larger than any recording writes");
     }
     record.resize(9 + length);
     if (!ReadAt(in, pos, record.data(), record.size())) throw InputError({path_, 0, ""}, "cannot read");
@@ -279,7 +305,8 @@ McapReadSummary McapReader::Pass(const std::function<void(const McapMessage&)>* 
       const uint64_t records_length = c.U64();
       const uint8_t* records = c.Bytes(records_length, "chunk records");
       if (uncompressed_size > kMaxChunkBytes) {
-        c.Fail("a chunk of " + std::to_string(uncompressed_size) + " uncompressed bytes is larger than any recording writes");
+        c.Fail("a chunk of " + std::to_string(uncompressed_size) +
+               " uncompressed bytes is larger than any recording writes");
       }
       const std::string why = Decompress(compression, records, records_length, uncompressed_size, &chunk);
       if (!why.empty()) c.Fail("chunk: " + why);

@@ -266,7 +266,8 @@ class McapWriter::Impl {
   void EmitRecord(uint8_t op, const Bytes& content) {
     uint8_t head[9];
     head[0] = op;
-    for (int i = 0; i < 8; ++i) head[1 + i] = static_cast<uint8_t>(static_cast<uint64_t>(content.size()) >> (8 * i));
+    for (int i = 0; i < 8; ++i)
+      head[1 + i] = static_cast<uint8_t>(static_cast<uint64_t>(content.size()) >> (8 * i));
     Emit(head, 9);
     Emit(content.data(), content.size());
   }
@@ -301,10 +302,12 @@ class McapWriter::Impl {
 McapWriter::McapWriter(const std::string& path, const McapWriterOptions& options)
     : impl_(std::make_unique<Impl>(path, options)) {}
 McapWriter::~McapWriter() = default;
-uint16_t McapWriter::AddSchema(const std::string& name, const std::string& encoding, const std::string& data) {
+uint16_t McapWriter::AddSchema(const std::string& name, const std::string& encoding,
+                               const std::string& data) {
   return impl_->AddSchema(name, encoding, data);
 }
-uint16_t McapWriter::AddChannel(uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
+uint16_t McapWriter::AddChannel(uint16_t schema_id, const std::string& topic,
+                                const std::string& message_encoding,
                                 const std::map<std::string, std::string>& metadata) {
   return impl_->AddChannel(schema_id, topic, message_encoding, metadata);
 }

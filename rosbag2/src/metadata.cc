@@ -17,8 +17,8 @@ constexpr int64_t kInfiniteSec = 9223372036;
 constexpr int64_t kInfiniteNsec = 854775807;
 
 void EmitDuration(YAML::Emitter& out, const char* key) {
-  out << YAML::Key << key << YAML::Value << YAML::BeginMap << YAML::Key << "sec" << YAML::Value << kInfiniteSec
-      << YAML::Key << "nsec" << YAML::Value << kInfiniteNsec << YAML::EndMap;
+  out << YAML::Key << key << YAML::Value << YAML::BeginMap << YAML::Key << "sec" << YAML::Value
+      << kInfiniteSec << YAML::Key << "nsec" << YAML::Value << kInfiniteNsec << YAML::EndMap;
 }
 
 // One publisher's offered QoS. What `ros2 bag record` sees of a publisher
@@ -91,8 +91,9 @@ std::optional<BagMetadata> ReadMetadata(const std::string& folder) {
   if (!m.compression_format.empty() && !m.compression_mode.empty() && m.compression_mode != "NONE" &&
       m.compression_mode != "none") {
     throw InputError({path, 0, "compression_mode"},
-                     "the bag is compressed as whole files (rosbag2_compression " + m.compression_mode + ", " +
-                         m.compression_format + "); decompress it with `ros2 bag convert`, or record with "
+                     "the bag is compressed as whole files (rosbag2_compression " + m.compression_mode +
+                         ", " + m.compression_format +
+                         "); decompress it with `ros2 bag convert`, or record with "
                          "MCAP's chunk compression instead");
   }
   return m;
@@ -106,8 +107,8 @@ std::string MetadataYaml(const BagMetadata& m, bool wrapped) {
   out << YAML::Key << "storage_identifier" << YAML::Value << m.storage_identifier;
   out << YAML::Key << "duration" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds" << YAML::Value
       << m.duration_ns << YAML::EndMap;
-  out << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds_since_epoch"
-      << YAML::Value << m.starting_time_ns << YAML::EndMap;
+  out << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key
+      << "nanoseconds_since_epoch" << YAML::Value << m.starting_time_ns << YAML::EndMap;
   out << YAML::Key << "message_count" << YAML::Value << m.message_count;
   out << YAML::Key << "topics_with_message_count" << YAML::Value << YAML::BeginSeq;
   for (size_t i = 0; i < m.topics.size(); ++i) {
@@ -138,10 +139,10 @@ std::string MetadataYaml(const BagMetadata& m, bool wrapped) {
   out << YAML::Key << "files" << YAML::Value << YAML::BeginSeq;
   for (const std::string& f : m.relative_file_paths) {
     out << YAML::BeginMap << YAML::Key << "path" << YAML::Value << f;
-    out << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds_since_epoch"
-        << YAML::Value << m.starting_time_ns << YAML::EndMap;
-    out << YAML::Key << "duration" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds" << YAML::Value
-        << m.duration_ns << YAML::EndMap;
+    out << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key
+        << "nanoseconds_since_epoch" << YAML::Value << m.starting_time_ns << YAML::EndMap;
+    out << YAML::Key << "duration" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds"
+        << YAML::Value << m.duration_ns << YAML::EndMap;
     out << YAML::Key << "message_count" << YAML::Value << m.message_count << YAML::EndMap;
   }
   out << YAML::EndSeq;

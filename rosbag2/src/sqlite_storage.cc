@@ -45,7 +45,8 @@ class SqliteReader : public StorageReader {
     }
     for (const char* table : {"topics", "messages"}) {
       if (!HasTable(table)) {
-        throw InputError({path, 0, table}, std::string("not a rosbag2 sqlite3 bag: it has no '") + table + "' table");
+        throw InputError({path, 0, table},
+                         std::string("not a rosbag2 sqlite3 bag: it has no '") + table + "' table");
       }
     }
   }
@@ -95,14 +96,16 @@ class SqliteReader : public StorageReader {
     }
     if (!where.empty()) where += ")";
     // rosbag2's own read order: by time, then by row.
-    Statement s(db_, "SELECT topic_id, timestamp, data FROM messages" + where + " ORDER BY timestamp, id", path_);
+    Statement s(db_, "SELECT topic_id, timestamp, data FROM messages" + where + " ORDER BY timestamp, id",
+                path_);
     long row = 0;
     while (Step(s.get())) {
       const int64_t topic_id = sqlite3_column_int64(s.get(), 0);
       const auto name = names_.find(topic_id);
       if (name == names_.end()) {
-        throw InputError({path_, 0, "messages.topic_id"}, "message " + std::to_string(row) + " names topic id " +
-                                                              std::to_string(topic_id) + ", which the topics table does not have");
+        throw InputError({path_, 0, "messages.topic_id"}, "message " + std::to_string(row) +
+                                                              " names topic id " + std::to_string(topic_id) +
+                                                              ", which the topics table does not have");
       }
       StoredMessage m;
       m.topic = &name->second;
@@ -119,7 +122,8 @@ class SqliteReader : public StorageReader {
     const int rc = sqlite3_step(s);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    throw InputError({path_, 0, ""}, std::string("sqlite3: ") + sqlite3_errmsg(db_) + " (a damaged database?)");
+    throw InputError({path_, 0, ""},
+                     std::string("sqlite3: ") + sqlite3_errmsg(db_) + " (a damaged database?)");
   }
   bool HasTable(const std::string& table) {
     Statement s(db_, "SELECT name FROM sqlite_master WHERE type='table' AND name='" + table + "'", path_);
@@ -148,28 +152,38 @@ class SqliteBagWriter::Impl {
  public:
   Impl(const std::string& path, int version, const std::string& distro) : path_(path), version_(version) {
     if (version != 3 && version != 4) throw JobError("sqlite3 schema version must be 3 or 4");
-    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
+    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+        SQLITE_OK) {
       throw JobError("cannot create " + path + ": " + (db_ ? sqlite3_errmsg(db_) : "out of memory"));
     }
     Exec("PRAGMA journal_mode=MEMORY; PRAGMA synchronous=OFF;");
     Exec("CREATE TABLE schema(schema_version INTEGER PRIMARY KEY,ros_distro TEXT NOT NULL);");
-    Exec("CREATE TABLE metadata(id INTEGER PRIMARY KEY,metadata_version INTEGER NOT NULL,metadata TEXT NOT NULL);");
+    Exec(
+        "CREATE TABLE metadata(id INTEGER PRIMARY KEY,metadata_version INTEGER NOT NULL,metadata TEXT NOT "
+        "NULL);");
     if (version == 3) {
-      Exec("CREATE TABLE topics(id INTEGER PRIMARY KEY,name TEXT NOT NULL,type TEXT NOT NULL,"
-           "serialization_format TEXT NOT NULL,offered_qos_profiles TEXT NOT NULL);");
+      Exec(
+          "CREATE TABLE topics(id INTEGER PRIMARY KEY,name TEXT NOT NULL,type TEXT NOT NULL,"
+          "serialization_format TEXT NOT NULL,offered_qos_profiles TEXT NOT NULL);");
     } else {
-      Exec("CREATE TABLE topics(id INTEGER PRIMARY KEY,name TEXT NOT NULL,type TEXT NOT NULL,"
-           "serialization_format TEXT NOT NULL,offered_qos_profiles TEXT NOT NULL,type_description_hash TEXT NOT NULL);");
-      Exec("CREATE TABLE message_definitions(id INTEGER PRIMARY KEY,topic_type TEXT NOT NULL,encoding TEXT NOT NULL,"
-           "encoded_message_definition TEXT NOT NULL,type_description_hash TEXT NOT NULL);");
+      Exec(
+          "CREATE TABLE topics(id INTEGER PRIMARY KEY,name TEXT NOT NULL,type TEXT NOT NULL,"
+          "serialization_format TEXT NOT NULL,offered_qos_profiles TEXT NOT NULL,type_description_hash TEXT "
+          "NOT NULL);");
+      Exec(
+          "CREATE TABLE message_definitions(id INTEGER PRIMARY KEY,topic_type TEXT NOT NULL,encoding TEXT "
+          "NOT NULL,"
+          "encoded_message_definition TEXT NOT NULL,type_description_hash TEXT NOT NULL);");
     }
-    Exec("CREATE TABLE messages(id INTEGER PRIMARY KEY,topic_id INTEGER NOT NULL,timestamp INTEGER NOT NULL, "
-         "data BLOB NOT NULL);");
+    Exec(
+        "CREATE TABLE messages(id INTEGER PRIMARY KEY,topic_id INTEGER NOT NULL,timestamp INTEGER NOT NULL, "
+        "data BLOB NOT NULL);");
     Exec("CREATE INDEX timestamp_idx ON messages (timestamp ASC);");
-    Run("INSERT INTO schema (schema_version, ros_distro) VALUES (" + std::to_string(version) + ", ?)", {distro});
+    Run("INSERT INTO schema (schema_version, ros_distro) VALUES (" + std::to_string(version) + ", ?)",
+        {distro});
     Exec("BEGIN TRANSACTION;");
-    if (sqlite3_prepare_v2(db_, "INSERT INTO messages (timestamp, topic_id, data) VALUES (?, ?, ?);", -1, &insert_,
-                           nullptr) != SQLITE_OK) {
+    if (sqlite3_prepare_v2(db_, "INSERT INTO messages (timestamp, topic_id, data) VALUES (?, ?, ?);", -1,
+                           &insert_, nullptr) != SQLITE_OK) {
       Fail("prepare");
     }
   }
@@ -178,19 +192,22 @@ class SqliteBagWriter::Impl {
     sqlite3_close(db_);
   }
 
-  int AddTopic(const std::string& name, const std::string& type, const std::string& qos, const std::string& hash,
-               const std::string& definition) {
+  int AddTopic(const std::string& name, const std::string& type, const std::string& qos,
+               const std::string& hash, const std::string& definition) {
     if (version_ == 3) {
-      Run("INSERT INTO topics (name, type, serialization_format, offered_qos_profiles) VALUES (?, ?, 'cdr', ?)",
+      Run("INSERT INTO topics (name, type, serialization_format, offered_qos_profiles) VALUES (?, ?, 'cdr', "
+          "?)",
           {name, type, qos});
     } else {
-      Run("INSERT INTO topics (name, type, serialization_format, offered_qos_profiles, type_description_hash) "
+      Run("INSERT INTO topics (name, type, serialization_format, offered_qos_profiles, "
+          "type_description_hash) "
           "VALUES (?, ?, 'cdr', ?, ?)",
           {name, type, qos, hash});
     }
     const int id = static_cast<int>(sqlite3_last_insert_rowid(db_));
     if (version_ >= 4 && defined_.insert(type).second) {
-      Run("INSERT INTO message_definitions (topic_type, encoding, encoded_message_definition, type_description_hash) "
+      Run("INSERT INTO message_definitions (topic_type, encoding, encoded_message_definition, "
+          "type_description_hash) "
           "VALUES (?, 'ros2msg', ?, ?)",
           {type, definition, hash});
     }
@@ -206,7 +223,8 @@ class SqliteBagWriter::Impl {
   }
 
   void Close(int metadata_version, const std::string& yaml) {
-    Run("INSERT INTO metadata (metadata_version, metadata) VALUES (" + std::to_string(metadata_version) + ", ?)",
+    Run("INSERT INTO metadata (metadata_version, metadata) VALUES (" + std::to_string(metadata_version) +
+            ", ?)",
         {yaml});
     Exec("COMMIT;");
     sqlite3_finalize(insert_);
@@ -256,6 +274,8 @@ int SqliteBagWriter::AddTopic(const std::string& name, const std::string& type, 
 void SqliteBagWriter::Write(int topic_id, int64_t t, const uint8_t* data, size_t size) {
   impl_->Write(topic_id, t, data, size);
 }
-void SqliteBagWriter::Close(int metadata_version, const std::string& yaml) { impl_->Close(metadata_version, yaml); }
+void SqliteBagWriter::Close(int metadata_version, const std::string& yaml) {
+  impl_->Close(metadata_version, yaml);
+}
 
 }  // namespace twintag::rosbag2

@@ -89,8 +89,9 @@ void ReadScan(const SourceMessage& m, BagContents* c) {
   if (c->scans.empty()) {
     c->laser_frame = frame;
   } else if (frame != c->laser_frame) {
-    throw InputError({"", 0, "header.frame_id"}, MessageWhere(*m.topic, m.index, raw.t) + ": frame '" + frame +
-                                                     "' differs from the first scan's '" + c->laser_frame + "'");
+    throw InputError({"", 0, "header.frame_id"}, MessageWhere(*m.topic, m.index, raw.t) + ": frame '" +
+                                                     frame + "' differs from the first scan's '" +
+                                                     c->laser_frame + "'");
   }
   c->scans.push_back(std::move(raw));
 }
@@ -104,8 +105,8 @@ OdometryMessage ReadOdometry(const SourceMessage& m, int* zero_stamps) {
   o.odom_from_child.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
   const Eigen::Quaterniond q(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
   if (!(q.norm() > 1e-6) || !o.odom_from_child.translation().allFinite()) {
-    throw InputError({"", 0, "pose"},
-                     MessageWhere(*m.topic, m.index, o.t) + ": the pose is not finite or has a zero quaternion");
+    throw InputError({"", 0, "pose"}, MessageWhere(*m.topic, m.index, o.t) +
+                                          ": the pose is not finite or has a zero quaternion");
   }
   o.odom_from_child.linear() = q.normalized().toRotationMatrix();
   o.frame = StripSlash(odom.header.frame_id);
@@ -138,7 +139,8 @@ void ReadImage(SourceMessage& m, const std::string& staging, WorkPool* pool, Bag
     entry.frame = StripSlash(image->header.frame_id);
     std::string why;
     cv::Mat pixels = ImageFromMessage(*image, &why);
-    if (pixels.empty()) throw InputError({"", 0, "encoding"}, MessageWhere(*m.topic, index, entry.t) + ": " + why);
+    if (pixels.empty())
+      throw InputError({"", 0, "encoding"}, MessageWhere(*m.topic, index, entry.t) + ": " + why);
     if (c->image_encoding.empty()) c->image_encoding = image->encoding;
     std::snprintf(name, sizeof(name), "images/%06ld.png", index);
     entry.file = name;
@@ -155,7 +157,8 @@ void ReadImage(SourceMessage& m, const std::string& staging, WorkPool* pool, Bag
     entry.frame = StripSlash(compressed.header.frame_id);
     const CompressedFormat format = DetectCompressedFormat(compressed.data);
     if (format == CompressedFormat::kUnknown) {
-      throw InputError({"", 0, "format"}, MessageWhere(*m.topic, index, entry.t) + ": format '" + compressed.format +
+      throw InputError({"", 0, "format"}, MessageWhere(*m.topic, index, entry.t) + ": format '" +
+                                              compressed.format +
                                               "' is not JPEG or PNG data (supported: jpeg, png)");
     }
     if (c->image_encoding.empty()) c->image_encoding = format == CompressedFormat::kPng ? "png" : "jpeg";

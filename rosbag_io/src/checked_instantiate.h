@@ -42,9 +42,13 @@ struct BoundedAllocator {
   }
   void deallocate(T* p, size_t n) { std::allocator<T>().deallocate(p, n); }
   template <typename U>
-  bool operator==(const BoundedAllocator<U>&) const { return true; }
+  bool operator==(const BoundedAllocator<U>&) const {
+    return true;
+  }
   template <typename U>
-  bool operator!=(const BoundedAllocator<U>&) const { return false; }
+  bool operator!=(const BoundedAllocator<U>&) const {
+    return false;
+  }
 };
 
 inline constexpr size_t kAllocationPerWireByte = 16;

@@ -131,7 +131,8 @@ DatasetMessages::DatasetMessages(const Dataset& d, const std::string& dataset_di
   }
   std::stable_sort(events_.begin(), events_.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
   if (events_.empty()) throw InputError({dataset_dir, 0, ""}, "the dataset holds no messages");
-  if (events_.front().t < 0.0) throw InputError({dataset_dir, 0, "t"}, "times before 0 cannot be ROS time stamps");
+  if (events_.front().t < 0.0)
+    throw InputError({dataset_dir, 0, "t"}, "times before 0 cannot be ROS time stamps");
   start_s_ = events_.front().t;
   end_s_ = events_.back().t;
   scan_time_ = MedianScanPeriod(d.scans);
@@ -146,10 +147,11 @@ int DatasetMessages::TopicIndex(const std::string& name) const {
 
 void DatasetMessages::ForEach(const std::function<void(const OutEvent&)>& on_message) const {
   TFMessage mounts;
-  mounts.transforms.push_back(
-      ToTransform(d_.info.laser.base_from_laser.ToIsometry3(d_.info.laser.height_m), kBaseFrame, kLaserFrame, start_s_));
+  mounts.transforms.push_back(ToTransform(d_.info.laser.base_from_laser.ToIsometry3(d_.info.laser.height_m),
+                                          kBaseFrame, kLaserFrame, start_s_));
   if (d_.info.camera) {
-    mounts.transforms.push_back(ToTransform(d_.info.camera->base_from_camera, kBaseFrame, kCameraFrame, start_s_));
+    mounts.transforms.push_back(
+        ToTransform(d_.info.camera->base_from_camera, kBaseFrame, kCameraFrame, start_s_));
   }
   on_message({0, start_s_, std::move(mounts)});
   const int odom = TopicIndex("/odom"), tf = TopicIndex("/tf"), scan = TopicIndex("/scan");

@@ -78,7 +78,8 @@ RosbagExportSummary ExportRos1(const std::string& dataset_dir, const std::string
     long done = 0;
     messages.ForEach([&](const OutEvent& e) {
       const OutTopic& topic = messages.topics()[e.topic];
-      std::visit([&](const auto& m) { bag.Write(topic.name, e.t, ros_msgs::ToRos1(m), topic.latched); }, e.message);
+      std::visit([&](const auto& m) { bag.Write(topic.name, e.t, ros_msgs::ToRos1(m), topic.latched); },
+                 e.message);
       ++summary.topics[e.topic].messages;
       progress.Update(++done);
     });

@@ -44,7 +44,8 @@ class Ros1Source : public MessageSource {
     try {
       bag_.open(path, rosbag::bagmode::Read);
     } catch (const rosbag::BagUnindexedException&) {
-      throw InputError({path, 0, ""}, "the bag has no index (a recording cut short?): `rosbag reindex` repairs it");
+      throw InputError({path, 0, ""},
+                       "the bag has no index (a recording cut short?): `rosbag reindex` repairs it");
     } catch (const ros::Exception& e) {
       throw InputError({path, 0, ""}, std::string("not a readable ROS 1 bag: ") + e.what());
     }
@@ -91,10 +92,18 @@ class Ros1Source : public MessageSource {
         s.index = index[topic]++;
         try {
           switch (kind->second) {
-            case MessageKind::kLaserScan: s.message = Decode<sensor_msgs::LaserScan_>(m, "sensor_msgs/LaserScan"); break;
-            case MessageKind::kOdometry: s.message = Decode<nav_msgs::Odometry_>(m, "nav_msgs/Odometry"); break;
-            case MessageKind::kTf: s.message = Decode<tf2_msgs::TFMessage_>(m, "tf2_msgs/TFMessage"); break;
-            case MessageKind::kImage: s.message = Decode<sensor_msgs::Image_>(m, "sensor_msgs/Image"); break;
+            case MessageKind::kLaserScan:
+              s.message = Decode<sensor_msgs::LaserScan_>(m, "sensor_msgs/LaserScan");
+              break;
+            case MessageKind::kOdometry:
+              s.message = Decode<nav_msgs::Odometry_>(m, "nav_msgs/Odometry");
+              break;
+            case MessageKind::kTf:
+              s.message = Decode<tf2_msgs::TFMessage_>(m, "tf2_msgs/TFMessage");
+              break;
+            case MessageKind::kImage:
+              s.message = Decode<sensor_msgs::Image_>(m, "sensor_msgs/Image");
+              break;
             case MessageKind::kCompressedImage:
               s.message = Decode<sensor_msgs::CompressedImage_>(m, "sensor_msgs/CompressedImage");
               break;
@@ -128,6 +137,8 @@ class Ros1Source : public MessageSource {
 
 }  // namespace
 
-std::unique_ptr<MessageSource> OpenRos1Source(const std::string& path) { return std::make_unique<Ros1Source>(path); }
+std::unique_ptr<MessageSource> OpenRos1Source(const std::string& path) {
+  return std::make_unique<Ros1Source>(path);
+}
 
 }  // namespace twintag::rosbag_io

@@ -62,7 +62,8 @@ class McapStorage : public Storage {
     channels_.push_back(writer_->AddChannel(schema->second, topic.name, "cdr", metadata));
   }
   void Write(int topic, int64_t t, const std::vector<uint8_t>& data) override {
-    writer_->Write(channels_[topic], static_cast<uint64_t>(t), static_cast<uint64_t>(t), data.data(), data.size());
+    writer_->Write(channels_[topic], static_cast<uint64_t>(t), static_cast<uint64_t>(t), data.data(),
+                   data.size());
   }
   void Close(const BagMetadata& metadata) override {
     // rosbag2 from Iron on keeps the bag's metadata in the file itself.
@@ -84,7 +85,8 @@ class SqliteStorage : public Storage {
   SqliteStorage(const std::string& path, rosbag2::RosDistro distro)
       : writer_(path, rosbag2::SqliteSchemaVersion(distro), rosbag2::DistroName(distro)) {}
   void AddTopic(const OutTopic& topic, const std::string& qos, const std::string& hash) override {
-    ids_.push_back(writer_.AddTopic(topic.name, topic.type, qos, hash, *rosmsg::MessageDefinition(topic.type)));
+    ids_.push_back(
+        writer_.AddTopic(topic.name, topic.type, qos, hash, *rosmsg::MessageDefinition(topic.type)));
   }
   void Write(int topic, int64_t t, const std::vector<uint8_t>& data) override {
     writer_.Write(ids_[topic], t, data.data(), data.size());
@@ -150,7 +152,8 @@ RosbagExportSummary ExportRos2(const std::string& dataset_dir, const std::string
   Progress progress("export", static_cast<long>(messages.size()), options.progress);
   long done = 0;
   messages.ForEach([&](const OutEvent& e) {
-    const std::vector<uint8_t> cdr = std::visit([](const auto& m) { return rosmsg::EncodeCdr(m); }, e.message);
+    const std::vector<uint8_t> cdr =
+        std::visit([](const auto& m) { return rosmsg::EncodeCdr(m); }, e.message);
     storage->Write(e.topic, Nanoseconds(e.t), cdr);
     ++metadata.topics[e.topic].messages;
     ++metadata.message_count;

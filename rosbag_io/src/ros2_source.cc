@@ -47,24 +47,36 @@ class Ros2Source : public MessageSource {
       s.index = m.index;
       try {
         switch (topics.at(m.topic->name)) {
-          case MessageKind::kLaserScan: s.message = rosmsg::DecodeCdr<rosmsg::LaserScan>(m.data, m.size); break;
-          case MessageKind::kOdometry: s.message = rosmsg::DecodeCdr<rosmsg::Odometry>(m.data, m.size); break;
-          case MessageKind::kTf: s.message = rosmsg::DecodeCdr<rosmsg::TFMessage>(m.data, m.size); break;
-          case MessageKind::kImage: s.message = rosmsg::DecodeCdr<rosmsg::Image>(m.data, m.size); break;
+          case MessageKind::kLaserScan:
+            s.message = rosmsg::DecodeCdr<rosmsg::LaserScan>(m.data, m.size);
+            break;
+          case MessageKind::kOdometry:
+            s.message = rosmsg::DecodeCdr<rosmsg::Odometry>(m.data, m.size);
+            break;
+          case MessageKind::kTf:
+            s.message = rosmsg::DecodeCdr<rosmsg::TFMessage>(m.data, m.size);
+            break;
+          case MessageKind::kImage:
+            s.message = rosmsg::DecodeCdr<rosmsg::Image>(m.data, m.size);
+            break;
           case MessageKind::kCompressedImage:
             s.message = rosmsg::DecodeCdr<rosmsg::CompressedImage>(m.data, m.size);
             break;
-          case MessageKind::kCameraInfo: s.message = rosmsg::DecodeCdr<rosmsg::CameraInfo>(m.data, m.size); break;
+          case MessageKind::kCameraInfo:
+            s.message = rosmsg::DecodeCdr<rosmsg::CameraInfo>(m.data, m.size);
+            break;
         }
       } catch (const rosmsg::CdrError& e) {
         char t[32];
         std::snprintf(t, sizeof(t), "%.6f", s.record_time.Seconds());
         throw InputError({*m.file, 0, ""}, "topic " + m.topic->name + ", message " + std::to_string(m.index) +
-                                               " (t=" + t + "): does not decode as " + m.topic->type + ": " + e.what());
+                                               " (t=" + t + "): does not decode as " + m.topic->type + ": " +
+                                               e.what());
       }
       try {
         on_message(s);
-      } catch (const InputError& e) {  // The import names the topic and message; the file is the storage file.
+      } catch (
+          const InputError& e) {  // The import names the topic and message; the file is the storage file.
         throw InputError({*m.file, 0, e.location().field}, e.bare_message());
       }
     });
@@ -83,7 +95,9 @@ class Ros2Source : public MessageSource {
 
 }  // namespace
 
-std::unique_ptr<MessageSource> OpenRos2Source(const std::string& path) { return std::make_unique<Ros2Source>(path); }
+std::unique_ptr<MessageSource> OpenRos2Source(const std::string& path) {
+  return std::make_unique<Ros2Source>(path);
+}
 
 std::unique_ptr<MessageSource> OpenMessageSource(const std::string& path) {
   namespace fs = std::filesystem;
@@ -91,17 +105,20 @@ std::unique_ptr<MessageSource> OpenMessageSource(const std::string& path) {
   if (fs::is_directory(path)) return OpenRos2Source(path);
   switch (rosbag2::DetectStorageFormat(path)) {
     case rosbag2::StorageFormat::kMcap:
-    case rosbag2::StorageFormat::kSqlite3: return OpenRos2Source(path);
+    case rosbag2::StorageFormat::kSqlite3:
+      return OpenRos2Source(path);
     case rosbag2::StorageFormat::kRos1:
 #ifdef TWINTAG_WITH_ROS
       return OpenRos1Source(path);
 #else
-      throw InputError({path, 0, ""}, "a ROS 1 bag: this twintag was built without ROS 1 (TWINTAG_WITH_ROS=OFF); "
-                                      "ROS 2 bags (rosbag2 folders, .mcap, .db3) import without it");
+      throw InputError({path, 0, ""},
+                       "a ROS 1 bag: this twintag was built without ROS 1 (TWINTAG_WITH_ROS=OFF); "
+                       "ROS 2 bags (rosbag2 folders, .mcap, .db3) import without it");
 #endif
     default:
-      throw InputError({path, 0, ""}, "not a bag: neither a ROS 1 bag, an MCAP file, a rosbag2 sqlite3 "
-                                      "database nor a rosbag2 folder");
+      throw InputError({path, 0, ""},
+                       "not a bag: neither a ROS 1 bag, an MCAP file, a rosbag2 sqlite3 "
+                       "database nor a rosbag2 folder");
   }
 }
 

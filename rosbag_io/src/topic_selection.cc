@@ -38,7 +38,8 @@ const BagTopic* Find(const std::vector<BagTopic>& topics, const std::string& nam
 
 // The named topic, checked against the allowed types.
 const BagTopic& Named(const std::vector<BagTopic>& topics, const std::string& name,
-                      const std::vector<std::string>& types, const std::string& flag, const std::string& bag) {
+                      const std::vector<std::string>& types, const std::string& flag,
+                      const std::string& bag) {
   const BagTopic* t = Find(topics, name);
   if (t == nullptr) throw InputError({bag, 0, flag}, "no topic " + name + " (" + ListAll(topics) + ")");
   for (const std::string& type : types) {
@@ -68,16 +69,17 @@ TopicChoice ChooseTopics(const std::vector<BagTopic>& bag_topics, const RosbagIm
       throw InputError({bag, 0, ""}, "no sensor_msgs/LaserScan topic (" + ListAll(topics) + ")");
     }
     if (scans.size() > 1) {
-      throw InputError({bag, 0, "--scan-topic"},
-                       std::to_string(scans.size()) + " LaserScan topics (" + Join(scans) +
-                           "): choose one with --scan-topic");
+      throw InputError({bag, 0, "--scan-topic"}, std::to_string(scans.size()) + " LaserScan topics (" +
+                                                     Join(scans) + "): choose one with --scan-topic");
     }
     choice.scan = scans.front();
   }
 
   if (!options.groundtruth_topic.empty()) {
-    choice.groundtruth = Named(topics, options.groundtruth_topic, {kOdometryType}, "--groundtruth-topic", bag).topic;
-  } else if (const BagTopic* t = Find(topics, kDefaultGroundTruthTopic); t != nullptr && t->type == kOdometryType) {
+    choice.groundtruth =
+        Named(topics, options.groundtruth_topic, {kOdometryType}, "--groundtruth-topic", bag).topic;
+  } else if (const BagTopic* t = Find(topics, kDefaultGroundTruthTopic);
+             t != nullptr && t->type == kOdometryType) {
     choice.groundtruth = t->topic;
   }
 
@@ -111,9 +113,9 @@ TopicChoice ChooseTopics(const std::vector<BagTopic>& bag_topics, const RosbagIm
     // image_transport records both X and X/compressed: the raw one is exact.
     const auto& pick = raw.empty() ? compressed : raw;
     if (pick.size() > 1) {
-      throw InputError({bag, 0, "--image-topic"},
-                       std::to_string(pick.size()) + " image topics (" + Join(pick) +
-                           "): choose one with --image-topic, or --no-images");
+      throw InputError({bag, 0, "--image-topic"}, std::to_string(pick.size()) + " image topics (" +
+                                                      Join(pick) +
+                                                      "): choose one with --image-topic, or --no-images");
     }
     if (pick.size() == 1) {
       choice.image = pick.front();
@@ -123,12 +125,14 @@ TopicChoice ChooseTopics(const std::vector<BagTopic>& bag_topics, const RosbagIm
   if (choice.image.empty()) return choice;
 
   if (!options.camera_info_topic.empty()) {
-    choice.camera_info = Named(topics, options.camera_info_topic, {kCameraInfoType}, "--camera-info-topic", bag).topic;
+    choice.camera_info =
+        Named(topics, options.camera_info_topic, {kCameraInfoType}, "--camera-info-topic", bag).topic;
   } else if (options.camera_yaml.empty()) {
     const auto infos = OfType(topics, kCameraInfoType);
     // The image's own namespace first: /camera/image_raw[/compressed] -> /camera/camera_info.
     std::string base = choice.image;
-    if (choice.image_compressed && base.size() > 11 && base.compare(base.size() - 11, 11, "/compressed") == 0) {
+    if (choice.image_compressed && base.size() > 11 &&
+        base.compare(base.size() - 11, 11, "/compressed") == 0) {
       base.resize(base.size() - 11);
     }
     const std::string sibling = base.substr(0, base.rfind('/')) + "/camera_info";
@@ -142,9 +146,9 @@ TopicChoice ChooseTopics(const std::vector<BagTopic>& bag_topics, const RosbagIm
                            " but no sensor_msgs/CameraInfo topic: give the intrinsics with --camera-yaml, or "
                            "--no-images");
     } else {
-      throw InputError({bag, 0, "--camera-info-topic"},
-                       std::to_string(infos.size()) + " CameraInfo topics (" + Join(infos) +
-                           "): choose one with --camera-info-topic");
+      throw InputError({bag, 0, "--camera-info-topic"}, std::to_string(infos.size()) +
+                                                            " CameraInfo topics (" + Join(infos) +
+                                                            "): choose one with --camera-info-topic");
     }
   }
   return choice;

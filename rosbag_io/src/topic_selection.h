@@ -21,11 +21,11 @@ bool IsTfType(const std::string& type);  // tf2_msgs/TFMessage or the older tf/t
 
 struct TopicChoice {
   std::string scan;
-  std::string odometry;  // Empty: odometry from the tf chain.
+  std::string odometry;     // Empty: odometry from the tf chain.
   std::string groundtruth;  // Empty: none.
-  std::string image;     // Empty: no camera.
+  std::string image;        // Empty: no camera.
   bool image_compressed = false;
-  std::string camera_info;  // May be empty with options.camera_yaml.
+  std::string camera_info;      // May be empty with options.camera_yaml.
   std::vector<std::string> tf;  // /tf and /tf_static as present.
 };
 

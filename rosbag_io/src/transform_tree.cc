@@ -56,8 +56,9 @@ std::vector<std::string> TransformTree::Ancestors(const std::string& frame) cons
   return out;
 }
 
-bool TransformTree::Path(const std::string& target, const std::string& source, std::vector<std::string>* up_source,
-                         std::vector<std::string>* up_target, std::string* why) const {
+bool TransformTree::Path(const std::string& target, const std::string& source,
+                         std::vector<std::string>* up_source, std::vector<std::string>* up_target,
+                         std::string* why) const {
   const std::vector<std::string> a = Ancestors(source), b = Ancestors(target);
   for (size_t i = 0; i < a.size(); ++i) {
     const auto j = std::find(b.begin(), b.end(), a[i]);
@@ -100,9 +101,11 @@ std::optional<Eigen::Isometry3d> TransformTree::EdgeAt(const Edge& edge, double 
 }
 
 std::optional<Eigen::Isometry3d> TransformTree::Compose(const std::vector<std::string>& up_source,
-                                                        const std::vector<std::string>& up_target, double t) const {
+                                                        const std::vector<std::string>& up_target,
+                                                        double t) const {
   // root_from_source and root_from_target, then target_from_source.
-  Eigen::Isometry3d root_from_source = Eigen::Isometry3d::Identity(), root_from_target = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d root_from_source = Eigen::Isometry3d::Identity(),
+                    root_from_target = Eigen::Isometry3d::Identity();
   for (const std::string& child : up_source) {
     const auto e = EdgeAt(edges_.at(child), t);
     if (!e) return std::nullopt;
@@ -131,7 +134,8 @@ std::optional<Eigen::Isometry3d> TransformTree::Latest(const std::string& target
     }
   }
   const auto out = Compose(up_source, up_target, std::isinf(latest) ? 0.0 : latest);
-  if (!out && why != nullptr) *why = "no time at which every transform from " + to + " to " + from + " is known";
+  if (!out && why != nullptr)
+    *why = "no time at which every transform from " + to + " to " + from + " is known";
   return out;
 }
 
@@ -152,7 +156,8 @@ std::vector<double> TransformTree::ChainStamps(const std::string& ancestor, cons
   for (size_t depth = 0; frame != top; ++depth) {
     const auto edge = edges_.find(frame);
     if (edge == edges_.end() || depth > edges_.size()) {
-      *why = "no transform chain " + top + " -> " + StripSlash(descendant) + " in /tf (frames: " + FrameList() + ")";
+      *why = "no transform chain " + top + " -> " + StripSlash(descendant) +
+             " in /tf (frames: " + FrameList() + ")";
       return {};
     }
     if (!edge->second.is_static) {
@@ -162,7 +167,8 @@ std::vector<double> TransformTree::ChainStamps(const std::string& ancestor, cons
   }
   std::sort(stamps.begin(), stamps.end());
   stamps.erase(std::unique(stamps.begin(), stamps.end()), stamps.end());
-  if (stamps.empty()) *why = "the chain " + top + " -> " + StripSlash(descendant) + " has no moving transform in /tf";
+  if (stamps.empty())
+    *why = "the chain " + top + " -> " + StripSlash(descendant) + " has no moving transform in /tf";
   return stamps;
 }
 

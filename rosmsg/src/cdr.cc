@@ -19,16 +19,26 @@ bool HostIsLittle() {
 
 std::string EncapsulationName(uint16_t id) {
   switch (id) {
-    case 0x0000: return "CDR_BE";
-    case 0x0001: return "CDR_LE";
-    case 0x0002: return "PL_CDR_BE";
-    case 0x0003: return "PL_CDR_LE";
-    case 0x0006: return "CDR2_BE";
-    case 0x0007: return "CDR2_LE";
-    case 0x0008: return "D_CDR2_BE";
-    case 0x0009: return "D_CDR2_LE";
-    case 0x000a: return "PL_CDR2_BE";
-    case 0x000b: return "PL_CDR2_LE";
+    case 0x0000:
+      return "CDR_BE";
+    case 0x0001:
+      return "CDR_LE";
+    case 0x0002:
+      return "PL_CDR_BE";
+    case 0x0003:
+      return "PL_CDR_LE";
+    case 0x0006:
+      return "CDR2_BE";
+    case 0x0007:
+      return "CDR2_LE";
+    case 0x0008:
+      return "D_CDR2_BE";
+    case 0x0009:
+      return "D_CDR2_LE";
+    case 0x000a:
+      return "PL_CDR2_BE";
+    case 0x000b:
+      return "PL_CDR2_LE";
     default: {
       char buffer[32];
       std::snprintf(buffer, sizeof(buffer), "unknown (0x%04x)", id);
@@ -38,7 +48,8 @@ std::string EncapsulationName(uint16_t id) {
 }
 
 CdrReader::CdrReader(const uint8_t* data, size_t size) : data_(data), size_(size) {
-  if (size < 4) throw CdrError("message of " + std::to_string(size) + " bytes has no CDR encapsulation header");
+  if (size < 4)
+    throw CdrError("message of " + std::to_string(size) + " bytes has no CDR encapsulation header");
   const uint16_t id = static_cast<uint16_t>((data[0] << 8) | data[1]);
   if (id != kCdrBe && id != kCdrLe) {
     throw CdrError("encapsulation " + EncapsulationName(id) +
@@ -67,7 +78,8 @@ void CdrReader::Align(size_t n) {
 }
 
 void CdrReader::Need(size_t n) {
-  if (n > remaining()) Fail("needs " + std::to_string(n) + " bytes, " + std::to_string(remaining()) + " left");
+  if (n > remaining())
+    Fail("needs " + std::to_string(n) + " bytes, " + std::to_string(remaining()) + " left");
 }
 
 void CdrReader::Read(std::string& value) {

@@ -26,8 +26,8 @@ uint32_t Rotr(uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
 void Compress(const uint8_t* block, std::array<uint32_t, 8>* state) {
   uint32_t w[64];
   for (int i = 0; i < 16; ++i) {
-    w[i] = (uint32_t{block[4 * i]} << 24) | (uint32_t{block[4 * i + 1]} << 16) | (uint32_t{block[4 * i + 2]} << 8) |
-           uint32_t{block[4 * i + 3]};
+    w[i] = (uint32_t{block[4 * i]} << 24) | (uint32_t{block[4 * i + 1]} << 16) |
+           (uint32_t{block[4 * i + 2]} << 8) | uint32_t{block[4 * i + 3]};
   }
   for (int i = 16; i < 64; ++i) {
     const uint32_t s0 = Rotr(w[i - 15], 7) ^ Rotr(w[i - 15], 18) ^ (w[i - 15] >> 3);
@@ -66,7 +66,8 @@ std::string Sha256Hex(const std::string& bytes) {
   message.push_back(static_cast<char>(0x80));
   while (message.size() % 64 != 56) message.push_back('\0');
   for (int i = 7; i >= 0; --i) message.push_back(static_cast<char>((bits >> (8 * i)) & 0xff));
-  for (size_t i = 0; i < message.size(); i += 64) Compress(reinterpret_cast<const uint8_t*>(message.data()) + i, &state);
+  for (size_t i = 0; i < message.size(); i += 64)
+    Compress(reinterpret_cast<const uint8_t*>(message.data()) + i, &state);
   std::string out;
   char hex[9];
   for (uint32_t word : state) {

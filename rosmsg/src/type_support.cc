@@ -25,7 +25,8 @@ const std::map<std::string, std::string>& Table() {
       {"geometry_msgs/msg/Twist", "Vector3 linear\nVector3 angular\n"},
       {"geometry_msgs/msg/TwistWithCovariance", "Twist twist\nfloat64[36] covariance\n"},
       {"geometry_msgs/msg/Transform", "Vector3 translation\nQuaternion rotation\n"},
-      {"geometry_msgs/msg/TransformStamped", "std_msgs/Header header\nstring child_frame_id\nTransform transform\n"},
+      {"geometry_msgs/msg/TransformStamped",
+       "std_msgs/Header header\nstring child_frame_id\nTransform transform\n"},
       {"geometry_msgs/msg/PoseStamped", "std_msgs/Header header\nPose pose\n"},
       {"geometry_msgs/msg/PoseWithCovarianceStamped", "std_msgs/Header header\nPoseWithCovariance pose\n"},
       {"tf2_msgs/msg/TFMessage", "geometry_msgs/TransformStamped[] transforms\n"},
@@ -83,8 +84,8 @@ std::vector<Field> ParseFields(const std::string& ros2_name) {
       }
       type = type.substr(0, bracket);
     }
-    static const std::set<std::string> kPrimitives = {"bool",  "byte",   "char",   "int8",    "uint8",
-                                                      "int16", "uint16", "int32",  "uint32",  "int64",
+    static const std::set<std::string> kPrimitives = {"bool",   "byte",    "char",    "int8",   "uint8",
+                                                      "int16",  "uint16",  "int32",   "uint32", "int64",
                                                       "uint64", "float32", "float64", "string"};
     if (kPrimitives.count(type) == 0) {
       f.nested = true;
@@ -99,9 +100,9 @@ std::vector<Field> ParseFields(const std::string& ros2_name) {
 // rosidl's FieldType ids (type_description_interfaces/msg/FieldType.msg).
 int TypeId(const Field& f) {
   static const std::map<std::string, int> kIds = {
-      {"int8", 2},     {"uint8", 3},   {"int16", 4},    {"uint16", 5}, {"int32", 6},   {"uint32", 7},
-      {"int64", 8},    {"uint64", 9},  {"float32", 10}, {"float64", 11}, {"char", 13}, {"bool", 15},
-      {"byte", 16},    {"string", 17}};
+      {"int8", 2},   {"uint8", 3}, {"int16", 4},  {"uint16", 5},   {"int32", 6},
+      {"uint32", 7}, {"int64", 8}, {"uint64", 9}, {"float32", 10}, {"float64", 11},
+      {"char", 13},  {"bool", 15}, {"byte", 16},  {"string", 17}};
   const int base = f.nested ? 1 : kIds.at(f.type);
   if (f.array_size > 0) return base + 48;
   if (f.sequence) return base + 144;
@@ -124,8 +125,8 @@ std::string IndividualDescription(const std::string& ros2_name) {
     if (!first) out += ", ";
     first = false;
     out += "{\"name\": " + JsonString(f.name) + ", \"type\": {\"type_id\": " + std::to_string(TypeId(f)) +
-           ", \"capacity\": " + std::to_string(f.array_size) + ", \"string_capacity\": 0, \"nested_type_name\": " +
-           JsonString(f.nested ? f.type : "") + "}}";
+           ", \"capacity\": " + std::to_string(f.array_size) +
+           ", \"string_capacity\": 0, \"nested_type_name\": " + JsonString(f.nested ? f.type : "") + "}}";
   }
   return out + "]}";
 }
@@ -191,7 +192,8 @@ std::optional<std::string> TypeHash(const std::string& type) {
   if (Table().count(name) == 0) return std::nullopt;
   std::set<std::string> references;  // Sorted by name, as rosidl sorts them.
   CollectReferences(name, &references);
-  std::string json = "{\"type_description\": " + IndividualDescription(name) + ", \"referenced_type_descriptions\": [";
+  std::string json =
+      "{\"type_description\": " + IndividualDescription(name) + ", \"referenced_type_descriptions\": [";
   bool first = true;
   for (const std::string& r : references) {
     json += (first ? "" : ", ") + IndividualDescription(r);

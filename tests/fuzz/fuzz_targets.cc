@@ -18,10 +18,10 @@
 #include "twintag/mapping/map_io.h"
 #include "twintag/qa/validation.h"
 #include "twintag/replay/run_folder.h"
-#include "twintag/sim/world.h"
-#include "twintag/tagdb/tag_database.h"
 #include "twintag/rosbag_io/bag_import.h"
 #include "twintag/rosmsg/cdr_messages.h"
+#include "twintag/sim/world.h"
+#include "twintag/tagdb/tag_database.h"
 
 namespace twintag::fuzz {
 
@@ -227,16 +227,36 @@ void Cdr(const uint8_t* d, size_t n) {
   const size_t size = n - 1;
   try {
     switch (d[0] % 10) {
-      case 0: rosmsg::DecodeCdr<rosmsg::LaserScan>(m, size); break;
-      case 1: rosmsg::DecodeCdr<rosmsg::Image>(m, size); break;
-      case 2: rosmsg::DecodeCdr<rosmsg::CompressedImage>(m, size); break;
-      case 3: rosmsg::DecodeCdr<rosmsg::CameraInfo>(m, size); break;
-      case 4: rosmsg::DecodeCdr<rosmsg::Odometry>(m, size); break;
-      case 5: rosmsg::DecodeCdr<rosmsg::OccupancyGrid>(m, size); break;
-      case 6: rosmsg::DecodeCdr<rosmsg::TFMessage>(m, size); break;
-      case 7: rosmsg::DecodeCdr<rosmsg::TransformStamped>(m, size); break;
-      case 8: rosmsg::DecodeCdr<rosmsg::PoseStamped>(m, size); break;
-      default: rosmsg::DecodeCdr<rosmsg::PoseWithCovarianceStamped>(m, size); break;
+      case 0:
+        rosmsg::DecodeCdr<rosmsg::LaserScan>(m, size);
+        break;
+      case 1:
+        rosmsg::DecodeCdr<rosmsg::Image>(m, size);
+        break;
+      case 2:
+        rosmsg::DecodeCdr<rosmsg::CompressedImage>(m, size);
+        break;
+      case 3:
+        rosmsg::DecodeCdr<rosmsg::CameraInfo>(m, size);
+        break;
+      case 4:
+        rosmsg::DecodeCdr<rosmsg::Odometry>(m, size);
+        break;
+      case 5:
+        rosmsg::DecodeCdr<rosmsg::OccupancyGrid>(m, size);
+        break;
+      case 6:
+        rosmsg::DecodeCdr<rosmsg::TFMessage>(m, size);
+        break;
+      case 7:
+        rosmsg::DecodeCdr<rosmsg::TransformStamped>(m, size);
+        break;
+      case 8:
+        rosmsg::DecodeCdr<rosmsg::PoseStamped>(m, size);
+        break;
+      default:
+        rosmsg::DecodeCdr<rosmsg::PoseWithCovarianceStamped>(m, size);
+        break;
     }
   } catch (const rosmsg::CdrError&) {
   }

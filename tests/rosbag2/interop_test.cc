@@ -9,11 +9,11 @@
 //    went in, and re-encodes to the same bytes.
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "testing/round_trip.h"
@@ -90,7 +90,8 @@ TEST_P(SharedBagsAsRos2, ImportLikeTheRos1Bag) {
       EXPECT_EQ(ReadText(out + "/" + file), ReadText(against + "/" + file)) << name << ": " << file;
     }
   }
-  if (reference.empty()) GTEST_SKIP() << "this build reads no ROS 1 bags: the ROS 2 storages agreed with each other";
+  if (reference.empty())
+    GTEST_SKIP() << "this build reads no ROS 1 bags: the ROS 2 storages agreed with each other";
 }
 
 INSTANTIATE_TEST_SUITE_P(Freiburg, SharedBagsAsRos2, ::testing::Values("mit-csail", "aces"),
@@ -123,8 +124,8 @@ TEST(TwintagBagsReadByFoxglove, EveryMessageDecodesToWhatWentIn) {
     options.format = v.format;
     options.distro = v.distro;
     ExportRosbag(dir / "sim", dir / v.name, options);
-    const auto checked = Tool("check '" + (dir / v.name) + "' --json '" + (dir / v.name) + ".json' --distro " +
-                              (v.distro == BagDistro::kHumble ? "humble" : "jazzy"));
+    const auto checked = Tool("check '" + (dir / v.name) + "' --json '" + (dir / v.name) +
+                              ".json' --distro " + (v.distro == BagDistro::kHumble ? "humble" : "jazzy"));
     ASSERT_EQ(checked.exit_code, 0) << checked.output;
     const nlohmann::json j = nlohmann::json::parse(ReadText(dir / v.name + std::string(".json")));
     EXPECT_TRUE(j["reencoded_different"].empty()) << v.name << ": " << j["reencoded_different"].dump();
@@ -132,7 +133,8 @@ TEST(TwintagBagsReadByFoxglove, EveryMessageDecodesToWhatWentIn) {
     EXPECT_EQ(j["topics"]["/odom"]["count"].get<size_t>(), d.odometry.size()) << v.name;
     EXPECT_EQ(j["topics"]["/camera/image_raw"]["count"].get<size_t>(), d.images.size()) << v.name;
     if (v.format == BagFormat::kMcap) {
-      EXPECT_EQ(j["topics"]["/tf_static"]["qos"].get<std::string>().find("durability: ") != std::string::npos, true);
+      EXPECT_EQ(j["topics"]["/tf_static"]["qos"].get<std::string>().find("durability: ") != std::string::npos,
+                true);
       if (v.distro == BagDistro::kJazzy) {
         EXPECT_EQ(j["topics"]["/scan"]["hash"], *rosmsg::TypeHash("sensor_msgs/msg/LaserScan")) << v.name;
         // Iron and later keep metadata.yaml's content in the file ("rosbag2" record, without its top key).
@@ -146,14 +148,17 @@ TEST(TwintagBagsReadByFoxglove, EveryMessageDecodesToWhatWentIn) {
     const auto& ranges = j["first"]["/scan"]["ranges"];
     ASSERT_EQ(ranges.size(), d.scans.front().ranges_m.size());
     for (size_t i = 0; i < ranges.size(); ++i) {
-      ASSERT_EQ(ranges[i].get<std::string>(), FloatHex(d.scans.front().ranges_m[i])) << v.name << " beam " << i;
+      ASSERT_EQ(ranges[i].get<std::string>(), FloatHex(d.scans.front().ranges_m[i]))
+          << v.name << " beam " << i;
     }
     // Every scan's ranges, bit for bit.
     ASSERT_EQ(j["scans"].size(), d.scans.size());
     for (size_t i = 0; i < d.scans.size(); ++i) {
       const std::vector<float>& r = d.scans[i].ranges_m;
-      const std::string bytes(reinterpret_cast<const char*>(r.data()), r.size() * sizeof(float));  // x86: little-endian.
-      ASSERT_EQ(j["scans"][i]["ranges_sha256"].get<std::string>(), rosmsg::Sha256Hex(bytes)) << v.name << " scan " << i;
+      const std::string bytes(reinterpret_cast<const char*>(r.data()),
+                              r.size() * sizeof(float));  // x86: little-endian.
+      ASSERT_EQ(j["scans"][i]["ranges_sha256"].get<std::string>(), rosmsg::Sha256Hex(bytes))
+          << v.name << " scan " << i;
     }
     // The mounts in /tf_static and the intrinsics.
     const auto& mounts = j["first"]["/tf_static"]["transforms"];
@@ -165,7 +170,8 @@ TEST(TwintagBagsReadByFoxglove, EveryMessageDecodesToWhatWentIn) {
     for (size_t i = 0; i < d.images.size(); ++i) {
       const cv::Mat pixels = cv::imread(d.PathOf(d.images[i].file), cv::IMREAD_UNCHANGED);
       const std::string bytes(reinterpret_cast<const char*>(pixels.data), pixels.total() * pixels.elemSize());
-      EXPECT_EQ(j["images"][i]["sha256"].get<std::string>(), rosmsg::Sha256Hex(bytes)) << v.name << " image " << i;
+      EXPECT_EQ(j["images"][i]["sha256"].get<std::string>(), rosmsg::Sha256Hex(bytes))
+          << v.name << " image " << i;
       EXPECT_EQ(j["images"][i]["width"].get<int>(), pixels.cols);
     }
   }

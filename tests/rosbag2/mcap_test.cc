@@ -79,7 +79,8 @@ TEST(Mcap, EveryCompressionChunkedOrNotReadsBackEveryMessage) {
   std::map<std::string, uintmax_t> sizes;
   for (McapCompression c : {McapCompression::kNone, McapCompression::kZstd, McapCompression::kLz4}) {
     for (bool chunked : {true, false}) {
-      const std::string path = dir / (std::string("x_") + McapCompressionName(c) + (chunked ? "_c" : "") + ".mcap");
+      const std::string path =
+          dir / (std::string("x_") + McapCompressionName(c) + (chunked ? "_c" : "") + ".mcap");
       WriteSample(path, c, chunked);
       McapReader reader(path);
       ASSERT_EQ(reader.channels().size(), 2u);

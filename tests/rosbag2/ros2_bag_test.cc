@@ -5,9 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
-#include <fstream>
 
 #include "testing/round_trip.h"
 #include "testing/temp_dir.h"
@@ -62,8 +62,9 @@ class Ros2RoundTrip : public ::testing::Test {
 TempDir* Ros2RoundTrip::dir_ = nullptr;
 
 TEST_F(Ros2RoundTrip, McapEveryCompression) {
-  for (auto [name, compression] : {std::pair{"zstd", BagCompression::kZstd}, std::pair{"lz4", BagCompression::kLz4},
-                                   std::pair{"none", BagCompression::kNone}}) {
+  for (auto [name, compression] :
+       {std::pair{"zstd", BagCompression::kZstd}, std::pair{"lz4", BagCompression::kLz4},
+        std::pair{"none", BagCompression::kNone}}) {
     const std::string bag = *dir_ / (std::string("mcap_") + name);
     const RosbagExportSummary s = Export(bag, BagFormat::kMcap, BagDistro::kJazzy, compression);
     EXPECT_TRUE(fs::exists(bag + "/metadata.yaml"));
@@ -80,7 +81,8 @@ TEST_F(Ros2RoundTrip, SqliteHumbleAndJazzyAndCompressedImages) {
   Export(*dir_ / "humble", BagFormat::kSqlite3, BagDistro::kHumble);
   Export(*dir_ / "jazzy", BagFormat::kSqlite3, BagDistro::kJazzy, std::nullopt, /*compressed_images=*/true);
   ExpectSameDataset(*dir_ / "sim", (Import(*dir_ / "humble", *dir_ / "back_humble"), *dir_ / "back_humble"));
-  const RosbagImportSummary jazzy = Import(*dir_ / "jazzy/jazzy_0.db3", *dir_ / "back_jazzy");  // A lone .db3.
+  const RosbagImportSummary jazzy =
+      Import(*dir_ / "jazzy/jazzy_0.db3", *dir_ / "back_jazzy");  // A lone .db3.
   EXPECT_EQ(jazzy.image_topic, "/camera/image_raw/compressed");
   ExpectSameDataset(*dir_ / "sim", *dir_ / "back_jazzy");
   const std::string humble_meta = ReadText(*dir_ / "humble/metadata.yaml");
@@ -101,7 +103,8 @@ TEST_F(Ros2RoundTrip, SplitBagsAndFoldersWithoutMetadata) {
   rosbag2::McapWriterOptions options;
   options.compression = rosbag2::McapCompression::kLz4;
   {
-    rosbag2::McapWriter first(*dir_ / "split/split_0.tmp", options), second(*dir_ / "split/split_1.mcap", options);
+    rosbag2::McapWriter first(*dir_ / "split/split_0.tmp", options),
+        second(*dir_ / "split/split_1.mcap", options);
     std::map<uint16_t, uint16_t> s1, s2, c1, c2;
     for (const auto& [id, s] : schemas) {
       s1[id] = first.AddSchema(s.name, s.encoding, s.data);
@@ -192,13 +195,14 @@ TEST_F(Ros2RoundTrip, BadInputIsRefusedNamingTheFileTopicAndMessage) {
     if (c.topic == "/scan") scan_channel = id;
   }
   long scans = 0;
-  CopyMcapWithChatter(*dir_ / "bad/bad_0.mcap", *dir_ / "lie.mcap", [&](uint16_t channel, std::vector<uint8_t>* data) {
-    if (channel != scan_channel || scans++ != 5) return;
-    const rosmsg::LaserScan scan = rosmsg::DecodeCdr<rosmsg::LaserScan>(*data);
-    const size_t count_at = 4 + 8 + 4 + scan.header.frame_id.size() + 1;
-    const size_t aligned = 4 + ((count_at - 4 + 3) / 4) * 4 + 7 * 4;
-    (*data)[aligned + 3] = 0x40;  // ranges: a count of 2^30 and some.
-  });
+  CopyMcapWithChatter(*dir_ / "bad/bad_0.mcap", *dir_ / "lie.mcap",
+                      [&](uint16_t channel, std::vector<uint8_t>* data) {
+                        if (channel != scan_channel || scans++ != 5) return;
+                        const rosmsg::LaserScan scan = rosmsg::DecodeCdr<rosmsg::LaserScan>(*data);
+                        const size_t count_at = 4 + 8 + 4 + scan.header.frame_id.size() + 1;
+                        const size_t aligned = 4 + ((count_at - 4 + 3) / 4) * 4 + 7 * 4;
+                        (*data)[aligned + 3] = 0x40;  // ranges: a count of 2^30 and some.
+                      });
   const std::string lie = ImportError(*dir_ / "lie.mcap", *dir_ / "out_lie");
   EXPECT_NE(lie.find("lie.mcap"), std::string::npos) << lie;
   EXPECT_NE(lie.find("topic /scan, message 5"), std::string::npos) << lie;
@@ -211,7 +215,8 @@ TEST_F(Ros2RoundTrip, BadInputIsRefusedNamingTheFileTopicAndMessage) {
 
 TEST_F(Ros2RoundTrip, UnknownTypesAreSkippedAndListed) {
   Export(*dir_ / "plain", BagFormat::kMcap, BagDistro::kJazzy);
-  CopyMcapWithChatter(*dir_ / "plain/plain_0.mcap", *dir_ / "extra.mcap", [](uint16_t, std::vector<uint8_t>*) {});
+  CopyMcapWithChatter(*dir_ / "plain/plain_0.mcap", *dir_ / "extra.mcap",
+                      [](uint16_t, std::vector<uint8_t>*) {});
   const RosbagImportSummary s = Import(*dir_ / "extra.mcap", *dir_ / "out_extra");
   bool listed = false;
   for (const BagTopic& t : s.topics) {
@@ -235,21 +240,23 @@ TEST_F(Ros2RoundTrip, TheCommandLineExitsTwoOnBadInputAndImportsARecordingCutSho
   EXPECT_NE(not_a_bag.output.find("notes.txt"), std::string::npos) << not_a_bag.output;
   EXPECT_FALSE(fs::exists(*dir_ / "cli_notes"));
 
-  const auto wrong = twintag::testing::RunCommand(twintag + " export rosbag '" + (*dir_ / "sim") + "' --out '" +
-                                                  (*dir_ / "cli_db3") + "' --format sqlite3 --compression zstd --quiet");
+  const auto wrong =
+      twintag::testing::RunCommand(twintag + " export rosbag '" + (*dir_ / "sim") + "' --out '" +
+                                   (*dir_ / "cli_db3") + "' --format sqlite3 --compression zstd --quiet");
   EXPECT_EQ(wrong.exit_code, 2) << wrong.output;
   EXPECT_NE(wrong.output.find("sqlite3 bag is not compressed"), std::string::npos) << wrong.output;
   EXPECT_FALSE(fs::exists(*dir_ / "cli_db3"));
 
   // A recording cut short by a crash: no summary, no footer, half a chunk.
-  const auto exported = twintag::testing::RunCommand(twintag + " export rosbag '" + (*dir_ / "sim") + "' --out '" +
-                                                     (*dir_ / "cli_cut") + "' --format mcap --quiet");
+  const auto exported =
+      twintag::testing::RunCommand(twintag + " export rosbag '" + (*dir_ / "sim") + "' --out '" +
+                                   (*dir_ / "cli_cut") + "' --format mcap --quiet");
   ASSERT_EQ(exported.exit_code, 0) << exported.output;
   const std::string file = *dir_ / "cli_cut/cli_cut_0.mcap";
   fs::resize_file(file, fs::file_size(file) * 6 / 10);
   fs::remove(*dir_ / "cli_cut/metadata.yaml");  // A crash leaves none either.
-  const auto cut = twintag::testing::RunCommand(twintag + " import rosbag '" + (*dir_ / "cli_cut") + "' --out '" +
-                                                (*dir_ / "cli_cut_out") + "' --quiet");
+  const auto cut = twintag::testing::RunCommand(twintag + " import rosbag '" + (*dir_ / "cli_cut") +
+                                                "' --out '" + (*dir_ / "cli_cut_out") + "' --quiet");
   EXPECT_EQ(cut.exit_code, 0) << cut.output;
   EXPECT_NE(cut.output.find("warning: "), std::string::npos) << cut.output;
   EXPECT_NE(cut.output.find("bytes after byte"), std::string::npos) << cut.output;

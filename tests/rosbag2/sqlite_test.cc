@@ -1,14 +1,13 @@
 // rosbag2's sqlite3 storage, Humble's schema 3 and Jazzy's 4: written, read
 // back, and refused when it is not a bag.
 
-#include "twintag/rosbag2/sqlite_bag.h"
-
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
 #include "testing/temp_dir.h"
 #include "twintag/common/errors.h"
 #include "twintag/rosbag2/bag2.h"
+#include "twintag/rosbag2/sqlite_bag.h"
 
 namespace twintag::rosbag2 {
 namespace {
@@ -47,8 +46,11 @@ TEST(Sqlite, ADatabaseWithoutMessagesIsNotABag) {
   TempDir dir;
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open((dir / "b.db3").c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db, "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT, type TEXT, "
-                             "serialization_format TEXT);", nullptr, nullptr, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db,
+                         "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT, type TEXT, "
+                         "serialization_format TEXT);",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
   sqlite3_close(db);
   try {
     Bag2Reader reader(dir / "b.db3");

@@ -93,7 +93,8 @@ TEST(CdrGolden, EveryMessageTypeMatchesFoxglovesEncoderByteForByte) {
   tf.transforms.push_back({MakeHeader("odom"), "base_link", {{1, 2, 0}, {0, 0, 0.6, 0.8}}});
   // A non-ASCII frame: its length counts UTF-8 bytes (the tool works around
   // @foxglove/cdr 3.5.0, which counts characters).
-  tf.transforms.push_back({MakeHeader("base_link"), "kamera_\xc3\xa4\xc3\xb6", {{0.2, 0, 0.5}, {-0.5, 0.5, -0.5, 0.5}}});
+  tf.transforms.push_back(
+      {MakeHeader("base_link"), "kamera_\xc3\xa4\xc3\xb6", {{0.2, 0, 0.5}, {-0.5, 0.5, -0.5, 0.5}}});
   ExpectGolden("tf2_msgs__TFMessage", tf);
 
   ExpectGolden("geometry_msgs__TransformStamped",

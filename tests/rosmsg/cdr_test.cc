@@ -1,12 +1,12 @@
 // CDR as ROS 2 writes it: byte layouts checked by hand against the XCDR1
 // rules, round trips in both byte orders, and bad input refused by name.
 
-#include "twintag/rosmsg/cdr_messages.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+
+#include "twintag/rosmsg/cdr_messages.h"
 
 namespace twintag::rosmsg {
 namespace {
@@ -19,13 +19,13 @@ TEST(Cdr, HeaderLayoutIsAlignedFromAfterTheEncapsulation) {
   t.transform.translation.x = 1.0;
   const std::vector<uint8_t> bytes = EncodeCdr(t);
   const std::vector<uint8_t> expected_start = {
-      0x00, 0x01, 0x00, 0x00,  // CDR_LE
-      7, 0, 0, 0, 9, 0, 0, 0,  // stamp
-      3, 0, 0, 0, 'a', 'b', 0,  // frame_id with its NUL
-      0,                        // pad to 4
-      2, 0, 0, 0, 'c', 0,       // child_frame_id
-      0, 0,                     // pad to 8 (offset 24 after the header)
-      0, 0, 0, 0, 0, 0, 0xf0, 0x3f};  // translation.x = 1.0
+      0x00, 0x01, 0x00, 0x00,                         // CDR_LE
+      7,    0,    0,    0,    9,   0,   0,    0,      // stamp
+      3,    0,    0,    0,    'a', 'b', 0,            // frame_id with its NUL
+      0,                                              // pad to 4
+      2,    0,    0,    0,    'c', 0,                 // child_frame_id
+      0,    0,                                        // pad to 8 (offset 24 after the header)
+      0,    0,    0,    0,    0,   0,   0xf0, 0x3f};  // translation.x = 1.0
   ASSERT_GE(bytes.size(), expected_start.size());
   EXPECT_EQ(std::vector<uint8_t>(bytes.begin(), bytes.begin() + expected_start.size()), expected_start);
   EXPECT_EQ(bytes.size(), 4u + 24u + 7 * 8u);  // 3 + 4 doubles after the strings.

@@ -38,12 +38,14 @@ camera: {rate: 3}
 void SimulateRoundTripRecording(const std::string& work_dir, const std::string& out) {
   const std::string world = work_dir + "/round_trip_world.yaml";
   WriteText(world, kRoundTripWorld);
-  const auto sim = RunCommand("'" + TwintagBinary() + "' simulate '" + world + "' --out '" + out + "' --quiet");
+  const auto sim =
+      RunCommand("'" + TwintagBinary() + "' simulate '" + world + "' --out '" + out + "' --quiet");
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
 }
 
 void ExpectSameDataset(const std::string& original_dir, const std::string& copy_dir) {
-  EXPECT_EQ(ReadText(original_dir + "/scans.csv"), ReadText(copy_dir + "/scans.csv"));  // Ranges bit-identical.
+  EXPECT_EQ(ReadText(original_dir + "/scans.csv"),
+            ReadText(copy_dir + "/scans.csv"));  // Ranges bit-identical.
   EXPECT_EQ(ReadText(original_dir + "/odom.csv"), ReadText(copy_dir + "/odom.csv"));
   const Dataset a = Dataset::Load(original_dir), b = Dataset::Load(copy_dir);
   EXPECT_EQ(a.info.laser.beams, b.info.laser.beams);

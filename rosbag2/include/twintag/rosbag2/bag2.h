@@ -59,7 +59,8 @@ class Bag2Reader {
   // The messages of `topics` (all if empty), file after file, each file in
   // its storage order (rosbag2 writes in arrival order). Throws InputError
   // naming the file and the record for damaged storage.
-  void ForEach(const std::set<std::string>& topics, const std::function<void(const Bag2Message&)>& on_message);
+  void ForEach(const std::set<std::string>& topics,
+               const std::function<void(const Bag2Message&)>& on_message);
 
   // What reading found that the user should know (a recording cut short).
   const std::vector<std::string>& warnings() const { return warnings_; }

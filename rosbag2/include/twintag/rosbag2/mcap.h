@@ -43,9 +43,9 @@ struct McapMessage {
 struct McapReadSummary {
   std::string profile, library;
   long messages = 0, chunks = 0;
-  bool has_summary = false;   // A footer and the closing magic.
-  bool cut_short = false;     // No footer: the file ends inside a record.
-  uint64_t lost_bytes = 0;    // With cut_short: bytes after the last whole record.
+  bool has_summary = false;  // A footer and the closing magic.
+  bool cut_short = false;    // No footer: the file ends inside a record.
+  uint64_t lost_bytes = 0;   // With cut_short: bytes after the last whole record.
   std::vector<std::string> warnings;
 };
 

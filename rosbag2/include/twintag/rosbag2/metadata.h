@@ -14,8 +14,8 @@ namespace twintag::rosbag2 {
 
 enum class RosDistro { kHumble, kJazzy };
 const char* DistroName(RosDistro distro);
-int MetadataVersion(RosDistro distro);         // 5, 9
-int SqliteSchemaVersion(RosDistro distro);     // 3, 4
+int MetadataVersion(RosDistro distro);      // 5, 9
+int SqliteSchemaVersion(RosDistro distro);  // 3, 4
 
 struct BagMetadata {
   int version = 9;

@@ -17,7 +17,12 @@
 namespace twintag::rosbag_io {
 
 enum class BagFormat { kRos1, kMcap, kSqlite3 };
-enum class BagCompression { kNone, kLz4, kBz2, kZstd };  // ROS 1: none, lz4, bz2; MCAP chunks: none, zstd, lz4.
+enum class BagCompression {
+  kNone,
+  kLz4,
+  kBz2,
+  kZstd
+};  // ROS 1: none, lz4, bz2; MCAP chunks: none, zstd, lz4.
 enum class BagDistro { kHumble, kJazzy };
 
 struct RosbagExportOptions {

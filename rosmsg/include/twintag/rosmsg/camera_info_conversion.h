@@ -1,11 +1,10 @@
 #pragma once
 // sensor_msgs/CameraInfo <-> CameraModel (plumb_bob).
 
-#include "twintag/rosmsg/messages.h"
-
 #include <string>
 
 #include "twintag/common/camera_model.h"
+#include "twintag/rosmsg/messages.h"
 
 namespace twintag::rosmsg {
 

@@ -2,10 +2,10 @@
 // sensor_msgs/Image and CompressedImage to image files, and back.
 // ROS message types stay inside the module.
 
-#include "twintag/rosmsg/messages.h"
-
 #include <opencv2/core.hpp>
 #include <string>
+
+#include "twintag/rosmsg/messages.h"
 
 namespace twintag::rosmsg {
 

@@ -20,9 +20,9 @@ namespace twintag::rosmsg {
 template <typename M>
 struct TypeName;  // TypeName<LaserScan>::value == "sensor_msgs/msg/LaserScan"
 
-#define TWINTAG_ROSMSG_TYPE(Type, name) \
-  template <>                           \
-  struct TypeName<Type> {               \
+#define TWINTAG_ROSMSG_TYPE(Type, name)        \
+  template <>                                  \
+  struct TypeName<Type> {                      \
     static constexpr const char* value = name; \
   };
 TWINTAG_ROSMSG_TYPE(LaserScan, "sensor_msgs/msg/LaserScan")

@@ -29,6 +29,27 @@ class Statement {
   sqlite3_stmt* statement_ = nullptr;
 };
 
+// A connection that closes itself, also when a constructor throws.
+struct Connection {
+  sqlite3* handle = nullptr;
+  Connection() = default;
+  Connection(const Connection&) = delete;
+  Connection& operator=(const Connection&) = delete;
+  ~Connection() { sqlite3_close(handle); }
+  operator sqlite3*() const { return handle; }  // NOLINT: used where sqlite3* is.
+  sqlite3** out() { return &handle; }
+};
+
+// A prepared statement owned the same way (finalized before its connection closes).
+struct OwnedStatement {
+  sqlite3_stmt* handle = nullptr;
+  OwnedStatement() = default;
+  OwnedStatement(const OwnedStatement&) = delete;
+  OwnedStatement& operator=(const OwnedStatement&) = delete;
+  ~OwnedStatement() { sqlite3_finalize(handle); }
+  operator sqlite3_stmt*() const { return handle; }  // NOLINT: used where sqlite3_stmt* is.
+};
+
 std::string Text(sqlite3_stmt* s, int column) {
   const unsigned char* text = sqlite3_column_text(s, column);
   return text == nullptr ? "" : reinterpret_cast<const char*>(text);
@@ -37,10 +58,8 @@ std::string Text(sqlite3_stmt* s, int column) {
 class SqliteReader : public StorageReader {
  public:
   explicit SqliteReader(const std::string& path) : path_(path) {
-    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-      const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
-      sqlite3_close(db_);
-      db_ = nullptr;
+    if (sqlite3_open_v2(path.c_str(), db_.out(), SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+      const std::string why = db_.handle ? sqlite3_errmsg(db_) : "out of memory";
       throw InputError({path, 0, ""}, "cannot open as sqlite3: " + why);
     }
     for (const char* table : {"topics", "messages"}) {
@@ -50,7 +69,6 @@ class SqliteReader : public StorageReader {
       }
     }
   }
-  ~SqliteReader() override { sqlite3_close(db_); }
 
   std::vector<Bag2Topic> Topics() override {
     const bool has_qos = HasColumn("topics", "offered_qos_profiles");
@@ -138,7 +156,7 @@ class SqliteReader : public StorageReader {
   }
 
   std::string path_;
-  sqlite3* db_ = nullptr;
+  Connection db_;
   std::map<int64_t, std::string> names_;
 };
 
@@ -152,9 +170,9 @@ class SqliteBagWriter::Impl {
  public:
   Impl(const std::string& path, int version, const std::string& distro) : path_(path), version_(version) {
     if (version != 3 && version != 4) throw JobError("sqlite3 schema version must be 3 or 4");
-    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+    if (sqlite3_open_v2(path.c_str(), db_.out(), SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
         SQLITE_OK) {
-      throw JobError("cannot create " + path + ": " + (db_ ? sqlite3_errmsg(db_) : "out of memory"));
+      throw JobError("cannot create " + path + ": " + (db_.handle ? sqlite3_errmsg(db_) : "out of memory"));
     }
     Exec("PRAGMA journal_mode=MEMORY; PRAGMA synchronous=OFF;");
     Exec("CREATE TABLE schema(schema_version INTEGER PRIMARY KEY,ros_distro TEXT NOT NULL);");
@@ -183,13 +201,9 @@ class SqliteBagWriter::Impl {
         {distro});
     Exec("BEGIN TRANSACTION;");
     if (sqlite3_prepare_v2(db_, "INSERT INTO messages (timestamp, topic_id, data) VALUES (?, ?, ?);", -1,
-                           &insert_, nullptr) != SQLITE_OK) {
+                           &insert_.handle, nullptr) != SQLITE_OK) {
       Fail("prepare");
     }
-  }
-  ~Impl() {
-    sqlite3_finalize(insert_);
-    sqlite3_close(db_);
   }
 
   int AddTopic(const std::string& name, const std::string& type, const std::string& qos,
@@ -227,15 +241,15 @@ class SqliteBagWriter::Impl {
             ", ?)",
         {yaml});
     Exec("COMMIT;");
-    sqlite3_finalize(insert_);
-    insert_ = nullptr;
+    sqlite3_finalize(insert_.handle);
+    insert_.handle = nullptr;
     if (sqlite3_close(db_) != SQLITE_OK) Fail("close");
-    db_ = nullptr;
+    db_.handle = nullptr;
   }
 
  private:
   [[noreturn]] void Fail(const std::string& what) {
-    throw JobError("cannot write " + path_ + " (" + what + "): " + (db_ ? sqlite3_errmsg(db_) : ""));
+    throw JobError("cannot write " + path_ + " (" + what + "): " + (db_.handle ? sqlite3_errmsg(db_) : ""));
   }
   void Exec(const std::string& sql) {
     char* error = nullptr;
@@ -259,8 +273,8 @@ class SqliteBagWriter::Impl {
 
   std::string path_;
   int version_;
-  sqlite3* db_ = nullptr;
-  sqlite3_stmt* insert_ = nullptr;
+  Connection db_;
+  OwnedStatement insert_;  // After db_: finalized first.
   std::set<std::string> defined_;
 };
 

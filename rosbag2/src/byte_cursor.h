@@ -6,18 +6,26 @@
 #include <cstring>
 #include <map>
 #include <string>
-#include <utility>
 
 #include "twintag/common/errors.h"
 
 namespace twintag::rosbag2 {
 
+// What an error names: "<name>[ record][ in the chunk at byte N] at byte M".
+// Plain values, so a cursor per message costs no string until it fails.
+struct Where {
+  static constexpr uint64_t kNotInChunk = ~uint64_t{0};
+  const char* name;
+  bool record = false;
+  uint64_t chunk_at = kNotInChunk;
+};
+
 class ByteCursor {
  public:
-  // `where` names the file and record for errors, `base` is the offset of
-  // data[0] in the file.
-  ByteCursor(const uint8_t* data, size_t size, std::string file, std::string where, uint64_t base)
-      : data_(data), size_(size), where_(std::move(where)), base_(base), file_(std::move(file)) {}
+  // `file` (which must outlive the cursor) and `where` name the place in
+  // errors; `base` is the offset of data[0] in the file or its chunk.
+  ByteCursor(const uint8_t* data, size_t size, const std::string& file, Where where, uint64_t base)
+      : data_(data), size_(size), where_(where), base_(base), file_(&file) {}
 
   uint8_t U8() { return Fixed<uint8_t>(); }
   uint16_t U16() { return Fixed<uint16_t>(); }
@@ -53,7 +61,11 @@ class ByteCursor {
   size_t remaining() const { return size_ - pos_; }
   void Skip(uint64_t n) { Bytes(n, "field"); }
   [[noreturn]] void Fail(const std::string& what) const {
-    throw InputError({file_, 0, ""}, where_ + " at byte " + std::to_string(base_ + pos_) + ": " + what);
+    std::string where = where_.name;
+    if (where_.record) where += " record";
+    if (where_.chunk_at != Where::kNotInChunk)
+      where += " in the chunk at byte " + std::to_string(where_.chunk_at);
+    throw InputError({*file_, 0, ""}, where + " at byte " + std::to_string(base_ + pos_) + ": " + what);
   }
 
  private:
@@ -74,9 +86,9 @@ class ByteCursor {
   const uint8_t* data_;
   size_t size_;
   size_t pos_ = 0;
-  std::string where_;
+  Where where_;
   uint64_t base_;
-  std::string file_;
+  const std::string* file_;
 };
 
 }  // namespace twintag::rosbag2

@@ -18,7 +18,7 @@ namespace {
 constexpr uint64_t kMaxChunkBytes = uint64_t{1} << 28;
 constexpr uint64_t kFooterRecordBytes = 1 + 8 + 20;
 
-std::string OpName(uint8_t op) {
+const char* OpName(uint8_t op) {
   switch (op) {
     case kOpHeader:
       return "Header";
@@ -51,15 +51,11 @@ std::string OpName(uint8_t op) {
     case kOpDataEnd:
       return "DataEnd";
     default:
-      return "record 0x" + std::to_string(op);
+      return "unknown-opcode";
   }
 }
 
-struct Footer {
-  bool present = false;
-  uint64_t summary_start = 0, summary_offset_start = 0;
-  uint32_t summary_crc = 0;
-};
+using Footer = McapFooter;
 
 bool ReadAt(std::ifstream& in, uint64_t offset, uint8_t* out, size_t n) {
   in.clear();
@@ -74,7 +70,7 @@ Footer ReadFooter(std::ifstream& in, uint64_t file_size, const std::string& path
   uint8_t tail[kFooterRecordBytes + 8];
   if (!ReadAt(in, file_size - sizeof(tail), tail, sizeof(tail))) return footer;
   if (std::memcmp(tail + kFooterRecordBytes, kMcapMagic, 8) != 0 || tail[0] != kOpFooter) return footer;
-  ByteCursor c(tail + 1, kFooterRecordBytes - 1, path, "Footer", file_size - sizeof(tail) + 1);
+  ByteCursor c(tail + 1, kFooterRecordBytes - 1, path, {"Footer"}, file_size - sizeof(tail) + 1);
   if (c.U64() != 20) return footer;
   footer.present = true;
   footer.summary_start = c.U64();
@@ -127,6 +123,7 @@ McapReader::McapReader(const std::string& path) : path_(path) {
   if (file_size_ < 8 || !ReadAt(in, 0, magic, 8) || std::memcmp(magic, kMcapMagic, 8) != 0) {
     throw InputError({path, 0, ""}, "not an MCAP file (no MCAP magic at its start)");
   }
+  footer_ = ReadFooter(in, file_size_, path_);
 }
 
 const std::map<uint16_t, McapSchema>& McapReader::schemas() {
@@ -146,32 +143,31 @@ void McapReader::Scan() {
   if (scanned_) return;
   scanned_ = true;
   std::ifstream in(path_, std::ios::binary);
-  const Footer footer = ReadFooter(in, file_size_, path_);
-  if (footer.present && footer.summary_start != 0) {
+  if (footer_.present && footer_.summary_start != 0) {
     // The summary's schemas, channels and statistics: no pass over the data.
     const uint64_t end = file_size_ - 8 - kFooterRecordBytes;
-    std::vector<uint8_t> summary(end - footer.summary_start + kFooterRecordBytes - 4);
-    if (!ReadAt(in, footer.summary_start, summary.data(), summary.size())) {
+    std::vector<uint8_t> summary(end - footer_.summary_start + kFooterRecordBytes - 4);
+    if (!ReadAt(in, footer_.summary_start, summary.data(), summary.size())) {
       throw InputError({path_, 0, ""}, "cannot read the summary section");
     }
-    if (footer.summary_crc != 0 && Crc32(0, summary.data(), summary.size()) != footer.summary_crc) {
+    if (footer_.summary_crc != 0 && Crc32(0, summary.data(), summary.size()) != footer_.summary_crc) {
       throw InputError({path_, 0, ""},
                        "the summary section's CRC does not match the footer's (damaged file)");
     }
-    ByteCursor c(summary.data(), end - footer.summary_start, path_, "summary", footer.summary_start);
+    ByteCursor c(summary.data(), end - footer_.summary_start, path_, {"summary"}, footer_.summary_start);
     bool have_statistics = false;
     std::map<uint16_t, long> counts;
     while (c.remaining() > 0) {
       const uint8_t op = c.U8();
       const uint64_t length = c.U64();
-      ByteCursor r(c.Bytes(length, "summary record"), length, path_, OpName(op),
-                   footer.summary_start + c.pos() - length);
+      ByteCursor r(c.Bytes(length, "summary record"), length, path_, {OpName(op)},
+                   footer_.summary_start + c.pos() - length);
       if (op == kOpSchema) ParseSchema(r, &schemas_);
       if (op == kOpChannel) ParseChannel(r, &channels_);
       if (op == kOpStatistics) {
         r.Skip(8 + 2 + 4 + 4 + 4 + 4 + 8 + 8);
         const uint32_t bytes = r.U32();
-        ByteCursor m(r.Bytes(bytes, "channel_message_counts"), bytes, path_, "Statistics", 0);
+        ByteCursor m(r.Bytes(bytes, "channel_message_counts"), bytes, path_, {"Statistics"}, 0);
         while (m.remaining() > 0) {
           const uint16_t id = m.U16();
           counts[id] = static_cast<long>(m.U64());
@@ -197,7 +193,7 @@ McapReadSummary McapReader::ForEach(const std::function<void(const McapMessage&)
 McapReadSummary McapReader::Pass(const std::function<void(const McapMessage&)>* on_message) {
   McapReadSummary summary;
   std::ifstream in(path_, std::ios::binary);
-  const Footer footer = ReadFooter(in, file_size_, path_);
+  const Footer& footer = footer_;
   summary.has_summary = footer.present;
   const bool counting = on_message == nullptr;
   if (counting) counts_.clear();
@@ -253,7 +249,7 @@ McapReadSummary McapReader::Pass(const std::function<void(const McapMessage&)>* 
     for (int i = 0; i < 8; ++i) length |= uint64_t{head[1 + i]} << (8 * i);
     if (length > left - 9) {
       if (footer.present) {
-        throw InputError({path_, 0, ""}, OpName(op) + " record at byte " + std::to_string(pos) +
+        throw InputError({path_, 0, ""}, std::string(OpName(op)) + " record at byte " + std::to_string(pos) +
                                              " declares " + std::to_string(length) +
                                              " bytes, past the end of the file (" +
                                              std::to_string(file_size_) + " bytes)");
@@ -286,14 +282,14 @@ McapReadSummary McapReader::Pass(const std::function<void(const McapMessage&)>* 
       continue;
     }
     if (length > kMaxChunkBytes) {
-      throw InputError({path_, 0, ""}, OpName(op) + " record at byte " + std::to_string(pos) + " of " +
-                                           std::to_string(length) +
+      throw InputError({path_, 0, ""}, std::string(OpName(op)) + " record at byte " + std::to_string(pos) +
+                                           " of " + std::to_string(length) +
                                            " bytes is larger than any recording writes");
     }
     record.resize(9 + length);
     if (!ReadAt(in, pos, record.data(), record.size())) throw InputError({path_, 0, ""}, "cannot read");
     crc = Crc32(crc, record.data(), record.size());
-    ByteCursor c(record.data() + 9, length, path_, OpName(op) + " record", pos + 9);
+    ByteCursor c(record.data() + 9, length, path_, {OpName(op), true}, pos + 9);
     if (op != kOpChunk) {
       handle(op, c);
     } else {
@@ -313,13 +309,13 @@ McapReadSummary McapReader::Pass(const std::function<void(const McapMessage&)>* 
       if (uncompressed_crc != 0 && Crc32(0, chunk.data(), chunk.size()) != uncompressed_crc) {
         c.Fail("the chunk's CRC does not match its records (damaged chunk)");
       }
-      ByteCursor inner(chunk.data(), chunk.size(), path_, "chunk at byte " + std::to_string(pos), 0);
+      ByteCursor inner(chunk.data(), chunk.size(), path_, {"record", false, pos}, 0);
       while (inner.remaining() > 0) {
         const uint8_t inner_op = inner.U8();
         const uint64_t inner_length = inner.U64();
         const size_t start = inner.pos();
         ByteCursor r(inner.Bytes(inner_length, "record in chunk"), inner_length, path_,
-                     OpName(inner_op) + " record in the chunk at byte " + std::to_string(pos), start);
+                     {OpName(inner_op), true, pos}, start);
         handle(inner_op, r);
       }
     }

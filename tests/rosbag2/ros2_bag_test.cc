@@ -80,7 +80,8 @@ TEST_F(Ros2RoundTrip, McapEveryCompression) {
 TEST_F(Ros2RoundTrip, SqliteHumbleAndJazzyAndCompressedImages) {
   Export(*dir_ / "humble", BagFormat::kSqlite3, BagDistro::kHumble);
   Export(*dir_ / "jazzy", BagFormat::kSqlite3, BagDistro::kJazzy, std::nullopt, /*compressed_images=*/true);
-  ExpectSameDataset(*dir_ / "sim", (Import(*dir_ / "humble", *dir_ / "back_humble"), *dir_ / "back_humble"));
+  Import(*dir_ / "humble", *dir_ / "back_humble");
+  ExpectSameDataset(*dir_ / "sim", *dir_ / "back_humble");
   const RosbagImportSummary jazzy =
       Import(*dir_ / "jazzy/jazzy_0.db3", *dir_ / "back_jazzy");  // A lone .db3.
   EXPECT_EQ(jazzy.image_topic, "/camera/image_raw/compressed");

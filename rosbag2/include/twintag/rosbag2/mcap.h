@@ -49,6 +49,13 @@ struct McapReadSummary {
   std::vector<std::string> warnings;
 };
 
+// The Footer record, when the file ends with one and its closing magic.
+struct McapFooter {
+  bool present = false;
+  uint64_t summary_start = 0, summary_offset_start = 0;
+  uint32_t summary_crc = 0;
+};
+
 class McapReader {
  public:
   // Throws InputError naming the file for a file that is not MCAP.
@@ -73,6 +80,7 @@ class McapReader {
 
   std::string path_;
   uint64_t file_size_ = 0;
+  McapFooter footer_;  // Read once, at opening.
   bool scanned_ = false;
   std::map<uint16_t, McapSchema> schemas_;
   std::map<uint16_t, McapChannel> channels_;

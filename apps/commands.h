@@ -18,6 +18,7 @@ int RunSurvey(int argc, char** argv);
 int RunValidate(int argc, char** argv);
 int RunCoverage(int argc, char** argv);
 int RunReport(int argc, char** argv);
+int RunParams(int argc, char** argv);
 int RunExperimentCommand(int argc, char** argv);
 
 }  // namespace twintag::apps

@@ -38,6 +38,8 @@ const std::vector<Command>& Commands() {
       {"experiment", "reproduce a paper experiment: factory, trap, distance, multitag",
        &twintag::apps::RunExperimentCommand},
       {"report", "an HTML report and a video of a localize run", &twintag::apps::RunReport},
+      {"params", "list every localizer and node parameter (or write amcl.yaml, the docs page)",
+       &twintag::apps::RunParams},
       {"eval", "evaluate a trajectory (SLAM relations, ATE against ground truth)", &twintag::apps::RunEval},
   };
   return commands;

@@ -22,6 +22,8 @@ int RunMap(int argc, char** argv) {
                  "unknown, never free)");
   app.add_option("--options", options_file, "YAML file overriding the map builder's defaults");
   app.add_flag("--overwrite", export_options.overwrite, "replace an existing output folder");
+  app.add_flag("--draw-closures", export_options.draw_closures,
+               "map.png: draw every accepted loop closure (default: the map and the trajectory)");
   app.add_flag("--quiet", quiet, "no progress output");
   try {
     app.parse(argc, argv);

@@ -6,5 +6,10 @@ twintag_add_library(twintag_live
     src/pose_file.cc
     src/live_localizer.cc
     src/tag_worker.cc
+    src/node_params.cc
+    src/param_table.cc
+    src/param_values.cc
+    src/param_readers.cc
+    src/param_docs.cc
   PUBLIC_LINK twintag::localization twintag::tagdb twintag::mapping twintag::common
   PRIVATE_LINK Threads::Threads)

@@ -8,4 +8,4 @@ twintag_add_library(twintag_replay
     src/run_recorder.cc
     src/localize_job.cc
   PUBLIC_LINK twintag::localization twintag::evaluation twintag::mapping twintag::tagdb twintag::common
-  PRIVATE_LINK nlohmann_json::nlohmann_json)
+  PRIVATE_LINK twintag::live nlohmann_json::nlohmann_json)

@@ -80,7 +80,7 @@ if(TARGET twintag_localizer)
 endif()
 
 twintag_add_test(live_test
-  SRCS live/live_localizer_test.cc live/tag_worker_test.cc
+  SRCS live/live_localizer_test.cc live/tag_worker_test.cc live/param_table_test.cc
   LINK twintag::live twintag_test_fixtures)
 
 twintag_add_test(localization_e2e_test
@@ -130,7 +130,7 @@ add_dependencies(e2e_test twintag)
 # Parser fuzz targets: replayed in the normal suite (saved inputs), and built
 # as libFuzzer binaries with -DTWINTAG_BUILD_FUZZERS=ON (see bench/fuzz).
 add_library(twintag_fuzz_targets STATIC fuzz/fuzz_targets.cc)
-target_link_libraries(twintag_fuzz_targets PUBLIC twintag::sim twintag::report twintag::replay twintag::qa twintag::evaluation twintag::localization twintag::calib twintag::mapping twintag::tagdb twintag::rosbag_io twintag::rosmsg twintag::common
+target_link_libraries(twintag_fuzz_targets PUBLIC twintag::sim twintag::report twintag::replay twintag::live twintag::qa twintag::evaluation twintag::localization twintag::calib twintag::mapping twintag::tagdb twintag::rosbag_io twintag::rosmsg twintag::common
                                            PRIVATE twintag_warnings)
 if(TWINTAG_WITH_ROS)
   target_compile_definitions(twintag_fuzz_targets PRIVATE TWINTAG_WITH_ROS=1)

@@ -95,6 +95,11 @@ bool ConfigNode::Has(const std::string& key) const {
   return child.IsDefined() && !child.IsNull();
 }
 
+bool ConfigNode::HasMap(const std::string& key) const {
+  if (!state_->node.IsMap()) return false;
+  return state_->node[key].IsMap();
+}
+
 std::vector<std::string> ConfigNode::Keys() const {
   std::vector<std::string> keys;
   if (!state_->node.IsMap()) return keys;

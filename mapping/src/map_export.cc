@@ -26,7 +26,8 @@ std::string MapExportOptions::Check() const { return occupancy.Check(); }
 
 namespace {
 
-void WritePreview(const std::string& path, const OccupancyGrid& grid, const MapBuildResult& result) {
+void WritePreview(const std::string& path, const OccupancyGrid& grid, const MapBuildResult& result,
+                  bool draw_closures) {
   cv::Mat image(grid.height(), grid.width(), CV_8UC3);
   for (int row = 0; row < grid.height(); ++row) {
     for (int col = 0; col < grid.width(); ++col) {
@@ -43,7 +44,7 @@ void WritePreview(const std::string& path, const OccupancyGrid& grid, const MapB
                      static_cast<int>((grid.height() - local.y() / grid.resolution()) * scale));
   };
   for (const LoopClosure& lc : result.loop_closures) {
-    if (lc.rejected) continue;
+    if (lc.rejected || !draw_closures) continue;
     cv::line(image, to_pixel(result.trajectory[lc.anchor_node].pose),
              to_pixel(result.trajectory[lc.node].pose), cv::Scalar(60, 60, 230), 1, cv::LINE_AA);
   }
@@ -140,7 +141,7 @@ MapExportSummary WriteMapFolder(const std::string& out_dir, const Dataset& datas
     if (!written) throw JobError("cannot write the OctoMap");
     bt.Commit();
   }
-  WritePreview((staging / "map.png").string(), grid, result);
+  WritePreview((staging / "map.png").string(), grid, result, options.draw_closures);
   WriteOdometryCalibration(
       (staging / kOdometryCalibrationFile).string(),
       {result.summary.odometry_scale, result.summary.odometry_scale_travel_m, result.summary.odometry_noise});

@@ -9,6 +9,7 @@
 #include "twintag/common/atomic_output.h"
 #include "twintag/common/files.h"
 #include "twintag/evaluation/ate.h"
+#include "twintag/live/param_readers.h"
 #include "twintag/mapping/map_io.h"
 #include "twintag/replay/run_recorder.h"
 #include "twintag/tagdb/image_detection.h"
@@ -92,8 +93,15 @@ std::string NoiseText(const localization::OdometryErrorParams& n) {
 
 ReplayInputs LoadReplayInputs(const LocalizeOptions& options) {
   ReplayInputs in;
-  in.params = options.params_path.empty() ? localization::AmclParams()
-                                          : localization::ReadAmclParams(options.params_path);
+  if (!options.params_path.empty()) {
+    live::ParamsReport report;
+    in.params = live::ReadAmclParamsFile(options.params_path, &report);
+    if (!report.node_keys.empty()) {
+      std::string keys;
+      for (const std::string& key : report.node_keys) keys += (keys.empty() ? "" : ", ") + key;
+      in.warnings.push_back(options.params_path + ": the node's keys have no meaning to a replay: " + keys);
+    }
+  }
   in.dataset = Dataset::Load(options.dataset_dir);
   const Dataset& dataset = in.dataset;
   if (dataset.scans.empty())

@@ -13,6 +13,7 @@
 #include "twintag/common/image_times.h"
 #include "twintag/common/trajectory.h"
 #include "twintag/evaluation/relations.h"
+#include "twintag/live/param_readers.h"
 #include "twintag/localization/amcl_params.h"
 #include "twintag/mapping/carmen_import.h"
 #include "twintag/mapping/map_io.h"
@@ -172,7 +173,7 @@ void ValidateOptionsFile(const uint8_t* d, size_t n) {
 
 void AmclParamsFile(const uint8_t* d, size_t n) {
   const std::string path = WriteInput("amcl.yaml", d, n);
-  ExpectOnlyInputErrors([&] { localization::ReadAmclParams(path); });
+  ExpectOnlyInputErrors([&] { live::ReadAmclParamsFile(path); });
 }
 
 // A localize run folder read back by the report: the first byte picks the

@@ -29,6 +29,7 @@ class ConfigNode {
   bool IsSequence() const;
   bool IsScalar() const;
   bool Has(const std::string& key) const;
+  bool HasMap(const std::string& key) const;  // Present and a mapping.
   std::vector<std::string> Keys() const;
 
   // Required scalars (throw InputError if absent or of the wrong type).

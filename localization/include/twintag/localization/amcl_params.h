@@ -1,7 +1,8 @@
 #pragma once
 // AMCL parameters under nav2's names, so a nav2 amcl.yaml can be brought as it
 // is, plus twintag's own keys (tag start-up, lost detection, the LiDAR gate).
-// docs/localization.md lists every key with its default.
+// The one table of their names, defaults and meanings, and its readers, are
+// live/param_table.h; docs/parameters.md lists every key.
 
 #include <string>
 
@@ -16,11 +17,6 @@ enum class RobotModelType { kDifferential, kOmni };
 
 // Each model's parameters, under nav2's names; AmclParams assembles them
 // from one nav2 amcl.yaml.
-
-// The keys of MotionModelParams' odometry noise, in a file or as the node's parameters.
-inline constexpr const char* kOdometryNoiseKeys[] = {"odometry_along_sigma", "odometry_lateral_sigma",
-                                                     "odometry_yaw_sigma_per_m",
-                                                     "odometry_yaw_sigma_per_rad"};
 
 struct MotionModelParams {
   double alpha1 = 0.2;  // Rotation noise from rotation.
@@ -53,7 +49,7 @@ struct MotionModelParams {
   double odometry_yaw_sigma_per_m = 0.0;
   double odometry_yaw_sigma_per_rad = 0.0;
   bool odometry_noise_given =
-      false;  // Else the map folder's, if it has one: any of kOdometryNoiseKeys given.
+      false;  // Else the map folder's, if it has one: any of the four given.
   bool odometry_noise_known() const { return odometry_along_sigma > 0.0; }
   // Unknown from both (another tool's map): learnt from the same segments as
   // the scale, once mapping::OdometryScale::kMinNoiseSegments are in; the
@@ -179,11 +175,6 @@ struct AmclParams {
 
   std::string Check() const;  // Empty if valid, else the first bad key.
 };
-
-// Reads a nav2 parameter file (`amcl: {ros__parameters: {...}}`) or a flat
-// map of the same keys. ROS plumbing keys (frames, topics, tf) are accepted
-// and ignored; any other unknown key is an InputError with its line.
-AmclParams ReadAmclParams(const std::string& path);
 
 // Unless the parameters give odometry_scale: the scale of the map folder's
 // odometry.yaml beside `map_yaml` (the commissioning drive's), worth the

@@ -1,8 +1,8 @@
 #pragma once
 // The map folder: trajectory.tum, map.yaml + map.pgm (nav2 trinary, the
 // free-space policy of occupancy_integration.h), map.bt (OctoMap: the same
-// cells, one voxel thick at the laser height) and map.png (a preview with the
-// trajectory and the accepted loop closures); a recording with breaks adds
+// cells, one voxel thick at the laser height) and map.png (a preview: the map
+// and the trajectory; the accepted loop closures on request); a recording with breaks adds
 // pieces.csv (every piece, how it came into the map or why not) and
 // piece_N.tum for each piece kept apart.
 
@@ -17,6 +17,9 @@ namespace twintag::mapping {
 struct MapExportOptions {
   OccupancyIntegrationOptions occupancy;  // The free-space policy (occupancy_integration.h).
   bool overwrite = false;
+  // map.png draws every accepted loop closure as a line from scan to scan:
+  // for checking the closures, at the cost of seeing the map.
+  bool draw_closures = false;
 
   std::string Check() const;
 };

@@ -12,6 +12,8 @@ twintag_add_library(twintag_localization
     src/tag_fix.cc
     src/tag_measurement.cc
     src/localizer.cc
+    src/localizer_setup.cc
+    src/init_mode.cc
     src/streaming_localizer.cc
     src/scan_refiner.cc
     src/closeness_surface.cc

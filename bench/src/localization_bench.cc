@@ -85,7 +85,7 @@ void BM_AmclUpdate(benchmark::State& state) {
   params.filter.min_particles = params.filter.max_particles = n;  // Fixed size: time per particle.
   params.filter.resample_ess_fraction = 1.0;                      // Resample every update.
   params.sensor.max_beams = 60;
-  ParticleFilter filter(params, RobotModelType::kDifferential, &grid, &field, 30.0);
+  ParticleFilter filter(params, &grid, &field, 30.0);  // params' default drive: differential.
   std::mt19937_64 rng(2);
   const Pose2 truth(20.0, 15.0, 0.3);
   filter.InitGaussian(truth, Eigen::Vector3d(0.1, 0.1, 0.02).asDiagonal(), n, &rng);

@@ -23,23 +23,10 @@ std::string LiveOptions::Check() const {
   return "";
 }
 
-LiveLocalizer::LiveLocalizer(const localization::AmclParams& params, localization::RobotModelType robot,
-                             const mapping::OccupancyGrid* grid, const localization::DistanceField* field,
-                             const tagdb::TagDatabase* database,
-                             const localization::TagFixOptions& fix_options, const LiveOptions& options,
-                             uint64_t seed)
-    : params_(params),
-      robot_(robot),
-      grid_(grid),
-      field_(field),
-      database_(database),
-      fix_options_(fix_options),
-      options_(options),
-      seed_(seed) {
+LiveLocalizer::LiveLocalizer(const localization::LocalizerSetup& setup, const LiveOptions& options)
+    : setup_(setup), options_(options) {
   if (const std::string why = options.Check(); !why.empty()) throw std::invalid_argument(why);
-  if (const std::string why = params.Check(); !why.empty()) throw std::invalid_argument(why);
-  if (const std::string why = fix_options.Check(); !why.empty()) throw std::invalid_argument(why);
-  if (grid == nullptr || field == nullptr) throw std::invalid_argument("a live localizer needs a map");
+  if (const std::string why = setup.Check(); !why.empty()) throw std::invalid_argument(why);
   if (!options.pose_file.empty()) pose_file_outcome_ = PoseFileOutcome::kAbsent;
 }
 
@@ -80,9 +67,9 @@ std::string LiveLocalizer::CheckGeometry(const LaserSpec& laser, const Scan& sca
 
 void LiveLocalizer::StartStream(const LaserSpec& laser) {
   laser_ = laser;
-  localization::InitMode init;  // Tags; commands and the pose file act on it below.
-  stream_ = std::make_unique<localization::StreamingLocalizer>(params_, robot_, grid_, field_, laser,
-                                                               database_, init, fix_options_, seed_);
+  setup_.laser = laser;
+  setup_.init = localization::InitMode();  // Tags; commands and the pose file act on it below.
+  stream_ = std::make_unique<localization::StreamingLocalizer>(setup_);
   for (const TimedPose2& o : early_odometry_) stream_->AddOdometry(o.t, o.pose);
   early_odometry_.clear();
   if (pending_pose_) {
@@ -107,15 +94,15 @@ void LiveLocalizer::TryPoseFile() {
     pose_file_message_ = e.what();
     return;
   }
-  if (!saved.map.Matches(MapIdentity::Of(*grid_))) {
+  if (!saved.map.Matches(MapIdentity::Of(*setup_.grid))) {
     pose_file_outcome_ = PoseFileOutcome::kOtherMap;
     pose_file_message_ = "saved for a " + std::to_string(saved.map.width) + " x " +
                          std::to_string(saved.map.height) + " map, this one is " +
-                         std::to_string(grid_->width()) + " x " + std::to_string(grid_->height());
+                         std::to_string(setup_.grid->width()) + " x " + std::to_string(setup_.grid->height());
     return;
   }
   const double min_fit =
-      options_.pose_file_min_fit >= 0.0 ? options_.pose_file_min_fit : params_.tags.gate_min_fit;
+      options_.pose_file_min_fit >= 0.0 ? options_.pose_file_min_fit : setup_.params.tags.gate_min_fit;
   const double fit = stream_->localizer().FitAtLastScan(saved.map_from_base);
   if (fit < min_fit) {
     pose_file_outcome_ = PoseFileOutcome::kRejectedByScan;
@@ -125,8 +112,9 @@ void LiveLocalizer::TryPoseFile() {
   }
   // The robot has not moved since (it was off): the saved pose is at this scan.
   Eigen::Matrix3d covariance = saved.covariance;
-  const double floor_xy = params_.tags.tag_init_min_sigma_xy * params_.tags.tag_init_min_sigma_xy;
-  const double floor_yaw = params_.tags.tag_init_min_sigma_yaw * params_.tags.tag_init_min_sigma_yaw;
+  const double floor_xy = setup_.params.tags.tag_init_min_sigma_xy * setup_.params.tags.tag_init_min_sigma_xy;
+  const double floor_yaw =
+      setup_.params.tags.tag_init_min_sigma_yaw * setup_.params.tags.tag_init_min_sigma_yaw;
   covariance(0, 0) = std::max(covariance(0, 0), floor_xy);
   covariance(1, 1) = std::max(covariance(1, 1), floor_xy);
   covariance(2, 2) = std::max(covariance(2, 2), floor_yaw);
@@ -157,7 +145,7 @@ bool LiveLocalizer::WritePose(double t) {
   pose.t = t;
   pose.map_from_base = localizer.estimate();
   pose.covariance = localizer.estimate_covariance();
-  pose.map = MapIdentity::Of(*grid_);
+  pose.map = MapIdentity::Of(*setup_.grid);
   try {
     WritePoseFile(options_.pose_file, pose);
     ++counters_.pose_file_writes;
@@ -234,9 +222,9 @@ LiveScanOutput LiveLocalizer::AddScan(double t, const LaserSpec& laser, const Sc
 LiveTagOutput LiveLocalizer::AddTags(double t, const std::vector<localization::TagObservation>& tags) {
   LiveTagOutput out;
   ++counters_.tag_batches;
-  if (database_ != nullptr) {
+  if (setup_.database != nullptr) {
     for (const localization::TagObservation& o : tags) {
-      if (database_->Find(o.id) == nullptr) ++counters_.unknown_tag_sightings;
+      if (setup_.database->Find(o.id) == nullptr) ++counters_.unknown_tag_sightings;
     }
   }
   if (!stream_) {
@@ -279,8 +267,8 @@ std::string LiveLocalizer::SetInitialPose(double t, const Pose2& map_from_base,
   std::string note;
   Eigen::Matrix3d covariance = given_covariance;
   if (!covariance.allFinite() || covariance.llt().info() != Eigen::Success) {
-    covariance = Eigen::Vector3d(params_.filter.initial_cov_xx, params_.filter.initial_cov_yy,
-                                 params_.filter.initial_cov_aa)
+    covariance = Eigen::Vector3d(setup_.params.filter.initial_cov_xx, setup_.params.filter.initial_cov_yy,
+                                 setup_.params.filter.initial_cov_aa)
                      .asDiagonal();
     note = "the covariance is not finite and positive definite: initial_cov_xx/yy/aa used";
   }
@@ -305,12 +293,12 @@ void LiveLocalizer::GlobalLocalization() {
     return;
   }
   stream_->Reset();
-  if (database_ != nullptr && last_ok_sighting_ && last_scan_t_ &&
+  if (setup_.database != nullptr && last_ok_sighting_ && last_scan_t_ &&
       *last_scan_t_ - last_ok_sighting_->t <= options_.global_tag_max_age_s) {
     const localization::TagOutput tried = stream_->AddTags(last_ok_sighting_->t, last_ok_sighting_->tags);
     if (tried.sighting.decision == TagDecision::kInitialized) return;
   }
-  if (database_ != nullptr && options_.global_tag_wait_s > 0.0 && last_scan_t_) {
+  if (setup_.database != nullptr && options_.global_tag_wait_s > 0.0 && last_scan_t_) {
     global_deadline_ = *last_scan_t_ + options_.global_tag_wait_s;
     return;
   }
@@ -341,7 +329,8 @@ LiveStatus LiveLocalizer::Status() const {
       } else if (localizer.init_source() == InitSource::kGlobal && localizer.has_estimate()) {
         status.reason = StateReason::kGlobalConverging;
       } else {
-        status.reason = database_ != nullptr ? StateReason::kWaitingForTags : StateReason::kWaitingForPose;
+        status.reason =
+            setup_.database != nullptr ? StateReason::kWaitingForTags : StateReason::kWaitingForPose;
       }
       break;
     case LocalizerState::kTracking:

@@ -43,51 +43,37 @@ PositionSigma PositionSigmas(const Eigen::Matrix3d& covariance) {
   return {std::sqrt(std::max(0.0, eigen.eigenvalues()[1])), std::sqrt(std::max(0.0, eigen.eigenvalues()[0]))};
 }
 
-std::optional<InitMode> ParseInitMode(const std::string& text) {
-  InitMode mode;
-  if (text == "tags") return mode;
-  if (text == "global") {
-    mode.kind = InitMode::Kind::kGlobal;
-    return mode;
-  }
-  if (text.rfind("pose:", 0) == 0) {
-    std::istringstream in(text.substr(5));
-    double x = 0, y = 0, yaw = 0;
-    char c1 = 0, c2 = 0;
-    if (in >> x >> c1 >> y >> c2 >> yaw && c1 == ',' && c2 == ',' && in.peek() == EOF && std::isfinite(x) &&
-        std::isfinite(y) && std::isfinite(yaw)) {
-      mode.kind = InitMode::Kind::kPose;
-      mode.pose = Pose2(x, y, NormalizeAngle(yaw));
-      return mode;
-    }
-  }
-  return std::nullopt;
+namespace {
+
+const LocalizerSetup& Checked(const LocalizerSetup& setup) {
+  if (const std::string why = setup.Check(); !why.empty()) throw std::invalid_argument(why);
+  return setup;
 }
 
-Localizer::Localizer(const AmclParams& params, RobotModelType robot, const mapping::OccupancyGrid* grid,
-                     const DistanceField* field, const LaserSpec& laser, const tagdb::TagDatabase* database,
-                     const InitMode& init, const TagFixOptions& fix_options, uint64_t seed)
-    : params_(params),
-      field_(field),
-      laser_(laser),
-      database_(database),
-      init_(init),
-      fix_options_(fix_options),
-      rng_(seed),
-      filter_(params, robot, grid, field,
-              params.sensor.laser_max_range > 0.0 ? params.sensor.laser_max_range : laser.range_max_m),
-      refiner_(field,
+}  // namespace
+
+Localizer::Localizer(const LocalizerSetup& setup_in)
+    : params_(Checked(setup_in).params),
+      field_(setup_in.field),
+      laser_(setup_in.laser),
+      database_(setup_in.database),
+      init_(setup_in.init),
+      fix_options_(setup_in.fix),
+      rng_(setup_in.seed),
+      filter_(params_, setup_in.grid, field_,
+              params_.sensor.laser_max_range > 0.0 ? params_.sensor.laser_max_range : laser_.range_max_m),
+      refiner_(field_,
                [&] {
                  ScanRefinerOptions o;
-                 o.sigma_m = params.refine.refine_sigma;
-                 o.point_sigma_m = params.refine.refine_point_sigma;
+                 o.sigma_m = params_.refine.refine_sigma;
+                 o.point_sigma_m = params_.refine.refine_point_sigma;
                  return o;
                }()),
-      noise_source_(params.motion.odometry_noise_known() ? NoiseSource::kGiven : NoiseSource::kAlphas),
-      odometry_error_({params.motion.odometry_along_sigma, params.motion.odometry_lateral_sigma,
-                       params.motion.odometry_yaw_sigma_per_m, params.motion.odometry_yaw_sigma_per_rad}),
+      noise_source_(params_.motion.odometry_noise_known() ? NoiseSource::kGiven : NoiseSource::kAlphas),
+      odometry_error_({params_.motion.odometry_along_sigma, params_.motion.odometry_lateral_sigma,
+                       params_.motion.odometry_yaw_sigma_per_m, params_.motion.odometry_yaw_sigma_per_rad}),
       learnt_scale_(mapping::OdometryScaleOptions()) {
-  learnt_scale_.SetPrior(params.motion.odometry_scale, params.motion.odometry_scale_prior_m);
+  learnt_scale_.SetPrior(params_.motion.odometry_scale, params_.motion.odometry_scale_prior_m);
 }
 
 void Localizer::UpdateLearntNoise() {
@@ -360,56 +346,12 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& raw_odom_from_base, con
 ScanResult Localizer::Process(double t, const Pose2& odom_from_base, const Scan& scan) {
   (void)t;
   ScanResult result;
-  const double range_min =
-      params_.sensor.laser_min_range > 0.0 ? params_.sensor.laser_min_range : laser_.range_min_m;
-  const double range_max =
-      params_.sensor.laser_max_range > 0.0 ? params_.sensor.laser_max_range : laser_.range_max_m;
-  const ScanBeams beams = SelectBeams(scan, laser_, {params_.sensor.max_beams, range_min, range_max});
-  last_scan_all_ = SelectBeams(scan, laser_, {0, range_min, range_max});
-  odom_at_scan_ = odom_from_base;
-  have_scan_ = true;
-  if (params_.refine.refine_estimate) {
-    refine_beams_ = SelectBeams(scan, laser_, {params_.refine.refine_max_beams, range_min, range_max});
-  }
-  if (!started_) {
-    started_ = true;
-    odom_at_update_ = odom_from_base;
-    if (init_.kind == InitMode::Kind::kGlobal) {
-      StartUniform();
-    } else if (init_.kind == InitMode::Kind::kPose) {
-      StartFromPose(init_.pose, InitialCovariance(), params_.filter.max_particles, InitSource::kPose);
-    }
-  }
+  const ScanBeams beams = TakeScan(odom_from_base, scan);
+  StartAtFirstScan(odom_from_base);
   if (filter_.empty()) return result;
-  const Pose2 delta = odom_at_update_.inverse() * odom_from_base;
-  const bool moved = std::hypot(delta.x, delta.y) >= params_.filter.update_min_d ||
-                     std::abs(NormalizeAngle(delta.yaw)) >= params_.filter.update_min_a;
   // Too few beams to say anything (an outage, a blinded sensor): odometry only.
   const bool usable = beams.end_in_base.size() >= 5;
-  bool spread_wide = false, spread_tight = false;
-  if ((moved || force_update_) && usable) {
-    const auto start = std::chrono::steady_clock::now();
-    if (tracked_) {
-      motion_covariance_ += filter_.motion().Covariance(odom_at_update_, odom_from_base, tracked_->yaw);
-    }
-    filter_.Predict(odom_at_update_, odom_from_base, &rng_);
-    odom_at_update_ = odom_from_base;
-    filter_.Correct(beams, &rng_);
-    RefreshEstimate();
-    result.update_time_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    result.updated = true;
-    force_update_ = false;
-    // The best cluster, not the whole set: a handful of injected particles
-    // across the map would otherwise read as a lost robot.
-    const double cluster_var_xy = cluster_covariance_(0, 0) + cluster_covariance_(1, 1);
-    spread_wide = cluster_var_xy > params_.recovery.lost_var_xy ||
-                  cluster_var_yaw_ > params_.recovery.lost_var_yaw ||
-                  cluster_weight_ < params_.recovery.lost_cluster_weight;
-    spread_tight = cluster_var_xy < params_.recovery.converged_var_xy &&
-                   cluster_var_yaw_ < params_.recovery.converged_var_yaw &&
-                   cluster_weight_ >= params_.recovery.converged_cluster_weight;
-  }
+  const CloudShape cloud = usable ? UpdateFilterIfDue(odom_from_base, beams, &result) : CloudShape();
   RefineEstimate();
   result.degraded = degraded();
   if (!usable) return result;  // An outage says nothing about being lost.
@@ -417,10 +359,71 @@ ScanResult Localizer::Process(double t, const Pose2& odom_from_base, const Scan&
   // and put down while standing still gives no odometry to trigger an update.
   result.fit_at_estimate = ScanFit(*field_, beams, estimate(), params_.tags.gate_hit_distance);
   low_fit_scans_ = result.fit_at_estimate < params_.recovery.lost_fit ? low_fit_scans_ + 1 : 0;
+  UpdateState(cloud, &result);
+  return result;
+}
+
+ScanBeams Localizer::TakeScan(const Pose2& odom_from_base, const Scan& scan) {
+  const double range_min =
+      params_.sensor.laser_min_range > 0.0 ? params_.sensor.laser_min_range : laser_.range_min_m;
+  const double range_max =
+      params_.sensor.laser_max_range > 0.0 ? params_.sensor.laser_max_range : laser_.range_max_m;
+  ScanBeams beams = SelectBeams(scan, laser_, {params_.sensor.max_beams, range_min, range_max});
+  last_scan_all_ = SelectBeams(scan, laser_, {0, range_min, range_max});
+  odom_at_scan_ = odom_from_base;
+  have_scan_ = true;
+  if (params_.refine.refine_estimate) {
+    refine_beams_ = SelectBeams(scan, laser_, {params_.refine.refine_max_beams, range_min, range_max});
+  }
+  return beams;
+}
+
+void Localizer::StartAtFirstScan(const Pose2& odom_from_base) {
+  if (started_) return;
+  started_ = true;
+  odom_at_update_ = odom_from_base;
+  if (init_.kind == InitMode::Kind::kGlobal) {
+    StartUniform();
+  } else if (init_.kind == InitMode::Kind::kPose) {
+    StartFromPose(init_.pose, InitialCovariance(), params_.filter.max_particles, InitSource::kPose);
+  }
+}
+
+Localizer::CloudShape Localizer::UpdateFilterIfDue(const Pose2& odom_from_base, const ScanBeams& beams,
+                                                   ScanResult* result) {
+  const Pose2 delta = odom_at_update_.inverse() * odom_from_base;
+  const bool moved = std::hypot(delta.x, delta.y) >= params_.filter.update_min_d ||
+                     std::abs(NormalizeAngle(delta.yaw)) >= params_.filter.update_min_a;
+  if (!moved && !force_update_) return {};
+  const auto start = std::chrono::steady_clock::now();
+  if (tracked_)
+    motion_covariance_ += filter_.motion().Covariance(odom_at_update_, odom_from_base, tracked_->yaw);
+  filter_.Predict(odom_at_update_, odom_from_base, &rng_);
+  odom_at_update_ = odom_from_base;
+  filter_.Correct(beams, &rng_);
+  RefreshEstimate();
+  result->update_time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  result->updated = true;
+  force_update_ = false;
+  // The best cluster, not the whole set: a handful of injected particles
+  // across the map would otherwise read as a lost robot.
+  const double cluster_var_xy = cluster_covariance_(0, 0) + cluster_covariance_(1, 1);
+  CloudShape cloud;
+  cloud.wide = cluster_var_xy > params_.recovery.lost_var_xy ||
+               cluster_var_yaw_ > params_.recovery.lost_var_yaw ||
+               cluster_weight_ < params_.recovery.lost_cluster_weight;
+  cloud.tight = cluster_var_xy < params_.recovery.converged_var_xy &&
+                cluster_var_yaw_ < params_.recovery.converged_var_yaw &&
+                cluster_weight_ >= params_.recovery.converged_cluster_weight;
+  return cloud;
+}
+
+void Localizer::UpdateState(const CloudShape& cloud, ScanResult* result) {
+  const bool fits = result->fit_at_estimate >= params_.tags.gate_min_fit;
   switch (state_) {
     case LocalizerState::kUninitialized:
-      if (result.updated && init_source_ != InitSource::kTags && spread_tight &&
-          result.fit_at_estimate >= params_.tags.gate_min_fit) {
+      if (result->updated && init_source_ != InitSource::kTags && cloud.tight && fits) {
         state_ = LocalizerState::kTracking;
       }
       break;
@@ -429,13 +432,12 @@ ScanResult Localizer::Process(double t, const Pose2& odom_from_base, const Scan&
       // A wide cloud alone is not lost while the scan still fits the refined
       // estimate: nav2's likelihood is flat enough for the cloud to diffuse
       // over a long straight run without the pose being wrong.
-      if ((spread_wide && result.fit_at_estimate < params_.tags.gate_min_fit) ||
-          low_fit_scans_ >= params_.recovery.lost_fit_scans) {
+      if ((cloud.wide && !fits) || low_fit_scans_ >= params_.recovery.lost_fit_scans) {
         state_ = LocalizerState::kLost;
         doubt_reason_ = DoubtReason::kNone;
         lost_reason_ =
             low_fit_scans_ >= params_.recovery.lost_fit_scans ? LostReason::kScanFit : LostReason::kSpread;
-        result.became_lost = true;
+        result->became_lost = true;
         break;
       }
       // Doubt at once, act (lost) only if it lasts: one scan that does not fit
@@ -447,19 +449,18 @@ ScanResult Localizer::Process(double t, const Pose2& odom_from_base, const Scan&
                                          : DoubtReason::kNone;
       const LocalizerState before = state_;
       state_ = doubt_reason_ == DoubtReason::kNone ? LocalizerState::kTracking : LocalizerState::kDoubtful;
-      result.became_doubtful = before == LocalizerState::kTracking && state_ == LocalizerState::kDoubtful;
+      result->became_doubtful = before == LocalizerState::kTracking && state_ == LocalizerState::kDoubtful;
       break;
     }
     case LocalizerState::kLost:
-      if (result.updated && (params_.recovery.lidar_relocalization || database_ == nullptr) && spread_tight &&
-          result.fit_at_estimate >= params_.tags.gate_min_fit) {
+      if (result->updated && (params_.recovery.lidar_relocalization || database_ == nullptr) && cloud.tight &&
+          fits) {
         state_ = LocalizerState::kTracking;
         lost_reason_ = LostReason::kNone;
         low_fit_scans_ = 0;
       }
       break;
   }
-  return result;
 }
 
 TagSightingResult Localizer::ProcessTags(double t, const Pose2& raw_odom_from_base,

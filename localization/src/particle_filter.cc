@@ -9,12 +9,11 @@
 
 namespace twintag::localization {
 
-ParticleFilter::ParticleFilter(const AmclParams& params, RobotModelType robot,
-                               const mapping::OccupancyGrid* grid, const DistanceField* field,
-                               double laser_range_max_m)
+ParticleFilter::ParticleFilter(const AmclParams& params, const mapping::OccupancyGrid* grid,
+                               const DistanceField* field, double laser_range_max_m)
     : params_(params), grid_(grid), min_particles_(params.filter.min_particles) {
   const MotionNoise noise = params.motion.Noise();
-  if (robot == RobotModelType::kOmni) {
+  if (params.motion.robot_model_type == RobotModelType::kOmni) {
     motion_ = std::make_unique<OmniMotionModel>(noise);
   } else {
     motion_ = std::make_unique<DiffDriveMotionModel>(noise);

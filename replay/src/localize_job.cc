@@ -211,10 +211,16 @@ LocalizeSummary RunLocalization(const LocalizeOptions& options,
   if (truth.status == evaluation::ScoringStatus::kSkipped)
     summary.warnings.push_back("scoring skipped, unreadable truth: " + truth.skipped_reason);
 
-  localization::StreamingLocalizer stream(inputs.params, inputs.params.motion.robot_model_type, &inputs.grid,
-                                          &inputs.field, inputs.dataset.info.laser,
-                                          inputs.tags_available ? &*inputs.database : nullptr, options.init,
-                                          options.fix, options.seed);
+  localization::LocalizerSetup setup;
+  setup.grid = &inputs.grid;
+  setup.field = &inputs.field;
+  setup.database = inputs.tags_available ? &*inputs.database : nullptr;
+  setup.laser = inputs.dataset.info.laser;
+  setup.params = inputs.params;
+  setup.fix = options.fix;
+  setup.init = options.init;
+  setup.seed = options.seed;
+  localization::StreamingLocalizer stream(setup);
   AtomicDirectory out(options.out_dir, options.overwrite);
   const fs::path staging = out.staging_path();
   RunRecorder recorder(inputs,

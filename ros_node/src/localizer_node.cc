@@ -127,9 +127,14 @@ void LocalizerNode::InstallMap(mapping::OccupancyGrid grid, const std::optional<
   state->field = std::make_unique<localization::DistanceField>(
       localization::DistanceField::Build(state->grid, config_.amcl.sensor.laser_likelihood_max_dist));
   field_build_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - field_start).count();
-  auto live = std::make_unique<live::LiveLocalizer>(
-      config_.amcl, config_.amcl.motion.robot_model_type, &state->grid, state->field.get(),
-      database_ ? &*database_ : nullptr, config_.fix, config_.live, config_.seed);
+  localization::LocalizerSetup setup;
+  setup.grid = &state->grid;
+  setup.field = state->field.get();
+  setup.database = database_ ? &*database_ : nullptr;
+  setup.params = config_.amcl;
+  setup.fix = config_.fix;
+  setup.seed = config_.seed;
+  auto live = std::make_unique<live::LiveLocalizer>(setup, config_.live);
   live_ = std::move(live);  // Before the old map goes: the old localizer points into it.
   map_ = std::move(state);
   map_from_odom_.reset();

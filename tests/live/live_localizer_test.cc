@@ -34,6 +34,16 @@ constexpr uint64_t kSeed = 5;
 
 const Pose2 kStart(1.5, 2.6, 0.0);  // Tags 1 and 2 1.5 m ahead.
 
+localization::LocalizerSetup RoomSetup(const mapping::OccupancyGrid& grid, const DistanceField& field,
+                                       const tagdb::TagDatabase* tags) {
+  localization::LocalizerSetup setup;
+  setup.grid = &grid;
+  setup.field = &field;
+  setup.database = tags;
+  setup.seed = kSeed;
+  return setup;
+}
+
 // A robot in the tiny room feeding a LiveLocalizer as the node does: the
 // odometry at each scan, and tag observations a little after their image.
 class LiveRobot {
@@ -43,8 +53,7 @@ class LiveRobot {
         field_(DistanceField::Build(grid_, AmclParams().sensor.laser_likelihood_max_dist)),
         laser_(twintag::testing::TinyLaser()),
         tags_(twintag::testing::TinyRoomTags()),
-        live_(AmclParams(), RobotModelType::kDifferential, &grid_, &field_, with_tags ? &tags_ : nullptr,
-              TagFixOptions(), options, kSeed),
+        live_(RoomSetup(grid_, field_, with_tags ? &tags_ : nullptr), options),
         rng_(kSeed) {}
 
   LiveScanOutput Step(const Pose2& truth, bool camera = true) {
@@ -296,6 +305,19 @@ TEST(LiveLocalizer, BadOptionsAreRefusedByName) {
   LiveOptions options;
   options.pose_file_period_s = 0.0;
   EXPECT_NE(options.Check().find("pose_file_period_s"), std::string::npos);
+  const mapping::OccupancyGrid grid = twintag::testing::TinyRoom();
+  const DistanceField field = DistanceField::Build(grid, 2.0);
+  localization::LocalizerSetup setup = RoomSetup(grid, field, nullptr);
+  setup.params.filter.min_particles = 0;
+  try {
+    LiveLocalizer live(setup, LiveOptions());
+    ADD_FAILURE() << "took min_particles 0";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("min_particles"), std::string::npos) << e.what();
+  }
+  setup = RoomSetup(grid, field, nullptr);
+  setup.field = nullptr;
+  EXPECT_THROW(LiveLocalizer(setup, LiveOptions()), std::invalid_argument);
 }
 
 TEST(PoseFile, RoundTripsAndNamesABadField) {

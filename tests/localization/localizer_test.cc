@@ -41,8 +41,16 @@ class RoomRobot {
         laser_(twintag::testing::TinyLaser()),
         true_tags_(twintag::testing::TinyRoomTags()),
         database_(std::move(database)),
-        localizer_(params, RobotModelType::kDifferential, &grid_, &field_, laser_, &database_, InitMode(),
-                   TagFixOptions(), kSeed),
+        localizer_([&] {
+          LocalizerSetup setup;
+          setup.grid = &grid_;
+          setup.field = &field_;
+          setup.database = &database_;
+          setup.laser = laser_;
+          setup.params = params;
+          setup.seed = kSeed;
+          return setup;
+        }()),
         rng_(kSeed) {}
 
   // One scan period at `truth`: odometry, the scan, and (optionally) an image.

@@ -143,12 +143,10 @@ struct LiveTagOutput {
 
 class LiveLocalizer {
  public:
-  // grid and field must outlive it; database may be null (LiDAR only).
-  // Throws std::invalid_argument for bad options or params.
-  LiveLocalizer(const localization::AmclParams& params, localization::RobotModelType robot,
-                const mapping::OccupancyGrid* grid, const localization::DistanceField* field,
-                const tagdb::TagDatabase* database, const localization::TagFixOptions& fix_options,
-                const LiveOptions& options, uint64_t seed);
+  // The setup's grid, field and database must outlive it (a null database:
+  // LiDAR only); its laser and start-up mode are the first scan's and the
+  // live policy's. Throws std::invalid_argument for bad options or params.
+  LiveLocalizer(const localization::LocalizerSetup& setup, const LiveOptions& options);
   ~LiveLocalizer();
 
   // Odometry samples in time order (InputError otherwise).
@@ -189,14 +187,9 @@ class LiveLocalizer {
   bool WritePose(double t);
   LiveStatus Status() const;
 
-  localization::AmclParams params_;
-  localization::RobotModelType robot_;
-  const mapping::OccupancyGrid* grid_;
-  const localization::DistanceField* field_;
-  const tagdb::TagDatabase* database_;
-  localization::TagFixOptions fix_options_;
+  // Completed at the first scan (its laser) into the stream's.
+  localization::LocalizerSetup setup_;
   LiveOptions options_;
-  uint64_t seed_;
 
   std::optional<LaserSpec> laser_;
   std::unique_ptr<localization::StreamingLocalizer> stream_;

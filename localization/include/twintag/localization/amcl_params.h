@@ -48,8 +48,7 @@ struct MotionModelParams {
   double odometry_lateral_sigma = 0.0;
   double odometry_yaw_sigma_per_m = 0.0;
   double odometry_yaw_sigma_per_rad = 0.0;
-  bool odometry_noise_given =
-      false;  // Else the map folder's, if it has one: any of the four given.
+  bool odometry_noise_given = false;  // Else the map folder's, if it has one: any of the four given.
   bool odometry_noise_known() const { return odometry_along_sigma > 0.0; }
   // Unknown from both (another tool's map): learnt from the same segments as
   // the scale, once mapping::OdometryScale::kMinNoiseSegments are in; the

@@ -15,6 +15,7 @@
 #include "twintag/common/enum_names.h"
 #include "twintag/localization/amcl_params.h"
 #include "twintag/localization/likelihood_field.h"
+#include "twintag/localization/localizer_setup.h"
 #include "twintag/localization/odometry_error_model.h"
 #include "twintag/localization/particle_filter.h"
 #include "twintag/localization/scan_refiner.h"
@@ -61,20 +62,6 @@ inline constexpr EnumName<DoubtReason> kDoubtReasonNames[] = {
     {DoubtReason::kSigma, "sigma"},
 };
 inline const char* DoubtReasonName(DoubtReason reason) { return NameOf(kDoubtReasonNames, reason); }
-
-struct InitMode {
-  enum class Kind { kTags, kGlobal, kPose } kind = Kind::kTags;
-  Pose2 pose;  // kPose only.
-  // kPose only: the initial cloud; unset: initial_cov_xx / yy / aa.
-  std::optional<Eigen::Matrix3d> covariance;
-};
-inline constexpr EnumName<InitMode::Kind> kInitModeKindNames[] = {
-    {InitMode::Kind::kTags, "tags"},
-    {InitMode::Kind::kGlobal, "global"},
-    {InitMode::Kind::kPose, "pose"},
-};
-// "tags", "global" or "pose:X,Y,YAW" (YAW in radians); nullopt if malformed.
-std::optional<InitMode> ParseInitMode(const std::string& text);
 
 // What the localizer did with one tag sighting.
 enum class TagDecision {
@@ -123,10 +110,9 @@ struct ScanResult {
 
 class Localizer {
  public:
-  // grid and field must outlive the localizer; database may be null (no tags).
-  Localizer(const AmclParams& params, RobotModelType robot, const mapping::OccupancyGrid* grid,
-            const DistanceField* field, const LaserSpec& laser, const tagdb::TagDatabase* database,
-            const InitMode& init, const TagFixOptions& fix_options, uint64_t seed);
+  // The setup's grid, field and database must outlive the localizer.
+  // Throws std::invalid_argument for a setup that does not Check().
+  explicit Localizer(const LocalizerSetup& setup);
 
   ScanResult ProcessScan(double t, const Pose2& odom_from_base, const Scan& scan);
   TagSightingResult ProcessTags(double t, const Pose2& odom_from_base,
@@ -197,6 +183,17 @@ class Localizer {
 
  private:
   ScanResult Process(double t, const Pose2& odom_from_base, const Scan& scan);
+  // Process's steps, in order.
+  struct CloudShape {
+    bool wide = false;   // Spread past lost_var_* (or a weak best cluster).
+    bool tight = false;  // Converged (converged_var_*, converged_cluster_weight).
+  };
+  ScanBeams TakeScan(const Pose2& odom_from_base, const Scan& scan);
+  void StartAtFirstScan(const Pose2& odom_from_base);
+  // Predict and correct once the robot moved update_min_d / _a (or asked).
+  CloudShape UpdateFilterIfDue(const Pose2& odom_from_base, const ScanBeams& beams, ScanResult* result);
+  // Tracking / doubtful / lost, and why, from the cloud and the scan fit.
+  void UpdateState(const CloudShape& cloud, ScanResult* result);
   // The raw odometry at a time at or after the last scan, scaled since it.
   Pose2 ScaledOdometry(const Pose2& raw_odom_from_base) const;
   void StartFromPose(const Pose2& map_from_base_at_update, const Eigen::Matrix3d& covariance, int count,

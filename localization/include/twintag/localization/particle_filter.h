@@ -34,8 +34,9 @@ struct CorrectionSummary {
 class ParticleFilter {
  public:
   // The grid and field must outlive the filter.
-  ParticleFilter(const AmclParams& params, RobotModelType robot, const mapping::OccupancyGrid* grid,
-                 const DistanceField* field, double laser_range_max_m);
+  // The motion model is params.motion.robot_model_type's.
+  ParticleFilter(const AmclParams& params, const mapping::OccupancyGrid* grid, const DistanceField* field,
+                 double laser_range_max_m);
   ~ParticleFilter();
 
   void InitGaussian(const Pose2& mean, const Eigen::Matrix3d& covariance, int count, std::mt19937_64* rng);

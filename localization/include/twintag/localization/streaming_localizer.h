@@ -67,11 +67,8 @@ class StreamingLocalizer {
   // Odometry older than this behind the newest scan or image is dropped.
   static constexpr double kOdometryWindowS = 30.0;
 
-  // As Localizer's: grid and field must outlive it; database may be null.
-  StreamingLocalizer(const AmclParams& params, RobotModelType robot, const mapping::OccupancyGrid* grid,
-                     const DistanceField* field, const LaserSpec& laser, const tagdb::TagDatabase* database,
-                     const InitMode& init, const TagFixOptions& fix_options, uint64_t seed)
-      : localizer_(params, robot, grid, field, laser, database, init, fix_options, seed) {}
+  // As Localizer's: the setup's grid, field and database must outlive it.
+  explicit StreamingLocalizer(const LocalizerSetup& setup) : localizer_(setup) {}
 
   // Samples must not go back in time (InputError otherwise).
   void AddOdometry(double t, const Pose2& odom_from_base);

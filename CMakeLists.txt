@@ -78,7 +78,6 @@ message(STATUS "twintag: ROS 1 bags ${TWINTAG_WITH_ROS}, ROS 1 node ${TWINTAG_WI
 include(cmake/TwintagHelpers.cmake)
 
 add_subdirectory(common)
-add_subdirectory(ceres_costs)
 add_subdirectory(mapping)
 add_subdirectory(tagdb)
 add_subdirectory(calib)

@@ -21,9 +21,9 @@ if(TARGET opencv_aruco)
 endif()
 
 # bench/wrong-closures: the map builder with confident wrong closures offered
-# through its ConstraintInjector (the study lives here, not in the library).
-add_executable(wrong_closures_study src/wrong_closures_study.cc src/wrong_closures.cc)
-target_link_libraries(wrong_closures_study PRIVATE twintag::mapping twintag_warnings)
+# through its private constraint seam (mapping/studies).
+add_executable(wrong_closures_study src/wrong_closures_study.cc)
+target_link_libraries(wrong_closures_study PRIVATE twintag_mapping_studies twintag_warnings)
 
 # bench/tag-model: the tag measurement model against rendered views of a tag
 # pair (the views are shared with tests/localization/measurement_model_test).

@@ -23,6 +23,15 @@ twintag_add_library(twintag_mapping
     src/map_builder_options.cc
     src/map_export.cc
   PUBLIC_LINK twintag::common
-  PRIVATE_LINK ZLIB::ZLIB pcl_common pcl_filters twintag::ceres_costs Ceres::ceres ${OCTOMAP_LIBRARIES}
+  PRIVATE_LINK ZLIB::ZLIB pcl_common pcl_filters Ceres::ceres ${OCTOMAP_LIBRARIES}
                opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(twintag_mapping SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+
+# twintag_mapping_studies: robustness studies of the map builder through its
+# private constraint seam (mapping/src/constraint_injector.h): confident wrong
+# loop closures. bench/wrong-closures and the map builder's tests link it;
+# the twintag executable does not.
+add_library(twintag_mapping_studies STATIC studies/wrong_closures.cc)
+target_include_directories(twintag_mapping_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studies
+                                                          ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(twintag_mapping_studies PUBLIC twintag_mapping PRIVATE twintag_warnings)

@@ -27,11 +27,10 @@ twintag_add_test(sim_test
        sim/tag_rendering_test.cc sim/simulator_test.cc
   LINK twintag::sim twintag::tagdb)
 
-# The wrong-closure study's injector lives on the bench side.
+# The wrong-closure study reaches the map builder through its private seam (mapping/studies).
 twintag_add_test(mapping_e2e_test
-  SRCS mapping/map_builder_test.cc ${PROJECT_SOURCE_DIR}/bench/src/wrong_closures.cc
-  LINK twintag::mapping twintag::evaluation twintag::sim)
-target_include_directories(mapping_e2e_test PRIVATE ${PROJECT_SOURCE_DIR}/bench/src)
+  SRCS mapping/map_builder_test.cc
+  LINK twintag::mapping twintag_mapping_studies twintag::evaluation twintag::sim)
 
 twintag_add_test(mapping_test
   SRCS mapping/map_io_test.cc mapping/carmen_import_test.cc mapping/scan_matching_test.cc
@@ -164,3 +163,7 @@ twintag_add_test(calib_test
        calib/calib_cli_test.cc calib/hand_eye_test.cc calib/survey_on_rig_test.cc calib/grid_rendering.cc
   LINK twintag::calib twintag::tagdb opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_include_directories(calib_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+# No function over 100 lines outside tests and benches (universal-ctags).
+add_test(NAME function_lengths COMMAND ${PROJECT_SOURCE_DIR}/scripts/function-lengths.sh)
+set_tests_properties(function_lengths PROPERTIES SKIP_RETURN_CODE 77)

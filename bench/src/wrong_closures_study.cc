@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
     if (argc == 6) wrong.seed = std::stoull(argv[5]);
     twintag::bench::WrongClosures injector(wrong, options);
     const twintag::mapping::MapBuildResult result =
-        twintag::mapping::BuildMap(dataset, options, {}, &injector);
+        twintag::mapping::BuildMapInjecting(dataset, options, {}, &injector);
     twintag::mapping::MapExportOptions export_options;
     export_options.overwrite = true;
     twintag::mapping::WriteMapFolder(argv[2], dataset, result, export_options);

@@ -7,7 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "twintag/ceres_costs/grid_costs.h"
+#include "grid_costs.h"
 #include "twintag/mapping/scan_matching.h"
 
 namespace twintag::mapping {
@@ -53,12 +53,11 @@ MatchResult RefineMatch(const ProbabilityGrid& grid, const std::vector<Eigen::Ve
   ceres::Problem problem(problem_options);
   // The grid's frame is the map's: the pose is map_from_base.
   const ceres::ResidualBlockId grid_block = problem.AddResidualBlock(
-      ceres_costs::GridPointsCost<CostGrid>::Create(interpolator, grid.resolution(), hits_in_base,
-                                                    options.occupied_weight / std::sqrt(hits_in_base.size())),
+      GridPointsCost<CostGrid>::Create(interpolator, grid.resolution(), hits_in_base,
+                                       options.occupied_weight / std::sqrt(hits_in_base.size())),
       nullptr, pose);
   problem.AddResidualBlock(
-      ceres_costs::PosePriorCost::Create(prior.x, prior.y, prior.yaw, options.translation_weight,
-                                         options.rotation_weight),
+      PosePriorCost::Create(prior.x, prior.y, prior.yaw, options.translation_weight, options.rotation_weight),
       nullptr, pose);
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::DENSE_QR;

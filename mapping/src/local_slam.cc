@@ -63,11 +63,11 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& ra
   // let the scan, not the prior, set the angle.
   const double turn = std::abs(odom_delta.yaw);
   refine_ = options_.refine;
-  refine_.rotation_weight /= 1.0 + turn / options_.local_prior_turn_scale_rad;
+  refine_.rotation_weight /= 1.0 + turn / options_.local.prior_turn_scale_rad;
   CorrelativeMatcherOptions window = options_.local_search;
   window.angular_window_rad =
-      std::min(options_.local_max_angular_window_rad,
-               window.angular_window_rad + options_.local_angular_window_per_rad * turn);
+      std::min(options_.local.max_angular_window_rad,
+               window.angular_window_rad + options_.local.angular_window_per_rad * turn);
   odometry_since_anchor_ = odometry_since_anchor_ * odom_delta;
   LocalNode out{predicted};
   if (!active_.empty() && submaps_[active_.front()]->insertions >= 2) {
@@ -126,8 +126,8 @@ LocalNode LocalSlam::AddScan(int node, const FilteredScan& scan, const Pose2& ra
     }
   }
   const Pose2 since = last_inserted_.inverse() * out.local_from_base;
-  if (!inserted_any_ || std::hypot(since.x, since.y) >= options_.insert_min_distance_m ||
-      std::abs(since.yaw) >= options_.insert_min_angle_rad) {
+  if (!inserted_any_ || std::hypot(since.x, since.y) >= options_.submaps.insert_min_distance_m ||
+      std::abs(since.yaw) >= options_.submaps.insert_min_angle_rad) {
     Insert(node, scan);
   }
   return out;
@@ -166,7 +166,7 @@ void LocalSlam::StartPiece() {
 void LocalSlam::Insert(int node, const FilteredScan& scan) {
   const Pose2& pose = local_[node];
   rescue_matcher_.reset();
-  if (active_.empty() || submaps_[active_.back()]->insertions >= options_.scans_per_submap / 2) {
+  if (active_.empty() || submaps_[active_.back()]->insertions >= options_.submaps.scans_per_submap / 2) {
     submaps_.push_back(std::make_unique<Submap>(options_.grid));
     submaps_.back()->anchor_node = node;
     submaps_.back()->piece = piece_;
@@ -183,7 +183,7 @@ void LocalSlam::Insert(int node, const FilteredScan& scan) {
     ++submap.insertions;
     submap.last_node = node;
   }
-  if (submaps_[active_.front()]->insertions >= options_.scans_per_submap) {
+  if (submaps_[active_.front()]->insertions >= options_.submaps.scans_per_submap) {
     submaps_[active_.front()]->grid.Finish();
     active_.pop_front();
   }

@@ -12,7 +12,8 @@
 #include <vector>
 
 #include "recording_breaks.h"
-#include "twintag/mapping/map_builder.h"
+#include "twintag/mapping/map_build_result.h"
+#include "twintag/mapping/map_builder_options.h"
 #include "twintag/mapping/odometry_scale.h"
 
 namespace twintag::mapping {

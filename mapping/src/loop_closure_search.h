@@ -46,7 +46,8 @@ FoundClosure ClosureOnSubmap(const Submap& submap, int node, const MatchResult& 
 class LoopClosureSearch {
  public:
   explicit LoopClosureSearch(const MapBuilderOptions& options)
-      : options_(options), cache_(options.matcher_cache_size, options.loop_search.branch_and_bound_depth) {}
+      : options_(options),
+        cache_(options.loop.matcher_cache_size, options.loop_search.branch_and_bound_depth) {}
 
   // Closures for `node` against the finished submaps in its part of the
   // graph (part_of_piece: PoseGraphBackend::PartOfPiece; other parts' poses

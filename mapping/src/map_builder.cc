@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "constraint_injector.h"
 #include "local_slam.h"
 #include "loop_closure_search.h"
 #include "piece_join_search.h"
@@ -19,32 +20,50 @@ std::string MapBuilderOptions::Check() const {
         pose_graph.Check(), breaks.Check(), join.Check(), odometry_scale.Check()}) {
     if (!why.empty()) return why;
   }
+  for (const std::string& why :
+       {submaps.Check(), local.Check(local_search), loop.Check(), sequential.Check()}) {
+    if (!why.empty()) return why;
+  }
+  if (optimize_every_n_nodes < 1) return "optimize_every_n_nodes must be >= 1";
+  return "";
+}
+
+std::string SubmapOptions::Check() const {
   if (scans_per_submap < 2) return "scans_per_submap must be >= 2";
   if (!(insert_min_distance_m >= 0.0) || !(insert_min_angle_rad >= 0.0)) return "motion filter must be >= 0";
-  if (!(local_angular_window_per_rad >= 0.0)) return "local_search.angular_window_per_rad must be >= 0";
-  if (!(local_max_angular_window_rad >= local_search.angular_window_rad &&
-        local_max_angular_window_rad <= kPi))
+  return "";
+}
+
+std::string LocalMatchOptions::Check(const CorrelativeMatcherOptions& local_search) const {
+  if (!(angular_window_per_rad >= 0.0)) return "local_search.angular_window_per_rad must be >= 0";
+  if (!(max_angular_window_rad >= local_search.angular_window_rad && max_angular_window_rad <= kPi))
     return "local_search.max_angular_window must be in [angular_window, pi]";
-  if (!(local_prior_turn_scale_rad > 0.0)) return "local_search.prior_turn_scale must be > 0";
-  if (loop_closure_every_n_nodes < 1) return "loop_closure_every_n_nodes must be >= 1";
-  if (!(loop_max_distance_m > 0.0)) return "loop_max_distance must be > 0";
-  if (loop_min_node_gap < 0) return "loop_min_node_gap must be >= 0";
-  if (loop_max_submaps_per_node < 1) return "loop_max_submaps_per_node must be >= 1";
-  if (optimize_every_n_nodes < 1) return "optimize_every_n_nodes must be >= 1";
-  if (!(sequential_sigma_translation_m > 0.0) || !(sequential_sigma_rotation_rad > 0.0) ||
-      !(loop_sigma_translation_m > 0.0) || !(loop_sigma_rotation_rad > 0.0)) {
-    return "edge sigmas must be > 0";
-  }
-  if (!(loop_max_weak_sigma_factor >= 1.0)) return "loop_search.max_weak_sigma_factor must be >= 1";
-  if (!(loop_reject_sigmas > 0.0)) return "loop_reject_sigmas must be > 0";
-  if (!(loop_window_base_m > 0.0)) return "loop_search.window_base must be > 0";
-  if (!(loop_window_per_m >= 0.0) || !(loop_travel_per_rad >= 0.0) ||
-      !(loop_travel_unconstrained_factor >= 1.0))
+  if (!(prior_turn_scale_rad > 0.0)) return "local_search.prior_turn_scale must be > 0";
+  return "";
+}
+
+std::string LoopClosureOptions::Check() const {
+  if (every_n_nodes < 1) return "loop_closure_every_n_nodes must be >= 1";
+  if (!(max_distance_m > 0.0)) return "loop_max_distance must be > 0";
+  if (min_node_gap < 0) return "loop_min_node_gap must be >= 0";
+  if (max_submaps_per_node < 1) return "loop_max_submaps_per_node must be >= 1";
+  if (!(sigma_translation_m > 0.0) || !(sigma_rotation_rad > 0.0)) return "edge sigmas must be > 0";
+  if (!(max_weak_sigma_factor >= 1.0)) return "loop_search.max_weak_sigma_factor must be >= 1";
+  if (!(reject_sigmas > 0.0)) return "loop_reject_sigmas must be > 0";
+  if (!(window_base_m > 0.0)) return "loop_search.window_base must be > 0";
+  if (!(window_per_m >= 0.0) || !(travel_per_rad >= 0.0) || !(travel_unconstrained_factor >= 1.0))
     return "loop_search.window_per_m and travel_per_rad must be >= 0, travel_unconstrained_factor >= 1";
-  if (!(loop_ambiguity_ratio > 0.0)) return "loop_search.ambiguity_ratio must be > 0";
-  if (!(loop_ambiguity_separation_m > 0.0) || !(loop_ambiguity_separation_rad > 0.0))
+  if (!(ambiguity_ratio > 0.0)) return "loop_search.ambiguity_ratio must be > 0";
+  if (!(ambiguity_separation_m > 0.0) || !(ambiguity_separation_rad > 0.0))
     return "loop_search.ambiguity_separation and ambiguity_separation_angle must be > 0";
   if (matcher_cache_size < 1) return "matcher_cache_size must be >= 1";
+  return "";
+}
+
+std::string SequentialEdgeOptions::Check() const {
+  if (!(sigma_translation_m > 0.0) || !(sigma_rotation_rad > 0.0)) return "edge sigmas must be > 0";
+  if (!(sigma_translation_per_m >= 0.0) || !(sigma_rotation_per_rad >= 0.0))
+    return "sequential sigmas per m / rad must be >= 0";
   return "";
 }
 
@@ -167,10 +186,51 @@ void CollectResult(const Dataset& dataset, std::vector<FilteredScan>* scans, con
   }
 }
 
+void CountLocalMatch(const LocalNode& node, MapBuildSummary* summary) {
+  ++(node.matched ? summary->local_matches_ok : summary->local_matches_fallback);
+  summary->local_matches_rescued += node.rescued;
+  summary->local_matches_held += node.degenerate;
+  summary->suspect_scans += node.suspect;
+}
+
+// A recording that ends in a run of misfits too short to confirm a break.
+std::string UnconfirmedBreakWhy(const Dataset& dataset, int unconfirmed) {
+  const int n = static_cast<int>(dataset.scans.size());
+  char text[200];
+  std::snprintf(
+      text, sizeof(text),
+      "the recording ended %d scans (%.1f s) into a run of scans that fit no submap: a break it did "
+      "not last to confirm",
+      unconfirmed, dataset.scans[n - 1].t - dataset.scans[n - unconfirmed].t);
+  return text;
+}
+
+// The summary's figures the run's parts hold at the end.
+void FinishSummary(const LocalSlam& local, const PoseGraphBackend& backend, int nodes,
+                   MapBuildResult* result) {
+  MapBuildSummary& summary = result->summary;
+  for (const LoopClosure& lc : backend.loop_closures())
+    summary.injected_rejected += lc.injected && lc.rejected;
+  for (const TrajectoryPiece& piece : result->pieces)
+    summary.pieces_apart += piece.status == TrajectoryPiece::Status::kApart;
+  summary.nodes = nodes;
+  summary.odometry_scale = local.odometry_scale().scale();
+  summary.odometry_scale_travel_m = local.odometry_scale().calibrated_travel_m();
+  summary.odometry_noise = local.odometry_scale().noise();
+  summary.submaps = static_cast<int>(local.submaps().size());
+  for (const auto& submap : local.submaps()) summary.submap_memory_mb += submap->grid.MemoryBytes() / 1e6;
+}
+
 }  // namespace
 
 MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options,
-                        const std::function<void(long, long)>& progress, ConstraintInjector* injector) {
+                        const std::function<void(long, long)>& progress) {
+  return BuildMapInjecting(dataset, options, progress, nullptr);
+}
+
+MapBuildResult BuildMapInjecting(const Dataset& dataset, const MapBuilderOptions& options,
+                                 const std::function<void(long, long)>& progress,
+                                 ConstraintInjector* injector) {
   if (const std::string why = options.Check(); !why.empty()) throw InputError({"", 0, "map options"}, why);
   const auto start = std::chrono::steady_clock::now();
   if (dataset.scans.empty())
@@ -192,10 +252,7 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
     const LocalNode node = local.AddScan(i, scan, i == 0 ? Pose2() : odometry[i - 1].inverse() * odometry[i]);
     backend.AddNode(i, node.local_from_base);
     if (i > 0) {
-      ++(node.matched ? summary.local_matches_ok : summary.local_matches_fallback);
-      summary.local_matches_rescued += node.rescued;
-      summary.local_matches_held += node.degenerate;
-      summary.suspect_scans += node.suspect;
+      CountLocalMatch(node, &summary);
       backend.AddSequentialEdge(i, local.local_from_base(i - 1), node.local_from_base, node.matched,
                                 node.matched && !node.degenerate);
     }
@@ -207,7 +264,7 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
       outcomes.emplace_back();
       ++summary.breaks;
     }
-    if (i % options.loop_closure_every_n_nodes == 0 && scan.hits_in_base.size() >= 20) {
+    if (i % options.loop.every_n_nodes == 0 && scan.hits_in_base.size() >= 20) {
       const std::vector<int> part = backend.PartOfPiece();
       for (const FoundClosure& f : search.Search(i, scan, local, backend, part, &summary)) {
         backend.AddLoopClosure(f.edge, f.closure, f.unapplied_travel);
@@ -249,27 +306,12 @@ MapBuildResult BuildMap(const Dataset& dataset, const MapBuilderOptions& options
   if (unconfirmed >= options.breaks.confirm_scans) {
     backend.StartPiece(n - unconfirmed);
     ++summary.breaks;
-    char text[200];
-    std::snprintf(
-        text, sizeof(text),
-        "the recording ended %d scans (%.1f s) into a run of scans that fit no submap: a break it did "
-        "not last to confirm",
-        unconfirmed, dataset.scans[n - 1].t - dataset.scans[n - unconfirmed].t);
-    outcomes.push_back({text});
+    outcomes.push_back({UnconfirmedBreakWhy(dataset, unconfirmed)});
   }
   backend.Optimize(n - 1, 4 * options.pose_graph.max_iterations, local.local_from_base(n - 1), &summary);
 
   CollectResult(dataset, &scans, backend, outcomes, &result);
-  for (const LoopClosure& lc : backend.loop_closures())
-    summary.injected_rejected += lc.injected && lc.rejected;
-  for (const TrajectoryPiece& piece : result.pieces)
-    summary.pieces_apart += piece.status == TrajectoryPiece::Status::kApart;
-  summary.nodes = n;
-  summary.odometry_scale = local.odometry_scale().scale();
-  summary.odometry_scale_travel_m = local.odometry_scale().calibrated_travel_m();
-  summary.odometry_noise = local.odometry_scale().noise();
-  summary.submaps = static_cast<int>(local.submaps().size());
-  for (const auto& submap : local.submaps()) summary.submap_memory_mb += submap->grid.MemoryBytes() / 1e6;
+  FinishSummary(local, backend, n, &result);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.scans_per_second = n / std::max(1e-9, summary.seconds);
   return result;

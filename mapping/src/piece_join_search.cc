@@ -177,6 +177,13 @@ PieceJoin PieceJoinSearch::Search(int node, const FilteredScan& scan, const Loca
     for (const Hypothesis& h : verified) known = known || Agree(h, carried, global[node]);
     if (!known) verified.push_back(carried);
   }
+  return Decide(node, std::move(verified), global);
+}
+
+PieceJoin PieceJoinSearch::Decide(int node, std::vector<Hypothesis> verified,
+                                  const std::vector<Pose2>& global) {
+  PieceJoin out;
+  const PieceJoinOptions& o = options_.join;
   if (verified.empty()) return out;
   std::sort(verified.begin(), verified.end(),
             [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });

@@ -62,6 +62,9 @@ class PieceJoinSearch {
   double ContradictionBar(const LocalSlam& local) const;
   bool Verify(const FilteredScan& scan, const LocalSlam& local, const std::vector<Pose2>& global,
               const std::vector<int>& part, int node, const FastMatcherOptions* near, Hypothesis* h);
+  // The scan's verified places as evidence: a join once enough unambiguous
+  // scans agree on one place and none contradicts it.
+  PieceJoin Decide(int node, std::vector<Hypothesis> verified, const std::vector<Pose2>& global);
 
   const MapBuilderOptions& options_;
   MatcherCache& cache_;

@@ -24,9 +24,9 @@ void PoseGraphBackend::AddSequentialEdge(int node, const Pose2& previous_local, 
   edge.from_T_to = previous_local.inverse() * local;
   const double d = std::hypot(edge.from_T_to.x, edge.from_T_to.y);
   edge.sigma_translation_m =
-      options_.sequential_sigma_translation_m + options_.sequential_sigma_translation_per_m * d;
-  edge.sigma_rotation_rad = options_.sequential_sigma_rotation_rad +
-                            options_.sequential_sigma_rotation_per_rad * std::abs(edge.from_T_to.yaw);
+      options_.sequential.sigma_translation_m + options_.sequential.sigma_translation_per_m * d;
+  edge.sigma_rotation_rad = options_.sequential.sigma_rotation_rad +
+                            options_.sequential.sigma_rotation_per_rad * std::abs(edge.from_T_to.yaw);
   if (!matched) {
     edge.sigma_translation_m *= 3.0;
     edge.sigma_rotation_rad *= 3.0;
@@ -169,7 +169,7 @@ void PoseGraphBackend::Optimize(int last_node, int iterations, const Pose2& last
     int dropped = 0;
     for (size_t u = 0; u < used.size(); ++u) {
       if (used[u].kind != PoseGraphEdge::Kind::kLoop ||
-          EdgeError(poses, used[u]) <= options_.loop_reject_sigmas)
+          EdgeError(poses, used[u]) <= options_.loop.reject_sigmas)
         continue;
       edge_rejected_[ids[u]] = true;
       loop_closures_[edge_closure_[ids[u]]].rejected = true;

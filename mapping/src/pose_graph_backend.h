@@ -8,7 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "twintag/mapping/map_builder.h"
+#include "twintag/mapping/map_build_result.h"
+#include "twintag/mapping/map_builder_options.h"
 
 namespace twintag::mapping {
 

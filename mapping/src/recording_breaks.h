@@ -7,7 +7,7 @@
 
 #include <deque>
 
-#include "twintag/mapping/map_builder.h"
+#include "twintag/mapping/map_builder_options.h"
 
 namespace twintag::mapping {
 

@@ -220,7 +220,7 @@ TEST(MapBuilder, WrongClosuresAreRejectedAndLeaveTheMap) {
   bench::WrongClosureOptions wrong;
   wrong.count = 50;
   bench::WrongClosures injector(wrong, options);
-  const MapBuildResult result = BuildMap(dataset, options, {}, &injector);
+  const MapBuildResult result = BuildMapInjecting(dataset, options, {}, &injector);
   EXPECT_EQ(result.summary.injected, 50);
   EXPECT_EQ(result.summary.injected_rejected, 50);
   const std::vector<TimedPose2> truth = TruthOf(dataset);

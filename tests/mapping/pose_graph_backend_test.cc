@@ -39,8 +39,8 @@ class Chain : public ::testing::Test {
     edge.from = from;
     edge.to = to;
     edge.from_T_to = Pose(from).inverse() * Pose(to);
-    edge.sigma_translation_m = options_.loop_sigma_translation_m;
-    edge.sigma_rotation_rad = options_.loop_sigma_rotation_rad;
+    edge.sigma_translation_m = options_.loop.sigma_translation_m;
+    edge.sigma_rotation_rad = options_.loop.sigma_rotation_rad;
     backend_.AddLoopClosure(edge, {to, from, 1.0, false, false}, unapplied_travel);
   }
 
@@ -99,12 +99,12 @@ TEST(PoseGraphBackendOptions, WindowAndTurnKeysAreReadAndChecked) {
       "loop_search: {window_base: 0.5, window_per_m: 0.02, travel_unconstrained_factor: 3,"
       " ambiguity_ratio: 2, max_weak_sigma_factor: 4}\nlocal_search: {prior_turn_scale: 0.1}\n");
   const MapBuilderOptions o = ReadMapBuilderOptions(dir / "o.yaml");
-  EXPECT_EQ(o.loop_window_base_m, 0.5);
-  EXPECT_EQ(o.loop_window_per_m, 0.02);
-  EXPECT_EQ(o.loop_travel_unconstrained_factor, 3.0);
-  EXPECT_EQ(o.loop_ambiguity_ratio, 2.0);  // > 1: no ambiguity test.
-  EXPECT_EQ(o.local_prior_turn_scale_rad, 0.1);
-  EXPECT_EQ(o.loop_max_weak_sigma_factor, 4.0);
+  EXPECT_EQ(o.loop.window_base_m, 0.5);
+  EXPECT_EQ(o.loop.window_per_m, 0.02);
+  EXPECT_EQ(o.loop.travel_unconstrained_factor, 3.0);
+  EXPECT_EQ(o.loop.ambiguity_ratio, 2.0);  // > 1: no ambiguity test.
+  EXPECT_EQ(o.local.prior_turn_scale_rad, 0.1);
+  EXPECT_EQ(o.loop.max_weak_sigma_factor, 4.0);
   for (const char* bad :
        {"loop_search: {window_bas: 1}\n", "loop_search: {window_base: 0}\n",
         "loop_search: {travel_unconstrained_factor: 0.5}\n", "local_search: {max_angular_window: 0.1}\n",

@@ -2,8 +2,7 @@
 // The Ceres cost functors of the mapping front end's scan refinement on a
 // probability grid: a 2D pose fitted to one scan (the localizer's refinement
 // is Newton's method on its own surface, localization/closeness_surface.h).
-// Internal to the modules that link twintag::ceres_costs PRIVATE; no public
-// header includes this file.
+// Private to the map builder: Ceres stays out of every public header.
 
 #include <ceres/ceres.h>
 #include <ceres/cubic_interpolation.h>
@@ -13,7 +12,7 @@
 
 #include "twintag/common/angles.h"
 
-namespace twintag::ceres_costs {
+namespace twintag::mapping {
 
 // Residual per point: weight * the bicubic-interpolated grid value where the
 // pose (x, y, yaw) places the point, in the grid's metric frame (cell
@@ -86,4 +85,4 @@ class PosePriorCost {
   double rotation_weight_;
 };
 
-}  // namespace twintag::ceres_costs
+}  // namespace twintag::mapping

@@ -10,9 +10,9 @@ namespace twintag::bench {
 WrongClosures::WrongClosures(const WrongClosureOptions& options, const mapping::MapBuilderOptions& builder)
     : WrongClosures([&] {
         WrongClosureOptions o = options;
-        o.min_node_gap = builder.loop_min_node_gap;
-        o.sigma_translation_m = builder.loop_sigma_translation_m;
-        o.sigma_rotation_rad = builder.loop_sigma_rotation_rad;
+        o.min_node_gap = builder.loop.min_node_gap;
+        o.sigma_translation_m = builder.loop.sigma_translation_m;
+        o.sigma_rotation_rad = builder.loop.sigma_rotation_rad;
         return o;
       }()) {}
 

@@ -3,13 +3,13 @@
 // offered as if the matcher had found them, each between a node and an older
 // one, off by offset_m in a random direction and up to +-0.3 rad. Used by
 // bench/wrong-closures and tests/mapping/map_builder_test.cc; the map builder
-// only sees a ConstraintInjector.
+// only sees a ConstraintInjector (its private seam, mapping/src).
 
 #include <cstdint>
 #include <random>
 #include <vector>
 
-#include "twintag/mapping/map_builder.h"
+#include "constraint_injector.h"
 
 namespace twintag::bench {
 
@@ -17,7 +17,7 @@ struct WrongClosureOptions {
   int count = 0;
   double offset_m = 1.0;
   uint64_t seed = 1;
-  int min_node_gap = 100;             // As the map builder's loop_min_node_gap.
+  int min_node_gap = 100;             // As the map builder's loop.min_node_gap.
   double sigma_translation_m = 0.05;  // Claimed as confident as a real closure.
   double sigma_rotation_rad = 0.01;
 };

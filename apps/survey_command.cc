@@ -130,6 +130,50 @@ std::vector<tagdb::ImageDetections> BoardDetections(const Dataset& dataset, cons
   return out;
 }
 
+// What the survey found, and every tag's figures.
+void PrintSurvey(const SurveyInputArgs& in, const std::string& trajectory_path, const std::string& out,
+                 const tagdb::SurveyOptions& options, const tagdb::SurveyResult& result) {
+  const tagdb::SurveySummary& s = result.summary;
+  for (const std::string& w : s.warnings) std::fprintf(stderr, "twintag survey: warning: %s\n", w.c_str());
+  std::printf("surveyed %s with %s into %s\n",
+              in.dataset_dir.empty() ? (std::to_string(in.images.size()) + " images").c_str()
+                                     : in.dataset_dir.c_str(),
+              trajectory_path.c_str(), out.c_str());
+  std::printf("  %d images (%d unreadable, %d outside the trajectory), %d detections\n", s.images,
+              s.images_unreadable, s.images_outside_trajectory, s.detections);
+  std::printf(
+      "  %d tags (%d left out), %d pairs (%d of %d faces adjusted as planes); detections used %d, rejected "
+      "%d; "
+      "RMS %.3f px; worst tag %d (%.3f px); bundle adjustment %.2f s, total %.1f s\n",
+      s.tags, s.tags_left_out, s.pairs, s.faces_adjusted, s.faces, s.detections_used, s.detections_rejected,
+      s.rms_px, s.worst_tag, s.worst_tag_rms_px, s.bundle_seconds, s.seconds);
+  if (s.cameras.ran) {
+    const Eigen::Vector3d t = s.cameras.base_from_camera.translation();
+    const Eigen::Quaterniond q(s.cameras.base_from_camera.linear());
+    std::printf(
+        "  cameras refined over %d images: RMS %.3f -> %.3f px; mounting moved %.1f mm, %.2f deg; "
+        "robot poses moved up to %.1f mm, %.2f deg\n",
+        s.cameras.images, s.cameras.rms_before_px, s.cameras.rms_after_px, 1e3 * s.cameras.extrinsic_shift_m,
+        s.cameras.extrinsic_rotation_deg, 1e3 * s.cameras.max_pose_shift_m, s.cameras.max_pose_yaw_deg);
+    if (options.cameras.refine_extrinsics) {
+      std::printf(
+          "  refined base_from_camera: translation [%.4f, %.4f, %.4f], quaternion xyzw [%.5f, %.5f, %.5f, "
+          "%.5f]\n",
+          t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+    }
+  }
+  std::printf("  %4s %6s %8s %9s %9s %9s\n", "id", "views", "rms_px", "sigma_xy", "sigma_z", "sigma_rot");
+  for (const tagdb::TagRecord& t : result.database.tags) {
+    const double sxy = t.covariance ? std::sqrt((*t.covariance)(0, 0) + (*t.covariance)(1, 1)) : -1.0;
+    const double sz = t.covariance ? std::sqrt((*t.covariance)(2, 2)) : -1.0;
+    const double sr = t.covariance
+                          ? std::sqrt((*t.covariance)(3, 3) + (*t.covariance)(4, 4) + (*t.covariance)(5, 5))
+                          : -1.0;
+    std::printf("  %4d %6d %8.3f %8.1fmm %8.1fmm %7.3fdeg\n", t.id, t.observations.value_or(0),
+                t.reprojection_rms_px.value_or(0.0), sxy * 1e3, sz * 1e3, DegFromRad(sr));
+  }
+}
+
 }  // namespace
 
 int RunSurvey(int argc, char** argv) {
@@ -204,46 +248,7 @@ int RunSurvey(int argc, char** argv) {
       result = tagdb::RunSurvey(dataset, trajectory, options);
     }
     tagdb::WriteTagDatabase(out, result.database);
-    const tagdb::SurveySummary& s = result.summary;
-    for (const std::string& w : s.warnings) std::fprintf(stderr, "twintag survey: warning: %s\n", w.c_str());
-    std::printf("surveyed %s with %s into %s\n",
-                in.dataset_dir.empty() ? (std::to_string(in.images.size()) + " images").c_str()
-                                       : in.dataset_dir.c_str(),
-                trajectory_path.c_str(), out.c_str());
-    std::printf("  %d images (%d unreadable, %d outside the trajectory), %d detections\n", s.images,
-                s.images_unreadable, s.images_outside_trajectory, s.detections);
-    std::printf(
-        "  %d tags (%d left out), %d pairs (%d of %d faces adjusted as planes); detections used %d, rejected "
-        "%d; "
-        "RMS %.3f px; worst tag %d (%.3f px); bundle adjustment %.2f s, total %.1f s\n",
-        s.tags, s.tags_left_out, s.pairs, s.faces_adjusted, s.faces, s.detections_used, s.detections_rejected,
-        s.rms_px, s.worst_tag, s.worst_tag_rms_px, s.bundle_seconds, s.seconds);
-    if (s.cameras.ran) {
-      const Eigen::Vector3d t = s.cameras.base_from_camera.translation();
-      const Eigen::Quaterniond q(s.cameras.base_from_camera.linear());
-      std::printf(
-          "  cameras refined over %d images: RMS %.3f -> %.3f px; mounting moved %.1f mm, %.2f deg; "
-          "robot poses moved up to %.1f mm, %.2f deg\n",
-          s.cameras.images, s.cameras.rms_before_px, s.cameras.rms_after_px,
-          1e3 * s.cameras.extrinsic_shift_m, s.cameras.extrinsic_rotation_deg,
-          1e3 * s.cameras.max_pose_shift_m, s.cameras.max_pose_yaw_deg);
-      if (options.cameras.refine_extrinsics) {
-        std::printf(
-            "  refined base_from_camera: translation [%.4f, %.4f, %.4f], quaternion xyzw [%.5f, %.5f, %.5f, "
-            "%.5f]\n",
-            t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
-      }
-    }
-    std::printf("  %4s %6s %8s %9s %9s %9s\n", "id", "views", "rms_px", "sigma_xy", "sigma_z", "sigma_rot");
-    for (const tagdb::TagRecord& t : result.database.tags) {
-      const double sxy = t.covariance ? std::sqrt((*t.covariance)(0, 0) + (*t.covariance)(1, 1)) : -1.0;
-      const double sz = t.covariance ? std::sqrt((*t.covariance)(2, 2)) : -1.0;
-      const double sr = t.covariance
-                            ? std::sqrt((*t.covariance)(3, 3) + (*t.covariance)(4, 4) + (*t.covariance)(5, 5))
-                            : -1.0;
-      std::printf("  %4d %6d %8.3f %8.1fmm %8.1fmm %7.3fdeg\n", t.id, t.observations.value_or(0),
-                  t.reprojection_rms_px.value_or(0.0), sxy * 1e3, sz * 1e3, DegFromRad(sr));
-    }
+    PrintSurvey(in, trajectory_path, out, options, result);
     std::printf("wrote:\n  %s\n", out.c_str());
     return kExitOk;
   });

@@ -9,7 +9,7 @@ packages=(
   libopencv-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
   libzstd-dev liblz4-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox chromium python3
+  gnuplot-nox chromium python3 universal-ctags
 )
 # ROS 1 (Debian's ros_comm 1.15) for `import rosbag` / `export rosbag`, and
 # Debian's rosbag tool for the tests. TWINTAG_NO_ROS=1 builds without them.

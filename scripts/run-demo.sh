@@ -27,7 +27,6 @@ mkdir -p "$out"
 "$twintag" eval map "$out/map" --dataset "$out/dataset" --json "$out/map_eval.json" \
   --draw "$out/map_errors.png" > "$out/map_eval.txt"
 python3 "$root/bench/survey-accuracy" "$out/tagdb.yaml" "$out/dataset" "$out/run" > "$out/survey_accuracy.txt"
-figure() { grep -o "\"$1\": [^,}]*" "$out/run/summary.json" | head -1 | sed 's/.*: //'; }
 echo
 echo "demo outputs in $out:"
 echo "  dataset/      the simulated recording and its truth"
@@ -38,16 +37,38 @@ echo "  validate.json the QA checks of map and tag database (validate.txt: the t
 echo "  coverage/     coverage.png + coverage.json: where a dual-tag start-up is possible"
 echo "  run/          the localization run: poses.tum, diagnostics.csv, tag_fixes.csv, summary.json, snapshots/"
 echo "  report.html   the run's report (open it in a browser); run.mp4: the particle cloud over the map"
-printf '\n%-36s %s\n' "figure" "value"
-printf '%-36s %s\n' "map trajectory ATE vs truth (m)" "$(grep -o '"rmse_m": [^,}]*' "$out/map_ate.json" | sed 's/.*: //')"
-printf '%-36s %s\n' "map walls precision / recall" "$(grep -o '"precision": [^,}]*' "$out/map_eval.json" | sed 's/.*: //') / $(grep -o '"recall": [^,}]*' "$out/map_eval.json" | sed 's/.*: //')"
-printf '%-36s %s\n' "map free cells in obstacles / beyond" "$(grep -o '"free_inside_obstacles": [^,}]*' "$out/map_eval.json" | sed 's/.*: //') / $(grep -o '"free_beyond_walls": [^,}]*' "$out/map_eval.json" | sed 's/.*: //')"
-printf '%-36s %s\n' "tag centres vs truth" "$(grep '^tags' "$out/survey_accuracy.txt" | sed 's/^tags [0-9]*: //')"
-printf '%-36s %s\n' "validation" "$(grep -o '^[A-Z]*: [0-9]* of [0-9]* checks failed' "$out/validate.txt")"
-printf '%-36s %s\n' "dual-tag start-up area (share)" "$(grep -o '"covered_share": [^,}]*' "$out/coverage/coverage.json" | sed 's/.*: //')"
-printf '%-36s %s\n' "time to first fix (s)" "$(figure time_to_first_fix_s)"
-printf '%-36s %s\n' "first-fix error vs truth (m)" "$(figure first_fix_error_m)"
-printf '%-36s %s\n' "tracking ATE RMSE vs truth (m)" "$(figure ate_rmse_m)"
-printf '%-36s %s\n' "confidently wrong (s)" "$(figure confidently_wrong_s)"
-printf '%-36s %s\n' "tracking with error > 0.2 m (s)" "$(figure tracking_error_above_0_2m_s)"
-printf '%-36s %s\n' "AMCL update, median (ms)" "$(grep -o '"median": [^,}]*' "$out/run/summary.json" | head -1 | sed 's/.*: //')"
+# The closing table: every figure in one style (its unit, 1-3 decimals).
+/usr/bin/env python3 - "$out" <<'PY'
+import json, re, sys
+out = sys.argv[1]
+load = lambda name: json.load(open(f"{out}/{name}"))
+run, ate, ev, cov = load("run/summary.json"), load("map_ate.json"), load("map_eval.json"), load("coverage/coverage.json")
+def find(j, key):  # The first value under `key`, however deep.
+    if isinstance(j, dict):
+        if key in j: return j[key]
+        for v in j.values():
+            r = find(v, key)
+            if r is not None: return r
+    return None
+m = lambda v: "-" if v is None else f"{1e3 * v:.1f} mm"
+s = lambda v: "-" if v is None else f"{v:.2f} s"
+tags = next((l.split(":", 1)[1].strip() for l in open(f"{out}/survey_accuracy.txt") if l.startswith("tags")), "-")
+validation = re.search(r"[A-Z]+: \d+ of \d+ checks failed", open(f"{out}/validate.txt").read())
+rows = [
+    ("map trajectory ATE vs truth", m(find(ate, "rmse_m"))),
+    ("map walls precision / recall", f"{find(ev, 'precision'):.3f} / {find(ev, 'recall'):.3f}"),
+    ("map free cells in obstacles / beyond", f"{find(ev, 'free_inside_obstacles')} / {find(ev, 'free_beyond_walls')}"),
+    ("tag centres vs truth", tags),
+    ("validation", validation.group(0) if validation else "-"),
+    ("dual-tag start-up area", f"{100 * find(cov, 'covered_share'):.1f}% of the free space"),
+    ("time to first fix", s(find(run, "time_to_first_fix_s"))),
+    ("first-fix error vs truth", m(find(run, "first_fix_error_m"))),
+    ("tracking ATE RMSE vs truth", m(find(run, "ate_rmse_m"))),
+    ("confidently wrong", s(find(run, "confidently_wrong_s"))),
+    ("tracking with error > 0.2 m", s(find(run, "tracking_error_above_0_2m_s"))),
+    ("AMCL update, median", f"{find(run['update_ms'], 'median'):.2f} ms" if 'update_ms' in run else "-"),
+]
+print(f"\n{'figure':<38} value")
+for name, value in rows:
+    print(f"{name:<38} {value}")
+PY

@@ -152,17 +152,29 @@ class ReportBuilder {
   ReportBuilder(const ReportBuilder&) = delete;
   ReportBuilder& operator=(const ReportBuilder&) = delete;
 
+  // Band times moved to the plots' axis (seconds since the first scan).
+  std::vector<PlotBand> ShiftedBands(double t0) const {
+    std::vector<PlotBand> bands = StateBands(in_);
+    for (PlotBand& band : bands) {
+      band.x_from -= t0;
+      band.x_to -= t0;
+    }
+    return bands;
+  }
+
   std::vector<Picture> Plots() {
     std::vector<Picture> plots;
-    const std::vector<PlotBand> bands = StateBands(in_);
     const double t0 = in_.run.diagnostics.empty() ? 0.0 : in_.run.diagnostics.front().t;
-    auto shifted = [&](std::vector<PlotBand> b) {
-      for (PlotBand& band : b) {
-        band.x_from -= t0;
-        band.x_to -= t0;
-      }
-      return b;
-    };
+    ErrorPlots(t0, &plots);
+    FilterPlots(t0, &plots);
+    FixPlots(t0, &plots);
+    summary_->plots = static_cast<int>(plots.size());
+    return plots;
+  }
+
+  // Position and yaw error against the truth.
+  void ErrorPlots(double t0, std::vector<Picture>* out) {
+    std::vector<Picture>& plots = *out;
     if (!in_.truth.empty() && !in_.run.poses.empty()) {
       PlotSeries position{"position error", {}, {}, {}, PlotStyle::kLines, "#1f5fbf"};
       PlotSeries yaw{"yaw error", {}, {}, {}, PlotStyle::kLines, "#bf5f1f"};
@@ -182,7 +194,7 @@ class ReportBuilder {
         spec.log_y = true;
         for (double& v : position.y) v = std::max(v, 1e-4);
         spec.series = {position};
-        spec.bands = shifted(bands);
+        spec.bands = ShiftedBands(t0);
         plots.push_back(Render(spec, "error", "Pose error over time"));
         spec.title = "Yaw error against ground truth";
         spec.y_label = "error (deg)";
@@ -191,6 +203,11 @@ class ReportBuilder {
         plots.push_back(Render(spec, "yaw_error", "Yaw error over time"));
       }
     }
+  }
+
+  // Particles, their spread and the state.
+  void FilterPlots(double t0, std::vector<Picture>* out) {
+    std::vector<Picture>& plots = *out;
     if (!in_.run.diagnostics.empty()) {
       PlotSeries particles{"particles", {}, {}, {}, PlotStyle::kSteps, "#2a7f2a"};
       PlotSeries var_x{"var x", {}, {}, {}, PlotStyle::kLines, "#1f5fbf"};
@@ -216,7 +233,7 @@ class ReportBuilder {
       spec.x_label = "time since the first scan (s)";
       spec.y_label = "particles";
       spec.series = {particles};
-      spec.bands = shifted(bands);
+      spec.bands = ShiftedBands(t0);
       plots.push_back(Render(spec, "particles", "Particle count over time"));
       if (!var_x.x.empty()) {
         spec.title = "Particle variance in x and y";
@@ -235,7 +252,11 @@ class ReportBuilder {
       for (const auto& [a, b] : in_.kidnaps) spec.bands.push_back({a - t0, b - t0, "#9050d0"});
       plots.push_back(Render(spec, "timeline", "State timeline"));
     }
-    // Tag fixes: how far each was from the truth, by what the localizer did.
+  }
+
+  // Tag fixes: how far each was from the truth, by what the localizer did.
+  void FixPlots(double t0, std::vector<Picture>* out) {
+    std::vector<Picture>& plots = *out;
     if (!in_.truth.empty()) {
       std::map<std::string, PlotSeries> by_decision;
       for (const FixRow& f : in_.run.fixes) {
@@ -256,12 +277,10 @@ class ReportBuilder {
         spec.y_label = "error (m)";
         spec.log_y = true;
         for (auto& [name, s] : by_decision) spec.series.push_back(s);
-        spec.bands = shifted(bands);
+        spec.bands = ShiftedBands(t0);
         plots.push_back(Render(spec, "fixes", "Tag fixes over time"));
       }
     }
-    summary_->plots = static_cast<int>(plots.size());
-    return plots;
   }
 
   Picture Overview() {

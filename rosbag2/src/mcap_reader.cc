@@ -101,6 +101,75 @@ void ParseChannel(ByteCursor& c, std::map<uint16_t, McapChannel>* channels) {
   (*channels)[ch.id] = std::move(ch);
 }
 
+// What one pass over the records updates.
+struct PassState {
+  McapReadSummary* summary;
+  const std::function<void(const McapMessage&)>* on_message;  // Null: counting messages per channel.
+  std::map<uint16_t, McapSchema>* schemas;
+  std::map<uint16_t, McapChannel>* channels;
+  std::map<uint16_t, long>* counts;
+};
+
+// One Header, Schema, Channel or Message record (others are skipped).
+void HandleRecord(uint8_t op, ByteCursor& c, PassState* s) {
+  if (op == kOpHeader) {
+    s->summary->profile = c.String();
+    s->summary->library = c.String();
+  } else if (op == kOpSchema) {
+    ParseSchema(c, s->schemas);
+  } else if (op == kOpChannel) {
+    ParseChannel(c, s->channels);
+  } else if (op == kOpMessage) {
+    McapMessage m;
+    m.channel_id = c.U16();
+    m.sequence = c.U32();
+    m.log_time = c.U64();
+    m.publish_time = c.U64();
+    m.size = c.remaining();
+    m.data = c.Bytes(m.size, "message data");
+    if (s->channels->count(m.channel_id) == 0) {
+      c.Fail("a message on channel " + std::to_string(m.channel_id) + ", which no Channel record defines");
+    }
+    ++s->summary->messages;
+    if (s->on_message == nullptr) {
+      ++(*s->counts)[m.channel_id];
+    } else {
+      (*s->on_message)(m);
+    }
+  }
+}
+
+// A Chunk record at byte `pos`: decompressed into *chunk, its CRC checked,
+// its records handled.
+void HandleChunk(ByteCursor& c, uint64_t pos, const std::string& path, std::vector<uint8_t>* chunk,
+                 PassState* s) {
+  ++s->summary->chunks;
+  c.Skip(16);  // message_start_time, message_end_time
+  const uint64_t uncompressed_size = c.U64();
+  const uint32_t uncompressed_crc = c.U32();
+  const std::string compression = c.String();
+  const uint64_t records_length = c.U64();
+  const uint8_t* records = c.Bytes(records_length, "chunk records");
+  if (uncompressed_size > kMaxChunkBytes) {
+    c.Fail("a chunk of " + std::to_string(uncompressed_size) +
+           " uncompressed bytes is larger than any recording writes");
+  }
+  const std::string why = Decompress(compression, records, records_length, uncompressed_size, chunk);
+  if (!why.empty()) c.Fail("chunk: " + why);
+  if (uncompressed_crc != 0 && Crc32(0, chunk->data(), chunk->size()) != uncompressed_crc) {
+    c.Fail("the chunk's CRC does not match its records (damaged chunk)");
+  }
+  ByteCursor inner(chunk->data(), chunk->size(), path, {"record", false, pos}, 0);
+  while (inner.remaining() > 0) {
+    const uint8_t inner_op = inner.U8();
+    const uint64_t inner_length = inner.U64();
+    const size_t start = inner.pos();
+    ByteCursor r(inner.Bytes(inner_length, "record in chunk"), inner_length, path,
+                 {OpName(inner_op), true, pos}, start);
+    HandleRecord(inner_op, r, s);
+  }
+}
+
 }  // namespace
 
 const char* McapCompressionName(McapCompression compression) {
@@ -201,33 +270,7 @@ McapReadSummary McapReader::Pass(const std::function<void(const McapMessage&)>* 
   uint32_t crc = Crc32(0, reinterpret_cast<const uint8_t*>(kMcapMagic), 8);
   uint64_t pos = 8;
 
-  auto handle = [&](uint8_t op, ByteCursor& c) {
-    if (op == kOpHeader) {
-      summary.profile = c.String();
-      summary.library = c.String();
-    } else if (op == kOpSchema) {
-      ParseSchema(c, &schemas_);
-    } else if (op == kOpChannel) {
-      ParseChannel(c, &channels_);
-    } else if (op == kOpMessage) {
-      McapMessage m;
-      m.channel_id = c.U16();
-      m.sequence = c.U32();
-      m.log_time = c.U64();
-      m.publish_time = c.U64();
-      m.size = c.remaining();
-      m.data = c.Bytes(m.size, "message data");
-      if (channels_.count(m.channel_id) == 0) {
-        c.Fail("a message on channel " + std::to_string(m.channel_id) + ", which no Channel record defines");
-      }
-      ++summary.messages;
-      if (counting) {
-        ++counts_[m.channel_id];
-      } else {
-        (*on_message)(m);
-      }
-    }
-  };
+  PassState state{&summary, on_message, &schemas_, &channels_, &counts_};
 
   while (true) {
     const uint64_t left = file_size_ - pos;
@@ -291,33 +334,9 @@ McapReadSummary McapReader::Pass(const std::function<void(const McapMessage&)>* 
     crc = Crc32(crc, record.data(), record.size());
     ByteCursor c(record.data() + 9, length, path_, {OpName(op), true}, pos + 9);
     if (op != kOpChunk) {
-      handle(op, c);
+      HandleRecord(op, c, &state);
     } else {
-      ++summary.chunks;
-      c.Skip(16);  // message_start_time, message_end_time
-      const uint64_t uncompressed_size = c.U64();
-      const uint32_t uncompressed_crc = c.U32();
-      const std::string compression = c.String();
-      const uint64_t records_length = c.U64();
-      const uint8_t* records = c.Bytes(records_length, "chunk records");
-      if (uncompressed_size > kMaxChunkBytes) {
-        c.Fail("a chunk of " + std::to_string(uncompressed_size) +
-               " uncompressed bytes is larger than any recording writes");
-      }
-      const std::string why = Decompress(compression, records, records_length, uncompressed_size, &chunk);
-      if (!why.empty()) c.Fail("chunk: " + why);
-      if (uncompressed_crc != 0 && Crc32(0, chunk.data(), chunk.size()) != uncompressed_crc) {
-        c.Fail("the chunk's CRC does not match its records (damaged chunk)");
-      }
-      ByteCursor inner(chunk.data(), chunk.size(), path_, {"record", false, pos}, 0);
-      while (inner.remaining() > 0) {
-        const uint8_t inner_op = inner.U8();
-        const uint64_t inner_length = inner.U64();
-        const size_t start = inner.pos();
-        ByteCursor r(inner.Bytes(inner_length, "record in chunk"), inner_length, path_,
-                     {OpName(inner_op), true, pos}, start);
-        handle(inner_op, r);
-      }
+      HandleChunk(c, pos, path_, &chunk, &state);
     }
     pos += 9 + length;
   }

@@ -1,7 +1,8 @@
 #pragma once
 // Sub-cell refinement of a pose estimate against the map: the scan's end
-// points are fitted (Ceres, autodiff) to the bicubically interpolated
-// closeness exp(-d^2 / 2 sigma^2) of the distance field, with a weak prior
+// points are fitted (Newton's method on the full Hessian) to the bicubically
+// interpolated closeness exp(-d^2 / 2 sigma^2) of the distance field
+// (closeness_surface.h), with a weak prior
 // on the starting pose. A particle cloud cannot be sharper than its
 // likelihood, and the likelihood of a 5 cm grid is flat within a cell; the
 // interpolated closeness peaks at the middle of a wall's occupied band.

@@ -66,10 +66,11 @@ void PrintSummary(const replay::LocalizeOptions& options, const replay::Localize
   std::printf("localized %s on %s into %s\n", options.dataset_dir.c_str(), options.map_yaml.c_str(),
               options.out_dir.c_str());
   std::printf(
-      "  %d scans (CPU %.3f ms mean, %.3f ms max per scan), %d filter updates (%.3f ms median, %.3f ms "
+      "  %d scans (CPU %.3f ms median, %.3f ms mean, %.3f ms max per scan), %d filter updates (%.3f ms "
+      "median, %.3f ms "
       "max), peak %.0f particles\n",
-      s.scans, s.scan_cpu_ms_mean, s.scan_cpu_ms_max, s.updates, s.update_ms_median, s.update_ms_max,
-      s.peak_particles);
+      s.scans, s.scan_cpu_ms_median, s.scan_cpu_ms_mean, s.scan_cpu_ms_max, s.updates, s.update_ms_median,
+      s.update_ms_max, s.peak_particles);
   std::printf(
       "  %d images, %d detections; tag fixes: %d ok (%d confirmed, %d gate-rejected, %d conflicts "
       "rejected), %d not usable\n",

@@ -73,6 +73,7 @@ Localizer::Localizer(const LocalizerSetup& setup_in)
       odometry_error_({params_.motion.odometry_along_sigma, params_.motion.odometry_lateral_sigma,
                        params_.motion.odometry_yaw_sigma_per_m, params_.motion.odometry_yaw_sigma_per_rad}),
       learnt_scale_(mapping::OdometryScaleOptions()) {
+  directions_ = BeamDirections::Of(laser_);
   learnt_scale_.SetPrior(params_.motion.odometry_scale, params_.motion.odometry_scale_prior_m);
 }
 
@@ -311,7 +312,7 @@ void Localizer::Reset() {
 
 double Localizer::FitAtLastScan(const Pose2& map_from_base) const {
   if (!have_scan_) return 0.0;
-  return ScanFit(*field_, last_scan_all_, map_from_base, params_.tags.gate_hit_distance);
+  return ScanFit(*field_, AllBeamsOfLastScan(), map_from_base, params_.tags.gate_hit_distance);
 }
 
 Pose2 Localizer::ScaledOdometry(const Pose2& raw_odom_from_base) const {
@@ -368,14 +369,27 @@ ScanBeams Localizer::TakeScan(const Pose2& odom_from_base, const Scan& scan) {
       params_.sensor.laser_min_range > 0.0 ? params_.sensor.laser_min_range : laser_.range_min_m;
   const double range_max =
       params_.sensor.laser_max_range > 0.0 ? params_.sensor.laser_max_range : laser_.range_max_m;
-  ScanBeams beams = SelectBeams(scan, laser_, {params_.sensor.max_beams, range_min, range_max});
-  last_scan_all_ = SelectBeams(scan, laser_, {0, range_min, range_max});
+  ScanBeams beams = SelectBeams(scan, laser_, {params_.sensor.max_beams, range_min, range_max}, &directions_);
+  last_scan_ = scan;
+  last_scan_all_.reset();
   odom_at_scan_ = odom_from_base;
   have_scan_ = true;
   if (params_.refine.refine_estimate) {
-    refine_beams_ = SelectBeams(scan, laser_, {params_.refine.refine_max_beams, range_min, range_max});
+    refine_beams_ =
+        SelectBeams(scan, laser_, {params_.refine.refine_max_beams, range_min, range_max}, &directions_);
   }
   return beams;
+}
+
+const ScanBeams& Localizer::AllBeamsOfLastScan() const {
+  if (!last_scan_all_) {
+    const double range_min =
+        params_.sensor.laser_min_range > 0.0 ? params_.sensor.laser_min_range : laser_.range_min_m;
+    const double range_max =
+        params_.sensor.laser_max_range > 0.0 ? params_.sensor.laser_max_range : laser_.range_max_m;
+    last_scan_all_ = SelectBeams(last_scan_, laser_, {0, range_min, range_max}, &directions_);
+  }
+  return *last_scan_all_;
 }
 
 void Localizer::StartAtFirstScan(const Pose2& odom_from_base) {
@@ -477,7 +491,7 @@ TagSightingResult Localizer::ProcessTags(double t, const Pose2& raw_odom_from_ba
   }
   // The fix at the last scan's time, by the odometry between the two.
   const Pose2 fix_at_scan = result.fix.map_from_base * (odom_from_base.inverse() * odom_at_scan_);
-  result.fit_at_fix = ScanFit(*field_, last_scan_all_, fix_at_scan, params_.tags.gate_hit_distance);
+  result.fit_at_fix = ScanFit(*field_, AllBeamsOfLastScan(), fix_at_scan, params_.tags.gate_hit_distance);
   if (result.fit_at_fix < params_.tags.gate_min_fit) {
     result.decision = TagDecision::kGateRejected;
     return result;
@@ -499,7 +513,7 @@ TagSightingResult Localizer::ProcessTags(double t, const Pose2& raw_odom_from_ba
     return result;
   }
   const Pose2 current = estimate();
-  result.fit_at_estimate = ScanFit(*field_, last_scan_all_, current, params_.tags.gate_hit_distance);
+  result.fit_at_estimate = ScanFit(*field_, AllBeamsOfLastScan(), current, params_.tags.gate_hit_distance);
   const Pose2 difference = current.inverse() * fix_at_scan;
   const bool agrees = std::hypot(difference.x, difference.y) < params_.tags.tag_conflict_distance &&
                       std::abs(difference.yaw) < params_.tags.tag_conflict_yaw;

@@ -21,7 +21,19 @@ double WeighParticles(const Model& model, const ScanBeams& beams, std::vector<Pa
 
 }  // namespace
 
-ScanBeams SelectBeams(const Scan& scan, const LaserSpec& laser, const BeamSelection& selection) {
+BeamDirections BeamDirections::Of(const LaserSpec& laser) {
+  BeamDirections d;
+  for (int i = 0; i < laser.beams; ++i) {
+    const double bearing = laser.base_from_laser.yaw + laser.BearingOf(i);
+    d.bearing_in_base.push_back(bearing);
+    d.cos.push_back(std::cos(bearing));
+    d.sin.push_back(std::sin(bearing));
+  }
+  return d;
+}
+
+ScanBeams SelectBeams(const Scan& scan, const LaserSpec& laser, const BeamSelection& selection,
+                      const BeamDirections* directions) {
   ScanBeams out;
   out.base_from_laser = laser.base_from_laser;
   out.range_max_m = selection.range_max_m;
@@ -45,10 +57,14 @@ ScanBeams SelectBeams(const Scan& scan, const LaserSpec& laser, const BeamSelect
       continue;
     }
     if (r <= selection.range_min_m) continue;
-    const double bearing = laser.base_from_laser.yaw + laser.BearingOf(i);
+    const bool cached = directions != nullptr && i < static_cast<int>(directions->cos.size());
+    const double bearing =
+        cached ? directions->bearing_in_base[i] : laser.base_from_laser.yaw + laser.BearingOf(i);
     out.range_m.push_back(r);
     out.bearing_in_base.push_back(static_cast<float>(bearing));
-    const Eigen::Vector2d end = laser_in_base + r * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
+    const Eigen::Vector2d direction = cached ? Eigen::Vector2d(directions->cos[i], directions->sin[i])
+                                             : Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
+    const Eigen::Vector2d end = laser_in_base + r * direction;
     out.end_in_base.push_back(end.cast<float>());
   }
   return out;

@@ -176,7 +176,8 @@ void WriteRunSummary(const std::string& path, const RunSummary& summary) {
   j["scans"] = c.scans;
   j["updates"] = c.updates;
   j["update_ms"] = {{"mean", c.update_ms_mean}, {"median", c.update_ms_median}, {"max", c.update_ms_max}};
-  j["scan_cpu_ms"] = {{"mean", c.scan_cpu_ms_mean}, {"max", c.scan_cpu_ms_max}};
+  j["scan_cpu_ms"] = {
+      {"mean", c.scan_cpu_ms_mean}, {"median", c.scan_cpu_ms_median}, {"max", c.scan_cpu_ms_max}};
   j["images"] = c.images;
   j["images_unreadable"] = c.images_unreadable;
   j["detections"] = c.detections;
@@ -262,6 +263,7 @@ RunSummary ReadRunSummary(const std::string& path) {
     c.update_ms_max = update_ms.value("max", 0.0);
     if (j.contains("scan_cpu_ms")) {  // Runs written before it have none.
       c.scan_cpu_ms_mean = j["scan_cpu_ms"].value("mean", 0.0);
+      c.scan_cpu_ms_median = j["scan_cpu_ms"].value("median", 0.0);
       c.scan_cpu_ms_max = j["scan_cpu_ms"].value("max", 0.0);
     }
     c.images = j.value("images", 0);

@@ -30,6 +30,7 @@ void RunRecorder::OnScan(const ScanStep& step, const localization::Localizer& lo
   const localization::ScanResult& r = step.output->scan;
   ++counts_.scans;
   scan_cpu_ms_sum_ += r.cpu_ms;
+  scan_cpu_ms_.push_back(r.cpu_ms);
   counts_.scan_cpu_ms_max = std::max(counts_.scan_cpu_ms_max, r.cpu_ms);
   if (r.updated) {
     ++counts_.updates;
@@ -129,7 +130,12 @@ void RunRecorder::OnImage(const ImageStep& step, const localization::Localizer& 
 
 RunCounts RunRecorder::Counts() const {
   RunCounts counts = counts_;
-  if (counts.scans > 0) counts.scan_cpu_ms_mean = scan_cpu_ms_sum_ / counts.scans;
+  if (counts.scans > 0) {
+    counts.scan_cpu_ms_mean = scan_cpu_ms_sum_ / counts.scans;
+    std::vector<double> cpu = scan_cpu_ms_;
+    std::nth_element(cpu.begin(), cpu.begin() + cpu.size() / 2, cpu.end());
+    counts.scan_cpu_ms_median = cpu[cpu.size() / 2];
+  }
   if (update_ms_.empty()) return counts;
   double sum = 0.0;
   for (double v : update_ms_) sum += v;

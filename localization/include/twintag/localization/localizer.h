@@ -227,7 +227,12 @@ class Localizer {
   bool force_update_ = true;
   Pose2 odom_at_update_;  // odom_from_base when the particles were last moved.
   Pose2 odom_at_scan_;
-  ScanBeams last_scan_all_;  // Every valid beam of the last scan, for the gate.
+  // Every valid beam of the last scan, for the gate: selected from
+  // last_scan_ when a tag fix or a caller asks, not on every scan.
+  const ScanBeams& AllBeamsOfLastScan() const;
+  Scan last_scan_;
+  mutable std::optional<ScanBeams> last_scan_all_;
+  BeamDirections directions_;  // The laser's, computed once.
   Pose2 cluster_mean_;
   Eigen::Matrix3d cluster_covariance_ = Eigen::Matrix3d::Identity();
   double cluster_weight_ = 0.0;

@@ -30,7 +30,16 @@ struct BeamSelection {
   double range_min_m = 0.0;
   double range_max_m = 30.0;
 };
-ScanBeams SelectBeams(const Scan& scan, const LaserSpec& laser, const BeamSelection& selection);
+// Each beam's bearing in base_link and its cosine and sine, for a laser whose
+// geometry does not change: computed once instead of on every scan.
+struct BeamDirections {
+  std::vector<double> bearing_in_base, cos, sin;
+  static BeamDirections Of(const LaserSpec& laser);
+};
+
+// `directions` (optional) must be BeamDirections::Of(laser); the beams are the same with or without.
+ScanBeams SelectBeams(const Scan& scan, const LaserSpec& laser, const BeamSelection& selection,
+                      const BeamDirections* directions = nullptr);
 
 struct LikelihoodFieldParams {
   double z_hit = 0.5;

@@ -62,6 +62,7 @@ struct RunCounts {
   double update_ms_max = 0.0;
   // CPU per scan (this thread; filter, refinement and checks, no loading).
   double scan_cpu_ms_mean = 0.0;
+  double scan_cpu_ms_median = 0.0;
   double scan_cpu_ms_max = 0.0;
   int images = 0;
   int images_unreadable = 0;

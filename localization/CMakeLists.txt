@@ -13,6 +13,7 @@ twintag_add_library(twintag_localization
     src/tag_measurement.cc
     src/localizer.cc
     src/localizer_setup.cc
+    src/learnt_odometry.cc
     src/init_mode.cc
     src/streaming_localizer.cc
     src/scan_refiner.cc

@@ -36,7 +36,8 @@ twintag_add_test(mapping_test
   SRCS mapping/map_io_test.cc mapping/carmen_import_test.cc mapping/scan_matching_test.cc
        mapping/pose_graph_test.cc mapping/free_space_test.cc mapping/recording_breaks_test.cc
        mapping/pose_graph_backend_test.cc mapping/odometry_scale_test.cc mapping/ray_contradiction_test.cc
-  LINK twintag::mapping twintag::evaluation ZLIB::ZLIB)
+       mapping/loop_closure_search_test.cc
+  LINK twintag::mapping twintag::evaluation twintag_test_fixtures ZLIB::ZLIB)
 # The break detector and the back end are the map builder's own (not public): tested from its source folder.
 target_include_directories(mapping_test PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)
 
@@ -60,6 +61,7 @@ twintag_add_test(localization_test
   SRCS localization/tag_fix_test.cc localization/likelihood_field_test.cc localization/particle_test.cc
        localization/amcl_params_test.cc localization/localizer_test.cc localization/scan_refiner_test.cc
        localization/closeness_surface_test.cc localization/odometry_error_model_test.cc
+       localization/filter_parts_test.cc
   LINK twintag::localization twintag_test_fixtures Ceres::ceres)
 
 # twintag_localizer against a real ROS master (roscore on 127.0.0.1, a free

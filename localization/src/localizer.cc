@@ -69,23 +69,8 @@ Localizer::Localizer(const LocalizerSetup& setup_in)
                  o.point_sigma_m = params_.refine.refine_point_sigma;
                  return o;
                }()),
-      noise_source_(params_.motion.odometry_noise_known() ? NoiseSource::kGiven : NoiseSource::kAlphas),
-      odometry_error_({params_.motion.odometry_along_sigma, params_.motion.odometry_lateral_sigma,
-                       params_.motion.odometry_yaw_sigma_per_m, params_.motion.odometry_yaw_sigma_per_rad}),
-      learnt_scale_(mapping::OdometryScaleOptions()) {
+      odometry_(params_.motion) {
   directions_ = BeamDirections::Of(laser_);
-  learnt_scale_.SetPrior(params_.motion.odometry_scale, params_.motion.odometry_scale_prior_m);
-}
-
-void Localizer::UpdateLearntNoise() {
-  if (noise_source_ == NoiseSource::kGiven || !params_.motion.learn_odometry_noise) return;
-  const mapping::OdometryNoise learnt = learnt_scale_.noise();
-  if (!learnt.known() || learnt.segments == noise_segments_) return;
-  if (noise_source_ == NoiseSource::kAlphas) noise_learnt_at_m_ = learnt_scale_.calibrated_travel_m();
-  noise_source_ = NoiseSource::kLearnt;
-  noise_segments_ = learnt.segments;
-  odometry_error_ = OdometryErrorModel(
-      {learnt.along_per_sqrt_m, learnt.lateral_per_sqrt_m, learnt.yaw_per_sqrt_m, learnt.yaw_per_sqrt_rad});
 }
 
 Pose2 Localizer::filter_estimate() const {
@@ -169,14 +154,6 @@ void Localizer::TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& inf
   tracked_with_scale_ = unscale * free * scale.asDiagonal() * tracked_with_scale_;
 }
 
-double Localizer::ScaleVariance() const {
-  const double prior = params_.motion.odometry_scale_sigma * params_.motion.odometry_scale_sigma;
-  if (!params_.motion.learn_odometry_scale) return prior;
-  // Each metre of segments taught the scale as much as the noise over a metre allows.
-  const double along = odometry_error_.params().along_per_sqrt_m;
-  return 1.0 / (1.0 / prior + learnt_scale_.calibrated_travel_m() / (along * along));
-}
-
 void Localizer::ReseedFilterAt(const Pose2& map_from_base, const Eigen::Matrix3d& covariance) {
   Eigen::Matrix3d spread = covariance;
   spread(0, 0) += params_.tags.tag_init_min_sigma_xy * params_.tags.tag_init_min_sigma_xy;
@@ -199,9 +176,10 @@ void Localizer::RefineEstimate() {
   const Pose2 from_filter = filter_estimate();
   if (tracked_) {
     const Pose2 odom_step = odom_at_tracked_.inverse() * odom_at_scan_;
-    if (noise_source_ != NoiseSource::kAlphas) {
+    if (odometry_.noise_source() != NoiseSource::kAlphas) {
       CarriedUncertainty carried{tracked_covariance_, tracked_with_scale_};
-      odometry_error_.Carry(odom_step, odometry_scale(), ScaleVariance(), &*tracked_, &carried);
+      odometry_.error_model().Carry(odom_step, odometry_.scale(), odometry_.ScaleVariance(), &*tracked_,
+                                    &carried);
       tracked_covariance_ = carried.covariance;
       tracked_with_scale_ = carried.with_scale;
     } else {
@@ -315,16 +293,9 @@ double Localizer::FitAtLastScan(const Pose2& map_from_base) const {
   return ScanFit(*field_, AllBeamsOfLastScan(), map_from_base, params_.tags.gate_hit_distance);
 }
 
-Pose2 Localizer::ScaledOdometry(const Pose2& raw_odom_from_base) const {
-  if (!have_raw_odom_) return raw_odom_from_base;
-  return scaled_odom_at_scan_ *
-         mapping::ScaleTranslation(raw_odom_at_scan_.inverse() * raw_odom_from_base, odometry_scale());
-}
-
 ScanResult Localizer::ProcessScan(double t, const Pose2& raw_odom_from_base, const Scan& scan) {
   const double cpu_start = ThreadCpuSeconds();
-  const Pose2 odom_from_base = ScaledOdometry(raw_odom_from_base);
-  const Pose2 raw_delta = have_raw_odom_ ? raw_odom_at_scan_.inverse() * raw_odom_from_base : Pose2();
+  const Pose2 odom_from_base = odometry_.Scaled(raw_odom_from_base);
   tracked_restarted_ = false;
   ScanResult result = Process(t, odom_from_base, scan);
   // A step to learn the scale from: the estimate was carried from the last
@@ -333,13 +304,7 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& raw_odom_from_base, con
       tracked_ && !tracked_restarted_ && following() &&
       (refine_status_ == RefineStatus::kOk || refine_status_ == RefineStatus::kNoImprovement) &&
       previous_free_.trace() < 0.5;
-  if ((params_.motion.learn_odometry_scale || params_.motion.learn_odometry_noise) && have_raw_odom_) {
-    learnt_scale_.AddScan(raw_delta, tracked_ ? *tracked_ : Pose2(), fixed);
-    UpdateLearntNoise();
-  }
-  raw_odom_at_scan_ = raw_odom_from_base;
-  scaled_odom_at_scan_ = odom_from_base;
-  have_raw_odom_ = true;
+  odometry_.AddScan(raw_odom_from_base, tracked_, fixed);
   result.cpu_ms = 1e3 * (ThreadCpuSeconds() - cpu_start);
   return result;
 }
@@ -480,7 +445,7 @@ void Localizer::UpdateState(const CloudShape& cloud, ScanResult* result) {
 TagSightingResult Localizer::ProcessTags(double t, const Pose2& raw_odom_from_base,
                                          const std::vector<TagObservation>& tags) {
   (void)t;
-  const Pose2 odom_from_base = ScaledOdometry(raw_odom_from_base);
+  const Pose2 odom_from_base = odometry_.Scaled(raw_odom_from_base);
   TagSightingResult result;
   if (database_ == nullptr) return result;
   result.fix = BestTagFix(tags, *database_, fix_options_);

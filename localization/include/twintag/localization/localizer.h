@@ -14,6 +14,7 @@
 #include "twintag/common/dataset.h"
 #include "twintag/common/enum_names.h"
 #include "twintag/localization/amcl_params.h"
+#include "twintag/localization/learnt_odometry.h"
 #include "twintag/localization/likelihood_field.h"
 #include "twintag/localization/localizer_setup.h"
 #include "twintag/localization/odometry_error_model.h"
@@ -162,18 +163,16 @@ class Localizer {
   int filter_reseeds() const { return reseeds_; }
   // The odometry's distance scale in use: odometry_scale, moved by what the
   // scans taught since (learn_odometry_scale), and the travel they taught it over.
-  double odometry_scale() const {
-    return params_.motion.learn_odometry_scale ? learnt_scale_.scale() : params_.motion.odometry_scale;
-  }
-  double odometry_scale_travel_m() const { return learnt_scale_.calibrated_travel_m(); }
+  double odometry_scale() const { return odometry_.scale(); }
+  double odometry_scale_travel_m() const { return odometry_.travel_m(); }
   // What the carried estimate's covariance grows by now: the odometry's noise
   // given (parameters, map folder), learnt from this run's scans
   // (learn_odometry_noise), or nav2's alphas while neither is known.
-  enum class NoiseSource { kAlphas, kGiven, kLearnt };
-  NoiseSource odometry_noise_source() const { return noise_source_; }
+  using NoiseSource = LearntOdometry::NoiseSource;
+  NoiseSource odometry_noise_source() const { return odometry_.noise_source(); }
   // In use unless kAlphas; and for kLearnt the calibrated travel it was first learnt at.
-  const OdometryErrorParams& odometry_noise() const { return odometry_error_.params(); }
-  double odometry_noise_learnt_at_m() const { return noise_learnt_at_m_; }
+  const OdometryErrorParams& odometry_noise() const { return odometry_.error_model().params(); }
+  double odometry_noise_learnt_at_m() const { return odometry_.noise_learnt_at_m(); }
   // The whole set (the paper's spread, with injected particles) and the
   // best cluster's share of the weight; lost detection reads the cluster.
   const ParticleSpread& spread() const { return spread_; }
@@ -194,8 +193,6 @@ class Localizer {
   CloudShape UpdateFilterIfDue(const Pose2& odom_from_base, const ScanBeams& beams, ScanResult* result);
   // Tracking / doubtful / lost, and why, from the cloud and the scan fit.
   void UpdateState(const CloudShape& cloud, ScanResult* result);
-  // The raw odometry at a time at or after the last scan, scaled since it.
-  Pose2 ScaledOdometry(const Pose2& raw_odom_from_base) const;
   void StartFromPose(const Pose2& map_from_base_at_update, const Eigen::Matrix3d& covariance, int count,
                      InitSource source);
   void StartUniform();
@@ -207,10 +204,6 @@ class Localizer {
   void FuseIntoTracked(const Pose2& measured, const Eigen::Matrix3d& information);
   void TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& information);
   void ReseedFilterAt(const Pose2& map_from_base, const Eigen::Matrix3d& covariance);
-  // The odometry's scale variance now: its prior's, less what the scans taught.
-  double ScaleVariance() const;
-  // learn_odometry_noise: the noise the segments give, once they give one.
-  void UpdateLearntNoise();
 
   AmclParams params_;
   const DistanceField* field_;
@@ -248,10 +241,6 @@ class Localizer {
   Eigen::Matrix3d tracked_covariance_ = Eigen::Matrix3d::Zero();
   // With the odometry's noise known, its covariance with the odometry's scale.
   Eigen::Vector3d tracked_with_scale_ = Eigen::Vector3d::Zero();
-  NoiseSource noise_source_ = NoiseSource::kAlphas;
-  OdometryErrorModel odometry_error_;
-  int noise_segments_ = 0;  // Of the learnt noise in use.
-  double noise_learnt_at_m_ = 0.0;
   Pose2 odom_at_tracked_;
   // The motion model's spread for the filter's prediction(s) since.
   Eigen::Matrix3d motion_covariance_ = Eigen::Matrix3d::Zero();
@@ -261,11 +250,9 @@ class Localizer {
   Eigen::Matrix3d previous_free_ = Eigen::Matrix3d::Identity();
   int reseeds_ = 0;  // The last scan fit another place along a re-acquired direction as well.
   RefineStatus refine_status_ = RefineStatus::kTooFewPoints;
-  // Everything above runs on the scaled odometry: the raw and the scaled
-  // odometry at the last scan, and the residual scale the scans teach.
-  mapping::OdometryScale learnt_scale_;
-  bool have_raw_odom_ = false;
-  Pose2 raw_odom_at_scan_, scaled_odom_at_scan_;
+  // Everything above runs on the scaled odometry (the scale and the noise
+  // the scans teach).
+  LearntOdometry odometry_;
   bool tracked_restarted_ = false;  // Since the last scan: no segment spans it.
 };
 

@@ -14,6 +14,7 @@ twintag_add_library(twintag_localization
     src/localizer.cc
     src/localizer_setup.cc
     src/learnt_odometry.cc
+    src/localizer_state.cc
     src/init_mode.cc
     src/streaming_localizer.cc
     src/scan_refiner.cc

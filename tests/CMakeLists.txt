@@ -61,7 +61,7 @@ twintag_add_test(localization_test
   SRCS localization/tag_fix_test.cc localization/likelihood_field_test.cc localization/particle_test.cc
        localization/amcl_params_test.cc localization/localizer_test.cc localization/scan_refiner_test.cc
        localization/closeness_surface_test.cc localization/odometry_error_model_test.cc
-       localization/filter_parts_test.cc
+       localization/filter_parts_test.cc localization/localizer_state_test.cc
   LINK twintag::localization twintag_test_fixtures Ceres::ceres)
 
 # twintag_localizer against a real ROS master (roscore on 127.0.0.1, a free

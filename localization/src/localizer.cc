@@ -235,10 +235,10 @@ void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covarian
 void Localizer::RestartWith(InitSource source, LocalizerState state) {
   odom_at_update_ = odom_at_scan_;
   init_source_ = source;
-  state_ = state;
-  lost_reason_ = LostReason::kNone;
-  doubt_reason_ = DoubtReason::kNone;
-  low_fit_scans_ = 0;
+  status_.state = state;
+  status_.lost_reason = LostReason::kNone;
+  status_.doubt_reason = DoubtReason::kNone;
+  status_.low_fit_scans = 0;
   force_update_ = true;
   tracked_.reset();
   tracked_restarted_ = true;
@@ -278,11 +278,11 @@ void Localizer::StartUniform() {
 
 void Localizer::Reset() {
   filter_.Clear();
-  state_ = LocalizerState::kUninitialized;
+  status_.state = LocalizerState::kUninitialized;
   init_source_ = InitSource::kNone;
-  lost_reason_ = LostReason::kNone;
-  doubt_reason_ = DoubtReason::kNone;
-  low_fit_scans_ = 0;
+  status_.lost_reason = LostReason::kNone;
+  status_.doubt_reason = DoubtReason::kNone;
+  status_.low_fit_scans = 0;
   tracked_.reset();
   tracked_restarted_ = true;
   if (!started_) init_ = InitMode();
@@ -324,8 +324,16 @@ ScanResult Localizer::Process(double t, const Pose2& odom_from_base, const Scan&
   // The scan fit is watched on every scan, moving or not: a robot picked up
   // and put down while standing still gives no odometry to trigger an update.
   result.fit_at_estimate = ScanFit(*field_, beams, estimate(), params_.tags.gate_hit_distance);
-  low_fit_scans_ = result.fit_at_estimate < params_.recovery.lost_fit ? low_fit_scans_ + 1 : 0;
-  UpdateState(cloud, &result);
+  ScanEvidence evidence;
+  evidence.updated = result.updated;
+  evidence.cloud = cloud;
+  evidence.fit = result.fit_at_estimate;
+  evidence.position_sigma_m = PositionSigmas(estimate_covariance()).major;
+  evidence.started_from_tags = init_source_ == InitSource::kTags;
+  evidence.lidar_relocalizes = params_.recovery.lidar_relocalization || database_ == nullptr;
+  const StateChange change = StepState(evidence, params_.recovery, params_.tags.gate_min_fit, &status_);
+  result.became_lost = change.became_lost;
+  result.became_doubtful = change.became_doubtful;
   return result;
 }
 
@@ -368,8 +376,8 @@ void Localizer::StartAtFirstScan(const Pose2& odom_from_base) {
   }
 }
 
-Localizer::CloudShape Localizer::UpdateFilterIfDue(const Pose2& odom_from_base, const ScanBeams& beams,
-                                                   ScanResult* result) {
+CloudShape Localizer::UpdateFilterIfDue(const Pose2& odom_from_base, const ScanBeams& beams,
+                                        ScanResult* result) {
   const Pose2 delta = odom_at_update_.inverse() * odom_from_base;
   const bool moved = std::hypot(delta.x, delta.y) >= params_.filter.update_min_d ||
                      std::abs(NormalizeAngle(delta.yaw)) >= params_.filter.update_min_a;
@@ -396,50 +404,6 @@ Localizer::CloudShape Localizer::UpdateFilterIfDue(const Pose2& odom_from_base, 
                 cluster_var_yaw_ < params_.recovery.converged_var_yaw &&
                 cluster_weight_ >= params_.recovery.converged_cluster_weight;
   return cloud;
-}
-
-void Localizer::UpdateState(const CloudShape& cloud, ScanResult* result) {
-  const bool fits = result->fit_at_estimate >= params_.tags.gate_min_fit;
-  switch (state_) {
-    case LocalizerState::kUninitialized:
-      if (result->updated && init_source_ != InitSource::kTags && cloud.tight && fits) {
-        state_ = LocalizerState::kTracking;
-      }
-      break;
-    case LocalizerState::kTracking:
-    case LocalizerState::kDoubtful: {
-      // A wide cloud alone is not lost while the scan still fits the refined
-      // estimate: nav2's likelihood is flat enough for the cloud to diffuse
-      // over a long straight run without the pose being wrong.
-      if ((cloud.wide && !fits) || low_fit_scans_ >= params_.recovery.lost_fit_scans) {
-        state_ = LocalizerState::kLost;
-        doubt_reason_ = DoubtReason::kNone;
-        lost_reason_ =
-            low_fit_scans_ >= params_.recovery.lost_fit_scans ? LostReason::kScanFit : LostReason::kSpread;
-        result->became_lost = true;
-        break;
-      }
-      // Doubt at once, act (lost) only if it lasts: one scan that does not fit
-      // is as often a crowd in front of the laser as a kidnap.
-      const bool sigma_wide = params_.recovery.doubtful_sigma > 0.0 &&
-                              PositionSigmas(estimate_covariance()).major > params_.recovery.doubtful_sigma;
-      doubt_reason_ = low_fit_scans_ > 0 ? DoubtReason::kScanFit
-                      : sigma_wide       ? DoubtReason::kSigma
-                                         : DoubtReason::kNone;
-      const LocalizerState before = state_;
-      state_ = doubt_reason_ == DoubtReason::kNone ? LocalizerState::kTracking : LocalizerState::kDoubtful;
-      result->became_doubtful = before == LocalizerState::kTracking && state_ == LocalizerState::kDoubtful;
-      break;
-    }
-    case LocalizerState::kLost:
-      if (result->updated && (params_.recovery.lidar_relocalization || database_ == nullptr) && cloud.tight &&
-          fits) {
-        state_ = LocalizerState::kTracking;
-        lost_reason_ = LostReason::kNone;
-        low_fit_scans_ = 0;
-      }
-      break;
-  }
 }
 
 TagSightingResult Localizer::ProcessTags(double t, const Pose2& raw_odom_from_base,
@@ -495,7 +459,7 @@ TagSightingResult Localizer::ProcessTags(double t, const Pose2& raw_odom_from_ba
     return result;
   }
   // A doubtful estimate does not argue with tags the scan fits.
-  if (state_ == LocalizerState::kDoubtful ||
+  if (status_.state == LocalizerState::kDoubtful ||
       result.fit_at_fix >= result.fit_at_estimate - params_.tags.gate_fit_margin) {
     StartFromPose(start, covariance, params_.tags.tag_init_particles, InitSource::kTags);
     result.decision = TagDecision::kRelocalized;

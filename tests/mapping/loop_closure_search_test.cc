@@ -13,6 +13,7 @@
 #include <random>
 
 #include "local_slam.h"
+#include "piece_join_search.h"
 #include "pose_graph_backend.h"
 #include "testing/fixtures.h"
 
@@ -118,6 +119,65 @@ TEST(LoopClosureSearch, OffersOnlyTrueClosuresAndFindsTheReturn) {
       wrong_kept, true_rejected, worst_sigmas);
   EXPECT_EQ(wrong_kept, 0);
   EXPECT_LE(true_rejected, 2);
+}
+
+// A kidnap on the second lap (from node kKidnapAt on the robot drives on from
+// 100 nodes back along the path; the odometry never saw the jump):
+// the front end declares a break, and the piece search joins the new piece
+// where it really is.
+TEST(PieceJoinSearch, JoinsAKidnappedPieceWhereItReallyIs) {
+  constexpr int kKidnapAt = 200, kKidnapBack = 100;
+  constexpr double kJoinToleranceM = 0.042, kJoinToleranceRad = 0.006;  // Measured 27.7 mm, 0.0040 rad.
+  const mapping::OccupancyGrid room = twintag::testing::TinyRoom();
+  const LaserSpec laser = twintag::testing::TinyLaser();
+  const std::vector<Pose2> path = LoopPath();
+  const int n = static_cast<int>(path.size());
+  MapBuilderOptions options;
+  LocalSlam local(options, laser);
+  LoopClosureSearch search(options);
+  PieceJoinSearch join_search(options, &search.cache());
+  PoseGraphBackend backend(options, n);
+  std::mt19937_64 rng(kSeed);
+  int break_at = -1, joined_at = -1, searches = 0;
+  Pose2 error;
+  const auto truth_at = [&](int i) { return i < kKidnapAt ? path[i] : path[i - kKidnapBack]; };
+  for (int i = 0; i < n; ++i) {
+    const Pose2 truth = truth_at(i);
+    // The wheels measure the real motion, but not the jump.
+    const Pose2 odom_delta = i == 0           ? Pose2()
+                             : i == kKidnapAt ? path[i - 1].inverse() * path[i]
+                                              : truth_at(i - 1).inverse() * truth;
+    const Scan scan = twintag::testing::SynthesizeScan(room, laser, truth, 0.1 * i, 0.01, &rng);
+    const FilteredScan filtered = FilterScan(scan, laser, options.filter);
+    const LocalNode node = local.AddScan(i, filtered, odom_delta);
+    backend.AddNode(i, node.local_from_base);
+    if (i > 0) {
+      backend.AddSequentialEdge(i, local.local_from_base(i - 1), node.local_from_base, node.matched,
+                                node.matched && !node.degenerate);
+    }
+    if (node.break_first_node >= 0) {
+      break_at = node.break_first_node;
+      backend.StartPiece(node.break_first_node);
+      join_search.StartPiece();
+    }
+    if (joined_at < 0 && backend.pieces() > 1 && !node.suspect) {
+      const PieceJoin join = join_search.Search(i, filtered, local, backend, &searches);
+      if (join.joined) {
+        backend.MovePart(local.piece(), join.correction);
+        joined_at = i;
+        // The first piece's frame is the first scan's: where the truth is, seen from there.
+        error = (path[0].inverse() * truth).inverse() * backend.global()[i];
+      }
+    }
+  }
+  std::printf(
+      "break declared at node %d (kidnap at %d), joined at node %d after %d searches, %.4f m %.4f rad off\n",
+      break_at, kKidnapAt, joined_at, searches, std::hypot(error.x, error.y), error.yaw);
+  ASSERT_GE(break_at, kKidnapAt);
+  ASSERT_LE(break_at, kKidnapAt + 2);
+  ASSERT_GT(joined_at, break_at) << join_search.WhyApart();
+  EXPECT_LT(std::hypot(error.x, error.y), kJoinToleranceM);
+  EXPECT_LT(std::abs(error.yaw), kJoinToleranceRad);
 }
 
 }  // namespace

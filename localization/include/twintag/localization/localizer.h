@@ -17,6 +17,7 @@
 #include "twintag/localization/learnt_odometry.h"
 #include "twintag/localization/likelihood_field.h"
 #include "twintag/localization/localizer_setup.h"
+#include "twintag/localization/localizer_state.h"
 #include "twintag/localization/odometry_error_model.h"
 #include "twintag/localization/particle_filter.h"
 #include "twintag/localization/scan_refiner.h"
@@ -25,44 +26,6 @@
 #include "twintag/tagdb/tag_database.h"
 
 namespace twintag::localization {
-
-// kDoubtful: between tracking and lost. The estimate is still followed and
-// published, but a navigation stack should not trust it to tracking's
-// precision: the last scan stopped fitting it (lost if that lasts
-// lost_fit_scans scans), or its covariance has grown past doubtful_sigma.
-enum class LocalizerState { kUninitialized, kTracking, kDoubtful, kLost };
-enum class InitSource { kNone, kTags, kGlobal, kPose };
-// Why the state is lost: the cloud spread out while the scan stopped
-// fitting, or the scan fit stayed low for lost_fit_scans scans.
-enum class LostReason { kNone, kSpread, kScanFit };
-// Why the state is doubtful (the scan fit wins when both hold).
-enum class DoubtReason { kNone, kScanFit, kSigma };
-inline constexpr EnumName<LocalizerState> kLocalizerStateNames[] = {
-    {LocalizerState::kUninitialized, "uninitialized"},
-    {LocalizerState::kTracking, "tracking"},
-    {LocalizerState::kDoubtful, "doubtful"},
-    {LocalizerState::kLost, "lost"},
-};
-inline const char* LocalizerStateName(LocalizerState state) { return NameOf(kLocalizerStateNames, state); }
-inline constexpr EnumName<InitSource> kInitSourceNames[] = {
-    {InitSource::kNone, "none"},
-    {InitSource::kTags, "tags"},
-    {InitSource::kGlobal, "global"},
-    {InitSource::kPose, "pose"},
-};
-inline const char* InitSourceName(InitSource source) { return NameOf(kInitSourceNames, source); }
-inline constexpr EnumName<LostReason> kLostReasonNames[] = {
-    {LostReason::kNone, "none"},
-    {LostReason::kSpread, "spread"},
-    {LostReason::kScanFit, "scan_fit"},
-};
-inline const char* LostReasonName(LostReason reason) { return NameOf(kLostReasonNames, reason); }
-inline constexpr EnumName<DoubtReason> kDoubtReasonNames[] = {
-    {DoubtReason::kNone, "none"},
-    {DoubtReason::kScanFit, "scan_fit"},
-    {DoubtReason::kSigma, "sigma"},
-};
-inline const char* DoubtReasonName(DoubtReason reason) { return NameOf(kDoubtReasonNames, reason); }
 
 // What the localizer did with one tag sighting.
 enum class TagDecision {
@@ -134,12 +97,12 @@ class Localizer {
   double FitAtLastScan(const Pose2& map_from_base) const;
   bool has_scan() const { return have_scan_; }
 
-  LocalizerState state() const { return state_; }
-  LostReason lost_reason() const { return lost_reason_; }
-  DoubtReason doubt_reason() const { return doubt_reason_; }
+  LocalizerState state() const { return status_.state; }
+  LostReason lost_reason() const { return status_.lost_reason; }
+  DoubtReason doubt_reason() const { return status_.doubt_reason; }
   // Tracking or doubtful: an estimate that is followed scan by scan.
   bool following() const {
-    return state_ == LocalizerState::kTracking || state_ == LocalizerState::kDoubtful;
+    return status_.state == LocalizerState::kTracking || status_.state == LocalizerState::kDoubtful;
   }
   InitSource init_source() const { return init_source_; }
   bool has_estimate() const { return !filter_.empty(); }
@@ -183,16 +146,10 @@ class Localizer {
  private:
   ScanResult Process(double t, const Pose2& odom_from_base, const Scan& scan);
   // Process's steps, in order.
-  struct CloudShape {
-    bool wide = false;   // Spread past lost_var_* (or a weak best cluster).
-    bool tight = false;  // Converged (converged_var_*, converged_cluster_weight).
-  };
   ScanBeams TakeScan(const Pose2& odom_from_base, const Scan& scan);
   void StartAtFirstScan(const Pose2& odom_from_base);
   // Predict and correct once the robot moved update_min_d / _a (or asked).
   CloudShape UpdateFilterIfDue(const Pose2& odom_from_base, const ScanBeams& beams, ScanResult* result);
-  // Tracking / doubtful / lost, and why, from the cloud and the scan fit.
-  void UpdateState(const CloudShape& cloud, ScanResult* result);
   void StartFromPose(const Pose2& map_from_base_at_update, const Eigen::Matrix3d& covariance, int count,
                      InitSource source);
   void StartUniform();
@@ -213,7 +170,7 @@ class Localizer {
   TagFixOptions fix_options_;
   std::mt19937_64 rng_;
   ParticleFilter filter_;
-  LocalizerState state_ = LocalizerState::kUninitialized;
+  TrackingStatus status_;  // State, reasons and the run of scans that did not fit.
   InitSource init_source_ = InitSource::kNone;
   bool started_ = false;
   bool have_scan_ = false;
@@ -231,9 +188,6 @@ class Localizer {
   double cluster_weight_ = 0.0;
   double cluster_var_yaw_ = 0.0;
   ParticleSpread spread_;
-  int low_fit_scans_ = 0;
-  LostReason lost_reason_ = LostReason::kNone;
-  DoubtReason doubt_reason_ = DoubtReason::kNone;
   ScanRefiner refiner_;
   ScanBeams refine_beams_;
   // The estimate at the last scan and its covariance (refinement on).

@@ -15,6 +15,7 @@ twintag_add_library(twintag_localization
     src/localizer_setup.cc
     src/learnt_odometry.cc
     src/localizer_state.cc
+    src/carried_estimate.cc
     src/init_mode.cc
     src/streaming_localizer.cc
     src/scan_refiner.cc

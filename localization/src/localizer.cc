@@ -16,34 +16,6 @@ namespace {
 // Mahalanobis distance (3 dof, 99.9%): the filter has seen something the
 // carried estimate has not (a converged cloud after a corridor, a kidnap).
 constexpr double kRestartChi2 = 16.27;
-// Yaw against position when deciding which directions a scan constrains.
-constexpr double kLeverArmM = 1.0;
-// Re-acquiring a direction: candidates every 2 cm within 3 sigma of the
-// carried estimate (at most 1.5 m), more than 10 cm from the refined pose;
-// one whose cell closeness comes within 0.003 (less than one of 180 beams on
-// a wall) of the refined pose's makes the scan ambiguous along it.
-constexpr double kAmbiguitySearchSigmas = 3.0;
-constexpr double kAmbiguitySearchMaxM = 1.5;
-constexpr double kAmbiguityStepM = 0.02;
-constexpr double kAmbiguityExclusionM = 0.1;
-constexpr double kAmbiguityMargin = 0.003;
-
-Eigen::Vector3d Difference(const Pose2& a, const Pose2& b) {
-  return Eigen::Vector3d(a.x - b.x, a.y - b.y, NormalizeAngle(a.yaw - b.yaw));
-}
-
-Pose2 Moved(const Pose2& pose, const Eigen::Vector3d& step) {
-  return Pose2(pose.x + step.x(), pose.y + step.y(), NormalizeAngle(pose.yaw + step.z()));
-}
-
-}  // namespace
-
-PositionSigma PositionSigmas(const Eigen::Matrix3d& covariance) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(covariance.topLeftCorner<2, 2>());
-  return {std::sqrt(std::max(0.0, eigen.eigenvalues()[1])), std::sqrt(std::max(0.0, eigen.eigenvalues()[0]))};
-}
-
-namespace {
 
 const LocalizerSetup& Checked(const LocalizerSetup& setup) {
   if (const std::string why = setup.Check(); !why.empty()) throw std::invalid_argument(why);
@@ -69,6 +41,7 @@ Localizer::Localizer(const LocalizerSetup& setup_in)
                  o.point_sigma_m = params_.refine.refine_point_sigma;
                  return o;
                }()),
+      carried_(params_.refine),
       odometry_(params_.motion) {
   directions_ = BeamDirections::Of(laser_);
 }
@@ -77,7 +50,7 @@ Pose2 Localizer::filter_estimate() const {
   return cluster_mean_ * (odom_at_update_.inverse() * odom_at_scan_);
 }
 
-Pose2 Localizer::estimate() const { return tracked_ ? *tracked_ : filter_estimate(); }
+Pose2 Localizer::estimate() const { return carried_.active() ? *carried_.pose() : filter_estimate(); }
 
 void Localizer::RefreshEstimate() {
   spread_ = filter_.Spread();
@@ -88,70 +61,6 @@ void Localizer::RefreshEstimate() {
     cluster_weight_ = clusters.front().weight;
     cluster_var_yaw_ = clusters.front().spread.var_yaw;
   }
-}
-
-void Localizer::FuseIntoTracked(const Pose2& measured, const Eigen::Matrix3d& information) {
-  // Information form: the measurement may say nothing along some directions.
-  const Eigen::Matrix3d prior_information =
-      (tracked_covariance_ + 1e-12 * Eigen::Matrix3d::Identity()).ldlt().solve(Eigen::Matrix3d::Identity());
-  Eigen::Matrix3d posterior = (prior_information + information).ldlt().solve(Eigen::Matrix3d::Identity());
-  posterior = 0.5 * (posterior + posterior.transpose()).eval();
-  const Eigen::Vector3d step = posterior * information * Difference(measured, *tracked_);
-  tracked_ = Moved(*tracked_, step);
-  tracked_covariance_ = posterior;
-  tracked_with_scale_ = posterior * prior_information * tracked_with_scale_;
-}
-
-void Localizer::TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& information) {
-  // Successive scans see the same walls with the same map errors: they are
-  // not independent measurements to accumulate. Where a scan constrains the
-  // pose it replaces the carried estimate (and its covariance); where it
-  // does not (its information there is below 1 / refine_constrained_sigma^2), the
-  // carried estimate stays. Yaw is scaled by a 1 m lever arm to compare.
-  const Eigen::Vector3d scale(1.0, 1.0, 1.0 / kLeverArmM);
-  const Eigen::Matrix3d scaled = scale.asDiagonal() * information * scale.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scaled);
-  const double min_information =
-      1.0 / (params_.refine.refine_constrained_sigma * params_.refine.refine_constrained_sigma);
-  const Eigen::Vector3d correction = scale.asDiagonal() * Difference(refined, *tracked_);
-  Eigen::Matrix3d constrained = Eigen::Matrix3d::Zero(), constrained_covariance = Eigen::Matrix3d::Zero();
-  const Eigen::Matrix3d scaled_previous = scale.asDiagonal() * previous_covariance_ * scale.asDiagonal();
-  const Eigen::Matrix3d scaled_carried = scale.asDiagonal() * tracked_covariance_ * scale.asDiagonal();
-  const Eigen::Vector3d unscale_vector = scale.cwiseInverse();
-  for (int k = 0; k < 3; ++k) {
-    if (!(eigen.eigenvalues()[k] >= min_information)) continue;
-    const Eigen::Vector3d u = eigen.eigenvectors().col(k);
-    // A direction the last scans left to the odometry, constrained again:
-    // is this the only place along it that fits (a panel in front of an
-    // end wall fits one place too early as well as the right one)?
-    if (u.dot(previous_free_ * u) > 0.5 &&
-        std::sqrt(std::max(0.0, u.dot(scaled_previous * u))) > params_.refine.degraded_sigma) {
-      const double carried_sigma = std::sqrt(std::max(0.0, u.dot(scaled_carried * u)));
-      const double fit = refiner_.CellCloseness(refine_beams_, refined);
-      const double alternative = refiner_.BestAlternativeAlong(
-          refine_beams_, refined, unscale_vector.cwiseProduct(u),
-          std::min(kAmbiguitySearchSigmas * carried_sigma, kAmbiguitySearchMaxM), kAmbiguityStepM,
-          kAmbiguityExclusionM);
-      if (alternative >= fit - kAmbiguityMargin) continue;  // Ambiguous: left to the odometry.
-    }
-    constrained += u * u.transpose();
-    // A move of more than 3 sigma may not have converged yet (a few
-    // iterations on a shallow slope): as uncertain as twice the move (a move
-    // of 4 cm on re-acquiring a wall 12 m away left 7 cm).
-    const double variance = 1.0 / eigen.eigenvalues()[k];
-    const double moved = u.dot(correction);
-    constrained_covariance +=
-        u * u.transpose() *
-        (moved * moved > 9.0 * variance ? std::max(variance, 4.0 * moved * moved) : variance);
-  }
-  const Eigen::Matrix3d free = Eigen::Matrix3d::Identity() - constrained;
-  previous_free_ = free;
-  const Eigen::Matrix3d unscale = scale.cwiseInverse().asDiagonal();
-  const Eigen::Vector3d step = unscale * constrained * correction;
-  tracked_ = Moved(*tracked_, step);
-  tracked_covariance_ = unscale * (constrained_covariance + free * scaled_carried * free) * unscale;
-  // What the scan fixed no longer depends on the odometry's scale.
-  tracked_with_scale_ = unscale * free * scale.asDiagonal() * tracked_with_scale_;
 }
 
 void Localizer::ReseedFilterAt(const Pose2& map_from_base, const Eigen::Matrix3d& covariance) {
@@ -169,55 +78,39 @@ void Localizer::RefineEstimate() {
   const Eigen::Matrix3d motion = motion_covariance_;
   motion_covariance_.setZero();
   if (!params_.refine.refine_estimate || filter_.empty()) {
-    tracked_.reset();
+    carried_.Forget();
     tracked_restarted_ = true;
     return;
   }
   const Pose2 from_filter = filter_estimate();
-  if (tracked_) {
-    const Pose2 odom_step = odom_at_tracked_.inverse() * odom_at_scan_;
-    if (odometry_.noise_source() != NoiseSource::kAlphas) {
-      CarriedUncertainty carried{tracked_covariance_, tracked_with_scale_};
-      odometry_.error_model().Carry(odom_step, odometry_.scale(), odometry_.ScaleVariance(), &*tracked_,
-                                    &carried);
-      tracked_covariance_ = carried.covariance;
-      tracked_with_scale_ = carried.with_scale;
-    } else {
-      *tracked_ = *tracked_ * odom_step;
-      tracked_covariance_ += motion;
-    }
-    const Eigen::Vector3d d = Difference(from_filter, *tracked_);
-    const Eigen::Matrix3d both = tracked_covariance_ + cluster_covariance_;
+  if (carried_.active()) {
+    carried_.Carry(odom_at_scan_, odometry_, motion);
+    const Eigen::Vector3d d = PoseDifference(from_filter, *carried_.pose());
+    const Eigen::Matrix3d both = carried_.covariance() + cluster_covariance_;
     if (!(d.dot(both.ldlt().solve(d)) <= kRestartChi2)) {
       // The two disagree. The filter wins only where its pose fits the scan
       // clearly better (or the carried one has stopped fitting); otherwise its
       // best cluster has jumped to a look-alike place (random injection in a
       // hall of identical rows) and is re-seeded at the carried estimate.
-      const double fit_tracked = FitAtLastScan(*tracked_);
+      const double fit_tracked = FitAtLastScan(*carried_.pose());
       const double fit_filter = FitAtLastScan(from_filter);
       if (fit_filter > fit_tracked + params_.tags.gate_fit_margin ||
           fit_tracked < params_.tags.gate_min_fit) {
-        tracked_.reset();
+        carried_.Forget();
         tracked_restarted_ = true;
       } else {
-        ReseedFilterAt(*tracked_, tracked_covariance_);
+        ReseedFilterAt(*carried_.pose(), carried_.covariance());
       }
     }
   }
-  if (!tracked_) {
-    tracked_ = from_filter;
-    tracked_covariance_ = cluster_covariance_;
-    tracked_with_scale_.setZero();
-    previous_covariance_ = cluster_covariance_;
-    previous_free_.setIdentity();
-  }
-  odom_at_tracked_ = odom_at_scan_;
-  const RefineSummary r = refiner_.Refine(refine_beams_, *tracked_);
+  if (!carried_.active()) carried_.StartAt(from_filter, cluster_covariance_);
+  carried_.SetOdometryAtScan(odom_at_scan_);
+  const RefineSummary r = refiner_.Refine(refine_beams_, *carried_.pose());
   refine_status_ = r.status;
   if (r.status == RefineStatus::kOk || r.status == RefineStatus::kNoImprovement) {
-    TakeConstrained(r.map_from_base, r.information);
+    carried_.TakeConstrained(r.map_from_base, r.information, refiner_, refine_beams_);
   }
-  previous_covariance_ = tracked_covariance_;
+  carried_.EndScan();
 }
 
 void Localizer::StartFromPose(const Pose2& pose, const Eigen::Matrix3d& covariance, int count,
@@ -240,7 +133,7 @@ void Localizer::RestartWith(InitSource source, LocalizerState state) {
   status_.doubt_reason = DoubtReason::kNone;
   status_.low_fit_scans = 0;
   force_update_ = true;
-  tracked_.reset();
+  carried_.Forget();
   tracked_restarted_ = true;
 }
 
@@ -283,7 +176,7 @@ void Localizer::Reset() {
   status_.lost_reason = LostReason::kNone;
   status_.doubt_reason = DoubtReason::kNone;
   status_.low_fit_scans = 0;
-  tracked_.reset();
+  carried_.Forget();
   tracked_restarted_ = true;
   if (!started_) init_ = InitMode();
 }
@@ -301,10 +194,10 @@ ScanResult Localizer::ProcessScan(double t, const Pose2& raw_odom_from_base, con
   // A step to learn the scale from: the estimate was carried from the last
   // scan and this scan fixed it in every direction.
   const bool fixed =
-      tracked_ && !tracked_restarted_ && following() &&
+      carried_.active() && !tracked_restarted_ && following() &&
       (refine_status_ == RefineStatus::kOk || refine_status_ == RefineStatus::kNoImprovement) &&
-      previous_free_.trace() < 0.5;
-  odometry_.AddScan(raw_odom_from_base, tracked_, fixed);
+      carried_.free_directions().trace() < 0.5;
+  odometry_.AddScan(raw_odom_from_base, carried_.pose(), fixed);
   result.cpu_ms = 1e3 * (ThreadCpuSeconds() - cpu_start);
   return result;
 }
@@ -383,8 +276,8 @@ CloudShape Localizer::UpdateFilterIfDue(const Pose2& odom_from_base, const ScanB
                      std::abs(NormalizeAngle(delta.yaw)) >= params_.filter.update_min_a;
   if (!moved && !force_update_) return {};
   const auto start = std::chrono::steady_clock::now();
-  if (tracked_)
-    motion_covariance_ += filter_.motion().Covariance(odom_at_update_, odom_from_base, tracked_->yaw);
+  if (carried_.active())
+    motion_covariance_ += filter_.motion().Covariance(odom_at_update_, odom_from_base, carried_.pose()->yaw);
   filter_.Predict(odom_at_update_, odom_from_base, &rng_);
   odom_at_update_ = odom_from_base;
   filter_.Correct(beams, &rng_);
@@ -451,9 +344,9 @@ TagSightingResult Localizer::ProcessTags(double t, const Pose2& raw_odom_from_ba
     const Pose2 fix_at_update = result.fix.map_from_base * (odom_from_base.inverse() * odom_at_update_);
     filter_.FusePose(fix_at_update, covariance, &rng_);
     RefreshEstimate();
-    if (tracked_) {
-      FuseIntoTracked(fix_at_scan, covariance.ldlt().solve(Eigen::Matrix3d::Identity()));
-      previous_covariance_ = tracked_covariance_;
+    if (carried_.active()) {
+      carried_.Fuse(fix_at_scan, covariance.ldlt().solve(Eigen::Matrix3d::Identity()));
+      carried_.EndScan();
     }
     result.decision = TagDecision::kConfirmed;
     return result;

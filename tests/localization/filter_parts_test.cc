@@ -1,5 +1,6 @@
 // The localizer's parts on their own, in the tiny room (tests/testing/fixtures.h):
-// the sensor models, the particle filter and the learnt odometry. Bounds sit
+// the sensor models, the particle filter, the learnt odometry and the
+// carried estimate. Bounds sit
 // about 1.5x what these runs measure (printed).
 #include <gtest/gtest.h>
 
@@ -8,6 +9,7 @@
 #include <random>
 
 #include "testing/fixtures.h"
+#include "twintag/localization/carried_estimate.h"
 #include "twintag/localization/learnt_odometry.h"
 #include "twintag/localization/likelihood_field.h"
 #include "twintag/localization/particle_filter.h"
@@ -185,6 +187,50 @@ TEST(LearntOdometry, GivenNoiseAndFixedScaleStayAsGiven) {
   EXPECT_EQ(odometry.error_model().params().along_per_sqrt_m, 0.02);
   EXPECT_EQ(odometry.scale(), 1.01);
   EXPECT_EQ(odometry.ScaleVariance(), params.odometry_scale_sigma * params.odometry_scale_sigma);
+}
+
+// The carried estimate along a corridor-like scan: the refinement's
+// information fixes one direction only; the estimate takes the scan's
+// correction there, keeps its own along the other, and its covariance grows
+// there with the odometry (degraded) while the fixed direction stays tight.
+TEST(CarriedEstimate, TakesTheScanOnlyWhereItConstrainsAndGrowsElsewhere) {
+  const Room room;
+  ScanRefinerOptions refiner_options;
+  const ScanRefiner refiner(&room.field, refiner_options);
+  const ScanBeams beams = room.Beams(kTruth, 180);
+  RefineParams params;
+  CarriedEstimate carried(params);
+  EXPECT_FALSE(carried.active());
+  carried.StartAt(kTruth * Pose2(0.02, 0.02, 0.0), Eigen::Vector3d(1e-4, 1e-4, 1e-5).asDiagonal());
+  carried.SetOdometryAtScan(Pose2());
+  // Information along the base's x only (the map frame's direction of yaw 0.4).
+  const double c = std::cos(kTruth.yaw), s = std::sin(kTruth.yaw);
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  information.topLeftCorner<2, 2>() = 1e6 * Eigen::Vector2d(c, s) * Eigen::Vector2d(c, s).transpose();
+  // (A sigma of 1 mm: the 2 cm move is more than 3 of it, so the scan's
+  // direction is taken as uncertain as twice the move: not converged yet.)
+  carried.TakeConstrained(kTruth, information, refiner, beams);
+  carried.EndScan();
+  const Pose2 off = kTruth.inverse() * *carried.pose();
+  std::printf("after a scan fixing x only: %.4f m along x, %.4f m along y off; sigmas %.4f / %.4f m\n", off.x,
+              off.y, PositionSigmas(carried.covariance()).minor, PositionSigmas(carried.covariance()).major);
+  EXPECT_NEAR(off.x, 0.0, 1e-6);   // Taken from the scan.
+  EXPECT_NEAR(off.y, 0.02, 1e-6);  // Kept: the scan said nothing along it.
+  EXPECT_NEAR(PositionSigmas(carried.covariance()).major, 0.04, 1e-6);  // Twice the 2 cm move.
+  EXPECT_NEAR(PositionSigmas(carried.covariance()).minor, 0.01, 1e-6);  // y's, as it was.
+  EXPECT_TRUE(carried.degraded());  // 4 cm along x: more than degraded_sigma.
+  // A tag fix in information form pulls it in; then carried 2 m by the
+  // odometry with the alphas' spread, it is degraded again.
+  carried.Fuse(kTruth, 1e6 * Eigen::Matrix3d::Identity());
+  EXPECT_FALSE(carried.degraded());
+  MotionModelParams motion;
+  const LearntOdometry alphas(motion);
+  carried.Carry(Pose2(2.0, 0.0, 0.0), alphas, Eigen::Vector3d(0.0, 0.01, 1e-4).asDiagonal());
+  EXPECT_TRUE(carried.degraded());
+  // The fix weighed against the prior: y's 2 cm times 1e-6 / (1e-4 + 1e-6) is left.
+  EXPECT_TRUE(twintag::testing::PoseNear(*carried.pose(), kTruth * Pose2(2.0, 0.0, 0.0), 2.5e-4, 1e-5));
+  carried.Forget();
+  EXPECT_FALSE(carried.active());
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "twintag/common/dataset.h"
 #include "twintag/common/enum_names.h"
 #include "twintag/localization/amcl_params.h"
+#include "twintag/localization/carried_estimate.h"
 #include "twintag/localization/learnt_odometry.h"
 #include "twintag/localization/likelihood_field.h"
 #include "twintag/localization/localizer_setup.h"
@@ -47,13 +48,6 @@ inline constexpr EnumName<TagDecision> kTagDecisionNames[] = {
     {TagDecision::kConflictRejected, "conflict_rejected"},
 };
 inline const char* TagDecisionName(TagDecision decision) { return NameOf(kTagDecisionNames, decision); }
-
-// Position standard deviations along the axes of a pose covariance's (x, y) block.
-struct PositionSigma {
-  double major = 0.0;
-  double minor = 0.0;
-};
-PositionSigma PositionSigmas(const Eigen::Matrix3d& covariance);
 
 struct TagSightingResult {
   TagDecision decision = TagDecision::kNoFix;
@@ -115,12 +109,12 @@ class Localizer {
   Pose2 filter_estimate() const;
   RefineStatus last_refine_status() const { return refine_status_; }
   // Of estimate(): the fused covariance with the refinement, else the cluster's.
-  Eigen::Matrix3d estimate_covariance() const { return tracked_ ? tracked_covariance_ : cluster_covariance_; }
+  Eigen::Matrix3d estimate_covariance() const {
+    return carried_.active() ? carried_.covariance() : cluster_covariance_;
+  }
   // The estimate's position is less certain than degraded_sigma along some
   // direction: the scans no longer constrain it and the odometry carries it.
-  bool degraded() const {
-    return tracked_ && PositionSigmas(tracked_covariance_).major > params_.refine.degraded_sigma;
-  }
+  bool degraded() const { return carried_.degraded(); }
   // How often the filter's best cluster jumped to a place that fit the scan
   // no better than the carried estimate, and was re-seeded there.
   int filter_reseeds() const { return reseeds_; }
@@ -158,8 +152,6 @@ class Localizer {
   Eigen::Matrix3d InitialCovariance() const;
   void RefreshEstimate();
   void RefineEstimate();
-  void FuseIntoTracked(const Pose2& measured, const Eigen::Matrix3d& information);
-  void TakeConstrained(const Pose2& refined, const Eigen::Matrix3d& information);
   void ReseedFilterAt(const Pose2& map_from_base, const Eigen::Matrix3d& covariance);
 
   AmclParams params_;
@@ -191,17 +183,9 @@ class Localizer {
   ScanRefiner refiner_;
   ScanBeams refine_beams_;
   // The estimate at the last scan and its covariance (refinement on).
-  std::optional<Pose2> tracked_;
-  Eigen::Matrix3d tracked_covariance_ = Eigen::Matrix3d::Zero();
-  // With the odometry's noise known, its covariance with the odometry's scale.
-  Eigen::Vector3d tracked_with_scale_ = Eigen::Vector3d::Zero();
-  Pose2 odom_at_tracked_;
+  CarriedEstimate carried_;
   // The motion model's spread for the filter's prediction(s) since.
   Eigen::Matrix3d motion_covariance_ = Eigen::Matrix3d::Zero();
-  Eigen::Matrix3d previous_covariance_ = Eigen::Matrix3d::Zero();  // tracked_covariance_ at the last scan.
-  // The directions the last scan left to the odometry (a projector, yaw
-  // scaled by the lever arm): only those are searched when constrained again.
-  Eigen::Matrix3d previous_free_ = Eigen::Matrix3d::Identity();
   int reseeds_ = 0;  // The last scan fit another place along a re-acquired direction as well.
   RefineStatus refine_status_ = RefineStatus::kTooFewPoints;
   // Everything above runs on the scaled odometry (the scale and the noise

@@ -54,19 +54,19 @@ std::string LiveLocalizer::CheckGeometry(const LaserSpec& laser, const Scan& sca
     return "the scan has " + std::to_string(scan.ranges_m.size()) + " ranges for " +
            std::to_string(laser.beams) + " beams";
   }
-  if (!laser_) return laser.Validate();
+  if (!stream_) return laser.Validate();
+  const LaserSpec* first = &setup_.laser;  // The first scan's.
   const double tolerance = options_.beam_grid_tolerance_rad;
-  if (laser.beams != laser_->beams || std::abs(laser.angle_min_rad - laser_->angle_min_rad) > tolerance ||
-      std::abs(laser.angle_increment_rad - laser_->angle_increment_rad) > tolerance) {
+  if (laser.beams != first->beams || std::abs(laser.angle_min_rad - first->angle_min_rad) > tolerance ||
+      std::abs(laser.angle_increment_rad - first->angle_increment_rad) > tolerance) {
     return "beam grid changed: " + std::to_string(laser.beams) + " beams from " +
-           std::to_string(laser.angle_min_rad) + " rad, the first scan had " + std::to_string(laser_->beams) +
-           " from " + std::to_string(laser_->angle_min_rad);
+           std::to_string(laser.angle_min_rad) + " rad, the first scan had " + std::to_string(first->beams) +
+           " from " + std::to_string(first->angle_min_rad);
   }
   return "";
 }
 
 void LiveLocalizer::StartStream(const LaserSpec& laser) {
-  laser_ = laser;
   setup_.laser = laser;
   setup_.init = localization::InitMode();  // Tags; commands and the pose file act on it below.
   stream_ = std::make_unique<localization::StreamingLocalizer>(setup_);

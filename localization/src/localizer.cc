@@ -230,31 +230,25 @@ ScanResult Localizer::Process(double t, const Pose2& odom_from_base, const Scan&
   return result;
 }
 
+BeamSelection Localizer::Selection(int max_beams) const {
+  return {max_beams,
+          params_.sensor.laser_min_range > 0.0 ? params_.sensor.laser_min_range : laser_.range_min_m,
+          params_.sensor.laser_max_range > 0.0 ? params_.sensor.laser_max_range : laser_.range_max_m};
+}
+
 ScanBeams Localizer::TakeScan(const Pose2& odom_from_base, const Scan& scan) {
-  const double range_min =
-      params_.sensor.laser_min_range > 0.0 ? params_.sensor.laser_min_range : laser_.range_min_m;
-  const double range_max =
-      params_.sensor.laser_max_range > 0.0 ? params_.sensor.laser_max_range : laser_.range_max_m;
-  ScanBeams beams = SelectBeams(scan, laser_, {params_.sensor.max_beams, range_min, range_max}, &directions_);
+  ScanBeams beams = SelectBeams(scan, laser_, Selection(params_.sensor.max_beams), &directions_);
   last_scan_ = scan;
   last_scan_all_.reset();
   odom_at_scan_ = odom_from_base;
   have_scan_ = true;
-  if (params_.refine.refine_estimate) {
-    refine_beams_ =
-        SelectBeams(scan, laser_, {params_.refine.refine_max_beams, range_min, range_max}, &directions_);
-  }
+  if (params_.refine.refine_estimate)
+    refine_beams_ = SelectBeams(scan, laser_, Selection(params_.refine.refine_max_beams), &directions_);
   return beams;
 }
 
 const ScanBeams& Localizer::AllBeamsOfLastScan() const {
-  if (!last_scan_all_) {
-    const double range_min =
-        params_.sensor.laser_min_range > 0.0 ? params_.sensor.laser_min_range : laser_.range_min_m;
-    const double range_max =
-        params_.sensor.laser_max_range > 0.0 ? params_.sensor.laser_max_range : laser_.range_max_m;
-    last_scan_all_ = SelectBeams(last_scan_, laser_, {0, range_min, range_max}, &directions_);
-  }
+  if (!last_scan_all_) last_scan_all_ = SelectBeams(last_scan_, laser_, Selection(0), &directions_);
   return *last_scan_all_;
 }
 

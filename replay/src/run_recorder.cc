@@ -29,9 +29,7 @@ void RunRecorder::Snapshot(const std::string& name, double t, const localization
 void RunRecorder::OnScan(const ScanStep& step, const localization::Localizer& localizer) {
   const localization::ScanResult& r = step.output->scan;
   ++counts_.scans;
-  scan_cpu_ms_sum_ += r.cpu_ms;
   scan_cpu_ms_.push_back(r.cpu_ms);
-  counts_.scan_cpu_ms_max = std::max(counts_.scan_cpu_ms_max, r.cpu_ms);
   if (r.updated) {
     ++counts_.updates;
     update_ms_.push_back(r.update_time_ms);
@@ -128,22 +126,27 @@ void RunRecorder::OnImage(const ImageStep& step, const localization::Localizer& 
   }
 }
 
+namespace {
+
+// Mean (summed in the order recorded), median and max of a non-empty series.
+void Describe(const std::vector<double>& values, double* mean, double* median, double* max) {
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  *mean = sum / values.size();
+  std::vector<double> sorted = values;
+  std::sort(sorted.begin(), sorted.end());
+  *median = sorted[sorted.size() / 2];
+  *max = sorted.back();
+}
+
+}  // namespace
+
 RunCounts RunRecorder::Counts() const {
   RunCounts counts = counts_;
-  if (counts.scans > 0) {
-    counts.scan_cpu_ms_mean = scan_cpu_ms_sum_ / counts.scans;
-    std::vector<double> cpu = scan_cpu_ms_;
-    std::nth_element(cpu.begin(), cpu.begin() + cpu.size() / 2, cpu.end());
-    counts.scan_cpu_ms_median = cpu[cpu.size() / 2];
-  }
-  if (update_ms_.empty()) return counts;
-  double sum = 0.0;
-  for (double v : update_ms_) sum += v;
-  counts.update_ms_mean = sum / update_ms_.size();
-  std::vector<double> sorted = update_ms_;
-  std::sort(sorted.begin(), sorted.end());
-  counts.update_ms_median = sorted[sorted.size() / 2];
-  counts.update_ms_max = sorted.back();
+  if (!scan_cpu_ms_.empty())
+    Describe(scan_cpu_ms_, &counts.scan_cpu_ms_mean, &counts.scan_cpu_ms_median, &counts.scan_cpu_ms_max);
+  if (!update_ms_.empty())
+    Describe(update_ms_, &counts.update_ms_mean, &counts.update_ms_median, &counts.update_ms_max);
   return counts;
 }
 

@@ -152,28 +152,24 @@ class ReportBuilder {
   ReportBuilder(const ReportBuilder&) = delete;
   ReportBuilder& operator=(const ReportBuilder&) = delete;
 
-  // Band times moved to the plots' axis (seconds since the first scan).
-  std::vector<PlotBand> ShiftedBands(double t0) const {
+  std::vector<Picture> Plots() {
+    std::vector<Picture> plots;
+    const double t0 = in_.run.diagnostics.empty() ? 0.0 : in_.run.diagnostics.front().t;
+    // The state bands, moved to the plots' axis (seconds since the first scan).
     std::vector<PlotBand> bands = StateBands(in_);
     for (PlotBand& band : bands) {
       band.x_from -= t0;
       band.x_to -= t0;
     }
-    return bands;
-  }
-
-  std::vector<Picture> Plots() {
-    std::vector<Picture> plots;
-    const double t0 = in_.run.diagnostics.empty() ? 0.0 : in_.run.diagnostics.front().t;
-    ErrorPlots(t0, &plots);
-    FilterPlots(t0, &plots);
-    FixPlots(t0, &plots);
+    ErrorPlots(t0, bands, &plots);
+    FilterPlots(t0, bands, &plots);
+    FixPlots(t0, bands, &plots);
     summary_->plots = static_cast<int>(plots.size());
     return plots;
   }
 
   // Position and yaw error against the truth.
-  void ErrorPlots(double t0, std::vector<Picture>* out) {
+  void ErrorPlots(double t0, const std::vector<PlotBand>& bands, std::vector<Picture>* out) {
     std::vector<Picture>& plots = *out;
     if (!in_.truth.empty() && !in_.run.poses.empty()) {
       PlotSeries position{"position error", {}, {}, {}, PlotStyle::kLines, "#1f5fbf"};
@@ -194,7 +190,7 @@ class ReportBuilder {
         spec.log_y = true;
         for (double& v : position.y) v = std::max(v, 1e-4);
         spec.series = {position};
-        spec.bands = ShiftedBands(t0);
+        spec.bands = bands;
         plots.push_back(Render(spec, "error", "Pose error over time"));
         spec.title = "Yaw error against ground truth";
         spec.y_label = "error (deg)";
@@ -206,7 +202,7 @@ class ReportBuilder {
   }
 
   // Particles, their spread and the state.
-  void FilterPlots(double t0, std::vector<Picture>* out) {
+  void FilterPlots(double t0, const std::vector<PlotBand>& bands, std::vector<Picture>* out) {
     std::vector<Picture>& plots = *out;
     if (!in_.run.diagnostics.empty()) {
       PlotSeries particles{"particles", {}, {}, {}, PlotStyle::kSteps, "#2a7f2a"};
@@ -233,7 +229,7 @@ class ReportBuilder {
       spec.x_label = "time since the first scan (s)";
       spec.y_label = "particles";
       spec.series = {particles};
-      spec.bands = ShiftedBands(t0);
+      spec.bands = bands;
       plots.push_back(Render(spec, "particles", "Particle count over time"));
       if (!var_x.x.empty()) {
         spec.title = "Particle variance in x and y";
@@ -255,7 +251,7 @@ class ReportBuilder {
   }
 
   // Tag fixes: how far each was from the truth, by what the localizer did.
-  void FixPlots(double t0, std::vector<Picture>* out) {
+  void FixPlots(double t0, const std::vector<PlotBand>& bands, std::vector<Picture>* out) {
     std::vector<Picture>& plots = *out;
     if (!in_.truth.empty()) {
       std::map<std::string, PlotSeries> by_decision;
@@ -277,7 +273,7 @@ class ReportBuilder {
         spec.y_label = "error (m)";
         spec.log_y = true;
         for (auto& [name, s] : by_decision) spec.series.push_back(s);
-        spec.bands = ShiftedBands(t0);
+        spec.bands = bands;
         plots.push_back(Render(spec, "fixes", "Tag fixes over time"));
       }
     }

@@ -177,7 +177,9 @@ class LiveLocalizer {
   const std::string& pose_file_message() const { return pose_file_message_; }
   // Null before the first scan.
   const localization::StreamingLocalizer* stream() const { return stream_.get(); }
-  std::optional<LaserSpec> laser() const { return laser_; }
+  std::optional<LaserSpec> laser() const {
+    return stream_ ? std::optional<LaserSpec>(setup_.laser) : std::nullopt;
+  }
 
  private:
   std::string CheckGeometry(const LaserSpec& laser, const Scan& scan) const;
@@ -191,7 +193,6 @@ class LiveLocalizer {
   localization::LocalizerSetup setup_;
   LiveOptions options_;
 
-  std::optional<LaserSpec> laser_;
   std::unique_ptr<localization::StreamingLocalizer> stream_;
   std::vector<TimedPose2> early_odometry_;  // Before the first scan.
   struct PendingPose {

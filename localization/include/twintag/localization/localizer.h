@@ -140,6 +140,8 @@ class Localizer {
  private:
   ScanResult Process(double t, const Pose2& odom_from_base, const Scan& scan);
   // Process's steps, in order.
+  // The beams a scan gives at most max_beams of (0: all), in the laser's (or the parameters') range.
+  BeamSelection Selection(int max_beams) const;
   ScanBeams TakeScan(const Pose2& odom_from_base, const Scan& scan);
   void StartAtFirstScan(const Pose2& odom_from_base);
   // Predict and correct once the robot moved update_min_d / _a (or asked).

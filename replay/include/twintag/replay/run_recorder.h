@@ -44,8 +44,7 @@ class RunRecorder : public ReplayObserver {
   size_t next_snapshot_time_ = 0;
   RunCounts counts_;
   std::vector<double> update_ms_;
-  double scan_cpu_ms_sum_ = 0.0;
-  std::vector<double> scan_cpu_ms_;
+  std::vector<double> scan_cpu_ms_;  // Per scan.
   std::vector<TimedPose2> poses_;
   std::vector<DiagnosticsRow> diagnostics_;
   std::vector<FixRow> fixes_;
